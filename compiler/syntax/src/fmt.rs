@@ -1,0 +1,1 @@
+//! The canonical formatter (filled in below).

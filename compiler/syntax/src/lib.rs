@@ -1,0 +1,23 @@
+//! The syntax of `.symo` files: tokens, the syntax tree, the parser and the formatter.
+//!
+//! Invariants:
+//! - **Parsing never fails.** [`parse`] always returns a [`ast::File`] and a list of
+//!   [`Diagnostic`]s; several errors are reported per file.
+//! - Spans are UTF-8 byte ranges into the text that was parsed. [`LineIndex`] maps them to
+//!   lines and columns.
+//! - This crate knows nothing of robots' semantics, of salsa or of LSP.
+
+pub mod ast;
+mod diagnostic;
+pub mod fmt;
+mod lexer;
+mod line_index;
+mod parser;
+
+pub use diagnostic::{Diagnostic, Label, Severity};
+pub use lexer::{Token, lex};
+pub use line_index::{LineCol, LineIndex};
+pub use parser::parse;
+
+/// A byte range in a source text.
+pub type Span = std::ops::Range<usize>;

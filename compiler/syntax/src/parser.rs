@@ -1,0 +1,504 @@
+//! The parser: chumsky combinators over the logos token stream, with error recovery at the
+//! levels of items, statements and fields, so that one mistake does not hide the next.
+
+use chumsky::input::{MappedInput, ValueInput};
+use chumsky::prelude::*;
+
+use crate::Diagnostic;
+use crate::ast::*;
+use crate::ast::Spanned;
+use crate::lexer::{Token, lex};
+
+type Tok<'src> = Token<'src>;
+type Err<'t, 'src> = extra::Err<Rich<'t, Tok<'src>, SimpleSpan>>;
+
+/// Units that may follow a numeric literal (see `docs/language.md`, "Units").
+pub(crate) const UNIT_NAMES: &[&str] = &["m", "mm", "cm", "rad", "deg", "kg", "g", "s", "N"];
+
+/// Parses a whole file. Never fails: returns the tree of everything that could be read and
+/// the syntax errors found, in source order.
+pub fn parse(text: &str) -> (File, Vec<Diagnostic>) {
+    let mut diagnostics = Vec::new();
+    let tokens: Vec<(Tok<'_>, SimpleSpan)> = lex(text)
+        .into_iter()
+        .filter_map(|(token, span)| match token {
+            Token::Error(s) => {
+                diagnostics.push(
+                    Diagnostic::error("E0001", span.clone(), format!("unexpected character `{s}`"))
+                        .with_hint("remove it; comments start with `//`"),
+                );
+                None
+            }
+            t if t.is_trivia() => None,
+            t => Some((t, SimpleSpan::from(span))),
+        })
+        .collect();
+    let eoi = SimpleSpan::from(text.len()..text.len());
+    let input: MappedInput<'_, Tok<'_>, SimpleSpan, &[(Tok<'_>, SimpleSpan)]> =
+        tokens.as_slice().split_token_span(eoi);
+    let (file, errors) = file_parser().parse(input).into_output_errors();
+    diagnostics.extend(errors.into_iter().map(rich_to_diagnostic));
+    diagnostics.sort_by_key(|d| d.span.start);
+    (file.unwrap_or_default(), diagnostics)
+}
+
+fn rich_to_diagnostic(error: Rich<'_, Tok<'_>, SimpleSpan>) -> Diagnostic {
+    let span = error.span().into_range();
+    let found = match error.found() {
+        Some(token) => format!("`{token}`"),
+        None => "end of file".to_string(),
+    };
+    let mut expected: Vec<String> = error
+        .expected()
+        .map(|e| match e {
+            chumsky::error::RichPattern::Token(t) => format!("`{}`", &**t),
+            chumsky::error::RichPattern::Label(l) => l.to_string(),
+            chumsky::error::RichPattern::EndOfInput => "end of file".to_string(),
+            other => other.to_string(),
+        })
+        .collect();
+    expected.sort();
+    expected.dedup();
+    let message = if expected.is_empty() {
+        format!("syntax error: unexpected {found}")
+    } else {
+        format!("syntax error: unexpected {found}, expected {}", expected.join(", "))
+    };
+    Diagnostic::error("E0002", span, message)
+}
+
+fn range(span: SimpleSpan) -> std::ops::Range<usize> {
+    span.into_range()
+}
+
+fn name<'t, 'src: 't, I>() -> impl Parser<'t, I, Name, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    select! { Token::Ident(s) => s }
+        .map_with(|s: &str, e| Name { text: s.to_string(), span: range(e.span()) })
+        .labelled("a name")
+}
+
+/// `j3`, `base`, `wrist.1`, `wrist.pitch`
+fn name_ref<'t, 'src: 't, I>() -> impl Parser<'t, I, NameRef, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    let head = select! { Token::Ident(s) => s.to_string(), Token::Base => "base".to_string() };
+    let element = choice((
+        just(Token::Dot).ignore_then(select! { Token::Ident(s) => s.to_string() }),
+        just(Token::Dot).ignore_then(select! { Token::Number(s) => s.to_string() }),
+        select! { Token::Number(s) if s.starts_with('.') && s[1..].bytes().all(|b| b.is_ascii_digit()) => s[1..].to_string() },
+    ));
+    head.then(element.or_not())
+        .map_with(|(head, element), e| NameRef {
+            text: match element {
+                Some(el) => format!("{head}.{el}"),
+                None => head,
+            },
+            span: range(e.span()),
+        })
+        .labelled("a joint, frame or link name")
+}
+
+fn expr<'t, 'src: 't, I>() -> impl Parser<'t, I, Expr, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    recursive(|expr| {
+        let unit_name = select! { Token::Ident(s) if UNIT_NAMES.contains(&s) => s };
+        let exponent = choice((
+            just(Token::Squared).to("2".to_string()),
+            just(Token::Caret).ignore_then(select! { Token::Number(s) if s.bytes().all(|b| b.is_ascii_digit()) => s.to_string() }),
+        ));
+        let unit_factor = unit_name.then(exponent.or_not()).map(|(u, exp)| match exp {
+            Some(exp) => format!("{u}^{exp}"),
+            None => u.to_string(),
+        });
+        let unit_op = choice((
+            just(Token::Star).to('*'),
+            just(Token::MidDot).to('*'),
+            just(Token::Slash).to('/'),
+        ));
+        let unit = unit_factor
+            .clone()
+            .foldl(unit_op.then(unit_factor).repeated(), |acc, (op, f)| format!("{acc}{op}{f}"))
+            .map_with(|text, e| Unit { text, span: range(e.span()) });
+
+        let number = select! { Token::Number(s) => s }
+            .then(unit.or_not())
+            .map(|(text, unit)| ExprKind::Number { text: text.to_string(), unit });
+
+        let args = expr
+            .clone()
+            .separated_by(just(Token::Comma))
+            .allow_trailing()
+            .collect::<Vec<_>>()
+            .delimited_by(just(Token::LParen), just(Token::RParen));
+        let call = name().then(args).map(|(f, args)| ExprKind::Call(f, args));
+        let ident = select! { Token::Ident(s) => ExprKind::Ident(s.to_string()) };
+        let paren = expr
+            .clone()
+            .delimited_by(just(Token::LParen), just(Token::RParen))
+            .map(|e| ExprKind::Paren(Box::new(e)));
+
+        let atom = choice((number, call, ident, paren))
+            .map_with(|kind, e| Expr { kind, span: range(e.span()) })
+            .labelled("an expression")
+            .boxed();
+
+        let unary = recursive(|unary| {
+            let power = atom
+                .clone()
+                .then(just(Token::Caret).ignore_then(unary.clone()).or_not())
+                .map_with(|(base, exp), e| match exp {
+                    Some(exp) => Expr {
+                        kind: ExprKind::Binary(BinOp::Pow, Box::new(base), Box::new(exp)),
+                        span: range(e.span()),
+                    },
+                    None => base,
+                });
+            choice((
+                just(Token::Minus)
+                    .ignore_then(unary.clone())
+                    .map_with(|x, e| Expr { kind: ExprKind::Neg(Box::new(x)), span: range(e.span()) }),
+                just(Token::Plus).ignore_then(unary),
+                power,
+            ))
+        })
+        .boxed();
+
+        let product_op =
+            choice((just(Token::Star).to(BinOp::Mul), just(Token::MidDot).to(BinOp::Mul), just(Token::Slash).to(BinOp::Div)));
+        let product = unary.clone().foldl_with(product_op.then(unary).repeated(), |a, (op, b), e| Expr {
+            kind: ExprKind::Binary(op, Box::new(a), Box::new(b)),
+            span: range(e.span()),
+        });
+        let sum_op = choice((just(Token::Plus).to(BinOp::Add), just(Token::Minus).to(BinOp::Sub)));
+        product
+            .clone()
+            .foldl_with(sum_op.then(product).repeated(), |a, (op, b), e| Expr {
+                kind: ExprKind::Binary(op, Box::new(a), Box::new(b)),
+                span: range(e.span()),
+            })
+            .boxed()
+    })
+}
+
+fn value<'t, 'src: 't, I>() -> impl Parser<'t, I, Value, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    recursive(|value| {
+        let vector = value
+            .separated_by(just(Token::Comma))
+            .allow_trailing()
+            .collect::<Vec<_>>()
+            .delimited_by(just(Token::LBracket), just(Token::RBracket))
+            .map_with(|items, e| Value::Vector(items, range(e.span())));
+        choice((vector, expr().map(Value::Expr))).labelled("a value")
+    })
+}
+
+/// Skips one token, or a whole balanced `{ ... }` group, for error recovery. `stop` tokens
+/// (closing braces of the enclosing construct) are never skipped.
+fn skip_one<'t, 'src: 't, I>(allow_rbrace: bool) -> impl Parser<'t, I, (), Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    let group = recursive(|group| {
+        just(Token::LBrace)
+            .then(choice((group, none_of([Token::LBrace, Token::RBrace]).ignored())).repeated())
+            .then(just(Token::RBrace))
+            .ignored()
+    });
+    let single = if allow_rbrace {
+        none_of([Token::LBrace]).ignored().boxed()
+    } else {
+        none_of([Token::LBrace, Token::RBrace]).ignored().boxed()
+    };
+    choice((group, single))
+}
+
+fn block<'t, 'src: 't, I>() -> impl Parser<'t, I, Block, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    let field = name()
+        .then_ignore(just(Token::Eq))
+        .then(value())
+        .map_with(|(name, value), e| Field { name, value, span: range(e.span()) })
+        .labelled("a field `name = value`")
+        .recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));
+    field
+        .then_ignore(just(Token::Comma).or_not())
+        .repeated()
+        .collect::<Vec<_>>()
+        .delimited_by(just(Token::LBrace), just(Token::RBrace))
+        .map_with(|fields, e| Block { fields, span: range(e.span()) })
+        .boxed()
+}
+
+fn joint_kind<'t, 'src: 't, I>() -> impl Parser<'t, I, Spanned<JointKind>, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    choice((
+        elementary_kind().map(JointKind::Elementary),
+        select! { Token::Ident(s) => JointKind::Named(s.to_string()) },
+    ))
+    .map_with(|value, e| Spanned { value, span: range(e.span()) })
+    .labelled("a joint type (`revolute`, `prismatic`, `fixed` or a declared joint type)")
+}
+
+fn elementary_kind<'t, 'src: 't, I>() -> impl Parser<'t, I, ElementaryKind, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    select! {
+        Token::Revolute => ElementaryKind::Revolute,
+        Token::Prismatic => ElementaryKind::Prismatic,
+        Token::Fixed => ElementaryKind::Fixed,
+    }
+}
+
+fn modifiers<'t, 'src: 't, I>() -> impl Parser<'t, I, Vec<Spanned<Modifier>>, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    select! {
+        Token::Active => Modifier::Active,
+        Token::Passive => Modifier::Passive,
+        Token::Elastic => Modifier::Elastic,
+    }
+    .map_with(|value, e| Spanned { value, span: range(e.span()) })
+    .repeated()
+    .collect()
+}
+
+fn stmt<'t, 'src: 't, I>() -> impl Parser<'t, I, Stmt, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    let semi = just(Token::Semi).or_not();
+
+    let param = just(Token::Param)
+        .ignore_then(name())
+        .then(just(Token::Eq).ignore_then(expr()).or_not())
+        .then_ignore(semi.clone())
+        .map_with(|(name, value), e| Stmt::Param(ParamDecl { name, value, span: range(e.span()) }));
+
+    let joint = just(Token::Joint)
+        .ignore_then(name())
+        .then(joint_kind())
+        .then(modifiers())
+        .then_ignore(just(Token::On))
+        .then(name_ref())
+        .then(block().or_not())
+        .then_ignore(semi.clone())
+        .map_with(|((((name, kind), modifiers), antecedent), block), e| {
+            Stmt::Joint(JointDecl {
+                is_frame: false,
+                name,
+                kind: Some(kind),
+                modifiers,
+                antecedent,
+                block,
+                span: range(e.span()),
+            })
+        });
+
+    let frame = just(Token::Frame)
+        .ignore_then(name())
+        .then_ignore(just(Token::On))
+        .then(name_ref())
+        .then(block().or_not())
+        .then_ignore(semi.clone())
+        .map_with(|((name, antecedent), block), e| {
+            Stmt::Joint(JointDecl {
+                is_frame: true,
+                name,
+                kind: None,
+                modifiers: Vec::new(),
+                antecedent,
+                block,
+                span: range(e.span()),
+            })
+        });
+
+    let link_body = choice((
+        just(Token::General).map_with(|_, e| LinkBody::General(range(e.span()))),
+        just(Token::Massless).map_with(|_, e| LinkBody::Massless(range(e.span()))),
+        block().map(LinkBody::Block),
+    ));
+    let link = just(Token::Link)
+        .ignore_then(name_ref())
+        .then(link_body)
+        .then_ignore(semi.clone())
+        .map_with(|(target, body), e| Stmt::Link(LinkDecl { target, body, span: range(e.span()) }));
+
+    let wrench = just(Token::Wrench)
+        .ignore_then(name_ref())
+        .then(block().or_not())
+        .then_ignore(semi.clone())
+        .map_with(|(target, block), e| Stmt::Wrench(WrenchDecl { target, block, span: range(e.span()) }));
+
+    let cut = just(Token::Cut)
+        .ignore_then(name())
+        .then(joint_kind())
+        .then(modifiers())
+        .then_ignore(just(Token::Between))
+        .then(name_ref())
+        .then_ignore(just(Token::And))
+        .then(name_ref())
+        .then(block().or_not())
+        .then_ignore(semi.clone())
+        .map_with(|(((((name, kind), modifiers), from), to), block), e| CutDecl {
+            name,
+            kind,
+            modifiers,
+            from,
+            to,
+            block,
+            span: range(e.span()),
+        });
+    let closure = just(Token::Closure).ignore_then(block()).then_ignore(semi.clone());
+    let loop_ = just(Token::Loop)
+        .ignore_then(name())
+        .then(
+            cut.or_not()
+                .then(closure.or_not())
+                .delimited_by(just(Token::LBrace), just(Token::RBrace)),
+        )
+        .then_ignore(semi.clone())
+        .map_with(|(name, (cut, closure)), e| Stmt::Loop(LoopDecl { name, cut, closure, span: range(e.span()) }));
+
+    let gravity = just(Token::Gravity)
+        .ignore_then(value())
+        .then_ignore(semi.clone())
+        .map_with(|value, e| Stmt::Gravity(GravityDecl { value, span: range(e.span()) }));
+
+    let base = just(Token::Base)
+        .ignore_then(choice((
+            just(Token::Mobile).map_with(|_, e| (Some(range(e.span())), None)),
+            block().map(|b| (None, Some(b))),
+        )))
+        .then_ignore(semi)
+        .map_with(|(mobile, block), e| Stmt::Base(BaseDecl { mobile, block, span: range(e.span()) }));
+
+    choice((param, joint, frame, link, wrench, loop_, gravity, base))
+        .labelled("a statement (`param`, `joint`, `frame`, `link`, `wrench`, `loop`, `gravity`, `base`)")
+        .boxed()
+}
+
+fn item<'t, 'src: 't, I>() -> impl Parser<'t, I, Item, Err<'t, 'src>> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    let segment = name();
+    let imports = choice((
+        just(Token::Star).map_with(|_, e| UseImports::Glob(range(e.span()))),
+        name()
+            .separated_by(just(Token::Comma))
+            .allow_trailing()
+            .at_least(1)
+            .collect::<Vec<_>>()
+            .delimited_by(just(Token::LBrace), just(Token::RBrace))
+            .map(UseImports::Names),
+    ));
+    let use_ = just(Token::Use)
+        .ignore_then(segment.separated_by(just(Token::ColonColon)).at_least(1).collect::<Vec<_>>())
+        .then(just(Token::ColonColon).ignore_then(imports).or_not())
+        .then_ignore(just(Token::Semi))
+        .map_with(|(mut path, imports), e| {
+            let imports = match imports {
+                Some(imports) => imports,
+                None => UseImports::Names(vec![path.pop().expect("at least one segment")]),
+            };
+            Item::Use(UseDecl { path, imports, span: range(e.span()) })
+        });
+
+    let element = elementary_kind()
+        .map_with(|value, e| Spanned { value, span: range(e.span()) })
+        .then(name().or_not())
+        .then(block().or_not())
+        .then_ignore(just(Token::Semi).or_not())
+        .map_with(|((kind, name), block), e| Element { kind, name, block, span: range(e.span()) })
+        .labelled("an elementary joint (`revolute`, `prismatic` or `fixed`)")
+        .recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));
+    let joint_type = just(Token::JointType)
+        .ignore_then(name())
+        .then(
+            element
+                .repeated()
+                .collect::<Vec<_>>()
+                .delimited_by(just(Token::LBrace), just(Token::RBrace)),
+        )
+        .map_with(|(name, elements), e| Item::JointType(JointTypeDecl { name, elements, span: range(e.span()) }));
+
+    let stmt = stmt().recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));
+    let robot = just(Token::Robot)
+        .ignore_then(name())
+        .then(stmt.repeated().collect::<Vec<_>>().delimited_by(just(Token::LBrace), just(Token::RBrace)))
+        .map_with(|(name, stmts), e| Item::Robot(Robot { name, stmts, span: range(e.span()) }));
+
+    choice((use_, joint_type, robot)).labelled("an item (`use`, `joint_type` or `robot`)").boxed()
+}
+
+fn file_parser<'t, 'src: 't, I>() -> impl Parser<'t, I, File, Err<'t, 'src>>
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+{
+    item()
+        .map(Some)
+        .recover_with(skip_then_retry_until(skip_one(true), end()))
+        .repeated()
+        .collect::<Vec<_>>()
+        .map(|items| File { items: items.into_iter().flatten().collect() })
+        .then_ignore(end().recover_with(skip_then_retry_until(any().ignored(), end())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_a_serial_robot() {
+        let (file, errors) = parse(
+            "use std::joints::spherical;\nrobot RX90 {\n  param D3 = 0.45 m\n  joint j1 revolute on base\n  joint j2 revolute on j1 { alpha = 90 deg }\n  joint j4 revolute on j3 { alpha = -pi/2, r = RL4 }\n  link j2 { M = 5 kg, XX = 0.1 kg*m^2 }\n}\n",
+        );
+        assert!(errors.is_empty(), "{errors:?}");
+        assert_eq!(file.items.len(), 2);
+        let Item::Robot(robot) = &file.items[1] else { panic!() };
+        assert_eq!(robot.stmts.len(), 5);
+        let Stmt::Link(link) = &robot.stmts[4] else { panic!() };
+        let LinkBody::Block(block) = &link.body else { panic!() };
+        let Value::Expr(Expr { kind: ExprKind::Number { unit: Some(unit), .. }, .. }) = &block.fields[1].value else {
+            panic!()
+        };
+        assert_eq!(unit.text, "kg*m^2");
+    }
+
+    #[test]
+    fn reports_several_errors_and_keeps_going() {
+        let (file, errors) = parse(
+            "robot A {\n  joint j1 revolute base\n  joint j2 revolute on j1 { alpha = }\n  joint j3 revolute on j2\n}\nrobot B { joint k1 prismatic on base }\n",
+        );
+        assert_eq!(errors.len(), 2, "{errors:?}");
+        assert_eq!(file.items.len(), 2);
+        let Item::Robot(a) = &file.items[0] else { panic!() };
+        assert_eq!(a.stmts.len(), 2, "{:?}", a.stmts);
+    }
+
+    #[test]
+    fn element_references() {
+        let (file, errors) = parse("robot A { joint j1 revolute on wrist.1 joint j2 revolute on wrist.pitch }");
+        assert!(errors.is_empty(), "{errors:?}");
+        let Item::Robot(a) = &file.items[0] else { panic!() };
+        let Stmt::Joint(j) = &a.stmts[0] else { panic!() };
+        assert_eq!(j.antecedent.text, "wrist.1");
+        let Stmt::Joint(j) = &a.stmts[1] else { panic!() };
+        assert_eq!(j.antecedent.text, "wrist.pitch");
+    }
+}
