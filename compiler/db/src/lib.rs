@@ -1,0 +1,24 @@
+//! The incremental database of robotc, on salsa.
+//!
+//! Inputs are source files ([`SourceFile`]) and the module table of the project
+//! ([`Project`]): std with high durability, user files with low. Parsing, resolution,
+//! lowering and validation are tracked queries that return their diagnostics in their
+//! values (no accumulators).
+//!
+//! Invariants:
+//! - Each robot is analysed from its own text ([`queries::robot_text`]), parsed alone, so its
+//!   spans are relative to the robot's start: an edit elsewhere in the file leaves its queries
+//!   valid. Spans are made absolute only in [`queries::file_diagnostics`].
+//! - Geometry and dynamics are separate queries: editing a link's mass does not re-run
+//!   geometric validation.
+//! - Only [`Workspace`] touches the file system.
+
+mod database;
+pub mod queries;
+mod std_library;
+mod workspace;
+
+pub use database::{Db, ModuleEntry, Project, RootDatabase, SourceFile};
+pub use queries::RobotLoc;
+pub use std_library::STD_MODULES;
+pub use workspace::{Workspace, module_path_of_use};

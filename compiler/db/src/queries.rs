@@ -1,0 +1,261 @@
+//! The tracked queries, from text to diagnostics and the robot IR.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
+
+use robotc_ir::Robot;
+use robotc_sema::{Dynamics, Geometry, JointTypeDef};
+use robotc_syntax::ast::{self, Item, UseImports};
+use robotc_syntax::{Diagnostic, Span};
+
+use crate::{Db, ModuleEntry, SourceFile};
+
+/// A file's syntax tree and its syntax errors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parsed {
+    pub file: ast::File,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+#[salsa::tracked(returns(ref))]
+pub fn parse_file(db: &dyn Db, file: SourceFile) -> Parsed {
+    let (tree, diagnostics) = robotc_syntax::parse(file.text(db));
+    Parsed { file: tree, diagnostics }
+}
+
+/// A robot, named by its file and name.
+#[salsa::interned(debug)]
+pub struct RobotLoc<'db> {
+    pub file: SourceFile,
+    #[returns(ref)]
+    pub name: String,
+}
+
+/// The robots of a file, in order (the first of duplicate names only).
+#[salsa::tracked(returns(ref))]
+pub fn file_robots(db: &dyn Db, file: SourceFile) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for item in &parse_file(db, file).file.items {
+        if let Item::Robot(r) = item
+            && !names.contains(&r.name.text)
+        {
+            names.push(r.name.text.clone());
+        }
+    }
+    names
+}
+
+pub fn robots(db: &dyn Db, file: SourceFile) -> Vec<RobotLoc<'_>> {
+    file_robots(db, file).iter().map(|name| RobotLoc::new(db, file, name.clone())).collect()
+}
+
+fn robot_span(db: &dyn Db, loc: RobotLoc<'_>) -> Option<Span> {
+    parse_file(db, *loc.file(db)).file.items.iter().find_map(|item| match item {
+        Item::Robot(r) if &r.name.text == loc.name(db) => Some(r.span.clone()),
+        _ => None,
+    })
+}
+
+/// The text of a robot item. Unchanged when only other items are edited.
+#[salsa::tracked(returns(ref))]
+pub fn robot_text<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<String> {
+    robot_span(db, loc).map(|span| loc.file(db).text(db)[span].to_string())
+}
+
+/// Where the robot item starts in its file.
+#[salsa::tracked(returns(copy))]
+pub fn robot_offset<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<usize> {
+    robot_span(db, loc).map(|span| span.start)
+}
+
+/// The robot's syntax tree, parsed from its own text: spans are relative to its start.
+#[salsa::tracked(returns(ref))]
+pub fn robot_ast<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<ast::Robot> {
+    let text = robot_text(db, loc).as_ref()?;
+    let (tree, _) = robotc_syntax::parse(text);
+    tree.items.into_iter().find_map(|item| match item {
+        Item::Robot(r) => Some(r),
+        _ => None,
+    })
+}
+
+/// The joint types a file declares, lowered, with their diagnostics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModuleTypes {
+    pub types: Vec<JointTypeDef>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+#[salsa::tracked(returns(ref))]
+pub fn module_joint_types(db: &dyn Db, file: SourceFile) -> ModuleTypes {
+    let mut types: Vec<JointTypeDef> = Vec::new();
+    let mut diagnostics = Vec::new();
+    let mut first_span: HashMap<String, Span> = HashMap::new();
+    for item in &parse_file(db, file).file.items {
+        let Item::JointType(decl) = item else { continue };
+        if let Some(first) = first_span.get(&decl.name.text) {
+            diagnostics.push(
+                Diagnostic::error("E0102", decl.name.span.clone(), format!("duplicate joint type `{}`", decl.name.text))
+                    .with_label(first.clone(), "first declared here"),
+            );
+            continue;
+        }
+        first_span.insert(decl.name.text.clone(), decl.name.span.clone());
+        let (def, diags) = robotc_sema::lower_joint_type(decl);
+        types.push(def);
+        diagnostics.extend(diags);
+    }
+    ModuleTypes { types, diagnostics }
+}
+
+/// The joint types visible in a file (its own and the imported ones), and the diagnostics
+/// of its `use` declarations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Visible {
+    pub types: Arc<HashMap<String, JointTypeDef>>,
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+#[salsa::tracked(returns(ref))]
+pub fn visible_joint_types(db: &dyn Db, file: SourceFile) -> Visible {
+    let mut types: HashMap<String, JointTypeDef> =
+        module_joint_types(db, file).types.iter().map(|t| (t.name.clone(), t.clone())).collect();
+    let mut diagnostics = Vec::new();
+    let modules: &BTreeMap<String, ModuleEntry> = db.project().modules(db);
+    for item in &parse_file(db, file).file.items {
+        let Item::Use(decl) = item else { continue };
+        let path = crate::module_path_of_use(decl);
+        let path_span = match (decl.path.first(), decl.path.last()) {
+            (Some(a), Some(b)) => a.span.start..b.span.end,
+            _ => decl.span.clone(),
+        };
+        let module = match modules.get(&path) {
+            Some(ModuleEntry::File(f)) => *f,
+            Some(ModuleEntry::Missing(reason)) => {
+                diagnostics.push(Diagnostic::error("E0103", path_span, format!("cannot use `{path}`: {reason}")).with_hint(use_hint(&path)));
+                continue;
+            }
+            None => {
+                let hint = robotc_sema::did_you_mean(&path, modules.keys().map(String::as_str)).unwrap_or_else(|| use_hint(&path));
+                diagnostics.push(Diagnostic::error("E0103", path_span, format!("module `{path}` not found")).with_hint(hint));
+                continue;
+            }
+        };
+        if module == file {
+            continue;
+        }
+        let available = &module_joint_types(db, module).types;
+        match &decl.imports {
+            UseImports::Glob(_) => {
+                for t in available {
+                    types.insert(t.name.clone(), t.clone());
+                }
+            }
+            UseImports::Names(names) => {
+                for name in names {
+                    match available.iter().find(|t| t.name == name.text) {
+                        Some(t) => {
+                            types.insert(t.name.clone(), t.clone());
+                        }
+                        None => {
+                            let hint = robotc_sema::did_you_mean(&name.text, available.iter().map(|t| t.name.as_str()))
+                                .unwrap_or_else(|| {
+                                    let names: Vec<&str> = available.iter().map(|t| t.name.as_str()).collect();
+                                    format!("`{path}` declares: {}", names.join(", "))
+                                });
+                            diagnostics.push(
+                                Diagnostic::error("E0103", name.span.clone(), format!("no joint type `{}` in `{path}`", name.text))
+                                    .with_hint(hint),
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Visible { types: Arc::new(types), diagnostics }
+}
+
+fn use_hint(path: &str) -> String {
+    if path.starts_with("std") {
+        "the std modules are: std::joints".to_string()
+    } else {
+        let file = path.replace("::", "/");
+        format!("a module path names a file under the project root: `{file}.symo`")
+    }
+}
+
+/// The lowered geometry of a robot.
+#[salsa::tracked(returns(ref))]
+pub fn robot_geometry<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<Geometry> {
+    let robot = robot_ast(db, loc).as_ref()?;
+    let visible = visible_joint_types(db, *loc.file(db));
+    Some(robotc_sema::lower_geometry(robot, visible.types.as_ref()))
+}
+
+/// The geometric diagnostics of a robot: lowering and the frame-error validation
+/// (relative to the robot's start).
+#[salsa::tracked(returns(ref))]
+pub fn geometry_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Diagnostic> {
+    let Some(g) = robot_geometry(db, loc) else { return Vec::new() };
+    let mut out = g.diagnostics.clone();
+    out.extend(robotc_sema::validate_geometry(g));
+    out
+}
+
+/// The lowered dynamic and additional parameters of a robot.
+#[salsa::tracked(returns(ref))]
+pub fn robot_dynamics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<Dynamics> {
+    let robot = robot_ast(db, loc).as_ref()?;
+    let g = robot_geometry(db, loc).as_ref()?;
+    Some(robotc_sema::lower_dynamics(robot, g))
+}
+
+/// The robot IR: what the model generators consume.
+#[salsa::tracked(returns(ref))]
+pub fn robot_ir<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<Robot> {
+    let g = robot_geometry(db, loc).as_ref()?;
+    let d = robot_dynamics(db, loc).as_ref()?;
+    Some(robotc_sema::assemble(g, d))
+}
+
+/// Every diagnostic of a robot, relative to its start, sorted.
+#[salsa::tracked(returns(ref))]
+pub fn robot_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Diagnostic> {
+    let mut out = geometry_diagnostics(db, loc).clone();
+    if let (Some(g), Some(d)) = (robot_geometry(db, loc), robot_dynamics(db, loc)) {
+        out.extend(d.diagnostics.iter().cloned());
+        out.extend(robotc_sema::unused_params(g, d));
+    }
+    out.sort_by_key(|d| (d.span.start, d.code));
+    out
+}
+
+/// Every diagnostic of a file, with absolute spans, in source order.
+#[salsa::tracked(returns(ref))]
+pub fn file_diagnostics(db: &dyn Db, file: SourceFile) -> Vec<Diagnostic> {
+    let parsed = parse_file(db, file);
+    let mut out = parsed.diagnostics.clone();
+    out.extend(module_joint_types(db, file).diagnostics.iter().cloned());
+    out.extend(visible_joint_types(db, file).diagnostics.iter().cloned());
+    let mut seen: HashMap<&str, &ast::Name> = HashMap::new();
+    for item in &parsed.file.items {
+        let Item::Robot(r) = item else { continue };
+        if let Some(first) = seen.get(r.name.text.as_str()) {
+            out.push(
+                Diagnostic::error("E0102", r.name.span.clone(), format!("duplicate robot `{}`", r.name.text))
+                    .with_label(first.span.clone(), "first declared here")
+                    .with_hint("give each robot of a file its own name"),
+            );
+            continue;
+        }
+        seen.insert(&r.name.text, &r.name);
+    }
+    for loc in robots(db, file) {
+        let Some(offset) = robot_offset(db, loc) else { continue };
+        out.extend(robot_diagnostics(db, loc).iter().map(|d| d.clone().shifted(offset)));
+    }
+    out.sort_by_key(|d| (d.span.start, d.code));
+    out.dedup();
+    out
+}

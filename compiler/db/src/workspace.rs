@@ -1,0 +1,154 @@
+//! Loading files from disk into the database: the project root, module paths of `use`
+//! declarations, and the rule that a path never leaves the project root.
+
+use std::collections::BTreeMap;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use robotc_syntax::ast::{Item, UseDecl};
+use salsa::Setter;
+
+use crate::{ModuleEntry, RootDatabase, SourceFile, queries};
+
+/// The module path a `use` names (`std::joints`).
+pub fn module_path_of_use(decl: &UseDecl) -> String {
+    decl.path.iter().map(|s| s.text.as_str()).collect::<Vec<_>>().join("::")
+}
+
+/// A database with the files of one project loaded from disk.
+pub struct Workspace {
+    pub db: RootDatabase,
+    pub root: PathBuf,
+    files: BTreeMap<PathBuf, SourceFile>,
+}
+
+/// The nearest ancestor of `dir` holding a `robotc.toml`, else `dir` itself.
+pub fn project_root(dir: &Path) -> PathBuf {
+    let mut current = Some(dir);
+    while let Some(d) = current {
+        if d.join("robotc.toml").is_file() {
+            return d.to_path_buf();
+        }
+        current = d.parent();
+    }
+    dir.to_path_buf()
+}
+
+impl Workspace {
+    /// A workspace rooted at the project root of `file`.
+    pub fn for_file(file: &Path) -> io::Result<Workspace> {
+        let absolute = std::path::absolute(file)?;
+        let dir = absolute.parent().unwrap_or(Path::new("/"));
+        let root = project_root(dir).canonicalize()?;
+        Ok(Workspace { db: RootDatabase::new(), root, files: BTreeMap::new() })
+    }
+
+    /// Loads a file given on the command line and every project module it uses.
+    pub fn load(&mut self, path: &Path, display: &str) -> io::Result<SourceFile> {
+        let text = read_text(path)?;
+        let canonical = path.canonicalize()?;
+        let module = self.module_of(&canonical).unwrap_or_default();
+        let file = self.insert(canonical, display.to_string(), module, text);
+        self.load_uses(file);
+        Ok(file)
+    }
+
+    /// The files loaded, user files only.
+    pub fn files(&self) -> impl Iterator<Item = SourceFile> + '_ {
+        self.files.values().copied()
+    }
+
+    fn module_of(&self, canonical: &Path) -> Option<String> {
+        let relative = canonical.strip_prefix(&self.root).ok()?;
+        let stem = relative.with_extension("");
+        let parts: Vec<String> = stem.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+        Some(parts.join("::"))
+    }
+
+    fn insert(&mut self, canonical: PathBuf, display: String, module: String, text: String) -> SourceFile {
+        if let Some(&file) = self.files.get(&canonical) {
+            return file;
+        }
+        let file = SourceFile::new(&self.db, display, module.clone(), text);
+        self.files.insert(canonical, file);
+        if !module.is_empty() {
+            self.set_module(module, ModuleEntry::File(file));
+        }
+        file
+    }
+
+    fn set_module(&mut self, module: String, entry: ModuleEntry) {
+        let project = crate::Db::project(&self.db);
+        let mut modules = project.modules(&self.db).clone();
+        if modules.get(&module) == Some(&entry) {
+            return;
+        }
+        modules.insert(module, entry);
+        project.set_modules(&mut self.db).to(modules);
+    }
+
+    /// Follows the `use` declarations of `file`, loading project modules transitively.
+    fn load_uses(&mut self, file: SourceFile) {
+        let mut pending = vec![file];
+        while let Some(file) = pending.pop() {
+            let paths: Vec<String> = queries::parse_file(&self.db, file)
+                .file
+                .items
+                .iter()
+                .filter_map(|item| match item {
+                    Item::Use(decl) => Some(module_path_of_use(decl)),
+                    _ => None,
+                })
+                .collect();
+            for module in paths {
+                if module.starts_with("std") || crate::Db::project(&self.db).modules(&self.db).contains_key(&module) {
+                    continue;
+                }
+                match self.resolve(&module) {
+                    Ok(path) => match read_text(&path) {
+                        Ok(text) => {
+                            let display = path.strip_prefix(&self.root).unwrap_or(&path).display().to_string();
+                            let loaded = self.insert(path, display, module, text);
+                            pending.push(loaded);
+                        }
+                        Err(e) => self.set_module(module, ModuleEntry::Missing(format!("cannot read it: {e}"))),
+                    },
+                    Err(reason) => self.set_module(module, ModuleEntry::Missing(reason)),
+                }
+            }
+        }
+    }
+
+    /// The file of a module path, inside the project root.
+    fn resolve(&self, module: &str) -> Result<PathBuf, String> {
+        let mut path = self.root.clone();
+        for segment in module.split("::") {
+            if segment == "super" || segment == "self" || segment.is_empty() {
+                return Err(format!("`{segment}` is not allowed in a module path: paths start at the project root"));
+            }
+            path.push(segment);
+        }
+        path.set_extension("symo");
+        if !path.is_file() {
+            return Err(format!("there is no file `{}` in the project root", path.strip_prefix(&self.root).unwrap_or(&path).display()));
+        }
+        let canonical = path.canonicalize().map_err(|e| e.to_string())?;
+        if !canonical.starts_with(&self.root) {
+            return Err(format!(
+                "`{}` resolves outside the project root `{}` (through a symbolic link)",
+                path.display(),
+                self.root.display()
+            ));
+        }
+        Ok(canonical)
+    }
+}
+
+/// Reads a source file: UTF-8, or Latin-1 when the bytes are not UTF-8.
+pub fn read_text(path: &Path) -> io::Result<String> {
+    let bytes = std::fs::read(path)?;
+    Ok(match String::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => e.into_bytes().iter().map(|&b| b as char).collect(),
+    })
+}

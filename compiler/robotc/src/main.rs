@@ -1,0 +1,159 @@
+//! `robotc`: the command-line driver.
+
+mod render;
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use robotc_db::{RootDatabase, SourceFile, Workspace, queries};
+use robotc_syntax::Severity;
+
+#[derive(Parser)]
+#[command(name = "robotc", version, about = "Robot descriptions in, verified models out")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum Format {
+    Text,
+    Json,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check robot descriptions: syntax, names, units and frame errors.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+        /// Colour the output (default: when writing to a terminal).
+        #[arg(long)]
+        color: Option<bool>,
+    },
+    /// Print a robot's parameter tables as the SYMORO+ guide prints them.
+    Table {
+        file: PathBuf,
+        #[arg(long)]
+        robot: Option<String>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// Format files in the canonical style (comments are kept).
+    Fmt {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Do not write: exit 1 if a file is not formatted.
+        #[arg(long)]
+        check: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check { files, format, color } => check(&files, format, color.unwrap_or_else(|| std::io::stderr().is_terminal())),
+        Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
+        Command::Fmt { files, check } => fmt(&files, check),
+    };
+    match result {
+        Ok(code) => code,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn load(path: &Path) -> Result<(Workspace, SourceFile), String> {
+    let mut ws = Workspace::for_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file = ws.load(path, &path.display().to_string()).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok((ws, file))
+}
+
+fn check(files: &[PathBuf], format: Format, color: bool) -> Result<ExitCode, String> {
+    let mut errors = 0;
+    let mut warnings = 0;
+    let mut json = Vec::new();
+    for path in files {
+        let (ws, _) = load(path)?;
+        for file in ws.files().collect::<Vec<_>>() {
+            let db: &RootDatabase = &ws.db;
+            let text = file.text(db);
+            let display = file.path(db);
+            for d in queries::file_diagnostics(db, file) {
+                match d.severity {
+                    Severity::Error => errors += 1,
+                    Severity::Warning => warnings += 1,
+                    Severity::Hint => {}
+                }
+                match format {
+                    Format::Text => eprint!("{}", render::report(display, text, d, color)),
+                    Format::Json => json.push(render::json(display, text, d)),
+                }
+            }
+        }
+    }
+    if format == Format::Json {
+        println!("{}", serde_json::to_string_pretty(&json).expect("serializable"));
+    } else if errors + warnings > 0 {
+        eprintln!("{errors} error(s), {warnings} warning(s)");
+    }
+    Ok(if errors > 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}
+
+fn table(path: &Path, robot: Option<&str>, format: Format) -> Result<ExitCode, String> {
+    let (ws, file) = load(path)?;
+    let db = &ws.db;
+    let robots = queries::robots(db, file);
+    let loc = match robot {
+        Some(name) => robots.iter().find(|l| l.name(db) == name).copied().ok_or_else(|| {
+            let names: Vec<&str> = robots.iter().map(|l| l.name(db).as_str()).collect();
+            format!("no robot `{name}` in {} (robots: {})", path.display(), names.join(", "))
+        })?,
+        None => match robots.as_slice() {
+            [one] => *one,
+            [] => return Err(format!("{} declares no robot", path.display())),
+            many => {
+                let names: Vec<&str> = many.iter().map(|l| l.name(db).as_str()).collect();
+                return Err(format!("{} declares several robots: choose one with --robot ({})", path.display(), names.join(", ")));
+            }
+        },
+    };
+    let errors: Vec<_> = queries::file_diagnostics(db, file).iter().filter(|d| d.severity == Severity::Error).collect();
+    if !errors.is_empty() {
+        for d in &errors {
+            eprint!("{}", render::report(file.path(db), file.text(db), d, std::io::stderr().is_terminal()));
+        }
+        return Err(format!("{} has errors: fix them before printing tables", path.display()));
+    }
+    let ir = queries::robot_ir(db, loc).as_ref().ok_or("the robot could not be lowered")?;
+    match format {
+        Format::Text => print!("{}", robotc_ir::table::render_text(ir)),
+        Format::Json => println!("{}", serde_json::to_string_pretty(&robotc_ir::table::render_json(ir)).expect("serializable")),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn fmt(files: &[PathBuf], check: bool) -> Result<ExitCode, String> {
+    let mut unformatted = false;
+    for path in files {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let Some(formatted) = robotc_syntax::fmt::format(&text) else {
+            return Err(format!("{} has syntax errors: run `robotc check` first", path.display()));
+        };
+        if formatted != text {
+            unformatted = true;
+            if check {
+                println!("{} is not formatted", path.display());
+            } else {
+                std::fs::write(path, formatted).map_err(|e| format!("{}: {e}", path.display()))?;
+            }
+        }
+    }
+    Ok(if check && unformatted { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}

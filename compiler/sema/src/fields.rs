@@ -1,0 +1,51 @@
+//! The fields each block accepts, with their dimensions.
+
+use robotc_ir::Sigma;
+
+use crate::expr::Slot;
+use crate::units::Dim;
+
+/// The six geometric parameters, in the guide's order.
+pub const GEOMETRIC_FIELDS: [&str; 6] = ["gamma", "b", "alpha", "d", "theta", "r"];
+
+/// The fields of a joint block besides the geometric ones.
+pub const JOINT_EXTRA_FIELDS: [&str; 5] = ["var", "qp", "qdp", "k", "vars"];
+
+pub fn geometric_slot(field: &'static str, sigma: Sigma) -> Slot<'static> {
+    let angle = matches!(field, "gamma" | "alpha" | "theta");
+    let _ = sigma;
+    Slot { field, dim: Some(if angle { Dim::NONE } else { Dim::LENGTH }), angle, default_symbol: None }
+}
+
+/// The link block fields of the inertia form, with their dimensions.
+pub const LINK_FIELDS: [(&str, Option<Dim>); 13] = [
+    ("XX", Some(Dim::INERTIA)),
+    ("XY", Some(Dim::INERTIA)),
+    ("XZ", Some(Dim::INERTIA)),
+    ("YY", Some(Dim::INERTIA)),
+    ("YZ", Some(Dim::INERTIA)),
+    ("ZZ", Some(Dim::INERTIA)),
+    ("MX", Some(Dim::FIRST_MOMENT)),
+    ("MY", Some(Dim::FIRST_MOMENT)),
+    ("MZ", Some(Dim::FIRST_MOMENT)),
+    ("M", Some(Dim::MASS)),
+    ("IA", None),
+    ("FV", None),
+    ("FS", None),
+];
+
+/// The fields of the mass form of a link block.
+pub const MASS_FORM_FIELDS: [&str; 3] = ["mass", "com", "inertia_com"];
+
+/// The wrench components with their dimensions.
+pub const WRENCH_FIELDS: [(&str, Dim); 6] = [
+    ("FX", Dim::FORCE),
+    ("FY", Dim::FORCE),
+    ("FZ", Dim::FORCE),
+    ("CX", Dim::TORQUE),
+    ("CY", Dim::TORQUE),
+    ("CZ", Dim::TORQUE),
+];
+
+/// The fields of a base block.
+pub const BASE_FIELDS: [&str; 5] = ["Z", "W", "WP", "V", "VP"];
