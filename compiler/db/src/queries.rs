@@ -95,8 +95,12 @@ pub fn module_joint_types(db: &dyn Db, file: SourceFile) -> ModuleTypes {
         let Item::JointType(decl) = item else { continue };
         if let Some(first) = first_span.get(&decl.name.text) {
             diagnostics.push(
-                Diagnostic::error("E0102", decl.name.span.clone(), format!("duplicate joint type `{}`", decl.name.text))
-                    .with_label(first.clone(), "first declared here"),
+                Diagnostic::error(
+                    "E0102",
+                    decl.name.span.clone(),
+                    format!("duplicate joint type `{}`", decl.name.text),
+                )
+                .with_label(first.clone(), "first declared here"),
             );
             continue;
         }
@@ -132,12 +136,17 @@ pub fn visible_joint_types(db: &dyn Db, file: SourceFile) -> Visible {
         let module = match modules.get(&path) {
             Some(ModuleEntry::File(f)) => *f,
             Some(ModuleEntry::Missing(reason)) => {
-                diagnostics.push(Diagnostic::error("E0103", path_span, format!("cannot use `{path}`: {reason}")).with_hint(use_hint(&path)));
+                diagnostics.push(
+                    Diagnostic::error("E0103", path_span, format!("cannot use `{path}`: {reason}"))
+                        .with_hint(use_hint(&path)),
+                );
                 continue;
             }
             None => {
-                let hint = robotc_sema::did_you_mean(&path, modules.keys().map(String::as_str)).unwrap_or_else(|| use_hint(&path));
-                diagnostics.push(Diagnostic::error("E0103", path_span, format!("module `{path}` not found")).with_hint(hint));
+                let hint = robotc_sema::did_you_mean(&path, modules.keys().map(String::as_str))
+                    .unwrap_or_else(|| use_hint(&path));
+                diagnostics
+                    .push(Diagnostic::error("E0103", path_span, format!("module `{path}` not found")).with_hint(hint));
                 continue;
             }
         };
@@ -164,8 +173,12 @@ pub fn visible_joint_types(db: &dyn Db, file: SourceFile) -> Visible {
                                     format!("`{path}` declares: {}", names.join(", "))
                                 });
                             diagnostics.push(
-                                Diagnostic::error("E0103", name.span.clone(), format!("no joint type `{}` in `{path}`", name.text))
-                                    .with_hint(hint),
+                                Diagnostic::error(
+                                    "E0103",
+                                    name.span.clone(),
+                                    format!("no joint type `{}` in `{path}`", name.text),
+                                )
+                                .with_hint(hint),
                             );
                         }
                     }

@@ -130,7 +130,10 @@ impl Workspace {
         }
         path.set_extension("symo");
         if !path.is_file() {
-            return Err(format!("there is no file `{}` in the project root", path.strip_prefix(&self.root).unwrap_or(&path).display()));
+            return Err(format!(
+                "there is no file `{}` in the project root",
+                path.strip_prefix(&self.root).unwrap_or(&path).display()
+            ));
         }
         let canonical = path.canonicalize().map_err(|e| e.to_string())?;
         if !canonical.starts_with(&self.root) {

@@ -88,7 +88,12 @@ impl Number {
         self.to_f64() < 0.0
     }
 
-    fn binary(self, other: Number, exact: impl Fn(i128, i128, i128, i128) -> Option<(i128, i128)>, float: impl Fn(f64, f64) -> f64) -> Number {
+    fn binary(
+        self,
+        other: Number,
+        exact: impl Fn(i128, i128, i128, i128) -> Option<(i128, i128)>,
+        float: impl Fn(f64, f64) -> f64,
+    ) -> Number {
         if let (Number::Rational(a, b), Number::Rational(c, d)) = (self, other)
             && let Some((n, m)) = exact(a as i128, b as i128, c as i128, d as i128)
         {
@@ -98,7 +103,11 @@ impl Number {
     }
 
     pub fn add(self, o: Number) -> Number {
-        self.binary(o, |a, b, c, d| Some((a.checked_mul(d)?.checked_add(c.checked_mul(b)?)?, b.checked_mul(d)?)), |x, y| x + y)
+        self.binary(
+            o,
+            |a, b, c, d| Some((a.checked_mul(d)?.checked_add(c.checked_mul(b)?)?, b.checked_mul(d)?)),
+            |x, y| x + y,
+        )
     }
 
     pub fn sub(self, o: Number) -> Number {

@@ -1,13 +1,12 @@
 //! `robotc`: the command-line driver.
 
-mod render;
-
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use robotc_db::{RootDatabase, SourceFile, Workspace, queries};
+use robotc::render;
 use robotc_syntax::Severity;
 
 #[derive(Parser)]
@@ -56,7 +55,9 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Check { files, format, color } => check(&files, format, color.unwrap_or_else(|| std::io::stderr().is_terminal())),
+        Command::Check { files, format, color } => {
+            check(&files, format, color.unwrap_or_else(|| std::io::stderr().is_terminal()))
+        }
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
         Command::Fmt { files, check } => fmt(&files, check),
     };
@@ -120,7 +121,11 @@ fn table(path: &Path, robot: Option<&str>, format: Format) -> Result<ExitCode, S
             [] => return Err(format!("{} declares no robot", path.display())),
             many => {
                 let names: Vec<&str> = many.iter().map(|l| l.name(db).as_str()).collect();
-                return Err(format!("{} declares several robots: choose one with --robot ({})", path.display(), names.join(", ")));
+                return Err(format!(
+                    "{} declares several robots: choose one with --robot ({})",
+                    path.display(),
+                    names.join(", ")
+                ));
             }
         },
     };
@@ -134,7 +139,9 @@ fn table(path: &Path, robot: Option<&str>, format: Format) -> Result<ExitCode, S
     let ir = queries::robot_ir(db, loc).as_ref().ok_or("the robot could not be lowered")?;
     match format {
         Format::Text => print!("{}", robotc_ir::table::render_text(ir)),
-        Format::Json => println!("{}", serde_json::to_string_pretty(&robotc_ir::table::render_json(ir)).expect("serializable")),
+        Format::Json => {
+            println!("{}", serde_json::to_string_pretty(&robotc_ir::table::render_json(ir)).expect("serializable"))
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

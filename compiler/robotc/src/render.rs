@@ -14,7 +14,8 @@ pub fn report(path: &str, text: &str, d: &Diagnostic, color: bool) -> String {
         Severity::Warning => ReportKind::Warning,
         Severity::Hint => ReportKind::Advice,
     };
-    let clamp = |r: &std::ops::Range<usize>| r.start.min(text.len())..r.end.min(text.len()).max(r.start.min(text.len()));
+    let clamp =
+        |r: &std::ops::Range<usize>| r.start.min(text.len())..r.end.min(text.len()).max(r.start.min(text.len()));
     let primary = clamp(&d.span);
     let main_color = match d.severity {
         Severity::Error => Color::Red,
@@ -27,17 +28,15 @@ pub fn report(path: &str, text: &str, d: &Diagnostic, color: bool) -> String {
         .with_message(&d.message)
         .with_label(Label::new((path, primary)).with_message(short(&d.message)).with_color(main_color));
     for label in &d.labels {
-        builder = builder.with_label(Label::new((path, clamp(&label.span))).with_message(&label.message).with_color(Color::Blue));
+        builder = builder
+            .with_label(Label::new((path, clamp(&label.span))).with_message(&label.message).with_color(Color::Blue));
     }
     if let Some(hint) = &d.hint {
         builder = builder.with_help(hint);
     }
     builder = builder.with_note(format!("see {DOCS} ({})", d.code));
     let mut out = Vec::new();
-    builder
-        .finish()
-        .write((path, Source::from(text)), &mut out)
-        .expect("writing to a Vec cannot fail");
+    builder.finish().write((path, Source::from(text)), &mut out).expect("writing to a Vec cannot fail");
     String::from_utf8_lossy(&out).into_owned()
 }
 

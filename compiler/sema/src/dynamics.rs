@@ -80,7 +80,11 @@ impl Ctx<'_> {
         match index {
             Some(i) if self.g.frames[i].role == FrameRole::Tree => Some(i + 1),
             Some(i) => {
-                let what = if matches!(self.g.frames[i].role, FrameRole::Cut { .. }) { "a cut joint" } else { "a closure frame" };
+                let what = if matches!(self.g.frames[i].role, FrameRole::Cut { .. }) {
+                    "a cut joint"
+                } else {
+                    "a closure frame"
+                };
                 self.diagnostics.push(
                     Diagnostic::error("E0101", target.span.clone(), format!("`{}` is {what}, not a link", target.text))
                         .with_hint("dynamic parameters belong to the links of the tree"),
@@ -89,8 +93,12 @@ impl Ctx<'_> {
             }
             None if target.text == "base" => {
                 self.diagnostics.push(
-                    Diagnostic::error("E0101", target.span.clone(), "the base (link 0) is fixed: it has no dynamic parameters")
-                        .with_hint("name a moving link"),
+                    Diagnostic::error(
+                        "E0101",
+                        target.span.clone(),
+                        "the base (link 0) is fixed: it has no dynamic parameters",
+                    )
+                    .with_hint("name a moving link"),
                 );
                 None
             }
@@ -98,7 +106,8 @@ impl Ctx<'_> {
                 let names = self.g.frames[..self.g.n_tree].iter().map(|f| f.name.as_str());
                 let hint = did_you_mean(&target.text, names).unwrap_or_else(|| "name a joint of the robot".to_string());
                 self.diagnostics.push(
-                    Diagnostic::error("E0101", target.span.clone(), format!("unknown link `{}`", target.text)).with_hint(hint),
+                    Diagnostic::error("E0101", target.span.clone(), format!("unknown link `{}`", target.text))
+                        .with_hint(hint),
                 );
                 None
             }
@@ -141,7 +150,11 @@ impl Ctx<'_> {
             match item {
                 ast::Value::Expr(e) => out.push(e),
                 ast::Value::Vector(_, span) => {
-                    self.diagnostics.push(Diagnostic::error("E0105", span.clone(), format!("`{what}` takes numbers, not nested vectors")));
+                    self.diagnostics.push(Diagnostic::error(
+                        "E0105",
+                        span.clone(),
+                        format!("`{what}` takes numbers, not nested vectors"),
+                    ));
                     return None;
                 }
             }
@@ -154,8 +167,12 @@ impl Ctx<'_> {
         for field in &block.fields {
             if let Some(first) = seen.get(&field.name.text) {
                 self.diagnostics.push(
-                    Diagnostic::error("E0104", field.name.span.clone(), format!("field `{}` given twice", field.name.text))
-                        .with_label(first.clone(), "first given here"),
+                    Diagnostic::error(
+                        "E0104",
+                        field.name.span.clone(),
+                        format!("field `{}` given twice", field.name.text),
+                    )
+                    .with_label(first.clone(), "first given here"),
                 );
             } else {
                 seen.insert(field.name.text.clone(), field.name.span.clone());
@@ -183,9 +200,13 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
                 let Some(j) = ctx.target(&decl.target) else { continue };
                 if let Some(first) = link_decl.get(&j) {
                     ctx.diagnostics.push(
-                        Diagnostic::error("E0503", decl.target.span.clone(), format!("link `{}` is declared twice", decl.target.text))
-                            .with_label(first.clone(), "first declared here")
-                            .with_hint("merge the two `link` statements"),
+                        Diagnostic::error(
+                            "E0503",
+                            decl.target.span.clone(),
+                            format!("link `{}` is declared twice", decl.target.text),
+                        )
+                        .with_label(first.clone(), "first declared here")
+                        .with_hint("merge the two `link` statements"),
                     );
                     continue;
                 }
@@ -195,7 +216,9 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
                     LinkBody::Massless(_) => links[j - 1] = massless(j, &g.frames[j - 1].name),
                     LinkBody::General(span) if virtual_link => ctx.diagnostics.push(massless_error(g, j, span.clone())),
                     LinkBody::General(_) => {}
-                    LinkBody::Block(block) if virtual_link => ctx.diagnostics.push(massless_error(g, j, block.span.clone())),
+                    LinkBody::Block(block) if virtual_link => {
+                        ctx.diagnostics.push(massless_error(g, j, block.span.clone()))
+                    }
                     LinkBody::Block(block) => lower_link_block(&mut ctx, &mut lowerer, block, &mut links[j - 1]),
                 }
             }
@@ -203,8 +226,12 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
                 let Some(j) = ctx.target(&decl.target) else { continue };
                 if let Some(first) = wrench_decl.get(&j) {
                     ctx.diagnostics.push(
-                        Diagnostic::error("E0503", decl.target.span.clone(), format!("the wrench of `{}` is declared twice", decl.target.text))
-                            .with_label(first.clone(), "first declared here"),
+                        Diagnostic::error(
+                            "E0503",
+                            decl.target.span.clone(),
+                            format!("the wrench of `{}` is declared twice", decl.target.text),
+                        )
+                        .with_label(first.clone(), "first declared here"),
                     );
                     continue;
                 }
@@ -219,15 +246,20 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
                                 let hint = did_you_mean(&field.name.text, WRENCH_FIELDS.iter().map(|(n, _)| *n))
                                     .unwrap_or_else(|| "the components are FX, FY, FZ, CX, CY, CZ".to_string());
                                 ctx.diagnostics.push(
-                                    Diagnostic::error("E0104", field.name.span.clone(), format!("unknown wrench component `{}`", field.name.text))
-                                        .with_hint(hint),
+                                    Diagnostic::error(
+                                        "E0104",
+                                        field.name.span.clone(),
+                                        format!("unknown wrench component `{}`", field.name.text),
+                                    )
+                                    .with_hint(hint),
                                 );
                                 continue;
                             };
                             let Some(e) = ctx.expr_field(field) else { continue };
                             let (name, dim) = WRENCH_FIELDS[index];
                             let default = format!("{name}{j}");
-                            let slot = Slot { field: name, dim: Some(dim), angle: false, default_symbol: Some(&default) };
+                            let slot =
+                                Slot { field: name, dim: Some(dim), angle: false, default_symbol: Some(&default) };
                             link.wrench[index] = lowerer.slot(e, slot);
                         }
                     }
@@ -236,7 +268,8 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
             Stmt::Gravity(decl) => {
                 if let Some(first) = &gravity_decl {
                     ctx.diagnostics.push(
-                        Diagnostic::error("E0102", decl.span.clone(), "`gravity` is given twice").with_label(first.clone(), "first given here"),
+                        Diagnostic::error("E0102", decl.span.clone(), "`gravity` is given twice")
+                            .with_label(first.clone(), "first given here"),
                     );
                     continue;
                 }
@@ -244,7 +277,12 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
                 if let Some(items) = ctx.vector(&decl.value, 3, "gravity") {
                     for (i, e) in items.into_iter().enumerate() {
                         let default = format!("G{}", i + 1);
-                        let slot = Slot { field: "gravity", dim: Some(Dim::ACCELERATION), angle: false, default_symbol: Some(&default) };
+                        let slot = Slot {
+                            field: "gravity",
+                            dim: Some(Dim::ACCELERATION),
+                            angle: false,
+                            default_symbol: Some(&default),
+                        };
                         gravity[i] = lowerer.slot(e, slot);
                     }
                 }
@@ -252,7 +290,8 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
             Stmt::Base(decl) => {
                 if let Some(first) = &base_decl {
                     ctx.diagnostics.push(
-                        Diagnostic::error("E0102", decl.span.clone(), "`base` is given twice").with_label(first.clone(), "first given here"),
+                        Diagnostic::error("E0102", decl.span.clone(), "`base` is given twice")
+                            .with_label(first.clone(), "first given here"),
                     );
                     continue;
                 }
@@ -297,13 +336,19 @@ fn massless_error(g: &Geometry, j: usize, span: Span) -> Diagnostic {
 fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &ast::Block, link: &mut Link) {
     let j = link.j;
     ctx.duplicates(block);
-    let inertia_form: Vec<&ast::Field> = block.fields.iter().filter(|f| LINK_FIELDS.iter().take(10).any(|(n, _)| *n == f.name.text)).collect();
-    let mass_form: Vec<&ast::Field> = block.fields.iter().filter(|f| MASS_FORM_FIELDS.contains(&f.name.text.as_str())).collect();
+    let inertia_form: Vec<&ast::Field> =
+        block.fields.iter().filter(|f| LINK_FIELDS.iter().take(10).any(|(n, _)| *n == f.name.text)).collect();
+    let mass_form: Vec<&ast::Field> =
+        block.fields.iter().filter(|f| MASS_FORM_FIELDS.contains(&f.name.text.as_str())).collect();
     if let (Some(a), Some(b)) = (inertia_form.first(), mass_form.first()) {
         ctx.diagnostics.push(
-            Diagnostic::error("E0502", b.name.span.clone(), "the inertia form (XX … M) and the mass form (mass, com, inertia_com) cannot be mixed")
-                .with_label(a.name.span.clone(), "inertia form here")
-                .with_hint("use one form for the link"),
+            Diagnostic::error(
+                "E0502",
+                b.name.span.clone(),
+                "the inertia form (XX … M) and the mass form (mass, com, inertia_com) cannot be mixed",
+            )
+            .with_label(a.name.span.clone(), "inertia form here")
+            .with_hint("use one form for the link"),
         );
         return;
     }
@@ -314,15 +359,20 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
         }
         let Some(index) = LINK_FIELDS.iter().position(|(n, _)| *n == name) else {
             let candidates = LINK_FIELDS.iter().map(|(n, _)| *n).chain(MASS_FORM_FIELDS);
-            let hint = did_you_mean(name, candidates)
-                .unwrap_or_else(|| "the fields are XX XY XZ YY YZ ZZ MX MY MZ M IA FV FS, or mass, com, inertia_com".to_string());
-            ctx.diagnostics.push(Diagnostic::error("E0104", field.name.span.clone(), format!("unknown link field `{name}`")).with_hint(hint));
+            let hint = did_you_mean(name, candidates).unwrap_or_else(|| {
+                "the fields are XX XY XZ YY YZ ZZ MX MY MZ M IA FV FS, or mass, com, inertia_com".to_string()
+            });
+            ctx.diagnostics.push(
+                Diagnostic::error("E0104", field.name.span.clone(), format!("unknown link field `{name}`"))
+                    .with_hint(hint),
+            );
             continue;
         };
         let Some(e) = ctx.expr_field(field) else { continue };
         let (_, dim) = LINK_FIELDS[index];
         let default = format!("{name}{j}");
-        let value = lowerer.slot(e, Slot { field: LINK_FIELDS[index].0, dim, angle: false, default_symbol: Some(&default) });
+        let value =
+            lowerer.slot(e, Slot { field: LINK_FIELDS[index].0, dim, angle: false, default_symbol: Some(&default) });
         match index {
             0..=5 => link.inertia[index] = value,
             6..=8 => link.ms[index - 6] = value,
@@ -354,7 +404,10 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
             Some(items) => {
                 let v: Vec<Expr> = items
                     .into_iter()
-                    .map(|e| lowerer.slot(e, Slot { field: "com", dim: Some(Dim::LENGTH), angle: false, default_symbol: None }))
+                    .map(|e| {
+                        lowerer
+                            .slot(e, Slot { field: "com", dim: Some(Dim::LENGTH), angle: false, default_symbol: None })
+                    })
                     .collect();
                 [v[0].clone(), v[1].clone(), v[2].clone()]
             }
@@ -367,7 +420,12 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
             Some(items) => {
                 let v: Vec<Expr> = items
                     .into_iter()
-                    .map(|e| lowerer.slot(e, Slot { field: "inertia_com", dim: Some(Dim::INERTIA), angle: false, default_symbol: None }))
+                    .map(|e| {
+                        lowerer.slot(
+                            e,
+                            Slot { field: "inertia_com", dim: Some(Dim::INERTIA), angle: false, default_symbol: None },
+                        )
+                    })
                     .collect();
                 std::array::from_fn(|i| v[i].clone())
             }
@@ -397,27 +455,42 @@ fn lower_base_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
         match name {
             "Z" => {
                 let ast::Value::Vector(rows, span) = &field.value else {
-                    ctx.diagnostics.push(Diagnostic::error("E0105", field.value.span(), "`Z` takes a matrix: 3 or 4 rows of 4 values"));
+                    ctx.diagnostics.push(Diagnostic::error(
+                        "E0105",
+                        field.value.span(),
+                        "`Z` takes a matrix: 3 or 4 rows of 4 values",
+                    ));
                     continue;
                 };
                 if rows.len() != 3 && rows.len() != 4 {
-                    ctx.diagnostics.push(Diagnostic::error("E0105", span.clone(), format!("`Z` takes 3 or 4 rows, {} given", rows.len())));
+                    ctx.diagnostics.push(Diagnostic::error(
+                        "E0105",
+                        span.clone(),
+                        format!("`Z` takes 3 or 4 rows, {} given", rows.len()),
+                    ));
                     continue;
                 }
                 for (r, row) in rows.iter().enumerate() {
                     let Some(items) = ctx.vector(row, 4, "a row of Z") else { continue };
                     for (c, e) in items.into_iter().enumerate() {
                         let default = format!("Z{}{}", r + 1, c + 1);
-                        let dim = if c == 3 { Some(Dim::LENGTH) } else { Some(Dim::NONE) };
-                        let value = lowerer.slot(e, Slot { field: "Z", dim, angle: false, default_symbol: Some(&default) });
+                        // The translation column of the 3 rows is a length; the last row of a
+                        // 4×4 transform, [0, 0, 0, 1], holds plain numbers.
+                        let dim = if c == 3 && r < 3 { Some(Dim::LENGTH) } else { Some(Dim::NONE) };
+                        let value =
+                            lowerer.slot(e, Slot { field: "Z", dim, angle: false, default_symbol: Some(&default) });
                         if r < 3 {
                             base.z[r][c] = value;
                         } else {
                             let expected = if c == 3 { 1.0 } else { 0.0 };
                             if value.const_value() != Some(expected) {
                                 ctx.diagnostics.push(
-                                    Diagnostic::error("E0105", e.span.clone(), "the last row of a homogeneous transform is [0, 0, 0, 1]")
-                                        .with_hint("give 3 rows, or end with [0, 0, 0, 1]"),
+                                    Diagnostic::error(
+                                        "E0105",
+                                        e.span.clone(),
+                                        "the last row of a homogeneous transform is [0, 0, 0, 1]",
+                                    )
+                                    .with_hint("give 3 rows, or end with [0, 0, 0, 1]"),
                                 );
                             }
                         }
@@ -437,7 +510,8 @@ fn lower_base_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
                     .enumerate()
                     .map(|(i, e)| {
                         let default = format!("{name}{}", i + 1);
-                        lowerer.slot(e, Slot { field: name, dim: Some(dim), angle: false, default_symbol: Some(&default) })
+                        lowerer
+                            .slot(e, Slot { field: name, dim: Some(dim), angle: false, default_symbol: Some(&default) })
                     })
                     .collect();
                 let target = match name {
@@ -449,8 +523,12 @@ fn lower_base_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
                 *target = [values[0].clone(), values[1].clone(), values[2].clone()];
             }
             _ => {
-                let hint = did_you_mean(name, BASE_FIELDS).unwrap_or_else(|| "the fields are Z, W, WP, V, VP".to_string());
-                ctx.diagnostics.push(Diagnostic::error("E0104", field.name.span.clone(), format!("unknown base field `{name}`")).with_hint(hint));
+                let hint =
+                    did_you_mean(name, BASE_FIELDS).unwrap_or_else(|| "the fields are Z, W, WP, V, VP".to_string());
+                ctx.diagnostics.push(
+                    Diagnostic::error("E0104", field.name.span.clone(), format!("unknown base field `{name}`"))
+                        .with_hint(hint),
+                );
             }
         }
     }

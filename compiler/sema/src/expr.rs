@@ -84,7 +84,12 @@ impl<'s> ExprLowerer<'s> {
                 Diagnostic::error(
                     "E0201",
                     e.span.clone(),
-                    format!("unit mismatch: `{}` is {}, but this is {}", slot.field, expected.describe(), got.describe()),
+                    format!(
+                        "unit mismatch: `{}` is {}, but this is {}",
+                        slot.field,
+                        expected.describe(),
+                        got.describe()
+                    ),
                 )
                 .with_hint(hint),
             );
@@ -129,7 +134,9 @@ impl<'s> ExprLowerer<'s> {
                     }
                 }
                 ExprKind::Ident(name) => {
-                    if let Some(ParamInfo { dim: DimInfo::Bare, bare_literal: Some(span) }) = self.scope.params.get(name) {
+                    if let Some(ParamInfo { dim: DimInfo::Bare, bare_literal: Some(span) }) =
+                        self.scope.params.get(name)
+                    {
                         self.missing_unit(span.clone(), name, expected, "");
                     }
                 }
@@ -195,7 +202,11 @@ impl<'s> ExprLowerer<'s> {
         match &e.kind {
             ExprKind::Number { text, unit } => {
                 let Some(n) = Number::parse_literal(text) else {
-                    self.diagnostics.push(Diagnostic::error("E0002", e.span.clone(), format!("invalid number `{text}`")));
+                    self.diagnostics.push(Diagnostic::error(
+                        "E0002",
+                        e.span.clone(),
+                        format!("invalid number `{text}`"),
+                    ));
                     return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
                 };
                 match unit {
@@ -221,6 +232,11 @@ impl<'s> ExprLowerer<'s> {
             ExprKind::Binary(op, a, b) => self.binary(*op, a, b, default_symbol, e.span.clone()),
             ExprKind::Call(f, args) => {
                 let Some(func) = Func::from_name(&f.text) else {
+                    // The arguments are still resolved: their symbols count as used, and
+                    // their own errors are reported.
+                    for arg in args {
+                        self.lower(arg, default_symbol);
+                    }
                     self.diagnostics.push(
                         Diagnostic::error("E0106", f.span.clone(), format!("unknown function `{}`", f.text))
                             .with_hint("the functions are sin, cos, tan and sqrt"),
@@ -228,6 +244,9 @@ impl<'s> ExprLowerer<'s> {
                     return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
                 };
                 if args.len() != 1 {
+                    for arg in args {
+                        self.lower(arg, default_symbol);
+                    }
                     self.diagnostics.push(Diagnostic::error(
                         "E0106",
                         e.span.clone(),
@@ -290,8 +309,12 @@ impl<'s> ExprLowerer<'s> {
         let hint = did_you_mean(name, candidates)
             .unwrap_or_else(|| format!("declare it with `param {name}` (or `param {name} = <value>`)"));
         self.diagnostics.push(
-            Diagnostic::error("E0101", span, format!("unknown symbol `{name}`: every symbol must be declared or be a joint variable"))
-                .with_hint(hint),
+            Diagnostic::error(
+                "E0101",
+                span,
+                format!("unknown symbol `{name}`: every symbol must be declared or be a joint variable"),
+            )
+            .with_hint(hint),
         );
         Lowered { expr: Expr::sym(name), dim: DimInfo::Unknown }
     }
@@ -333,9 +356,13 @@ impl<'s> ExprLowerer<'s> {
                 _ => DimInfo::Unknown,
             },
             BinOp::Mul | BinOp::Div => match (x.dim, y.dim) {
-                (DimInfo::Known(p), DimInfo::Known(q)) => DimInfo::Known(if op == BinOp::Mul { p.mul(q) } else { p.div(q) }),
+                (DimInfo::Known(p), DimInfo::Known(q)) => {
+                    DimInfo::Known(if op == BinOp::Mul { p.mul(q) } else { p.div(q) })
+                }
                 (DimInfo::Known(p), DimInfo::Bare) => DimInfo::Known(p),
-                (DimInfo::Bare, DimInfo::Known(q)) => DimInfo::Known(if op == BinOp::Mul { q } else { Dim::NONE.div(q) }),
+                (DimInfo::Bare, DimInfo::Known(q)) => {
+                    DimInfo::Known(if op == BinOp::Mul { q } else { Dim::NONE.div(q) })
+                }
                 (DimInfo::Bare, DimInfo::Bare) => DimInfo::Bare,
                 _ => DimInfo::Unknown,
             },

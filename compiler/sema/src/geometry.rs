@@ -136,13 +136,24 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
     protos.extend(closures);
 
     // Names of frames: unique in the robot.
+    // One error per declaration: a composite joint has several frames (`w.1`, `w.2`, `w`), a
+    // loop a closure frame (`loop.closure`), and the message names what the user wrote.
     let mut by_name: HashMap<&str, usize> = HashMap::new();
+    let mut reported: BTreeSet<usize> = BTreeSet::new();
     for (index, proto) in protos.iter().enumerate() {
         if let Some(&first) = by_name.get(proto.name.as_str()) {
+            if !reported.insert(proto.name_span.start) {
+                continue;
+            }
+            let written = proto.name.split('.').next().unwrap_or(&proto.name);
+            let (message, hint) = match proto.role {
+                FrameRole::Closure { .. } => (format!("duplicate loop `{written}`"), "give every loop its own name"),
+                _ => (format!("duplicate name `{written}`"), "give every joint, frame and cut joint its own name"),
+            };
             diagnostics.push(
-                Diagnostic::error("E0102", proto.name_span.clone(), format!("duplicate name `{}`", proto.name))
+                Diagnostic::error("E0102", proto.name_span.clone(), message)
                     .with_label(protos[first].name_span.clone(), "first declared here")
-                    .with_hint("give every joint, frame and cut joint its own name"),
+                    .with_hint(hint),
             );
         } else {
             by_name.insert(&proto.name, index);
@@ -177,7 +188,8 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
     let mut sources = Vec::with_capacity(protos.len());
     for (index, proto) in protos.iter().enumerate() {
         let j = index + 1;
-        let (frame, source) = lower_frame(j, proto, ants[index].unwrap_or(0), vars[index].clone(), &mut lowerer, &mut diagnostics);
+        let (frame, source) =
+            lower_frame(j, proto, ants[index].unwrap_or(0), vars[index].clone(), &mut lowerer, &mut diagnostics);
         frames.push(frame);
         sources.push(source);
     }
@@ -209,7 +221,10 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
                 Diagnostic::error(
                     "E0403",
                     cut.to.span.clone(),
-                    format!("loop `{}` joins link `{}` to itself: its two branches do not meet", decl.name.text, cut.to.text),
+                    format!(
+                        "loop `{}` joins link `{}` to itself: its two branches do not meet",
+                        decl.name.text, cut.to.text
+                    ),
                 )
                 .with_label(cut.from.span.clone(), "the same link")
                 .with_hint("a cut joint joins two different links of the tree"),
@@ -258,7 +273,11 @@ fn lower_params(robot: &ast::Robot) -> ParamsLowered {
     for stmt in &robot.stmts {
         let Stmt::Param(p) = stmt else { continue };
         if p.name.text == "pi" {
-            diagnostics.push(Diagnostic::error("E0102", p.name.span.clone(), "`pi` is reserved and cannot be a parameter"));
+            diagnostics.push(Diagnostic::error(
+                "E0102",
+                p.name.span.clone(),
+                "`pi` is reserved and cannot be a parameter",
+            ));
             continue;
         }
         if let Some(first) = seen.get(p.name.text.as_str()) {
@@ -276,7 +295,9 @@ fn lower_params(robot: &ast::Robot) -> ParamsLowered {
         Some(ast::ExprKind::Number { text, unit: None }) if text.bytes().any(|b| b.is_ascii_digit() && b != b'0') => {
             p.value.as_ref().map(|v| v.span.clone())
         }
-        Some(ast::ExprKind::Neg(x)) if matches!(&x.kind, ast::ExprKind::Number { unit: None, .. }) => Some(x.span.clone()),
+        Some(ast::ExprKind::Neg(x)) if matches!(&x.kind, ast::ExprKind::Number { unit: None, .. }) => {
+            Some(x.span.clone())
+        }
         _ => None,
     };
     let mut info: HashMap<String, ParamInfo> = decls
@@ -332,8 +353,12 @@ fn lower_params(robot: &ast::Robot) -> ParamsLowered {
         }
         if cyclic {
             diagnostics.push(
-                Diagnostic::error("E0107", p.name.span.clone(), format!("parameter `{}` is defined in terms of itself", p.name.text))
-                    .with_hint("give one parameter of the cycle a value, or leave it symbolic"),
+                Diagnostic::error(
+                    "E0107",
+                    p.name.span.clone(),
+                    format!("parameter `{}` is defined in terms of itself", p.name.text),
+                )
+                .with_hint("give one parameter of the cycle a value, or leave it symbolic"),
             );
         }
     }
@@ -380,7 +405,9 @@ fn tree_protos<'a>(robot: &'a ast::Robot, types: &dyn JointTypes, diagnostics: &
                         format!("add `use std::joints::{type_name};` at the top of the file")
                     } else {
                         did_you_mean(type_name, types.names().into_iter().chain(["revolute", "prismatic", "fixed"]))
-                            .unwrap_or_else(|| format!("declare it with `joint_type {type_name} {{ ... }}` or import it with `use`"))
+                            .unwrap_or_else(|| {
+                                format!("declare it with `joint_type {type_name} {{ ... }}` or import it with `use`")
+                            })
                     };
                     diagnostics.push(
                         Diagnostic::error("E0101", span, format!("unknown joint type `{type_name}`")).with_hint(hint),
@@ -428,8 +455,12 @@ fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic
     for decl in decls {
         let Some(cut) = &decl.cut else {
             diagnostics.push(
-                Diagnostic::error("E0405", decl.name.span.clone(), format!("loop `{}` has no cut joint", decl.name.text))
-                    .with_hint("declare it: `cut NAME revolute between LINK_I and LINK_J { ... }`"),
+                Diagnostic::error(
+                    "E0405",
+                    decl.name.span.clone(),
+                    format!("loop `{}` has no cut joint", decl.name.text),
+                )
+                .with_hint("declare it: `cut NAME revolute between LINK_I and LINK_J { ... }`"),
             );
             continue;
         };
@@ -443,7 +474,9 @@ fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic
                         cut.kind.span.clone(),
                         format!("a composite cut joint (`{name}`) is not supported yet"),
                     )
-                    .with_hint("cut the loop at one of its elementary joints and declare the others as joints of the tree"),
+                    .with_hint(
+                        "cut the loop at one of its elementary joints and declare the others as joints of the tree",
+                    ),
                 );
                 robotc_ir::Sigma::Revolute
             }
@@ -500,7 +533,11 @@ fn expr_name(value: &ast::Value) -> Option<(&str, Span)> {
 }
 
 /// Names the joint variables and their rates.
-fn joint_vars(protos: &[Proto<'_>], params: &[(String, ParamInfo)], diagnostics: &mut Vec<Diagnostic>) -> Vec<Option<JointVar>> {
+fn joint_vars(
+    protos: &[Proto<'_>],
+    params: &[(String, ParamInfo)],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<Option<JointVar>> {
     let mut taken: HashMap<String, Span> = params.iter().map(|(n, _)| (n.clone(), 0..0)).collect();
     let mut out = Vec::with_capacity(protos.len());
     for (index, proto) in protos.iter().enumerate() {
@@ -534,7 +571,23 @@ fn joint_vars(protos: &[Proto<'_>], params: &[(String, ParamInfo)], diagnostics:
             && let Some(f) = block.get("vars")
         {
             match &f.value {
-                ast::Value::Vector(items, _) => {
+                ast::Value::Vector(items, vector_span) => {
+                    // Checked once per composite joint, at its first variable.
+                    let dof = protos
+                        .iter()
+                        .filter(|p| p.decl == proto.decl && p.composite.is_some() && p.sigma != Sigma::Fixed)
+                        .count();
+                    if proto.var_index == 0 && items.len() != dof {
+                        let type_name = proto.composite.as_ref().map(|(t, _, _)| t.as_str()).unwrap_or_default();
+                        diagnostics.push(
+                            Diagnostic::error(
+                                "E0105",
+                                vector_span.clone(),
+                                format!("`vars` takes {dof} names (`{type_name}` has {dof} joint variables), {} given", items.len()),
+                            )
+                            .with_hint(format!("name every variable of the joint, in order: {dof} names")),
+                        );
+                    }
                     if let Some(item) = items.get(proto.var_index) {
                         match expr_name(item) {
                             Some((name, span)) => q = (name.to_string(), span),
@@ -543,14 +596,19 @@ fn joint_vars(protos: &[Proto<'_>], params: &[(String, ParamInfo)], diagnostics:
                     }
                 }
                 other => diagnostics.push(
-                    Diagnostic::error("E0105", other.span(), "`vars` must be a list of names").with_hint("write `vars = [q4, q5, q6]`"),
+                    Diagnostic::error("E0105", other.span(), "`vars` must be a list of names")
+                        .with_hint("write `vars = [q4, q5, q6]`"),
                 ),
             }
         }
         for (name, span) in [&q, &qp, &qdp] {
             if let Some(first) = taken.get(name) {
-                let mut d = Diagnostic::error("E0102", span.clone(), format!("the symbol `{name}` of frame {j} is already used"))
-                    .with_hint("rename the joint variable with `var = ...` (or `qp`, `qdp`)");
+                let mut d = Diagnostic::error(
+                    "E0102",
+                    span.clone(),
+                    format!("the symbol `{name}` of frame {j} is already used"),
+                )
+                .with_hint("rename the joint variable with `var = ...` (or `qp`, `qdp`)");
                 if first.end > 0 {
                     d = d.with_label(first.clone(), "first used here");
                 }
@@ -595,7 +653,8 @@ fn resolve_link(
             let hint = did_you_mean(&name_ref.text, candidates)
                 .unwrap_or_else(|| "declare the antecedent joint, or use `base`".to_string());
             diagnostics.push(
-                Diagnostic::error("E0101", name_ref.span.clone(), format!("unknown link `{}`", name_ref.text)).with_hint(hint),
+                Diagnostic::error("E0101", name_ref.span.clone(), format!("unknown link `{}`", name_ref.text))
+                    .with_hint(hint),
             );
             None
         }
@@ -705,7 +764,11 @@ fn lower_frame(
             field_spans.push((name.to_string(), field.span.clone()));
             if let Some(index) = GEOMETRIC_INDEX(name) {
                 let ast::Value::Expr(e) = &field.value else {
-                    diagnostics.push(Diagnostic::error("E0105", field.value.span(), format!("`{name}` takes a number, not a vector")));
+                    diagnostics.push(Diagnostic::error(
+                        "E0105",
+                        field.value.span(),
+                        format!("`{name}` takes a number, not a vector"),
+                    ));
                     continue;
                 };
                 let slot: Slot<'_> = geometric_slot(GEOMETRIC_FIELDS[index], proto.sigma);
@@ -760,7 +823,14 @@ fn lower_frame(
                         .unwrap_or_else(|| "the fields are gamma, b, alpha, d, theta, r, var, qp, qdp, k".to_string()),
                 )
             };
-            diagnostics.push(Diagnostic::error(if message.starts_with("unknown") { "E0104" } else { "E0307" }, field.name.span.clone(), message).with_hint(hint));
+            diagnostics.push(
+                Diagnostic::error(
+                    if message.starts_with("unknown") { "E0104" } else { "E0307" },
+                    field.name.span.clone(),
+                    message,
+                )
+                .with_hint(hint),
+            );
         }
     }
 
@@ -800,7 +870,10 @@ fn lower_frame(
                 Diagnostic::error(
                     "E0305",
                     span,
-                    format!("the joint variable `{q}` is used in `{}`, but it is `{}`", GEOMETRIC_FIELDS[oi], GEOMETRIC_FIELDS[vi]),
+                    format!(
+                        "the joint variable `{q}` is used in `{}`, but it is `{}`",
+                        GEOMETRIC_FIELDS[oi], GEOMETRIC_FIELDS[vi]
+                    ),
                 )
                 .with_hint(if proto.sigma == Sigma::Revolute {
                     "a revolute joint moves θ; for a sliding joint use `prismatic`"
@@ -812,8 +885,11 @@ fn lower_frame(
     }
     // No joint variable of any other frame in any field.
     for (index, value) in values.iter().enumerate() {
-        let foreign: Vec<&str> =
-            value.symbols().into_iter().filter(|s| lowerer.scope.joint_vars.contains_key(*s) && Some(*s) != q.as_deref()).collect();
+        let foreign: Vec<&str> = value
+            .symbols()
+            .into_iter()
+            .filter(|s| lowerer.scope.joint_vars.contains_key(*s) && Some(*s) != q.as_deref())
+            .collect();
         if foreign.is_empty() {
             continue;
         }
@@ -823,7 +899,10 @@ fn lower_frame(
                 Diagnostic::error(
                     "E0303",
                     span,
-                    format!("the fixed frame `{}` uses the joint variable `{}`: a constant frame cannot carry one", proto.name, foreign[0]),
+                    format!(
+                        "the fixed frame `{}` uses the joint variable `{}`: a constant frame cannot carry one",
+                        proto.name, foreign[0]
+                    ),
                 )
                 .with_hint("a fixed frame's parameters are constants; make it a joint to give it a variable"),
             );
@@ -848,7 +927,10 @@ fn lower_frame(
                     Diagnostic::error(
                         "E0402",
                         span,
-                        format!("{} of the closure frame is not 0: frame k+B is aligned with the cut frame k, so θ = r = 0", GEOMETRIC_FIELDS[index]),
+                        format!(
+                            "{} of the closure frame is not 0: frame k+B is aligned with the cut frame k, so θ = r = 0",
+                            GEOMETRIC_FIELDS[index]
+                        ),
                     )
                     .with_hint("move the offset into the cut joint's fields, and keep gamma, b, alpha, d here"),
                 );
@@ -867,7 +949,11 @@ fn lower_frame(
             Modifier::Elastic => &mut elastic,
         };
         if slot.is_some() {
-            diagnostics.push(Diagnostic::error("E0306", m.span.clone(), format!("`{}` given twice", m.value.keyword())));
+            diagnostics.push(Diagnostic::error(
+                "E0306",
+                m.span.clone(),
+                format!("`{}` given twice", m.value.keyword()),
+            ));
         }
         *slot = Some(m.span.clone());
     }
@@ -888,19 +974,30 @@ fn lower_frame(
     }
     if let (Some(e), Some(_)) = (&elastic, &passive) {
         diagnostics.push(
-            Diagnostic::error("E0306", e.clone(), "an elastic joint is modelled as motorized (μ = 1, torque −Kj qj): it cannot be passive")
-                .with_hint("remove `passive`"),
+            Diagnostic::error(
+                "E0306",
+                e.clone(),
+                "an elastic joint is modelled as motorized (μ = 1, torque −Kj qj): it cannot be passive",
+            )
+            .with_hint("remove `passive`"),
         );
     }
     if is_cut {
         if let Some(a) = &active {
             diagnostics.push(
-                Diagnostic::error("E0401", a.clone(), format!("the cut joint `{}` is active: loops are cut at passive joints (guide 1.5a)", proto.name))
-                    .with_hint("remove `active`, and cut the loop at one of its passive joints"),
+                Diagnostic::error(
+                    "E0401",
+                    a.clone(),
+                    format!("the cut joint `{}` is active: loops are cut at passive joints (guide 1.5a)", proto.name),
+                )
+                .with_hint("remove `active`, and cut the loop at one of its passive joints"),
             );
         }
         if let Some(e) = &elastic {
-            diagnostics.push(Diagnostic::error("E0306", e.clone(), "a cut joint cannot be elastic").with_hint("cut the loop at a rigid passive joint"));
+            diagnostics.push(
+                Diagnostic::error("E0306", e.clone(), "a cut joint cannot be elastic")
+                    .with_hint("cut the loop at a rigid passive joint"),
+            );
         }
     }
     let mu = match proto.role {
@@ -909,7 +1006,9 @@ fn lower_frame(
         FrameRole::Tree => proto.sigma != Sigma::Fixed && passive.is_none(),
     };
     let stiffness = match (&elastic, proto.sigma) {
-        (Some(_), Sigma::Revolute | Sigma::Prismatic) => Some(stiffness_field.map(|(e, _)| e).unwrap_or(Expr::sym(format!("K{j}")))),
+        (Some(_), Sigma::Revolute | Sigma::Prismatic) => {
+            Some(stiffness_field.map(|(e, _)| e).unwrap_or(Expr::sym(format!("K{j}"))))
+        }
         _ => {
             if let Some((_, span)) = stiffness_field
                 && proto.sigma != Sigma::Fixed

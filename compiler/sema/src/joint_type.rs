@@ -2,8 +2,8 @@
 //! with massless links of zero length between them (guide 1.2).
 
 use robotc_ir::{Expr, Sigma};
-use robotc_syntax::ast::{self, ElementaryKind};
 use robotc_syntax::Diagnostic;
+use robotc_syntax::ast::{self, ElementaryKind};
 
 use crate::expr::{ExprLowerer, Scope, Slot};
 use crate::fields::{GEOMETRIC_FIELDS, geometric_slot};
@@ -63,8 +63,12 @@ pub fn lower_joint_type(decl: &ast::JointTypeDecl) -> (JointTypeDef, Vec<Diagnos
     let mut elements = Vec::new();
     if decl.elements.is_empty() {
         diagnostics.push(
-            Diagnostic::error("E0105", decl.name.span.clone(), format!("joint type `{}` has no elements", decl.name.text))
-                .with_hint("list its elementary joints: `revolute`, `prismatic` or `fixed`"),
+            Diagnostic::error(
+                "E0105",
+                decl.name.span.clone(),
+                format!("joint type `{}` has no elements", decl.name.text),
+            )
+            .with_hint("list its elementary joints: `revolute`, `prismatic` or `fixed`"),
         );
     }
     for element in &decl.elements {
@@ -92,7 +96,11 @@ pub fn lower_joint_type(decl: &ast::JointTypeDecl) -> (JointTypeDef, Vec<Diagnos
                     continue;
                 }
                 let ast::Value::Expr(e) = &field.value else {
-                    diagnostics.push(Diagnostic::error("E0105", field.value.span(), "expected a number, found a vector"));
+                    diagnostics.push(Diagnostic::error(
+                        "E0105",
+                        field.value.span(),
+                        "expected a number, found a vector",
+                    ));
                     continue;
                 };
                 let slot: Slot<'_> = geometric_slot(GEOMETRIC_FIELDS[index], sigma_of(element.kind.value));

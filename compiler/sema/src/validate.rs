@@ -62,7 +62,12 @@ fn active_count(g: &Geometry, out: &mut Vec<Diagnostic>) {
     let active = g.frames.iter().filter(|f| f.mu).count();
     let tree_joints = g.frames[..g.n_tree].iter().filter(|f| f.sigma != Sigma::Fixed).count();
     if active > tree_joints {
-        let span = g.frames.iter().zip(&g.sources).find(|(f, _)| f.mu && f.role != FrameRole::Tree).map(|(_, s)| s.name.clone());
+        let span = g
+            .frames
+            .iter()
+            .zip(&g.sources)
+            .find(|(f, _)| f.mu && f.role != FrameRole::Tree)
+            .map(|(_, s)| s.name.clone());
         out.push(
             Diagnostic::error(
                 "E0404",
@@ -95,8 +100,12 @@ fn loop_checks(g: &Geometry, index: usize, out: &mut Vec<Diagnostic>) {
 
     // A loop has at least 3 independent constraint equations (a planar loop has 3; guide
     // 1.5): it needs that many passive joints, the cut joint included.
-    let passive: Vec<usize> =
-        side_i.iter().chain(&side_j).copied().filter(|&k| g.frames[k - 1].sigma != Sigma::Fixed && !g.frames[k - 1].mu).collect();
+    let passive: Vec<usize> = side_i
+        .iter()
+        .chain(&side_j)
+        .copied()
+        .filter(|&k| g.frames[k - 1].sigma != Sigma::Fixed && !g.frames[k - 1].mu)
+        .collect();
     if passive.len() + 1 < 3 {
         out.push(
             Diagnostic::warning(

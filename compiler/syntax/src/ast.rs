@@ -317,7 +317,10 @@ impl BinOp {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ExprKind {
     /// A numeric literal as written, with an optional unit (`0.45 m`, `90 deg`, `2 kg*m^2`).
-    Number { text: String, unit: Option<Unit> },
+    Number {
+        text: String,
+        unit: Option<Unit>,
+    },
     Ident(String),
     Neg(Box<Expr>),
     Binary(BinOp, Box<Expr>, Box<Expr>),

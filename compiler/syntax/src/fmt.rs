@@ -3,7 +3,8 @@
 //! [`format`] prints the syntax tree in one canonical layout and puts every comment back.
 //!
 //! Layout:
-//! - 4-space indentation; one blank line between items; inside a robot, a joint type, a loop,
+//! - 4-space indentation; one blank line between items, except that consecutive `use`
+//!   declarations may stay together; between `use`s and inside a robot, a joint type, a loop,
 //!   a multi-line block or a multi-line vector, at most one blank line where the source had
 //!   one or more (never right after `{` / `[` nor right before `}` / `]`);
 //! - `use a::b::c;` with its `;`; statements, elements and `closure` without `;`;
@@ -80,6 +81,8 @@ struct Printer<'a> {
     list_start: bool,
     /// The next line starts a new item: a blank line before it.
     force_blank: bool,
+    /// The current output line ends with a `//` comment: nothing more can go on it.
+    line_comment_open: bool,
 }
 
 impl<'a> Printer<'a> {
@@ -89,11 +92,8 @@ impl<'a> Printer<'a> {
         for (token, span) in all_tokens {
             match token {
                 Token::Comment(text) | Token::DocComment(text) => {
-                    let text = if text.starts_with("/*") {
-                        text.replace("\r\n", "\n")
-                    } else {
-                        text.trim_end().to_string()
-                    };
+                    let text =
+                        if text.starts_with("/*") { text.replace("\r\n", "\n") } else { text.trim_end().to_string() };
                     comments.push(Comment { text, start: span.start, end: span.end });
                 }
                 _ => tokens.push((*token, span.clone())),
@@ -110,6 +110,7 @@ impl<'a> Printer<'a> {
             last_end: 0,
             list_start: true,
             force_blank: false,
+            line_comment_open: false,
         }
     }
 
@@ -146,9 +147,7 @@ impl<'a> Printer<'a> {
     /// Writes the blank line that goes before a line whose source starts at `start`, if any.
     fn blank_before(&mut self, start: usize) {
         let blank = self.force_blank
-            || (!self.list_start
-                && start > self.last_end
-                && has_blank_line(&self.src[self.last_end..start]));
+            || (!self.list_start && start > self.last_end && has_blank_line(&self.src[self.last_end..start]));
         if blank && !self.out.is_empty() {
             self.out.push('\n');
         }
@@ -181,6 +180,7 @@ impl<'a> Printer<'a> {
         let c = &self.comments[self.next];
         self.out.push_str(&c.text);
         self.last_end = self.last_end.max(c.end);
+        self.line_comment_open = c.text.starts_with("//");
         self.next += 1;
     }
 
@@ -199,7 +199,7 @@ impl<'a> Printer<'a> {
     fn end_line(&mut self, content_end: usize, limit: usize) {
         self.last_end = self.last_end.max(content_end);
         let mut line = self.line_of(content_end);
-        while !self.out.ends_with_line_comment()
+        while !self.line_comment_open
             && let Some(c) = self.comments.get(self.next)
             && c.start < limit
             && self.line_of(c.start) == line
@@ -209,6 +209,7 @@ impl<'a> Printer<'a> {
             self.push_comment();
         }
         self.out.push('\n');
+        self.line_comment_open = false;
     }
 
     /// A construct printed on one line.
@@ -248,7 +249,9 @@ impl<'a> Printer<'a> {
         self.list_start = false;
         self.push_indent();
         self.out.push('}');
-        self.end_line(end, limit);
+        // Comments after the `}` on its line stay there, even before a `;` on a later line.
+        self.last_end = self.last_end.max(end);
+        self.end_line(close + 1, limit);
     }
 
     // ---------------------------------------------------------------- items
@@ -256,7 +259,9 @@ impl<'a> Printer<'a> {
     fn file(&mut self, file: &File) {
         for (i, item) in file.items.iter().enumerate() {
             let limit = file.items.get(i + 1).map_or(self.src.len(), |next| next.span().start);
-            self.force_blank = i > 0;
+            // Consecutive `use` declarations may stay together.
+            let after_use = i > 0 && matches!((&file.items[i - 1], item), (Item::Use(_), Item::Use(_)));
+            self.force_blank = i > 0 && !after_use;
             match item {
                 Item::Use(u) => self.use_decl(u, limit),
                 Item::JointType(t) => self.joint_type(t, limit),
@@ -411,7 +416,14 @@ impl<'a> Printer<'a> {
                     && value_ends_with_plain_number(&field.value);
                 let prefix = format!("{} = ", field.name.text);
                 let next = next.map_or(close, |n| n.span.start);
-                p.value_line(field.span.start, &prefix, &field.value, if comma { "," } else { "" }, field.span.end, next);
+                p.value_line(
+                    field.span.start,
+                    &prefix,
+                    &field.value,
+                    if comma { "," } else { "" },
+                    field.span.end,
+                    next,
+                );
             }
         });
     }
@@ -442,7 +454,8 @@ impl<'a> Printer<'a> {
             self.push_indent();
             self.out.push(']');
             self.out.push_str(suffix);
-            self.end_line(end, limit);
+            self.last_end = self.last_end.max(end);
+            self.end_line(close + 1, limit);
             return;
         }
         let text = format!("{prefix}{}{suffix}", value_inline(value));

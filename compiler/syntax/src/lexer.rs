@@ -59,7 +59,7 @@ pub enum Token<'src> {
     #[token("mobile")]
     Mobile,
 
-    #[regex(r"[\p{XID_Start}_][\p{XID_Continue}]*")]
+    #[regex(r"[\p{XID_Start}_][\p{XID_Continue}&&[^\u{B7}]]*")]
     Ident(&'src str),
     #[regex(r"[0-9]+(\.[0-9]*)?([eE][+-]?[0-9]+)?")]
     #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?")]
@@ -195,10 +195,8 @@ mod tests {
 
     #[test]
     fn lexes_keywords_numbers_units_and_comments() {
-        let tokens: Vec<_> = lex("joint j2 revolute on j1 { alpha = 90 deg } // Stäubli\n@")
-            .into_iter()
-            .map(|(t, _)| t)
-            .collect();
+        let tokens: Vec<_> =
+            lex("joint j2 revolute on j1 { alpha = 90 deg } // Stäubli\n@").into_iter().map(|(t, _)| t).collect();
         assert_eq!(
             tokens,
             vec![
@@ -216,6 +214,15 @@ mod tests {
                 Token::Comment("// Stäubli"),
                 Token::Error("@"),
             ]
+        );
+    }
+
+    #[test]
+    fn the_middle_dot_is_a_unit_operator_not_a_name_character() {
+        let tokens: Vec<_> = lex("2 kg·m²").into_iter().map(|(t, _)| t).collect();
+        assert_eq!(
+            tokens,
+            vec![Token::Number("2"), Token::Ident("kg"), Token::MidDot, Token::Ident("m"), Token::Squared]
         );
     }
 

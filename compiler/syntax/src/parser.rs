@@ -5,8 +5,8 @@ use chumsky::input::{MappedInput, ValueInput};
 use chumsky::prelude::*;
 
 use crate::Diagnostic;
-use crate::ast::*;
 use crate::ast::Spanned;
+use crate::ast::*;
 use crate::lexer::{Token, lex};
 
 type Tok<'src> = Token<'src>;
@@ -34,8 +34,7 @@ pub fn parse(text: &str) -> (File, Vec<Diagnostic>) {
         })
         .collect();
     let eoi = SimpleSpan::from(text.len()..text.len());
-    let input: MappedInput<'_, Tok<'_>, SimpleSpan, &[(Tok<'_>, SimpleSpan)]> =
-        tokens.as_slice().split_token_span(eoi);
+    let input: MappedInput<'_, Tok<'_>, SimpleSpan, &[(Tok<'_>, SimpleSpan)]> = tokens.as_slice().split_token_span(eoi);
     let (file, errors) = file_parser().parse(input).into_output_errors();
     diagnostics.extend(errors.into_iter().map(rich_to_diagnostic));
     diagnostics.sort_by_key(|d| d.span.start);
@@ -110,17 +109,14 @@ where
         let unit_name = select! { Token::Ident(s) if UNIT_NAMES.contains(&s) => s };
         let exponent = choice((
             just(Token::Squared).to("2".to_string()),
-            just(Token::Caret).ignore_then(select! { Token::Number(s) if s.bytes().all(|b| b.is_ascii_digit()) => s.to_string() }),
+            just(Token::Caret)
+                .ignore_then(select! { Token::Number(s) if s.bytes().all(|b| b.is_ascii_digit()) => s.to_string() }),
         ));
         let unit_factor = unit_name.then(exponent.or_not()).map(|(u, exp)| match exp {
             Some(exp) => format!("{u}^{exp}"),
             None => u.to_string(),
         });
-        let unit_op = choice((
-            just(Token::Star).to('*'),
-            just(Token::MidDot).to('*'),
-            just(Token::Slash).to('/'),
-        ));
+        let unit_op = choice((just(Token::Star).to('*'), just(Token::MidDot).to('*'), just(Token::Slash).to('/')));
         let unit = unit_factor
             .clone()
             .foldl(unit_op.then(unit_factor).repeated(), |acc, (op, f)| format!("{acc}{op}{f}"))
@@ -138,10 +134,8 @@ where
             .delimited_by(just(Token::LParen), just(Token::RParen));
         let call = name().then(args).map(|(f, args)| ExprKind::Call(f, args));
         let ident = select! { Token::Ident(s) => ExprKind::Ident(s.to_string()) };
-        let paren = expr
-            .clone()
-            .delimited_by(just(Token::LParen), just(Token::RParen))
-            .map(|e| ExprKind::Paren(Box::new(e)));
+        let paren =
+            expr.clone().delimited_by(just(Token::LParen), just(Token::RParen)).map(|e| ExprKind::Paren(Box::new(e)));
 
         let atom = choice((number, call, ident, paren))
             .map_with(|kind, e| Expr { kind, span: range(e.span()) })
@@ -149,15 +143,15 @@ where
             .boxed();
 
         let unary = recursive(|unary| {
-            let power = atom
-                .clone()
-                .then(just(Token::Caret).ignore_then(unary.clone()).or_not())
-                .map_with(|(base, exp), e| match exp {
-                    Some(exp) => Expr {
-                        kind: ExprKind::Binary(BinOp::Pow, Box::new(base), Box::new(exp)),
-                        span: range(e.span()),
-                    },
-                    None => base,
+            let power =
+                atom.clone().then(just(Token::Caret).ignore_then(unary.clone()).or_not()).map_with(|(base, exp), e| {
+                    match exp {
+                        Some(exp) => Expr {
+                            kind: ExprKind::Binary(BinOp::Pow, Box::new(base), Box::new(exp)),
+                            span: range(e.span()),
+                        },
+                        None => base,
+                    }
                 });
             choice((
                 just(Token::Minus)
@@ -169,8 +163,11 @@ where
         })
         .boxed();
 
-        let product_op =
-            choice((just(Token::Star).to(BinOp::Mul), just(Token::MidDot).to(BinOp::Mul), just(Token::Slash).to(BinOp::Div)));
+        let product_op = choice((
+            just(Token::Star).to(BinOp::Mul),
+            just(Token::MidDot).to(BinOp::Mul),
+            just(Token::Slash).to(BinOp::Div),
+        ));
         let product = unary.clone().foldl_with(product_op.then(unary).repeated(), |a, (op, b), e| Expr {
             kind: ExprKind::Binary(op, Box::new(a), Box::new(b)),
             span: range(e.span()),
@@ -286,7 +283,7 @@ where
     let param = just(Token::Param)
         .ignore_then(name())
         .then(just(Token::Eq).ignore_then(expr()).or_not())
-        .then_ignore(semi.clone())
+        .then_ignore(semi)
         .map_with(|(name, value), e| Stmt::Param(ParamDecl { name, value, span: range(e.span()) }));
 
     let joint = just(Token::Joint)
@@ -296,7 +293,7 @@ where
         .then_ignore(just(Token::On))
         .then(name_ref())
         .then(block().or_not())
-        .then_ignore(semi.clone())
+        .then_ignore(semi)
         .map_with(|((((name, kind), modifiers), antecedent), block), e| {
             Stmt::Joint(JointDecl {
                 is_frame: false,
@@ -314,7 +311,7 @@ where
         .then_ignore(just(Token::On))
         .then(name_ref())
         .then(block().or_not())
-        .then_ignore(semi.clone())
+        .then_ignore(semi)
         .map_with(|((name, antecedent), block), e| {
             Stmt::Joint(JointDecl {
                 is_frame: true,
@@ -335,13 +332,13 @@ where
     let link = just(Token::Link)
         .ignore_then(name_ref())
         .then(link_body)
-        .then_ignore(semi.clone())
+        .then_ignore(semi)
         .map_with(|(target, body), e| Stmt::Link(LinkDecl { target, body, span: range(e.span()) }));
 
     let wrench = just(Token::Wrench)
         .ignore_then(name_ref())
         .then(block().or_not())
-        .then_ignore(semi.clone())
+        .then_ignore(semi)
         .map_with(|(target, block), e| Stmt::Wrench(WrenchDecl { target, block, span: range(e.span()) }));
 
     let cut = just(Token::Cut)
@@ -353,7 +350,7 @@ where
         .then_ignore(just(Token::And))
         .then(name_ref())
         .then(block().or_not())
-        .then_ignore(semi.clone())
+        .then_ignore(semi)
         .map_with(|(((((name, kind), modifiers), from), to), block), e| CutDecl {
             name,
             kind,
@@ -363,20 +360,16 @@ where
             block,
             span: range(e.span()),
         });
-    let closure = just(Token::Closure).ignore_then(block()).then_ignore(semi.clone());
+    let closure = just(Token::Closure).ignore_then(block()).then_ignore(semi);
     let loop_ = just(Token::Loop)
         .ignore_then(name())
-        .then(
-            cut.or_not()
-                .then(closure.or_not())
-                .delimited_by(just(Token::LBrace), just(Token::RBrace)),
-        )
-        .then_ignore(semi.clone())
+        .then(cut.or_not().then(closure.or_not()).delimited_by(just(Token::LBrace), just(Token::RBrace)))
+        .then_ignore(semi)
         .map_with(|(name, (cut, closure)), e| Stmt::Loop(LoopDecl { name, cut, closure, span: range(e.span()) }));
 
     let gravity = just(Token::Gravity)
         .ignore_then(value())
-        .then_ignore(semi.clone())
+        .then_ignore(semi)
         .map_with(|value, e| Stmt::Gravity(GravityDecl { value, span: range(e.span()) }));
 
     let base = just(Token::Base)
@@ -429,12 +422,7 @@ where
         .recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));
     let joint_type = just(Token::JointType)
         .ignore_then(name())
-        .then(
-            element
-                .repeated()
-                .collect::<Vec<_>>()
-                .delimited_by(just(Token::LBrace), just(Token::RBrace)),
-        )
+        .then(element.repeated().collect::<Vec<_>>().delimited_by(just(Token::LBrace), just(Token::RBrace)))
         .map_with(|(name, elements), e| Item::JointType(JointTypeDecl { name, elements, span: range(e.span()) }));
 
     let stmt = stmt().recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));

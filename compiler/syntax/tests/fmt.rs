@@ -75,11 +75,7 @@ fn check(input: &str) -> Result<String, String> {
         return Err(format!("not idempotent:\n--- once\n{output}\n--- twice\n{again}"));
     }
     if tree(input) != tree(&output) {
-        return Err(format!(
-            "the syntax tree changed:\n{}\n{}\n--- output\n{output}",
-            tree(input),
-            tree(&output)
-        ));
+        return Err(format!("the syntax tree changed:\n{}\n{}\n--- output\n{output}", tree(input), tree(&output)));
     }
     let (before, after) = (comments(input), comments(&output));
     if before != after {
@@ -126,7 +122,9 @@ fn fixtures() {
         }
         let expected = fs::read_to_string(&expected_path).unwrap_or_default();
         if output != expected {
-            failures.push(format!("{name}: output differs from {name}.out.symo:\n--- got\n{output}\n--- expected\n{expected}"));
+            failures.push(format!(
+                "{name}: output differs from {name}.out.symo:\n--- got\n{output}\n--- expected\n{expected}"
+            ));
         } else if format(&expected).as_deref() != Some(expected.as_str()) {
             failures.push(format!("{name}: {name}.out.symo is not a fixed point"));
         }
@@ -157,12 +155,16 @@ fn refuses_text_with_syntax_errors() {
 fn empty_and_comment_only_files() {
     assert_eq!(format("").as_deref(), Some(""));
     assert_eq!(format(" \n\n\t\n").as_deref(), Some(""));
-    assert_eq!(format("\n\n// only a comment   \n\n\n/* and another */\n\n").as_deref(), Some("// only a comment\n\n/* and another */\n"));
+    assert_eq!(
+        format("\n\n// only a comment   \n\n\n/* and another */\n\n").as_deref(),
+        Some("// only a comment\n\n/* and another */\n")
+    );
 }
 
 #[test]
 fn crlf_line_ends() {
-    let input = "// Stäubli\r\nrobot A {\r\n    param x = 1 // x\r\n\r\n\r\n    /* a\r\n       b */\r\n    param y\r\n}\r\n";
+    let input =
+        "// Stäubli\r\nrobot A {\r\n    param x = 1 // x\r\n\r\n\r\n    /* a\r\n       b */\r\n    param y\r\n}\r\n";
     let output = check(input).unwrap();
     assert_eq!(output, "// Stäubli\nrobot A {\n    param x = 1 // x\n\n    /* a\n       b */\n    param y\n}\n");
 }
@@ -215,12 +217,12 @@ fn one_of(options: &'static [&'static str]) -> impl Strategy<Value = Toks> + Clo
 }
 
 fn name() -> impl Strategy<Value = Toks> + Clone {
-    one_of(&["A", "RX90", "j1", "j2", "wrist", "β", "_x", "Stäubli", "tool"])
+    one_of(&["A", "RX90", "j1", "j2", "wrist", "β", "_x", "Stäubli", "tool", "a_rather_long_joint_name_to_wrap_blocks"])
 }
 
 /// Any name, including those of units.
 fn ident() -> impl Strategy<Value = Toks> + Clone {
-    one_of(&["x", "D3", "pi", "m", "s", "g", "deg", "β", "t2", "RL4"])
+    one_of(&["x", "D3", "pi", "m", "s", "g", "deg", "β", "t2", "RL4", "a_rather_long_parameter_name_to_wrap"])
 }
 
 fn number() -> impl Strategy<Value = Toks> + Clone {
@@ -329,8 +331,7 @@ fn block() -> impl Strategy<Value = Toks> + Clone {
             out.push("=".to_string());
             out.extend(value.clone());
             // A value followed by a unit's name needs its comma: `d = 2 m = 3` reads `2 m`.
-            let next_is_unit =
-                fields.get(i + 1).is_some_and(|(n, _, _)| ["m", "s", "deg"].contains(&n[0].as_str()));
+            let next_is_unit = fields.get(i + 1).is_some_and(|(n, _, _)| ["m", "s", "deg"].contains(&n[0].as_str()));
             if *comma || next_is_unit {
                 out.push(",".to_string());
             }
@@ -381,20 +382,16 @@ fn stmt() -> impl Strategy<Value = Toks> + Clone {
         .prop_map(|(n, r, b, s)| cat(vec![toks(&["frame"]), n, toks(&["on"]), r, b, s]));
     let link = (name_ref(), prop_oneof![one_of(&["general", "massless"]), block()], semi())
         .prop_map(|(r, b, s)| cat(vec![toks(&["link"]), r, b, s]));
-    let wrench =
-        (name_ref(), opt_block(), semi()).prop_map(|(r, b, s)| cat(vec![toks(&["wrench"]), r, b, s]));
+    let wrench = (name_ref(), opt_block(), semi()).prop_map(|(r, b, s)| cat(vec![toks(&["wrench"]), r, b, s]));
     let cut = (name(), kind(), modifiers(), name_ref(), name_ref(), opt_block(), semi()).prop_map(
         |(n, k, m, a, b, blk, s)| cat(vec![toks(&["cut"]), n, k, m, toks(&["between"]), a, toks(&["and"]), b, blk, s]),
     );
     let closure = (block(), semi()).prop_map(|(b, s)| cat(vec![toks(&["closure"]), b, s]));
-    let loop_ = (name(), proptest::option::of(cut), proptest::option::of(closure), semi()).prop_map(
-        |(n, c, cl, s)| {
-            cat(vec![toks(&["loop"]), n, toks(&["{"]), c.unwrap_or_default(), cl.unwrap_or_default(), toks(&["}"]), s])
-        },
-    );
+    let loop_ = (name(), proptest::option::of(cut), proptest::option::of(closure), semi()).prop_map(|(n, c, cl, s)| {
+        cat(vec![toks(&["loop"]), n, toks(&["{"]), c.unwrap_or_default(), cl.unwrap_or_default(), toks(&["}"]), s])
+    });
     let gravity = (value(), semi()).prop_map(|(v, s)| cat(vec![toks(&["gravity"]), v, s]));
-    let base = (prop_oneof![one_of(&["mobile"]), block()], semi())
-        .prop_map(|(b, s)| cat(vec![toks(&["base"]), b, s]));
+    let base = (prop_oneof![one_of(&["mobile"]), block()], semi()).prop_map(|(b, s)| cat(vec![toks(&["base"]), b, s]));
     prop_oneof![param, joint, frame, link, wrench, loop_, gravity, base]
 }
 
@@ -418,8 +415,31 @@ fn item() -> impl Strategy<Value = Toks> + Clone {
 fn separator() -> impl Strategy<Value = &'static str> {
     proptest::sample::select(
         &[
-            " ", " ", " ", " ", " ", " ", " ", " ", " ", " ", " ", " ", "\n", "\n", "\n", "\n    ", "\n\n\n", "\t",
-            " /* c */ ", " // Stäubli β\n", "\n/// doc\n", " /* two\n   lines */\n", "\n\n// own line\n",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            " ",
+            "\n",
+            "\n",
+            "\n",
+            "\n    ",
+            "\n\n\n",
+            "\t",
+            " /* c */ ",
+            " // Stäubli β\n",
+            "\n/// doc\n",
+            " /* two\n   lines */\n",
+            "\n\n// own line\n",
+            "\r\n",
+            " // trailing spaces  \r\n",
         ][..],
     )
 }
