@@ -292,8 +292,9 @@ fn write_expr(out: &mut String, e: &Expr, min_prec: u8, pi: &str) {
         Expr::Pi(n) => write_pi(out, *n, pi),
         Expr::Sym(s) => out.push_str(s),
         Expr::Neg(x) => {
+            // −(a·b) = (−a)·b: a product or quotient needs no parentheses.
             out.push('-');
-            write_expr(out, x, 3, pi);
+            write_expr(out, x, 2, pi);
         }
         Expr::Add(a, b) => {
             write_expr(out, a, 1, pi);

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use robotc_db::{RootDatabase, SourceFile, Workspace, queries};
 use robotc::render;
+use robotc_db::{RobotLoc, RootDatabase, SourceFile, Workspace, queries};
+use robotc_ir::Robot;
 use robotc_syntax::Severity;
 
 #[derive(Parser)]
@@ -42,6 +43,16 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
+    /// Translate a SYMORO+ or OpenSYMORO robot file (`.par`) to `.symo`.
+    Import {
+        #[command(subcommand)]
+        from: ImportFrom,
+    },
+    /// Write a robot as a SYMORO+ robot file (`.par`).
+    Export {
+        #[command(subcommand)]
+        to: ExportTo,
+    },
     /// Format files in the canonical style (comments are kept).
     Fmt {
         #[arg(required = true)]
@@ -49,6 +60,30 @@ enum Command {
         /// Do not write: exit 1 if a file is not formatted.
         #[arg(long)]
         check: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum ImportFrom {
+    /// A `.par` file (SYMORO+ native or OpenSYMORO), UTF-8 or Latin-1.
+    Par {
+        file: PathBuf,
+        /// The `.symo` file to write (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum ExportTo {
+    /// A SYMORO+ `.par` file.
+    Par {
+        file: PathBuf,
+        #[arg(long)]
+        robot: Option<String>,
+        /// The `.par` file to write (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
     },
 }
 
@@ -60,6 +95,8 @@ fn main() -> ExitCode {
         }
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
         Command::Fmt { files, check } => fmt(&files, check),
+        Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref()),
+        Command::Export { to: ExportTo::Par { file, robot, output } } => export_par(&file, robot.as_deref(), output.as_deref()),
     };
     match result {
         Ok(code) => code,
@@ -107,42 +144,87 @@ fn check(files: &[PathBuf], format: Format, color: bool) -> Result<ExitCode, Str
     Ok(if errors > 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS })
 }
 
-fn table(path: &Path, robot: Option<&str>, format: Format) -> Result<ExitCode, String> {
-    let (ws, file) = load(path)?;
-    let db = &ws.db;
+/// The robot of a file to act on: the one named, or the only one.
+fn select_robot<'db>(db: &'db RootDatabase, file: SourceFile, path: &Path, robot: Option<&str>) -> Result<RobotLoc<'db>, String> {
     let robots = queries::robots(db, file);
-    let loc = match robot {
-        Some(name) => robots.iter().find(|l| l.name(db) == name).copied().ok_or_else(|| {
-            let names: Vec<&str> = robots.iter().map(|l| l.name(db).as_str()).collect();
-            format!("no robot `{name}` in {} (robots: {})", path.display(), names.join(", "))
-        })?,
+    let names = || robots.iter().map(|l| l.name(db).as_str()).collect::<Vec<_>>().join(", ");
+    match robot {
+        Some(name) => robots
+            .iter()
+            .find(|l| l.name(db) == name)
+            .copied()
+            .ok_or_else(|| format!("no robot `{name}` in {} (robots: {})", path.display(), names())),
         None => match robots.as_slice() {
-            [one] => *one,
-            [] => return Err(format!("{} declares no robot", path.display())),
-            many => {
-                let names: Vec<&str> = many.iter().map(|l| l.name(db).as_str()).collect();
-                return Err(format!(
-                    "{} declares several robots: choose one with --robot ({})",
-                    path.display(),
-                    names.join(", ")
-                ));
-            }
+            [one] => Ok(*one),
+            [] => Err(format!("{} declares no robot", path.display())),
+            _ => Err(format!("{} declares several robots: choose one with --robot ({})", path.display(), names())),
         },
-    };
+    }
+}
+
+/// The IR of a robot that checks without errors; the errors are printed otherwise.
+fn checked_ir<'db>(db: &'db RootDatabase, file: SourceFile, path: &Path, robot: Option<&str>) -> Result<&'db Robot, String> {
+    let loc = select_robot(db, file, path, robot)?;
     let errors: Vec<_> = queries::file_diagnostics(db, file).iter().filter(|d| d.severity == Severity::Error).collect();
     if !errors.is_empty() {
         for d in &errors {
             eprint!("{}", render::report(file.path(db), file.text(db), d, std::io::stderr().is_terminal()));
         }
-        return Err(format!("{} has errors: fix them before printing tables", path.display()));
+        return Err(format!("{} has errors: fix them first", path.display()));
     }
-    let ir = queries::robot_ir(db, loc).as_ref().ok_or("the robot could not be lowered")?;
+    queries::robot_ir(db, loc).as_ref().ok_or_else(|| "the robot could not be lowered".to_string())
+}
+
+fn table(path: &Path, robot: Option<&str>, format: Format) -> Result<ExitCode, String> {
+    let (ws, file) = load(path)?;
+    let ir = checked_ir(&ws.db, file, path, robot)?;
     match format {
         Format::Text => print!("{}", robotc_ir::table::render_text(ir)),
-        Format::Json => {
-            println!("{}", serde_json::to_string_pretty(&robotc_ir::table::render_json(ir)).expect("serializable"))
+        Format::Json => println!("{}", serde_json::to_string_pretty(&robotc_ir::table::render_json(ir)).expect("serializable")),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_output(output: Option<&Path>, text: &str) -> Result<(), String> {
+    match output {
+        Some(path) => std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display())),
+        None => {
+            print!("{text}");
+            Ok(())
         }
     }
+}
+
+fn import_par(path: &Path, output: Option<&Path>) -> Result<ExitCode, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    match robotc_par::read_par(&bytes) {
+        Ok(robot) => {
+            write_output(output, &robotc_par::to_symo(&robot))?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(errors) => {
+            for e in &errors {
+                eprintln!("{}:{}: error: {}", path.display(), e.line, e.message);
+                if let Some(hint) = &e.hint {
+                    eprintln!("  help: {hint}");
+                }
+            }
+            eprintln!("{} error(s)", errors.len());
+            Ok(ExitCode::FAILURE)
+        }
+    }
+}
+
+fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>) -> Result<ExitCode, String> {
+    let (ws, file) = load(path)?;
+    let ir = checked_ir(&ws.db, file, path, robot)?;
+    let mut text = robotc_par::write_par(&robotc_par::from_robot(ir));
+    let values: Vec<String> =
+        ir.params.iter().filter_map(|p| Some(format!("{} = {}", p.name, p.value.as_ref()?.guide()))).collect();
+    if !values.is_empty() {
+        text.push_str(&format!("(* Parameter values (SI): {} *)\n", values.join(", ")));
+    }
+    write_output(output, &text)?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -1,0 +1,239 @@
+//! Properties: reading never panics, whatever the input; whatever reads without error is stable
+//! through `write_par` and translates into `.symo` that parses; random valid robots survive
+//! `write_par` → `read_par` unchanged.
+
+use std::collections::BTreeMap;
+
+use proptest::prelude::*;
+use robotc_par::{DYNAMIC_KEYS, ParRobot, read_par, to_symo, write_par};
+
+/// A robot that read without error: stable through `write_par`, and translated into `.symo`
+/// without syntax errors.
+fn check_readable(robot: &ParRobot) -> Result<(), TestCaseError> {
+    let written = write_par(robot);
+    let again = read_par(written.as_bytes()).map_err(|e| TestCaseError::fail(format!("{e:?}\n{written}")))?;
+    prop_assert_eq!(&again, robot, "{}", written);
+    let symo = to_symo(robot);
+    let (_, diagnostics) = robotc_syntax::parse(&symo);
+    prop_assert!(diagnostics.is_empty(), "{:?}\n{}", diagnostics, symo);
+    Ok(())
+}
+
+const KEYS: &[&str] = &[
+    "NF",
+    "NL",
+    "NJ",
+    "Type",
+    "Ant",
+    "ant",
+    "Sigma",
+    "Mu",
+    "gamma",
+    "B",
+    "Alpha",
+    "d",
+    "Theta",
+    "theta",
+    "R",
+    "XX",
+    "M",
+    "IA",
+    "FX",
+    "CZ",
+    "QP",
+    "QDP",
+    "W0",
+    "VP0",
+    "Z",
+    "G",
+    "GAM",
+    "eta",
+    "k",
+    "is_mobile",
+    "is_floating",
+    "Robotname",
+    "Foo",
+];
+
+const TOKENS: &[&str] = &[
+    "0", "1", "2", "3", "-1", "Pi", "pi/2", "-Pi/2", "t1", "th2", "R3", "D3", "2 Pi", "Sin[x]", "sqrt(2)", "1.5*^-3",
+    "(", ")", "{", "}", "[", "]", "+", "-", "*", "/", "^", "**", "True", "False", "'RX90'", "(*", "*)", "base", "j1",
+    "link", "=", ";", "ä",
+];
+
+/// `key = v, v, …` lines from a vocabulary: mostly well-formed, often not.
+fn key_value_soup() -> impl Strategy<Value = String> {
+    let value = prop::collection::vec(
+        (prop::sample::select(TOKENS), prop::sample::select(&[",", " ", "\n", ", ", ",\n"][..])),
+        0..12,
+    )
+    .prop_map(|items| items.into_iter().map(|(t, sep)| format!("{t}{sep}")).collect::<String>());
+    let line = (prop::sample::select(KEYS), value, any::<bool>()).prop_map(|(key, value, braces)| {
+        if braces { format!("{key} = {{{value}}}\n") } else { format!("{key} = {value}\n") }
+    });
+    let counts = (1usize..5, 0usize..3).prop_map(|(nl, b)| format!("NL = {nl}\nNJ = {}\n", nl + b));
+    (counts, prop::collection::vec(line, 0..20)).prop_map(|(counts, lines)| counts + &lines.concat())
+}
+
+const POOL: &[&str] = &[
+    "0",
+    "0",
+    "0",
+    "1",
+    "pi/2",
+    "-pi/2",
+    "pi",
+    "D3",
+    "RL4",
+    "2*L + 0.5",
+    "-d8",
+    "sqrt(2)/2",
+    "1.5e-3",
+    "base",
+    "a^2",
+    "(a + b)*c",
+    "sin(psi)",
+    "-(x - y)",
+    "2^-3",
+    "atan2(y, x)",
+    "0.45",
+    "-9.81",
+];
+
+fn pool() -> impl Strategy<Value = String> {
+    prop::sample::select(POOL).prop_map(str::to_string)
+}
+
+fn pools(n: usize) -> impl Strategy<Value = Vec<String>> {
+    prop::collection::vec(pool(), n)
+}
+
+fn three() -> impl Strategy<Value = [String; 3]> {
+    pools(3).prop_map(|v| v.try_into().unwrap())
+}
+
+/// A robot that keeps the invariants of `read_par`'s output, with canonical value strings.
+fn valid_robot() -> impl Strategy<Value = ParRobot> {
+    (1usize..7, 0usize..3).prop_flat_map(|(nl, loops)| {
+        let nj = nl + loops;
+        let nf = nl + 2 * loops;
+        let ant = (1..=nf).map(|j| if j <= nl { (0..j).boxed() } else { (0..=nl).boxed() }).collect::<Vec<_>>();
+        let sigma = (1..=nf)
+            .map(|j| {
+                if j > nj {
+                    Just(2u8).boxed()
+                } else if j > nl {
+                    (0u8..2).boxed()
+                } else {
+                    (0u8..3).boxed()
+                }
+            })
+            .collect::<Vec<_>>();
+        let variables = (1..=nf)
+            .map(|j| {
+                prop::sample::select(vec![format!("t{j}"), format!("th{j}"), format!("q{j} - pi/2"), format!("r{j}")])
+            })
+            .collect::<Vec<_>>();
+        let dynamic = prop::collection::vec(
+            (1..=nl)
+                .map(|j| prop::sample::select(vec!["0".to_string(), "1.5".to_string(), format!("M{j}")]))
+                .collect::<Vec<_>>(),
+            DYNAMIC_KEYS.len(),
+        );
+        let flags = (any::<bool>(), any::<bool>(), any::<bool>(), 0u8..2);
+        let geometry = (pools(nf), pools(nf), pools(nf), pools(nf), pools(nf));
+        let joints = (
+            prop::collection::vec(0u8..2, nf),
+            prop::collection::vec(0u8..2, nj),
+            pools(nj),
+            prop::collection::vec(prop::sample::select(vec!["QP", "dq", "QDP"]), nj),
+        );
+        let base =
+            (three(), three(), three(), three(), three(), prop::option::of(pools(16)), pools(DYNAMIC_KEYS.len()));
+        let name = prop::sample::select(vec!["RX90", "", "Stäubli RX-90", "a b"]);
+        (ant, sigma, variables, dynamic, flags, geometry, joints, base, name).prop_map(
+            move |(ant, sigma, variables, dynamic, flags, geometry, joints, base, name)| {
+                let (is_mobile, is_floating, elastic, tree) = flags;
+                let (gamma, b, alpha, d, constants) = geometry;
+                let (mu, eta, k, qp) = joints;
+                let (w0, wp0, v0, vp0, g, z, base_values) = base;
+                let mut robot = ParRobot::new(name, nl, nj);
+                robot.structure = if nj > nl { 2 } else { tree };
+                robot.is_mobile = is_mobile;
+                robot.is_floating = is_floating;
+                for j in 1..=nf {
+                    let (var, constant) = (variables[j - 1].clone(), constants[j - 1].clone());
+                    let (theta, r) = match sigma[j - 1] {
+                        0 => (var, constant),
+                        1 => (constant, var),
+                        _ => (constant, "0".to_string()),
+                    };
+                    robot.theta[j - 1] = theta;
+                    robot.r[j - 1] = r;
+                    robot.mu[j - 1] = if j > nj { 0 } else { mu[j - 1] };
+                }
+                robot.ant = ant;
+                robot.sigma = sigma;
+                (robot.gamma, robot.b, robot.alpha, robot.d) = (gamma, b, alpha, d);
+                robot.dynamic = DYNAMIC_KEYS.iter().map(|k| k.to_string()).zip(dynamic).collect();
+                if elastic {
+                    robot.eta = eta;
+                    robot.k = k;
+                }
+                robot.qp = qp.iter().enumerate().map(|(i, p)| format!("{p}{}", i + 1)).collect();
+                (robot.w0, robot.wp0, robot.v0, robot.vp0, robot.g) = (w0, wp0, v0, vp0, g);
+                if let Some(z) = z {
+                    robot.z = z.try_into().unwrap();
+                }
+                if is_mobile || is_floating {
+                    robot.base_dynamic = DYNAMIC_KEYS
+                        .iter()
+                        .zip(base_values)
+                        .step_by(2)
+                        .map(|(k, v)| (k.to_string(), v))
+                        .collect::<BTreeMap<_, _>>();
+                }
+                robot
+            },
+        )
+    })
+}
+
+proptest! {
+    // 512 cases, or PROPTEST_CASES.
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(512),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn byte_soup_never_panics(bytes in prop::collection::vec(any::<u8>(), 0..2000)) {
+        if let Ok(robot) = read_par(&bytes) {
+            check_readable(&robot)?;
+        }
+    }
+
+    #[test]
+    fn text_soup_never_panics(text in "[ -~\n\r\tä]{0,400}") {
+        if let Ok(robot) = read_par(text.as_bytes()) {
+            check_readable(&robot)?;
+        }
+    }
+
+    #[test]
+    fn key_value_soup_never_panics(text in key_value_soup()) {
+        if let Ok(robot) = read_par(text.as_bytes()) {
+            check_readable(&robot)?;
+        }
+    }
+
+    #[test]
+    fn valid_robots_survive_write_par(robot in valid_robot()) {
+        let written = write_par(&robot);
+        let again = read_par(written.as_bytes()).map_err(|e| TestCaseError::fail(format!("{e:?}\n{written}")))?;
+        prop_assert_eq!(&again, &robot, "{}", written);
+        let symo = to_symo(&robot);
+        let (_, diagnostics) = robotc_syntax::parse(&symo);
+        prop_assert!(diagnostics.is_empty(), "{:?}\n{}", diagnostics, symo);
+    }
+}

@@ -1,0 +1,153 @@
+//! SYMORO+ `.par` files: `robotc table` of the imported robot equals the `.par` tables, and
+//! import → export → import is stable. Fixtures: `compiler/par/tests/fixtures/*.par`.
+
+use std::path::{Path, PathBuf};
+
+use robotc_db::{RootDatabase, SourceFile, queries};
+use robotc_ir::Robot;
+use robotc_par::{ParRobot, from_robot, read_par, to_symo, write_par};
+
+fn fixtures() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../compiler/par/tests/fixtures");
+    let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "par"))
+        .collect();
+    out.sort();
+    out
+}
+
+/// The robot a `.symo` text lowers to; panics on errors.
+fn lower(text: &str, label: &str) -> Robot {
+    let db = RootDatabase::new();
+    let file = SourceFile::new(&db, format!("{label}.symo"), String::new(), text.to_string());
+    let errors: Vec<String> = queries::file_diagnostics(&db, file)
+        .iter()
+        .filter(|d| d.severity == robotc_syntax::Severity::Error)
+        .map(|d| format!("{} {} at {:?}", d.code, d.message, &text[d.span.clone()]))
+        .collect();
+    assert!(errors.is_empty(), "{label}: {errors:#?}\n{text}");
+    let loc = queries::robots(&db, file)[0];
+    queries::robot_ir(&db, loc).clone().unwrap()
+}
+
+/// A cell with `Pi`, no spaces, symbols renamed as the import renamed them, and every
+/// numeric literal written as the shortest f64 (`1.5e-3` and `0.0015` are one number).
+fn normalize(value: &str, renames: &[(String, String)]) -> String {
+    let text = value.replace("pi", "Pi").replace(' ', "");
+    let mut out = String::new();
+    let mut chars = text.char_indices().peekable();
+    while let Some((start, c)) = chars.next() {
+        let starts_number = c.is_ascii_digit() && !out.ends_with(|p: char| p.is_alphanumeric() || p == '_');
+        if !starts_number {
+            if c.is_alphabetic() || c == '_' {
+                let mut end = start + c.len_utf8();
+                while let Some(&(i, n)) = chars.peek() {
+                    if !(n.is_alphanumeric() || n == '_') {
+                        break;
+                    }
+                    end = i + n.len_utf8();
+                    chars.next();
+                }
+                let word = &text[start..end];
+                out.push_str(renames.iter().find(|(from, _)| from == word).map(|(_, to)| to.as_str()).unwrap_or(word));
+            } else {
+                out.push(c);
+            }
+            continue;
+        }
+        let mut end = start + 1;
+        let mut previous = c;
+        while let Some(&(i, n)) = chars.peek() {
+            let exponent_sign = (n == '-' || n == '+') && (previous == 'e' || previous == 'E');
+            if !(n.is_ascii_digit() || n == '.' || n == 'e' || n == 'E' || exponent_sign) {
+                break;
+            }
+            previous = n;
+            end = i + 1;
+            chars.next();
+        }
+        let literal = &text[start..end];
+        out.push_str(&literal.parse::<f64>().map(|v| v.to_string()).unwrap_or_else(|_| literal.to_string()));
+    }
+    out
+}
+
+/// The renames `to_symo` lists in its `a → b` comment.
+fn renames(symo: &str) -> Vec<(String, String)> {
+    symo.lines()
+        .filter(|l| l.trim_start().starts_with("//") && l.contains('→'))
+        .flat_map(|l| l.split(|c| c == ':' || c == ',').map(str::to_string).collect::<Vec<_>>())
+        .filter_map(|part| {
+            let (a, b) = part.split_once('→')?;
+            Some((a.trim().trim_start_matches("//").trim().to_string(), b.trim().to_string()))
+        })
+        .collect()
+}
+
+fn compare_tables(par: &ParRobot, robot: &Robot, symo: &str, label: &str) -> Vec<String> {
+    let renames = renames(symo);
+    let cell = |v: &str| normalize(v, &renames);
+    let mut failures = Vec::new();
+    if robot.n_frames() != par.nf || robot.n_links() != par.nl || robot.n_joints() != par.nj {
+        failures.push(format!(
+            "{label}: NF/NL/NJ = {}/{}/{}, the .par says {}/{}/{}",
+            robot.n_frames(),
+            robot.n_links(),
+            robot.n_joints(),
+            par.nf,
+            par.nl,
+            par.nj
+        ));
+        return failures;
+    }
+    for (row, f) in robotc_ir::table::geometric_rows(robot).iter().zip(&robot.frames) {
+        let j = f.j - 1;
+        let expected = [
+            par.ant[j].to_string(),
+            par.mu[j].to_string(),
+            par.sigma[j].to_string(),
+            cell(&par.gamma[j]),
+            cell(&par.b[j]),
+            cell(&par.alpha[j]),
+            cell(&par.d[j]),
+            cell(&par.theta[j]),
+            cell(&par.r[j]),
+        ];
+        for ((column, ours), theirs) in robotc_ir::table::GEOMETRIC_COLUMNS[1..].iter().zip(&row[1..]).zip(&expected) {
+            if normalize(ours, &[]) != *theirs {
+                failures.push(format!("{label} frame {}: {column} is `{ours}`, the .par says `{theirs}`", f.j));
+            }
+        }
+    }
+    failures
+}
+
+#[test]
+fn imported_tables_equal_the_par_tables_and_round_trips_are_stable() {
+    let mut failures = Vec::new();
+    let files = fixtures();
+    assert!(files.len() >= 8, "{files:?}");
+    for path in files {
+        let label = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let original = read_par(&std::fs::read(&path).unwrap()).unwrap_or_else(|e| panic!("{label}: {e:?}"));
+        let symo = to_symo(&original);
+        let robot = lower(&symo, &label);
+        failures.extend(compare_tables(&original, &robot, &symo, &label));
+
+        // import → export → import: the same robot; and from then on, the same text.
+        let export = |robot: &Robot| write_par(&from_robot(robot));
+        let import = |par: &str| to_symo(&read_par(par.as_bytes()).unwrap_or_else(|e| panic!("{label}: {e:?}\n{par}")));
+        let exported = export(&robot);
+        let symo_again = import(&exported);
+        let robot_again = lower(&symo_again, &label);
+        if robot_again != robot {
+            failures.push(format!("{label}: the re-imported robot differs:\n--- first\n{symo}\n--- again\n{symo_again}"));
+        }
+        if export(&robot_again) != exported || import(&export(&robot_again)) != symo_again {
+            failures.push(format!("{label}: a second export → import round changed the text"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
