@@ -143,7 +143,8 @@ fn imported_tables_equal_the_par_tables_and_round_trips_are_stable() {
         let symo_again = import(&exported);
         let robot_again = lower(&symo_again, &label);
         if robot_again != robot {
-            failures.push(format!("{label}: the re-imported robot differs:\n--- first\n{symo}\n--- again\n{symo_again}"));
+            failures
+                .push(format!("{label}: the re-imported robot differs:\n--- first\n{symo}\n--- again\n{symo_again}"));
         }
         if export(&robot_again) != exported || import(&export(&robot_again)) != symo_again {
             failures.push(format!("{label}: a second export → import round changed the text"));

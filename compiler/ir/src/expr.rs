@@ -1,5 +1,6 @@
 use std::collections::BTreeSet;
 use std::fmt;
+use std::ops::Neg;
 
 use crate::Number;
 
@@ -105,66 +106,6 @@ impl Expr {
         self.symbols().is_empty()
     }
 
-    pub fn neg(self) -> Expr {
-        match self {
-            Expr::Num(n) => Expr::Num(n.neg()),
-            Expr::Pi(n) => Expr::Pi(n.neg()),
-            Expr::Neg(x) => *x,
-            x => Expr::Neg(Box::new(x)),
-        }
-    }
-
-    pub fn add(self, other: Expr) -> Expr {
-        match (self, other) {
-            (a, b) if b.is_zero() => a,
-            (a, b) if a.is_zero() => b,
-            (Expr::Num(a), Expr::Num(b)) => Expr::Num(a.add(b)),
-            (Expr::Pi(a), Expr::Pi(b)) => Expr::Pi(a.add(b)).normalize_pi(),
-            (a, Expr::Neg(b)) => Expr::Sub(Box::new(a), b),
-            (a, Expr::Num(n)) if n.is_negative() => Expr::Sub(Box::new(a), Box::new(Expr::Num(n.neg()))),
-            (a, Expr::Pi(n)) if n.is_negative() => Expr::Sub(Box::new(a), Box::new(Expr::Pi(n.neg()))),
-            (a, b) => Expr::Add(Box::new(a), Box::new(b)),
-        }
-    }
-
-    pub fn sub(self, other: Expr) -> Expr {
-        match (self, other) {
-            (a, b) if b.is_zero() => a,
-            (a, b) if a.is_zero() => b.neg(),
-            (Expr::Num(a), Expr::Num(b)) => Expr::Num(a.sub(b)),
-            (Expr::Pi(a), Expr::Pi(b)) => Expr::Pi(a.sub(b)).normalize_pi(),
-            (a, Expr::Neg(b)) => Expr::Add(Box::new(a), b),
-            (a, b) => Expr::Sub(Box::new(a), Box::new(b)),
-        }
-    }
-
-    pub fn mul(self, other: Expr) -> Expr {
-        match (self, other) {
-            (a, b) if a.is_zero() || b.is_zero() => Expr::zero(),
-            (Expr::Num(n), b) if n.is_one() => b,
-            (a, Expr::Num(n)) if n.is_one() => a,
-            (Expr::Num(n), b) if n == Number::int(-1) => b.neg(),
-            (a, Expr::Num(n)) if n == Number::int(-1) => a.neg(),
-            (Expr::Num(a), Expr::Num(b)) => Expr::Num(a.mul(b)),
-            (Expr::Num(a), Expr::Pi(b)) | (Expr::Pi(b), Expr::Num(a)) => Expr::Pi(a.mul(b)),
-            (Expr::Neg(a), b) => a.mul(b).neg(),
-            (a, Expr::Neg(b)) => a.mul(*b).neg(),
-            (a, b) => Expr::Mul(Box::new(a), Box::new(b)),
-        }
-    }
-
-    pub fn div(self, other: Expr) -> Expr {
-        match (self, other) {
-            (a, b) if a.is_zero() && !b.is_zero() => Expr::zero(),
-            (a, Expr::Num(n)) if n.is_one() => a,
-            (Expr::Num(a), Expr::Num(b)) if !b.is_zero() => Expr::Num(a.div(b)),
-            (Expr::Pi(a), Expr::Num(b)) if !b.is_zero() => Expr::Pi(a.div(b)),
-            (Expr::Pi(a), Expr::Pi(b)) if !b.is_zero() => Expr::Num(a.div(b)),
-            (Expr::Neg(a), b) => a.div(b).neg(),
-            (a, b) => Expr::Div(Box::new(a), Box::new(b)),
-        }
-    }
-
     pub fn pow(self, e: i32) -> Expr {
         match (self, e) {
             (_, 0) => Expr::one(),
@@ -253,6 +194,90 @@ impl Expr {
         let mut s = String::new();
         write_expr(&mut s, self, 0, "pi");
         s
+    }
+}
+
+/// Folds constants and identities as it builds.
+impl std::ops::Add for Expr {
+    type Output = Expr;
+
+    fn add(self, other: Expr) -> Expr {
+        match (self, other) {
+            (a, b) if b.is_zero() => a,
+            (a, b) if a.is_zero() => b,
+            (Expr::Num(a), Expr::Num(b)) => Expr::Num(a.add(b)),
+            (Expr::Pi(a), Expr::Pi(b)) => Expr::Pi(a.add(b)).normalize_pi(),
+            (a, Expr::Neg(b)) => Expr::Sub(Box::new(a), b),
+            (a, Expr::Num(n)) if n.is_negative() => Expr::Sub(Box::new(a), Box::new(Expr::Num(n.neg()))),
+            (a, Expr::Pi(n)) if n.is_negative() => Expr::Sub(Box::new(a), Box::new(Expr::Pi(n.neg()))),
+            (a, b) => Expr::Add(Box::new(a), Box::new(b)),
+        }
+    }
+}
+
+/// Folds constants and identities as it builds.
+impl std::ops::Sub for Expr {
+    type Output = Expr;
+
+    fn sub(self, other: Expr) -> Expr {
+        match (self, other) {
+            (a, b) if b.is_zero() => a,
+            (a, b) if a.is_zero() => b.neg(),
+            (Expr::Num(a), Expr::Num(b)) => Expr::Num(a.sub(b)),
+            (Expr::Pi(a), Expr::Pi(b)) => Expr::Pi(a.sub(b)).normalize_pi(),
+            (a, Expr::Neg(b)) => Expr::Add(Box::new(a), b),
+            (a, b) => Expr::Sub(Box::new(a), Box::new(b)),
+        }
+    }
+}
+
+/// Folds constants and identities as it builds.
+impl std::ops::Mul for Expr {
+    type Output = Expr;
+
+    fn mul(self, other: Expr) -> Expr {
+        match (self, other) {
+            (a, b) if a.is_zero() || b.is_zero() => Expr::zero(),
+            (Expr::Num(n), b) if n.is_one() => b,
+            (a, Expr::Num(n)) if n.is_one() => a,
+            (Expr::Num(n), b) if n == Number::int(-1) => b.neg(),
+            (a, Expr::Num(n)) if n == Number::int(-1) => a.neg(),
+            (Expr::Num(a), Expr::Num(b)) => Expr::Num(a.mul(b)),
+            (Expr::Num(a), Expr::Pi(b)) | (Expr::Pi(b), Expr::Num(a)) => Expr::Pi(a.mul(b)),
+            (Expr::Neg(a), b) => a.mul(b).neg(),
+            (a, Expr::Neg(b)) => a.mul(*b).neg(),
+            (a, b) => Expr::Mul(Box::new(a), Box::new(b)),
+        }
+    }
+}
+
+/// Folds constants and identities as it builds.
+impl std::ops::Div for Expr {
+    type Output = Expr;
+
+    fn div(self, other: Expr) -> Expr {
+        match (self, other) {
+            (a, b) if a.is_zero() && !b.is_zero() => Expr::zero(),
+            (a, Expr::Num(n)) if n.is_one() => a,
+            (Expr::Num(a), Expr::Num(b)) if !b.is_zero() => Expr::Num(a.div(b)),
+            (Expr::Pi(a), Expr::Num(b)) if !b.is_zero() => Expr::Pi(a.div(b)),
+            (Expr::Pi(a), Expr::Pi(b)) if !b.is_zero() => Expr::Num(a.div(b)),
+            (Expr::Neg(a), b) => a.div(b).neg(),
+            (a, b) => Expr::Div(Box::new(a), Box::new(b)),
+        }
+    }
+}
+
+impl std::ops::Neg for Expr {
+    type Output = Expr;
+
+    fn neg(self) -> Expr {
+        match self {
+            Expr::Num(n) => Expr::Num(n.neg()),
+            Expr::Pi(n) => Expr::Pi(n.neg()),
+            Expr::Neg(x) => *x,
+            x => Expr::Neg(Box::new(x)),
+        }
     }
 }
 

@@ -1,4 +1,5 @@
 use std::fmt;
+use std::ops::{Add, Div, Mul, Neg};
 
 /// An exact rational when the literal allows it (decimal literals are rationals, so `30 deg`
 /// is exactly π/6), a float otherwise.
@@ -102,36 +103,6 @@ impl Number {
         Number::Float(float(self.to_f64(), other.to_f64()))
     }
 
-    pub fn add(self, o: Number) -> Number {
-        self.binary(
-            o,
-            |a, b, c, d| Some((a.checked_mul(d)?.checked_add(c.checked_mul(b)?)?, b.checked_mul(d)?)),
-            |x, y| x + y,
-        )
-    }
-
-    pub fn sub(self, o: Number) -> Number {
-        self.add(o.neg())
-    }
-
-    pub fn mul(self, o: Number) -> Number {
-        self.binary(o, |a, b, c, d| Some((a.checked_mul(c)?, b.checked_mul(d)?)), |x, y| x * y)
-    }
-
-    pub fn div(self, o: Number) -> Number {
-        if o.is_zero() {
-            return Number::Float(self.to_f64() / 0.0);
-        }
-        self.binary(o, |a, b, c, d| Some((a.checked_mul(d)?, b.checked_mul(c)?)), |x, y| x / y)
-    }
-
-    pub fn neg(self) -> Number {
-        match self {
-            Number::Rational(n, d) => Number::rational(-(n as i128), d as i128),
-            Number::Float(x) => Number::Float(-x),
-        }
-    }
-
     /// An integer power, exact for rationals.
     pub fn powi(self, e: i32) -> Number {
         let mut result = Number::ONE;
@@ -140,6 +111,56 @@ impl Number {
             result = result.mul(base);
         }
         result
+    }
+}
+
+impl std::ops::Add for Number {
+    type Output = Number;
+
+    fn add(self, o: Number) -> Number {
+        self.binary(
+            o,
+            |a, b, c, d| Some((a.checked_mul(d)?.checked_add(c.checked_mul(b)?)?, b.checked_mul(d)?)),
+            |x, y| x + y,
+        )
+    }
+}
+
+impl std::ops::Sub for Number {
+    type Output = Number;
+
+    fn sub(self, o: Number) -> Number {
+        self.add(o.neg())
+    }
+}
+
+impl std::ops::Mul for Number {
+    type Output = Number;
+
+    fn mul(self, o: Number) -> Number {
+        self.binary(o, |a, b, c, d| Some((a.checked_mul(c)?, b.checked_mul(d)?)), |x, y| x * y)
+    }
+}
+
+impl std::ops::Div for Number {
+    type Output = Number;
+
+    fn div(self, o: Number) -> Number {
+        if o.is_zero() {
+            return Number::Float(self.to_f64() / 0.0);
+        }
+        self.binary(o, |a, b, c, d| Some((a.checked_mul(d)?, b.checked_mul(c)?)), |x, y| x / y)
+    }
+}
+
+impl std::ops::Neg for Number {
+    type Output = Number;
+
+    fn neg(self) -> Number {
+        match self {
+            Number::Rational(n, d) => Number::rational(-(n as i128), d as i128),
+            Number::Float(x) => Number::Float(-x),
+        }
     }
 }
 

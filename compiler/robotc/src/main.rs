@@ -96,7 +96,9 @@ fn main() -> ExitCode {
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
         Command::Fmt { files, check } => fmt(&files, check),
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref()),
-        Command::Export { to: ExportTo::Par { file, robot, output } } => export_par(&file, robot.as_deref(), output.as_deref()),
+        Command::Export { to: ExportTo::Par { file, robot, output } } => {
+            export_par(&file, robot.as_deref(), output.as_deref())
+        }
     };
     match result {
         Ok(code) => code,
@@ -145,7 +147,12 @@ fn check(files: &[PathBuf], format: Format, color: bool) -> Result<ExitCode, Str
 }
 
 /// The robot of a file to act on: the one named, or the only one.
-fn select_robot<'db>(db: &'db RootDatabase, file: SourceFile, path: &Path, robot: Option<&str>) -> Result<RobotLoc<'db>, String> {
+fn select_robot<'db>(
+    db: &'db RootDatabase,
+    file: SourceFile,
+    path: &Path,
+    robot: Option<&str>,
+) -> Result<RobotLoc<'db>, String> {
     let robots = queries::robots(db, file);
     let names = || robots.iter().map(|l| l.name(db).as_str()).collect::<Vec<_>>().join(", ");
     match robot {
@@ -163,7 +170,12 @@ fn select_robot<'db>(db: &'db RootDatabase, file: SourceFile, path: &Path, robot
 }
 
 /// The IR of a robot that checks without errors; the errors are printed otherwise.
-fn checked_ir<'db>(db: &'db RootDatabase, file: SourceFile, path: &Path, robot: Option<&str>) -> Result<&'db Robot, String> {
+fn checked_ir<'db>(
+    db: &'db RootDatabase,
+    file: SourceFile,
+    path: &Path,
+    robot: Option<&str>,
+) -> Result<&'db Robot, String> {
     let loc = select_robot(db, file, path, robot)?;
     let errors: Vec<_> = queries::file_diagnostics(db, file).iter().filter(|d| d.severity == Severity::Error).collect();
     if !errors.is_empty() {
@@ -180,7 +192,9 @@ fn table(path: &Path, robot: Option<&str>, format: Format) -> Result<ExitCode, S
     let ir = checked_ir(&ws.db, file, path, robot)?;
     match format {
         Format::Text => print!("{}", robotc_ir::table::render_text(ir)),
-        Format::Json => println!("{}", serde_json::to_string_pretty(&robotc_ir::table::render_json(ir)).expect("serializable")),
+        Format::Json => {
+            println!("{}", serde_json::to_string_pretty(&robotc_ir::table::render_json(ir)).expect("serializable"))
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -2,6 +2,7 @@
 //! (5.4.1.3): links, wrenches, gravity, base placement and motion.
 
 use std::collections::{BTreeSet, HashMap};
+use std::ops::{Add, Mul, Sub};
 
 use robotc_ir::{Base, Expr, FrameRole, Link, Sigma};
 use robotc_syntax::ast::{self, LinkBody, Stmt};
@@ -70,13 +71,16 @@ fn massless(j: usize, name: &str) -> Link {
 
 struct Ctx<'g> {
     g: &'g Geometry,
+    /// The index of the first frame of each name (what `Geometry::frame_index` returns), built
+    /// once: a lookup per `link` statement over every frame is quadratic in large robots.
+    frame_by_name: HashMap<&'g str, usize>,
     diagnostics: Vec<Diagnostic>,
 }
 
 impl Ctx<'_> {
     /// The link j (1 ≤ j ≤ n) a `link` or `wrench` statement names.
     fn target(&mut self, target: &ast::NameRef) -> Option<usize> {
-        let index = self.g.frame_index(&target.text);
+        let index = self.frame_by_name.get(target.text.as_str()).copied();
         match index {
             Some(i) if self.g.frames[i].role == FrameRole::Tree => Some(i + 1),
             Some(i) => {
@@ -96,7 +100,7 @@ impl Ctx<'_> {
                     Diagnostic::error(
                         "E0101",
                         target.span.clone(),
-                        "the base (link 0) is fixed: it has no dynamic parameters",
+                        "the base (link 0) is not a moving link: it takes no dynamic parameters and no wrench",
                     )
                     .with_hint("name a moving link"),
                 );
@@ -185,7 +189,11 @@ impl Ctx<'_> {
 pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
     let scope: Scope = g.scope();
     let mut lowerer = ExprLowerer::new(&scope);
-    let mut ctx = Ctx { g, diagnostics: Vec::new() };
+    let mut frame_by_name: HashMap<&str, usize> = HashMap::with_capacity(g.frames.len());
+    for (index, frame) in g.frames.iter().enumerate() {
+        frame_by_name.entry(frame.name.as_str()).or_insert(index);
+    }
+    let mut ctx = Ctx { g, frame_by_name, diagnostics: Vec::new() };
     let mut links: Vec<Link> = (1..=g.n_tree).map(|j| default_link(g, j)).collect();
     let mut link_decl: HashMap<usize, Span> = HashMap::new();
     let mut wrench_decl: HashMap<usize, Span> = HashMap::new();
@@ -393,7 +401,7 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
     });
     let Some(mass) = mass else {
         ctx.diagnostics.push(
-            Diagnostic::error("E0104", block.span.clone(), "the mass form needs `mass`")
+            Diagnostic::error("E0105", block.span.clone(), "the mass form needs `mass`")
                 .with_hint("write `mass = 5 kg` (and `com`, `inertia_com`)"),
         );
         return;

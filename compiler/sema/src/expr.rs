@@ -2,6 +2,7 @@
 //! checks, and the warnings about missing units and degrees.
 
 use std::collections::{BTreeSet, HashMap, HashSet};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use robotc_ir::{Expr, Func, Number};
 use robotc_syntax::ast::{self, BinOp, ExprKind};

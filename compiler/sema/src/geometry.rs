@@ -3,6 +3,7 @@
 //! n+B+1…n+2B; guide 1.4, 1.5) and the frame errors found while lowering.
 
 use std::collections::{BTreeSet, HashMap};
+use std::ops::Add;
 
 use robotc_ir::{Expr, Frame, FrameRole, JointVar, Loop, Param, Sigma};
 use robotc_syntax::ast::{self, JointKind, Modifier, Stmt};
@@ -173,10 +174,10 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
 
     // Antecedents.
     let mut ants: Vec<Option<usize>> = Vec::with_capacity(protos.len());
-    for proto in &protos {
+    for (index, proto) in protos.iter().enumerate() {
         let ant = match &proto.ant {
-            AntRef::Previous(index) => Some(index + 1),
-            AntRef::Name(name_ref) => resolve_link(name_ref, &by_name, &protos, n_tree, &mut diagnostics),
+            AntRef::Previous(previous) => Some(previous + 1),
+            AntRef::Name(name_ref) => resolve_link(name_ref, &by_name, &protos, n_tree, index, &mut diagnostics),
         };
         ants.push(ant);
     }
@@ -231,18 +232,10 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
             );
             continue;
         }
-        let root = if tree_valid { loop_root(&frames, n_tree, i, jl) } else { None };
-        match root {
-            Some(root) => loops.push(Loop { name: decl.name.text.clone(), cut: k, closure, i, j: jl, root }),
-            None if tree_valid => diagnostics.push(
-                Diagnostic::error(
-                    "E0403",
-                    decl.name.span.clone(),
-                    format!("the branches of loop `{}` do not meet", decl.name.text),
-                )
-                .with_hint("both links of a cut joint must be connected to the base"),
-            ),
-            None => {}
+        // On a valid tree both ends reach the base, so the branches always meet (at the base
+        // at worst); on an invalid one the cycle or order error is already reported.
+        if tree_valid && let Some(root) = loop_root(&frames, n_tree, i, jl) {
+            loops.push(Loop { name: decl.name.text.clone(), cut: k, closure, i, j: jl, root });
         }
     }
 
@@ -583,7 +576,10 @@ fn joint_vars(
                             Diagnostic::error(
                                 "E0105",
                                 vector_span.clone(),
-                                format!("`vars` takes {dof} names (`{type_name}` has {dof} joint variables), {} given", items.len()),
+                                format!(
+                                    "`vars` takes {dof} names (`{type_name}` has {dof} joint variables), {} given",
+                                    items.len()
+                                ),
                             )
                             .with_hint(format!("name every variable of the joint, in order: {dof} names")),
                         );
@@ -629,6 +625,7 @@ fn resolve_link(
     by_name: &HashMap<&str, usize>,
     protos: &[Proto<'_>],
     n_tree: usize,
+    position: usize,
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Option<usize> {
     if name_ref.text == "base" {
@@ -649,7 +646,9 @@ fn resolve_link(
             None
         }
         None => {
-            let candidates = protos[..n_tree].iter().map(|p| p.name.as_str()).chain(["base"]);
+            // Only the frames declared before this one can be its antecedent (a(j) < j): never
+            // suggest itself (a cycle) or a later frame.
+            let candidates = protos[..position.min(n_tree)].iter().map(|p| p.name.as_str()).chain(["base"]);
             let hint = did_you_mean(&name_ref.text, candidates)
                 .unwrap_or_else(|| "declare the antecedent joint, or use `base`".to_string());
             diagnostics.push(
@@ -679,7 +678,14 @@ fn check_order(protos: &[Proto<'_>], ants: &[Option<usize>], n_tree: usize, diag
                     let mut d = Diagnostic::error(
                         "E0302",
                         protos[first].name_span.clone(),
-                        format!("the antecedents form a cycle: {} have no path to the base", names.join(", ")),
+                        if cycle.len() == 1 {
+                            format!(
+                                "the antecedents form a cycle: {} is its own antecedent and has no path to the base",
+                                names[0]
+                            )
+                        } else {
+                            format!("the antecedents form a cycle: {} have no path to the base", names.join(", "))
+                        },
                     )
                     .with_hint("a tree has no cycle: to close a loop, declare it with `loop` and a cut joint");
                     for &c in &cycle {

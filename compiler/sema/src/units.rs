@@ -1,6 +1,7 @@
 //! Units of numeric literals and the dimensions of fields.
 
 use robotc_ir::{Expr, Number};
+use std::ops::{Div, Mul};
 
 /// A physical dimension as exponents of length, mass and time. Angles are dimensionless
 /// (radians); `is_angle` only records that a literal was written in `rad` or `deg`.

@@ -4,6 +4,8 @@
 //! Loop compatibility (the rank of Wp) and mobility need the kinematic models; they will be
 //! added here as further checks over the same `Geometry`.
 
+use std::collections::HashMap;
+
 use robotc_ir::{FrameRole, Sigma};
 use robotc_syntax::Diagnostic;
 
@@ -25,11 +27,16 @@ pub fn validate_geometry(g: &Geometry) -> Vec<Diagnostic> {
 /// γj and bj are needed only when link a(j) has several successors (guide 1.4, 5.4.1.1:
 /// "in serial robots γj and bj are equal to zero").
 fn single_successor_offsets(g: &Geometry, out: &mut Vec<Diagnostic>) {
+    // The successors of every link, counted once (counting them per frame is quadratic).
+    let mut successors_of: HashMap<usize, usize> = HashMap::new();
+    for f in &g.frames {
+        *successors_of.entry(f.ant).or_default() += 1;
+    }
     for (frame, source) in g.frames.iter().zip(&g.sources) {
         if frame.role != FrameRole::Tree || frame.composite.as_ref().is_some_and(|(_, e)| *e > 1) {
             continue;
         }
-        let successors = g.frames.iter().filter(|f| f.ant == frame.ant).count();
+        let successors = successors_of[&frame.ant];
         if successors != 1 {
             continue;
         }
