@@ -70,13 +70,31 @@ pub fn robot_offset<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<usize> {
 
 /// The robot's syntax tree, parsed from its own text: spans are relative to its start.
 #[salsa::tracked(returns(ref))]
-pub fn robot_ast<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<ast::Robot> {
+pub fn robot_ast<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<RobotSyntax> {
     let text = robot_text(db, loc).as_ref()?;
-    let (tree, _) = robotc_syntax::parse(text);
-    tree.items.into_iter().find_map(|item| match item {
+    let (tree, errors) = robotc_syntax::parse(text);
+    let robot = tree.items.into_iter().find_map(|item| match item {
         Item::Robot(r) => Some(r),
         _ => None,
-    })
+    })?;
+    Some(RobotSyntax { robot, complete: errors.is_empty() })
+}
+
+/// A robot's syntax tree, and whether it parsed without error.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotSyntax {
+    pub robot: ast::Robot,
+    /// False when statements were skipped by error recovery: names they declared are
+    /// missing, so "unknown name" errors would be noise and are not reported.
+    pub complete: bool,
+}
+
+/// Drops the unknown-name errors of a robot whose text has syntax errors (see
+/// [`RobotSyntax::complete`]).
+fn without_follow_on_errors(diagnostics: &mut Vec<Diagnostic>, syntax: &RobotSyntax) {
+    if !syntax.complete {
+        diagnostics.retain(|d| d.code != "E0101");
+    }
 }
 
 /// The joint types a file declares, lowered, with their diagnostics.
@@ -201,9 +219,11 @@ fn use_hint(path: &str) -> String {
 /// The lowered geometry of a robot.
 #[salsa::tracked(returns(ref))]
 pub fn robot_geometry<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<Geometry> {
-    let robot = robot_ast(db, loc).as_ref()?;
+    let syntax = robot_ast(db, loc).as_ref()?;
     let visible = visible_joint_types(db, *loc.file(db));
-    Some(robotc_sema::lower_geometry(robot, visible.types.as_ref()))
+    let mut geometry = robotc_sema::lower_geometry(&syntax.robot, visible.types.as_ref());
+    without_follow_on_errors(&mut geometry.diagnostics, syntax);
+    Some(geometry)
 }
 
 /// The geometric diagnostics of a robot: lowering and the frame-error validation
@@ -219,9 +239,11 @@ pub fn geometry_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Dia
 /// The lowered dynamic and additional parameters of a robot.
 #[salsa::tracked(returns(ref))]
 pub fn robot_dynamics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<Dynamics> {
-    let robot = robot_ast(db, loc).as_ref()?;
+    let syntax = robot_ast(db, loc).as_ref()?;
     let g = robot_geometry(db, loc).as_ref()?;
-    Some(robotc_sema::lower_dynamics(robot, g))
+    let mut dynamics = robotc_sema::lower_dynamics(&syntax.robot, g);
+    without_follow_on_errors(&mut dynamics.diagnostics, syntax);
+    Some(dynamics)
 }
 
 /// The robot IR: what the model generators consume.
