@@ -162,7 +162,7 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
     }
 
     // Joint variables: t<j> / r<j> unless renamed.
-    let vars = joint_vars(&protos, &param_info, &mut diagnostics);
+    let vars = joint_vars(&protos, &params, &param_spans, &mut diagnostics);
 
     let mut scope = Scope { params: param_info.iter().cloned().collect(), ..Scope::default() };
     for (proto, var) in protos.iter().zip(&vars) {
@@ -528,10 +528,13 @@ fn expr_name(value: &ast::Value) -> Option<(&str, Span)> {
 /// Names the joint variables and their rates.
 fn joint_vars(
     protos: &[Proto<'_>],
-    params: &[(String, ParamInfo)],
+    params: &[Param],
+    param_spans: &[Span],
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<Option<JointVar>> {
-    let mut taken: HashMap<String, Span> = params.iter().map(|(n, _)| (n.clone(), 0..0)).collect();
+    // Every symbol has one meaning: a parameter and a joint variable cannot share a name.
+    let mut taken: HashMap<String, (Span, &str)> =
+        params.iter().zip(param_spans).map(|(p, span)| (p.name.clone(), (span.clone(), "declared here as a parameter"))).collect();
     let mut out = Vec::with_capacity(protos.len());
     for (index, proto) in protos.iter().enumerate() {
         let j = index + 1;
@@ -605,12 +608,10 @@ fn joint_vars(
                     format!("the symbol `{name}` of frame {j} is already used"),
                 )
                 .with_hint("rename the joint variable with `var = ...` (or `qp`, `qdp`)");
-                if first.end > 0 {
-                    d = d.with_label(first.clone(), "first used here");
-                }
+                d = d.with_label(first.0.clone(), first.1);
                 diagnostics.push(d);
             } else {
-                taken.insert(name.clone(), span.clone());
+                taken.insert(name.clone(), (span.clone(), "first used here"));
             }
         }
         out.push(Some(JointVar { q: q.0, qp: qp.0, qdp: qdp.0 }));
