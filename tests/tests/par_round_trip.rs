@@ -78,7 +78,7 @@ fn normalize(value: &str, renames: &[(String, String)]) -> String {
 fn renames(symo: &str) -> Vec<(String, String)> {
     symo.lines()
         .filter(|l| l.trim_start().starts_with("//") && l.contains('→'))
-        .flat_map(|l| l.split(|c| c == ':' || c == ',').map(str::to_string).collect::<Vec<_>>())
+        .flat_map(|l| l.split([':', ',']).map(str::to_string).collect::<Vec<_>>())
         .filter_map(|part| {
             let (a, b) = part.split_once('→')?;
             Some((a.trim().trim_start_matches("//").trim().to_string(), b.trim().to_string()))

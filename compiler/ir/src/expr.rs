@@ -382,6 +382,7 @@ fn write_pi(out: &mut String, n: Number, pi: &str) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::ops::{Add, Div, Mul, Neg, Sub};
 
     #[test]
     fn prints_as_the_guide() {

@@ -207,6 +207,7 @@ impl fmt::Display for Number {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::ops::Div;
 
     #[test]
     fn literals_are_exact() {

@@ -129,10 +129,8 @@ impl<'s> ExprLowerer<'s> {
         Self::terms(e, &mut terms);
         for term in terms {
             match &term.kind {
-                ExprKind::Number { text, unit: None } => {
-                    if Number::parse_literal(text).is_some_and(|n| !n.is_zero()) {
-                        self.missing_unit(term.span.clone(), field, expected, text);
-                    }
+                ExprKind::Number { text, unit: None } if Number::parse_literal(text).is_some_and(|n| !n.is_zero()) => {
+                    self.missing_unit(term.span.clone(), field, expected, text);
                 }
                 ExprKind::Ident(name) => {
                     if let Some(ParamInfo { dim: DimInfo::Bare, bare_literal: Some(span) }) =

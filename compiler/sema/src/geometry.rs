@@ -533,8 +533,11 @@ fn joint_vars(
     diagnostics: &mut Vec<Diagnostic>,
 ) -> Vec<Option<JointVar>> {
     // Every symbol has one meaning: a parameter and a joint variable cannot share a name.
-    let mut taken: HashMap<String, (Span, &str)> =
-        params.iter().zip(param_spans).map(|(p, span)| (p.name.clone(), (span.clone(), "declared here as a parameter"))).collect();
+    let mut taken: HashMap<String, (Span, &str)> = params
+        .iter()
+        .zip(param_spans)
+        .map(|(p, span)| (p.name.clone(), (span.clone(), "declared here as a parameter")))
+        .collect();
     let mut out = Vec::with_capacity(protos.len());
     for (index, proto) in protos.iter().enumerate() {
         let j = index + 1;
@@ -791,12 +794,12 @@ fn lower_frame(
                 &JOINT_EXTRA_FIELDS[..4]
             };
             if allowed.contains(&name) {
-                if name == "k" {
-                    if let ast::Value::Expr(e) = &field.value {
-                        let default = format!("K{j}");
-                        let slot = Slot { field: "k", dim: None, angle: false, default_symbol: Some(&default) };
-                        stiffness_field = Some((lowerer.slot(e, slot), field.span.clone()));
-                    }
+                if name == "k"
+                    && let ast::Value::Expr(e) = &field.value
+                {
+                    let default = format!("K{j}");
+                    let slot = Slot { field: "k", dim: None, angle: false, default_symbol: Some(&default) };
+                    stiffness_field = Some((lowerer.slot(e, slot), field.span.clone()));
                 }
                 if matches!(name, "var" | "qp" | "qdp" | "k") && proto.sigma == Sigma::Fixed {
                     diagnostics.push(

@@ -1,7 +1,9 @@
 //! The parser: chumsky combinators over the logos token stream, with error recovery at the
 //! levels of items, statements and fields, so that one mistake does not hide the next.
 
-use chumsky::input::{MappedInput, ValueInput};
+use chumsky::error::{EmptyErr, LabelError};
+use chumsky::extra::ParserExtra;
+use chumsky::input::{Input, MappedInput, ValueInput};
 use chumsky::prelude::*;
 
 use crate::Diagnostic;
@@ -10,7 +12,21 @@ use crate::ast::*;
 use crate::lexer::{Token, lex};
 
 type Tok<'src> = Token<'src>;
-type Err<'t, 'src> = extra::Err<Rich<'t, Tok<'src>, SimpleSpan>>;
+type RichErr<'t, 'src> = extra::Err<Rich<'t, Tok<'src>, SimpleSpan>>;
+
+/// What the grammar needs of its parser extra: an error type that takes labels. [`parse`] runs
+/// the grammar with [`EmptyErr`] first, which builds no error values, and again with [`Rich`]
+/// errors only when that finds an error. Errors never steer a chumsky parser (alternatives,
+/// repetition and recovery depend on success or failure only), so both runs build the same
+/// tree and the fast run has errors exactly when the rich run has.
+trait Extra<'t, I: Input<'t>>: ParserExtra<'t, I, Error: LabelError<'t, I, &'static str>> + 't {}
+
+impl<'t, I, X> Extra<'t, I> for extra::Err<X>
+where
+    I: Input<'t>,
+    X: chumsky::error::Error<'t, I> + LabelError<'t, I, &'static str> + 't,
+{
+}
 
 /// Units that may follow a numeric literal (see `docs/language.md`, "Units").
 pub(crate) const UNIT_NAMES: &[&str] = &["m", "mm", "cm", "rad", "deg", "kg", "g", "s", "N"];
@@ -35,8 +51,21 @@ pub fn parse(text: &str) -> (File, Vec<Diagnostic>) {
         .collect();
     let eoi = SimpleSpan::from(text.len()..text.len());
     let input: MappedInput<'_, Tok<'_>, SimpleSpan, &[(Tok<'_>, SimpleSpan)]> = tokens.as_slice().split_token_span(eoi);
-    let (file, errors) = file_parser().parse(input).into_output_errors();
-    diagnostics.extend(errors.into_iter().map(rich_to_diagnostic));
+    let fast = file_parser::<_, extra::Err<EmptyErr>>().parse(input);
+    let file = if fast.has_errors() {
+        let (file, errors) = file_parser::<_, RichErr<'_, '_>>().parse(input).into_output_errors();
+        diagnostics.extend(errors.into_iter().map(rich_to_diagnostic));
+        file
+    } else {
+        fast.into_output()
+    };
+    // An error at the end of the file points just after the last token, on its line.
+    let last_end = tokens.last().map_or(0, |(_, span)| span.end);
+    for d in &mut diagnostics {
+        if d.span.start >= text.len() {
+            d.span = last_end..last_end;
+        }
+    }
     diagnostics.sort_by_key(|d| d.span.start);
     (file.unwrap_or_default(), diagnostics)
 }
@@ -49,11 +78,12 @@ fn rich_to_diagnostic(error: Rich<'_, Tok<'_>, SimpleSpan>) -> Diagnostic {
     };
     let mut expected: Vec<String> = error
         .expected()
-        .map(|e| match e {
-            chumsky::error::RichPattern::Token(t) => format!("`{}`", &**t),
-            chumsky::error::RichPattern::Label(l) => l.to_string(),
-            chumsky::error::RichPattern::EndOfInput => "end of file".to_string(),
-            other => other.to_string(),
+        .filter_map(|e| match e {
+            chumsky::error::RichPattern::Token(t) => Some(format!("`{}`", &**t)),
+            chumsky::error::RichPattern::Label(l) => Some(l.to_string()),
+            chumsky::error::RichPattern::EndOfInput => Some("end of file".to_string()),
+            chumsky::error::RichPattern::SomethingElse => None,
+            other => Some(other.to_string()),
         })
         .collect();
     expected.sort();
@@ -70,9 +100,10 @@ fn range(span: SimpleSpan) -> std::ops::Range<usize> {
     span.into_range()
 }
 
-fn name<'t, 'src: 't, I>() -> impl Parser<'t, I, Name, Err<'t, 'src>> + Clone
+fn name<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Name, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     select! { Token::Ident(s) => s }
         .map_with(|s: &str, e| Name { text: s.to_string(), span: range(e.span()) })
@@ -80,9 +111,10 @@ where
 }
 
 /// `j3`, `base`, `wrist.1`, `wrist.pitch`
-fn name_ref<'t, 'src: 't, I>() -> impl Parser<'t, I, NameRef, Err<'t, 'src>> + Clone
+fn name_ref<'t, 'src: 't, I, E>() -> impl Parser<'t, I, NameRef, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     let head = select! { Token::Ident(s) => s.to_string(), Token::Base => "base".to_string() };
     let element = choice((
@@ -101,9 +133,10 @@ where
         .labelled("a joint, frame or link name")
 }
 
-fn expr<'t, 'src: 't, I>() -> impl Parser<'t, I, Expr, Err<'t, 'src>> + Clone
+fn expr<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Expr, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     recursive(|expr| {
         let unit_name = select! { Token::Ident(s) if UNIT_NAMES.contains(&s) => s };
@@ -132,12 +165,16 @@ where
             .allow_trailing()
             .collect::<Vec<_>>()
             .delimited_by(just(Token::LParen), just(Token::RParen));
-        let call = name().then(args).map(|(f, args)| ExprKind::Call(f, args));
-        let ident = select! { Token::Ident(s) => ExprKind::Ident(s.to_string()) };
+        // A name, then its arguments if it is a call: one alternative, so that a plain name is
+        // read once.
+        let call_or_ident = name().then(args.or_not()).map(|(f, args)| match args {
+            Some(args) => ExprKind::Call(f, args),
+            None => ExprKind::Ident(f.text),
+        });
         let paren =
             expr.clone().delimited_by(just(Token::LParen), just(Token::RParen)).map(|e| ExprKind::Paren(Box::new(e)));
 
-        let atom = choice((number, call, ident, paren))
+        let atom = choice((number, call_or_ident, paren))
             .map_with(|kind, e| Expr { kind, span: range(e.span()) })
             .labelled("an expression")
             .boxed();
@@ -183,9 +220,10 @@ where
     })
 }
 
-fn value<'t, 'src: 't, I>() -> impl Parser<'t, I, Value, Err<'t, 'src>> + Clone
+fn value<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Value, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     recursive(|value| {
         let vector = value
@@ -200,9 +238,10 @@ where
 
 /// Skips one token, or a whole balanced `{ ... }` group, for error recovery. `stop` tokens
 /// (closing braces of the enclosing construct) are never skipped.
-fn skip_one<'t, 'src: 't, I>(allow_rbrace: bool) -> impl Parser<'t, I, (), Err<'t, 'src>> + Clone
+fn skip_one<'t, 'src: 't, I, E>(allow_rbrace: bool) -> impl Parser<'t, I, (), E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     let group = recursive(|group| {
         just(Token::LBrace)
@@ -218,9 +257,10 @@ where
     choice((group, single))
 }
 
-fn block<'t, 'src: 't, I>() -> impl Parser<'t, I, Block, Err<'t, 'src>> + Clone
+fn block<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Block, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     let field = name()
         .then_ignore(just(Token::Eq))
@@ -237,9 +277,10 @@ where
         .boxed()
 }
 
-fn joint_kind<'t, 'src: 't, I>() -> impl Parser<'t, I, Spanned<JointKind>, Err<'t, 'src>> + Clone
+fn joint_kind<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Spanned<JointKind>, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     choice((
         elementary_kind().map(JointKind::Elementary),
@@ -249,9 +290,10 @@ where
     .labelled("a joint type (`revolute`, `prismatic`, `fixed` or a declared joint type)")
 }
 
-fn elementary_kind<'t, 'src: 't, I>() -> impl Parser<'t, I, ElementaryKind, Err<'t, 'src>> + Clone
+fn elementary_kind<'t, 'src: 't, I, E>() -> impl Parser<'t, I, ElementaryKind, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     select! {
         Token::Revolute => ElementaryKind::Revolute,
@@ -260,9 +302,10 @@ where
     }
 }
 
-fn modifiers<'t, 'src: 't, I>() -> impl Parser<'t, I, Vec<Spanned<Modifier>>, Err<'t, 'src>> + Clone
+fn modifiers<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Vec<Spanned<Modifier>>, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     select! {
         Token::Active => Modifier::Active,
@@ -274,9 +317,10 @@ where
     .collect()
 }
 
-fn stmt<'t, 'src: 't, I>() -> impl Parser<'t, I, Stmt, Err<'t, 'src>> + Clone
+fn stmt<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Stmt, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     let semi = just(Token::Semi).or_not();
 
@@ -385,11 +429,19 @@ where
         .boxed()
 }
 
-fn item<'t, 'src: 't, I>() -> impl Parser<'t, I, Item, Err<'t, 'src>> + Clone
+fn item<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Item, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
-    let segment = name();
+    // A module path segment may be any word, keywords included (`std::joints`, `lib::loop`).
+    let segment = any()
+        .filter(|t: &Tok<'src>| match t {
+            Token::Ident(_) => true,
+            t => t.to_string().bytes().all(|b| b.is_ascii_lowercase() || b == b'_'),
+        })
+        .map_with(|t: Tok<'src>, e| Name { text: t.to_string(), span: range(e.span()) })
+        .labelled("a module name");
     let imports = choice((
         just(Token::Star).map_with(|_, e| UseImports::Glob(range(e.span()))),
         name()
@@ -434,9 +486,10 @@ where
     choice((use_, joint_type, robot)).labelled("an item (`use`, `joint_type` or `robot`)").boxed()
 }
 
-fn file_parser<'t, 'src: 't, I>() -> impl Parser<'t, I, File, Err<'t, 'src>>
+fn file_parser<'t, 'src: 't, I, E>() -> impl Parser<'t, I, File, E>
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
 {
     item()
         .map(Some)
