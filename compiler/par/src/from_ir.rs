@@ -1,6 +1,6 @@
 //! Export: the robot IR as a `.par` robot (the inverse of `to_symo` + lowering).
 
-use robotc_ir::{Expr, Robot, Sigma};
+use robotc_ir::{Expr, Robot};
 
 use crate::ParRobot;
 
@@ -30,20 +30,12 @@ pub fn from_robot(robot: &Robot) -> ParRobot {
         par.eta = joints.iter().map(|f| u8::from(f.stiffness.is_some())).collect();
         par.k = joints.iter().map(|f| f.stiffness.as_ref().map(s).unwrap_or_else(|| "0".to_string())).collect();
     }
-    par.qp = joints
-        .iter()
-        .map(|f| match (&f.joint, f.sigma) {
-            (Some(v), Sigma::Revolute | Sigma::Prismatic) => v.qp.clone(),
-            _ => "0".to_string(),
-        })
-        .collect();
-    par.qdp = joints
-        .iter()
-        .map(|f| match (&f.joint, f.sigma) {
-            (Some(v), Sigma::Revolute | Sigma::Prismatic) => v.qdp.clone(),
-            _ => "0".to_string(),
-        })
-        .collect();
+    // q̇ and q̈ of a fixed frame are 0 (5.4.1.3); only joints carry a variable.
+    let rate = |pick: fn(&robotc_ir::JointVar) -> &String| -> Vec<String> {
+        joints.iter().map(|f| f.joint.as_ref().map_or_else(|| "0".to_string(), |v| pick(v).clone())).collect()
+    };
+    par.qp = rate(|v| &v.qp);
+    par.qdp = rate(|v| &v.qdp);
     for (index, key) in robotc_ir::Link::PARAM_NAMES.iter().enumerate() {
         par.dynamic.insert(key.to_string(), robot.links.iter().map(|l| s(l.params()[index])).collect());
     }

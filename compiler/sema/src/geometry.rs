@@ -444,7 +444,6 @@ fn tree_protos<'a>(robot: &'a ast::Robot, types: &dyn JointTypes, diagnostics: &
 /// The cut frame k and the closure frame k+B of each loop.
 fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic>) -> Vec<(Proto<'a>, Proto<'a>)> {
     let mut out = Vec::new();
-    let b = decls.iter().filter(|d| d.cut.is_some()).count();
     for decl in decls {
         let Some(cut) = &decl.cut else {
             diagnostics.push(
@@ -514,7 +513,6 @@ fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic
         };
         out.push((cut_proto, closure_proto));
     }
-    debug_assert_eq!(out.len(), b);
     out
 }
 
@@ -741,7 +739,10 @@ fn check_order(protos: &[Proto<'_>], ants: &[Option<usize>], n_tree: usize, diag
     valid
 }
 
-const GEOMETRIC_INDEX: fn(&str) -> Option<usize> = |name| GEOMETRIC_FIELDS.iter().position(|f| *f == name);
+/// The index of a geometric field in γ, b, α, d, θ, r.
+fn geometric_index(name: &str) -> Option<usize> {
+    GEOMETRIC_FIELDS.iter().position(|f| *f == name)
+}
 
 /// Lowers the fields of one frame and checks them against its kind.
 fn lower_frame(
@@ -772,7 +773,7 @@ fn lower_frame(
             }
             seen.insert(name, field.name.span.clone());
             field_spans.push((name.to_string(), field.span.clone()));
-            if let Some(index) = GEOMETRIC_INDEX(name) {
+            if let Some(index) = geometric_index(name) {
                 let ast::Value::Expr(e) = &field.value else {
                     diagnostics.push(Diagnostic::error(
                         "E0105",
