@@ -6,9 +6,10 @@
 //! values (no accumulators).
 //!
 //! Invariants:
-//! - Each robot is analysed from its own text ([`queries::robot_text`]), parsed alone, so its
-//!   spans are relative to the robot's start: an edit elsewhere in the file leaves its queries
-//!   valid. Spans are made absolute only in [`queries::file_diagnostics`].
+//! - Each robot is analysed from its own syntax tree ([`queries::robot_ast`]), rebased so that
+//!   its spans are relative to the robot's start: an edit elsewhere in the file gives an equal
+//!   tree, and the robot's lowering and validation are reused. Spans are made absolute only in
+//!   [`queries::file_diagnostics`].
 //! - Geometry and dynamics are separate queries: editing a link's mass does not re-run
 //!   geometric validation.
 //! - Only [`Workspace`] touches the file system.

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use robotc_ir::Robot;
 use robotc_sema::{Dynamics, Geometry, JointTypeDef};
 use robotc_syntax::ast::{self, Item, UseImports};
-use robotc_syntax::{Diagnostic, Span};
+use robotc_syntax::{Diagnostic, Rebase, Span};
 
 use crate::{Db, ModuleEntry, SourceFile};
 
@@ -56,28 +56,26 @@ fn robot_span(db: &dyn Db, loc: RobotLoc<'_>) -> Option<Span> {
     })
 }
 
-/// The text of a robot item. Unchanged when only other items are edited.
-#[salsa::tracked(returns(ref))]
-pub fn robot_text<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<String> {
-    robot_span(db, loc).map(|span| loc.file(db).text(db)[span].to_string())
-}
-
 /// Where the robot item starts in its file.
 #[salsa::tracked(returns(copy))]
 pub fn robot_offset<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<usize> {
     robot_span(db, loc).map(|span| span.start)
 }
 
-/// The robot's syntax tree, parsed from its own text: spans are relative to its start.
+/// The robot's syntax tree with spans relative to its start: taken from the file's tree and
+/// rebased, so that it compares equal after an edit elsewhere in the file (even one that moves
+/// it) and everything computed from it is reused.
 #[salsa::tracked(returns(ref))]
 pub fn robot_ast<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<RobotSyntax> {
-    let text = robot_text(db, loc).as_ref()?;
-    let (tree, errors) = robotc_syntax::parse(text);
-    let robot = tree.items.into_iter().find_map(|item| match item {
-        Item::Robot(r) => Some(r),
+    let parsed = parse_file(db, *loc.file(db));
+    let mut robot = parsed.file.items.iter().find_map(|item| match item {
+        Item::Robot(r) if &r.name.text == loc.name(db) => Some(r.clone()),
         _ => None,
     })?;
-    Some(RobotSyntax { robot, complete: errors.is_empty() })
+    let span = robot.span.clone();
+    let complete = !parsed.diagnostics.iter().any(|d| d.span.start > span.start && d.span.start <= span.end);
+    robot.rebase(span.start);
+    Some(RobotSyntax { robot, complete })
 }
 
 /// A robot's syntax tree, and whether it parsed without error.

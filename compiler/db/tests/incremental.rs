@@ -50,8 +50,10 @@ fn editing_one_robots_dynamics_does_not_revalidate_the_other_robots_geometry() {
     // The file was re-parsed, and A's dynamics were lowered again...
     assert!(log.iter().any(|e| e.starts_with("parse_file")), "{log:#?}");
     assert_eq!(executed(&db, file, &log, "robot_dynamics", "A"), 1, "{log:#?}");
-    // ...but nothing of B's geometry or dynamics ran again (its text is unchanged).
-    for query in ["robot_ast", "robot_geometry", "geometry_diagnostics", "robot_dynamics", "robot_ir"] {
+    // ...and B's syntax tree was taken out of the new file tree again, but it is equal (its
+    // spans are relative to its start), so nothing of B's geometry or dynamics ran again.
+    assert_eq!(executed(&db, file, &log, "robot_ast", "B"), 1, "{log:#?}");
+    for query in ["robot_geometry", "geometry_diagnostics", "robot_dynamics", "robot_ir"] {
         assert_eq!(executed(&db, file, &log, query, "B"), 0, "{query} re-ran for B: {log:#?}");
     }
     // A's geometry is re-lowered (its text changed) but its validation is backdated: the

@@ -13,11 +13,13 @@ pub mod fmt;
 mod lexer;
 mod line_index;
 mod parser;
+mod rebase;
 
 pub use diagnostic::{Diagnostic, Label, Severity};
 pub use lexer::{Token, lex};
 pub use line_index::{LineCol, LineIndex};
 pub use parser::parse;
+pub use rebase::Rebase;
 
 /// A byte range in a source text.
 pub type Span = std::ops::Range<usize>;
