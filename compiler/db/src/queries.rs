@@ -255,13 +255,11 @@ pub fn robot_ir<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<Robot> {
 /// Every diagnostic of a robot, relative to its start, sorted.
 #[salsa::tracked(returns(ref))]
 pub fn robot_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Diagnostic> {
-    let mut out = geometry_diagnostics(db, loc).clone();
-    if let (Some(g), Some(d)) = (robot_geometry(db, loc), robot_dynamics(db, loc)) {
-        out.extend(d.diagnostics.iter().cloned());
-        out.extend(robotc_sema::unused_params(g, d));
+    let geometric = geometry_diagnostics(db, loc).clone();
+    match (robot_geometry(db, loc), robot_dynamics(db, loc)) {
+        (Some(g), Some(d)) => robotc_sema::robot_diagnostics(geometric, g, d),
+        _ => geometric,
     }
-    out.sort_by_key(|d| (d.span.start, d.code));
-    out
 }
 
 /// Every diagnostic of a file, with absolute spans, in source order.

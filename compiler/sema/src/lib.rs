@@ -101,10 +101,17 @@ pub struct Analysis {
 pub fn analyze_robot(robot: &ast::Robot, types: &dyn JointTypes) -> Analysis {
     let g = lower_geometry(robot, types);
     let d = lower_dynamics(robot, &g);
-    let mut diagnostics = g.diagnostics.clone();
-    diagnostics.extend(validate_geometry(&g));
-    diagnostics.extend(d.diagnostics.clone());
-    diagnostics.extend(unused_params(&g, &d));
-    diagnostics.sort_by_key(|d| (d.span.start, d.code));
-    Analysis { robot: assemble(&g, &d), diagnostics }
+    let mut geometric = g.diagnostics.clone();
+    geometric.extend(validate_geometry(&g));
+    Analysis { robot: assemble(&g, &d), diagnostics: robot_diagnostics(geometric, &g, &d) }
+}
+
+/// All the diagnostics of a robot in source order: the geometric ones (lowering and
+/// [`validate_geometry`]), then those of the dynamics and the unused parameters.
+pub fn robot_diagnostics(geometric: Vec<Diagnostic>, g: &Geometry, d: &Dynamics) -> Vec<Diagnostic> {
+    let mut out = geometric;
+    out.extend(d.diagnostics.iter().cloned());
+    out.extend(unused_params(g, d));
+    out.sort_by_key(|d| (d.span.start, d.code));
+    out
 }
