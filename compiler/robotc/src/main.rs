@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+mod model;
+
 use robotc::render;
 use robotc_db::{RobotLoc, RootDatabase, SourceFile, Workspace, queries};
 use robotc_ir::Robot;
@@ -53,6 +55,40 @@ enum Command {
         #[command(subcommand)]
         to: ExportTo,
     },
+    /// Generate a model of a robot (guide chapter 5 names: trm, fgm) in a language.
+    Model {
+        file: PathBuf,
+        #[arg(long)]
+        robot: Option<String>,
+        #[arg(long, value_enum)]
+        model: model::Model,
+        /// Frame pairs `i:j,…` (-1 is the world frame through Z). Default: 0:n.
+        #[arg(long)]
+        frames: Option<String>,
+        /// Outputs to keep, by name or prefix: `T0T6*`, `T0T614,T0T624`, `*` (default).
+        #[arg(long)]
+        outputs: Option<String>,
+        #[arg(long, value_enum, default_value_t = model::Emit::Listing)]
+        format: model::Emit,
+        /// A directory to write the files into (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Evaluate a model numerically: values from a flat JSON object, outputs as a flat JSON object.
+    Eval {
+        file: PathBuf,
+        #[arg(long)]
+        robot: Option<String>,
+        #[arg(long, value_enum)]
+        model: model::Model,
+        #[arg(long)]
+        frames: Option<String>,
+        #[arg(long)]
+        outputs: Option<String>,
+        /// `{"t1": 0.1, "t2": …}`: symbol names as in the spec.
+        #[arg(long)]
+        values: PathBuf,
+    },
     /// Format files in the canonical style (comments are kept).
     Fmt {
         #[arg(required = true)]
@@ -95,6 +131,12 @@ fn main() -> ExitCode {
         }
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
         Command::Fmt { files, check } => fmt(&files, check),
+        Command::Model { file, robot, model, frames, outputs, format, output } => {
+            generate(&file, robot.as_deref(), model, frames.as_deref(), outputs.as_deref(), format, output.as_deref())
+        }
+        Command::Eval { file, robot, model, frames, outputs, values } => {
+            eval(&file, robot.as_deref(), model, frames.as_deref(), outputs.as_deref(), &values)
+        }
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref()),
         Command::Export { to: ExportTo::Par { file, robot, output } } => {
             export_par(&file, robot.as_deref(), output.as_deref())
@@ -239,6 +281,53 @@ fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>) -> Result
         text.push_str(&format!("(* Parameter values (SI): {} *)\n", values.join(", ")));
     }
     write_output(output, &text)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn generate(
+    path: &Path,
+    robot: Option<&str>,
+    which: model::Model,
+    frames: Option<&str>,
+    outputs: Option<&str>,
+    format: model::Emit,
+    output: Option<&Path>,
+) -> Result<ExitCode, String> {
+    let (ws, file) = load(path)?;
+    let ir = checked_ir(&ws.db, file, path, robot)?;
+    let listing = model::build(ir, which, frames, outputs)?;
+    let files = model::emit(ir, which, &listing, format);
+    match output {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            for (name, text) in &files {
+                let target = dir.join(name);
+                std::fs::write(&target, text).map_err(|e| format!("{}: {e}", target.display()))?;
+                eprintln!("wrote {}", target.display());
+            }
+        }
+        None => {
+            for (_, text) in &files {
+                print!("{text}");
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn eval(
+    path: &Path,
+    robot: Option<&str>,
+    which: model::Model,
+    frames: Option<&str>,
+    outputs: Option<&str>,
+    values: &Path,
+) -> Result<ExitCode, String> {
+    let (ws, file) = load(path)?;
+    let ir = checked_ir(&ws.db, file, path, robot)?;
+    let listing = model::build(ir, which, frames, outputs)?;
+    let result = model::evaluate(&listing, values)?;
+    println!("{}", serde_json::to_string_pretty(&result).expect("serializable"));
     Ok(ExitCode::SUCCESS)
 }
 

@@ -95,3 +95,134 @@ fn fmt_check_accepts_the_formatted_std_library() {
     let out = robotc(&["fmt", "--check", "std/joints.symo", "std/robots/rx90.symo"]);
     assert_eq!(out.status.code(), Some(0), "{}", stdout(&out));
 }
+
+/// `robotc eval` of the fast geometric model equals the Pinocchio reference transforms.
+#[test]
+fn eval_of_the_fast_geometric_model_matches_the_reference_transforms() {
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo().join("../shared/reference/rx90_reference.json")).unwrap())
+            .unwrap();
+    let dir = std::env::temp_dir().join(format!("robotc-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (index, case) in reference["cases"].as_array().unwrap().iter().enumerate() {
+        let q = case["q"].as_array().unwrap();
+        let values: serde_json::Map<String, serde_json::Value> =
+            q.iter().enumerate().map(|(j, v)| (format!("t{}", j + 1), v.clone())).collect();
+        let path = dir.join(format!("case{index}.json"));
+        std::fs::write(&path, serde_json::Value::Object(values).to_string()).unwrap();
+        for model in ["fgm", "trm"] {
+            let out = robotc(&[
+                "eval",
+                "std/robots/rx90.symo",
+                "--model",
+                model,
+                "--frames",
+                "0:6",
+                "--values",
+                path.to_str().unwrap(),
+            ]);
+            assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+            let got: serde_json::Value = serde_json::from_str(&stdout(&out)).unwrap();
+            let expected = &case["transforms"]["0T6"];
+            for r in 0..3 {
+                for s in 0..4 {
+                    let name = format!("T0T6{}{}", r + 1, s + 1);
+                    let g = got[&name].as_f64().unwrap_or_else(|| panic!("{name} missing"));
+                    let e = expected[r][s].as_f64().unwrap();
+                    assert!((g - e).abs() < 1e-12, "case {index} {model} {name}: {g} vs {e}");
+                }
+            }
+        }
+    }
+    let missing = robotc(&[
+        "eval",
+        "std/robots/rx90.symo",
+        "--model",
+        "fgm",
+        "--values",
+        dir.join("none.json").to_str().unwrap(),
+    ]);
+    assert_eq!(missing.status.code(), Some(2));
+    std::fs::write(dir.join("partial.json"), "{\"t1\": 0.5}").unwrap();
+    let partial = robotc(&[
+        "eval",
+        "std/robots/rx90.symo",
+        "--model",
+        "fgm",
+        "--values",
+        dir.join("partial.json").to_str().unwrap(),
+    ]);
+    assert_eq!(partial.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&partial.stderr).contains("`t"), "the error names the missing symbol");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The C emitted for the RX-90 fast geometric model compiles with -Wall -Wextra -Werror and
+/// prints the numbers of `robotc eval`.
+#[test]
+fn emitted_c_compiles_and_agrees_with_eval() {
+    if Command::new("gcc").arg("--version").output().is_err() {
+        eprintln!("gcc not found: skipped");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("robotc-c-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out =
+        robotc(&["model", "std/robots/rx90.symo", "--model", "fgm", "--format", "c", "-o", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let header = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .find(|n| n.ends_with(".h"))
+        .expect("a header");
+    let text = std::fs::read_to_string(dir.join(&header)).unwrap();
+    let stem = header.trim_end_matches(".h").to_string();
+    // The array entry point takes the inputs in the order of the header's comment block.
+    assert!(text.contains(&format!("{stem}_array")), "{text}");
+    // ` *   [0] t6: joint variable` lines between `Inputs (` and `Outputs (`.
+    let block = &text[text.find("Inputs (").unwrap()..text.find("Outputs (").unwrap()];
+    let inputs: Vec<String> = block
+        .lines()
+        .filter_map(|l| l.split_once("] ").and_then(|(_, rest)| rest.split_once(':')).map(|(n, _)| n.to_string()))
+        .collect();
+    assert!(inputs.len() >= 8, "{inputs:?}");
+    let values: Vec<(String, f64)> =
+        inputs.iter().enumerate().map(|(k, name)| (name.clone(), 0.1 + 0.07 * k as f64)).collect();
+    let n_in = values.len();
+    let driver = format!(
+        "#include <stdio.h>\n#include \"{header}\"\nint main(void) {{\n    const double in[{n_in}] = {{{}}};\n    double out[12];\n    {stem}_array(in, out);\n    for (int i = 0; i < 12; i++) printf(\"%.17g\\n\", out[i]);\n    return 0;\n}}\n",
+        values.iter().map(|(_, v)| format!("{v:?}")).collect::<Vec<_>>().join(", ")
+    );
+    std::fs::write(dir.join("main.c"), driver).unwrap();
+    let compile = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o", "model", "main.c", &format!("{stem}.c"), "-lm"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(compile.status.success(), "{}", String::from_utf8_lossy(&compile.stderr));
+    let run = Command::new(dir.join("model")).output().unwrap();
+    let printed: Vec<f64> = stdout(&run).lines().map(|l| l.parse().unwrap()).collect();
+
+    let json: serde_json::Map<String, serde_json::Value> =
+        values.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect();
+    std::fs::write(dir.join("values.json"), serde_json::Value::Object(json).to_string()).unwrap();
+    let eval = robotc(&[
+        "eval",
+        "std/robots/rx90.symo",
+        "--model",
+        "fgm",
+        "--values",
+        dir.join("values.json").to_str().unwrap(),
+    ]);
+    assert_eq!(eval.status.code(), Some(0), "{}", String::from_utf8_lossy(&eval.stderr));
+    let expected: serde_json::Value = serde_json::from_str(&stdout(&eval)).unwrap();
+    let mut k = 0;
+    for r in 1..=3 {
+        for s in 1..=4 {
+            let e = expected[format!("T0T6{r}{s}")].as_f64().unwrap();
+            assert!((printed[k] - e).abs() <= 1e-12 * (1.0 + e.abs()), "T0T6{r}{s}: C {} vs eval {e}", printed[k]);
+            k += 1;
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,226 @@
+//! Code generators: an optimized listing of [`robotc_symbolic`] (intermediates, then outputs)
+//! as source code.
+//!
+//! A [`Listing`] gathers what every emitter needs: the model and robot names, the graph, the
+//! assignments of [`robotc_symbolic::Optimized`], the inputs (every symbol the assignments use
+//! that is not one of their intermediates, in symbol-table order) and the operation counts.
+//! Each module turns it into one language:
+//!
+//! | module      | output                                                                   |
+//! |-------------|--------------------------------------------------------------------------|
+//! | [`listing`] | SYMORO+'s customized text form (`S1=sin(th1)`, then the operation count) |
+//! | [`c`]       | a C99 header and source: input/output structs, plus an array wrapper     |
+//! | [`rust`]    | a Rust module: `Inputs`/`Outputs` structs, a function, an array wrapper  |
+//! | [`python`]  | a `math` module, or a `numpy`-vectorised one                             |
+//! | [`matlab`]  | an Octave-compatible function file (element-wise operators)              |
+//! | [`fortran`] | a Fortran 90 module with one subroutine (`real(8)`, `intent(in/out)`)    |
+//! | [`julia`]   | a Julia function returning a `NamedTuple`                                |
+//! | [`json`]    | the outputs and intermediates as expression trees                        |
+//!
+//! # Conventions shared by the emitters
+//!
+//! - **Deterministic**: no dates, no hash-map order; the same listing gives the same text.
+//! - **Identifiers**: names are kept when they are valid identifiers of the target language;
+//!   otherwise characters outside `[A-Za-z0-9_]` become `_`, a leading digit gets a `v`
+//!   prefix, and keywords, the target's function names and names already taken (in Fortran
+//!   regardless of case) get a `_` then a number appended. Every generated file lists the
+//!   original names with their identifiers, kinds and indices in a comment block.
+//! - **Constants** are `f64` literals with a `.0` or exponent (never integer division):
+//!   `p/q` is printed `p.0/q.0`, which is the same correctly rounded value that
+//!   [`robotc_symbolic::evaluate`] uses; π is the literal `3.141592653589793`.
+//! - **Integer powers** `x^k`: languages with an integer power operator use it (`x**k`,
+//!   `x.^k`, `x^k`, Rust `f64::powi`). In C, `x^2` and `x^3` of a plain variable become
+//!   `(x*x)`, `(x*x*x)`; other powers call `pow(x, k.0)` (C has no integer power, and
+//!   repeating a non-trivial base would compute it twice). Negative powers are divisions:
+//!   `a*b/(c*d^2)`, `1.0/x`.
+//! - **`sign`** follows `robotc_symbolic::sign_f64`: 1, −1, and 0 for ±0 (NaN stays NaN). C,
+//!   Rust, Python (`math`) and Fortran get a small helper (emitted only when used); numpy,
+//!   MATLAB and Julia's own `sign` already behave so.
+//! - **`atan2(y, x)`** keeps the graph's argument order (Julia: `atan(y, x)`, numpy:
+//!   `arctan2`).
+
+#![warn(missing_docs)]
+
+pub mod c;
+mod expr;
+pub mod fortran;
+pub mod json;
+pub mod julia;
+pub mod listing;
+pub mod matlab;
+mod names;
+pub mod python;
+pub mod rust;
+
+use robotc_symbolic::{Assignment, ExprId, Graph, Node, OpCount, Optimized, SymbolId, SymbolKind};
+
+/// An input of a listing: a symbol the assignments use that is not one of its intermediates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Input {
+    /// The symbol in the graph's table.
+    pub symbol: SymbolId,
+    /// Its name.
+    pub name: String,
+    /// Its kind.
+    pub kind: SymbolKind,
+}
+
+/// An optimized model ready to be emitted.
+#[derive(Clone, Debug)]
+pub struct Listing<'g> {
+    /// The model (`fgm`, `dyn`, …).
+    pub model: String,
+    /// The robot.
+    pub robot: String,
+    /// The graph the assignments live in.
+    pub graph: &'g Graph,
+    /// Intermediates (in dependency order), then outputs.
+    pub assignments: Vec<Assignment>,
+    /// The number of leading assignments that are intermediates.
+    pub intermediates: usize,
+    /// The inputs, in symbol-table order.
+    pub inputs: Vec<Input>,
+    /// The output names, in order (those of `assignments[intermediates..]`).
+    pub outputs: Vec<String>,
+    /// The naive cost (outputs as independent trees).
+    pub before: OpCount,
+    /// The cost of the assignments.
+    pub after: OpCount,
+}
+
+impl<'g> Listing<'g> {
+    /// The listing of `optimized` (built from `graph`) for model `model` of robot `robot`.
+    pub fn new(model: &str, robot: &str, graph: &'g Graph, optimized: &Optimized) -> Listing<'g> {
+        let assignments = optimized.assignments.clone();
+        let intermediates = optimized.intermediates;
+        let inputs = find_inputs(graph, &assignments, intermediates);
+        let outputs = assignments[intermediates..].iter().map(|a| a.name.clone()).collect();
+        Listing {
+            model: model.to_owned(),
+            robot: robot.to_owned(),
+            graph,
+            assignments,
+            intermediates,
+            inputs,
+            outputs,
+            before: optimized.before,
+            after: optimized.after,
+        }
+    }
+
+    /// The intermediate assignments.
+    pub fn intermediate_assignments(&self) -> &[Assignment] {
+        &self.assignments[..self.intermediates]
+    }
+
+    /// The output assignments.
+    pub fn output_assignments(&self) -> &[Assignment] {
+        &self.assignments[self.intermediates..]
+    }
+
+    /// Whether some assignment uses `sign`.
+    pub(crate) fn uses_sign(&self) -> bool {
+        let mut seen = vec![false; self.graph.len()];
+        let mut stack: Vec<ExprId> = self.assignments.iter().map(|a| a.expr).collect();
+        while let Some(e) = stack.pop() {
+            if std::mem::replace(&mut seen[e.index()], true) {
+                continue;
+            }
+            if matches!(self.graph.node(e), Node::Sign(_)) {
+                return true;
+            }
+            stack.extend(self.graph.children(e));
+        }
+        false
+    }
+
+    /// `robot_model` as an identifier base (sanitised).
+    pub(crate) fn base_name(&self) -> String {
+        let raw = if self.robot.is_empty() { self.model.clone() } else { format!("{}_{}", self.robot, self.model) };
+        names::sanitize(&raw)
+    }
+}
+
+/// The symbols the assignments use that are not their intermediates, by symbol index.
+fn find_inputs(graph: &Graph, assignments: &[Assignment], intermediates: usize) -> Vec<Input> {
+    let own: Vec<SymbolId> = assignments[..intermediates].iter().filter_map(|a| a.symbol).collect();
+    let mut seen = vec![false; graph.len()];
+    let mut found: Vec<SymbolId> = Vec::new();
+    let mut stack: Vec<ExprId> = assignments.iter().map(|a| a.expr).collect();
+    while let Some(e) = stack.pop() {
+        if std::mem::replace(&mut seen[e.index()], true) {
+            continue;
+        }
+        if let Node::Sym(s) = graph.node(e) {
+            if !own.contains(s) && !found.contains(s) {
+                found.push(*s);
+            }
+        } else {
+            stack.extend(graph.children(e));
+        }
+    }
+    found.sort();
+    found
+        .into_iter()
+        .map(|s| {
+            let info = graph.symbol_info(s);
+            Input { symbol: s, name: info.name.clone(), kind: info.kind }
+        })
+        .collect()
+}
+
+/// A human name for the conventional [`SymbolKind`]s (`kind 42` otherwise).
+pub fn kind_name(kind: SymbolKind) -> String {
+    match kind {
+        SymbolKind::GENERIC => "generic".into(),
+        SymbolKind::JOINT_VAR => "joint variable".into(),
+        SymbolKind::VELOCITY => "velocity".into(),
+        SymbolKind::ACCELERATION => "acceleration".into(),
+        SymbolKind::CONSTANT => "constant".into(),
+        SymbolKind::INERTIAL => "inertial parameter".into(),
+        SymbolKind::GRAVITY => "gravity".into(),
+        SymbolKind::BASE_MOTION => "base motion".into(),
+        SymbolKind::WRENCH => "external wrench".into(),
+        SymbolKind::INTERMEDIATE => "intermediate".into(),
+        SymbolKind(k) => format!("kind {k}"),
+    }
+}
+
+/// The comment lines every emitter puts in front: model, robot, inputs (index, name,
+/// identifier, kind), outputs (index, name, identifier) and operation counts. `ids` gives the
+/// identifier of an input (by position) and of an output (by position).
+pub(crate) fn describe(
+    l: &Listing<'_>,
+    input_id: &dyn Fn(usize) -> String,
+    output_id: &dyn Fn(usize) -> String,
+) -> Vec<String> {
+    let mut v = vec![
+        format!("Model {} of robot {}, generated by robotc (do not edit).", l.model, l.robot),
+        format!("Inputs ({}):", l.inputs.len()),
+    ];
+    for (i, inp) in l.inputs.iter().enumerate() {
+        let id = input_id(i);
+        let alias = if id == inp.name { String::new() } else { format!(" (as {id})") };
+        v.push(format!("  [{i}] {}{alias}: {}", inp.name, kind_name(inp.kind)));
+    }
+    v.push(format!("Outputs ({}):", l.outputs.len()));
+    for (i, name) in l.outputs.iter().enumerate() {
+        let id = output_id(i);
+        let alias = if id == *name { String::new() } else { format!(" (as {id})") };
+        v.push(format!("  [{i}] {name}{alias}"));
+    }
+    v.push(format!("Before optimization: {}", l.before.to_string().replace('\n', "; ")));
+    v.push(format!("After optimization:  {}", l.after.to_string().replace('\n', "; ")));
+    v
+}
+
+/// One generated source file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Source {
+    /// The suggested file name (`rx90_fgm.m`; MATLAB requires it to match the function).
+    pub file_name: String,
+    /// The entry point (function or subroutine) the file defines.
+    pub function: String,
+    /// The text.
+    pub text: String,
+}

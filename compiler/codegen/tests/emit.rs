@@ -1,0 +1,995 @@
+//! Data-driven tests of the emitters: a few listings built with robotc_symbolic, evaluated with
+//! `robotc_symbolic::evaluate` at random points, and the generated code compiled and run (for
+//! every language whose toolchain is on this machine) with all cases in one program.
+//!
+//! Values are compared with a relative tolerance of 1e-12 and an absolute floor of 1e-12 for
+//! values below 1 in magnitude (the code and `evaluate` may round differently).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use robotc_codegen::{Listing, c, fortran, json, julia, listing, matlab, python, rust};
+use robotc_symbolic::optimize::Options;
+use robotc_symbolic::{ExprId, Graph, Node, Optimized, SymbolId, SymbolKind, evaluate, optimize};
+
+// ---- cases ---------------------------------------------------------------------------------
+
+struct Case {
+    model: &'static str,
+    robot: &'static str,
+    g: Graph,
+    roots: Vec<ExprId>,
+    opt: Optimized,
+    /// Extra points (values by symbol name), besides the random ones.
+    special: Vec<Vec<(&'static str, f64)>>,
+}
+
+impl Case {
+    fn listing(&self) -> Listing<'_> {
+        Listing::new(self.model, self.robot, &self.g, &self.opt)
+    }
+}
+
+fn symoro_names(g: &Graph, e: ExprId) -> Option<String> {
+    let (f, x) = match g.node(e) {
+        Node::Sin(x) => ("S", *x),
+        Node::Cos(x) => ("C", *x),
+        _ => return None,
+    };
+    match g.node(x) {
+        Node::Sym(s) => Some(format!("{f}{}", g.symbol_info(*s).name.trim_start_matches("th"))),
+        _ => None,
+    }
+}
+
+fn finish(
+    model: &'static str,
+    robot: &'static str,
+    mut g: Graph,
+    outputs: Vec<(String, ExprId)>,
+    hook: bool,
+    special: Vec<Vec<(&'static str, f64)>>,
+) -> Case {
+    let roots = outputs.iter().map(|(_, e)| *e).collect();
+    let opt = if hook {
+        let mut h = symoro_names;
+        optimize(&mut g, &outputs, &["*"], Options { prefix: "X", naming: Some(&mut h) })
+    } else {
+        optimize(&mut g, &outputs, &["*"], Options::default())
+    };
+    Case { model, robot, g, roots, opt, special }
+}
+
+/// The planar 2R arm: 0T2 (rotation and position) with SYMORO+ names S1, C1, …
+fn arm2r() -> Case {
+    let mut g = Graph::new();
+    let th1 = g.var("th1", SymbolKind::JOINT_VAR);
+    let th2 = g.var("th2", SymbolKind::JOINT_VAR);
+    let l1 = g.var("L1", SymbolKind::CONSTANT);
+    let l2 = g.var("L2", SymbolKind::CONSTANT);
+    let (s1, c1, s2, c2) = (g.sin(th1), g.cos(th1), g.sin(th2), g.cos(th2));
+    let a = g.mul2(c1, c2);
+    let b = g.mul2(s1, s2);
+    let t11 = g.sub(a, b);
+    let a = g.mul2(s1, c2);
+    let b = g.mul2(c1, s2);
+    let t21 = g.add2(a, b);
+    let t12 = g.neg(t21);
+    let a = g.mul2(l1, c1);
+    let b = g.mul2(l2, t11);
+    let px = g.add2(a, b);
+    let a = g.mul2(l1, s1);
+    let b = g.mul2(l2, t21);
+    let py = g.add2(a, b);
+    let outputs = vec![
+        ("T0T211".to_string(), t11),
+        ("T0T212".to_string(), t12),
+        ("T0T221".to_string(), t21),
+        ("T0T222".to_string(), t11),
+        ("T0T214".to_string(), px),
+        ("T0T224".to_string(), py),
+    ];
+    finish("fgm", "arm2r", g, outputs, true, vec![vec![("th1", 0.0), ("th2", 0.0), ("L1", 1.0), ("L2", 0.5)]])
+}
+
+/// Every node kind, rational constants, π/2, negative powers, a constant output, an output
+/// that is an input, and names that are keywords somewhere (`in`, `end`, `lambda`).
+fn mixed() -> Case {
+    let mut g = Graph::new();
+    let x = g.var("x", SymbolKind::GENERIC);
+    let y = g.var("y", SymbolKind::GENERIC);
+    let z = g.var("z", SymbolKind::VELOCITY);
+    let kin = g.var("in", SymbolKind::CONSTANT);
+    let kend = g.var("end", SymbolKind::INERTIAL);
+    let lam = g.var("lambda", SymbolKind::GRAVITY);
+    let third = g.rat(1, 3);
+    let half_pi = g.pi_times(1, 2);
+    let x2 = g.pow(x, 2);
+    let y2 = g.pow(y, 2);
+    let r2 = g.add(&[x2, y2, third]);
+    let e1 = g.sqrt(r2);
+    let xm = g.sub(x, half_pi);
+    let e2 = g.atan2(y, xm);
+    let d = g.sub(x, y);
+    let sg = g.sign(d);
+    let x3 = g.pow(x, 3);
+    let one = g.int(1);
+    let y2p1 = g.add2(y2, one);
+    let q = g.div(x3, y2p1);
+    let e3 = g.mul2(sg, q);
+    let two = g.int(2);
+    let ty = g.mul2(two, y);
+    let xty = g.add2(x, ty);
+    let p = g.pow(xty, -2);
+    let three = g.int(3);
+    let z3 = g.div(z, three);
+    let cz = g.cos(z3);
+    let zs = g.add2(z, half_pi);
+    let sz = g.sin(zs); // = cos z
+    let czsz = g.mul2(cz, sz);
+    let e4 = g.add2(p, czsz);
+    let inv = g.pow(kin, -1);
+    let seven_halves = g.rat(7, 2);
+    let e5 = g.sub(inv, seven_halves);
+    let e6 = g.rat(5, 7);
+    let d3 = g.pow(d, 3);
+    let z2 = g.pow(z, 2);
+    let z2p2 = g.add2(z2, two);
+    let sq = g.sqrt(z2p2);
+    let e7 = g.mul2(d3, sq);
+    let tenth = g.float(0.1);
+    let ke = g.mul2(tenth, kend);
+    let sz0 = g.sign(z);
+    let lam5 = g.pow(lam, 5);
+    let e8 = g.add(&[ke, sz0, lam5, e7]);
+    let e9 = g.mul(&[e1, e2, p]);
+    let m = g.pow(xty, -3);
+    let e10 = g.mul(&[x, m, sq]);
+    let outputs = vec![
+        ("E1".to_string(), e1),
+        ("E2".to_string(), e2),
+        ("E3".to_string(), e3),
+        ("E4".to_string(), e4),
+        ("E5".to_string(), e5),
+        ("E6".to_string(), e6),
+        ("E7".to_string(), e7),
+        ("E8".to_string(), e8),
+        ("E9".to_string(), e9),
+        ("E10".to_string(), e10),
+        ("x".to_string(), x),
+    ];
+    // x = y: sign(x - y) = 0; z = 0: sign(z) = 0
+    let special = vec![vec![("x", 0.75), ("y", 0.75), ("z", 0.0), ("in", 2.0), ("end", -1.0), ("lambda", 1.5)]];
+    finish("mix", "test", g, outputs, false, special)
+}
+
+/// A small deterministic generator.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `e² + 1/3`: positive, so it can be divided by and square-rooted.
+fn positive(g: &mut Graph, e: ExprId) -> ExprId {
+    let sq = g.pow(e, 2);
+    let t = g.rat(1, 3);
+    g.add2(sq, t)
+}
+
+fn random_expr(g: &mut Graph, rng: &mut Rng, vars: &[ExprId], depth: u32) -> ExprId {
+    if depth == 0 || rng.below(5) == 0 {
+        return match rng.below(6) {
+            0 => {
+                let (p, q) = [(1, 3), (-7, 2), (2, 1), (-1, 1), (5, 4)][rng.below(5) as usize];
+                g.rat(p, q)
+            }
+            1 => g.pi_times(1, 2),
+            _ => vars[rng.below(vars.len() as u64) as usize],
+        };
+    }
+    let a = random_expr(g, rng, vars, depth - 1);
+    match rng.below(12) {
+        0 | 1 => {
+            let b = random_expr(g, rng, vars, depth - 1);
+            g.add2(a, b)
+        }
+        2 => {
+            let b = random_expr(g, rng, vars, depth - 1);
+            g.sub(a, b)
+        }
+        3 | 4 => {
+            let b = random_expr(g, rng, vars, depth - 1);
+            g.mul2(a, b)
+        }
+        5 => {
+            let b = random_expr(g, rng, vars, depth - 1);
+            let p = positive(g, b);
+            g.div(a, p)
+        }
+        6 => {
+            let k = [2, 3, -2, -1][rng.below(4) as usize];
+            if k < 0 {
+                let p = positive(g, a);
+                g.pow(p, k)
+            } else {
+                g.pow(a, k)
+            }
+        }
+        7 => g.sin(a),
+        8 => g.cos(a),
+        9 => {
+            let p = positive(g, a);
+            g.sqrt(p)
+        }
+        10 => {
+            let b = random_expr(g, rng, vars, depth - 1);
+            g.atan2(a, b)
+        }
+        _ => g.sign(a),
+    }
+}
+
+fn random_case(seed: u64, model: &'static str) -> Case {
+    let mut g = Graph::new();
+    let vars: Vec<ExprId> =
+        ["q1", "q2", "QP1", "M2"].iter().enumerate().map(|(i, n)| g.var(n, SymbolKind(i as u8 + 1))).collect();
+    let mut rng = Rng(seed);
+    // a shared pool so that the optimizer finds common subexpressions
+    let pool: Vec<ExprId> = (0..4).map(|_| random_expr(&mut g, &mut rng, &vars, 2)).collect();
+    let mut all = vars.clone();
+    all.extend(&pool);
+    let outputs: Vec<(String, ExprId)> =
+        (0..8).map(|i| (format!("OUT{}", i + 1), random_expr(&mut g, &mut rng, &all, 3))).collect();
+    finish(model, "rand", g, outputs, false, vec![])
+}
+
+fn cases() -> Vec<Case> {
+    vec![arm2r(), mixed(), random_case(0x9e37_79b9_7f4a_7c15, "r1"), random_case(12345, "r2"), random_case(777, "r3")]
+}
+
+// ---- reference values ----------------------------------------------------------------------
+
+/// Input points (by listing input position) and the expected outputs at each.
+struct Data {
+    points: Vec<Vec<f64>>,
+    expected: Vec<Vec<f64>>,
+}
+
+fn data(case: &Case, seed: u64) -> Data {
+    let l = case.listing();
+    let mut rng = Rng(seed);
+    let mut points: Vec<Vec<f64>> = (0..4).map(|_| l.inputs.iter().map(|_| rng.uniform(-2.0, 2.0)).collect()).collect();
+    for sp in &case.special {
+        points.push(
+            l.inputs
+                .iter()
+                .map(|i| {
+                    sp.iter().find(|(n, _)| *n == i.name).map(|(_, v)| *v).expect("special point names every input")
+                })
+                .collect(),
+        );
+    }
+    let mut expected = Vec::new();
+    for pt in &points {
+        let by_sym: HashMap<SymbolId, f64> = l.inputs.iter().zip(pt).map(|(i, v)| (i.symbol, *v)).collect();
+        // the original expressions
+        let orig = evaluate(&case.g, &case.roots, &|s| by_sym.get(&s).copied()).expect("all inputs given");
+        // the optimized assignments, in order (the shape the generated code computes)
+        let mut vals = by_sym.clone();
+        let mut outs = Vec::new();
+        for (k, a) in l.assignments.iter().enumerate() {
+            let v = evaluate(&case.g, &[a.expr], &|s| vals.get(&s).copied()).expect("defined before use")[0];
+            match a.symbol {
+                Some(s) if k < l.intermediates => {
+                    vals.insert(s, v);
+                }
+                _ => outs.push(v),
+            }
+        }
+        for (o, e) in orig.iter().zip(&outs) {
+            assert!(close(*o, *e, 1e-9), "{}: optimized {e} vs original {o}", case.model);
+        }
+        expected.push(outs);
+    }
+    Data { points, expected }
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a.is_nan() && b.is_nan()) || a == b || (a - b).abs() <= tol * a.abs().max(b.abs()).max(1.0)
+}
+
+/// Compares the numbers printed by a driver (one per line, case by case, point by point).
+fn check_output(lang: &str, text: &str, cases: &[Case], data: &[Data]) {
+    let got: Vec<f64> = text
+        .split_whitespace()
+        .map(|t| t.parse::<f64>().unwrap_or_else(|_| panic!("{lang}: not a number: {t:?}\n{text}")))
+        .collect();
+    let mut i = 0;
+    for (case, d) in cases.iter().zip(data) {
+        let outs = case.listing().outputs;
+        for (p, exp) in d.expected.iter().enumerate() {
+            for (k, e) in exp.iter().enumerate() {
+                let g = *got.get(i).unwrap_or_else(|| panic!("{lang}: output too short ({} numbers)", got.len()));
+                assert!(
+                    close(g, *e, 1e-12),
+                    "{lang}: {} point {p} output {}: got {g:e}, expected {e:e}",
+                    case.model,
+                    outs[k]
+                );
+                i += 1;
+            }
+        }
+    }
+    assert_eq!(i, got.len(), "{lang}: extra numbers");
+}
+
+// ---- tools ---------------------------------------------------------------------------------
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("robotc_codegen_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn have(tool: &str) -> bool {
+    Command::new("which").arg(tool).output().is_ok_and(|o| o.status.success())
+}
+
+fn run(dir: &Path, program: &str, args: &[&str]) -> String {
+    let out = Command::new(program).args(args).current_dir(dir).output().unwrap_or_else(|e| panic!("{program}: {e}"));
+    assert!(
+        out.status.success(),
+        "{program} {args:?} failed in {}:\n{}\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn lit(x: f64) -> String {
+    format!("{x:e}")
+}
+
+fn all() -> (Vec<Case>, Vec<Data>) {
+    let cases = cases();
+    let data: Vec<Data> = cases.iter().enumerate().map(|(i, c)| data(c, 1000 + i as u64)).collect();
+    (cases, data)
+}
+
+// ---- compiled and run ----------------------------------------------------------------------
+
+#[test]
+fn c_compiles_warning_free_and_matches() {
+    let (cases, data) = all();
+    let dir = temp_dir("c");
+    let mut driver = String::from("#include <stdio.h>\n");
+    let mut body = String::new();
+    let mut files: Vec<String> = Vec::new();
+    for (case, d) in cases.iter().zip(&data) {
+        let l = case.listing();
+        let code = c::emit(&l);
+        std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
+        std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
+        files.push(code.source_name.clone());
+        driver.push_str(&format!("#include \"{}\"\n", code.header_name));
+        for pt in &d.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            let vals = if vals.is_empty() { "0.0".to_string() } else { vals.join(", ") };
+            body.push_str(&format!(
+                "    {{\n        const double in[] = {{{vals}}};\n        double out[{m}];\n        int k;\n        {f}_array(in, out);\n        for (k = 0; k < {m}; k++) printf(\"%.17g\\n\", out[k]);\n    }}\n",
+                m = l.outputs.len(),
+                f = code.function
+            ));
+        }
+    }
+    driver.push_str(&format!("\nint main(void)\n{{\n{body}    return 0;\n}}\n"));
+    std::fs::write(dir.join("driver.c"), driver).unwrap();
+    let mut args = vec!["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1", "-o", "driver", "driver.c"];
+    args.extend(files.iter().map(String::as_str));
+    args.push("-lm");
+    run(&dir, "gcc", &args);
+    let out = run(&dir, "./driver", &[]);
+    check_output("C", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn rust_compiles_warning_free_and_matches() {
+    let (cases, data) = all();
+    let dir = temp_dir("rust");
+    let mut main = String::from("#![allow(dead_code)]\n");
+    let mut body = String::new();
+    for (i, (case, d)) in cases.iter().zip(&data).enumerate() {
+        let l = case.listing();
+        let src = rust::emit(&l);
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        // each module alone as a library crate, warnings denied
+        run(
+            &dir,
+            "rustc",
+            &[
+                "--edition",
+                "2021",
+                "--crate-type",
+                "lib",
+                "-D",
+                "warnings",
+                "--emit",
+                "metadata",
+                "-o",
+                &format!("lib{i}.rmeta"),
+                &src.file_name,
+            ],
+        );
+        main.push_str(&format!("#[path = \"{}\"]\nmod m{i};\n", src.file_name));
+        for pt in &d.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            body.push_str(&format!(
+                "    for v in m{i}::{}_array(&[{}]) {{\n        println!(\"{{v:e}}\");\n    }}\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    main.push_str(&format!("\nfn main() {{\n{body}}}\n"));
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    run(&dir, "rustc", &["--edition", "2021", "-D", "warnings", "-o", "main", "main.rs"]);
+    let out = run(&dir, "./main", &[]);
+    check_output("Rust", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn python_driver(cases: &[Case], data: &[Data], numpy: bool) -> (PathBuf, String) {
+    let dir = temp_dir(if numpy { "numpy" } else { "python" });
+    let mut drv = String::from("import sys\nsys.path.insert(0, '.')\n");
+    if numpy {
+        drv.push_str("import numpy as np\n");
+    }
+    for (i, (case, d)) in cases.iter().zip(data).enumerate() {
+        let l = case.listing();
+        let src = if numpy { python::emit_numpy(&l) } else { python::emit(&l) };
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        let module = src.file_name.trim_end_matches(".py");
+        drv.push_str(&format!("import {module} as m{i}\n"));
+        if numpy {
+            // all points at once, as arrays
+            let cols: Vec<String> = (0..l.inputs.len())
+                .map(|k| format!("np.array([{}])", d.points.iter().map(|p| lit(p[k])).collect::<Vec<_>>().join(", ")))
+                .collect();
+            drv.push_str(&format!(
+                "outs = [np.broadcast_to(np.asarray(o, dtype=float), ({n},)) for o in m{i}.{f}({args})]\nfor p in range({n}):\n    for o in outs:\n        print(repr(float(o[p])))\n",
+                n = d.points.len(),
+                f = src.function,
+                args = cols.join(", ")
+            ));
+        } else {
+            for pt in &d.points {
+                let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+                drv.push_str(&format!("for v in m{i}.{}({}):\n    print(repr(v))\n", src.function, vals.join(", ")));
+            }
+        }
+    }
+    (dir, drv)
+}
+
+#[test]
+fn python_math_runs_and_matches() {
+    let (cases, data) = all();
+    let (dir, drv) = python_driver(&cases, &data, false);
+    std::fs::write(dir.join("driver.py"), drv).unwrap();
+    let out = run(&dir, "python3", &["driver.py"]);
+    check_output("Python", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn python_numpy_runs_and_matches() {
+    let numpy = Command::new("python3").args(["-c", "import numpy"]).output().is_ok_and(|o| o.status.success());
+    if !numpy {
+        eprintln!("note: numpy is not installed for python3: the numpy variant is only syntax-checked");
+    }
+    let (cases, data) = all();
+    let (dir, drv) = python_driver(&cases, &data, true);
+    if numpy {
+        std::fs::write(dir.join("driver.py"), drv).unwrap();
+        let out = run(&dir, "python3", &["driver.py"]);
+        check_output("numpy", &out, &cases, &data);
+    } else {
+        // compile every module to bytecode (a syntax check that needs no numpy)
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            run(&dir, "python3", &["-m", "py_compile", p.to_str().unwrap()]);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn octave_runs_and_matches_if_installed() {
+    let (cases, data) = all();
+    if !have("octave") {
+        eprintln!(
+            "note: octave is not on PATH: the MATLAB output is checked by `matlab_structure` and `transliterated` only"
+        );
+        return;
+    }
+    let dir = temp_dir("octave");
+    let mut drv = String::from("format long;\n");
+    for (case, d) in cases.iter().zip(&data) {
+        let src = matlab::emit(&case.listing());
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        let m = case.listing().outputs.len();
+        let outs: Vec<String> = (0..m).map(|k| format!("o{k}")).collect();
+        for pt in &d.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            drv.push_str(&format!("[{}] = {}({});\n", outs.join(", "), src.function, vals.join(", ")));
+            for o in &outs {
+                drv.push_str(&format!("printf(\"%.17g\\n\", {o});\n"));
+            }
+        }
+    }
+    std::fs::write(dir.join("driver.m"), drv).unwrap();
+    let out = run(&dir, "octave", &["--no-gui", "--quiet", "--no-init-file", "driver.m"]);
+    check_output("Octave", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fortran_compiles_and_matches_if_installed() {
+    let (cases, data) = all();
+    if !have("gfortran") {
+        eprintln!(
+            "note: gfortran is not on PATH: the Fortran output is checked by `fortran_structure` and `transliterated` only"
+        );
+        return;
+    }
+    let dir = temp_dir("fortran");
+    let mut uses = String::new();
+    let mut body = String::new();
+    let mut files = Vec::new();
+    for (case, d) in cases.iter().zip(&data) {
+        let src = fortran::emit(&case.listing());
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        files.push(src.file_name.clone());
+        uses.push_str(&format!("  use {}_mod\n", src.function));
+        let m = case.listing().outputs.len();
+        let outs: Vec<String> = (1..=m).map(|k| format!("o({k})")).collect();
+        for pt in &d.points {
+            let mut args: Vec<String> = pt.iter().map(|v| lit(*v).replace('e', "d")).collect();
+            args.extend(outs.iter().cloned());
+            body.push_str(&format!("  call {}({})\n", src.function, args.join(", ")));
+            body.push_str(&format!("  do k = 1, {m}\n    write(*, '(es25.17)') o(k)\n  end do\n"));
+        }
+    }
+    let prog = format!(
+        "program driver\n{uses}  implicit none\n  real(8) :: o(64)\n  integer :: k\n{body}end program driver\n"
+    );
+    std::fs::write(dir.join("driver.f90"), prog).unwrap();
+    let mut args = vec!["-std=f2008", "-Wall", "-Werror", "-ffree-line-length-132", "-o", "driver"];
+    args.extend(files.iter().map(String::as_str));
+    args.push("driver.f90");
+    run(&dir, "gfortran", &args);
+    let out = run(&dir, "./driver", &[]);
+    check_output("Fortran", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn julia_runs_and_matches_if_installed() {
+    let (cases, data) = all();
+    if !have("julia") {
+        eprintln!(
+            "note: julia is not on PATH: the Julia output is checked by `julia_structure` and `transliterated` only"
+        );
+        return;
+    }
+    let dir = temp_dir("julia");
+    let mut drv = String::new();
+    for (case, d) in cases.iter().zip(&data) {
+        let src = julia::emit(&case.listing());
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        drv.push_str(&format!("include(\"{}\")\n", src.file_name));
+        for pt in &d.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            drv.push_str(&format!(
+                "for v in values({}({}))\n    println(repr(v))\nend\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    std::fs::write(dir.join("driver.jl"), drv).unwrap();
+    let out = run(&dir, "julia", &["--startup-file=no", "driver.jl"]);
+    check_output("Julia", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---- no compiler needed --------------------------------------------------------------------
+
+fn balanced(s: &str) -> bool {
+    let mut depth = 0i32;
+    for c in s.chars() {
+        match c {
+            '(' | '[' => depth += 1,
+            ')' | ']' => depth -= 1,
+            _ => {}
+        }
+        if depth < 0 {
+            return false;
+        }
+    }
+    depth == 0
+}
+
+/// `name = expr` statements of a body (comments dropped, `&` continuations joined).
+fn statements(text: &str, comment: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let mut pending = String::new();
+    for line in text.lines() {
+        let t = line.trim();
+        if t.starts_with(comment) || t.is_empty() {
+            continue;
+        }
+        let t = t.strip_prefix('&').unwrap_or(t);
+        if let Some(head) = t.strip_suffix('&') {
+            pending.push_str(head);
+            continue;
+        }
+        pending.push_str(t);
+        out.push(std::mem::take(&mut pending));
+    }
+    out
+}
+
+fn lhs(stmt: &str) -> Option<&str> {
+    let (l, r) = stmt.split_once(" = ")?;
+    (l.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !r.is_empty()).then_some(l)
+}
+
+#[test]
+fn matlab_structure() {
+    for case in cases() {
+        let l = case.listing();
+        let src = matlab::emit(&l);
+        let t = &src.text;
+        assert!(t.starts_with("function ["), "{t}");
+        let stmts = statements(t, "%");
+        let opens = stmts
+            .iter()
+            .filter(|s| s.starts_with("function ") || s.starts_with("if ") || s.starts_with("for "))
+            .count();
+        let ends = stmts.iter().filter(|s| s.as_str() == "end").count();
+        assert_eq!((opens, ends), (1, 1), "{t}");
+        assert_eq!(stmts.last().map(String::as_str), Some("end"));
+        let header = &stmts[0];
+        assert!(header.contains(&format!("= {}(", src.function)) && balanced(header), "{header}");
+        let assigned: Vec<&str> = stmts[1..stmts.len() - 1]
+            .iter()
+            .map(|s| {
+                assert!(s.ends_with(';') && balanced(s), "MATLAB statement: {s}");
+                lhs(s).unwrap_or_else(|| panic!("not an assignment: {s}"))
+            })
+            .collect();
+        assert_eq!(assigned.len(), l.assignments.len());
+        // every output variable of the signature is assigned
+        let outs = header.trim_start_matches("function [").split(']').next().unwrap();
+        for o in outs.split(", ").filter(|o| !o.is_empty()) {
+            assert!(assigned.contains(&o), "output {o} not assigned");
+        }
+        // element-wise operators only
+        for s in &stmts[1..stmts.len() - 1] {
+            let rhs = s.split_once(" = ").unwrap().1;
+            let b = rhs.as_bytes();
+            for (i, &c) in b.iter().enumerate() {
+                if matches!(c, b'*' | b'/' | b'^') {
+                    assert!(i > 0 && b[i - 1] == b'.', "non element-wise operator in {s}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn fortran_structure() {
+    for case in cases() {
+        let l = case.listing();
+        let src = fortran::emit(&l);
+        let t = &src.text;
+        for line in t.lines() {
+            assert!(line.len() <= 132, "line too long: {line}");
+        }
+        let stmts = statements(t, "!");
+        let f = &src.function;
+        let pos = |s: &str| stmts.iter().position(|x| x == s).unwrap_or_else(|| panic!("missing `{s}` in\n{t}"));
+        let (m0, m1) = (pos(&format!("module {f}_mod")), pos(&format!("end module {f}_mod")));
+        assert!(m0 < pos("implicit none") && pos("contains") < m1 && m1 == stmts.len() - 1);
+        let s0 = stmts.iter().position(|x| x.starts_with(&format!("subroutine {f}("))).expect("subroutine");
+        let s1 = pos(&format!("end subroutine {f}"));
+        assert!(s0 < s1 && balanced(&stmts[s0]));
+        let opens = stmts.iter().filter(|s| s.starts_with("subroutine ") || s.starts_with("pure function ")).count();
+        let ends = stmts.iter().filter(|s| s.starts_with("end subroutine ") || s.starts_with("end function ")).count();
+        assert_eq!(opens, ends);
+        // declarations, then assignments of declared names only
+        let mut declared: Vec<String> = Vec::new();
+        let mut assigned = 0;
+        for s in &stmts[s0 + 1..s1] {
+            if let Some(d) = s.split_once(" :: ").filter(|(h, _)| h.starts_with("real(8)")) {
+                declared.push(d.1.to_ascii_lowercase());
+                continue;
+            }
+            let name = lhs(s).unwrap_or_else(|| panic!("not an assignment: {s}"));
+            assert!(declared.contains(&name.to_ascii_lowercase()), "{name} is not declared");
+            assert!(balanced(s) && !s.contains("**-") && !s.contains("*-") && !s.contains("/-"), "{s}");
+            assigned += 1;
+        }
+        assert_eq!(assigned, l.assignments.len());
+        // declared names are distinct regardless of case
+        let mut d2 = declared.clone();
+        d2.sort();
+        d2.dedup();
+        assert_eq!(d2.len(), declared.len());
+        // every real literal is double precision
+        let words: Vec<&str> = t.split(|c: char| !(c.is_ascii_alphanumeric() || c == '.' || c == '_')).collect();
+        for w in words {
+            if w.starts_with(|c: char| c.is_ascii_digit()) && w.contains('.') {
+                assert!(w.contains('d'), "single-precision literal {w}");
+            }
+        }
+    }
+}
+
+#[test]
+fn julia_structure() {
+    for case in cases() {
+        let l = case.listing();
+        let src = julia::emit(&l);
+        let stmts = statements(src.text.split("\"\"\"").nth(2).expect("docstring then code"), "#");
+        assert!(stmts[0].starts_with(&format!("function {}(", src.function)) && balanced(&stmts[0]));
+        assert_eq!(stmts.last().map(String::as_str), Some("end"));
+        assert_eq!(stmts.iter().filter(|s| s.as_str() == "end").count(), 1);
+        let ret = &stmts[stmts.len() - 2];
+        assert!(ret.starts_with("return (") && balanced(ret), "{ret}");
+        let assigned: Vec<&str> = stmts[1..stmts.len() - 2]
+            .iter()
+            .map(|s| {
+                assert!(balanced(s), "{s}");
+                lhs(s).unwrap_or_else(|| panic!("not an assignment: {s}"))
+            })
+            .collect();
+        assert_eq!(assigned.len(), l.assignments.len());
+    }
+}
+
+/// The MATLAB, Fortran and Julia bodies rewritten into Python by token substitution and run
+/// with python3: checks their expressions (operators, precedence, literals, function names)
+/// numerically even where those toolchains are missing.
+#[test]
+fn transliterated() {
+    let (cases, data) = all();
+    let dir = temp_dir("translit");
+    let mut drv = String::from(TRANSLIT);
+    for (case, d) in cases.iter().zip(&data) {
+        let l = case.listing();
+        let sources = [("matlab", matlab::emit(&l)), ("fortran", fortran::emit(&l)), ("julia", julia::emit(&l))];
+        for (lang, src) in &sources {
+            std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+            let pts: Vec<String> = d
+                .points
+                .iter()
+                .map(|p| format!("[{}]", p.iter().map(|v| lit(*v)).collect::<Vec<_>>().join(", ")))
+                .collect();
+            drv.push_str(&format!("run_{lang}({:?}, [{}])\n", src.file_name, pts.join(", ")));
+        }
+    }
+    std::fs::write(dir.join("driver.py"), drv).unwrap();
+    let out = run(&dir, "python3", &["driver.py"]);
+    // the driver prints each case's numbers three times (MATLAB, Fortran, Julia) in a row
+    let lines: Vec<&str> = out.lines().collect();
+    let mut per_lang: [Vec<&str>; 3] = Default::default();
+    let mut i = 0;
+    for d in &data {
+        let n = d.expected.iter().map(Vec::len).sum::<usize>();
+        for block in &mut per_lang {
+            block.extend(&lines[i..i + n]);
+            i += n;
+        }
+    }
+    assert_eq!(i, lines.len());
+    for (lang, block) in ["MATLAB", "Fortran", "Julia"].iter().zip(&per_lang) {
+        check_output(&format!("{lang} (transliterated)"), &block.join("\n"), &cases, &data);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+const TRANSLIT: &str = r##"
+import math, re
+
+def _sign(x):
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else x * 0.0)
+
+FUNCS = {"sin": "math.sin", "cos": "math.cos", "sqrt": "math.sqrt", "atan2": "math.atan2",
+         "sign": "_sign", "robotc_sign": "_sign"}
+
+def py_expr(rhs, funcs):
+    rhs = re.sub(r"\b(\d+(?:\.\d*)?)d([+-]?\d+)", r"\1e\2", rhs)
+    def word(m):
+        w = m.group(0)
+        if m.end() < len(rhs) and rhs[m.end()] == "(":
+            return funcs[w]
+        return "v_" + w
+    return re.sub(r"(?<![\w.])[A-Za-z_]\w*", word, rhs)
+
+def run(stmts, params, outs, points, funcs):
+    for pt in points:
+        env = {"math": math, "_sign": _sign}
+        for p, v in zip(params, pt):
+            env["v_" + p] = v
+        for lhs, rhs in stmts:
+            env["v_" + lhs] = eval(py_expr(rhs, funcs), env)
+        for o in outs:
+            print(repr(float(env["v_" + o])))
+
+def joined(text, comment):
+    out, pending = [], ""
+    for line in text.splitlines():
+        t = line.strip()
+        if not t or t.startswith(comment):
+            continue
+        if t.startswith("&"):
+            t = t[1:]
+        if t.endswith("&"):
+            pending += t[:-1]
+            continue
+        out.append(pending + t)
+        pending = ""
+    return out
+
+def assignments(lines):
+    res = []
+    for s in lines:
+        m = re.match(r"^(\w+) = (.*)$", s)
+        if m:
+            res.append((m.group(1), m.group(2)))
+    return res
+
+def run_matlab(path, points):
+    lines = joined(open(path).read(), "%")
+    m = re.match(r"function \[(.*)\] = \w+\((.*)\)", lines[0])
+    outs = [o for o in m.group(1).split(", ") if o]
+    params = [p for p in m.group(2).split(", ") if p]
+    stmts = [(l, r.rstrip(";").replace(".*", "*").replace("./", "/").replace(".^", "**")) for l, r in assignments(lines[1:])]
+    run(stmts, params, outs, points, FUNCS)
+
+def run_fortran(path, points):
+    lines = joined(open(path).read(), "!")
+    head = [l for l in lines if l.startswith("subroutine ")][0]
+    args = [a for a in re.match(r"subroutine \w+\((.*)\)", head).group(1).split(", ") if a]
+    outs = [l.split(" :: ")[1] for l in lines if l.startswith("real(8), intent(out) :: ")]
+    params = [a for a in args if a not in outs]
+    start = lines.index(head)
+    end = [i for i, l in enumerate(lines) if l.startswith("end subroutine")][0]
+    stmts = assignments(lines[start + 1:end])
+    run(stmts, params, outs, points, FUNCS)
+
+def run_julia(path, points):
+    text = open(path).read().split('"""')[2]
+    lines = joined(text, "#")
+    params = [p for p in re.match(r"function \w+\((.*)\)", lines[0]).group(1).split(", ") if p]
+    ret = [l for l in lines if l.startswith("return ")][0]
+    outs = re.findall(r"(\w+) = \w+", ret)
+    funcs = dict(FUNCS, atan="math.atan2")
+    stmts = [(l, r.replace("^", "**")) for l, r in assignments(lines[1:]) if not l == "return"]
+    run(stmts, params, outs, points, funcs)
+
+"##;
+
+// ---- text forms ----------------------------------------------------------------------------
+
+#[test]
+fn listing_form() {
+    let case = arm2r();
+    let l = case.listing();
+    let text = listing::emit(&l);
+    assert!(text.starts_with("(* Model fgm of robot arm2r, generated by robotc (do not edit). *)\n"), "{text}");
+    assert!(text.contains("\nS1=sin(th1)\n"), "{text}");
+    assert!(text.contains("\nT0T214=L1*C1 + L2*") || text.contains("\nT0T214="), "{text}");
+    assert!(text.trim_end().ends_with(&l.after.to_string()), "{text}");
+    assert!(text.contains("Number of operations : "));
+    // deterministic
+    assert_eq!(text, listing::emit(&arm2r().listing()));
+}
+
+#[test]
+fn inputs_are_the_used_symbols_in_table_order() {
+    let case = mixed();
+    let l = case.listing();
+    let names: Vec<&str> = l.inputs.iter().map(|i| i.name.as_str()).collect();
+    assert_eq!(names, ["x", "y", "z", "in", "end", "lambda"]);
+    assert_eq!(l.outputs.len(), 11);
+    assert_eq!(l.outputs[0], "E1");
+}
+
+#[test]
+fn json_trees() {
+    let case = mixed();
+    let l = case.listing();
+    let v: serde_json::Value = serde_json::from_str(&json::emit(&l)).unwrap();
+    assert_eq!(v["model"], "mix");
+    assert_eq!(v["inputs"][3]["name"], "in");
+    assert_eq!(v["inputs"][3]["kind"], "constant");
+    assert_eq!(v["output_assignments"].as_array().unwrap().len(), 11);
+    assert_eq!(v["intermediates"].as_array().unwrap().len(), l.intermediates);
+    // E6 = 5/7 exactly
+    assert_eq!(v["output_assignments"][5]["expr"]["rat"], serde_json::json!([5, 7]));
+    // E2 = atan2(y, x - pi/2): y first
+    let e2 = &v["output_assignments"][1]["expr"];
+    let e2 = if e2["op"] == "atan2" { e2.clone() } else { find_op(&v, "atan2").expect("an atan2 node") };
+    assert_eq!(e2["args"][0]["name"], "y");
+    assert_eq!(v["ops"]["after"]["add"], l.after.add);
+}
+
+fn find_op(v: &serde_json::Value, op: &str) -> Option<serde_json::Value> {
+    match v {
+        serde_json::Value::Object(m) => {
+            if m.get("op").and_then(|o| o.as_str()) == Some(op) {
+                return Some(v.clone());
+            }
+            m.values().find_map(|x| find_op(x, op))
+        }
+        serde_json::Value::Array(a) => a.iter().find_map(|x| find_op(x, op)),
+        _ => None,
+    }
+}
+
+#[test]
+fn keywords_are_renamed() {
+    let case = mixed();
+    let l = case.listing();
+    let c = c::emit(&l);
+    assert!(c.header.contains("double in_1;") && c.header.contains("[3] in (as in_1): constant"), "{}", c.header);
+    let py = python::emit(&l).text;
+    assert!(py.contains("def mix(x, y, z, in_1, end, lambda_1):"), "{py}");
+    let m = matlab::emit(&l).text;
+    assert!(m.contains("(x, y, z, in, end_1, lambda)"), "{m}");
+}
+
+#[test]
+#[ignore]
+/// Writes every emitted file of every case to `$TMPDIR/robotc_codegen_dump` for reading.
+fn dump() {
+    let dir = &std::env::temp_dir().join("robotc_codegen_dump");
+    std::fs::create_dir_all(dir).unwrap();
+    for case in cases() {
+        let l = case.listing();
+        let cc = c::emit(&l);
+        std::fs::write(dir.join(&cc.header_name), &cc.header).unwrap();
+        std::fs::write(dir.join(&cc.source_name), &cc.source).unwrap();
+        for s in [
+            rust::emit(&l),
+            python::emit(&l),
+            python::emit_numpy(&l),
+            matlab::emit(&l),
+            fortran::emit(&l),
+            julia::emit(&l),
+        ] {
+            std::fs::write(dir.join(&s.file_name), &s.text).unwrap();
+        }
+        std::fs::write(dir.join(format!("{}.lst", l.model)), listing::emit(&l)).unwrap();
+        std::fs::write(dir.join(format!("{}.json", l.model)), json::emit(&l)).unwrap();
+    }
+}

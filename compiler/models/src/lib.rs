@@ -1,0 +1,19 @@
+//! Model generators over the robot IR ([`robotc_ir::Robot`]), built on the symbolic engine
+//! ([`robotc_symbolic`]). One module per model, named as the SYMORO+ guide names it.
+//!
+//! - [`geometric`]: the direct geometric model (guide 1.3–1.6, 2.2, 5.5.1, 5.5.2, 5.5.5):
+//!   elementary transforms (1.1)–(1.4), iTj between any two frames (1.9), the transformation
+//!   matrix in expanded form (`trm`), the fast geometric model with intermediate matrices
+//!   (`fgm`) and the U matrices of Paul's method (`mpi`).
+//!
+//! Shared by every model: [`SymbolMap`] and [`lower_expr`], which bring the IR's parameter
+//! expressions into a [`robotc_symbolic::Graph`], and [`ModelListing`], the result of a model.
+
+#![warn(missing_docs)]
+
+pub mod geometric;
+mod listing;
+mod lower;
+
+pub use listing::{ModelListing, substitute};
+pub use lower::{SymbolMap, lower_expr};

@@ -1,0 +1,144 @@
+//! `robotc model` and `robotc eval`: generate a model of a robot, emit it in a language, or
+//! evaluate it numerically.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use clap::ValueEnum;
+use robotc_codegen::Listing;
+use robotc_ir::Robot;
+use robotc_models::ModelListing;
+use robotc_models::geometric::{self, FrameId};
+use robotc_symbolic::optimize::Optimized;
+
+/// The models, named as the guide's file extensions (appendix 5.1).
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Model {
+    /// Transformation matrices iTj, expanded (5.5.1).
+    Trm,
+    /// The fast geometric model, with intermediate variables (5.5.2).
+    Fgm,
+}
+
+impl Model {
+    pub fn extension(self) -> &'static str {
+        match self {
+            Model::Trm => "trm",
+            Model::Fgm => "fgm",
+        }
+    }
+}
+
+/// The output formats of `robotc model`.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Emit {
+    /// SYMORO+'s customized text form with the operation count.
+    Listing,
+    C,
+    Rust,
+    Python,
+    /// Python on numpy arrays.
+    Numpy,
+    Matlab,
+    Fortran,
+    Julia,
+    Json,
+}
+
+/// Parses `i:j,k:l` (frame −1 is the world frame through Z).
+pub fn parse_frames(text: &str) -> Result<Vec<(FrameId, FrameId)>, String> {
+    text.split(',')
+        .map(|pair| {
+            let (i, j) = pair.trim().split_once(':').ok_or_else(|| format!("`{pair}`: write frame pairs as `i:j`"))?;
+            let frame = |s: &str| s.trim().parse::<FrameId>().map_err(|_| format!("`{s}` is not a frame number"));
+            Ok((frame(i)?, frame(j)?))
+        })
+        .collect()
+}
+
+/// The default frames: 0Tn for the last frame of the tree.
+fn default_frames(robot: &Robot) -> Vec<(FrameId, FrameId)> {
+    vec![(0, robot.n_links() as FrameId)]
+}
+
+fn check_frames(robot: &Robot, frames: &[(FrameId, FrameId)]) -> Result<(), String> {
+    let last = robot.n_frames() as FrameId;
+    for &(i, j) in frames {
+        for f in [i, j] {
+            if f < -1 || f > last {
+                return Err(format!(
+                    "frame {f} does not exist: {} has frames -1 (world), 0 (base) … {last}",
+                    robot.name
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds a model of `robot`.
+pub fn build(robot: &Robot, model: Model, frames: Option<&str>, outputs: Option<&str>) -> Result<ModelListing, String> {
+    let frames = match frames {
+        Some(text) => parse_frames(text)?,
+        None => default_frames(robot),
+    };
+    check_frames(robot, &frames)?;
+    let patterns: Vec<&str> = outputs.unwrap_or("*").split(',').map(str::trim).collect();
+    let listing = match model {
+        Model::Trm => geometric::transformation_matrix(robot, &frames, &patterns),
+        Model::Fgm => geometric::fast_geometric_model(robot, &frames, &patterns),
+    };
+    if listing.intermediates == listing.assignments.len() {
+        return Err(format!("no output matches `{}`", patterns.join(",")));
+    }
+    Ok(listing)
+}
+
+/// The model as text in the chosen format: `(file name, text)` pairs.
+pub fn emit(robot: &Robot, model: Model, listing: &ModelListing, format: Emit) -> Vec<(String, String)> {
+    let optimized = Optimized {
+        assignments: listing.assignments.clone(),
+        intermediates: listing.intermediates,
+        before: listing.before,
+        after: listing.after,
+        unmatched: Vec::new(),
+    };
+    let l = Listing::new(model.extension(), &robot.name, &listing.graph, &optimized);
+    let base = format!("{}_{}", robot.name.to_lowercase(), model.extension());
+    let one = |source: robotc_codegen::Source| vec![(source.file_name, source.text)];
+    match format {
+        Emit::Listing => vec![(format!("{base}.{}", model.extension()), robotc_codegen::listing::emit(&l))],
+        Emit::Json => vec![(format!("{base}.json"), robotc_codegen::json::emit(&l))],
+        Emit::C => {
+            let c = robotc_codegen::c::emit(&l);
+            vec![(c.header_name, c.header), (c.source_name, c.source)]
+        }
+        Emit::Rust => one(robotc_codegen::rust::emit(&l)),
+        Emit::Python => one(robotc_codegen::python::emit(&l)),
+        Emit::Numpy => one(robotc_codegen::python::emit_numpy(&l)),
+        Emit::Matlab => one(robotc_codegen::matlab::emit(&l)),
+        Emit::Fortran => one(robotc_codegen::fortran::emit(&l)),
+        Emit::Julia => one(robotc_codegen::julia::emit(&l)),
+    }
+}
+
+/// Evaluates a model at the values of a flat JSON object (symbol name → number); symbols
+/// with a value in the spec need not be given. Returns output name → value.
+pub fn evaluate(listing: &ModelListing, values_path: &Path) -> Result<BTreeMap<String, f64>, String> {
+    let text = std::fs::read_to_string(values_path).map_err(|e| format!("{}: {e}", values_path.display()))?;
+    let json: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", values_path.display()))?;
+    let object = json
+        .as_object()
+        .ok_or_else(|| format!("{}: expected an object {{\"name\": number}}", values_path.display()))?;
+    let mut values: BTreeMap<String, f64> = BTreeMap::new();
+    for (name, value) in object {
+        let v = value.as_f64().ok_or_else(|| format!("{}: `{name}` is not a number", values_path.display()))?;
+        values.insert(name.clone(), v);
+    }
+    let graph = &listing.graph;
+    let outputs = listing
+        .run(&|s| values.get(&graph.symbol_info(s).name).copied())
+        .map_err(|e| format!("{e} (give it in {})", values_path.display()))?;
+    Ok(outputs.into_iter().collect())
+}
