@@ -5,7 +5,7 @@
 //! No allocation, no `unsafe`. Functions are called as `f64::sin(x)`, `f64::powi(x, k)`, which
 //! need `std`; a `no_std` user substitutes `libm` (e.g. `use libm::Libm; type F = Libm<f64>`)
 //! or edits the calls. The file starts with `#![allow(...)]` for the naming and style lints
-//! that SYMORO+ names trigger, so it is an ordinary module file (`#[path] mod x;` or
+//! that SYMORO+ names trigger, and for dead code (a user may call one entry point only), so it is an ordinary module file (`#[path] mod x;` or
 //! `mod x;`) or a crate root, warning-free with `-D warnings`; it cannot be `include!`d
 //! (inner attributes).
 
@@ -34,7 +34,7 @@ pub fn emit(l: &Listing<'_>) -> Source {
     for line in describe(l, &|i| names.inputs[i].clone(), &|i| names.outputs[i].clone()) {
         s.push_str(&format!("//! {line}\n"));
     }
-    s.push_str("\n#![allow(non_snake_case, non_upper_case_globals, unused_parens, clippy::all, clippy::pedantic)]\n\n");
+    s.push_str("\n#![allow(dead_code, non_snake_case, non_upper_case_globals, unused_parens, clippy::all, clippy::pedantic)]\n\n");
     s.push_str("/// The inputs, in the order of the list above.\n");
     s.push_str("#[derive(Clone, Copy, Debug, Default, PartialEq)]\npub struct Inputs {\n");
     for (i, id) in names.inputs.iter().enumerate() {

@@ -226,3 +226,71 @@ fn emitted_c_compiles_and_agrees_with_eval() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The Rust and the Python emitted for the RX-90 fast geometric model run and print the
+/// numbers of `robotc eval` (inputs in the order of `INPUT_NAMES` / `INPUTS`).
+#[test]
+fn emitted_rust_and_python_run_and_agree_with_eval() {
+    let dir = std::env::temp_dir().join(format!("robotc-rs-py-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let source = |format: &str| {
+        let out = robotc(&["model", "std/robots/rx90.symo", "--model", "fgm", "--format", format]);
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        stdout(&out)
+    };
+    let rust = source("rust");
+    let python = source("python");
+    // The input names, in order, from the Rust constant.
+    let line = rust.lines().find(|l| l.starts_with("pub const INPUT_NAMES")).expect("INPUT_NAMES");
+    let names: Vec<String> = line.split('"').skip(1).step_by(2).map(str::to_string).collect();
+    let values: Vec<f64> = (0..names.len()).map(|k| 0.3 - 0.11 * k as f64).collect();
+    let json: serde_json::Map<String, serde_json::Value> =
+        names.iter().zip(&values).map(|(n, v)| (n.clone(), serde_json::json!(v))).collect();
+    std::fs::write(dir.join("values.json"), serde_json::Value::Object(json).to_string()).unwrap();
+    let eval = robotc(&[
+        "eval",
+        "std/robots/rx90.symo",
+        "--model",
+        "fgm",
+        "--values",
+        dir.join("values.json").to_str().unwrap(),
+    ]);
+    let expected: serde_json::Value = serde_json::from_str(&stdout(&eval)).unwrap();
+    let expected: Vec<f64> = (1..=3)
+        .flat_map(|r| (1..=4).map(move |s| (r, s)))
+        .map(|(r, s)| expected[format!("T0T6{r}{s}")].as_f64().unwrap())
+        .collect();
+    let args: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
+    let compare = |label: &str, printed: &str| {
+        let got: Vec<f64> = printed.lines().map(|l| l.trim().parse().unwrap()).collect();
+        assert_eq!(got.len(), 12, "{label}: {printed}");
+        for (g, e) in got.iter().zip(&expected) {
+            assert!((g - e).abs() <= 1e-12 * (1.0 + e.abs()), "{label}: {g} vs eval {e}");
+        }
+    };
+
+    std::fs::write(dir.join("model.rs"), &rust).unwrap();
+    let main = format!(
+        "mod model;\nfn main() {{\n    let out = model::fgm_array(&[{}]);\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n",
+        args.join(", ")
+    );
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let rustc = Command::new("rustc")
+        .args(["--edition", "2021", "-D", "warnings", "-O", "-o", "model_rs", "main.rs"])
+        .current_dir(&dir)
+        .output()
+        .expect("rustc runs");
+    assert!(rustc.status.success(), "{}", String::from_utf8_lossy(&rustc.stderr));
+    compare("rust", &stdout(&Command::new(dir.join("model_rs")).output().unwrap()));
+
+    std::fs::write(dir.join("model_py.py"), &python).unwrap();
+    let script = format!("import model_py\nfor v in model_py.fgm({}):\n    print(repr(v))\n", args.join(", "));
+    match Command::new("python3").arg("-c").arg(&script).current_dir(&dir).output() {
+        Ok(out) => {
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            compare("python", &stdout(&out));
+        }
+        Err(_) => eprintln!("python3 not found: skipped"),
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
