@@ -433,6 +433,31 @@ pub fn fast_geometric_model(robot: &Robot, pairs: &[(FrameId, FrameId)], select:
     }
 }
 
+/// The `mpi` model (5.5.5): the matrices Uk of the chain from the base to `terminal`, in the
+/// forward direction (Uk = T[k, n], elements `Ukrs`) or the backward one (Uk = T[0, n−k],
+/// elements `UBkrs`), through the optimizer with `Sj`, `Cj` for the sines and cosines.
+pub fn igm_matrices(robot: &Robot, terminal: FrameId, backward: bool, select: &[&str]) -> ModelListing {
+    let symbols = SymbolMap::new(robot);
+    let mut g = Graph::new();
+    let u = u_matrices(robot, &mut g, terminal);
+    let (matrices, prefix) = if backward { (&u.backward, "UB") } else { (&u.forward, "U") };
+    let mut outputs = Vec::new();
+    for (k, m) in matrices.iter().enumerate() {
+        outputs.extend(m.named(&format!("{prefix}{k}")));
+    }
+    let mut hook = |g: &Graph, e: ExprId| sin_cos_name(g, &symbols, e);
+    let opt = optimize(&mut g, &outputs, select, Options { prefix: "X", naming: Some(&mut hook) });
+    outputs.retain(|(name, _)| select.iter().any(|p| robotc_symbolic::optimize::matches(p, name)));
+    ModelListing {
+        graph: g,
+        outputs,
+        assignments: opt.assignments,
+        intermediates: opt.intermediates,
+        before: opt.before,
+        after: opt.after,
+    }
+}
+
 /// The matrices of Paul's method (5.5.5) for the chain c0 = 0, c1, …, cm = `terminal` (for a
 /// simple open loop, ck = k and m = n).
 #[derive(Clone, Debug)]

@@ -18,6 +18,10 @@ pub enum Model {
     Trm,
     /// The fast geometric model, with intermediate variables (5.5.2).
     Fgm,
+    /// The transformation matrices for the inverse geometric model, Uk = T[k, n] (5.5.5).
+    Mpi,
+    /// The same in the backward direction, Uk = T[0, n−k] (outputs `UBkrs`).
+    MpiBackward,
 }
 
 impl Model {
@@ -25,6 +29,7 @@ impl Model {
         match self {
             Model::Trm => "trm",
             Model::Fgm => "fgm",
+            Model::Mpi | Model::MpiBackward => "mpi",
         }
     }
 }
@@ -87,6 +92,13 @@ pub fn build(robot: &Robot, model: Model, frames: Option<&str>, outputs: Option<
     let listing = match model {
         Model::Trm => geometric::transformation_matrix(robot, &frames, &patterns),
         Model::Fgm => geometric::fast_geometric_model(robot, &frames, &patterns),
+        Model::Mpi | Model::MpiBackward => {
+            // The chain from the base to the terminal frame of the (single) pair 0:n.
+            let &[(0, terminal)] = frames.as_slice() else {
+                return Err("the mpi model takes one pair `0:n` (the chain from the base to frame n)".to_string());
+            };
+            geometric::igm_matrices(robot, terminal, model == Model::MpiBackward, &patterns)
+        }
     };
     if listing.intermediates == listing.assignments.len() {
         return Err(format!("no output matches `{}`", patterns.join(",")));

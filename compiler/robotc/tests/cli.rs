@@ -294,3 +294,39 @@ fn emitted_rust_and_python_run_and_agree_with_eval() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The matrices of the inverse geometric model equal the transforms they are defined as:
+/// forward U0 = 0T6 and U2 = 2T6, backward UB1 = 0T5 (5.5.5).
+#[test]
+fn igm_matrices_equal_their_definitions() {
+    let dir = std::env::temp_dir().join(format!("robotc-mpi-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let values = dir.join("values.json");
+    std::fs::write(&values, r#"{"t1": 0.3, "t2": -0.7, "t3": 1.1, "t4": 0.2, "t5": -1.3, "t6": 0.9}"#).unwrap();
+    let eval = |args: &[&str]| -> serde_json::Value {
+        let mut all = vec!["eval", "std/robots/rx90.symo"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["--values", values.to_str().unwrap()]);
+        let out = robotc(&all);
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_str(&stdout(&out)).unwrap()
+    };
+    let forward = eval(&["--model", "mpi"]);
+    let backward = eval(&["--model", "mpi-backward"]);
+    let t06 = eval(&["--model", "trm", "--frames", "0:6"]);
+    let t26 = eval(&["--model", "trm", "--frames", "2:6"]);
+    let t05 = eval(&["--model", "trm", "--frames", "0:5"]);
+    for r in 1..=3 {
+        for s in 1..=4 {
+            let pairs =
+                [(&forward, "U0", &t06, "T0T6"), (&forward, "U2", &t26, "T2T6"), (&backward, "UB1", &t05, "T0T5")];
+            for (u, u_name, t, matrix) in pairs {
+                let name = format!("{u_name}{r}{s}");
+                let a = u[&name].as_f64().unwrap_or_else(|| panic!("{name}"));
+                let b = t[format!("{matrix}{r}{s}")].as_f64().unwrap();
+                assert!((a - b).abs() < 1e-12, "{name} = {a}, {matrix}{r}{s} = {b}");
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
