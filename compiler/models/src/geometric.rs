@@ -421,7 +421,18 @@ pub fn fast_geometric_model(robot: &Robot, pairs: &[(FrameId, FrameId)], select:
         }
         names.get(&e).cloned()
     };
-    let opt = optimize(&mut g, &outputs, select, Options { prefix: "X", naming: Some(&mut hook) });
+    optimized_listing(g, outputs, select, &mut hook)
+}
+
+/// Optimizes the selected `outputs` (intermediates named by `naming`, else `X1, X2, …`) and
+/// packages the listing.
+fn optimized_listing(
+    mut g: Graph,
+    mut outputs: Vec<(String, ExprId)>,
+    select: &[&str],
+    naming: &mut dyn FnMut(&Graph, ExprId) -> Option<String>,
+) -> ModelListing {
+    let opt = optimize(&mut g, &outputs, select, Options { prefix: "X", naming: Some(naming) });
     outputs.retain(|(name, _)| select.iter().any(|p| robotc_symbolic::optimize::matches(p, name)));
     ModelListing {
         graph: g,
@@ -446,16 +457,7 @@ pub fn igm_matrices(robot: &Robot, terminal: FrameId, backward: bool, select: &[
         outputs.extend(m.named(&format!("{prefix}{k}")));
     }
     let mut hook = |g: &Graph, e: ExprId| sin_cos_name(g, &symbols, e);
-    let opt = optimize(&mut g, &outputs, select, Options { prefix: "X", naming: Some(&mut hook) });
-    outputs.retain(|(name, _)| select.iter().any(|p| robotc_symbolic::optimize::matches(p, name)));
-    ModelListing {
-        graph: g,
-        outputs,
-        assignments: opt.assignments,
-        intermediates: opt.intermediates,
-        before: opt.before,
-        after: opt.after,
-    }
+    optimized_listing(g, outputs, select, &mut hook)
 }
 
 /// The matrices of Paul's method (5.5.5) for the chain c0 = 0, c1, …, cm = `terminal` (for a

@@ -55,19 +55,10 @@ enum Command {
         #[command(subcommand)]
         to: ExportTo,
     },
-    /// Generate a model of a robot (guide chapter 5 names: trm, fgm) in a language.
+    /// Generate a model of a robot (guide chapter 5 names: trm, fgm, mpi) in a language.
     Model {
-        file: PathBuf,
-        #[arg(long)]
-        robot: Option<String>,
-        #[arg(long, value_enum)]
-        model: model::Model,
-        /// Frame pairs `i:j,…` (-1 is the world frame through Z). Default: 0:n.
-        #[arg(long)]
-        frames: Option<String>,
-        /// Outputs to keep, by name or prefix: `T0T6*`, `T0T614,T0T624`, `*` (default).
-        #[arg(long)]
-        outputs: Option<String>,
+        #[command(flatten)]
+        model: ModelArgs,
         #[arg(long, value_enum, default_value_t = model::Emit::Listing)]
         format: model::Emit,
         /// A directory to write the files into (default: standard output).
@@ -76,15 +67,8 @@ enum Command {
     },
     /// Evaluate a model numerically: values from a flat JSON object, outputs as a flat JSON object.
     Eval {
-        file: PathBuf,
-        #[arg(long)]
-        robot: Option<String>,
-        #[arg(long, value_enum)]
-        model: model::Model,
-        #[arg(long)]
-        frames: Option<String>,
-        #[arg(long)]
-        outputs: Option<String>,
+        #[command(flatten)]
+        model: ModelArgs,
         /// `{"t1": 0.1, "t2": …}`: symbol names as in the spec.
         #[arg(long)]
         values: PathBuf,
@@ -97,6 +81,22 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
+}
+
+/// Which model of which robot: shared by `model` and `eval`.
+#[derive(clap::Args)]
+struct ModelArgs {
+    file: PathBuf,
+    #[arg(long)]
+    robot: Option<String>,
+    #[arg(long, value_enum)]
+    model: model::Model,
+    /// Frame pairs `i:j,…` (-1 is the world frame through Z). Default: 0:n.
+    #[arg(long)]
+    frames: Option<String>,
+    /// Outputs to keep, by name or prefix: `T0T6*`, `T0T614,T0T624`, `*` (default).
+    #[arg(long)]
+    outputs: Option<String>,
 }
 
 #[derive(Subcommand)]
@@ -131,12 +131,8 @@ fn main() -> ExitCode {
         }
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
         Command::Fmt { files, check } => fmt(&files, check),
-        Command::Model { file, robot, model, frames, outputs, format, output } => {
-            generate(&file, robot.as_deref(), model, frames.as_deref(), outputs.as_deref(), format, output.as_deref())
-        }
-        Command::Eval { file, robot, model, frames, outputs, values } => {
-            eval(&file, robot.as_deref(), model, frames.as_deref(), outputs.as_deref(), &values)
-        }
+        Command::Model { model, format, output } => generate(&model, format, output.as_deref()),
+        Command::Eval { model, values } => eval(&model, &values),
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref()),
         Command::Export { to: ExportTo::Par { file, robot, output } } => {
             export_par(&file, robot.as_deref(), output.as_deref())
@@ -284,19 +280,19 @@ fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>) -> Result
     Ok(ExitCode::SUCCESS)
 }
 
-fn generate(
-    path: &Path,
-    robot: Option<&str>,
-    which: model::Model,
-    frames: Option<&str>,
-    outputs: Option<&str>,
-    format: model::Emit,
-    output: Option<&Path>,
-) -> Result<ExitCode, String> {
-    let (ws, file) = load(path)?;
-    let ir = checked_ir(&ws.db, file, path, robot)?;
-    let listing = model::build(ir, which, frames, outputs)?;
-    let files = model::emit(ir, which, &listing, format);
+/// Loads, checks and lowers the robot, builds the model, and hands both to `then`.
+fn with_model<T>(
+    args: &ModelArgs,
+    then: impl FnOnce(&Robot, &robotc_models::ModelListing) -> Result<T, String>,
+) -> Result<T, String> {
+    let (ws, file) = load(&args.file)?;
+    let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
+    let listing = model::build(ir, args.model, args.frames.as_deref(), args.outputs.as_deref())?;
+    then(ir, &listing)
+}
+
+fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>) -> Result<ExitCode, String> {
+    let files = with_model(args, |ir, listing| Ok(model::emit(ir, args.model, listing, format)))?;
     match output {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -315,18 +311,8 @@ fn generate(
     Ok(ExitCode::SUCCESS)
 }
 
-fn eval(
-    path: &Path,
-    robot: Option<&str>,
-    which: model::Model,
-    frames: Option<&str>,
-    outputs: Option<&str>,
-    values: &Path,
-) -> Result<ExitCode, String> {
-    let (ws, file) = load(path)?;
-    let ir = checked_ir(&ws.db, file, path, robot)?;
-    let listing = model::build(ir, which, frames, outputs)?;
-    let result = model::evaluate(&listing, values)?;
+fn eval(args: &ModelArgs, values: &Path) -> Result<ExitCode, String> {
+    let result = with_model(args, |_, listing| model::evaluate(listing, values))?;
     println!("{}", serde_json::to_string_pretty(&result).expect("serializable"));
     Ok(ExitCode::SUCCESS)
 }
