@@ -345,8 +345,22 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
+/// Whether `tool` (a program on PATH, or `py:MODULE` for a python3 module) is here. A tool named
+/// in `ROBOTC_REQUIRE_TOOLS` (comma-separated; CI sets it) must be: its absence fails the test
+/// instead of skipping the run, so a missing install step cannot pass unnoticed.
 fn have(tool: &str) -> bool {
-    Command::new("which").arg(tool).output().is_ok_and(|o| o.status.success())
+    let found = match tool.strip_prefix("py:") {
+        Some(module) => {
+            Command::new("python3").args(["-c", &format!("import {module}")]).output().is_ok_and(|o| o.status.success())
+        }
+        None => Command::new("which").arg(tool).output().is_ok_and(|o| o.status.success()),
+    };
+    let required = std::env::var("ROBOTC_REQUIRE_TOOLS").unwrap_or_default();
+    assert!(
+        found || !required.split(',').any(|t| t.trim() == tool),
+        "{tool} is required (ROBOTC_REQUIRE_TOOLS) but absent"
+    );
+    found
 }
 
 fn run(dir: &Path, program: &str, args: &[&str]) -> String {
@@ -499,7 +513,7 @@ fn python_math_runs_and_matches() {
 
 #[test]
 fn python_numpy_runs_and_matches() {
-    let numpy = Command::new("python3").args(["-c", "import numpy"]).output().is_ok_and(|o| o.status.success());
+    let numpy = have("py:numpy");
     if !numpy {
         eprintln!("note: numpy is not installed for python3: the numpy variant is only syntax-checked");
     }
@@ -572,7 +586,8 @@ fn fortran_compiles_and_matches_if_installed() {
         for pt in &d.points {
             let mut args: Vec<String> = pt.iter().map(|v| lit(*v).replace('e', "d")).collect();
             args.extend(outs.iter().cloned());
-            body.push_str(&format!("  call {}({})\n", src.function, args.join(", ")));
+            // one argument a line: the driver's lines stay within the free-form limit
+            body.push_str(&format!("  call {}( &\n      {})\n", src.function, args.join(", &\n      ")));
             body.push_str(&format!("  do k = 1, {m}\n    write(*, '(es25.17)') o(k)\n  end do\n"));
         }
     }
@@ -616,6 +631,48 @@ fn julia_runs_and_matches_if_installed() {
     std::fs::write(dir.join("driver.jl"), drv).unwrap();
     let out = run(&dir, "julia", &["--startup-file=no", "driver.jl"]);
     check_output("Julia", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Where no Julia compiler exists (Debian ships none), the emitted Julia is parsed by
+/// tree-sitter's Julia grammar (PyPI `tree-sitter-julia`): no ERROR or MISSING node anywhere.
+/// The same parser must reject a broken file, so the check can fail.
+#[test]
+fn julia_parses_with_tree_sitter_if_installed() {
+    if !have("py:tree_sitter_julia") {
+        eprintln!("note: python3 has no tree_sitter_julia: the Julia output is checked by `julia_structure` only");
+        return;
+    }
+    let (cases, _) = all();
+    let dir = temp_dir("julia_ts");
+    let mut files = Vec::new();
+    for case in &cases {
+        let src = julia::emit(&case.listing());
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        files.push(src.file_name);
+    }
+    std::fs::write(dir.join("broken.jl"), "function f(x)\n    y = (x +\nend\n").unwrap();
+    let script = r#"
+import sys, tree_sitter as ts, tree_sitter_julia as tj
+parser = ts.Parser(ts.Language(tj.language()))
+def errors(path):
+    tree = parser.parse(open(path, "rb").read())
+    out, stack = [], [tree.root_node]
+    while stack:
+        n = stack.pop()
+        if n.is_error or n.is_missing:
+            out.append(f"{path}:{n.start_point[0] + 1}:{n.start_point[1] + 1}: {n.type}")
+        stack.extend(n.children)
+    return out
+assert errors("broken.jl"), "the parser accepted a broken file"
+bad = [e for p in sys.argv[1:] for e in errors(p)]
+print("\n".join(bad))
+sys.exit(1 if bad else 0)
+"#;
+    std::fs::write(dir.join("check.py"), script).unwrap();
+    let mut args = vec!["check.py"];
+    args.extend(files.iter().map(String::as_str));
+    run(&dir, "python3", &args);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

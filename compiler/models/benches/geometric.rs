@@ -1,5 +1,7 @@
 //! Building and optimizing the fast geometric model: the RX-90, and generated serial chains
-//! of 25, 50 and 100 links (the build must stay linear in the number of links).
+//! of 25, 50, 100 and 200 links (the build must stay linear in the number of links: the bench
+//! ends with the time per link of each chain and its ratio to the 25-link chain's, measured in
+//! the same process).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use robotc_ir::Robot;
@@ -33,6 +35,22 @@ fn chain(n: usize) -> String {
     text
 }
 
+const CHAINS: [usize; 4] = [25, 50, 100, 200];
+
+/// The median time of one fast-model build of the n-link chain, in seconds.
+fn median_build(robot: &Robot, n: usize) -> f64 {
+    let pairs = [(0, n as FrameId)];
+    let mut times: Vec<f64> = (0..15)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            std::hint::black_box(fast_geometric_model(robot, &pairs, &["*"]));
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[times.len() / 2]
+}
+
 fn bench(c: &mut Criterion) {
     let rx90 = lower(include_str!("../../../std/robots/rx90.symo"));
     let mut group = c.benchmark_group("fgm");
@@ -41,7 +59,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| fast_geometric_model(&rx90, &[(0, 6)], &["*"]))
     });
     group.bench_function("RX-90 0T6 expanded (trm)", |b| b.iter(|| transformation_matrix(&rx90, &[(0, 6)], &["*"])));
-    for n in [25usize, 50, 100] {
+    for n in CHAINS {
         let robot = lower(&chain(n));
         let pairs = [(0, n as FrameId)];
         group.bench_function(format!("{n}-link chain 0T{n} fast"), |b| {
@@ -49,6 +67,12 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+    // linearity: time per link against the 25-link chain's (1.0 = linear)
+    let per_link: Vec<(usize, f64)> =
+        CHAINS.iter().map(|&n| (n, median_build(&lower(&chain(n)), n) / n as f64)).collect();
+    for &(n, t) in &per_link {
+        eprintln!("{n:>4}-link chain: {:.1} µs per link, ×{:.2} the 25-link chain's", t * 1e6, t / per_link[0].1);
+    }
     let fgm = fast_geometric_model(&rx90, &[(0, 6)], &["*"]);
     eprintln!("RX-90 0T6 fast form: {} (before: {})", fgm.after, fgm.before);
 }

@@ -3,7 +3,9 @@
 use std::fmt;
 use std::ops::{Add, AddAssign};
 
-use crate::eval::reachable;
+use rustc_hash::FxHashMap;
+
+use crate::eval::reached;
 use crate::graph::{ExprId, Graph, Node};
 
 /// Numbers of operations. `add` counts `+` and `-`, `mul` counts `*` and `/`.
@@ -113,40 +115,28 @@ fn own_cost(graph: &Graph, e: ExprId, divides: bool) -> OpCount {
 /// n−1 additions, an n-factor product n−1 multiplications (divisions by `x^k` included); `x^k`
 /// costs k−1 multiplications, `x^-k` k (k−1 when only used as a divisor in products).
 pub fn count_ops(graph: &Graph, roots: &[ExprId]) -> OpCount {
-    let mark = reachable(graph, roots);
-    let mut divides = vec![false; mark.len()];
-    for r in roots {
-        divides[r.index()] = true;
-    }
-    for (i, &m) in mark.iter().enumerate() {
-        if m && !matches!(graph.node(ExprId(i as u32)), Node::Mul(_)) {
-            graph.for_each_child(ExprId(i as u32), |c| divides[c.index()] = true);
+    let nodes = reached(graph, roots);
+    let mut divides: FxHashMap<ExprId, bool> = roots.iter().map(|&r| (r, true)).collect();
+    for &e in &nodes {
+        if !matches!(graph.node(e), Node::Mul(_)) {
+            graph.for_each_child(e, |c| {
+                divides.insert(c, true);
+            });
         }
     }
-    let mut total = OpCount::default();
-    for (i, &m) in mark.iter().enumerate() {
-        if m {
-            total += own_cost(graph, ExprId(i as u32), divides[i]);
-        }
-    }
-    total
+    nodes.iter().fold(OpCount::default(), |acc, &e| acc + own_cost(graph, e, divides.get(&e).copied().unwrap_or(false)))
 }
 
 /// The operations to compute `roots` as independent trees (every occurrence of a shared
 /// subexpression counted again): the naive cost of the expanded expressions. Saturates.
 pub fn count_ops_tree(graph: &Graph, roots: &[ExprId]) -> OpCount {
-    let mark = reachable(graph, roots);
-    // cost[i][d]: tree cost of node i in a context where (d = 1) it must divide itself.
-    let mut cost = vec![[OpCount::default(); 2]; mark.len()];
-    for i in 0..mark.len() {
-        if !mark[i] {
-            continue;
-        }
-        let e = ExprId(i as u32);
+    // cost[e][d]: tree cost of node e in a context where (d = 1) it must divide itself.
+    let mut cost: FxHashMap<ExprId, [OpCount; 2]> = FxHashMap::default();
+    for e in reached(graph, roots) {
         let in_mul = matches!(graph.node(e), Node::Mul(_));
         let mut below = OpCount::default();
-        graph.for_each_child(e, |c| below += cost[c.index()][usize::from(!in_mul)]);
-        cost[i] = [own_cost(graph, e, false) + below, own_cost(graph, e, true) + below];
+        graph.for_each_child(e, |c| below += cost[&c][usize::from(!in_mul)]);
+        cost.insert(e, [own_cost(graph, e, false) + below, own_cost(graph, e, true) + below]);
     }
-    roots.iter().fold(OpCount::default(), |acc, r| acc + cost[r.index()][1])
+    roots.iter().fold(OpCount::default(), |acc, r| acc + cost[r][1])
 }

@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use rustc_hash::{FxHashMap, FxHashSet};
+
 use crate::graph::{ExprId, Graph, Node, SymbolId};
 
 /// Why an evaluation failed.
@@ -23,6 +25,8 @@ impl std::error::Error for EvalError {}
 
 /// Marks the nodes reachable from `roots`; the result is indexed by node index, up to the
 /// largest root. Uses the invariant that children have smaller indices than their parents.
+/// Costs O(largest root index): for one pass over most of a graph; [`reached`] is the sparse
+/// form for small sub-DAGs of a large graph.
 pub(crate) fn reachable(graph: &Graph, roots: &[ExprId]) -> Vec<bool> {
     let len = roots.iter().map(|r| r.index() + 1).max().unwrap_or(0);
     let mut mark = vec![false; len];
@@ -35,6 +39,29 @@ pub(crate) fn reachable(graph: &Graph, roots: &[ExprId]) -> Vec<bool> {
         }
     }
     mark
+}
+
+/// The nodes reachable from `roots`, in ascending id order (children before their parents).
+/// Costs O(k log k) for k reached nodes, whatever the size of the graph.
+pub(crate) fn reached(graph: &Graph, roots: &[ExprId]) -> Vec<ExprId> {
+    let mut seen: FxHashSet<ExprId> = FxHashSet::default();
+    let mut stack: Vec<ExprId> = Vec::new();
+    for &r in roots {
+        if seen.insert(r) {
+            stack.push(r);
+        }
+    }
+    let mut out = Vec::new();
+    while let Some(e) = stack.pop() {
+        out.push(e);
+        graph.for_each_child(e, |c| {
+            if seen.insert(c) {
+                stack.push(c);
+            }
+        });
+    }
+    out.sort_unstable();
+    out
 }
 
 /// `sign` as this crate defines it: 1, −1, 0 (NaN stays NaN).
@@ -55,14 +82,10 @@ pub fn evaluate(
     roots: &[ExprId],
     values: &dyn Fn(SymbolId) -> Option<f64>,
 ) -> Result<Vec<f64>, EvalError> {
-    let mark = reachable(graph, roots);
-    let mut val = vec![0.0f64; mark.len()];
-    for i in 0..mark.len() {
-        if !mark[i] {
-            continue;
-        }
-        let v = |e: &ExprId| val[e.index()];
-        let x = match graph.node(ExprId(i as u32)) {
+    let mut val: FxHashMap<ExprId, f64> = FxHashMap::default();
+    for e in reached(graph, roots) {
+        let v = |c: &ExprId| val[c];
+        let x = match graph.node(e) {
             Node::Num(n) => n.to_f64(),
             Node::Pi => std::f64::consts::PI,
             Node::Sym(s) => match values(*s).or(graph.symbol_info(*s).value) {
@@ -78,7 +101,7 @@ pub fn evaluate(
             Node::Atan2(y, x) => v(y).atan2(v(x)),
             Node::Sign(x) => sign_f64(v(x)),
         };
-        val[i] = x;
+        val.insert(e, x);
     }
-    Ok(roots.iter().map(|r| val[r.index()]).collect())
+    Ok(roots.iter().map(|r| val[r]).collect())
 }

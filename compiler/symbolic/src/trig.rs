@@ -2,20 +2,15 @@
 
 use rustc_hash::FxHashMap;
 
-use crate::eval::reachable;
+use crate::eval::reached;
 use crate::graph::{ExprId, Graph, Node};
 use crate::number::Number;
 
 /// Rebuilds every node reachable from `e` bottom-up (each once), mapping children through the
 /// rebuilt ones, then applying `rewrite` to each rebuilt node.
 fn bottom_up(g: &mut Graph, e: ExprId, mut rewrite: impl FnMut(&mut Graph, ExprId) -> ExprId) -> ExprId {
-    let mark = reachable(g, &[e]);
     let mut new: FxHashMap<ExprId, ExprId> = FxHashMap::default();
-    for (i, &m) in mark.iter().enumerate() {
-        if !m {
-            continue;
-        }
-        let id = ExprId(i as u32);
+    for id in reached(g, &[e]) {
         let rebuilt = g.rebuild_with(id, |c| new[&c]);
         let out = rewrite(g, rebuilt);
         new.insert(id, out);
