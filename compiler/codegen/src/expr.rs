@@ -14,6 +14,8 @@ const ATOM: u8 = 4;
 pub(crate) enum Lang {
     C,
     Rust,
+    /// Rust for `no_std`: functions are `libm::` calls, powers as in C (`libm::pow`).
+    RustLibm,
     Python,
     Numpy,
     Matlab,
@@ -43,7 +45,7 @@ impl Printer<'_> {
         if x.is_nan() {
             return match self.lang {
                 Lang::C => "NAN".into(),
-                Lang::Rust => "f64::NAN".into(),
+                Lang::Rust | Lang::RustLibm => "f64::NAN".into(),
                 Lang::Python => "math.nan".into(),
                 Lang::Numpy => "np.nan".into(),
                 Lang::Matlab | Lang::Julia => "NaN".into(),
@@ -53,7 +55,7 @@ impl Printer<'_> {
         if x.is_infinite() {
             let s = match self.lang {
                 Lang::C => "INFINITY",
-                Lang::Rust => "f64::INFINITY",
+                Lang::Rust | Lang::RustLibm => "f64::INFINITY",
                 Lang::Python => "math.inf",
                 Lang::Numpy => "np.inf",
                 Lang::Matlab | Lang::Julia => "Inf",
@@ -84,6 +86,7 @@ impl Printer<'_> {
     fn call(&self, f: &str, args: &[ExprId]) -> String {
         let name = match (self.lang, f) {
             (Lang::Rust, _) => format!("f64::{f}"),
+            (Lang::RustLibm, _) => format!("libm::{f}"),
             (Lang::Python, _) => format!("math.{f}"),
             (Lang::Numpy, "atan2") => "np.arctan2".into(),
             (Lang::Numpy, _) => format!("np.{f}"),
@@ -97,7 +100,7 @@ impl Printer<'_> {
     fn sign(&self, x: ExprId) -> String {
         let f = match self.lang {
             Lang::C | Lang::Fortran => "robotc_sign",
-            Lang::Rust => "sign",
+            Lang::Rust | Lang::RustLibm => "sign",
             Lang::Python => "_sign",
             Lang::Numpy => "np.sign",
             Lang::Matlab | Lang::Julia => "sign",
@@ -111,12 +114,13 @@ impl Printer<'_> {
             return (self.text(b, ATOM), ATOM);
         }
         match self.lang {
-            Lang::C => {
+            Lang::C | Lang::RustLibm => {
                 if k <= 3 && matches!(self.graph.node(b), Node::Sym(_)) {
                     let x = self.text(b, ATOM);
                     (format!("({})", vec![x; k as usize].join("*")), ATOM)
                 } else {
-                    (format!("pow({}, {k}.0)", self.text(b, 0)), ATOM)
+                    let pow = if self.lang == Lang::C { "pow" } else { "libm::pow" };
+                    (format!("{pow}({}, {k}.0)", self.text(b, 0)), ATOM)
                 }
             }
             Lang::Rust => (format!("f64::powi({}, {k})", self.text(b, 0)), ATOM),

@@ -29,8 +29,9 @@
 //!   `p/q` is printed `p.0/q.0`, which is the same correctly rounded value that
 //!   [`robotc_symbolic::evaluate`] uses; π is the literal `3.141592653589793`.
 //! - **Integer powers** `x^k`: languages with an integer power operator use it (`x**k`,
-//!   `x.^k`, `x^k`, Rust `f64::powi`). In C, `x^2` and `x^3` of a plain variable become
-//!   `(x*x)`, `(x*x*x)`; other powers call `pow(x, k.0)` (C has no integer power, and
+//!   `x.^k`, `x^k`, Rust `f64::powi`). In C and `no_std` Rust, `x^2` and `x^3` of a plain
+//!   variable become `(x*x)`, `(x*x*x)`; other powers call `pow(x, k.0)` (`libm::pow`; C has
+//!   no integer power, and
 //!   repeating a non-trivial base would compute it twice). Negative powers are divisions:
 //!   `a*b/(c*d^2)`, `1.0/x`.
 //! - **`sign`** follows `robotc_symbolic::sign_f64`: 1, −1, and 0 for ±0 (NaN stays NaN). C,

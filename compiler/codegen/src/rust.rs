@@ -2,9 +2,19 @@
 //! and output), `INPUT_NAMES`/`OUTPUT_NAMES`, a function `model(&Inputs) -> Outputs` (named
 //! after the model) and an array wrapper `{model}_array(&[f64; N]) -> [f64; M]`.
 //!
-//! No allocation, no `unsafe`. Functions are called as `f64::sin(x)`, `f64::powi(x, k)`, which
-//! need `std`; a `no_std` user substitutes `libm` (e.g. `use libm::Libm; type F = Libm<f64>`)
-//! or edits the calls. The file starts with `#![allow(...)]` for the naming and style lints
+//! No allocation, no `unsafe`. Two variants, chosen by [`RustMath`]:
+//!
+//! - [`emit`] ([`RustMath::Std`]): functions are called as `f64::sin(x)`, `f64::powi(x, k)`,
+//!   which need `std`.
+//! - [`emit_with`]`(l, `[`RustMath::Libm`]`)`: for a `#![no_std]` crate that depends on the
+//!   [`libm`](https://crates.io/crates/libm) crate (`libm = "0.2"`). Every call goes through it
+//!   (`libm::sin`, `libm::cos`, `libm::sqrt`, `libm::atan2`); integer powers follow the C
+//!   emitter: `x^2`, `x^3` of a plain variable are `(x*x)`, `(x*x*x)`, other powers
+//!   `libm::pow(x, k.0)` (accurate to about 1 ulp, so it agrees with `f64::powi` and the
+//!   evaluator far inside the 1e-12 the emitters are tested to). The file has no
+//!   `std::`/`alloc` path, and its `//!` header says that it is this variant and needs `libm`.
+//!
+//! The file starts with `#![allow(...)]` for the naming and style lints
 //! that SYMORO+ names trigger, and for dead code (a user may call one entry point only), so it is an ordinary module file (`#[path] mod x;` or
 //! `mod x;`) or a crate root, warning-free with `-D warnings`; it cannot be `include!`d
 //! (inner attributes).
@@ -13,9 +23,27 @@ use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, RUST_RESERVED, sanitize};
 use crate::{Listing, Source, describe};
 
-/// The module (`{robot}_{model}.rs`); `function` is the struct function (`{function}_array`
-/// is the array one).
+/// Which functions the emitted Rust module calls.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum RustMath {
+    /// `f64::sin(x)`, `f64::powi(x, k)`, …: inherent `f64` methods, which need `std`.
+    #[default]
+    Std,
+    /// `libm::sin(x)`, `libm::pow(x, k.0)`, …: the module compiles in a `#![no_std]` crate
+    /// that depends on the `libm` crate (`libm = "0.2"` in its `Cargo.toml`).
+    Libm,
+}
+
+/// The module (`{robot}_{model}.rs`) calling `std`'s `f64` methods: `emit_with(l, RustMath::Std)`.
+/// `function` is the struct function (`{function}_array` is the array one).
 pub fn emit(l: &Listing<'_>) -> Source {
+    emit_with(l, RustMath::Std)
+}
+
+/// The module (`{robot}_{model}.rs`) with the functions of `math`; `function` is the struct
+/// function (`{function}_array` is the array one). Only the function calls, the
+/// integer powers and, for [`RustMath::Libm`], a few `//!` header lines differ between the variants.
+pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
     let function = sanitize(&l.model).to_ascii_lowercase();
     let mut reserved: Vec<&str> = RUST_RESERVED.to_vec();
     let array_fn = format!("{function}_array");
@@ -27,12 +55,21 @@ pub fn emit(l: &Listing<'_>) -> Source {
     for (i, inp) in l.inputs.iter().enumerate() {
         refs.insert(inp.symbol, format!("inp.{}", names.inputs[i]));
     }
-    let p = Printer { lang: Lang::Rust, graph: l.graph, names: &refs };
+    let lang = match math {
+        RustMath::Std => Lang::Rust,
+        RustMath::Libm => Lang::RustLibm,
+    };
+    let p = Printer { lang, graph: l.graph, names: &refs };
     let (n, m) = (l.inputs.len(), l.outputs.len());
 
     let mut s = String::new();
     for line in describe(l, &|i| names.inputs[i].clone(), &|i| names.outputs[i].clone()) {
         s.push_str(&format!("//! {line}\n"));
+    }
+    if math == RustMath::Libm {
+        s.push_str("//! Variant: no_std. Functions are `libm::` calls and nothing needs std or alloc, so this\n");
+        s.push_str("//! module compiles in a `#![no_std]` crate; it needs `libm = \"0.2\"` in that crate's\n");
+        s.push_str("//! Cargo.toml `[dependencies]`.\n");
     }
     s.push_str("\n#![allow(dead_code, non_snake_case, non_upper_case_globals, unused_parens, clippy::all, clippy::pedantic)]\n\n");
     s.push_str("/// The inputs, in the order of the list above.\n");

@@ -468,6 +468,93 @@ fn rust_compiles_warning_free_and_matches() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The `libm` version this workspace locks (the test crate must resolve offline to it).
+fn locked_libm_version() -> String {
+    let lock = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../Cargo.lock");
+    let lock = std::fs::read_to_string(&lock).unwrap_or_else(|e| panic!("{}: {e}", lock.display()));
+    let mut lines = lock.lines();
+    while let Some(line) = lines.next() {
+        if line.trim() == "name = \"libm\"" {
+            let v = lines.next().and_then(|v| v.trim().strip_prefix("version = \"")).and_then(|v| v.strip_suffix('"'));
+            return v.expect("a version line after the name").to_owned();
+        }
+    }
+    panic!("libm is not in Cargo.lock (it is a dev-dependency of robotc_codegen)")
+}
+
+#[test]
+fn rust_no_std_compiles_and_matches() {
+    let (cases, data) = all();
+    let dir = temp_dir("rust_no_std");
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    let version = locked_libm_version();
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"robotc_no_std_check\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+             [dependencies]\nlibm = \"={version}\"\n\n[workspace]\n"
+        ),
+    )
+    .unwrap();
+    let mut lib = String::from("#![no_std]\n#![deny(warnings)]\n");
+    let mut body = String::new();
+    for (i, (case, d)) in cases.iter().zip(&data).enumerate() {
+        let l = case.listing();
+        let src = rust::emit_with(&l, rust::RustMath::Libm);
+        let calls = src
+            .text
+            .match_indices("f64::")
+            .filter(|(k, _)| src.text[k + 5..].starts_with(|c: char| c.is_ascii_lowercase()));
+        assert_eq!(calls.count(), 0, "{}: an f64 method call\n{}", case.model, src.text);
+        assert!(
+            !src.text.contains("std::") && !src.text.contains("alloc::"),
+            "{}: std/alloc\n{}",
+            case.model,
+            src.text
+        );
+        assert!(src.text.contains("//! Variant: no_std") && src.text.contains("libm = \"0.2\""), "{}", src.text);
+        assert_eq!(src.file_name, rust::emit(&l).file_name);
+        std::fs::write(dir.join("src").join(&src.file_name), &src.text).unwrap();
+        lib.push_str(&format!("#[path = \"{}\"]\npub mod m{i};\n", src.file_name));
+        for pt in &d.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            body.push_str(&format!(
+                "    for v in robotc_no_std_check::m{i}::{}_array(&[{}]) {{\n        println!(\"{{v:e}}\");\n    }}\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    // the cases use every function and both power forms
+    let all_text: String = cases.iter().map(|c| rust::emit_with(&c.listing(), rust::RustMath::Libm).text).collect();
+    for f in ["libm::sin(", "libm::cos(", "libm::sqrt(", "libm::atan2(", "libm::pow(", "*inp."] {
+        assert!(all_text.contains(f), "no {f} in the cases");
+    }
+    std::fs::write(dir.join("src/lib.rs"), lib).unwrap();
+    std::fs::write(dir.join("src/main.rs"), format!("fn main() {{\n{body}}}\n")).unwrap();
+    let manifest = dir.join("Cargo.toml");
+    // the cargo running this test (`CARGO`), so the same toolchain and registry cache
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let out = Command::new(cargo)
+        .args(["build", "--offline", "--quiet", "--manifest-path"])
+        .arg(&manifest)
+        .env("CARGO_TARGET_DIR", dir.join("target"))
+        .env("RUSTFLAGS", "-D warnings")
+        .current_dir(&dir)
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "cargo build of the no_std crate in {} failed:\n{}\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = run(&dir, &dir.join("target/debug/robotc_no_std_check").to_string_lossy(), &[]);
+    check_output("Rust no_std", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn python_driver(cases: &[Case], data: &[Data], numpy: bool) -> (PathBuf, String) {
     let dir = temp_dir(if numpy { "numpy" } else { "python" });
     let mut drv = String::from("import sys\nsys.path.insert(0, '.')\n");

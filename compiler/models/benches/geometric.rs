@@ -5,6 +5,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use robotc_ir::Robot;
+use robotc_models::ModelOptions;
 use robotc_models::geometric::{FrameId, fast_geometric_model, transformation_matrix};
 
 fn lower(text: &str) -> Robot {
@@ -43,7 +44,7 @@ fn median_build(robot: &Robot, n: usize) -> f64 {
     let mut times: Vec<f64> = (0..15)
         .map(|_| {
             let t = std::time::Instant::now();
-            std::hint::black_box(fast_geometric_model(robot, &pairs, &["*"]));
+            std::hint::black_box(fast_geometric_model(robot, &pairs, &["*"], &ModelOptions::default()));
             t.elapsed().as_secs_f64()
         })
         .collect();
@@ -56,14 +57,16 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("fgm");
     group.sample_size(20);
     group.bench_function("RX-90 0T6 fast (build + optimize)", |b| {
-        b.iter(|| fast_geometric_model(&rx90, &[(0, 6)], &["*"]))
+        b.iter(|| fast_geometric_model(&rx90, &[(0, 6)], &["*"], &ModelOptions::default()))
     });
-    group.bench_function("RX-90 0T6 expanded (trm)", |b| b.iter(|| transformation_matrix(&rx90, &[(0, 6)], &["*"])));
+    group.bench_function("RX-90 0T6 expanded (trm)", |b| {
+        b.iter(|| transformation_matrix(&rx90, &[(0, 6)], &["*"], &ModelOptions::default()))
+    });
     for n in CHAINS {
         let robot = lower(&chain(n));
         let pairs = [(0, n as FrameId)];
         group.bench_function(format!("{n}-link chain 0T{n} fast"), |b| {
-            b.iter(|| fast_geometric_model(&robot, &pairs, &["*"]))
+            b.iter(|| fast_geometric_model(&robot, &pairs, &["*"], &ModelOptions::default()))
         });
     }
     group.finish();
@@ -73,7 +76,7 @@ fn bench(c: &mut Criterion) {
     for &(n, t) in &per_link {
         eprintln!("{n:>4}-link chain: {:.1} µs per link, ×{:.2} the 25-link chain's", t * 1e6, t / per_link[0].1);
     }
-    let fgm = fast_geometric_model(&rx90, &[(0, 6)], &["*"]);
+    let fgm = fast_geometric_model(&rx90, &[(0, 6)], &["*"], &ModelOptions::default());
     eprintln!("RX-90 0T6 fast form: {} (before: {})", fgm.after, fgm.before);
 }
 

@@ -34,10 +34,13 @@ use std::collections::HashMap;
 
 use robotc_ir::{FrameRole, Robot};
 use robotc_symbolic::optimize::Options;
-use robotc_symbolic::{ExprId, Graph, Node, OpCount, SymbolKind, count_ops_tree, optimize};
+use robotc_symbolic::{
+    ExprId, Graph, Node, OpCount, SymbolKind, contract_trig, contract_trig_sum, count_ops_tree, optimize,
+};
 
 use crate::listing::{ModelListing, expand, expand_mul, substitute};
 use crate::lower::{SymbolMap, lower_expr};
+use crate::options::{AngleSums, ModelOptions};
 
 /// A frame number: 0 the base, 1 … n + 2B the frames of the robot, −1 the world frame.
 pub type FrameId = i64;
@@ -86,6 +89,21 @@ impl Mat4 {
             }
         }
         Mat4 { m }
+    }
+
+    /// Every element with its sums of sine·cosine products contracted (`C2·C3 − S2·S3` →
+    /// `cos(t2 + t3)`), the element itself only: its subexpressions are taken as already
+    /// contracted.
+    pub fn contracted(&self, g: &mut Graph) -> Mat4 {
+        Mat4 { m: self.m.map(|row| row.map(|e| contract_trig_sum(g, e))) }
+    }
+
+    /// The matrix in the form `sums` asks for: [`Mat4::contracted`] or as it is.
+    fn in_form(self, g: &mut Graph, sums: AngleSums) -> Mat4 {
+        match sums {
+            AngleSums::Contracted => self.contracted(g),
+            AngleSums::Expanded => self,
+        }
     }
 
     /// The inverse of a rigid transform: [Aᵀ, −AᵀP].
@@ -295,26 +313,53 @@ fn factor_matrix(robot: &Robot, g: &mut Graph, symbols: &SymbolMap, f: Factor) -
     }
 }
 
+/// Whether factor `q` follows `p` in a product (1.9) across a joint axis parallel to the
+/// previous one (α = 0): going away from the base, q is a(q)Tq with a(q) = p's frame and
+/// α_q = 0; towards it, p is pTa(p) with α_p = 0 and q is a(p)Ta(a(p)). Their product holds
+/// Rot(z, θp + θq) (1.3), which contracts to C23, S23.
+fn parallel(robot: &Robot, p: Factor, q: Factor) -> bool {
+    let alpha_zero = |x: FrameId| x > 0 && frame_of(robot, x).alpha.is_zero();
+    match (p.inverse, q.inverse) {
+        (false, false) => antecedent(robot, q.frame) == Some(p.frame) && alpha_zero(q.frame),
+        (true, true) => antecedent(robot, p.frame) == Some(q.frame) && alpha_zero(p.frame),
+        _ => false,
+    }
+}
+
 /// iTj for any two frames (−1 the world frame) by (1.9), computed from the end:
-/// T ← (factor)·T. Returns the partial products too: `(from, matrix)` for each step, the last
-/// one being iTj itself (the identity when i = j).
+/// T ← (factor)·T, each step in the form `sums` asks for. Returns the partial products too:
+/// `(from, matrix)` for each step, the last one being iTj itself (the identity when i = j).
+///
+/// With [`AngleSums::Contracted`], a run of factors across parallel axes is one factor: their
+/// expanded product with the sines and cosines of the angle sums contracted (the customized
+/// form: `C23 = cos(t2 + t3)` for the RX-90's parallel joints 2 and 3).
 fn product_from_end(
     robot: &Robot,
     g: &mut Graph,
     symbols: &SymbolMap,
-    i: FrameId,
-    j: FrameId,
+    (i, j): (FrameId, FrameId),
     expanded: bool,
+    sums: AngleSums,
 ) -> (Mat4, Vec<(FrameId, Mat4)>) {
     let factors = chain(robot, i, j);
     let mut partial = Vec::with_capacity(factors.len());
     let mut t: Option<Mat4> = None;
-    for f in factors.iter().rev() {
-        let m = factor_matrix(robot, g, symbols, *f);
+    // the factors after this one that are across parallel axes from it, multiplied out
+    let mut run: Option<Mat4> = None;
+    for (k, &f) in factors.iter().enumerate().rev() {
+        let mut m = factor_matrix(robot, g, symbols, f);
+        if let Some(next) = run.take() {
+            let product = m.mul_expanded(g, &next);
+            m = Mat4 { m: product.m.map(|row| row.map(|e| contract_trig(g, e))) };
+        }
+        if sums == AngleSums::Contracted && k > 0 && parallel(robot, factors[k - 1], f) {
+            run = Some(m);
+            continue;
+        }
         let next = match t {
             None => m,
-            Some(t) if expanded => m.mul_expanded(g, &t),
-            Some(t) => m.mul(g, &t),
+            Some(t) if expanded => m.mul_expanded(g, &t).in_form(g, sums),
+            Some(t) => m.mul(g, &t).in_form(g, sums),
         };
         partial.push((f.from(robot), next));
         t = Some(next);
@@ -329,33 +374,65 @@ fn product_from_end(
 /// iTj for any pair of frames (i or j may be −1, the world frame), by (1.9).
 pub fn transform_between(robot: &Robot, g: &mut Graph, i: FrameId, j: FrameId) -> Mat4 {
     let symbols = SymbolMap::new(robot);
-    product_from_end(robot, g, &symbols, i, j, false).0
+    product_from_end(robot, g, &symbols, (i, j), false, AngleSums::Expanded).0
 }
 
-/// The frame j of `Sj`/`Cj` when `e` is sin(qj) or cos(qj).
+/// The SYMORO+ name of a sine or cosine of joint variables: `Sj`/`Cj` for sin(qj)/cos(qj),
+/// `S23`/`C23` for sin(q2 + q3)/cos(q2 + q3) (the frames concatenated, as the guide writes
+/// C23), `S2m3` for sin(q2 − q3) (`m` before a subtracted joint).
 fn sin_cos_name(g: &Graph, symbols: &SymbolMap, e: ExprId) -> Option<String> {
     let (prefix, x) = match g.node(e) {
         Node::Sin(x) => ("S", *x),
         Node::Cos(x) => ("C", *x),
         _ => return None,
     };
-    let Node::Sym(s) = g.node(x) else { return None };
-    let j = symbols.joint_frame(&g.symbol_info(*s).name)?;
-    Some(format!("{prefix}{j}"))
+    let terms: Vec<ExprId> = match g.node(x) {
+        Node::Add(ts) => ts.to_vec(),
+        _ => vec![x],
+    };
+    // (subtracted, frame) of each term, added ones first, each group by frame number
+    let mut joints: Vec<(bool, usize)> = Vec::with_capacity(terms.len());
+    for t in terms {
+        let (minus, t) = match g.node(t) {
+            Node::Mul(fs) if fs.len() == 2 && g.as_num(fs[0]).is_some_and(|n| n.is_minus_one()) => (true, fs[1]),
+            _ => (false, t),
+        };
+        let Node::Sym(s) = g.node(t) else { return None };
+        joints.push((minus, symbols.joint_frame(&g.symbol_info(*s).name)?));
+    }
+    joints.sort_unstable();
+    if joints[0].0 {
+        return None;
+    }
+    let mut name = String::from(prefix);
+    for (minus, j) in joints {
+        name.push_str(&format!("{}{j}", if minus { "m" } else { "" }));
+    }
+    Some(name)
 }
 
 /// The `trm` model (5.5.1): the matrices iTj of `pairs`, elements `TiTjrs` in expanded form
-/// (products distributed), with `Sj = sin(qj)`, `Cj = cos(qj)` as the only intermediates.
-/// `select` keeps the outputs named exactly or by prefix (`T0T6*`, `*`).
-pub fn transformation_matrix(robot: &Robot, pairs: &[(FrameId, FrameId)], select: &[&str]) -> ModelListing {
+/// (products distributed), with `Sj = sin(qj)`, `Cj = cos(qj)` (and `S23`, `C23` … when
+/// `options` contracts sums of angles) as the only intermediates. `select` keeps the outputs
+/// named exactly or by prefix (`T0T6*`, `*`).
+pub fn transformation_matrix(
+    robot: &Robot,
+    pairs: &[(FrameId, FrameId)],
+    select: &[&str],
+    options: &ModelOptions,
+) -> ModelListing {
     let symbols = SymbolMap::new(robot);
     let mut g = Graph::new();
+    symbols.declare(&mut g);
     let mut outputs = Vec::new();
     for &(i, j) in pairs {
-        let (t, _) = product_from_end(robot, &mut g, &symbols, i, j, true);
+        let (t, _) = product_from_end(robot, &mut g, &symbols, (i, j), true, options.angle_sums);
         for (name, e) in t.named(&matrix_name(i, j)) {
             if select.iter().any(|p| robotc_symbolic::optimize::matches(p, &name)) {
-                let e = expand(&mut g, e);
+                let mut e = expand(&mut g, e);
+                if options.angle_sums == AngleSums::Contracted {
+                    e = contract_trig(&mut g, e);
+                }
                 outputs.push((name, e));
             }
         }
@@ -394,14 +471,21 @@ pub fn transformation_matrix(robot: &Robot, pairs: &[(FrameId, FrameId)], select
 /// for the sines and cosines of the joint variables, `TxTjrs` for the elements of the
 /// partial products (see the module docs), `X1, X2, …` for other shared subexpressions.
 /// `select` keeps the outputs named exactly or by prefix (`T0T6*`, `*`); what they do not use
-/// is removed.
-pub fn fast_geometric_model(robot: &Robot, pairs: &[(FrameId, FrameId)], select: &[&str]) -> ModelListing {
+/// is removed. With [`AngleSums::Contracted`] every partial product is contracted as it is
+/// built (`S23`, `C23` where joint axes are parallel).
+pub fn fast_geometric_model(
+    robot: &Robot,
+    pairs: &[(FrameId, FrameId)],
+    select: &[&str],
+    options: &ModelOptions,
+) -> ModelListing {
     let symbols = SymbolMap::new(robot);
     let mut g = Graph::new();
+    symbols.declare(&mut g);
     let mut outputs = Vec::new();
     let mut names: HashMap<ExprId, String> = HashMap::new();
     for &(i, j) in pairs {
-        let (t, partial) = product_from_end(robot, &mut g, &symbols, i, j, false);
+        let (t, partial) = product_from_end(robot, &mut g, &symbols, (i, j), false, options.angle_sums);
         let out_name = matrix_name(i, j);
         let n = partial.len();
         for (from, m) in partial.into_iter().take(n.saturating_sub(1)) {
@@ -447,10 +531,17 @@ fn optimized_listing(
 /// The `mpi` model (5.5.5): the matrices Uk of the chain from the base to `terminal`, in the
 /// forward direction (Uk = T[k, n], elements `Ukrs`) or the backward one (Uk = T[0, n−k],
 /// elements `UBkrs`), through the optimizer with `Sj`, `Cj` for the sines and cosines.
-pub fn igm_matrices(robot: &Robot, terminal: FrameId, backward: bool, select: &[&str]) -> ModelListing {
+pub fn igm_matrices(
+    robot: &Robot,
+    terminal: FrameId,
+    backward: bool,
+    select: &[&str],
+    options: &ModelOptions,
+) -> ModelListing {
     let symbols = SymbolMap::new(robot);
     let mut g = Graph::new();
-    let u = u_matrices(robot, &mut g, terminal);
+    symbols.declare(&mut g);
+    let u = u_matrices(robot, &mut g, terminal, options.angle_sums);
     let (matrices, prefix) = if backward { (&u.backward, "UB") } else { (&u.forward, "U") };
     let mut outputs = Vec::new();
     for (k, m) in matrices.iter().enumerate() {
@@ -485,13 +576,14 @@ pub struct UMatrices {
 /// The guide writes Uk = T[k,n] with Uj = T[j,j−1] Uj−1 (forward) and Uk = T[0,n−k] with
 /// Uj = Uj−1 T[n−j,n−j+1] (backward). The backward recursion as printed does not give
 /// T[0,n−k] (U1 = 0Tn · n−1Tn); the defining equality Uk = T[0,n−k] is implemented, i.e.
-/// Uj = Uj−1 · T[n−j+1,n−j] (the inverse of the printed factor).
-pub fn u_matrices(robot: &Robot, g: &mut Graph, terminal: FrameId) -> UMatrices {
+/// Uj = Uj−1 · T[n−j+1,n−j] (the inverse of the printed factor). Each product is in the
+/// form `sums` asks for.
+pub fn u_matrices(robot: &Robot, g: &mut Graph, terminal: FrameId, sums: AngleSums) -> UMatrices {
     let symbols = SymbolMap::new(robot);
     let mut chain: Vec<FrameId> = path_to_world(robot, terminal).into_iter().filter(|&x| x >= 0).collect();
     chain.reverse();
     let m = chain.len() - 1;
-    let u0 = product_from_end(robot, g, &symbols, 0, terminal, false).0;
+    let u0 = product_from_end(robot, g, &symbols, (0, terminal), false, sums).0;
     let desired = {
         let names = [["SX", "NX", "AX", "PX"], ["SY", "NY", "AY", "PY"], ["SZ", "NZ", "AZ", "PZ"]];
         Mat4 { m: names.map(|row| row.map(|n| g.var(n, SymbolKind::GENERIC))) }
@@ -504,14 +596,14 @@ pub fn u_matrices(robot: &Robot, g: &mut Graph, terminal: FrameId) -> UMatrices 
     let mut backward_desired = vec![desired];
     for k in 1..m {
         let f = step_fwd(g, k);
-        let u = f.mul(g, &forward[k - 1]);
+        let u = f.mul(g, &forward[k - 1]).in_form(g, sums);
         forward.push(u);
-        let u = f.mul(g, &forward_desired[k - 1]);
+        let u = f.mul(g, &forward_desired[k - 1]).in_form(g, sums);
         forward_desired.push(u);
         let b = step_bwd(g, k);
-        let u = backward[k - 1].mul(g, &b);
+        let u = backward[k - 1].mul(g, &b).in_form(g, sums);
         backward.push(u);
-        let u = backward_desired[k - 1].mul(g, &b);
+        let u = backward_desired[k - 1].mul(g, &b).in_form(g, sums);
         backward_desired.push(u);
     }
     UMatrices { chain, forward, backward, forward_desired, backward_desired }
@@ -594,6 +686,40 @@ mod tests {
         let p3 = g.neg(rr);
         assert_eq!([inv.m[0][3], inv.m[1][3], inv.m[2][3]], [p1, p2, p3]);
         assert_eq!(inv.m[0][1], a21);
+    }
+
+    #[test]
+    fn names_of_sines_and_cosines_of_angle_sums() {
+        let z = || Expr::zero();
+        let f = |j| frame(j, j - 1, [z(), z(), z(), z(), Expr::sym(format!("t{j}")), z()], &format!("t{j}"));
+        let r = robot(vec![f(1), f(2), f(3)]);
+        let symbols = SymbolMap::new(&r);
+        let mut g = Graph::new();
+        let [t1, t2, t3] = [1, 2, 3].map(|j| g.var(&format!("t{j}"), SymbolKind::JOINT_VAR));
+        let name = |g: &mut Graph, x: ExprId, sin: bool| {
+            let mut e = if sin { g.sin(x) } else { g.cos(x) };
+            // sin(−x) is built as −sin(x): name the sine itself
+            if let Node::Mul(fs) = g.node(e)
+                && fs.len() == 2
+            {
+                e = fs[1];
+            }
+            sin_cos_name(g, &symbols, e)
+        };
+        assert_eq!(name(&mut g, t2, true).as_deref(), Some("S2"));
+        let s32 = g.add2(t3, t2);
+        assert_eq!(name(&mut g, s32, false).as_deref(), Some("C23"));
+        let d = g.sub(t3, t1);
+        let n = name(&mut g, d, true);
+        assert!(matches!(n.as_deref(), Some("S3m1" | "S1m3")), "{n:?}");
+        let d = g.sub(t3, t1);
+        let n = name(&mut g, d, false);
+        assert!(matches!(n.as_deref(), Some("C3m1" | "C1m3")), "{n:?}");
+        let s123 = g.add(&[t3, t1, t2]);
+        assert_eq!(name(&mut g, s123, true).as_deref(), Some("S123"));
+        let h = g.var("H", SymbolKind::CONSTANT);
+        let other = g.add2(t1, h);
+        assert_eq!(name(&mut g, other, true), None);
     }
 
     #[test]

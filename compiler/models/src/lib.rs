@@ -6,7 +6,8 @@
 //!   matrix in expanded form (`trm`), the fast geometric model with intermediate matrices
 //!   (`fgm`) and the U matrices of Paul's method (`mpi`).
 //!
-//! Shared by every model: [`SymbolMap`] and [`lower_expr`], which bring the IR's parameter
+//! Shared by every model: [`ModelOptions`] (the user's choices, such as [`AngleSums`]),
+//! [`SymbolMap`] and [`lower_expr`], which bring the IR's parameter
 //! expressions into a [`robotc_symbolic::Graph`], and [`ModelListing`], the result of a model.
 
 #![warn(missing_docs)]
@@ -14,6 +15,8 @@
 pub mod geometric;
 mod listing;
 mod lower;
+mod options;
 
 pub use listing::{ModelListing, substitute};
 pub use lower::{SymbolMap, lower_expr};
+pub use options::{AngleSums, ModelOptions};

@@ -17,6 +17,9 @@ use robotc_symbolic::{ExprId, Graph, SymbolKind};
 pub struct SymbolMap {
     entries: HashMap<String, (SymbolKind, Option<f64>)>,
     joint_frames: HashMap<String, usize>,
+    /// The joint positions, velocities and accelerations in frame order, then the declared
+    /// parameters in declaration order: the order of [`SymbolMap::declare`].
+    order: Vec<String>,
 }
 
 impl SymbolMap {
@@ -31,6 +34,10 @@ impl SymbolMap {
                 map.joint_frames.insert(v.q.clone(), f.j);
             }
         }
+        let joints: Vec<_> = robot.frames.iter().filter_map(|f| f.joint.as_ref()).collect();
+        map.order.extend(joints.iter().map(|v| v.q.clone()));
+        map.order.extend(joints.iter().map(|v| v.qp.clone()));
+        map.order.extend(joints.iter().map(|v| v.qdp.clone()));
         let defs: HashMap<&str, &Expr> =
             robot.params.iter().filter_map(|p| p.value.as_ref().map(|v| (p.name.as_str(), v))).collect();
         for p in &robot.params {
@@ -39,8 +46,25 @@ impl SymbolMap {
             }
             let value = param_value(&p.name, &defs, &mut BTreeSet::new());
             map.entries.insert(p.name.clone(), (SymbolKind::CONSTANT, value));
+            map.order.push(p.name.clone());
         }
         map
+    }
+
+    /// Enters the robot's symbols in `g`'s symbol table (no nodes): joint positions q1 … qn,
+    /// velocities, accelerations, then the declared parameters. Generated code lists its
+    /// inputs in symbol-table order, so a model that starts with this lists t1 … t6 then D3,
+    /// RL4 whatever order its computation first uses them in.
+    pub fn declare(&self, g: &mut Graph) {
+        for name in &self.order {
+            if g.symbol_by_name(name).is_none() {
+                let (kind, value) = self.get(name);
+                let s = g.symbol(name, kind);
+                if value.is_some() {
+                    g.set_value(s, value);
+                }
+            }
+        }
     }
 
     /// The kind and value of a symbol; `(CONSTANT, None)` for a name the robot does not declare.

@@ -10,7 +10,7 @@ use robotc_ir::Robot;
 use robotc_models::geometric::{
     self, FrameId, Mat4, WORLD, fast_geometric_model, transform_between, transformation_matrix, u_matrices,
 };
-use robotc_models::{ModelListing, SymbolMap};
+use robotc_models::{AngleSums, ModelListing, ModelOptions, SymbolMap};
 use robotc_symbolic::{Graph, evaluate};
 
 fn workspace() -> PathBuf {
@@ -196,18 +196,25 @@ fn expanded_fast_and_plain_forms_agree_on_every_robot() {
         let nf = robot.n_frames() as FrameId;
         let mut pairs: Vec<(FrameId, FrameId)> = (1..=nf).map(|j| (0, j)).collect();
         pairs.push((WORLD, nf));
-        let trm = transformation_matrix(robot, &pairs, &["*"]);
-        let fgm = fast_geometric_model(robot, &pairs, &["*"]);
-        // the expanded form has no intermediates but Sj, Cj
-        for a in &trm.assignments[..trm.intermediates] {
-            assert!(a.name.starts_with('S') || a.name.starts_with('C'), "{file}: {}", a.name);
+        let forms = [AngleSums::Contracted, AngleSums::Expanded].map(|angle_sums| {
+            let options = ModelOptions { angle_sums };
+            (
+                transformation_matrix(robot, &pairs, &["*"], &options),
+                fast_geometric_model(robot, &pairs, &["*"], &options),
+            )
+        });
+        // the expanded form has no intermediates but Sj, Cj (S23, C23 when contracted)
+        for (trm, _) in &forms {
+            for a in &trm.assignments[..trm.intermediates] {
+                assert!(a.name.starts_with('S') || a.name.starts_with('C'), "{file}: {}", a.name);
+            }
         }
         let mut g = Graph::new();
         let plain: Vec<Mat4> = pairs.iter().map(|&(i, j)| transform_between(robot, &mut g, i, j)).collect();
-        for _ in 0..3 {
+        for (trm, fgm) in &forms {
             let values = symbol_values(robot, &mut rng);
-            let e = listing_values(&trm, &values);
-            let f = listing_values(&fgm, &values);
+            let e = listing_values(trm, &values);
+            let f = listing_values(fgm, &values);
             let z = plain_z(robot, &values);
             for (k, &(i, j)) in pairs.iter().enumerate() {
                 let name = geometric::matrix_name(i, j);
@@ -288,7 +295,8 @@ fn u_matrices_of_paul_method() {
         if terminal == 0 {
             continue;
         }
-        let u = u_matrices(&robot, &mut g, terminal);
+        let sums = if terminal % 2 == 0 { AngleSums::Contracted } else { AngleSums::Expanded };
+        let u = u_matrices(&robot, &mut g, terminal, sums);
         let m = u.chain.len() - 1;
         assert_eq!(u.forward.len(), m);
         let mut values = symbol_values(&robot, &mut Rng(3));
@@ -327,7 +335,7 @@ fn u_matrices_of_paul_method() {
 #[test]
 fn rx90_fast_geometric_model_names_and_op_count() {
     let robot = robots_of(&workspace().join("std/robots/rx90.symo")).remove(0);
-    let fgm = fast_geometric_model(&robot, &[(0, 6)], &["*"]);
+    let fgm = fast_geometric_model(&robot, &[(0, 6)], &["*"], &ModelOptions::default());
     let listing = fgm.listing();
     println!("{listing}");
     println!("before:\n{}\nafter:\n{}", fgm.before, fgm.after);
@@ -340,9 +348,19 @@ fn rx90_fast_geometric_model_names_and_op_count() {
         listing.lines().any(|l| l.starts_with("T1T6") || l.starts_with("T2T6") || l.starts_with("T3T6")),
         "{listing}"
     );
+    // joints 2 and 3 are parallel (α3 = 0): the customized form writes C23, S23
+    assert!(listing.contains("C23 = cos(") && listing.contains("S23 = sin("), "{listing}");
     // the figures of this implementation (a regression guard, not SYMORO+'s own figures)
-    assert_eq!(fgm.after.to_string(), "Number of operations : 25 '+' or '-', 62 '*' or '/'\nFunctions : 6 sin, 6 cos");
+    assert_eq!(fgm.after.to_string(), "Number of operations : 19 '+' or '-', 48 '*' or '/'\nFunctions : 6 sin, 6 cos");
     assert!(fgm.after.add < fgm.before.add && fgm.after.mul < fgm.before.mul);
+    // expanded angle sums: the products of each joint's sine and cosine, and more operations
+    let expanded = ModelOptions { angle_sums: AngleSums::Expanded };
+    let plain = fast_geometric_model(&robot, &[(0, 6)], &["*"], &expanded);
+    assert!(!plain.listing().contains("C23"), "{}", plain.listing());
+    assert_eq!(
+        plain.after.to_string(),
+        "Number of operations : 25 '+' or '-', 62 '*' or '/'\nFunctions : 6 sin, 6 cos"
+    );
     // every intermediate is Sj, Cj, a partial product TxT6rs or a shared Xk
     for a in &fgm.assignments[..fgm.intermediates] {
         let n = &a.name;
@@ -352,7 +370,7 @@ fn rx90_fast_geometric_model_names_and_op_count() {
             || (n.starts_with('T') && n[..n.len() - 2].ends_with("T6"));
         assert!(ok, "{n}");
     }
-    let trm = transformation_matrix(&robot, &[(0, 6)], &["*"]);
+    let trm = transformation_matrix(&robot, &[(0, 6)], &["*"], &ModelOptions::default());
     println!("{}", trm.listing());
     println!("trm after:\n{}", trm.after);
 }
@@ -362,7 +380,7 @@ fn world_frame_names() {
     assert_eq!(geometric::matrix_name(WORLD, 6), "Tm1T6");
     assert_eq!(geometric::matrix_name(0, 6), "T0T6");
     let robot = robots_of(&workspace().join("std/robots/rx90.symo")).remove(0);
-    let fgm = fast_geometric_model(&robot, &[(WORLD, 6), (6, 0)], &["*"]);
+    let fgm = fast_geometric_model(&robot, &[(WORLD, 6), (6, 0)], &["*"], &ModelOptions::default());
     let names: Vec<&str> = fgm.outputs.iter().map(|(n, _)| n.as_str()).collect();
     assert!(names.contains(&"Tm1T611") && names.contains(&"T6T034"), "{names:?}");
 }

@@ -97,6 +97,10 @@ struct ModelArgs {
     /// Outputs to keep, by name or prefix: `T0T6*`, `T0T614,T0T624`, `*` (default).
     #[arg(long)]
     outputs: Option<String>,
+    /// Sines and cosines of sums of angles across parallel axes: `contracted` (C23 =
+    /// cos(t2 + t3), the guide's customized form) or `expanded` (C2·C3 − S2·S3).
+    #[arg(long, value_enum, default_value_t = model::AngleSumsArg::Contracted)]
+    angle_sums: model::AngleSumsArg,
 }
 
 #[derive(Subcommand)]
@@ -287,7 +291,8 @@ fn with_model<T>(
 ) -> Result<T, String> {
     let (ws, file) = load(&args.file)?;
     let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
-    let listing = model::build(ir, args.model, args.frames.as_deref(), args.outputs.as_deref())?;
+    let options = robotc_models::ModelOptions { angle_sums: args.angle_sums.into() };
+    let listing = model::build(ir, args.model, args.frames.as_deref(), args.outputs.as_deref(), &options)?;
     then(ir, &listing)
 }
 

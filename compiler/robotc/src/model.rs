@@ -7,8 +7,8 @@ use std::path::Path;
 use clap::ValueEnum;
 use robotc_codegen::Listing;
 use robotc_ir::Robot;
-use robotc_models::ModelListing;
 use robotc_models::geometric::{self, FrameId};
+use robotc_models::{AngleSums, ModelListing, ModelOptions};
 use robotc_symbolic::optimize::Optimized;
 
 /// The models, named as the guide's file extensions (appendix 5.1).
@@ -34,6 +34,24 @@ impl Model {
     }
 }
 
+/// `--angle-sums`: how sines and cosines of sums of angles are written ([`AngleSums`]).
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum AngleSumsArg {
+    /// C23 = cos(t2 + t3) across parallel axes (the guide's customized form).
+    Contracted,
+    /// C2·C3 − S2·S3, as (1.3) multiplies them.
+    Expanded,
+}
+
+impl From<AngleSumsArg> for AngleSums {
+    fn from(a: AngleSumsArg) -> AngleSums {
+        match a {
+            AngleSumsArg::Contracted => AngleSums::Contracted,
+            AngleSumsArg::Expanded => AngleSums::Expanded,
+        }
+    }
+}
+
 /// The output formats of `robotc model`.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum Emit {
@@ -41,6 +59,8 @@ pub enum Emit {
     Listing,
     C,
     Rust,
+    /// Rust for `#![no_std]` crates: math through the `libm` crate.
+    RustNoStd,
     Python,
     /// Python on numpy arrays.
     Numpy,
@@ -82,7 +102,13 @@ fn check_frames(robot: &Robot, frames: &[(FrameId, FrameId)]) -> Result<(), Stri
 }
 
 /// Builds a model of `robot`.
-pub fn build(robot: &Robot, model: Model, frames: Option<&str>, outputs: Option<&str>) -> Result<ModelListing, String> {
+pub fn build(
+    robot: &Robot,
+    model: Model,
+    frames: Option<&str>,
+    outputs: Option<&str>,
+    options: &ModelOptions,
+) -> Result<ModelListing, String> {
     let frames = match frames {
         Some(text) => parse_frames(text)?,
         None => default_frames(robot),
@@ -90,14 +116,14 @@ pub fn build(robot: &Robot, model: Model, frames: Option<&str>, outputs: Option<
     check_frames(robot, &frames)?;
     let patterns: Vec<&str> = outputs.unwrap_or("*").split(',').map(str::trim).collect();
     let listing = match model {
-        Model::Trm => geometric::transformation_matrix(robot, &frames, &patterns),
-        Model::Fgm => geometric::fast_geometric_model(robot, &frames, &patterns),
+        Model::Trm => geometric::transformation_matrix(robot, &frames, &patterns, options),
+        Model::Fgm => geometric::fast_geometric_model(robot, &frames, &patterns, options),
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.
             let &[(0, terminal)] = frames.as_slice() else {
                 return Err("the mpi model takes one pair `0:n` (the chain from the base to frame n)".to_string());
             };
-            geometric::igm_matrices(robot, terminal, model == Model::MpiBackward, &patterns)
+            geometric::igm_matrices(robot, terminal, model == Model::MpiBackward, &patterns, options)
         }
     };
     if listing.intermediates == listing.assignments.len() {
@@ -126,6 +152,7 @@ pub fn emit(robot: &Robot, model: Model, listing: &ModelListing, format: Emit) -
             vec![(c.header_name, c.header), (c.source_name, c.source)]
         }
         Emit::Rust => one(robotc_codegen::rust::emit(&l)),
+        Emit::RustNoStd => one(robotc_codegen::rust::emit_with(&l, robotc_codegen::rust::RustMath::Libm)),
         Emit::Python => one(robotc_codegen::python::emit(&l)),
         Emit::Numpy => one(robotc_codegen::python::emit_numpy(&l)),
         Emit::Matlab => one(robotc_codegen::matlab::emit(&l)),

@@ -110,12 +110,14 @@ fn eval_of_the_fast_geometric_model_matches_the_reference_transforms() {
             q.iter().enumerate().map(|(j, v)| (format!("t{}", j + 1), v.clone())).collect();
         let path = dir.join(format!("case{index}.json"));
         std::fs::write(&path, serde_json::Value::Object(values).to_string()).unwrap();
-        for model in ["fgm", "trm"] {
+        for (model, sums) in [("fgm", "contracted"), ("fgm", "expanded"), ("trm", "contracted"), ("trm", "expanded")] {
             let out = robotc(&[
                 "eval",
                 "std/robots/rx90.symo",
                 "--model",
                 model,
+                "--angle-sums",
+                sums,
                 "--frames",
                 "0:6",
                 "--values",
@@ -129,7 +131,7 @@ fn eval_of_the_fast_geometric_model_matches_the_reference_transforms() {
                     let name = format!("T0T6{}{}", r + 1, s + 1);
                     let g = got[&name].as_f64().unwrap_or_else(|| panic!("{name} missing"));
                     let e = expected[r][s].as_f64().unwrap();
-                    assert!((g - e).abs() < 1e-12, "case {index} {model} {name}: {g} vs {e}");
+                    assert!((g - e).abs() < 1e-12, "case {index} {model} {sums} {name}: {g} vs {e}");
                 }
             }
         }

@@ -43,8 +43,9 @@
 //! - **Counting.** [`count_ops`] counts each DAG node once; [`count_ops_tree`] counts the
 //!   outputs as independent trees; `count_ops ≤ count_ops_tree`.
 //!
-//! Sums of angles are only rewritten on demand: [`expand_trig`] and [`contract_trig`]
-//! (multiple angles such as `sin(2x)` are left alone).
+//! Sums of angles are only rewritten on demand: [`expand_trig`], [`contract_trig`] and
+//! [`contract_trig_sum`] (the sum itself only, for models built step by step); multiple
+//! angles such as `sin(2x)` are left alone.
 //!
 //! # Example
 //!
@@ -87,4 +88,4 @@ pub use graph::{ExprId, Graph, Node, Symbol, SymbolId, SymbolKind};
 pub use number::Number;
 pub use optimize::{Assignment, Optimized, Options, optimize};
 pub use print::ExprDisplay;
-pub use trig::{contract_trig, expand_trig};
+pub use trig::{contract_trig, contract_trig_sum, expand_trig};

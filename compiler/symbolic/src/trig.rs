@@ -57,6 +57,13 @@ pub fn contract_trig(g: &mut Graph, e: ExprId) -> ExprId {
     bottom_up(g, e, |g, x| if matches!(g.node(x), Node::Add(_)) { contract_sum(g, x) } else { x })
 }
 
+/// Contracts the sum `e` itself (not its subexpressions), as [`contract_trig`] does for every
+/// sum: for a model built step by step whose earlier steps are already contracted, this keeps
+/// each step O(1). Returns `e` when it is not a sum or nothing contracts. Never changes a value.
+pub fn contract_trig_sum(g: &mut Graph, e: ExprId) -> ExprId {
+    contract_sum(g, e)
+}
+
 #[derive(Clone)]
 struct Term {
     coeff: Number,
