@@ -22,4 +22,4 @@ mod workspace;
 pub use database::{Db, ModuleEntry, Project, RootDatabase, SourceFile};
 pub use queries::RobotLoc;
 pub use std_library::STD_MODULES;
-pub use workspace::{Workspace, module_path_of_use};
+pub use workspace::{Workspace, module_path_of_use, project_root};

@@ -43,6 +43,56 @@ impl Workspace {
         Ok(Workspace { db: RootDatabase::new(), root, files: BTreeMap::new() })
     }
 
+    /// An empty workspace rooted at `root` (a language server's workspace folder).
+    pub fn with_root(root: &Path) -> Workspace {
+        let root = root.canonicalize().unwrap_or_else(|_| root.to_path_buf());
+        Workspace { db: RootDatabase::new(), root, files: BTreeMap::new() }
+    }
+
+    /// Sets the text of `path` (an editor's buffer: it need not match the disk), creating the
+    /// file if it is new, then loads the project modules it uses. A file whose text is
+    /// unchanged is left alone, so nothing is recomputed.
+    pub fn set_text(&mut self, path: &Path, text: String) -> SourceFile {
+        let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        let file = match self.files.get(&canonical) {
+            Some(&file) => {
+                if file.text(&self.db) != &text {
+                    file.set_text(&mut self.db).to(text);
+                }
+                file
+            }
+            None => {
+                let module = self.module_of(&canonical).unwrap_or_default();
+                let display = canonical.display().to_string();
+                self.insert(canonical, display, module, text)
+            }
+        };
+        self.load_uses(file);
+        file
+    }
+
+    /// Reloads `path` from the disk (an editor closed it, or it changed on disk); a file
+    /// that no longer exists keeps its last text. `None` if the workspace does not know it.
+    pub fn reload(&mut self, path: &Path) -> Option<SourceFile> {
+        let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        self.files.get(&canonical)?;
+        match read_text(&canonical) {
+            Ok(text) => Some(self.set_text(&canonical, text)),
+            Err(_) => self.files.get(&canonical).copied(),
+        }
+    }
+
+    /// The file loaded from `path`, if any.
+    pub fn file(&self, path: &Path) -> Option<SourceFile> {
+        let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        self.files.get(&canonical).copied()
+    }
+
+    /// The files loaded with their canonical paths, user files only.
+    pub fn paths(&self) -> impl Iterator<Item = (&Path, SourceFile)> + '_ {
+        self.files.iter().map(|(p, f)| (p.as_path(), *f))
+    }
+
     /// Loads a file given on the command line and every project module it uses.
     pub fn load(&mut self, path: &Path, display: &str) -> io::Result<SourceFile> {
         let text = read_text(path)?;
@@ -101,7 +151,10 @@ impl Workspace {
                 })
                 .collect();
             for module in paths {
-                if module.starts_with("std") || crate::Db::project(&self.db).modules(&self.db).contains_key(&module) {
+                // a module that was missing is looked for again: the user may have created it
+                let known =
+                    matches!(crate::Db::project(&self.db).modules(&self.db).get(&module), Some(ModuleEntry::File(_)));
+                if module.starts_with("std") || known {
                     continue;
                 }
                 match self.resolve(&module) {

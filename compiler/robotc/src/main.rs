@@ -81,6 +81,8 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
+    /// Run the language server on standard input and output.
+    Lsp,
 }
 
 /// Which model of which robot: shared by `model` and `eval`.
@@ -135,6 +137,10 @@ fn main() -> ExitCode {
         }
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
         Command::Fmt { files, check } => fmt(&files, check),
+        Command::Lsp => {
+            robotc_lsp::run_stdio();
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Model { model, format, output } => generate(&model, format, output.as_deref()),
         Command::Eval { model, values } => eval(&model, &values),
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref()),

@@ -1,4 +1,5 @@
-//! The fields each block accepts, with their dimensions.
+//! The fields each block accepts, with their dimensions: the one list the lowering checks
+//! (E0104) and the IDE completes and documents.
 
 use robotc_ir::Sigma;
 
@@ -11,6 +12,7 @@ pub const GEOMETRIC_FIELDS: [&str; 6] = ["gamma", "b", "alpha", "d", "theta", "r
 /// The fields of a joint block besides the geometric ones.
 pub const JOINT_EXTRA_FIELDS: [&str; 5] = ["var", "qp", "qdp", "k", "vars"];
 
+/// The slot of a geometric field: an angle (γ, α, θ) or a length.
 pub fn geometric_slot(field: &'static str, sigma: Sigma) -> Slot<'static> {
     let angle = matches!(field, "gamma" | "alpha" | "theta");
     let _ = sigma;

@@ -11,7 +11,7 @@
 
 mod dynamics;
 mod expr;
-mod fields;
+pub mod fields;
 mod geometry;
 mod joint_type;
 mod names;

@@ -18,7 +18,7 @@ mod rebase;
 pub use diagnostic::{Diagnostic, Label, Severity};
 pub use lexer::{Token, lex};
 pub use line_index::{LineCol, LineIndex};
-pub use parser::parse;
+pub use parser::{UNIT_NAMES, parse};
 pub use rebase::Rebase;
 
 /// A byte range in a source text.

@@ -29,7 +29,8 @@ where
 }
 
 /// Units that may follow a numeric literal (see `docs/language.md`, "Units").
-pub(crate) const UNIT_NAMES: &[&str] = &["m", "mm", "cm", "rad", "deg", "kg", "g", "s", "N"];
+/// The unit names a numeric literal may carry (combined with `*`, `/`, `^`).
+pub const UNIT_NAMES: &[&str] = &["m", "mm", "cm", "rad", "deg", "kg", "g", "s", "N"];
 
 /// Parses a whole file. Never fails: returns the tree of everything that could be read and
 /// the syntax errors found, in source order.

@@ -1,0 +1,116 @@
+//! Code lenses: over each robot's name, one lens per model of [`crate::models::MODEL_KINDS`]
+//! marked `lens`, with its operation count and a command that generates it (the files
+//! `robotc model` writes for the listing format and for C).
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use robotc_codegen::Listing;
+use robotc_db::queries;
+use robotc_ir::Robot;
+use robotc_models::ModelListing;
+use robotc_symbolic::optimize::Optimized;
+use robotc_syntax::ast::Item;
+
+use crate::hover::{MODEL_FRAME_CAP, build_model, robot_ir};
+use crate::models::{MODEL_KINDS, model_kind};
+use crate::{Analysis, Cancellable};
+
+/// The command of a code lens: generate a model of a robot.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GenerateCommand {
+    /// The file that declares the robot.
+    pub file: PathBuf,
+    pub robot: String,
+    /// A model id of [`crate::models::MODEL_KINDS`].
+    pub model: String,
+}
+
+/// A code lens over a robot.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CodeLens {
+    pub range: Range<usize>,
+    pub title: String,
+    pub command: Option<GenerateCommand>,
+}
+
+impl Analysis {
+    /// The code lenses of the file.
+    pub fn code_lenses(&self, path: &Path) -> Cancellable<Vec<CodeLens>> {
+        let Some(file) = self.file(path) else { return Ok(Vec::new()) };
+        let robots: Vec<(Range<usize>, String, Option<Robot>)> = self.with_db(|db| {
+            let mut seen: Vec<String> = Vec::new();
+            let mut out = Vec::new();
+            for item in &queries::parse_file(db, file).file.items {
+                let Item::Robot(r) = item else { continue };
+                if seen.contains(&r.name.text) {
+                    continue;
+                }
+                seen.push(r.name.text.clone());
+                let robot = robot_ir(db, file, &r.name.text).filter(|(_, valid)| *valid).map(|(robot, _)| robot);
+                out.push((r.name.span.clone(), r.name.text.clone(), robot));
+            }
+            out
+        })?;
+        let file_path = self.path(file);
+        let mut lenses = Vec::new();
+        for (range, name, robot) in robots {
+            let Some(robot) = robot.filter(|r| r.n_frames() <= MODEL_FRAME_CAP) else { continue };
+            for kind in MODEL_KINDS.iter().filter(|k| k.lens) {
+                let Some(listing) = build_model(kind, &robot) else { continue };
+                lenses.push(CodeLens {
+                    range: range.clone(),
+                    title: format!("{}: {} mult, {} add · generate", kind.title, listing.after.mul, listing.after.add),
+                    command: Some(GenerateCommand {
+                        file: file_path.clone(),
+                        robot: name.clone(),
+                        model: kind.id.to_string(),
+                    }),
+                });
+            }
+        }
+        Ok(lenses)
+    }
+
+    /// Runs a code lens command: the generated files `(file name, text)`, for the client to
+    /// write into its output directory.
+    pub fn generate(&self, command: &GenerateCommand) -> Cancellable<Result<Vec<(String, String)>, String>> {
+        let Some(kind) = model_kind(&command.model) else {
+            return Ok(Err(format!("unknown model `{}`", command.model)));
+        };
+        let Some(file) = self.file(&command.file) else {
+            return Ok(Err(format!("{}: unknown file", command.file.display())));
+        };
+        let name = command.robot.clone();
+        let found = self.with_db(move |db| robot_ir(db, file, &name))?;
+        let Some((robot, valid)) = found else {
+            return Ok(Err(format!("no robot `{}` in {}", command.robot, command.file.display())));
+        };
+        if !valid {
+            return Ok(Err(format!("robot `{}` does not lower: fix its frame errors first", command.robot)));
+        }
+        let Some(listing) = build_model(kind, &robot) else {
+            return Ok(Err(format!("the {} does not apply to robot `{}`", kind.title, command.robot)));
+        };
+        Ok(Ok(emit(&robot, kind.id, &listing)))
+    }
+}
+
+/// The listing and C files of a model, as `robotc model` writes them.
+fn emit(robot: &Robot, model: &str, listing: &ModelListing) -> Vec<(String, String)> {
+    let optimized = Optimized {
+        assignments: listing.assignments.clone(),
+        intermediates: listing.intermediates,
+        before: listing.before,
+        after: listing.after,
+        unmatched: Vec::new(),
+    };
+    let l = Listing::new(model, &robot.name, &listing.graph, &optimized);
+    let base = format!("{}_{model}", robot.name.to_lowercase());
+    let c = robotc_codegen::c::emit(&l);
+    vec![
+        (format!("{base}.{model}"), robotc_codegen::listing::emit(&l)),
+        (c.header_name, c.header),
+        (c.source_name, c.source),
+    ]
+}

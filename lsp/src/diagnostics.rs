@@ -1,0 +1,115 @@
+//! Pushing diagnostics: debounced after each change, for every open document, with the
+//! version they were computed on.
+
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::sync::atomic::Ordering;
+use std::sync::{Arc, OnceLock};
+use std::time::Duration;
+
+use robotc_ide::{Cancellable, DiagnosticItem};
+use robotc_syntax::Severity;
+use tower_lsp_server::ls_types::{
+    CodeDescription, Diagnostic, DiagnosticRelatedInformation, DiagnosticSeverity, Location, NumberOrString, Uri,
+};
+
+use crate::dispatch::read;
+use crate::server::State;
+use crate::session::Snapshot;
+
+/// How long a change waits for the next one before diagnostics are computed.
+pub const DEBOUNCE: Duration = Duration::from_millis(50);
+
+/// The language reference of the source tree (`docs/language.md`), if it exists at run time.
+fn language_doc() -> Option<&'static Uri> {
+    static DOC: OnceLock<Option<Uri>> = OnceLock::new();
+    DOC.get_or_init(|| {
+        let docs = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs"));
+        let file = docs.join("language.md").canonicalize().ok()?;
+        Uri::from_file_path(file)
+    })
+    .as_ref()
+}
+
+/// One diagnostic in LSP terms.
+pub fn to_lsp(snap: &Snapshot, text: &crate::convert::Text, d: &DiagnosticItem) -> Cancellable<Diagnostic> {
+    let enc = snap.encoding;
+    let severity = match d.severity {
+        Severity::Error => DiagnosticSeverity::ERROR,
+        Severity::Warning => DiagnosticSeverity::WARNING,
+        Severity::Hint => DiagnosticSeverity::HINT,
+    };
+    let code_description = language_doc().and_then(|doc| {
+        let anchor = d.code.to_ascii_lowercase();
+        let href = Uri::from_str(&format!("{}#{anchor}", doc.as_str())).ok()?;
+        Some(CodeDescription { href })
+    });
+    let mut message = d.message.clone();
+    if let Some(hint) = &d.hint {
+        message.push_str("\nhelp: ");
+        message.push_str(hint);
+    }
+    let mut related = Vec::new();
+    for r in &d.related {
+        let (Some(uri), Some(rtext)) = (snap.uri(&r.file), snap.text(&r.file)?) else { continue };
+        related.push(DiagnosticRelatedInformation {
+            location: Location { uri, range: rtext.range(enc, r.range.clone()) },
+            message: r.message.clone(),
+        });
+    }
+    Ok(Diagnostic {
+        range: text.range(enc, d.range.clone()),
+        severity: Some(severity),
+        code: Some(NumberOrString::String(d.code.to_string())),
+        code_description,
+        source: Some("robotc".to_string()),
+        message,
+        related_information: (!related.is_empty()).then_some(related),
+        tags: None,
+        data: None,
+    })
+}
+
+/// The diagnostics of every open document: (uri, version, diagnostics).
+pub fn all_open(snap: &Snapshot) -> Cancellable<Vec<(Uri, i32, Vec<Diagnostic>)>> {
+    let mut docs: Vec<(&PathBuf, &crate::session::Document)> = snap.docs.iter().collect();
+    docs.sort_by(|a, b| a.0.cmp(b.0));
+    let mut out = Vec::new();
+    for (path, doc) in docs {
+        let items = snap.analysis.diagnostics(path)?;
+        let mut diags = Vec::with_capacity(items.len());
+        for d in &items {
+            diags.push(to_lsp(snap, &doc.text, d)?);
+        }
+        out.push((doc.uri.clone(), doc.version, diags));
+    }
+    Ok(out)
+}
+
+/// Schedules a publication after [`DEBOUNCE`]; dropped if anything changes meanwhile (the
+/// change that did schedules its own).
+pub fn schedule(state: Arc<State>) {
+    let generation = state.generation.load(Ordering::SeqCst);
+    tokio::spawn(async move {
+        tokio::time::sleep(DEBOUNCE).await;
+        if state.generation.load(Ordering::SeqCst) != generation {
+            return;
+        }
+        let Ok(all) = read(&state.session, all_open).await else { return };
+        // publications are serialised, and a stale one is dropped under the lock: the last
+        // diagnostics a client sees are those of the latest version
+        let _guard = state.publish_lock.lock().await;
+        if state.generation.load(Ordering::SeqCst) != generation {
+            return;
+        }
+        for (uri, version, diags) in all {
+            state.client.publish_diagnostics(uri, diags, Some(version)).await;
+        }
+    });
+}
+
+/// Clears the diagnostics of a closed document.
+pub async fn clear(state: &State, uri: Uri) {
+    let _guard = state.publish_lock.lock().await;
+    state.client.publish_diagnostics(uri, Vec::new(), None).await;
+}

@@ -1,0 +1,3 @@
+fn main() {
+    robotc_lsp::run_stdio()
+}

@@ -1,0 +1,402 @@
+//! The service in-process: encoding negotiation, edit ordering, commands.
+
+mod common;
+
+use common::{Client, file_uri, temp_dir};
+use serde_json::{Value, json};
+
+const RX90: &str = "robot RX90 {\n    joint j1 revolute on base\n    joint j2 revolute on j1 { alpha = pi / 2 }\n}\n";
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn negotiates_utf8_when_offered() {
+    let dir = temp_dir("enc");
+    let (_c, init) = Client::start(&dir, &["utf-16", "utf-8"], Value::Null).await;
+    assert_eq!(init["capabilities"]["positionEncoding"], "utf-8");
+    let (_c, init) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    assert_eq!(init["capabilities"]["positionEncoding"], "utf-16");
+    let (_c, init) = Client::start(&dir, &[], Value::Null).await;
+    assert_eq!(init["capabilities"]["positionEncoding"], "utf-16");
+    // every capability is declared
+    let caps = &init["capabilities"];
+    for cap in [
+        "hoverProvider",
+        "completionProvider",
+        "definitionProvider",
+        "referencesProvider",
+        "renameProvider",
+        "documentSymbolProvider",
+        "semanticTokensProvider",
+        "foldingRangeProvider",
+        "documentFormattingProvider",
+        "signatureHelpProvider",
+        "codeLensProvider",
+        "executeCommandProvider",
+        "inlayHintProvider",
+        "codeActionProvider",
+    ] {
+        assert!(!caps[cap].is_null(), "{cap} missing: {caps}");
+    }
+    assert_eq!(caps["textDocumentSync"]["change"], 2);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn utf8_positions_are_byte_columns() {
+    let dir = temp_dir("utf8");
+    let (mut c, _) = Client::start(&dir, &["utf-8"], Value::Null).await;
+    let path = dir.join("a.symo");
+    let text = "robot R {\n    /* ü — */ joint j1 revolute on jX\n}\n";
+    let uri = file_uri(&path);
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
+    )
+    .await;
+    let diags = c.diagnostics_for(&uri, 1).await;
+    let bad = text.find("jX").unwrap();
+    let col = bad - text.find('\n').unwrap() - 1;
+    assert_eq!(diags[0]["range"]["start"], json!({"line": 1, "character": col}), "{diags:?}");
+}
+
+/// A tiny xorshift, for reproducible edits.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+fn floor_boundary(s: &str, mut i: usize) -> usize {
+    i = i.min(s.len());
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn fifty_changes_sent_at_once_apply_in_order() {
+    let dir = temp_dir("order");
+    let (mut c, _) = Client::start(&dir, &["utf-8"], Value::Null).await;
+    let path = dir.join("rx90.symo");
+    let uri = file_uri(&path);
+    let mut text = RX90.to_string();
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
+    )
+    .await;
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let snippets = ["x", "ü", "joint", " ", "\n", "—", "{", "}", "42"];
+    let mut futures = Vec::new();
+    for version in 2..52 {
+        // each notification carries one or two changes, applied in order
+        let mut changes = Vec::new();
+        for _ in 0..1 + rng.below(2) {
+            let a = floor_boundary(&text, rng.below(text.len() + 1));
+            let b = floor_boundary(&text, a + rng.below(4));
+            let new = snippets[rng.below(snippets.len())];
+            changes.push(json!({"range": common::range_json(&text, a..b, false), "text": new}));
+            text.replace_range(a..b, new);
+        }
+        if version == 30 {
+            // a change without a range replaces the whole text
+            text = format!("{text}// full\n");
+            changes.push(json!({"text": text}));
+        }
+        futures.push(c.notify_future(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": uri, "version": version}, "contentChanges": changes}),
+        ));
+    }
+    futures_util::future::join_all(futures).await;
+    let server_text = c.request("robotc/debugText", json!({"uri": uri})).await.unwrap();
+    assert_eq!(server_text, json!(text));
+    // and the diagnostics of the last version arrive
+    c.diagnostics_for(&uri, 51).await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn out_of_range_positions_are_clamped() {
+    let dir = temp_dir("clamp");
+    let (mut c, _) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    let uri = file_uri(&dir.join("a.symo"));
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": "ab\ncd"}}),
+    )
+    .await;
+    let change =
+        json!({"range": {"start": {"line": 0, "character": 99}, "end": {"line": 7, "character": 3}}, "text": "!"});
+    c.notify("textDocument/didChange", json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [change]}))
+        .await;
+    let t = c.request("robotc/debugText", json!({"uri": uri})).await.unwrap();
+    assert_eq!(t, json!("ab!"));
+    // requests far outside the text answer
+    let r = c
+        .request(
+            "textDocument/hover",
+            json!({"textDocument": {"uri": uri}, "position": {"line": 1000, "character": 5}}),
+        )
+        .await;
+    assert!(r.is_ok(), "{r:?}");
+    // and on a file that is not open
+    let other = file_uri(&dir.join("missing.symo"));
+    let r = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": other}})).await;
+    assert!(r.is_ok(), "{r:?}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn closing_clears_diagnostics() {
+    let dir = temp_dir("close");
+    let (mut c, _) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    let uri = file_uri(&dir.join("a.symo"));
+    let text = "robot R {\n    joint j1 revolute on jX\n}\n";
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
+    )
+    .await;
+    assert_eq!(c.diagnostics_for(&uri, 1).await.len(), 1);
+    c.notify("textDocument/didClose", json!({"textDocument": {"uri": uri}})).await;
+    loop {
+        let n = c.notifications.recv().await.unwrap();
+        if n["method"] == "textDocument/publishDiagnostics"
+            && n["params"]["uri"] == uri
+            && n["params"]["version"].is_null()
+        {
+            assert_eq!(n["params"]["diagnostics"], json!([]));
+            break;
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn execute_command_generates_into_the_output_directory() {
+    let dir = temp_dir("gen");
+    let (mut c, _) = Client::start(&dir, &["utf-16"], json!({"outputDirectory": "out"})).await;
+    let path = dir.join("rx90.symo");
+    std::fs::write(&path, RX90).unwrap();
+    let uri = file_uri(&path);
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": RX90}}),
+    )
+    .await;
+    // the code lens carries the command's arguments
+    let lenses = c.request("textDocument/codeLens", json!({"textDocument": {"uri": uri}})).await.unwrap();
+    let lens = lenses
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["command"]["command"] == "robotc.generate")
+        .unwrap_or_else(|| panic!("no generate lens: {lenses}"))
+        .clone();
+    assert_eq!(lens["command"]["arguments"][0], json!(uri), "{lens}");
+    assert_eq!(lens["command"]["arguments"][1], "RX90", "{lens}");
+    let r = c
+        .request(
+            "workspace/executeCommand",
+            json!({"command": "robotc.generate", "arguments": lens["command"]["arguments"]}),
+        )
+        .await;
+    let v = r.expect("generate");
+    let files = v["files"].as_array().unwrap();
+    assert!(!files.is_empty(), "{v}");
+    for f in files {
+        let f = std::path::Path::new(f.as_str().unwrap());
+        assert!(f.starts_with(dir.join("out")), "{}", f.display());
+        assert!(!std::fs::read_to_string(f).unwrap().is_empty());
+    }
+    // the user is told
+    loop {
+        let n = c.notifications.recv().await.unwrap();
+        if n["method"] == "window/showMessage" {
+            assert!(n["params"]["message"].as_str().unwrap().starts_with("robotc"));
+            break;
+        }
+    }
+    // bad arguments are an error, not a crash
+    let r = c.request("workspace/executeCommand", json!({"command": "robotc.generate", "arguments": [1]})).await;
+    assert!(r.is_err());
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn go_to_definition_into_std_opens_a_real_file() {
+    let dir = temp_dir("std");
+    let (mut c, _) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    let uri = file_uri(&dir.join("a.symo"));
+    let text = std::fs::read_to_string(common::repo().join("examples/rx90.symo")).unwrap();
+    let at = text.find("\n    joint j4 spherical on").unwrap() + 14;
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
+    )
+    .await;
+    let (line, character) = common::utf16_pos(&text, at + 2);
+    let r = c
+        .request(
+            "textDocument/definition",
+            json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}}),
+        )
+        .await
+        .unwrap();
+    let target = r["uri"].as_str().unwrap();
+    assert!(target.ends_with("joints.symo"), "{r}");
+    let target_uri: tower_lsp_server::ls_types::Uri = target.parse().unwrap();
+    let file = target_uri.to_file_path().unwrap().into_owned();
+    assert!(std::fs::read_to_string(&file).unwrap().contains("spherical"));
+    // a request on the std file maps back to the std module
+    let r = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": target}})).await.unwrap();
+    assert!(!r.as_array().unwrap().is_empty(), "{r}");
+}
+
+/// UTF-16 units of `line` up to `col` units → the substring of `len` units.
+fn utf16_slice(line: &str, col: u32, len: u32) -> Option<String> {
+    let units: Vec<u16> = line.encode_utf16().collect();
+    let (a, b) = (col as usize, (col + len) as usize);
+    (b <= units.len()).then(|| String::from_utf16_lossy(&units[a..b]))
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_feature_answers_in_utf16() {
+    let dir = temp_dir("features");
+    let (mut c, init) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    let legend_len = init["capabilities"]["semanticTokensProvider"]["legend"]["tokenTypes"].as_array().unwrap().len();
+    let path = dir.join("rx90.symo");
+    let text = "// Stäubli RX-90 — ü\nrobot RX90 {\n    param D3 = 0.45 m // ü—\n    joint j1 revolute on base\n    \
+                /* é */ joint j2 revolute on j1 { alpha = pi / 2, d = D3 }\n    joint j3 revolute on j2 { d = D3 }\n}\n";
+    std::fs::write(&path, text).unwrap();
+    let uri = file_uri(&path);
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
+    )
+    .await;
+    let doc = json!({"uri": uri});
+    let lines: Vec<&str> = text.split('\n').collect();
+    let at = |needle: &str, plus: usize| {
+        let (line, character) = common::utf16_pos(text, text.find(needle).unwrap() + plus);
+        json!({"line": line, "character": character})
+    };
+
+    // semantic tokens: in range, on one line, with a type of the legend
+    let tokens = c.request("textDocument/semanticTokens/full", json!({"textDocument": doc})).await.unwrap();
+    let data: Vec<u32> = tokens["data"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as u32).collect();
+    assert_eq!(data.len() % 5, 0);
+    let (mut line, mut start) = (0u32, 0u32);
+    let mut decoded = Vec::new();
+    for t in data.chunks(5) {
+        line += t[0];
+        start = if t[0] == 0 { start + t[1] } else { t[1] };
+        assert!((t[3] as usize) < legend_len, "{t:?}");
+        let s = utf16_slice(lines[line as usize], start, t[2]).unwrap_or_else(|| panic!("token past its line: {t:?}"));
+        decoded.push(s);
+    }
+    assert!(decoded.iter().any(|s| s == "j1"), "{decoded:?}");
+    assert!(decoded.iter().any(|s| s == "D3"), "{decoded:?}");
+    assert!(decoded.iter().any(|s| s == "// Stäubli RX-90 — ü"), "{decoded:?}");
+
+    // hover on `D3` after non-ASCII text: its range covers exactly `D3`
+    let h = c.request("textDocument/hover", json!({"textDocument": doc, "position": at("d = D3", 5)})).await.unwrap();
+    if !h.is_null() {
+        let r = &h["range"];
+        let l = lines[r["start"]["line"].as_u64().unwrap() as usize];
+        let len = r["end"]["character"].as_u64().unwrap() - r["start"]["character"].as_u64().unwrap();
+        assert_eq!(utf16_slice(l, r["start"]["character"].as_u64().unwrap() as u32, len as u32).unwrap(), "D3");
+    }
+
+    // references and rename of `j1`
+    let refs = c
+        .request(
+            "textDocument/references",
+            json!({"textDocument": doc, "position": at("on j1", 4), "context": {"includeDeclaration": true}}),
+        )
+        .await
+        .unwrap();
+    assert_eq!(refs.as_array().unwrap().len(), 2, "{refs}");
+    let prep = c.request("textDocument/prepareRename", json!({"textDocument": doc, "position": at("on j1", 4)})).await;
+    assert!(prep.unwrap()["start"].is_object());
+    let edit = c
+        .request("textDocument/rename", json!({"textDocument": doc, "position": at("on j1", 4), "newName": "shoulder"}))
+        .await
+        .unwrap();
+    let edits = edit["changes"][&uri].as_array().unwrap();
+    assert_eq!(edits.len(), 2, "{edit}");
+    for e in edits {
+        let r = &e["range"];
+        let l = lines[r["start"]["line"].as_u64().unwrap() as usize];
+        let s = r["start"]["character"].as_u64().unwrap() as u32;
+        let len = r["end"]["character"].as_u64().unwrap() as u32 - s;
+        assert_eq!(utf16_slice(l, s, len).unwrap(), "j1", "{e}");
+    }
+    // renaming a keyword or into std is refused with a message
+    let bad = c
+        .request("textDocument/rename", json!({"textDocument": doc, "position": at("on j1", 4), "newName": "joint"}))
+        .await;
+    assert!(bad.unwrap_err()["message"].as_str().unwrap().contains("not a valid name"));
+
+    // the outline is hierarchical
+    let symbols = c.request("textDocument/documentSymbol", json!({"textDocument": doc})).await.unwrap();
+    let robot = &symbols.as_array().unwrap()[0];
+    assert_eq!(robot["name"], "RX90");
+    let children: Vec<&str> =
+        robot["children"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert!(children.contains(&"j1") && children.contains(&"D3"), "{children:?}");
+
+    // the rest answer (their content belongs to the IDE layer)
+    for (method, params) in [
+        ("textDocument/completion", json!({"textDocument": doc, "position": at("on j1", 3)})),
+        ("textDocument/signatureHelp", json!({"textDocument": doc, "position": at("{ alpha", 1)})),
+        ("textDocument/foldingRange", json!({"textDocument": doc})),
+        ("textDocument/codeLens", json!({"textDocument": doc})),
+        (
+            "textDocument/inlayHint",
+            json!({"textDocument": doc, "range": {"start": {"line": 0, "character": 0}, "end": {"line": 9, "character": 0}}}),
+        ),
+        (
+            "textDocument/codeAction",
+            json!({"textDocument": doc, "range": {"start": at("j2", 0), "end": at("j2", 2)}, "context": {"diagnostics": []}}),
+        ),
+        ("textDocument/formatting", json!({"textDocument": doc, "options": {"tabSize": 4, "insertSpaces": true}})),
+    ] {
+        let r = c.request(method, params).await;
+        assert!(r.is_ok(), "{method}: {r:?}");
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn code_actions_carry_their_diagnostics() {
+    let dir = temp_dir("actions");
+    let (mut c, _) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    let uri = file_uri(&dir.join("a.symo"));
+    let text =
+        "// ü —\nrobot R {\n    joint j1 revolute on base { d = Lü }\n    joint j2 revolute on j1 { d = L2 }\n}\n";
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
+    )
+    .await;
+    let diags = c.diagnostics_for(&uri, 1).await;
+    let Some(d) = diags.iter().find(|d| d["code"] == "E0101" && d["message"].as_str().unwrap().contains("L2")) else {
+        panic!("no E0101 for L2: {diags:?}")
+    };
+    let actions = c
+        .request(
+            "textDocument/codeAction",
+            json!({"textDocument": {"uri": uri}, "range": d["range"], "context": {"diagnostics": diags}}),
+        )
+        .await
+        .unwrap();
+    let actions = actions.as_array().unwrap();
+    let fix = actions.iter().find(|a| a["kind"] == "quickfix").unwrap_or_else(|| panic!("no quick fix: {actions:?}"));
+    let attached = fix["diagnostics"].as_array().unwrap_or_else(|| panic!("no diagnostics attached: {fix}"));
+    assert!(attached.iter().all(|a| a["code"] == "E0101"), "{fix}");
+    assert!(attached.contains(d), "{fix}");
+    assert!(fix["edit"]["changes"][&uri].is_array(), "{fix}");
+}
