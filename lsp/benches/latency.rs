@@ -1,7 +1,14 @@
-//! Latency of the server's IDE work (no debounce): an edit applied through the session then
-//! the diagnostics of every open document in LSP terms, and a hover, on rx90, sr400 and a
-//! generated 200-link tree. Prints the medians; targets < 15 ms (small robots), < 150 ms (200
-//! links).
+//! Latency of the server on rx90, sr400 and a generated 200-link tree:
+//!
+//! - the IDE work (no debounce): an edit applied through the session then the diagnostics of
+//!   every open document in LSP terms, and a hover (criterion);
+//! - the whole path as a client sees it: a `didChange` sent to the in-process server until its
+//!   `publishDiagnostics` for that version arrives (debounce included), median of 31 edits.
+//!
+//! Prints the medians; targets < 15 ms (small robots), < 150 ms (200 links).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -77,6 +84,44 @@ fn median(mut f: impl FnMut(), n: usize) -> Duration {
     times[n / 2]
 }
 
+/// The median time from a `didChange` to the `publishDiagnostics` of its version, through the
+/// in-process server (debounce included).
+fn published_latency(dir: &Path, name: &str, text: &str, edit_at: usize) -> Duration {
+    use serde_json::json;
+    let rt = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+    rt.block_on(async {
+        let path = dir.join(format!("{name}-e2e.symo"));
+        std::fs::write(&path, text).unwrap();
+        let uri = common::file_uri(&path);
+        let (mut c, _) = common::Client::start(dir, &["utf-8"], serde_json::Value::Null).await;
+        c.notify(
+            "textDocument/didOpen",
+            json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
+        )
+        .await;
+        c.diagnostics_for(&uri, 1).await;
+        let line = text[..edit_at].matches('\n').count();
+        let col = edit_at - text[..edit_at].rfind('\n').map(|i| i + 1).unwrap_or(0);
+        let mut times = Vec::new();
+        for version in 2..33 {
+            let digit = if version % 2 == 0 { "5" } else { "4" };
+            let t = Instant::now();
+            c.notify(
+                "textDocument/didChange",
+                json!({"textDocument": {"uri": uri, "version": version},
+                       "contentChanges": [{"range": {"start": {"line": line, "character": col},
+                                                     "end": {"line": line, "character": col + 1}},
+                                           "text": digit}]}),
+            )
+            .await;
+            c.diagnostics_for(&uri, version).await;
+            times.push(t.elapsed());
+        }
+        times.sort();
+        times[times.len() / 2]
+    })
+}
+
 fn main() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let dir = std::env::temp_dir().join(format!("robotc-lsp-bench-{}", std::process::id()));
@@ -116,6 +161,12 @@ fn main() {
             hover.as_secs_f64() * 1e3,
             case.hover()
         );
+    }
+    println!("debounce: {} ms", robotc_lsp::diagnostics::DEBOUNCE.as_millis());
+    for case in &cases {
+        let text = case.session.docs[&case.path].text.text.to_string();
+        let latency = published_latency(&dir, case.name, &text, case.edit_at);
+        println!("median {:8}: didChange → publishDiagnostics {:7.3} ms", case.name, latency.as_secs_f64() * 1e3);
     }
     criterion.final_summary();
     let _ = std::fs::remove_dir_all(&dir);

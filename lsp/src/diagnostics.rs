@@ -17,8 +17,11 @@ use crate::dispatch::read;
 use crate::server::State;
 use crate::session::Snapshot;
 
-/// How long a change waits for the next one before diagnostics are computed.
-pub const DEBOUNCE: Duration = Duration::from_millis(50);
+/// How long a change waits for the next one before diagnostics are computed. Short: the work
+/// itself takes 0.1–2 ms (`cargo bench -p robotc_lsp`), so this only coalesces bursts (a paste,
+/// a multi-cursor edit, a client sending several changes at once) while keeping the
+/// edit-to-diagnostics latency under 15 ms.
+pub const DEBOUNCE: Duration = Duration::from_millis(10);
 
 /// The language reference of the source tree (`docs/language.md`), if it exists at run time.
 fn language_doc() -> Option<&'static Uri> {

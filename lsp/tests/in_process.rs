@@ -400,3 +400,64 @@ async fn code_actions_carry_their_diagnostics() {
     assert!(attached.contains(d), "{fix}");
     assert!(fix["edit"]["changes"][&uri].is_array(), "{fix}");
 }
+
+/// Workspace awareness: a file's diagnostics change when a project file it `use`s changes,
+/// whether that file is open in the editor or changes on disk.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn diagnostics_follow_the_files_a_file_uses() {
+    let dir = temp_dir("uses");
+    std::fs::create_dir_all(dir.join("lib")).unwrap();
+    let tools = "joint_type gripper {\n    prismatic\n}\n";
+    std::fs::write(dir.join("lib/tools.symo"), tools).unwrap();
+    let main = "use lib::tools::gripper;\n\nrobot R {\n    joint j1 revolute on base\n    joint g gripper on j1\n}\n";
+    std::fs::write(dir.join("main.symo"), main).unwrap();
+    let (mut c, _) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    let main_uri = file_uri(&dir.join("main.symo"));
+    let tools_uri = file_uri(&dir.join("lib/tools.symo"));
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": main_uri, "languageId": "symo", "version": 1, "text": main}}),
+    )
+    .await;
+    assert_eq!(c.diagnostics_for(&main_uri, 1).await, Vec::<Value>::new(), "the module is loaded from disk");
+    // edit the used module in the editor: the joint type is renamed
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": tools_uri, "languageId": "symo", "version": 1, "text": tools}}),
+    )
+    .await;
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": tools_uri, "version": 2},
+               "contentChanges": [{"text": tools.replace("gripper", "claw")}]}),
+    )
+    .await;
+    let codes = |d: &[Value]| d.iter().map(|x| x["code"].as_str().unwrap_or("").to_string()).collect::<Vec<_>>();
+    let mut got = Vec::new();
+    for _ in 0..10 {
+        got = c.diagnostics_for(&main_uri, 1).await;
+        if !got.is_empty() {
+            break;
+        }
+    }
+    assert!(codes(&got).contains(&"E0103".to_string()), "{got:?}");
+    // close it (its text on disk still declares `gripper`): main is valid again
+    c.notify("textDocument/didClose", json!({"textDocument": {"uri": tools_uri}})).await;
+    for _ in 0..10 {
+        got = c.diagnostics_for(&main_uri, 1).await;
+        if got.is_empty() {
+            break;
+        }
+    }
+    assert_eq!(got, Vec::<Value>::new());
+    // a change on disk, announced by the client's file watcher
+    std::fs::write(dir.join("lib/tools.symo"), "joint_type hand {\n    prismatic\n}\n").unwrap();
+    c.notify("workspace/didChangeWatchedFiles", json!({"changes": [{"uri": tools_uri, "type": 2}]})).await;
+    for _ in 0..10 {
+        got = c.diagnostics_for(&main_uri, 1).await;
+        if !got.is_empty() {
+            break;
+        }
+    }
+    assert!(codes(&got).contains(&"E0103".to_string()), "{got:?}");
+}
