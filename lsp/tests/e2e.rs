@@ -145,7 +145,7 @@ fn stdio_session_in_utf16() {
     let mut text = "// Stäubli RX-90 — ü\n\
                     robot RX90 {\n    \
                     joint   j1 revolute on base\n    \
-                    joint j2 revolute on j1 { alpha = pi / 2 }\n    \
+                    joint j2 revolute on j1 { alpha = 90 deg }\n    \
                     /* Stäubli — ü */ joint j3 revolute on jX { d = 0.45 m }\n\
                     }\n"
     .to_string();
@@ -240,6 +240,74 @@ fn stdio_session_in_utf16() {
     let edits = fmt["result"].as_array().unwrap_or_else(|| panic!("{fmt}"));
     assert_eq!(edits.len(), 1, "{fmt}");
     assert!(edits[0]["newText"].as_str().unwrap().contains("joint j1 revolute on base"));
+
+    // every other feature, over the same stdio session, on the final text
+    let doc = json!({"uri": uri});
+    let at = |needle: &str, plus: usize| pos(&text, text.find(needle).unwrap_or_else(|| panic!("{needle}")) + plus);
+    let result = |lsp: &mut Lsp, method: &str, params: Value| -> Value {
+        let r = lsp.request(method, params);
+        assert!(r.get("error").is_none(), "{method}: {r}");
+        r["result"].clone()
+    };
+    let hover = result(&mut lsp, "textDocument/hover", json!({"textDocument": doc, "position": at("joint j2", 7)}));
+    let markdown = hover["contents"]["value"].as_str().unwrap_or_default();
+    assert!(markdown.contains("frame 2") && markdown.contains("1T2"), "{hover}");
+    let completion =
+        result(&mut lsp, "textDocument/completion", json!({"textDocument": doc, "position": at("on j2", 3)}));
+    let items = completion.get("items").unwrap_or(&completion).as_array().cloned().unwrap_or_default();
+    let labels: Vec<&str> = items.iter().filter_map(|i| i["label"].as_str()).collect();
+    assert!(labels.contains(&"j1") && labels.contains(&"base"), "{labels:?}");
+    let refs = result(
+        &mut lsp,
+        "textDocument/references",
+        json!({"textDocument": doc, "position": at("joint j2", 7), "context": {"includeDeclaration": true}}),
+    );
+    assert_eq!(refs.as_array().map(Vec::len), Some(2), "{refs}");
+    let prepare =
+        result(&mut lsp, "textDocument/prepareRename", json!({"textDocument": doc, "position": at("joint j2", 7)}));
+    assert!(!prepare.is_null(), "{prepare}");
+    let rename = result(
+        &mut lsp,
+        "textDocument/rename",
+        json!({"textDocument": doc, "position": at("joint j2", 7), "newName": "shoulder"}),
+    );
+    assert_eq!(rename["changes"][&uri].as_array().map(Vec::len), Some(2), "{rename}");
+    let symbols = result(&mut lsp, "textDocument/documentSymbol", json!({"textDocument": doc}));
+    assert_eq!(symbols[0]["name"], "RX90", "{symbols}");
+    assert_eq!(symbols[0]["children"].as_array().map(Vec::len), Some(4), "{symbols}");
+    let tokens = result(&mut lsp, "textDocument/semanticTokens/full", json!({"textDocument": doc}));
+    let data = tokens["data"].as_array().unwrap();
+    assert!(!data.is_empty() && data.len() % 5 == 0, "{tokens}");
+    let folds = result(&mut lsp, "textDocument/foldingRange", json!({"textDocument": doc}));
+    assert!(folds.as_array().is_some_and(|f| f.iter().any(|r| r["startLine"] == 1)), "{folds}");
+    let sig =
+        result(&mut lsp, "textDocument/signatureHelp", json!({"textDocument": doc, "position": at("{ d = 0.45", 2)}));
+    assert!(sig["signatures"][0]["label"].as_str().unwrap_or_default().starts_with("revolute"), "{sig}");
+    let hints = result(
+        &mut lsp,
+        "textDocument/inlayHint",
+        json!({"textDocument": doc, "range": {"start": {"line": 0, "character": 0}, "end": pos(&text, text.len())}}),
+    );
+    let hint_labels: Vec<String> = hints.as_array().unwrap().iter().map(|h| h["label"].to_string()).collect();
+    assert!(hint_labels.iter().any(|l| l.contains("j = 2")), "{hint_labels:?}");
+    let lenses = result(&mut lsp, "textDocument/codeLens", json!({"textDocument": doc}));
+    let lens = &lenses[0];
+    assert!(lens["command"]["title"].as_str().unwrap_or_default().contains("fast geometric model"), "{lenses}");
+    let generated = lsp.request(
+        "workspace/executeCommand",
+        json!({"command": lens["command"]["command"], "arguments": lens["command"]["arguments"]}),
+    );
+    assert!(generated.get("error").is_none(), "{generated}");
+    assert!(dir.join("gen/rx90_fgm.fgm").is_file(), "generate writes into the output directory");
+    let actions = result(
+        &mut lsp,
+        "textDocument/codeAction",
+        json!({"textDocument": doc,
+               "range": {"start": at("90 deg", 0), "end": at("90 deg", 6)},
+               "context": {"diagnostics": []}}),
+    );
+    let titles: Vec<&str> = actions.as_array().unwrap().iter().filter_map(|a| a["title"].as_str()).collect();
+    assert!(titles.iter().any(|t| t.contains("radians")), "{titles:?}");
 
     let shutdown = lsp.request("shutdown", Value::Null);
     assert!(shutdown.get("error").is_none(), "{shutdown}");

@@ -106,7 +106,10 @@ fn help_at(db: &dyn Db, file: SourceFile, offset: usize) -> Option<SignatureHelp
     }
     let open = open_brace(text, offset)?;
     let header_start = text[..open].rfind(['{', '}', ';', '\n']).map_or(0, |i| i + 1);
-    let words: Vec<&str> = text[header_start..open].split_whitespace().collect();
+    // the words of the block's header, comments left out
+    let header = &text[header_start..open];
+    let words: Vec<&str> =
+        robotc_syntax::lex(header).into_iter().filter(|(t, _)| !t.is_trivia()).map(|(_, span)| &header[span]).collect();
     let field = current_field(text, open, offset);
     let (kind, what) = match words.as_slice() {
         ["joint", _, kind, ..] => (*kind, "joint"),
