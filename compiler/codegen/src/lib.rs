@@ -225,3 +225,50 @@ pub struct Source {
     /// The text.
     pub text: String,
 }
+
+/// The output formats of the emitters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// SYMORO+'s customized text form ([`listing`]).
+    Listing,
+    /// A C99 header and source ([`c`]).
+    C,
+    /// A Rust module on `std` ([`rust`]).
+    Rust,
+    /// A Rust module for `#![no_std]` crates, math through `libm` ([`rust::RustMath::Libm`]).
+    RustNoStd,
+    /// Python on `math` ([`python::emit`]).
+    Python,
+    /// Python on numpy arrays ([`python::emit_numpy`]).
+    Numpy,
+    /// A MATLAB/Octave function file ([`matlab`]).
+    Matlab,
+    /// A Fortran 90 module ([`fortran`]).
+    Fortran,
+    /// A Julia function ([`julia`]).
+    Julia,
+    /// Expression trees for tools ([`json`]).
+    Json,
+}
+
+/// The files of a listing in `format`, `(file name, text)`: the emitters' own file names, and
+/// `{robot}_{model}.{model}` (lower-case robot) for the listing, `.json` for JSON.
+pub fn files(l: &Listing<'_>, format: Format) -> Vec<(String, String)> {
+    let base = format!("{}_{}", l.robot.to_lowercase(), l.model);
+    let one = |s: Source| vec![(s.file_name, s.text)];
+    match format {
+        Format::Listing => vec![(format!("{base}.{}", l.model), listing::emit(l))],
+        Format::Json => vec![(format!("{base}.json"), json::emit(l))],
+        Format::C => {
+            let c = c::emit(l);
+            vec![(c.header_name, c.header), (c.source_name, c.source)]
+        }
+        Format::Rust => one(rust::emit(l)),
+        Format::RustNoStd => one(rust::emit_with(l, rust::RustMath::Libm)),
+        Format::Python => one(python::emit(l)),
+        Format::Numpy => one(python::emit_numpy(l)),
+        Format::Matlab => one(matlab::emit(l)),
+        Format::Fortran => one(fortran::emit(l)),
+        Format::Julia => one(julia::emit(l)),
+    }
+}

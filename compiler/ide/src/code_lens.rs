@@ -5,11 +5,10 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use robotc_codegen::Listing;
+use robotc_codegen::{Format, Listing};
 use robotc_db::queries;
 use robotc_ir::Robot;
 use robotc_models::ModelListing;
-use robotc_symbolic::optimize::Optimized;
 use robotc_syntax::ast::Item;
 
 use crate::hover::{MODEL_FRAME_CAP, build_model, robot_ir};
@@ -98,19 +97,9 @@ impl Analysis {
 
 /// The listing and C files of a model, as `robotc model` writes them.
 fn emit(robot: &Robot, model: &str, listing: &ModelListing) -> Vec<(String, String)> {
-    let optimized = Optimized {
-        assignments: listing.assignments.clone(),
-        intermediates: listing.intermediates,
-        before: listing.before,
-        after: listing.after,
-        unmatched: Vec::new(),
-    };
+    let optimized = listing.optimized();
     let l = Listing::new(model, &robot.name, &listing.graph, &optimized);
-    let base = format!("{}_{model}", robot.name.to_lowercase());
-    let c = robotc_codegen::c::emit(&l);
-    vec![
-        (format!("{base}.{model}"), robotc_codegen::listing::emit(&l)),
-        (c.header_name, c.header),
-        (c.source_name, c.source),
-    ]
+    let mut files = robotc_codegen::files(&l, Format::Listing);
+    files.extend(robotc_codegen::files(&l, Format::C));
+    files
 }

@@ -6,40 +6,11 @@ use std::path::Path;
 use crate::index::DefKind;
 use crate::{Analysis, Cancellable, SourceChange, TextEdit};
 
-/// The keywords of the language: not valid as names.
-const KEYWORDS: &[&str] = &[
-    "use",
-    "robot",
-    "joint_type",
-    "joint",
-    "frame",
-    "link",
-    "loop",
-    "cut",
-    "between",
-    "and",
-    "closure",
-    "on",
-    "param",
-    "gravity",
-    "base",
-    "wrench",
-    "revolute",
-    "prismatic",
-    "fixed",
-    "active",
-    "passive",
-    "elastic",
-    "general",
-    "massless",
-    "mobile",
-];
-
 fn valid_name(name: &str) -> bool {
     let mut chars = name.chars();
     chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !KEYWORDS.contains(&name)
+        && !robotc_syntax::KEYWORDS.contains(&name)
 }
 
 impl Analysis {

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use robotc_symbolic::{Assignment, EvalError, ExprId, Graph, OpCount, SymbolId, evaluate};
+use robotc_symbolic::{Assignment, EvalError, ExprId, Graph, OpCount, Optimized, SymbolId, evaluate};
 
 /// A generated model: the graph, the named outputs (full expressions over the robot's
 /// symbols), the listing of assignments that computes them (intermediates first, then the
@@ -24,6 +24,17 @@ pub struct ModelListing {
 }
 
 impl ModelListing {
+    /// The listing as the optimizer's result (what the emitters take).
+    pub fn optimized(&self) -> Optimized {
+        Optimized {
+            assignments: self.assignments.clone(),
+            intermediates: self.intermediates,
+            before: self.before,
+            after: self.after,
+            unmatched: Vec::new(),
+        }
+    }
+
     /// The listing `name = expr`, one assignment a line.
     pub fn listing(&self) -> String {
         let mut s = String::new();

@@ -14,35 +14,6 @@ use crate::ParRobot;
 use crate::expr::{Expr, Style, parse_value};
 use crate::robot::{DYNAMIC_KEYS, INERTIAL_KEYS, WRENCH_KEYS, identity};
 
-/// The reserved words of `.symo`: a `.par` symbol spelled like one is renamed.
-const KEYWORDS: &[&str] = &[
-    "use",
-    "robot",
-    "joint_type",
-    "joint",
-    "frame",
-    "link",
-    "loop",
-    "cut",
-    "between",
-    "and",
-    "closure",
-    "on",
-    "param",
-    "gravity",
-    "base",
-    "wrench",
-    "revolute",
-    "prismatic",
-    "fixed",
-    "active",
-    "passive",
-    "elastic",
-    "general",
-    "massless",
-    "mobile",
-];
-
 /// Translates a robot into an equivalent `.symo` robot. The text follows `docs/language.md` and
 /// parses without errors; its numbers have no units (lengths and masses as in the file, angles
 /// in radians), so the semantic layer will warn about missing units.
@@ -118,7 +89,7 @@ impl<'r> Translator<'r> {
         }
         names.extend(robot.qp.iter().chain(&robot.qdp).map(|v| v.trim().to_string()));
         for name in &names {
-            if KEYWORDS.contains(&name.as_str()) {
+            if robotc_syntax::KEYWORDS.contains(&name.as_str()) {
                 let mut new = format!("{name}_");
                 while names.contains(&new) {
                     new.push('_');
@@ -548,7 +519,7 @@ fn robot_name(name: &str) -> String {
     if id.starts_with(|c: char| c.is_ascii_digit()) {
         id.insert_str(0, "robot_");
     }
-    if KEYWORDS.contains(&id.as_str()) {
+    if robotc_syntax::KEYWORDS.contains(&id.as_str()) {
         id.push('_');
     }
     id

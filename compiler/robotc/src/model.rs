@@ -9,7 +9,6 @@ use robotc_codegen::Listing;
 use robotc_ir::Robot;
 use robotc_models::geometric::{self, FrameId};
 use robotc_models::{AngleSums, ModelListing, ModelOptions};
-use robotc_symbolic::optimize::Optimized;
 
 /// The models, named as the guide's file extensions (appendix 5.1).
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -48,6 +47,24 @@ impl From<AngleSumsArg> for AngleSums {
         match a {
             AngleSumsArg::Contracted => AngleSums::Contracted,
             AngleSumsArg::Expanded => AngleSums::Expanded,
+        }
+    }
+}
+
+impl From<Emit> for robotc_codegen::Format {
+    fn from(e: Emit) -> robotc_codegen::Format {
+        use robotc_codegen::Format as F;
+        match e {
+            Emit::Listing => F::Listing,
+            Emit::C => F::C,
+            Emit::Rust => F::Rust,
+            Emit::RustNoStd => F::RustNoStd,
+            Emit::Python => F::Python,
+            Emit::Numpy => F::Numpy,
+            Emit::Matlab => F::Matlab,
+            Emit::Fortran => F::Fortran,
+            Emit::Julia => F::Julia,
+            Emit::Json => F::Json,
         }
     }
 }
@@ -134,31 +151,9 @@ pub fn build(
 
 /// The model as text in the chosen format: `(file name, text)` pairs.
 pub fn emit(robot: &Robot, model: Model, listing: &ModelListing, format: Emit) -> Vec<(String, String)> {
-    let optimized = Optimized {
-        assignments: listing.assignments.clone(),
-        intermediates: listing.intermediates,
-        before: listing.before,
-        after: listing.after,
-        unmatched: Vec::new(),
-    };
+    let optimized = listing.optimized();
     let l = Listing::new(model.extension(), &robot.name, &listing.graph, &optimized);
-    let base = format!("{}_{}", robot.name.to_lowercase(), model.extension());
-    let one = |source: robotc_codegen::Source| vec![(source.file_name, source.text)];
-    match format {
-        Emit::Listing => vec![(format!("{base}.{}", model.extension()), robotc_codegen::listing::emit(&l))],
-        Emit::Json => vec![(format!("{base}.json"), robotc_codegen::json::emit(&l))],
-        Emit::C => {
-            let c = robotc_codegen::c::emit(&l);
-            vec![(c.header_name, c.header), (c.source_name, c.source)]
-        }
-        Emit::Rust => one(robotc_codegen::rust::emit(&l)),
-        Emit::RustNoStd => one(robotc_codegen::rust::emit_with(&l, robotc_codegen::rust::RustMath::Libm)),
-        Emit::Python => one(robotc_codegen::python::emit(&l)),
-        Emit::Numpy => one(robotc_codegen::python::emit_numpy(&l)),
-        Emit::Matlab => one(robotc_codegen::matlab::emit(&l)),
-        Emit::Fortran => one(robotc_codegen::fortran::emit(&l)),
-        Emit::Julia => one(robotc_codegen::julia::emit(&l)),
-    }
+    robotc_codegen::files(&l, format.into())
 }
 
 /// Evaluates a model at the values of a flat JSON object (symbol name → number); symbols

@@ -3,6 +3,36 @@ use std::fmt;
 
 use crate::Span;
 
+/// The reserved words of `.symo`: the keyword tokens below, as written. A name cannot be one
+/// of them (the importer renames such symbols, rename refuses them).
+pub const KEYWORDS: &[&str] = &[
+    "use",
+    "robot",
+    "joint_type",
+    "joint",
+    "frame",
+    "link",
+    "loop",
+    "cut",
+    "between",
+    "and",
+    "closure",
+    "on",
+    "param",
+    "gravity",
+    "base",
+    "wrench",
+    "revolute",
+    "prismatic",
+    "fixed",
+    "active",
+    "passive",
+    "elastic",
+    "general",
+    "massless",
+    "mobile",
+];
+
 /// A token of the `.symo` language. Lexing never fails: unknown characters become
 /// [`Token::Error`], and comments are kept as tokens so that the formatter can preserve them.
 #[derive(Logos, Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -192,6 +222,24 @@ pub fn lex(text: &str) -> Vec<(Token<'_>, Span)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `KEYWORDS` is exactly the set of words that lex as keyword tokens.
+    #[test]
+    fn keywords_are_the_keyword_tokens() {
+        for k in KEYWORDS {
+            let tokens = lex(k);
+            assert_eq!(tokens.len(), 1, "{k}");
+            assert!(!matches!(tokens[0].0, Token::Ident(_)), "{k} lexes as an identifier");
+            assert_eq!(tokens[0].0.to_string(), *k);
+        }
+        // every other alphabetic token is a keyword of the list
+        let words = "use robot joint_type joint frame link loop cut between and closure on param gravity base wrench \
+                     revolute prismatic fixed active passive elastic general massless mobile j1 alpha deg";
+        for (t, span) in lex(words) {
+            let text = &words[span];
+            assert_eq!(matches!(t, Token::Ident(_)), !KEYWORDS.contains(&text), "{text}");
+        }
+    }
 
     #[test]
     fn lexes_keywords_numbers_units_and_comments() {

@@ -16,7 +16,7 @@ mod parser;
 mod rebase;
 
 pub use diagnostic::{Diagnostic, Label, Severity};
-pub use lexer::{Token, lex};
+pub use lexer::{KEYWORDS, Token, lex};
 pub use line_index::{LineCol, LineIndex};
 pub use parser::{UNIT_NAMES, parse};
 pub use rebase::Rebase;
