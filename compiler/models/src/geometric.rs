@@ -33,12 +33,9 @@
 use std::collections::HashMap;
 
 use robotc_ir::{FrameRole, Robot};
-use robotc_symbolic::optimize::Options;
-use robotc_symbolic::{
-    ExprId, Graph, Node, OpCount, SymbolKind, contract_trig, contract_trig_sum, count_ops_tree, optimize,
-};
+use robotc_symbolic::{ExprId, Graph, Node, OpCount, SymbolKind, contract_trig, contract_trig_sum, count_ops_tree};
 
-use crate::listing::{ModelListing, expand, expand_mul, substitute};
+use crate::listing::{ModelListing, expand, expand_mul, optimized_listing, substitute};
 use crate::lower::{SymbolMap, lower_expr};
 use crate::options::{AngleSums, ModelOptions};
 
@@ -380,7 +377,7 @@ pub fn transform_between(robot: &Robot, g: &mut Graph, i: FrameId, j: FrameId) -
 /// The SYMORO+ name of a sine or cosine of joint variables: `Sj`/`Cj` for sin(qj)/cos(qj),
 /// `S23`/`C23` for sin(q2 + q3)/cos(q2 + q3) (the frames concatenated, as the guide writes
 /// C23), `S2m3` for sin(q2 − q3) (`m` before a subtracted joint).
-fn sin_cos_name(g: &Graph, symbols: &SymbolMap, e: ExprId) -> Option<String> {
+pub(crate) fn sin_cos_name(g: &Graph, symbols: &SymbolMap, e: ExprId) -> Option<String> {
     let (prefix, x) = match g.node(e) {
         Node::Sin(x) => ("S", *x),
         Node::Cos(x) => ("C", *x),
@@ -506,26 +503,6 @@ pub fn fast_geometric_model(
         names.get(&e).cloned()
     };
     optimized_listing(g, outputs, select, &mut hook)
-}
-
-/// Optimizes the selected `outputs` (intermediates named by `naming`, else `X1, X2, …`) and
-/// packages the listing.
-fn optimized_listing(
-    mut g: Graph,
-    mut outputs: Vec<(String, ExprId)>,
-    select: &[&str],
-    naming: &mut dyn FnMut(&Graph, ExprId) -> Option<String>,
-) -> ModelListing {
-    let opt = optimize(&mut g, &outputs, select, Options { prefix: "X", naming: Some(naming) });
-    outputs.retain(|(name, _)| select.iter().any(|p| robotc_symbolic::optimize::matches(p, name)));
-    ModelListing {
-        graph: g,
-        outputs,
-        assignments: opt.assignments,
-        intermediates: opt.intermediates,
-        before: opt.before,
-        after: opt.after,
-    }
 }
 
 /// The `mpi` model (5.5.5): the matrices Uk of the chain from the base to `terminal`, in the

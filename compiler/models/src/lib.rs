@@ -13,7 +13,9 @@
 #![warn(missing_docs)]
 
 pub mod geometric;
+pub mod kinematic;
 mod listing;
+pub mod loops;
 mod lower;
 mod options;
 

@@ -2,7 +2,8 @@
 
 use std::collections::HashMap;
 
-use robotc_symbolic::{Assignment, EvalError, ExprId, Graph, OpCount, Optimized, SymbolId, evaluate};
+use robotc_symbolic::optimize::Options;
+use robotc_symbolic::{Assignment, EvalError, ExprId, Graph, OpCount, Optimized, SymbolId, evaluate, optimize};
 
 /// A generated model: the graph, the named outputs (full expressions over the robot's
 /// symbols), the listing of assignments that computes them (intermediates first, then the
@@ -168,4 +169,24 @@ pub(crate) fn expand(g: &mut Graph, e: ExprId) -> ExprId {
         memo.insert(x, r);
     }
     memo[&e]
+}
+
+/// Optimizes the selected `outputs` (intermediates named by `naming`, else `X1, X2, …`) and
+/// packages the listing.
+pub(crate) fn optimized_listing(
+    mut g: Graph,
+    mut outputs: Vec<(String, ExprId)>,
+    select: &[&str],
+    naming: &mut dyn FnMut(&Graph, ExprId) -> Option<String>,
+) -> ModelListing {
+    let opt = optimize(&mut g, &outputs, select, Options { prefix: "X", naming: Some(naming) });
+    outputs.retain(|(name, _)| select.iter().any(|p| robotc_symbolic::optimize::matches(p, name)));
+    ModelListing {
+        graph: g,
+        outputs,
+        assignments: opt.assignments,
+        intermediates: opt.intermediates,
+        before: opt.before,
+        after: opt.after,
+    }
 }

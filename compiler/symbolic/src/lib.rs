@@ -76,6 +76,7 @@
 
 mod count;
 mod eval;
+pub mod factor;
 mod graph;
 mod number;
 pub mod optimize;
