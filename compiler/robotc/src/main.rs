@@ -10,6 +10,7 @@ mod model;
 use robotc::render;
 use robotc_db::{RobotLoc, RootDatabase, SourceFile, Workspace, queries};
 use robotc_ir::Robot;
+use robotc_models::geometric::FrameId;
 use robotc_syntax::Severity;
 
 #[derive(Parser)]
@@ -99,6 +100,21 @@ struct ModelArgs {
     /// Outputs to keep, by name or prefix: `T0T6*`, `T0T614,T0T624`, `*` (default).
     #[arg(long)]
     outputs: Option<String>,
+    /// Jacobian models: the link r whose Jacobian is taken (default: the last frame of the tree).
+    #[arg(long)]
+    link: Option<FrameId>,
+    /// Jacobian models: the frame i the Jacobian is projected in (default 0).
+    #[arg(long)]
+    projection: Option<FrameId>,
+    /// Jacobian models: the intermediate frame j (default: the projection frame).
+    #[arg(long)]
+    via: Option<FrameId>,
+    /// `det`, `inv`: 1-based rows of the Jacobian to remove (`4,5,6`: the position part).
+    #[arg(long, value_delimiter = ',')]
+    remove_rows: Vec<usize>,
+    /// `det`, `inv`: 1-based columns to remove.
+    #[arg(long, value_delimiter = ',')]
+    remove_cols: Vec<usize>,
     /// Sines and cosines of sums of angles across parallel axes: `contracted` (C23 =
     /// cos(t2 + t3), the guide's customized form) or `expanded` (C2·C3 − S2·S3).
     #[arg(long, value_enum, default_value_t = model::AngleSumsArg::Contracted)]
@@ -298,7 +314,19 @@ fn with_model<T>(
     let (ws, file) = load(&args.file)?;
     let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
     let options = robotc_models::ModelOptions { angle_sums: args.angle_sums.into() };
-    let listing = model::build(ir, args.model, args.frames.as_deref(), args.outputs.as_deref(), &options)?;
+    let request = model::Request {
+        frames: args.frames.as_deref(),
+        outputs: args.outputs.as_deref(),
+        link: args.link,
+        projection: args.projection,
+        via: args.via,
+        remove_rows: args.remove_rows.clone(),
+        remove_cols: args.remove_cols.clone(),
+    };
+    let listing = model::build(ir, args.model, &request, &options)?;
+    if let Some(note) = model::note(ir, args.model, &request, &options) {
+        eprintln!("note: {note}");
+    }
     then(ir, &listing)
 }
 

@@ -8,6 +8,7 @@ use clap::ValueEnum;
 use robotc_codegen::Listing;
 use robotc_ir::Robot;
 use robotc_models::geometric::{self, FrameId};
+use robotc_models::kinematic;
 use robotc_models::{AngleSums, ModelListing, ModelOptions};
 
 /// The models, named as the guide's file extensions (appendix 5.1).
@@ -21,6 +22,20 @@ pub enum Model {
     Mpi,
     /// The same in the backward direction, Uk = T[0, n−k] (outputs `UBkrs`).
     MpiBackward,
+    /// The Jacobian iJr of link r (`--link`) projected in frame i (`--projection`) via frame j
+    /// (`--via`), as the product L·J (5.6.1).
+    Jac,
+    /// The determinant of the Jacobian or of a sub-matrix (`--remove-rows`, `--remove-cols`),
+    /// factorised (5.6.2).
+    Det,
+    /// The inverse of the Jacobian or of a sub-matrix (5.6.3).
+    Inv,
+    /// The link velocities W, V (5.6.4).
+    Vel,
+    /// The link accelerations WP, VP (5.6.5).
+    Acc,
+    /// The accelerations with q̈ = 0: J̇q̇ of each link (5.6.6).
+    Jpqp,
 }
 
 impl Model {
@@ -29,6 +44,12 @@ impl Model {
             Model::Trm => "trm",
             Model::Fgm => "fgm",
             Model::Mpi | Model::MpiBackward => "mpi",
+            Model::Jac => "jac",
+            Model::Det => "det",
+            Model::Inv => "inv",
+            Model::Vel => "vel",
+            Model::Acc => "acc",
+            Model::Jpqp => "jpqp",
         }
     }
 }
@@ -118,23 +139,88 @@ fn check_frames(robot: &Robot, frames: &[(FrameId, FrameId)]) -> Result<(), Stri
     Ok(())
 }
 
+/// What to build, besides the model: the choices of `robotc model` / `robotc eval`.
+#[derive(Clone, Debug, Default)]
+pub struct Request<'a> {
+    /// `--frames i:j,…` (geometric models).
+    pub frames: Option<&'a str>,
+    /// `--outputs`: names or prefixes.
+    pub outputs: Option<&'a str>,
+    /// `--link r` (Jacobian models; default: the last frame of the tree).
+    pub link: Option<FrameId>,
+    /// `--projection i` (default 0).
+    pub projection: Option<FrameId>,
+    /// `--via j` (default: the projection frame).
+    pub via: Option<FrameId>,
+    /// `--remove-rows`, `--remove-cols`: 1-based rows and columns removed for `det`, `inv`.
+    pub remove_rows: Vec<usize>,
+    pub remove_cols: Vec<usize>,
+}
+
+/// The Jacobian's frames (r, i, j) of a request, checked.
+fn jacobian_frames(robot: &Robot, request: &Request<'_>) -> Result<(FrameId, FrameId, FrameId), String> {
+    let r = request.link.unwrap_or(robot.n_links() as FrameId);
+    let i = request.projection.unwrap_or(0);
+    let j = request.via.unwrap_or(i);
+    check_frames(robot, &[(i, r), (j, j)])?;
+    if r < 1 {
+        return Err(format!("--link {r}: the Jacobian is of a moving link (1 … {})", robot.n_frames()));
+    }
+    Ok((r, i, j))
+}
+
+/// What the user must know about a built model beyond its listing: for `inv`, which route
+/// the inverse takes (5.6.3).
+pub fn note(robot: &Robot, model: Model, request: &Request<'_>, options: &ModelOptions) -> Option<String> {
+    use kinematic::inverse::{InverseKind, inverse_kind};
+    if model != Model::Inv {
+        return None;
+    }
+    let (r, i, j) = jacobian_frames(robot, request).ok()?;
+    let kind = inverse_kind(robot, r, i, j, &request.remove_rows, &request.remove_cols, options);
+    Some(match kind {
+        InverseKind::Symbolic => "the inverse is symbolic (adjugate over the determinant)".into(),
+        InverseKind::BlockTriangular => "the inverse is symbolic, by the block-triangular form (2.46)-(2.47)".into(),
+        InverseKind::Numeric => {
+            "the matrix is neither small nor block-triangular: the outputs JJrs are the matrix itself, to be \
+             inverted numerically by the caller"
+                .into()
+        }
+    })
+}
+
 /// Builds a model of `robot`.
 pub fn build(
     robot: &Robot,
     model: Model,
-    frames: Option<&str>,
-    outputs: Option<&str>,
+    request: &Request<'_>,
     options: &ModelOptions,
 ) -> Result<ModelListing, String> {
-    let frames = match frames {
+    let frames = match request.frames {
         Some(text) => parse_frames(text)?,
         None => default_frames(robot),
     };
     check_frames(robot, &frames)?;
-    let patterns: Vec<&str> = outputs.unwrap_or("*").split(',').map(str::trim).collect();
+    let patterns: Vec<&str> = request.outputs.unwrap_or("*").split(',').map(str::trim).collect();
+    let (rows, cols) = (request.remove_rows.as_slice(), request.remove_cols.as_slice());
     let listing = match model {
         Model::Trm => geometric::transformation_matrix(robot, &frames, &patterns, options),
         Model::Fgm => geometric::fast_geometric_model(robot, &frames, &patterns, options),
+        Model::Jac => {
+            let (r, i, j) = jacobian_frames(robot, request)?;
+            kinematic::jacobian::jacobian_model(robot, r, i, j, &patterns, options)
+        }
+        Model::Det => {
+            let (r, i, j) = jacobian_frames(robot, request)?;
+            kinematic::determinant::determinant_model(robot, r, i, j, rows, cols, &patterns, options)
+        }
+        Model::Inv => {
+            let (r, i, j) = jacobian_frames(robot, request)?;
+            kinematic::inverse::inverse_model(robot, r, i, j, rows, cols, &patterns, options)
+        }
+        Model::Vel => kinematic::velocities::velocity_model(robot, &patterns, options),
+        Model::Acc => kinematic::accelerations::acceleration_model(robot, &patterns, options),
+        Model::Jpqp => kinematic::jpqp::jpqp_model(robot, &patterns, options),
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.
             let &[(0, terminal)] = frames.as_slice() else {

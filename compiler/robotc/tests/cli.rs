@@ -332,3 +332,109 @@ fn igm_matrices_equal_their_definitions() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// One model's emitted C, Rust and Python, compiled and run at one point, against `robotc
+/// eval` at the same point (inputs and outputs in the order of the JSON format's lists).
+fn emitted_code_agrees_with_eval(file: &str, model_args: &[&str], function: &str) {
+    let tag = model_args.join("_").replace(['-', ','], "");
+    let dir = std::env::temp_dir().join(format!("robotc-emit-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let emit = |format: &str, out_dir: Option<&Path>| {
+        let mut args = vec!["model", file];
+        args.extend_from_slice(model_args);
+        args.extend_from_slice(&["--format", format]);
+        if let Some(d) = out_dir {
+            args.extend_from_slice(&["-o", d.to_str().unwrap()]);
+        }
+        let out = robotc(&args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        stdout(&out)
+    };
+    let json: serde_json::Value = serde_json::from_str(&emit("json", None)).unwrap();
+    let inputs: Vec<String> =
+        json["inputs"].as_array().unwrap().iter().map(|i| i["name"].as_str().unwrap().to_string()).collect();
+    let outputs: Vec<String> =
+        json["outputs"].as_array().unwrap().iter().map(|o| o.as_str().unwrap().to_string()).collect();
+    assert!(!outputs.is_empty());
+    let values: Vec<f64> = (0..inputs.len()).map(|k| 0.35 - 0.09 * k as f64).collect();
+    let object: serde_json::Map<String, serde_json::Value> =
+        inputs.iter().zip(&values).map(|(n, v)| (n.clone(), serde_json::json!(v))).collect();
+    std::fs::write(dir.join("values.json"), serde_json::Value::Object(object).to_string()).unwrap();
+    let values_path = dir.join("values.json");
+    let mut eval_args = vec!["eval", file];
+    eval_args.extend_from_slice(model_args);
+    eval_args.extend_from_slice(&["--values", values_path.to_str().unwrap()]);
+    let eval = robotc(&eval_args);
+    assert_eq!(eval.status.code(), Some(0), "{}", String::from_utf8_lossy(&eval.stderr));
+    let expected: serde_json::Value = serde_json::from_str(&stdout(&eval)).unwrap();
+    let expected: Vec<f64> = outputs.iter().map(|o| expected[o].as_f64().unwrap()).collect();
+    let (n, m) = (inputs.len(), outputs.len());
+    let args: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
+    let compare = |label: &str, printed: &str| {
+        let got: Vec<f64> = printed.lines().map(|l| l.trim().parse().unwrap()).collect();
+        assert_eq!(got.len(), m, "{label}: {printed}");
+        for ((g, e), name) in got.iter().zip(&expected).zip(&outputs) {
+            assert!((g - e).abs() <= 1e-12 * (1.0 + e.abs()), "{label} {name}: {g} vs eval {e}");
+        }
+    };
+    // C
+    emit("c", Some(&dir));
+    let header = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .find(|n| n.ends_with(".h"))
+        .expect("a header");
+    let stem = header.trim_end_matches(".h").to_string();
+    let driver = format!(
+        "#include <stdio.h>\n#include \"{header}\"\nint main(void) {{\n    const double in[{n}] = {{{}}};\n    double out[{m}];\n    {stem}_array(in, out);\n    for (int i = 0; i < {m}; i++) printf(\"%.17g\\n\", out[i]);\n    return 0;\n}}\n",
+        args.join(", ")
+    );
+    std::fs::write(dir.join("main.c"), driver).unwrap();
+    let cc = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o", "model_c", "main.c", &format!("{stem}.c"), "-lm"])
+        .current_dir(&dir)
+        .output()
+        .expect("gcc runs");
+    assert!(cc.status.success(), "{}", String::from_utf8_lossy(&cc.stderr));
+    compare("C", &stdout(&Command::new(dir.join("model_c")).output().unwrap()));
+    // Rust
+    std::fs::write(dir.join("model.rs"), emit("rust", None)).unwrap();
+    let main = format!(
+        "mod model;\nfn main() {{\n    let out = model::{function}_array(&[{}]);\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n",
+        args.join(", ")
+    );
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let rustc = Command::new("rustc")
+        .args(["--edition", "2021", "-D", "warnings", "-o", "model_rs", "main.rs"])
+        .current_dir(&dir)
+        .output()
+        .expect("rustc runs");
+    assert!(rustc.status.success(), "{}", String::from_utf8_lossy(&rustc.stderr));
+    compare("Rust", &stdout(&Command::new(dir.join("model_rs")).output().unwrap()));
+    // Python
+    std::fs::write(dir.join("model_py.py"), emit("python", None)).unwrap();
+    let script = format!("import model_py\nfor v in model_py.{function}({}):\n    print(repr(v))\n", args.join(", "));
+    let py = Command::new("python3").arg("-c").arg(&script).current_dir(&dir).output().expect("python3 runs");
+    assert!(py.status.success(), "{}", String::from_utf8_lossy(&py.stderr));
+    compare("Python", &stdout(&py));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The kinematic models' emitted code (C, Rust, Python) agrees with `robotc eval`.
+#[test]
+fn emitted_kinematic_models_agree_with_eval() {
+    emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "jac"], "jac");
+    emitted_code_agrees_with_eval(
+        "std/robots/rx90.symo",
+        &["--model", "jac", "--link", "6", "--projection", "3", "--via", "4"],
+        "jac",
+    );
+    emitted_code_agrees_with_eval(
+        "std/robots/rx90.symo",
+        &["--model", "det", "--projection", "3", "--via", "4"],
+        "det",
+    );
+    emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "vel"], "vel");
+    emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "acc"], "acc");
+}

@@ -85,6 +85,7 @@ mod trig;
 
 pub use count::{OpCount, count_ops, count_ops_tree};
 pub use eval::{EvalError, evaluate, sign_f64};
+pub use factor::{Factored, factor};
 pub use graph::{ExprId, Graph, Node, Symbol, SymbolId, SymbolKind};
 pub use number::Number;
 pub use optimize::{Assignment, Optimized, Options, optimize};
