@@ -2,7 +2,7 @@
 //! a row here: the server needs no change.
 
 use robotc_ir::Robot;
-use robotc_models::{ModelListing, ModelOptions, geometric};
+use robotc_models::{ModelListing, ModelOptions, geometric, kinematic};
 
 /// A model the IDE can show: its operation count on a robot's hover and a code lens that
 /// generates it.
@@ -38,6 +38,20 @@ pub const MODEL_KINDS: &[ModelKind] = &[
         build: |r| {
             terminal(r).map(|n| geometric::transformation_matrix(r, &[(0, n)], &["*"], &ModelOptions::default()))
         },
+        lens: false,
+    },
+    ModelKind {
+        id: "jac",
+        title: "Jacobian 0Jn",
+        build: |r| {
+            terminal(r).map(|n| kinematic::jacobian::jacobian_model(r, n, 0, 0, &["*"], &ModelOptions::default()))
+        },
+        lens: false,
+    },
+    ModelKind {
+        id: "vel",
+        title: "link velocities",
+        build: |r| terminal(r).map(|_| kinematic::velocities::velocity_model(r, &["*"], &ModelOptions::default())),
         lens: false,
     },
     ModelKind {
