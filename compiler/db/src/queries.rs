@@ -6,7 +6,7 @@ use std::sync::Arc;
 use robotc_ir::Robot;
 use robotc_sema::{Dynamics, Geometry, JointTypeDef};
 use robotc_syntax::ast::{self, Item, UseImports};
-use robotc_syntax::{Diagnostic, Rebase, Span};
+use robotc_syntax::{Diagnostic, Rebase, Severity, Span};
 
 use crate::{Db, ModuleEntry, SourceFile};
 
@@ -252,14 +252,68 @@ pub fn robot_ir<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<Robot> {
     Some(robotc_sema::assemble(g, d))
 }
 
+/// The closed-loop diagnostics of a robot (E06xx, W06xx: closure, compatibility, mobility;
+/// [`robotc_models::loops::loop_diagnostics`]), relative to the robot's start. Empty, at no
+/// cost, for a robot without loops, and for a robot whose geometry has errors (its loops are
+/// not what the user meant yet).
+#[salsa::tracked(returns(ref))]
+pub fn loop_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Diagnostic> {
+    // the geometry first: a robot without loops does not assemble its IR here
+    if robot_geometry(db, loc).as_ref().is_none_or(|g| g.loops.is_empty())
+        || geometry_diagnostics(db, loc).iter().any(|d| d.severity == Severity::Error)
+    {
+        return Vec::new();
+    }
+    let Some(robot) = robot_ir(db, loc) else { return Vec::new() };
+    let Some(syntax) = robot_ast(db, loc) else { return Vec::new() };
+    let loop_span = |name: &str| {
+        syntax.robot.stmts.iter().find_map(|s| match s {
+            ast::Stmt::Loop(l) if l.name.text == name => Some(l.name.span.clone()),
+            _ => None,
+        })
+    };
+    // a joint of the spec by its frame name (`wrist.1` is declared as `wrist`), or a cut joint
+    let joint_span = |name: &str| {
+        let decl = name.split('.').next().unwrap_or(name);
+        syntax.robot.stmts.iter().find_map(|s| match s {
+            ast::Stmt::Joint(j) if j.name.text == decl => Some(j.name.span.clone()),
+            ast::Stmt::Loop(l) => l.cut.as_ref().filter(|c| c.name.text == decl).map(|c| c.name.span.clone()),
+            _ => None,
+        })
+    };
+    robotc_models::loops::loop_diagnostics(robot)
+        .into_iter()
+        .map(|p| {
+            let span = loop_span(&p.loop_name).unwrap_or_else(|| syntax.robot.name.span.clone());
+            let mut d = if p.error {
+                Diagnostic::error(p.code, span, p.message)
+            } else {
+                Diagnostic::warning(p.code, span, p.message)
+            };
+            for j in &p.joints {
+                if let Some(s) = joint_span(j) {
+                    d = d.with_label(s, format!("`{j}`"));
+                }
+            }
+            d.with_hint(p.hint)
+        })
+        .collect()
+}
+
 /// Every diagnostic of a robot, relative to its start, sorted.
 #[salsa::tracked(returns(ref))]
 pub fn robot_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Diagnostic> {
     let geometric = geometry_diagnostics(db, loc).clone();
-    match (robot_geometry(db, loc), robot_dynamics(db, loc)) {
+    let mut out = match (robot_geometry(db, loc), robot_dynamics(db, loc)) {
         (Some(g), Some(d)) => robotc_sema::robot_diagnostics(geometric, g, d),
         _ => geometric,
+    };
+    let loops = loop_diagnostics(db, loc);
+    if !loops.is_empty() {
+        out.extend(loops.iter().cloned());
+        out.sort_by_key(|d| (d.span.start, d.code));
     }
+    out
 }
 
 /// Every diagnostic of a file, with absolute spans, in source order.

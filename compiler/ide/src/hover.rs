@@ -567,6 +567,24 @@ fn loop_markdown(db: &dyn Db, def: &Definition) -> Option<String> {
         (6, "spatial loop")
     };
     let _ = writeln!(out, "- {} passive joints for {equations} constraint equations ({why})", passive.len());
+    // the rank of Wp (2.36) of the robot's loops, closed from every joint at 0
+    if let Some((rank, p)) = robotc_models::loops::nominal_wp_rank(&robot) {
+        let verdict = if rank == p { "compatible" } else { "not compatible" };
+        let _ = writeln!(
+            out,
+            "- rank of Wp at the nominal configuration: {rank}, p = {p} passive joints besides the cut joints ({verdict})"
+        );
+    }
+    // the explicit solution of its passive joints, where it exists (Appendix 3)
+    let vars: Vec<&str> = frames.iter().filter_map(|f| f.joint.as_ref()).map(|v| v.q.as_str()).collect();
+    let explicit: Vec<String> = robotc_models::loops::explicit_solution(&robot)
+        .into_iter()
+        .filter(|(q, _)| vars.contains(&q.as_str()))
+        .map(|(q, e)| format!("{q} = {}", e.guide()))
+        .collect();
+    if !explicit.is_empty() {
+        let _ = writeln!(out, "\nexplicit solution:\n\n```text\n{}\n```", explicit.join("\n"));
+    }
     Some(out)
 }
 

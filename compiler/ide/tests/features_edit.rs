@@ -329,7 +329,11 @@ fn check_fix(host: &mut AnalysisHost, path: &Path, text: &str, target: &Diagnost
         target.code,
         target.message
     );
-    for d in after.iter().filter(|d| d.severity == Severity::Error) {
+    // the loop checks (E06xx) run only once the geometry has no error, so a fix that removes
+    // the last geometry error may reveal one: that is not an error the fix introduced
+    let revealed =
+        |d: &DiagnosticItem| d.code.starts_with("E06") && before.iter().any(|b| b.severity == Severity::Error);
+    for d in after.iter().filter(|d| d.severity == Severity::Error && !revealed(d)) {
         assert!(
             before.iter().any(|b| b.code == d.code && b.message == d.message),
             "`{}` introduced {} {}:\n{new_text}",
@@ -484,7 +488,11 @@ fn angle_conversion_refactor() {
         let new_text = actions[0].edit.apply(&path, &text);
         host.set_file_text(&path, new_text.clone());
         let after = host.analysis().diagnostics(&path).unwrap();
-        for d in after.iter().filter(|d| d.severity == Severity::Error) {
+        // the loop checks (E06xx) run only once the geometry has no error, so a fix that removes
+        // the last geometry error may reveal one: that is not an error the fix introduced
+        let revealed =
+            |d: &DiagnosticItem| d.code.starts_with("E06") && before.iter().any(|b| b.severity == Severity::Error);
+        for d in after.iter().filter(|d| d.severity == Severity::Error && !revealed(d)) {
             assert!(before.iter().any(|b| b.code == d.code), "{name}: {d:?}");
         }
         out.push_str(&format!("== {name}: {}\n{new_text}\n", actions[0].title));

@@ -5,6 +5,10 @@
 //!   elementary transforms (1.1)–(1.4), iTj between any two frames (1.9), the transformation
 //!   matrix in expanded form (`trm`), the fast geometric model with intermediate matrices
 //!   (`fgm`) and the U matrices of Paul's method (`mpi`).
+//! - [`loops`]: closed loops (guide 1.5, 2.2, 2.6–2.7, 5.5.7, 5.6.7–5.6.8): the geometric
+//!   constraint equations (`cgel`), the loop-closure solver, explicit solutions, the
+//!   kinematic constraint equations (`ckel`) and their resolution (`ickel`), and the loop
+//!   checks behind the E06xx / W06xx diagnostics.
 //!
 //! Shared by every model: [`ModelOptions`] (the user's choices, such as [`AngleSums`]),
 //! [`SymbolMap`] and [`lower_expr`], which bring the IR's parameter

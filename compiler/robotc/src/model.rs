@@ -8,8 +8,8 @@ use clap::ValueEnum;
 use robotc_codegen::Listing;
 use robotc_ir::Robot;
 use robotc_models::geometric::{self, FrameId};
-use robotc_models::kinematic;
 use robotc_models::{AngleSums, ModelListing, ModelOptions};
+use robotc_models::{kinematic, loops};
 
 /// The models, named as the guide's file extensions (appendix 5.1).
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -36,6 +36,15 @@ pub enum Model {
     Acc,
     /// The accelerations with q̈ = 0: J̇q̇ of each link (5.6.6).
     Jpqp,
+    /// The geometric constraint equations of the loops, k+BTk − I4 (5.5.7).
+    Cgel,
+    /// The explicit solution of the loops where it exists: passive joints as functions of the
+    /// active ones (Appendix 3).
+    LoopSolution,
+    /// The kinematic constraint equations: Wa, Wp, Wac, Wpc, Wc, Psi, Phi (2.36), (2.40), 5.6.7.
+    Ckel,
+    /// Their resolution W = −Wp⁻¹ Wa (2.39), 5.6.8.
+    Ickel,
 }
 
 impl Model {
@@ -50,6 +59,10 @@ impl Model {
             Model::Vel => "vel",
             Model::Acc => "acc",
             Model::Jpqp => "jpqp",
+            Model::Cgel => "cgel",
+            Model::LoopSolution => "sol",
+            Model::Ckel => "ckel",
+            Model::Ickel => "ickel",
         }
     }
 }
@@ -221,6 +234,19 @@ pub fn build(
         Model::Vel => kinematic::velocities::velocity_model(robot, &patterns, options),
         Model::Acc => kinematic::accelerations::acceleration_model(robot, &patterns, options),
         Model::Jpqp => kinematic::jpqp::jpqp_model(robot, &patterns, options),
+        Model::Cgel | Model::LoopSolution | Model::Ckel | Model::Ickel if robot.loops.is_empty() => {
+            return Err(format!("{} has no closed loop: the loop models do not apply", robot.name));
+        }
+        Model::Cgel => loops::constraint_model(robot, &patterns, options),
+        Model::LoopSolution => loops::explicit_model(robot, &patterns, options),
+        Model::Ckel => loops::kinematic_constraints_model(robot, &patterns, options),
+        Model::Ickel => loops::loop_resolution_model(robot, &patterns, options).ok_or_else(|| {
+            format!(
+                "W = -Wp^-1 Wa of {} needs a block of more than 3 passive joints: take `--model ckel` and solve \
+                 Wp numerically (robotc_models::loops::numeric_resolution)",
+                robot.name
+            )
+        })?,
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.
             let &[(0, terminal)] = frames.as_slice() else {

@@ -386,9 +386,11 @@ fn emitted_code_agrees_with_eval(file: &str, model_args: &[&str], function: &str
         .find(|n| n.ends_with(".h"))
         .expect("a header");
     let stem = header.trim_end_matches(".h").to_string();
+    // a model without inputs still takes an array of one (C has no empty arrays)
+    let c_inputs = if n == 0 { "0.0".to_string() } else { args.join(", ") };
     let driver = format!(
-        "#include <stdio.h>\n#include \"{header}\"\nint main(void) {{\n    const double in[{n}] = {{{}}};\n    double out[{m}];\n    {stem}_array(in, out);\n    for (int i = 0; i < {m}; i++) printf(\"%.17g\\n\", out[i]);\n    return 0;\n}}\n",
-        args.join(", ")
+        "#include <stdio.h>\n#include \"{header}\"\nint main(void) {{\n    const double in[{}] = {{{c_inputs}}};\n    double out[{m}];\n    {stem}_array(in, out);\n    for (int i = 0; i < {m}; i++) printf(\"%.17g\\n\", out[i]);\n    return 0;\n}}\n",
+        n.max(1)
     );
     std::fs::write(dir.join("main.c"), driver).unwrap();
     let cc = Command::new("gcc")
@@ -421,7 +423,7 @@ fn emitted_code_agrees_with_eval(file: &str, model_args: &[&str], function: &str
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The kinematic models' emitted code (C, Rust, Python) agrees with `robotc eval`.
+/// The kinematic and loop models' emitted code (C, Rust, Python) agrees with `robotc eval`.
 #[test]
 fn emitted_kinematic_models_agree_with_eval() {
     emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "jac"], "jac");
@@ -437,4 +439,8 @@ fn emitted_kinematic_models_agree_with_eval() {
     );
     emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "vel"], "vel");
     emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "acc"], "acc");
+    emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "ckel"], "ckel");
+    emitted_code_agrees_with_eval("std/robots/akr3000.symo", &["--model", "ckel"], "ckel");
+    emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "ickel"], "ickel");
+    emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "cgel"], "cgel");
 }

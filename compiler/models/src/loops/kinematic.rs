@@ -1,0 +1,537 @@
+//! The kinematic constraint equations of the loops (guide 2.6, (2.33)–(2.39), 5.6.7 `ckel`,
+//! 5.6.8 `ickel`).
+//!
+//! # The equations
+//!
+//! For loop l with cut joint k (a(k) = i) and closure frame k+B (a(k+B) = j), (2.33): the
+//! twist of frame k through the i branch (joints e … i and the cut joint k) equals the twist
+//! of frame k+B through the j branch (joints d … j), (2.34a)–(2.35):
+//! kJk q̇1 − k+BJk+B q̇2 = 0. The column of a joint x is, with [A P] = kTx (k+BTx on the j
+//! branch) and a = A·(0 0 1)ᵀ the axis zx: revolute (P × a ; a), prismatic (a ; 0), the j
+//! branch with a minus sign. The six rows of a loop are (vx vy vz ωx ωy ωz) of frame k,
+//! projected in frame k on the i branch and k+B on the j branch (guide (2.35); at a closed
+//! configuration the two frames coincide).
+//!
+//! # Rows and columns (2.36)
+//!
+//! - Columns: q̇a every active joint of the robot in frame order (N columns, zero for the
+//!   active joints outside the loops), q̇p the passive joints of the tree in the loops, q̇c the
+//!   cut joints (a cut joint is elementary: composite cut joints are rejected by E0307).
+//! - The row of a loop along its cut joint (ωz for a revolute cut, vz for a prismatic one) is
+//!   the only one where q̇c appears: it is the second block row (Wac Wpc Wc), one row a loop.
+//! - Of the other five rows of each loop, the redundant ones are eliminated (guide 2.6,
+//!   remark 3): taking the rows loop by loop, component by component, a row is kept when it
+//!   raises the numeric rank of the kept rows of [Wa Wp] at one of two seeded random closed
+//!   configurations. A planar loop with a revolute cut keeps vx, vy (and ωz in the second
+//!   block): the guide's "rows (3,4,5) must be eliminated". Entries that vanish at both
+//!   configurations are written 0.
+//!
+//! # Names
+//!
+//! `WArc` (Wa), `WPrc` (Wp), `WACrc`, `WPCrc`, `WCrc` for the second block, `Wrc` for
+//! W = −Wp⁻¹Wa, r and c 1-based in the orders above; when a dimension exceeds 9 the two
+//! indices are separated by `_` (`WP10_2`). [`kinematic_layout`] gives the orders. The
+//! quadratic terms of (2.40): `PSIr` (the rows of Wa Wp) and `PHIr` (the rows along the cut
+//! joints), over the joint positions and velocities `QPj`.
+//!
+//! # Accelerations (2.40)
+//!
+//! [Wa Wp 0; Wac Wpc Wc] q̈ + [Psi; Phi] = 0, with Psi, Phi the time derivative of the rows
+//! above at q̈ = 0: Σ over the columns of (d/dt entry)·q̇, d/dt = Σj q̇j ∂/∂qj (a symbolic
+//! derivative of the entries; valid along closed motions, where the rows vanish
+//! identically).
+//!
+//! # Resolution (2.39)
+//!
+//! W = −Wp⁻¹Wa is solved symbolically by blocks: a loop whose kept rows involve as many
+//! still-unknown passive joints as it has rows (at most 3) is solved by the closed-form
+//! inverse of that block, its passive velocities then known in the other loops (the AKR-3000:
+//! loop 2 gives θ̇2, θ̇4, then loop 1 θ̇3, θ̇7); when no such block exists and at most three
+//! unknowns remain, they are solved together. A passive joint with an affine explicit
+//! solution in the active joints (the parallelogram, [`super::explicit_solution`]) takes the
+//! derivative of that solution instead, as SYMORO+ does (guide 2.6a): for the SR400,
+//! θ̇3 = −θ̇2 + θ̇7, θ̇8 = θ̇2 − θ̇7 (Appendix 3), valid in the parallelogram's assembly mode.
+//! Otherwise [`loop_resolution_model`] returns
+//! `None`: the numeric route is to evaluate `WA…`, `WP…` and solve Wp·W = −Wa by LU
+//! ([`numeric_resolution`]).
+//!
+
+use std::collections::HashMap;
+
+use nalgebra::DMatrix;
+use robotc_ir::{FrameRole, Robot, Sigma};
+use robotc_symbolic::{ExprId, Graph};
+
+use super::checks::numeric_rank;
+use super::system::{LoopSystem, Rng, VarKind};
+use crate::geometric::{FrameId, sin_cos_name, transform_between};
+use crate::listing::{ModelListing, optimized_listing};
+use crate::lower::SymbolMap;
+use crate::options::{AngleSums, ModelOptions};
+
+/// The names of the six rows of a loop.
+pub const COMPONENTS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+
+/// The rows and columns of (2.36).
+#[derive(Clone, Debug, PartialEq)]
+pub struct KinematicLayout {
+    /// The columns of Wa: every active joint variable, in frame order.
+    pub active: Vec<String>,
+    /// The columns of Wp: the passive joint variables of the loops.
+    pub passive: Vec<String>,
+    /// The columns of Wc: the cut joint variables.
+    pub cut: Vec<String>,
+    /// The rows of [Wa Wp]: (loop index, component index into [`COMPONENTS`]).
+    pub rows: Vec<(usize, usize)>,
+    /// The rows of [Wac Wpc Wc].
+    pub c_rows: Vec<(usize, usize)>,
+    /// The numeric value of every entry at the sample configurations, by (loop, component,
+    /// variable): used to write 0 for the entries that vanish.
+    zero: Vec<((usize, usize), String)>,
+}
+
+/// The samples used to choose the rows.
+fn samples(sys: &LoopSystem) -> Vec<DMatrix<f64>> {
+    let mut rng = Rng::new(0xC0FFEE);
+    (0..2).filter_map(|_| sys.random_closed(&mut rng)).map(|x| sys.twist_jacobian(&x)).collect()
+}
+
+/// The rows and columns of the kinematic constraint equations of `robot` (see the module
+/// docs).
+pub fn kinematic_layout(robot: &Robot) -> KinematicLayout {
+    let sys = LoopSystem::new(robot, &HashMap::new());
+    let active: Vec<String> = robot
+        .frames
+        .iter()
+        .filter(|f| f.role == FrameRole::Tree && f.mu && f.sigma != Sigma::Fixed)
+        .filter_map(|f| f.joint.as_ref().map(|v| v.q.clone()))
+        .collect();
+    let names = |kind| sys.of_kind(kind).into_iter().map(|k| sys.vars[k].name.clone()).collect::<Vec<_>>();
+    let (passive, cut) = (names(VarKind::Passive), names(VarKind::Cut));
+    let c_rows: Vec<(usize, usize)> = sys
+        .loops
+        .iter()
+        .enumerate()
+        .map(|(l, lp)| (l, if robot.frames[lp.cut - 1].sigma == Sigma::Prismatic { 2 } else { 5 }))
+        .collect();
+    let jacobians = samples(&sys);
+    let ap: Vec<usize> = (0..sys.vars.len()).filter(|&k| sys.vars[k].kind != VarKind::Cut).collect();
+    let mut rows: Vec<(usize, usize)> = Vec::new();
+    let mut ranks = vec![0; jacobians.len()];
+    for l in 0..sys.loops.len() {
+        for c in 0..6 {
+            if c_rows.contains(&(l, c)) {
+                continue;
+            }
+            if jacobians.is_empty() {
+                rows.push((l, c));
+                continue;
+            }
+            let mut keep = false;
+            let mut new_ranks = ranks.clone();
+            for (s, j) in jacobians.iter().enumerate() {
+                let candidate: Vec<(usize, usize)> = rows.iter().copied().chain([(l, c)]).collect();
+                let m = DMatrix::from_fn(candidate.len(), ap.len(), |r, q| {
+                    let (ll, cc) = candidate[r];
+                    j[(6 * ll + cc, ap[q])]
+                });
+                new_ranks[s] = numeric_rank(&m);
+                keep |= new_ranks[s] > ranks[s];
+            }
+            if keep {
+                rows.push((l, c));
+                ranks = new_ranks;
+            }
+        }
+    }
+    let mut zero = Vec::new();
+    if !jacobians.is_empty() {
+        for l in 0..sys.loops.len() {
+            for c in 0..6 {
+                for (k, v) in sys.vars.iter().enumerate() {
+                    if jacobians.iter().all(|j| j[(6 * l + c, k)].abs() < 1e-9) {
+                        zero.push(((l, c), v.name.clone()));
+                    }
+                }
+            }
+        }
+    }
+    KinematicLayout { active, passive, cut, rows, c_rows, zero }
+}
+
+/// The six symbolic rows of every loop: `columns[l][var]` = the column of variable `var` in
+/// loop l (absent: zero).
+fn loop_columns(robot: &Robot, g: &mut Graph, sums: AngleSums) -> Vec<HashMap<String, [ExprId; 6]>> {
+    let mut out = Vec::new();
+    for lp in &robot.loops {
+        let mut cols = HashMap::new();
+        for f in crate::geometric::chain(robot, lp.closure as FrameId, lp.cut as FrameId) {
+            let frame = &robot.frames[f.frame as usize - 1];
+            let Some(v) = &frame.joint else { continue };
+            if frame.sigma == Sigma::Fixed {
+                continue;
+            }
+            // the i branch (direct factors, up to k) in frame k; the j branch in frame k+B
+            let reference = if f.inverse { lp.closure } else { lp.cut } as FrameId;
+            let mut t = transform_between(robot, g, reference, f.frame);
+            if sums == AngleSums::Contracted {
+                t = t.contracted(g);
+            }
+            let a = [t.m[0][2], t.m[1][2], t.m[2][2]];
+            let p = [t.m[0][3], t.m[1][3], t.m[2][3]];
+            let zero = g.int(0);
+            let mut col = if frame.sigma == Sigma::Prismatic {
+                [a[0], a[1], a[2], zero, zero, zero]
+            } else {
+                let cross = |g: &mut Graph, u: usize, w: usize| {
+                    let x = g.mul2(p[u], a[w]);
+                    let y = g.mul2(p[w], a[u]);
+                    g.sub(x, y)
+                };
+                [cross(g, 1, 2), cross(g, 2, 0), cross(g, 0, 1), a[0], a[1], a[2]]
+            };
+            if f.inverse {
+                col = col.map(|e| g.neg(e));
+            }
+            cols.insert(v.q.clone(), col);
+        }
+        out.push(cols);
+    }
+    out
+}
+
+/// The symbolic blocks of (2.36): `(wa, wp, wac, wpc, wc)` as row-major matrices of ids.
+type Blocks = [Vec<Vec<ExprId>>; 5];
+
+fn blocks(robot: &Robot, g: &mut Graph, layout: &KinematicLayout, sums: AngleSums) -> Blocks {
+    let columns = loop_columns(robot, g, sums);
+    let zero = g.int(0);
+    let entry = |(l, c): (usize, usize), var: &String| -> ExprId {
+        if layout.zero.iter().any(|(lc, v)| *lc == (l, c) && v == var) {
+            return zero;
+        }
+        columns[l].get(var).map(|col| col[c]).unwrap_or(zero)
+    };
+    let matrix = |rows: &[(usize, usize)], vars: &[String]| -> Vec<Vec<ExprId>> {
+        rows.iter().map(|&rc| vars.iter().map(|v| entry(rc, v)).collect()).collect()
+    };
+    [
+        matrix(&layout.rows, &layout.active),
+        matrix(&layout.rows, &layout.passive),
+        matrix(&layout.c_rows, &layout.active),
+        matrix(&layout.c_rows, &layout.passive),
+        matrix(&layout.c_rows, &layout.cut),
+    ]
+}
+
+/// d/dt of `e` = Σj q̇j ∂e/∂qj, `velocity` mapping the joint position symbols to their
+/// velocity expressions.
+fn time_derivative(
+    g: &mut Graph,
+    e: ExprId,
+    velocity: &HashMap<robotc_symbolic::SymbolId, ExprId>,
+    memo: &mut HashMap<ExprId, ExprId>,
+) -> ExprId {
+    use robotc_symbolic::Node;
+    if let Some(&d) = memo.get(&e) {
+        return d;
+    }
+    let d = match g.node(e).clone() {
+        Node::Num(_) | Node::Pi | Node::Sign(_) => g.int(0),
+        Node::Sym(s) => velocity.get(&s).copied().unwrap_or_else(|| g.int(0)),
+        Node::Add(ts) => {
+            let ds: Vec<ExprId> = ts.iter().map(|&t| time_derivative(g, t, velocity, memo)).collect();
+            g.add(&ds)
+        }
+        Node::Mul(fs) => {
+            let mut terms = Vec::new();
+            for i in 0..fs.len() {
+                let di = time_derivative(g, fs[i], velocity, memo);
+                if g.as_num(di).is_some_and(|n| n.is_zero()) {
+                    continue;
+                }
+                let mut factors: Vec<ExprId> =
+                    fs.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, &f)| f).collect();
+                factors.push(di);
+                terms.push(g.mul(&factors));
+            }
+            g.add(&terms)
+        }
+        Node::Pow(b, k) => {
+            let db = time_derivative(g, b, velocity, memo);
+            let kk = g.int(k as i64);
+            let p = g.pow(b, k - 1);
+            g.mul(&[kk, p, db])
+        }
+        Node::Sin(x) => {
+            let dx = time_derivative(g, x, velocity, memo);
+            let c = g.cos(x);
+            g.mul2(c, dx)
+        }
+        Node::Cos(x) => {
+            let dx = time_derivative(g, x, velocity, memo);
+            let s = g.sin(x);
+            let m = g.mul2(s, dx);
+            g.neg(m)
+        }
+        Node::Sqrt(x) => {
+            let dx = time_derivative(g, x, velocity, memo);
+            let two = g.int(2);
+            let s = g.sqrt(x);
+            let den = g.mul2(two, s);
+            g.div(dx, den)
+        }
+        Node::Atan2(y, x) => {
+            let (dy, dx) = (time_derivative(g, y, velocity, memo), time_derivative(g, x, velocity, memo));
+            let a = g.mul2(x, dy);
+            let b = g.mul2(y, dx);
+            let num = g.sub(a, b);
+            let (x2, y2) = (g.pow(x, 2), g.pow(y, 2));
+            let den = g.add2(x2, y2);
+            g.div(num, den)
+        }
+    };
+    memo.insert(e, d);
+    d
+}
+
+/// Psi (or Phi): for each row, Σ over the columns of d/dt(entry)·q̇ (2.40).
+fn quadratic_terms(robot: &Robot, g: &mut Graph, rows: &[&[Vec<ExprId>]], vars: &[&[String]]) -> Vec<ExprId> {
+    let symbols = SymbolMap::new(robot);
+    let mut velocity = HashMap::new();
+    let mut rate: HashMap<String, ExprId> = HashMap::new();
+    for f in &robot.frames {
+        if let Some(v) = &f.joint {
+            let (kind, _) = symbols.get(&v.qp);
+            let qp = g.var(&v.qp, kind);
+            let (qkind, _) = symbols.get(&v.q);
+            let q = g.var(&v.q, qkind);
+            if let robotc_symbolic::Node::Sym(s) = g.node(q) {
+                velocity.insert(*s, qp);
+            }
+            rate.insert(v.q.clone(), qp);
+        }
+    }
+    let mut memo = HashMap::new();
+    let n = rows.first().map_or(0, |b| b.len());
+    (0..n)
+        .map(|r| {
+            let mut terms = Vec::new();
+            for (block, names) in rows.iter().zip(vars) {
+                for (c, name) in names.iter().enumerate() {
+                    let e = block[r][c];
+                    let d = time_derivative(g, e, &velocity, &mut memo);
+                    if g.as_num(d).is_some_and(|x| x.is_zero()) {
+                        continue;
+                    }
+                    terms.push(g.mul2(d, rate[name]));
+                }
+            }
+            g.add(&terms)
+        })
+        .collect()
+}
+
+/// `{prefix}{r}{c}` (1-based), `{prefix}{r}_{c}` when a dimension exceeds 9.
+pub fn element_name(prefix: &str, r: usize, c: usize, wide: bool) -> String {
+    if wide { format!("{prefix}{}_{}", r + 1, c + 1) } else { format!("{prefix}{}{}", r + 1, c + 1) }
+}
+
+fn named(prefix: &str, m: &[Vec<ExprId>], out: &mut Vec<(String, ExprId)>) {
+    let wide = m.len() > 9 || m.first().is_some_and(|r| r.len() > 9);
+    for (r, row) in m.iter().enumerate() {
+        for (c, &e) in row.iter().enumerate() {
+            out.push((element_name(prefix, r, c, wide), e));
+        }
+    }
+}
+
+/// The `ckel` model: Wa, Wp (the first block row of (2.36)) and Wac, Wpc, Wc (the rows along
+/// the cut joints), outputs `WArc`, `WPrc`, `WACrc`, `WPCrc`, `WCrc`, and the quadratic terms
+/// of (2.40), `PSIr`, `PHIr` (see the module docs), through the optimizer with `Sj`, `Cj` for
+/// the sines and cosines.
+pub fn kinematic_constraints_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> ModelListing {
+    let symbols = SymbolMap::new(robot);
+    let mut g = Graph::new();
+    symbols.declare(&mut g);
+    let layout = kinematic_layout(robot);
+    let [wa, wp, wac, wpc, wc] = blocks(robot, &mut g, &layout, options.angle_sums);
+    let mut outputs = Vec::new();
+    for (prefix, m) in [("WA", &wa), ("WP", &wp), ("WAC", &wac), ("WPC", &wpc), ("WC", &wc)] {
+        named(prefix, m, &mut outputs);
+    }
+    let no_cut: Vec<Vec<ExprId>> = vec![Vec::new(); wa.len()];
+    let psi = quadratic_terms(robot, &mut g, &[&wa, &wp, &no_cut], &[&layout.active, &layout.passive, &Vec::new()]);
+    let phi = quadratic_terms(robot, &mut g, &[&wac, &wpc, &wc], &[&layout.active, &layout.passive, &layout.cut]);
+    for (prefix, v) in [("PSI", psi), ("PHI", phi)] {
+        for (r, e) in v.into_iter().enumerate() {
+            outputs.push((format!("{prefix}{}", r + 1), e));
+        }
+    }
+    let mut hook = |g: &Graph, e| sin_cos_name(g, &symbols, e);
+    optimized_listing(g, outputs, select, &mut hook)
+}
+
+/// The closed-form inverse of a k×k matrix, k ≤ 3 (adjugate over the determinant).
+fn inverse(g: &mut Graph, m: &[Vec<ExprId>]) -> Vec<Vec<ExprId>> {
+    let k = m.len();
+    match k {
+        1 => {
+            let one = g.int(1);
+            vec![vec![g.div(one, m[0][0])]]
+        }
+        2 => {
+            let (a, b, c, d) = (m[0][0], m[0][1], m[1][0], m[1][1]);
+            let ad = g.mul2(a, d);
+            let bc = g.mul2(b, c);
+            let det = g.sub(ad, bc);
+            let nb = g.neg(b);
+            let nc = g.neg(c);
+            [[d, nb], [nc, a]].iter().map(|row| row.iter().map(|&e| g.div(e, det)).collect()).collect()
+        }
+        _ => {
+            let minor = |g: &mut Graph, r: usize, c: usize| {
+                let rs: Vec<usize> = (0..3).filter(|&x| x != r).collect();
+                let cs: Vec<usize> = (0..3).filter(|&x| x != c).collect();
+                let x = g.mul2(m[rs[0]][cs[0]], m[rs[1]][cs[1]]);
+                let y = g.mul2(m[rs[0]][cs[1]], m[rs[1]][cs[0]]);
+                g.sub(x, y)
+            };
+            let cof: Vec<Vec<ExprId>> = (0..3)
+                .map(|r| {
+                    (0..3)
+                        .map(|c| {
+                            let e = minor(g, r, c);
+                            if (r + c) % 2 == 1 { g.neg(e) } else { e }
+                        })
+                        .collect()
+                })
+                .collect();
+            let terms: Vec<ExprId> = (0..3).map(|c| g.mul2(m[0][c], cof[0][c])).collect();
+            let det = g.add(&terms);
+            // inverse = adjugate / det, adjugate = cofactorsᵀ
+            (0..3).map(|r| (0..3).map(|c| g.div(cof[c][r], det)).collect()).collect()
+        }
+    }
+}
+
+/// W = −Wp⁻¹Wa by blocks (see the module docs); `None` when a block of more than three
+/// unknowns would be needed.
+fn solve_blocks(
+    g: &mut Graph,
+    layout: &KinematicLayout,
+    wa: &[Vec<ExprId>],
+    wp: &[Vec<ExprId>],
+) -> Option<Vec<Vec<ExprId>>> {
+    let p = layout.passive.len();
+    let n = layout.active.len();
+    if layout.rows.len() != p {
+        return None;
+    }
+    let is_zero = |g: &Graph, e: ExprId| g.as_num(e).is_some_and(|x| x.is_zero());
+    let loops: Vec<usize> = {
+        let mut v: Vec<usize> = layout.rows.iter().map(|r| r.0).collect();
+        v.dedup();
+        v
+    };
+    let mut solved: Vec<Option<Vec<ExprId>>> = vec![None; p];
+    let mut pending: Vec<Vec<usize>> =
+        loops.iter().map(|&l| (0..p).filter(|&r| layout.rows[r].0 == l).collect()).collect();
+    while solved.iter().any(Option::is_none) {
+        let unknown_support = |g: &Graph, rows: &[usize], solved: &[Option<Vec<ExprId>>]| -> Vec<usize> {
+            (0..p).filter(|&c| solved[c].is_none() && rows.iter().any(|&r| !is_zero(g, wp[r][c]))).collect()
+        };
+        let block = pending
+            .iter()
+            .position(|rows| {
+                let s = unknown_support(g, rows, &solved);
+                !rows.is_empty() && s.len() == rows.len() && s.len() <= 3
+            })
+            .or_else(|| {
+                let all: Vec<usize> = pending.iter().flatten().copied().collect();
+                let s = unknown_support(g, &all, &solved);
+                (s.len() == all.len() && s.len() <= 3).then(|| {
+                    pending = vec![all];
+                    0
+                })
+            })?;
+        let rows = pending.remove(block);
+        let cols = unknown_support(g, &rows, &solved);
+        let m: Vec<Vec<ExprId>> = rows.iter().map(|&r| cols.iter().map(|&c| wp[r][c]).collect()).collect();
+        let inv = inverse(g, &m);
+        // rhs = Wa(rows) + Wp(rows, known)·W(known)
+        let mut rhs: Vec<Vec<ExprId>> = Vec::new();
+        for &r in &rows {
+            let mut row = Vec::with_capacity(n);
+            for a in 0..n {
+                let mut terms = vec![wa[r][a]];
+                for (c, w) in solved.iter().enumerate() {
+                    if let Some(w) = w
+                        && !is_zero(g, wp[r][c])
+                    {
+                        terms.push(g.mul2(wp[r][c], w[a]));
+                    }
+                }
+                row.push(g.add(&terms));
+            }
+            rhs.push(row);
+        }
+        for (u, &c) in cols.iter().enumerate() {
+            let w: Vec<ExprId> = (0..n)
+                .map(|a| {
+                    let terms: Vec<ExprId> = (0..rows.len()).map(|r| g.mul2(inv[u][r], rhs[r][a])).collect();
+                    let s = g.add(&terms);
+                    g.neg(s)
+                })
+                .collect();
+            solved[c] = Some(w);
+        }
+    }
+    Some(solved.into_iter().map(|w| w.unwrap_or_default()).collect())
+}
+
+/// The `ickel` model: W = −Wp⁻¹Wa (2.39), q̇p = W q̇a, outputs `Wrc` (r over the passive
+/// joints, c over the active ones, the orders of [`kinematic_layout`]); `None` when the
+/// closed form needs a block of more than three unknowns (see the module docs for the
+/// numeric route).
+pub fn loop_resolution_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> Option<ModelListing> {
+    let symbols = SymbolMap::new(robot);
+    let mut g = Graph::new();
+    symbols.declare(&mut g);
+    let layout = kinematic_layout(robot);
+    let [wa, wp, ..] = blocks(robot, &mut g, &layout, options.angle_sums);
+    let mut w = solve_blocks(&mut g, &layout, &wa, &wp)?;
+    // guide 2.6a: where the explicit solution is affine in the active variables (the
+    // parallelogram), W is its derivative: constant
+    for (var, e) in super::explicit_solution(robot) {
+        let Some(row) = layout.passive.iter().position(|p| *p == var) else { continue };
+        if !e.symbols().iter().all(|s| layout.active.iter().any(|a| a == s)) {
+            continue;
+        }
+        let at = |one: Option<&str>| e.eval(&|s| Some(if Some(s) == one { 1.0 } else { 0.0 }));
+        let Some(base) = at(None) else { continue };
+        let coefficients: Option<Vec<i64>> = layout
+            .active
+            .iter()
+            .map(|a| {
+                let c = at(Some(a))? - base;
+                ((c - c.round()).abs() < 1e-12).then_some(c.round() as i64)
+            })
+            .collect();
+        if let Some(cs) = coefficients {
+            w[row] = cs.iter().map(|&c| g.int(c)).collect();
+        }
+    }
+    let mut outputs = Vec::new();
+    named("W", &w, &mut outputs);
+    let mut hook = |g: &Graph, e| sin_cos_name(g, &symbols, e);
+    Some(optimized_listing(g, outputs, select, &mut hook))
+}
+
+/// The numeric route of (2.39): W = −Wp⁻¹Wa by LU; `None` when Wp is singular or not square.
+pub fn numeric_resolution(wa: &DMatrix<f64>, wp: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    if !wp.is_square() || wp.nrows() != wa.nrows() {
+        return None;
+    }
+    wp.clone().lu().solve(wa).map(|x| -x)
+}

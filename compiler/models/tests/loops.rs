@@ -1,0 +1,325 @@
+//! Numeric checks of the closed-loop models on the SR400 and the AKR-3000 (guide examples
+//! 1.3, 1.4): closure from random active values, the explicit SR400 solution (Appendix 3),
+//! the kinematic constraint equations (2.36) against first-order closure, and W = −Wp⁻¹Wa.
+
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use nalgebra::DMatrix;
+use robotc_ir::Robot;
+use robotc_models::loops::{self, LoopSystem, Rng, VarKind, generic_value};
+use robotc_models::{ModelListing, ModelOptions};
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn robot(path: &str) -> Robot {
+    let path = workspace().join(path);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let db = robotc_db::RootDatabase::new();
+    let file = robotc_db::SourceFile::new(&db, path.display().to_string(), String::new(), text);
+    let loc = robotc_db::queries::robots(&db, file)[0];
+    robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered")
+}
+
+fn sr400() -> Robot {
+    robot("std/robots/sr400.symo")
+}
+
+fn akr3000() -> Robot {
+    robot("std/robots/akr3000.symo")
+}
+
+fn wrap(x: f64) -> f64 {
+    let y = x.rem_euclid(2.0 * PI);
+    if y > PI { y - 2.0 * PI } else { y }
+}
+
+/// Closed configurations reached by `close_loops` from active values drawn at random around
+/// random closed configurations (the AKR-3000's prismatic joints only reach some lengths), in
+/// the assembly mode of the explicit solution where there is one.
+fn closed_configurations(robot: &Robot, count: usize, seed: u64) -> Vec<HashMap<String, f64>> {
+    let sys = LoopSystem::new(robot, &HashMap::new());
+    let explicit = loops::explicit_solution(robot);
+    let mut rng = Rng::new(seed);
+    let mut out = Vec::new();
+    while out.len() < count {
+        let x = sys.random_closed(&mut rng).expect("the loops close");
+        // away from the boundary of the workspace (the AKR-3000's prismatic joints reach
+        // limits), where a small step of the active joints may leave it
+        let j = sys.twist_jacobian(&x);
+        let pc: Vec<usize> = (0..sys.vars.len()).filter(|&k| sys.vars[k].kind != VarKind::Active).collect();
+        let m = DMatrix::from_fn(j.nrows(), pc.len(), |r, c| j[(r, pc[c])]);
+        if m.svd(false, false).singular_values.min() < 0.1 {
+            continue;
+        }
+        let mut active = HashMap::new();
+        let mut start = HashMap::new();
+        for (v, &q) in sys.vars.iter().zip(&x) {
+            if v.kind == VarKind::Active {
+                active.insert(v.name.clone(), q + rng.sym(0.05));
+            } else {
+                start.insert(v.name.clone(), q);
+            }
+        }
+        // the explicit relations, where there are, choose the assembly mode (the SR400's
+        // parallelogram rather than the crossed one)
+        for (var, e) in &explicit {
+            let lookup = |s: &str| active.get(s).or(start.get(s)).copied().or_else(|| Some(generic_value(s)));
+            if let Some(v) = e.eval(&lookup) {
+                start.insert(var.clone(), v);
+            }
+        }
+        let solved = loops::close_loops(robot, &active, &start).expect("closes");
+        out.push(solved);
+    }
+    out
+}
+
+fn vector(sys: &LoopSystem, values: &HashMap<String, f64>) -> Vec<f64> {
+    sys.vars.iter().map(|v| values[&v.name]).collect()
+}
+
+#[test]
+fn sr400_closes_from_random_active_values() {
+    let r = sr400();
+    let sys = LoopSystem::new(&r, &HashMap::new());
+    let mut rng = Rng::new(7);
+    for _ in 0..20 {
+        let active: HashMap<String, f64> =
+            [("t2", rng.sym(PI)), ("t7", rng.sym(PI))].iter().map(|(n, v)| (n.to_string(), *v)).collect();
+        let solved = loops::close_loops(&r, &active, &HashMap::new()).expect("the parallelogram always closes");
+        let residual = sys.loop_residuals(&vector(&sys, &solved))[0];
+        assert!(residual < 1e-10, "residual {residual}");
+    }
+}
+
+#[test]
+fn both_robots_close_and_residuals_are_small() {
+    for r in [sr400(), akr3000()] {
+        let sys = LoopSystem::new(&r, &HashMap::new());
+        for q in closed_configurations(&r, 10, 11) {
+            for res in sys.loop_residuals(&vector(&sys, &q)) {
+                assert!(res < 1e-10, "{}: residual {res}", r.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn close_loops_reports_the_loop_that_does_not_close() {
+    // the parallelogram with d8 = 0.2 and a closure offset of 0.9: cannot close
+    let mut r = sr400();
+    r.frames[9].d = robotc_ir::Expr::Num(robotc_ir::Number::rational(9, 10));
+    let active: HashMap<String, f64> = [("d3".to_string(), 0.1), ("d8".to_string(), 0.2)].into();
+    let err = loops::close_loops(&r, &active, &HashMap::new()).unwrap_err();
+    assert_eq!(err.loop_name, "parallelogram");
+    assert!(err.residual > 1e-3, "{err}");
+}
+
+#[test]
+fn sr400_explicit_solution_is_appendix_3() {
+    let r = sr400();
+    let relations = loops::explicit_solution(&r);
+    let shown: Vec<String> = relations.iter().map(|(v, e)| format!("{v} = {e}")).collect();
+    assert!(shown.contains(&"t3 = Pi/2 - t2 + t7".to_string()), "{shown:?}");
+    assert!(shown.contains(&"t8 = t2 - t7".to_string()), "{shown:?}");
+    let listing = loops::explicit_model(&r, &["*"], &ModelOptions::default()).listing();
+    assert!(listing.contains("Q3 = pi/2 - t2 + t7") || listing.contains("Q3 = -t2 + t7 + pi/2"), "{listing}");
+    // the relations hold at configurations solved from random active values, in the
+    // parallelogram's assembly mode (started near it)
+    let mut rng = Rng::new(3);
+    for _ in 0..20 {
+        // away from the folded parallelogram (θ2 − θ7 = ±π), where the assembly modes meet
+        let t2 = rng.sym(PI);
+        let t7 = t2 + rng.sym(2.0);
+        let active: HashMap<String, f64> = [("t2".to_string(), t2), ("t7".to_string(), t7)].into();
+        let start: HashMap<String, f64> =
+            [("t3", PI / 2.0 - t2 + t7 + 0.2), ("t8", t2 - t7 - 0.2), ("t9", PI - t2 + t7 + 0.1)]
+                .iter()
+                .map(|(n, v)| (n.to_string(), *v))
+                .collect();
+        let q = loops::close_loops(&r, &active, &start).unwrap();
+        for (var, e) in &relations {
+            let v = e.eval(&|s| q.get(s).copied()).unwrap();
+            assert!(wrap(q[var] - v).abs() < 1e-9, "{var}: {} vs {v}", q[var]);
+        }
+    }
+}
+
+#[test]
+fn akr3000_angle_sums_hold() {
+    let r = akr3000();
+    let relations = loops::explicit_solution(&r);
+    assert_eq!(relations.len(), 2, "{relations:?}");
+    for q in closed_configurations(&r, 5, 5) {
+        let lookup = |s: &str| q.get(s).copied().or_else(|| Some(generic_value(s)));
+        for (var, e) in &relations {
+            let v = e.eval(&lookup).unwrap();
+            assert!(wrap(q[var] - v).abs() < 1e-9, "{var}: {} vs {v}", q[var]);
+        }
+    }
+}
+
+/// The outputs of a listing at a configuration (parameters: the generic values).
+fn run(listing: &ModelListing, q: &HashMap<String, f64>) -> HashMap<String, f64> {
+    let g = &listing.graph;
+    let values = |s| {
+        let name = &g.symbol_info(s).name;
+        q.get(name).copied().or_else(|| Some(generic_value(name)))
+    };
+    listing.run(&values).unwrap().into_iter().collect()
+}
+
+fn matrix(out: &HashMap<String, f64>, prefix: &str, rows: usize, cols: usize) -> DMatrix<f64> {
+    DMatrix::from_fn(rows, cols, |r, c| out[&format!("{prefix}{}{}", r + 1, c + 1)])
+}
+
+#[test]
+fn resolution_and_first_order_closure() {
+    let options = ModelOptions::default();
+    for r in [sr400(), akr3000()] {
+        let layout = loops::kinematic_layout(&r);
+        let (n, p, c) = (layout.active.len(), layout.passive.len(), layout.cut.len());
+        assert_eq!(layout.rows.len(), p, "{}: {layout:?}", r.name);
+        assert_eq!(layout.c_rows.len(), c);
+        let ckel = loops::kinematic_constraints_model(&r, &["*"], &options);
+        let ickel = loops::loop_resolution_model(&r, &["*"], &options).expect("closed form");
+        let sys = LoopSystem::new(&r, &HashMap::new());
+        let mut rng = Rng::new(99);
+        for q in closed_configurations(&r, 5, 21) {
+            let k = run(&ckel, &q);
+            let (wa, wp) = (matrix(&k, "WA", p, n), matrix(&k, "WP", p, p));
+            let (wac, wpc, wc) = (matrix(&k, "WAC", c, n), matrix(&k, "WPC", c, p), matrix(&k, "WC", c, c));
+            // rank Wp = p
+            let rank = wp.clone().svd(false, false).singular_values.iter().filter(|&&s| s > 1e-8).count();
+            assert_eq!(rank, p, "{}", r.name);
+            // W = −Wp⁻¹Wa
+            let w_numeric = -(wp.clone().lu().solve(&wa).unwrap());
+            let w = matrix(&run(&ickel, &q), "W", p, n);
+            assert!((&w - &w_numeric).abs().max() < 1e-9, "{}: {w} vs {w_numeric}", r.name);
+            // q̇p = W q̇a, Wc q̇c = −(Wac q̇a + Wpc q̇p) keep the loops closed to first order
+            let qa = DMatrix::from_fn(n, 1, |_, _| rng.sym(1.0));
+            let qp = &w * &qa;
+            let qc = -(wc.clone().lu().solve(&(&wac * &qa + &wpc * &qp)).unwrap());
+            let rate: HashMap<&str, f64> = layout
+                .active
+                .iter()
+                .zip(qa.iter())
+                .chain(layout.passive.iter().zip(qp.iter()))
+                .chain(layout.cut.iter().zip(qc.iter()))
+                .map(|(n, v)| (n.as_str(), *v))
+                .collect();
+            let at = |h: f64| {
+                let x: Vec<f64> = sys
+                    .vars
+                    .iter()
+                    .map(|v| q[&v.name] + h * rate.get(v.name.as_str()).copied().unwrap_or(0.0))
+                    .collect();
+                sys.loop_residuals(&x).into_iter().fold(0.0_f64, f64::max)
+            };
+            let (r1, r2) = (at(1e-3), at(5e-4));
+            assert!(r1 < 1e-4, "{}: residual {r1} after a step of 1e-3", r.name);
+            // O(h²): halving the step divides the residual by 4 (a parallelogram's closure is
+            // affine in the joint angles: the tangent step stays closed, up to rounding)
+            let ratio = r1 / r2.max(1e-300);
+            assert!(r1 < 1e-11 || (ratio > 3.0 && ratio < 5.0), "{}: O(h²) expected, ratio {ratio} ({r1})", r.name);
+        }
+    }
+}
+
+#[test]
+fn sr400_w_is_appendix_3() {
+    let r = sr400();
+    let listing = loops::loop_resolution_model(&r, &["*"], &ModelOptions::default()).unwrap().listing();
+    // columns t1 t2 t4 t5 t6 t7; rows t3, t8: θ̇3 = −θ̇2 + θ̇7, θ̇8 = θ̇2 − θ̇7
+    for line in ["W12 = -1", "W16 = 1", "W22 = 1", "W26 = -1", "W11 = 0"] {
+        assert!(listing.lines().any(|l| l == line), "{line} in\n{listing}");
+    }
+}
+
+#[test]
+fn std_robots_raise_no_loop_problem() {
+    for r in [sr400(), akr3000()] {
+        assert_eq!(loops::loop_diagnostics(&r), vec![], "{}", r.name);
+    }
+}
+
+#[test]
+fn constraint_equations_vanish_at_closed_configurations() {
+    for r in [sr400(), akr3000()] {
+        let cgel = loops::constraint_model(&r, &["*"], &ModelOptions::default());
+        assert_eq!(cgel.outputs.len(), 12 * r.loops.len());
+        assert!(cgel.outputs.iter().any(|(n, _)| n == "L134"));
+        for q in closed_configurations(&r, 3, 8) {
+            for (name, v) in run(&cgel, &q) {
+                assert!(v.abs() < 1e-9, "{}: {name} = {v}", r.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn robots_without_loops_have_nothing() {
+    let r = robot("std/robots/rx90.symo");
+    assert!(r.loops.is_empty());
+    assert!(loops::loop_diagnostics(&r).is_empty());
+    assert!(loops::explicit_solution(&r).is_empty());
+}
+
+/// (2.40): with q̈a = 0, [Wp 0; Wpc Wc] (q̈p, q̈c) = −(Psi, Phi) gives the second derivative
+/// of the passive and cut variables along the closed motion qa(t) = qa + t·q̇a, which the
+/// closure solver gives by central second differences.
+#[test]
+fn accelerations_match_second_differences() {
+    let options = ModelOptions::default();
+    for r in [sr400(), akr3000()] {
+        let layout = loops::kinematic_layout(&r);
+        let (n, p, c) = (layout.active.len(), layout.passive.len(), layout.cut.len());
+        let ckel = loops::kinematic_constraints_model(&r, &["*"], &options);
+        let vel: HashMap<String, String> =
+            r.frames.iter().filter_map(|f| f.joint.as_ref()).map(|v| (v.q.clone(), v.qp.clone())).collect();
+        let mut rng = Rng::new(5);
+        for q in closed_configurations(&r, 3, 31) {
+            let k = run(&ckel, &q);
+            let (wa, wp) = (matrix(&k, "WA", p, n), matrix(&k, "WP", p, p));
+            let (wac, wpc, wc) = (matrix(&k, "WAC", c, n), matrix(&k, "WPC", c, p), matrix(&k, "WC", c, c));
+            let qa = DMatrix::from_fn(n, 1, |_, _| rng.sym(1.0));
+            let qp = -(wp.clone().lu().solve(&(&wa * &qa)).unwrap());
+            let qc = -(wc.clone().lu().solve(&(&wac * &qa + &wpc * &qp)).unwrap());
+            let mut state = q.clone();
+            let names: Vec<&String> = layout.active.iter().chain(&layout.passive).chain(&layout.cut).collect();
+            let rates: Vec<f64> = qa.iter().chain(qp.iter()).chain(qc.iter()).copied().collect();
+            for (name, v) in names.iter().zip(&rates) {
+                state.insert(vel[*name].clone(), *v);
+                state.entry((*name).clone()).or_insert(0.0);
+            }
+            let k2 = run(&ckel, &state);
+            let psi = DMatrix::from_fn(p, 1, |i, _| k2[&format!("PSI{}", i + 1)]);
+            let phi = DMatrix::from_fn(c, 1, |i, _| k2[&format!("PHI{}", i + 1)]);
+            let qpp = -(wp.clone().lu().solve(&psi).unwrap());
+            let qcc = -(wc.clone().lu().solve(&(&phi + &wpc * &qpp)).unwrap());
+            // second differences of the closed motion
+            let h = 1e-3;
+            let at = |t: f64| {
+                let active: HashMap<String, f64> =
+                    layout.active.iter().zip(qa.iter()).map(|(a, v)| (a.clone(), state[a] + t * v)).collect();
+                let start: HashMap<String, f64> = layout
+                    .passive
+                    .iter()
+                    .zip(qp.iter())
+                    .chain(layout.cut.iter().zip(qc.iter()))
+                    .map(|(a, v)| (a.clone(), q[a] + t * v))
+                    .collect();
+                loops::close_loops(&r, &active, &start).unwrap()
+            };
+            let (plus, minus) = (at(h), at(-h));
+            for (name, want) in layout.passive.iter().zip(qpp.iter()).chain(layout.cut.iter().zip(qcc.iter())) {
+                let fd = (plus[name] - 2.0 * q[name] + minus[name]) / (h * h);
+                assert!((fd - want).abs() < 1e-3 * (1.0 + want.abs()), "{}: q̈ of {name}: {want} vs {fd}", r.name);
+            }
+        }
+    }
+}
