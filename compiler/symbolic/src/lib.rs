@@ -81,6 +81,7 @@ mod graph;
 mod number;
 pub mod optimize;
 mod print;
+mod tape;
 mod trig;
 
 pub use count::{OpCount, count_ops, count_ops_tree};
@@ -90,4 +91,5 @@ pub use graph::{ExprId, Graph, Node, Symbol, SymbolId, SymbolKind};
 pub use number::Number;
 pub use optimize::{Assignment, Optimized, Options, optimize};
 pub use print::ExprDisplay;
+pub use tape::Tape;
 pub use trig::{contract_trig, contract_trig_sum, expand_trig};

@@ -7,7 +7,7 @@ use std::fmt;
 
 use nalgebra::{DMatrix, DVector};
 use robotc_ir::{FrameRole, Robot, Sigma};
-use robotc_symbolic::{ExprId, Graph, Node};
+use robotc_symbolic::{Graph, Tape};
 
 use crate::geometric::{FrameId, chain};
 use crate::lower::{SymbolMap, lower_expr};
@@ -111,85 +111,6 @@ fn m_frame(p: &[f64]) -> M34 {
         [sg * ct + cg * ca * st, -sg * st + cg * ca * ct, -cg * sa, d * sg - r * cg * sa],
         [sa * st, sa * ct, ca, r * ca + b],
     ]
-}
-
-enum Op {
-    Const(f64),
-    Input(usize),
-    Add(Vec<u32>),
-    Mul(Vec<u32>),
-    Pow(u32, i32),
-    Sin(u32),
-    Cos(u32),
-    Sqrt(u32),
-    Atan2(u32, u32),
-    Sign(u32),
-}
-
-/// A straight-line program over f64: the nodes of a graph reachable from some roots.
-struct Tape {
-    ops: Vec<Op>,
-    outputs: Vec<u32>,
-}
-
-impl Tape {
-    fn new(g: &Graph, roots: &[ExprId], symbol: &dyn Fn(&str) -> Result<usize, f64>) -> Tape {
-        let mut seen: HashMap<ExprId, ()> = HashMap::new();
-        let mut stack: Vec<ExprId> = roots.to_vec();
-        let mut nodes = Vec::new();
-        while let Some(e) = stack.pop() {
-            if seen.insert(e, ()).is_some() {
-                continue;
-            }
-            nodes.push(e);
-            stack.extend(g.children(e));
-        }
-        nodes.sort_unstable();
-        let index: HashMap<ExprId, u32> = nodes.iter().enumerate().map(|(k, &e)| (e, k as u32)).collect();
-        let ix = |e: &ExprId| index[e];
-        let ops = nodes
-            .iter()
-            .map(|&e| match g.node(e) {
-                Node::Num(n) => Op::Const(n.to_f64()),
-                Node::Pi => Op::Const(std::f64::consts::PI),
-                Node::Sym(s) => match symbol(&g.symbol_info(*s).name) {
-                    Ok(k) => Op::Input(k),
-                    Err(v) => Op::Const(v),
-                },
-                Node::Add(ts) => Op::Add(ts.iter().map(ix).collect()),
-                Node::Mul(fs) => Op::Mul(fs.iter().map(ix).collect()),
-                Node::Pow(b, k) => Op::Pow(ix(b), *k),
-                Node::Sin(x) => Op::Sin(ix(x)),
-                Node::Cos(x) => Op::Cos(ix(x)),
-                Node::Sqrt(x) => Op::Sqrt(ix(x)),
-                Node::Atan2(y, x) => Op::Atan2(ix(y), ix(x)),
-                Node::Sign(x) => Op::Sign(ix(x)),
-            })
-            .collect();
-        Tape { ops, outputs: roots.iter().map(ix).collect() }
-    }
-
-    fn eval(&self, inputs: &[f64], buf: &mut Vec<f64>, out: &mut Vec<f64>) {
-        buf.clear();
-        for op in &self.ops {
-            let v = |k: &u32| buf[*k as usize];
-            let x = match op {
-                Op::Const(c) => *c,
-                Op::Input(k) => inputs[*k],
-                Op::Add(ts) => ts.iter().map(v).sum(),
-                Op::Mul(fs) => fs.iter().map(v).product(),
-                Op::Pow(b, k) => v(b).powi(*k),
-                Op::Sin(x) => v(x).sin(),
-                Op::Cos(x) => v(x).cos(),
-                Op::Sqrt(x) => v(x).sqrt(),
-                Op::Atan2(y, x) => v(y).atan2(v(x)),
-                Op::Sign(x) => robotc_symbolic::sign_f64(v(x)),
-            };
-            buf.push(x);
-        }
-        out.clear();
-        out.extend(self.outputs.iter().map(|&k| buf[k as usize]));
-    }
 }
 
 /// A value for a parameter without a numeric value: generic (pseudo-random from its name, in
@@ -301,7 +222,7 @@ impl LoopSystem {
             }
             Err(symbols.get(name).1.unwrap_or_else(|| generic_value(name)))
         };
-        let tape = Tape::new(&g, &roots, &symbol);
+        let tape = Tape::new(&g, &roots, &|s| symbol(&g.symbol_info(s).name));
         LoopSystem { vars, loops, tape, frame_slot }
     }
 
