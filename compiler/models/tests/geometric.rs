@@ -2,75 +2,19 @@
 //! `../shared/reference`, and, for every std and example robot, the expanded form, the fast
 //! form and an independent nalgebra product of the elementary transforms.
 
+mod common;
+
+use common::*;
+
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
 use nalgebra::Matrix4;
 use robotc_ir::Robot;
 use robotc_models::geometric::{
     self, FrameId, Mat4, WORLD, fast_geometric_model, transform_between, transformation_matrix, u_matrices,
 };
-use robotc_models::{AngleSums, ModelListing, ModelOptions, SymbolMap};
+use robotc_models::{AngleSums, ModelListing, ModelOptions};
 use robotc_symbolic::{Graph, evaluate};
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn robots_of(path: &Path) -> Vec<Robot> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let db = robotc_db::RootDatabase::new();
-    let file = robotc_db::SourceFile::new(&db, path.display().to_string(), String::new(), text);
-    robotc_db::queries::robots(&db, file)
-        .into_iter()
-        .map(|loc| robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered"))
-        .collect()
-}
-
-fn all_robots() -> Vec<(String, Robot)> {
-    let mut files: Vec<PathBuf> = ["std/robots", "examples"]
-        .iter()
-        .flat_map(|d| std::fs::read_dir(workspace().join(d)).unwrap().map(|e| e.unwrap().path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "symo"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 10, "std/robots and examples hold the robots");
-    files.iter().flat_map(|f| robots_of(f).into_iter().map(move |r| (f.display().to_string(), r))).collect()
-}
-
-/// xorshift64*: deterministic values without a dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
-
-/// Values for every symbol of the geometry: declared values of parameters, random values for
-/// joint variables and free constants.
-fn symbol_values(robot: &Robot, rng: &mut Rng) -> HashMap<String, f64> {
-    let map = SymbolMap::new(robot);
-    let mut out = HashMap::new();
-    let exprs = robot.frames.iter().flat_map(|f| f.params()).chain(robot.base.z.iter().flatten());
-    for e in exprs {
-        for s in e.symbols() {
-            if !out.contains_key(s) {
-                let v = map.get(s).1.unwrap_or_else(|| rng.range(-1.5, 1.5));
-                out.insert(s.to_string(), v);
-            }
-        }
-    }
-    out
-}
 
 fn eval_mat(g: &Graph, m: &Mat4, values: &HashMap<String, f64>) -> Matrix4<f64> {
     let ids: Vec<_> = m.m.iter().flatten().copied().collect();
@@ -96,32 +40,6 @@ fn mat_from_named(named: &HashMap<String, f64>, name: &str) -> Matrix4<f64> {
         }
     }
     out
-}
-
-/// The independent check: (1.3) as the product of elementary matrices, in f64.
-fn elementary(robot: &Robot, j: usize, values: &HashMap<String, f64>) -> Matrix4<f64> {
-    let lookup = |s: &str| values.get(s).copied();
-    let f = robot.frame(j).unwrap();
-    let [gamma, b, alpha, d, theta, r] = f.params().map(|e| e.eval(&lookup).unwrap());
-    let rot_z = |t: f64| {
-        let (s, c) = t.sin_cos();
-        Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
-    };
-    let rot_x = |t: f64| {
-        let (s, c) = t.sin_cos();
-        Matrix4::new(1., 0., 0., 0., 0., c, -s, 0., 0., s, c, 0., 0., 0., 0., 1.)
-    };
-    let trans = |x: f64, y: f64, z: f64| Matrix4::new(1., 0., 0., x, 0., 1., 0., y, 0., 0., 1., z, 0., 0., 0., 1.);
-    rot_z(gamma) * trans(0., 0., b) * rot_x(alpha) * trans(d, 0., 0.) * rot_z(theta) * trans(0., 0., r)
-}
-
-/// 0Tj by the IR's own path to the base, and −1T0 = Z.
-fn plain_0tj(robot: &Robot, j: usize, values: &HashMap<String, f64>) -> Matrix4<f64> {
-    let mut t = Matrix4::identity();
-    for &x in robot.path_to_base(j).iter().rev().skip(1) {
-        t *= elementary(robot, x, values);
-    }
-    t
 }
 
 fn plain_z(robot: &Robot, values: &HashMap<String, f64>) -> Matrix4<f64> {

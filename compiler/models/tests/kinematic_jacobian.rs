@@ -2,8 +2,11 @@
 //! reference Jacobians of the RX-90, finite differences of the geometric model on every std and
 //! example robot, the factored determinant and the inverses.
 
+mod common;
+
+use common::*;
+
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
 use nalgebra::{DMatrix, Matrix3, Matrix4};
 use robotc_ir::{FrameRole, Robot};
@@ -11,68 +14,11 @@ use robotc_models::geometric::{FrameId, Mat4, transform_between};
 use robotc_models::kinematic::determinant::{determinant_model, jacobian_determinant, submatrix};
 use robotc_models::kinematic::inverse::{InverseKind, inverse_kind, inverse_model};
 use robotc_models::kinematic::jacobian::{JacobianParts, jacobian_matrix, jacobian_model};
-use robotc_models::{ModelListing, ModelOptions, SymbolMap};
+use robotc_models::{ModelListing, ModelOptions};
 use robotc_symbolic::{ExprId, Graph, evaluate};
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn robots_of(path: &Path) -> Vec<Robot> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let db = robotc_db::RootDatabase::new();
-    let file = robotc_db::SourceFile::new(&db, path.display().to_string(), String::new(), text);
-    robotc_db::queries::robots(&db, file)
-        .into_iter()
-        .map(|loc| robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered"))
-        .collect()
-}
-
-fn all_robots() -> Vec<(String, Robot)> {
-    let mut files: Vec<PathBuf> = ["std/robots", "examples"]
-        .iter()
-        .flat_map(|d| std::fs::read_dir(workspace().join(d)).unwrap().map(|e| e.unwrap().path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "symo"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 10);
-    files.iter().flat_map(|f| robots_of(f).into_iter().map(move |r| (f.display().to_string(), r))).collect()
-}
 
 fn rx90() -> Robot {
     robots_of(&workspace().join("std/robots/rx90.symo")).remove(0)
-}
-
-/// xorshift64*.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
-
-fn symbol_values(robot: &Robot, rng: &mut Rng) -> HashMap<String, f64> {
-    let map = SymbolMap::new(robot);
-    let mut out = HashMap::new();
-    let exprs = robot.frames.iter().flat_map(|f| f.params()).chain(robot.base.z.iter().flatten());
-    for e in exprs {
-        for s in e.symbols() {
-            if !out.contains_key(s) {
-                let v = map.get(s).1.unwrap_or_else(|| rng.range(-1.5, 1.5));
-                out.insert(s.to_string(), v);
-            }
-        }
-    }
-    out
 }
 
 fn eval(g: &Graph, ids: &[ExprId], values: &HashMap<String, f64>) -> Vec<f64> {

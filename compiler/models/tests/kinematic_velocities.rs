@@ -4,8 +4,11 @@
 //! trajectory q(t) = q0 + v t + a t²/2, against an independent numeric Jacobian (J̇q̇), and the
 //! listings against direct evaluation of their outputs.
 
+mod common;
+
+use common::*;
+
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use robotc_ir::{Expr, FrameRole, Robot, Sigma};
@@ -14,34 +17,6 @@ use robotc_models::kinematic::jpqp::jpqp_model;
 use robotc_models::kinematic::velocities::velocity_model;
 use robotc_models::{ModelListing, ModelOptions, SymbolMap};
 use robotc_symbolic::evaluate;
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn robots_of_text(name: &str, text: String) -> Vec<Robot> {
-    let db = robotc_db::RootDatabase::new();
-    let file = robotc_db::SourceFile::new(&db, name.to_string(), String::new(), text);
-    robotc_db::queries::robots(&db, file)
-        .into_iter()
-        .map(|loc| robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered"))
-        .collect()
-}
-
-fn robots_of(path: &Path) -> Vec<Robot> {
-    robots_of_text(&path.display().to_string(), std::fs::read_to_string(path).unwrap())
-}
-
-fn all_robots() -> Vec<(String, Robot)> {
-    let mut files: Vec<PathBuf> = ["std/robots", "examples"]
-        .iter()
-        .flat_map(|d| std::fs::read_dir(workspace().join(d)).unwrap().map(|e| e.unwrap().path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "symo"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 10, "std/robots and examples hold the robots");
-    files.iter().flat_map(|f| robots_of(f).into_iter().map(move |r| (f.display().to_string(), r))).collect()
-}
 
 /// The robot with a mobile base: W, WP, V, VP symbolic, as `base mobile` gives them.
 fn mobile(robot: &Robot) -> Robot {
@@ -52,23 +27,6 @@ fn mobile(robot: &Robot) -> Robot {
     r.base.v = sym3("V");
     r.base.vp = sym3("VP");
     r
-}
-
-/// xorshift64*: deterministic values without a dependency.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
 }
 
 /// A state: symbol values (parameters, free constants, base motion) and the trajectory
@@ -137,23 +95,6 @@ impl State {
         }
         State { constants, joints: self.joints.clone() }
     }
-}
-
-/// The independent check: (1.3) as the product of elementary matrices, in f64.
-fn elementary(robot: &Robot, j: usize, values: &HashMap<String, f64>) -> Matrix4<f64> {
-    let lookup = |s: &str| values.get(s).copied();
-    let f = robot.frame(j).unwrap();
-    let [gamma, b, alpha, d, theta, r] = f.params().map(|e| e.eval(&lookup).unwrap());
-    let rot_z = |t: f64| {
-        let (s, c) = t.sin_cos();
-        Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
-    };
-    let rot_x = |t: f64| {
-        let (s, c) = t.sin_cos();
-        Matrix4::new(1., 0., 0., 0., 0., c, -s, 0., 0., s, c, 0., 0., 0., 0., 1.)
-    };
-    let trans = |x: f64, y: f64, z: f64| Matrix4::new(1., 0., 0., x, 0., 1., 0., y, 0., 0., 1., z, 0., 0., 0., 1.);
-    rot_z(gamma) * trans(0., 0., b) * rot_x(alpha) * trans(d, 0., 0.) * rot_z(theta) * trans(0., 0., r)
 }
 
 /// 0Tj by the IR's own path to the base.

@@ -2,27 +2,17 @@
 //! 1.3, 1.4): closure from random active values, the explicit SR400 solution (Appendix 3),
 //! the kinematic constraint equations (2.36) against first-order closure, and W = −Wp⁻¹Wa.
 
+mod common;
+
+use common::robot;
+
 use std::collections::HashMap;
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
 use robotc_ir::Robot;
 use robotc_models::loops::{self, LoopSystem, Rng, VarKind, generic_value};
 use robotc_models::{ModelListing, ModelOptions};
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn robot(path: &str) -> Robot {
-    let path = workspace().join(path);
-    let text = std::fs::read_to_string(&path).unwrap();
-    let db = robotc_db::RootDatabase::new();
-    let file = robotc_db::SourceFile::new(&db, path.display().to_string(), String::new(), text);
-    let loc = robotc_db::queries::robots(&db, file)[0];
-    robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered")
-}
 
 fn sr400() -> Robot {
     robot("std/robots/sr400.symo")

@@ -1,0 +1,108 @@
+//! What the model tests share: loading the robots of the repository, a deterministic RNG,
+//! random symbol values, and the independent numeric (1.3).
+
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::Matrix4;
+use robotc_ir::Robot;
+use robotc_models::SymbolMap;
+
+/// The repository root.
+pub fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The robots of a text, lowered through the real front end.
+pub fn robots_of_text(name: &str, text: String) -> Vec<Robot> {
+    let db = robotc_db::RootDatabase::new();
+    let file = robotc_db::SourceFile::new(&db, name.to_string(), String::new(), text);
+    robotc_db::queries::robots(&db, file)
+        .into_iter()
+        .map(|loc| robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered"))
+        .collect()
+}
+
+/// The robots of a file.
+pub fn robots_of(path: &Path) -> Vec<Robot> {
+    robots_of_text(&path.display().to_string(), std::fs::read_to_string(path).unwrap())
+}
+
+/// The robot of a repository file (`std/robots/rx90.symo`).
+pub fn robot(path: &str) -> Robot {
+    robots_of(&workspace().join(path)).remove(0)
+}
+
+/// Every robot of `std/robots` and `examples`, with its file.
+pub fn all_robots() -> Vec<(String, Robot)> {
+    let mut files: Vec<PathBuf> = ["std/robots", "examples"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(workspace().join(d)).unwrap().map(|e| e.unwrap().path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "symo"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 10, "std/robots and examples hold the robots");
+    files.iter().flat_map(|f| robots_of(f).into_iter().map(move |r| (f.display().to_string(), r))).collect()
+}
+
+/// xorshift64*: deterministic values without a dependency.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+/// Values for every symbol of the geometry: declared values of parameters, random values for
+/// joint variables and free constants.
+pub fn symbol_values(robot: &Robot, rng: &mut Rng) -> HashMap<String, f64> {
+    let map = SymbolMap::new(robot);
+    let mut out = HashMap::new();
+    let exprs = robot.frames.iter().flat_map(|f| f.params()).chain(robot.base.z.iter().flatten());
+    for e in exprs {
+        for s in e.symbols() {
+            if !out.contains_key(s) {
+                let v = map.get(s).1.unwrap_or_else(|| rng.range(-1.5, 1.5));
+                out.insert(s.to_string(), v);
+            }
+        }
+    }
+    out
+}
+
+/// The independent check: (1.3) as the product of elementary matrices, in f64.
+pub fn elementary(robot: &Robot, j: usize, values: &HashMap<String, f64>) -> Matrix4<f64> {
+    let lookup = |s: &str| values.get(s).copied();
+    let f = robot.frame(j).unwrap();
+    let [gamma, b, alpha, d, theta, r] = f.params().map(|e| e.eval(&lookup).unwrap());
+    let rot_z = |t: f64| {
+        let (s, c) = t.sin_cos();
+        Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
+    };
+    let rot_x = |t: f64| {
+        let (s, c) = t.sin_cos();
+        Matrix4::new(1., 0., 0., 0., 0., c, -s, 0., 0., s, c, 0., 0., 0., 0., 1.)
+    };
+    let trans = |x: f64, y: f64, z: f64| Matrix4::new(1., 0., 0., x, 0., 1., 0., y, 0., 0., 1., z, 0., 0., 0., 1.);
+    rot_z(gamma) * trans(0., 0., b) * rot_x(alpha) * trans(d, 0., 0.) * rot_z(theta) * trans(0., 0., r)
+}
+
+/// 0Tj by the IR's own path to the base, from [`elementary`].
+pub fn plain_0tj(robot: &Robot, j: usize, values: &HashMap<String, f64>) -> Matrix4<f64> {
+    let mut t = Matrix4::identity();
+    for &x in robot.path_to_base(j).iter().rev().skip(1) {
+        t *= elementary(robot, x, values);
+    }
+    t
+}
