@@ -418,9 +418,7 @@ pub fn transformation_matrix(
     select: &[&str],
     options: &ModelOptions,
 ) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let mut outputs = Vec::new();
     for &(i, j) in pairs {
         let (t, _) = product_from_end(robot, &mut g, &symbols, (i, j), true, options.angle_sums);
@@ -476,9 +474,7 @@ pub fn fast_geometric_model(
     select: &[&str],
     options: &ModelOptions,
 ) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let mut outputs = Vec::new();
     let mut names: HashMap<ExprId, String> = HashMap::new();
     for &(i, j) in pairs {
@@ -515,9 +511,7 @@ pub fn igm_matrices(
     select: &[&str],
     options: &ModelOptions,
 ) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let u = u_matrices(robot, &mut g, terminal, options.angle_sums);
     let (matrices, prefix) = if backward { (&u.backward, "UB") } else { (&u.forward, "U") };
     let mut outputs = Vec::new();

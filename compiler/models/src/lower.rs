@@ -51,6 +51,15 @@ impl SymbolMap {
         map
     }
 
+    /// The symbols of `robot` and a fresh graph with them declared ([`SymbolMap::declare`]):
+    /// how every model generator starts.
+    pub fn with_graph(robot: &Robot) -> (SymbolMap, Graph) {
+        let symbols = SymbolMap::new(robot);
+        let mut g = Graph::new();
+        symbols.declare(&mut g);
+        (symbols, g)
+    }
+
     /// Enters the robot's symbols in `g`'s symbol table (no nodes): joint positions q1 … qn,
     /// velocities, accelerations, then the declared parameters. Generated code lists its
     /// inputs in symbol-table order, so a model that starts with this lists t1 … t6 then D3,

@@ -3,7 +3,6 @@
 //! equations and the names).
 
 use robotc_ir::Robot;
-use robotc_symbolic::Graph;
 
 use super::velocities::{BaseMotion, Level, link_motion, motion_listing, named3};
 use crate::listing::ModelListing;
@@ -21,9 +20,7 @@ use crate::options::ModelOptions;
 /// effect (see [`velocity_model`](super::velocities::velocity_model)).
 pub fn acceleration_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> ModelListing {
     let _ = options;
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let base = BaseMotion::of_robot(robot, &mut g, &symbols);
     let motion = link_motion(robot, &mut g, &symbols, &base, Level::Accelerations);
     let mut outputs = Vec::new();

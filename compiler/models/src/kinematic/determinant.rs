@@ -147,9 +147,7 @@ pub fn determinant_model(
     select: &[&str],
     options: &ModelOptions,
 ) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let (_, f) = jacobian_determinant(robot, &mut g, (r, i, j), remove_rows, remove_cols, options);
     let det = f.to_expr(&mut g);
     let mut outputs = vec![("DET".to_string(), det)];

@@ -179,9 +179,7 @@ pub fn inverse_model(
     select: &[&str],
     options: &ModelOptions,
 ) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let parts = jacobian_matrix(robot, &mut g, r, i, j, options);
     let m = submatrix(&parts.jj, remove_rows, remove_cols);
     let outputs = match symbolic_inverse(&mut g, &m) {

@@ -168,9 +168,7 @@ pub fn jacobian_model(
     select: &[&str],
     options: &ModelOptions,
 ) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let parts = jacobian_matrix(robot, &mut g, r, i, j, options);
     let mut outputs = Vec::new();
     for (row, cols) in parts.shift.iter().enumerate() {

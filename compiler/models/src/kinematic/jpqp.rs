@@ -2,7 +2,6 @@
 //! (3.136)–(3.138) (the accelerations of [`velocities`](super::velocities) with q̈ = 0).
 
 use robotc_ir::Robot;
-use robotc_symbolic::Graph;
 
 use super::velocities::{BaseMotion, Level, link_motion, motion_listing, named3};
 use crate::listing::ModelListing;
@@ -22,9 +21,7 @@ use crate::options::ModelOptions;
 /// (see [`velocity_model`](super::velocities::velocity_model)).
 pub fn jpqp_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> ModelListing {
     let _ = options;
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let mut base = BaseMotion::of_robot(robot, &mut g, &symbols);
     let zero = g.int(0);
     base.wp = [zero; 3];

@@ -365,9 +365,7 @@ pub(crate) fn named3(prefix: &str, j: usize, v: &Vec3) -> Vec<(String, ExprId)> 
 /// multiplies one a(j)Aj at a time, so no sums of joint angles arise.
 pub fn velocity_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> ModelListing {
     let _ = options;
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let base = BaseMotion::of_robot(robot, &mut g, &symbols);
     let motion = link_motion(robot, &mut g, &symbols, &base, Level::Velocities);
     let mut outputs = Vec::new();

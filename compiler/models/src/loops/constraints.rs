@@ -32,9 +32,7 @@ pub fn constraint_name(index: usize, r: usize, s: usize) -> String {
 /// other shared subexpressions). `select` keeps the outputs named exactly or by prefix
 /// (`L1*`, `*`).
 pub fn constraint_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let mut outputs = Vec::new();
     for index in 0..robot.loops.len() {
         let mut t = loop_product(robot, &mut g, index);

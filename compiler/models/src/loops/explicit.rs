@@ -262,9 +262,7 @@ pub fn explicit_solution(robot: &Robot) -> Vec<(String, Expr)> {
 /// The explicit solution as a listing: outputs `Qj` for the joint variable of frame j (see
 /// the module docs), in the order of [`explicit_solution`].
 pub fn explicit_model(robot: &Robot, select: &[&str], _options: &ModelOptions) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let outputs: Vec<(String, robotc_symbolic::ExprId)> = explicit_solution(robot)
         .iter()
         .map(|(var, e)| {

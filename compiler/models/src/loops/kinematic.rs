@@ -351,9 +351,7 @@ fn named(prefix: &str, m: &[Vec<ExprId>], out: &mut Vec<(String, ExprId)>) {
 /// of (2.40), `PSIr`, `PHIr` (see the module docs), through the optimizer with `Sj`, `Cj` for
 /// the sines and cosines.
 pub fn kinematic_constraints_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> ModelListing {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let layout = kinematic_layout(robot);
     let [wa, wp, wac, wpc, wc] = blocks(robot, &mut g, &layout, options.angle_sums);
     let mut outputs = Vec::new();
@@ -495,9 +493,7 @@ fn solve_blocks(
 /// closed form needs a block of more than three unknowns (see the module docs for the
 /// numeric route).
 pub fn loop_resolution_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> Option<ModelListing> {
-    let symbols = SymbolMap::new(robot);
-    let mut g = Graph::new();
-    symbols.declare(&mut g);
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
     let layout = kinematic_layout(robot);
     let [wa, wp, ..] = blocks(robot, &mut g, &layout, options.angle_sums);
     let mut w = solve_blocks(&mut g, &layout, &wa, &wp)?;
