@@ -11,10 +11,104 @@
 //! The structs hold exactly the inputs the model uses, so no input is unused. Intermediates
 //! are `const double` locals. The array wrapper takes the inputs and outputs in the order of
 //! the comment block. Compiles with `gcc -std=c99 -Wall -Wextra -Werror -pedantic`.
+//!
+//! A listing with a [solve](crate::Listing::solve) computes its inputs as `const double`
+//! locals, copies A and B into local arrays and calls a `static` routine of the source
+//! (`robotc_lu_solve`: Gaussian elimination with partial pivoting, or
+//! `robotc_cholesky_solve`), row-major over flat arrays; both functions then return `int`:
+//! 0, or 1 when the matrix is singular (a zero pivot) or not positive definite, the outputs
+//! being NaN.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names};
-use crate::{Listing, describe};
+use robotc_symbolic::SolveMethod;
+
+use crate::{Listing, describe, solve_code};
+
+const LU_SOLVE: &str = "/* Solves a x = b by LU with partial pivoting, in place (a n*n, b and x n*m, row-major).
+   Returns 0, or 1 when a pivot is zero (a is singular; x is then NaN). */
+static int robotc_lu_solve(int n, int m, double *a, double *b, double *x)
+{
+    int i, j, k, c;
+    for (k = 0; k < n; k++) {
+        int p = k;
+        double big = fabs(a[k * n + k]);
+        for (i = k + 1; i < n; i++) {
+            if (fabs(a[i * n + k]) > big) {
+                big = fabs(a[i * n + k]);
+                p = i;
+            }
+        }
+        if (!(big > 0.0)) {
+            for (i = 0; i < n * m; i++) x[i] = NAN;
+            return 1;
+        }
+        if (p != k) {
+            for (j = 0; j < n; j++) {
+                const double t = a[k * n + j];
+                a[k * n + j] = a[p * n + j];
+                a[p * n + j] = t;
+            }
+            for (j = 0; j < m; j++) {
+                const double t = b[k * m + j];
+                b[k * m + j] = b[p * m + j];
+                b[p * m + j] = t;
+            }
+        }
+        for (i = k + 1; i < n; i++) {
+            const double f = a[i * n + k] / a[k * n + k];
+            for (j = k + 1; j < n; j++) a[i * n + j] -= f * a[k * n + j];
+            for (j = 0; j < m; j++) b[i * m + j] -= f * b[k * m + j];
+        }
+    }
+    for (i = n - 1; i >= 0; i--) {
+        for (j = 0; j < m; j++) {
+            double s = b[i * m + j];
+            for (c = i + 1; c < n; c++) s -= a[i * n + c] * x[c * m + j];
+            x[i * m + j] = s / a[i * n + i];
+        }
+    }
+    return 0;
+}
+
+";
+
+const CHOLESKY_SOLVE: &str = "/* Solves a x = b for a symmetric positive definite a (its lower triangle is read) by
+   a = L L^T, in place (a n*n, b and x n*m, row-major). Returns 0, or 1 when a is not
+   positive definite (x is then NaN). */
+static int robotc_cholesky_solve(int n, int m, double *a, double *b, double *x)
+{
+    int i, j, k;
+    for (j = 0; j < n; j++) {
+        double s = a[j * n + j];
+        for (k = 0; k < j; k++) s -= a[j * n + k] * a[j * n + k];
+        if (!(s > 0.0)) {
+            for (i = 0; i < n * m; i++) x[i] = NAN;
+            return 1;
+        }
+        a[j * n + j] = sqrt(s);
+        for (i = j + 1; i < n; i++) {
+            double t = a[i * n + j];
+            for (k = 0; k < j; k++) t -= a[i * n + k] * a[j * n + k];
+            a[i * n + j] = t / a[j * n + j];
+        }
+    }
+    for (j = 0; j < m; j++) {
+        for (i = 0; i < n; i++) {
+            double s = b[i * m + j];
+            for (k = 0; k < i; k++) s -= a[i * n + k] * b[k * m + j];
+            b[i * m + j] = s / a[i * n + i];
+        }
+        for (i = n - 1; i >= 0; i--) {
+            double s = b[i * m + j];
+            for (k = i + 1; k < n; k++) s -= a[k * n + i] * x[k * m + j];
+            x[i * m + j] = s / a[i * n + i];
+        }
+    }
+    return 0;
+}
+
+";
 
 /// A generated header and source.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -45,6 +139,8 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     let (sin, sout) = (format!("{function}_in"), format!("{function}_out"));
     let (n, m) = (l.inputs.len(), l.outputs.len());
     let guard = format!("ROBOTC_{}_H", function.to_ascii_uppercase());
+    let solve = solve_code(l, &names, "1.0", "0.0");
+    let ret = if solve.is_some() { "int" } else { "void" };
 
     let mut h = String::new();
     h.push_str("/*\n");
@@ -69,9 +165,14 @@ pub fn emit(l: &Listing<'_>) -> CCode {
         h.push_str("    double unused_; /* the model has no output */\n");
     }
     h.push_str("};\n\n");
-    h.push_str(&format!("/* Computes the outputs from the inputs (`in` and `out` must not overlap). */\nvoid {function}(const struct {sin} *in, struct {sout} *out);\n\n"));
+    let status = if solve.is_some() {
+        " Returns 0, or 1 when the\n   matrix of the linear solve is singular (or not positive definite): the outputs are then NaN."
+    } else {
+        ""
+    };
+    h.push_str(&format!("/* Computes the outputs from the inputs (`in` and `out` must not overlap).{status} */\n{ret} {function}(const struct {sin} *in, struct {sout} *out);\n\n"));
     h.push_str(&format!(
-        "/* The same on arrays, in the order of the list above. */\nvoid {function}_array(const double in[{}], double out[{}]);\n\n",
+        "/* The same on arrays, in the order of the list above. */\n{ret} {function}_array(const double in[{}], double out[{}]);\n\n",
         n.max(1),
         m.max(1)
     ));
@@ -90,7 +191,12 @@ pub fn emit(l: &Listing<'_>) -> CCode {
             "static double robotc_sign(double x)\n{\n    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);\n}\n\n",
         );
     }
-    s.push_str(&format!("void {function}(const struct {sin} *in, struct {sout} *out)\n{{\n"));
+    match solve.as_ref().map(|c| c.method) {
+        Some(SolveMethod::Lu) => s.push_str(LU_SOLVE),
+        Some(SolveMethod::Cholesky) => s.push_str(CHOLESKY_SOLVE),
+        None => {}
+    }
+    s.push_str(&format!("{ret} {function}(const struct {sin} *in, struct {sout} *out)\n{{\n"));
     if n == 0 {
         s.push_str("    (void)in;\n");
     }
@@ -100,11 +206,36 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("    const double {} = {};\n", names.intermediates[i], p.print(a.expr)));
     }
-    for (i, a) in l.output_assignments().iter().enumerate() {
-        s.push_str(&format!("    out->{} = {};\n", names.outputs[i], p.print(a.expr)));
+    match &solve {
+        None => {
+            for (i, a) in l.output_assignments().iter().enumerate() {
+                s.push_str(&format!("    out->{} = {};\n", names.outputs[i], p.print(a.expr)));
+            }
+        }
+        Some(c) => {
+            for (i, a) in l.output_assignments().iter().enumerate() {
+                s.push_str(&format!("    const double {} = {};\n", names.solve_inputs[i], p.print(a.expr)));
+            }
+            let flat = |m: &[Vec<String>]| m.iter().flatten().cloned().collect::<Vec<_>>().join(", ");
+            let (nn, mm) = (c.n, c.m);
+            s.push_str(&format!("    double robotc_a[{}] = {{{}}};\n", nn * nn, flat(&c.a)));
+            s.push_str(&format!("    double robotc_b[{}] = {{{}}};\n", nn * mm, flat(&c.b)));
+            s.push_str(&format!("    double robotc_x[{}];\n", nn * mm));
+            let routine = match c.method {
+                SolveMethod::Lu => "robotc_lu_solve",
+                SolveMethod::Cholesky => "robotc_cholesky_solve",
+            };
+            s.push_str(&format!(
+                "    const int robotc_status = {routine}({nn}, {mm}, robotc_a, robotc_b, robotc_x);\n"
+            ));
+            for (k, id) in names.outputs.iter().enumerate() {
+                s.push_str(&format!("    out->{id} = robotc_x[{k}];\n"));
+            }
+            s.push_str("    return robotc_status;\n");
+        }
     }
     s.push_str("}\n\n");
-    s.push_str(&format!("void {function}_array(const double in[{}], double out[{}])\n{{\n", n.max(1), m.max(1)));
+    s.push_str(&format!("{ret} {function}_array(const double in[{}], double out[{}])\n{{\n", n.max(1), m.max(1)));
     s.push_str(&format!("    struct {sin} i;\n    struct {sout} o;\n"));
     if n == 0 {
         s.push_str("    (void)in;\n    i.unused_ = 0.0;\n");
@@ -112,12 +243,19 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     for (k, id) in names.inputs.iter().enumerate() {
         s.push_str(&format!("    i.{id} = in[{k}];\n"));
     }
-    s.push_str(&format!("    {function}(&i, &o);\n"));
+    if solve.is_some() {
+        s.push_str(&format!("    const int robotc_status = {function}(&i, &o);\n"));
+    } else {
+        s.push_str(&format!("    {function}(&i, &o);\n"));
+    }
     if m == 0 {
         s.push_str("    (void)out;\n    (void)o;\n");
     }
     for (k, id) in names.outputs.iter().enumerate() {
         s.push_str(&format!("    out[{k}] = o.{id};\n"));
+    }
+    if solve.is_some() {
+        s.push_str("    return robotc_status;\n");
     }
     s.push_str("}\n");
     CCode { source_name: format!("{function}.c"), header_name, header: h, source: s, function }

@@ -10,6 +10,11 @@
 //!   "output_assignments": [{"name": "T11", "expr": ...}] }
 //! ```
 //!
+//! With a [solve](crate::Listing::solve), `"outputs"` are the entries of X,
+//! `"output_assignments"` the solve's inputs, and a `"solve"` key holds it:
+//! `{"method": "lu" | "cholesky", "n": n, "m": m, "a": [[names]], "b": "identity" | [[names]],
+//! "negate": bool, "x": [[names]], "ops": {...}}` (X = A⁻¹B, or −A⁻¹B when `negate`).
+//!
 //! Nodes: `{"op": "num", "value": f, "rat": [p, q]}` (`rat` only for exact rationals; a
 //! non-finite value is the string `"nan"`, `"inf"` or `"-inf"`), `{"op": "pi"}`,
 //! `{"op": "sym", "name": n, "ref": "input" | "intermediate"}`, `{"op": "add" | "mul",
@@ -70,7 +75,7 @@ pub fn to_value(l: &Listing<'_>) -> Value {
         .map(|(i, inp)| json!({"index": i, "name": inp.name, "kind": kind_name(inp.kind), "kind_code": inp.kind.0}))
         .collect();
     let assign = |a: &robotc_symbolic::Assignment| json!({"name": a.name, "expr": tree(l, &own, a.expr)});
-    json!({
+    let mut v = json!({
         "model": l.model,
         "robot": l.robot,
         "inputs": inputs,
@@ -78,7 +83,24 @@ pub fn to_value(l: &Listing<'_>) -> Value {
         "ops": {"before": ops(&l.before), "after": ops(&l.after)},
         "intermediates": l.intermediate_assignments().iter().map(assign).collect::<Vec<_>>(),
         "output_assignments": l.output_assignments().iter().map(assign).collect::<Vec<_>>(),
-    })
+    });
+    if let Some(s) = &l.solve {
+        let b = match &s.b {
+            robotc_symbolic::Rhs::Identity => json!("identity"),
+            robotc_symbolic::Rhs::Matrix(b) => json!(b),
+        };
+        v["solve"] = json!({
+            "method": s.method.key(),
+            "n": s.n(),
+            "m": s.m(),
+            "a": s.a,
+            "b": b,
+            "negate": s.negate,
+            "x": s.x,
+            "ops": ops(&s.ops()),
+        });
+    }
+    v
 }
 
 /// The JSON text (pretty-printed, deterministic key order).

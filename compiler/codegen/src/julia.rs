@@ -1,10 +1,17 @@
 //! Julia: one function taking the inputs as positional arguments and returning the outputs as
 //! a `NamedTuple` (`(T11 = ..., T21 = ...)`). Scalars; broadcast with `f.(xs...)` for arrays.
 //! Note that Julia's `sqrt` of a negative `Float64` throws a `DomainError` (C gives NaN).
+//!
+//! A [solve](crate::Listing::solve) ends the function with `robotc_x = robotc_a \ robotc_b`
+//! (LU with partial pivoting; `SingularException` for a singular matrix), or
+//! `LinearAlgebra.cholesky(LinearAlgebra.Symmetric(robotc_a, :L)) \ robotc_b`
+//! (`PosDefException`); the file then starts with `import LinearAlgebra`.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{JULIA_RESERVED, Namer, Names};
-use crate::{Listing, Source, describe};
+use robotc_symbolic::SolveMethod;
+
+use crate::{Listing, Source, describe, solve_code};
 
 /// The function (`{robot}_{model}.jl`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -19,12 +26,40 @@ pub fn emit(l: &Listing<'_>) -> Source {
         s.push_str(&format!("{}\n", line.replace('\\', "\\\\").replace('$', "\\$").replace("\"\"\"", "'''")));
     }
     s.push_str("\"\"\"\n");
+    let solve = solve_code(l, &names, "1.0", "0.0");
+    if solve.as_ref().is_some_and(|c| c.method == SolveMethod::Cholesky) {
+        s.insert_str(0, "import LinearAlgebra\n\n");
+    }
     s.push_str(&format!("function {function}({})\n", names.inputs.join(", ")));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("    {} = {}\n", names.intermediates[i], p.print(a.expr)));
     }
+    let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
-        s.push_str(&format!("    {} = {}\n", names.outputs[i], p.print(a.expr)));
+        s.push_str(&format!("    {} = {}\n", assigned[i], p.print(a.expr)));
+    }
+    if let Some(c) = &solve {
+        // `[a b; c d]` is a Matrix except for one entry (`[a]` is a Vector)
+        let mat = |m: &[Vec<String>]| {
+            if m.len() == 1 && m[0].len() == 1 {
+                format!("reshape([{}], 1, 1)", m[0][0])
+            } else if m.iter().all(|r| r.len() == 1) {
+                format!("reshape([{}], {}, 1)", m.iter().map(|r| r[0].clone()).collect::<Vec<_>>().join(", "), m.len())
+            } else {
+                format!("[{}]", m.iter().map(|r| r.join(" ")).collect::<Vec<_>>().join("; "))
+            }
+        };
+        s.push_str(&format!("    robotc_a = {}\n", mat(&c.a)));
+        s.push_str(&format!("    robotc_b = {}\n", mat(&c.b)));
+        match c.method {
+            SolveMethod::Lu => s.push_str("    robotc_x = robotc_a \\ robotc_b\n"),
+            SolveMethod::Cholesky => {
+                s.push_str("    robotc_x = LinearAlgebra.cholesky(LinearAlgebra.Symmetric(robotc_a, :L)) \\ robotc_b\n")
+            }
+        }
+        for (k, id) in names.outputs.iter().enumerate() {
+            s.push_str(&format!("    {id} = robotc_x[{}, {}]\n", k / c.m + 1, k % c.m + 1));
+        }
     }
     let fields: Vec<String> = names.outputs.iter().map(|o| format!("{o} = {o}")).collect();
     let tuple = if fields.len() == 1 { format!("({},)", fields[0]) } else { format!("({})", fields.join(", ")) };

@@ -17,6 +17,19 @@
 //! | [`julia`]   | a Julia function returning a `NamedTuple`                                |
 //! | [`json`]    | the outputs and intermediates as expression trees                        |
 //!
+//! # The solve epilogue
+//!
+//! A listing may end with a numeric linear solve ([`Listing::solve`], a
+//! [`robotc_symbolic::LinearSolve`]): A·X = B (or −B) where A and B are variables the
+//! assignments compute. The assignments after the intermediates are then the solve's inputs
+//! (local variables of the generated code), and the outputs are the entries of X. Every emitter
+//! prints the solve after the assignments: C, Rust, Python (`math`) and Fortran with a small
+//! LU-with-partial-pivoting or Cholesky routine of their own (plain loops over local arrays, no
+//! allocation); numpy `numpy.linalg.solve` / `cholesky` over the batch shape of the inputs;
+//! MATLAB/Octave `A \ B` / `chol`; Julia `A \ B` / `cholesky`; the text listing and JSON state
+//! it. A singular (or, for Cholesky, not positive definite) matrix is reported: C returns 1, Rust
+//! an `Err(SolveError)`, Python, Fortran (`info`), MATLAB and Julia raise or set an error.
+//!
 //! # Conventions shared by the emitters
 //!
 //! - **Deterministic**: no dates, no hash-map order; the same listing gives the same text.
@@ -53,7 +66,7 @@ mod names;
 pub mod python;
 pub mod rust;
 
-use robotc_symbolic::{Assignment, ExprId, Graph, Node, OpCount, Optimized, SymbolId, SymbolKind};
+use robotc_symbolic::{Assignment, ExprId, Graph, LinearSolve, Node, OpCount, Optimized, SymbolId, SymbolKind};
 
 /// An input of a listing: a symbol the assignments use that is not one of its intermediates.
 #[derive(Clone, Debug, PartialEq)]
@@ -81,12 +94,16 @@ pub struct Listing<'g> {
     pub intermediates: usize,
     /// The inputs, in symbol-table order.
     pub inputs: Vec<Input>,
-    /// The output names, in order (those of `assignments[intermediates..]`).
+    /// The output names, in order: those of `assignments[intermediates..]`, or with a
+    /// [`solve`](Listing::solve), the entries of X (row-major).
     pub outputs: Vec<String>,
     /// The naive cost (outputs as independent trees).
     pub before: OpCount,
     /// The cost of the assignments.
     pub after: OpCount,
+    /// A numeric linear solve after the assignments ([`Listing::with_solve`]): its A and B
+    /// are assignments of the listing, its X the outputs.
+    pub solve: Option<LinearSolve>,
 }
 
 impl<'g> Listing<'g> {
@@ -106,7 +123,32 @@ impl<'g> Listing<'g> {
             outputs,
             before: optimized.before,
             after: optimized.after,
+            solve: None,
         }
+    }
+
+    /// The listing ending with the numeric linear solve `solve` (none: unchanged). The
+    /// assignments after the intermediates become the solve's inputs, the entries of X the
+    /// outputs.
+    ///
+    /// # Panics
+    ///
+    /// If the solve is malformed ([`LinearSolve::check`]) or reads a name no assignment of the
+    /// listing assigns.
+    pub fn with_solve(mut self, solve: Option<LinearSolve>) -> Listing<'g> {
+        let Some(solve) = solve else { return self };
+        if let Err(e) = solve.check() {
+            panic!("{e}");
+        }
+        for name in solve.inputs() {
+            assert!(
+                self.assignments.iter().any(|a| a.name == name),
+                "the linear solve reads `{name}`, which the listing does not assign"
+            );
+        }
+        self.outputs = solve.outputs();
+        self.solve = Some(solve);
+        self
     }
 
     /// The intermediate assignments.
@@ -114,7 +156,7 @@ impl<'g> Listing<'g> {
         &self.assignments[..self.intermediates]
     }
 
-    /// The output assignments.
+    /// The assignments after the intermediates: the outputs, or with a solve, its inputs.
     pub fn output_assignments(&self) -> &[Assignment] {
         &self.assignments[self.intermediates..]
     }
@@ -170,6 +212,34 @@ fn find_inputs(graph: &Graph, assignments: &[Assignment], intermediates: usize) 
         .collect()
 }
 
+/// The solve of a listing as the expressions an emitter puts into its arrays.
+pub(crate) struct SolveCode {
+    /// n, m.
+    pub n: usize,
+    pub m: usize,
+    /// A's entries (identifiers), row-major.
+    pub a: Vec<Vec<String>>,
+    /// The right-hand side's entries, sign included (`-WA11`, `1.0`, `0.0`), row-major.
+    pub b: Vec<Vec<String>>,
+    /// The method.
+    pub method: robotc_symbolic::SolveMethod,
+}
+
+/// The arrays of `l`'s solve under the identifiers `names`, `one` and `zero` being the
+/// target's literals for 1 and 0.
+pub(crate) fn solve_code(l: &Listing<'_>, names: &names::Names, one: &str, zero: &str) -> Option<SolveCode> {
+    let s = l.solve.as_ref()?;
+    let (n, m) = (s.n(), s.m());
+    let sign = if s.negate { "-" } else { "" };
+    let b = match names.solve_b(s) {
+        Some(b) => b.iter().map(|r| r.iter().map(|id| format!("{sign}{id}")).collect()).collect(),
+        None => (0..n)
+            .map(|i| (0..n).map(|j| if i == j { format!("{sign}{one}") } else { zero.to_owned() }).collect())
+            .collect(),
+    };
+    Some(SolveCode { n, m, a: names.solve_a(s), b, method: s.method })
+}
+
 /// A human name for the conventional [`SymbolKind`]s (`kind 42` otherwise).
 pub fn kind_name(kind: SymbolKind) -> String {
     match kind {
@@ -212,6 +282,14 @@ pub(crate) fn describe(
     }
     v.push(format!("Before optimization: {}", l.before.to_string().replace('\n', "; ")));
     v.push(format!("After optimization:  {}", l.after.to_string().replace('\n', "; ")));
+    if let Some(s) = &l.solve {
+        v.push(format!(
+            "Then {}: {} by {}.",
+            s.summary().trim_start_matches("plus "),
+            s.equation(),
+            s.method.describe()
+        ));
+    }
     v
 }
 

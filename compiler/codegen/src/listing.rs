@@ -12,6 +12,17 @@
 //! Functions : 1 sin, 1 cos
 //! ```
 //!
+//! A [solve](crate::Listing::solve) follows the assignments as a comment block (the method,
+//! the size and the matrices A, B, X by name), and a line after the operation count states its
+//! size and exact cost:
+//!
+//! ```text
+//! (* Numeric linear solve, LU with partial pivoting: X = A^-1 * B, 6x6, 6 right-hand sides *)
+//! (*   A = [JJ11 JJ12 ...; ...] *)
+//! Number of operations : 300 '+' or '-', 500 '*' or '/'
+//! plus a numeric LU solve (partial pivoting): 6x6, 6 right-hand sides (B = identity: the inverse): 115 '+' or '-', 181 '*' or '/'
+//! ```
+//!
 //! The header is date-free so the text is deterministic. Expressions are printed by
 //! [`robotc_symbolic::Graph::display`] (symbols by their own names).
 
@@ -28,8 +39,27 @@ pub fn emit(l: &Listing<'_>) -> String {
     for a in &l.assignments {
         s.push_str(&format!("{}={}\n", a.name, l.graph.display(a.expr)));
     }
+    if let Some(solve) = &l.solve {
+        let mat = |m: &[Vec<String>]| m.iter().map(|r| r.join(" ")).collect::<Vec<_>>().join("; ");
+        let (n, m) = (solve.n(), solve.m());
+        s.push_str(&format!(
+            "\n(* Numeric linear solve, {}: X = {}A^-1 * B, A {n}x{n}, B and X {n}x{m} *)\n",
+            solve.method.describe(),
+            if solve.negate { "-" } else { "" }
+        ));
+        s.push_str(&format!("(*   A = [{}] *)\n", mat(&solve.a)));
+        match &solve.b {
+            robotc_symbolic::Rhs::Identity => s.push_str(&format!("(*   B = I{n} *)\n")),
+            robotc_symbolic::Rhs::Matrix(b) => s.push_str(&format!("(*   B = [{}] *)\n", mat(b))),
+        }
+        s.push_str(&format!("(*   X = [{}] *)\n", mat(&solve.x)));
+    }
     s.push('\n');
     s.push_str(&l.after.to_string());
     s.push('\n');
+    if let Some(solve) = &l.solve {
+        s.push_str(&solve.summary());
+        s.push('\n');
+    }
     s
 }

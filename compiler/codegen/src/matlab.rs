@@ -3,10 +3,18 @@
 //! element-wise (`.*`, `./`, `.^`), so the inputs may be arrays of one size; `.*` and `./` are
 //! written with spaces around them so that a literal before them (`2.0 .* x`) cannot be read as
 //! `2.` followed by a matrix operator.
+//!
+//! A [solve](crate::Listing::solve) ends the function with `robotc_x = robotc_a \ robotc_b`
+//! (after an `rcond(robotc_a) == 0` check that raises `robotc:singular`), or for Cholesky
+//! `[robotc_r, robotc_p] = chol(robotc_a, 'lower')` and two triangular solves (`robotc:notpd`
+//! when `robotc_p ~= 0`). The matrices are built from the entries, so a model with a solve
+//! takes scalar inputs only (no element-wise batch).
 
 use crate::expr::{Lang, Printer};
 use crate::names::{MATLAB_RESERVED, Namer, Names};
-use crate::{Listing, Source, describe};
+use robotc_symbolic::SolveMethod;
+
+use crate::{Listing, Source, describe, solve_code};
 
 /// The function file (`{robot}_{model}.m`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -24,8 +32,32 @@ pub fn emit(l: &Listing<'_>) -> Source {
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("  {} = {};\n", names.intermediates[i], p.print(a.expr)));
     }
+    let solve = solve_code(l, &names, "1.0", "0.0");
+    let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
-        s.push_str(&format!("  {} = {};\n", names.outputs[i], p.print(a.expr)));
+        s.push_str(&format!("  {} = {};\n", assigned[i], p.print(a.expr)));
+    }
+    if let Some(c) = &solve {
+        let mat = |m: &[Vec<String>]| m.iter().map(|r| r.join(", ")).collect::<Vec<_>>().join("; ");
+        s.push_str(&format!("  robotc_a = [{}];\n", mat(&c.a)));
+        s.push_str(&format!("  robotc_b = [{}];\n", mat(&c.b)));
+        match c.method {
+            SolveMethod::Lu => {
+                s.push_str("  if rcond(robotc_a) == 0\n");
+                s.push_str("    error('robotc:singular', 'the matrix of the linear solve is singular');\n  end\n");
+                s.push_str("  robotc_x = robotc_a \\ robotc_b;\n");
+            }
+            SolveMethod::Cholesky => {
+                s.push_str("  [robotc_r, robotc_p] = chol(robotc_a, 'lower');\n  if robotc_p ~= 0\n");
+                s.push_str(
+                    "    error('robotc:notpd', 'the matrix of the linear solve is not positive definite');\n  end\n",
+                );
+                s.push_str("  robotc_x = robotc_r' \\ (robotc_r \\ robotc_b);\n");
+            }
+        }
+        for (k, id) in names.outputs.iter().enumerate() {
+            s.push_str(&format!("  {id} = robotc_x({}, {});\n", k / c.m + 1, k % c.m + 1));
+        }
     }
     s.push_str("end\n");
     Source { file_name: format!("{function}.m"), function, text: s }

@@ -2,7 +2,7 @@
 
 use std::collections::{HashMap, HashSet};
 
-use robotc_symbolic::SymbolId;
+use robotc_symbolic::{LinearSolve, Rhs, SymbolId};
 
 use crate::Listing;
 
@@ -35,6 +35,14 @@ impl Namer {
         if self.case_insensitive { s.to_ascii_lowercase() } else { s.to_owned() }
     }
 
+    /// Marks the identifiers the solve helpers and arrays of the emitters use as taken.
+    pub(crate) fn reserve_solve(&mut self) {
+        for r in SOLVE_RESERVED {
+            let k = self.key(r);
+            self.taken.insert(k);
+        }
+    }
+
     /// A fresh identifier for `raw`.
     pub(crate) fn fresh(&mut self, raw: &str) -> String {
         let base = sanitize(raw);
@@ -56,14 +64,39 @@ pub(crate) struct Names {
     pub inputs: Vec<String>,
     /// By intermediate position.
     pub intermediates: Vec<String>,
-    /// By output position.
+    /// By output position (with a solve: the entries of X).
     pub outputs: Vec<String>,
+    /// With a solve, the assignments after the intermediates (the solve's inputs), by
+    /// position; empty otherwise.
+    pub solve_inputs: Vec<String>,
     /// Symbol → identifier (inputs and intermediates).
     pub symbols: HashMap<SymbolId, String>,
+    /// Assignment name → identifier (intermediates and solve inputs).
+    pub assigned: HashMap<String, String>,
 }
+
+/// The names of the solve epilogue (helpers, arrays, the status and error type).
+const SOLVE_RESERVED: &[&str] = &[
+    "robotc_a",
+    "robotc_b",
+    "robotc_x",
+    "robotc_r",
+    "robotc_p",
+    "robotc_info",
+    "robotc_status",
+    "robotc_lu_solve",
+    "robotc_cholesky_solve",
+    "robotc_abs",
+    "SolveError",
+    "info",
+    "LinearAlgebra",
+];
 
 impl Names {
     pub(crate) fn new(l: &Listing<'_>, namer: &mut Namer) -> Names {
+        if l.solve.is_some() {
+            namer.reserve_solve();
+        }
         let mut symbols = HashMap::new();
         let inputs: Vec<String> = l
             .inputs
@@ -85,8 +118,34 @@ impl Names {
                 n
             })
             .collect();
-        let outputs = l.output_assignments().iter().map(|a| namer.fresh(&a.name)).collect();
-        Names { inputs, intermediates, outputs, symbols }
+        let (solve_inputs, outputs): (Vec<String>, Vec<String>) = match &l.solve {
+            None => (Vec::new(), l.output_assignments().iter().map(|a| namer.fresh(&a.name)).collect()),
+            Some(_) => (
+                l.output_assignments().iter().map(|a| namer.fresh(&a.name)).collect(),
+                l.outputs.iter().map(|o| namer.fresh(o)).collect(),
+            ),
+        };
+        let mut assigned = HashMap::new();
+        for (a, id) in l.intermediate_assignments().iter().zip(&intermediates) {
+            assigned.insert(a.name.clone(), id.clone());
+        }
+        for (a, id) in l.output_assignments().iter().zip(&solve_inputs) {
+            assigned.insert(a.name.clone(), id.clone());
+        }
+        Names { inputs, intermediates, outputs, solve_inputs, symbols, assigned }
+    }
+
+    /// The identifiers of the solve's A (row-major rows).
+    pub(crate) fn solve_a(&self, s: &LinearSolve) -> Vec<Vec<String>> {
+        s.a.iter().map(|r| r.iter().map(|n| self.assigned[n].clone()).collect()).collect()
+    }
+
+    /// The identifiers of the solve's B (`None`: identity).
+    pub(crate) fn solve_b(&self, s: &LinearSolve) -> Option<Vec<Vec<String>>> {
+        match &s.b {
+            Rhs::Identity => None,
+            Rhs::Matrix(b) => Some(b.iter().map(|r| r.iter().map(|n| self.assigned[n].clone()).collect()).collect()),
+        }
     }
 }
 

@@ -5,10 +5,82 @@
 //! `np.arctan2`, `np.sign`, …) and element-wise operators, so the inputs may be arrays of one
 //! broadcastable shape; an output that depends on no input is returned as a Python float.
 //! `sqrt` of a negative number raises `ValueError` with `math` and gives NaN with numpy.
+//!
+//! A [solve](crate::Listing::solve) is done by a module-level `_robotc_lu_solve` (partial
+//! pivoting) or `_robotc_cholesky_solve` over lists with `math`, which raise
+//! `ZeroDivisionError` for a singular (or not positive definite) matrix; with numpy by
+//! `numpy.linalg.solve` (and `cholesky` then two solves) over the broadcast shape of the solve's
+//! inputs, `A` of shape `shape + (n, n)`, so the batch works; numpy raises `LinAlgError`.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, PYTHON_RESERVED, sanitize};
-use crate::{Listing, Source, describe};
+use robotc_symbolic::SolveMethod;
+
+use crate::{Listing, Source, describe, solve_code};
+
+const LU_SOLVE: &str = "
+
+def _robotc_lu_solve(a, b):
+    \"\"\"Solves a x = b (lists of rows, modified) by LU with partial pivoting.\"\"\"
+    n, m = len(a), len(b[0])
+    for k in range(n):
+        p = k
+        big = abs(a[k][k])
+        for i in range(k + 1, n):
+            if abs(a[i][k]) > big:
+                big = abs(a[i][k])
+                p = i
+        if not big > 0.0:
+            raise ZeroDivisionError(\"the matrix of the linear solve is singular\")
+        a[k], a[p] = a[p], a[k]
+        b[k], b[p] = b[p], b[k]
+        for i in range(k + 1, n):
+            f = a[i][k] / a[k][k]
+            for j in range(k + 1, n):
+                a[i][j] -= f * a[k][j]
+            for j in range(m):
+                b[i][j] -= f * b[k][j]
+    x = [[0.0] * m for _ in range(n)]
+    for i in range(n - 1, -1, -1):
+        for j in range(m):
+            s = b[i][j]
+            for c in range(i + 1, n):
+                s -= a[i][c] * x[c][j]
+            x[i][j] = s / a[i][i]
+    return x
+";
+
+const CHOLESKY_SOLVE: &str = "
+
+def _robotc_cholesky_solve(a, b):
+    \"\"\"Solves a x = b for a symmetric positive definite a (lower triangle read) by a = L L^T.\"\"\"
+    n, m = len(a), len(b[0])
+    for j in range(n):
+        s = a[j][j]
+        for k in range(j):
+            s -= a[j][k] * a[j][k]
+        if not s > 0.0:
+            raise ZeroDivisionError(\"the matrix of the linear solve is not positive definite\")
+        a[j][j] = math.sqrt(s)
+        for i in range(j + 1, n):
+            t = a[i][j]
+            for k in range(j):
+                t -= a[i][k] * a[j][k]
+            a[i][j] = t / a[j][j]
+    x = [[0.0] * m for _ in range(n)]
+    for j in range(m):
+        for i in range(n):
+            s = b[i][j]
+            for k in range(i):
+                s -= a[i][k] * b[k][j]
+            b[i][j] = s / a[i][i]
+        for i in range(n - 1, -1, -1):
+            s = b[i][j]
+            for k in range(i + 1, n):
+                s -= a[k][i] * x[k][j]
+            x[i][j] = s / a[i][i]
+    return x
+";
 
 /// The `math` module (`{robot}_{model}.py`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -47,13 +119,58 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
         s.push_str("\n\ndef _sign(x):\n    \"\"\"1, -1, or 0 for +-0 (NaN stays NaN).\"\"\"\n");
         s.push_str("    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else x * 0.0)\n");
     }
+    let solve = solve_code(l, &names, "1.0", "0.0");
+    if lang == Lang::Python
+        && let Some(c) = &solve
+    {
+        s.push_str(match c.method {
+            SolveMethod::Lu => LU_SOLVE,
+            SolveMethod::Cholesky => CHOLESKY_SOLVE,
+        });
+    }
     s.push_str(&format!("\n\ndef {function}({}):\n", names.inputs.join(", ")));
     s.push_str(&format!("    \"\"\"Model {} of robot {}: returns {}.\"\"\"\n", l.model, l.robot, "OUTPUTS"));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("    {} = {}\n", names.intermediates[i], p.print(a.expr)));
     }
+    let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
-        s.push_str(&format!("    {} = {}\n", names.outputs[i], p.print(a.expr)));
+        s.push_str(&format!("    {} = {}\n", assigned[i], p.print(a.expr)));
+    }
+    if let Some(c) = &solve {
+        let rows = |m: &[Vec<String>]| m.iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join(", ");
+        if lang == Lang::Python {
+            let routine = match c.method {
+                SolveMethod::Lu => "_robotc_lu_solve",
+                SolveMethod::Cholesky => "_robotc_cholesky_solve",
+            };
+            s.push_str(&format!("    _x = {routine}([{}], [{}])\n", rows(&c.a), rows(&c.b)));
+            for (k, id) in names.outputs.iter().enumerate() {
+                s.push_str(&format!("    {id} = _x[{}][{}]\n", k / c.m, k % c.m));
+            }
+        } else {
+            let entries: Vec<&String> = c.a.iter().chain(&c.b).flatten().collect();
+            let shapes: Vec<String> = entries.iter().map(|e| format!("np.shape({e})")).collect();
+            s.push_str(&format!("    _shape = np.broadcast_shapes({})\n", shapes.join(", ")));
+            for (name, m, cols) in [("_a", &c.a, c.n), ("_b", &c.b, c.m)] {
+                s.push_str(&format!("    {name} = np.empty(_shape + ({}, {cols}))\n", c.n));
+                for (i, row) in m.iter().enumerate() {
+                    for (j, e) in row.iter().enumerate() {
+                        s.push_str(&format!("    {name}[..., {i}, {j}] = {e}\n"));
+                    }
+                }
+            }
+            match c.method {
+                SolveMethod::Lu => s.push_str("    _x = np.linalg.solve(_a, _b)\n"),
+                SolveMethod::Cholesky => {
+                    s.push_str("    _l = np.linalg.cholesky(_a)\n");
+                    s.push_str("    _x = np.linalg.solve(np.swapaxes(_l, -1, -2), np.linalg.solve(_l, _b))\n");
+                }
+            }
+            for (k, id) in names.outputs.iter().enumerate() {
+                s.push_str(&format!("    {id} = _x[..., {}, {}]\n", k / c.m, k % c.m));
+            }
+        }
     }
     let mut outs = names.outputs.clone();
     if outs.len() == 1 {

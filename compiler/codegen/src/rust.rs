@@ -14,6 +14,12 @@
 //!   evaluator far inside the 1e-12 the emitters are tested to). The file has no
 //!   `std::`/`alloc` path, and its `//!` header says that it is this variant and needs `libm`.
 //!
+//! With a [solve](crate::Listing::solve), the module also defines `SolveError` and a
+//! `robotc_lu_solve` (partial pivoting) or `robotc_cholesky_solve` over fixed-size arrays
+//! (const generics, plain loops, no allocation, also in the `no_std` variant); both entry points
+//! then return `Result<_, SolveError>`, `Err` when the matrix is singular (a zero pivot) or not
+//! positive definite.
+//!
 //! The file starts with `#![allow(...)]` for the naming and style lints
 //! that SYMORO+ names trigger, and for dead code (a user may call one entry point only), so it is an ordinary module file (`#[path] mod x;` or
 //! `mod x;`) or a crate root, warning-free with `-D warnings`; it cannot be `include!`d
@@ -21,7 +27,109 @@
 
 use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, RUST_RESERVED, sanitize};
-use crate::{Listing, Source, describe};
+use robotc_symbolic::SolveMethod;
+
+use crate::{Listing, Source, describe, solve_code};
+
+const SOLVE_ERROR: &str = "/// The linear solve failed: its matrix is singular (a zero pivot) or, for Cholesky, not
+/// positive definite.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SolveError;
+
+fn robotc_abs(x: f64) -> f64 {
+    if x < 0.0 { -x } else { x }
+}
+
+";
+
+const LU_SOLVE: &str = "/// Solves a·x = b by LU with partial pivoting.
+fn robotc_lu_solve<const N: usize, const M: usize>(
+    mut a: [[f64; N]; N],
+    mut b: [[f64; M]; N],
+) -> Result<[[f64; M]; N], SolveError> {
+    for k in 0..N {
+        let mut p = k;
+        let mut big = robotc_abs(a[k][k]);
+        for i in k + 1..N {
+            if robotc_abs(a[i][k]) > big {
+                big = robotc_abs(a[i][k]);
+                p = i;
+            }
+        }
+        if !(big > 0.0) {
+            return Err(SolveError);
+        }
+        a.swap(k, p);
+        b.swap(k, p);
+        for i in k + 1..N {
+            let f = a[i][k] / a[k][k];
+            for j in k + 1..N {
+                a[i][j] -= f * a[k][j];
+            }
+            for j in 0..M {
+                b[i][j] -= f * b[k][j];
+            }
+        }
+    }
+    let mut x = [[0.0; M]; N];
+    for i in (0..N).rev() {
+        for j in 0..M {
+            let mut s = b[i][j];
+            for c in i + 1..N {
+                s -= a[i][c] * x[c][j];
+            }
+            x[i][j] = s / a[i][i];
+        }
+    }
+    Ok(x)
+}
+
+";
+
+const CHOLESKY_SOLVE: &str =
+    "/// Solves a·x = b for a symmetric positive definite a (its lower triangle is read) by a = L·Lᵀ.
+fn robotc_cholesky_solve<const N: usize, const M: usize>(
+    mut a: [[f64; N]; N],
+    mut b: [[f64; M]; N],
+) -> Result<[[f64; M]; N], SolveError> {
+    for j in 0..N {
+        let mut s = a[j][j];
+        for k in 0..j {
+            s -= a[j][k] * a[j][k];
+        }
+        if !(s > 0.0) {
+            return Err(SolveError);
+        }
+        a[j][j] = SQRT(s);
+        for i in j + 1..N {
+            let mut t = a[i][j];
+            for k in 0..j {
+                t -= a[i][k] * a[j][k];
+            }
+            a[i][j] = t / a[j][j];
+        }
+    }
+    let mut x = [[0.0; M]; N];
+    for j in 0..M {
+        for i in 0..N {
+            let mut s = b[i][j];
+            for k in 0..i {
+                s -= a[i][k] * b[k][j];
+            }
+            b[i][j] = s / a[i][i];
+        }
+        for i in (0..N).rev() {
+            let mut s = b[i][j];
+            for k in i + 1..N {
+                s -= a[k][i] * x[k][j];
+            }
+            x[i][j] = s / a[i][i];
+        }
+    }
+    Ok(x)
+}
+
+";
 
 /// Which functions the emitted Rust module calls.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -44,11 +152,13 @@ pub fn emit(l: &Listing<'_>) -> Source {
 /// function (`{function}_array` is the array one). Only the function calls, the
 /// integer powers and, for [`RustMath::Libm`], a few `//!` header lines differ between the variants.
 pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
-    let function = sanitize(&l.model).to_ascii_lowercase();
+    let name = sanitize(&l.model).to_ascii_lowercase();
+    let array_fn = format!("{name}_array");
     let mut reserved: Vec<&str> = RUST_RESERVED.to_vec();
-    let array_fn = format!("{function}_array");
-    reserved.push(&function);
+    reserved.push(&name);
     reserved.push(&array_fn);
+    // `dyn` (the inverse dynamic model) is a keyword: the function is the raw identifier r#dyn
+    let function = if RUST_RESERVED.contains(&name.as_str()) { format!("r#{name}") } else { name.clone() };
     let mut namer = Namer::new(&reserved, false);
     let names = Names::new(l, &mut namer);
     let mut refs = names.symbols.clone();
@@ -96,25 +206,64 @@ pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
         s.push_str("/// sign(x): 1, -1, or 0 for ±0 (NaN stays NaN).\nfn sign(x: f64) -> f64 {\n");
         s.push_str("    if x > 0.0 {\n        1.0\n    } else if x < 0.0 {\n        -1.0\n    } else {\n        x * 0.0\n    }\n}\n\n");
     }
+    let solve = solve_code(l, &names, "1.0", "0.0");
+    if let Some(c) = &solve {
+        s.push_str(SOLVE_ERROR);
+        match c.method {
+            SolveMethod::Lu => s.push_str(LU_SOLVE),
+            SolveMethod::Cholesky => s.push_str(
+                &CHOLESKY_SOLVE.replace("SQRT(", if math == RustMath::Libm { "libm::sqrt(" } else { "f64::sqrt(" }),
+            ),
+        }
+    }
     s.push_str(&format!("/// Model {} of robot {}.\n", l.model, l.robot));
     let inp = if n == 0 { "_inp" } else { "inp" };
-    s.push_str(&format!("pub fn {function}({inp}: &Inputs) -> Outputs {{\n"));
+    let ret = if solve.is_some() { "Result<Outputs, SolveError>" } else { "Outputs" };
+    s.push_str(&format!("pub fn {function}({inp}: &Inputs) -> {ret} {{\n"));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("    let {}: f64 = {};\n", names.intermediates[i], p.print(a.expr)));
     }
-    s.push_str("    Outputs {\n");
-    for (i, a) in l.output_assignments().iter().enumerate() {
-        s.push_str(&format!("        {}: {},\n", names.outputs[i], p.print(a.expr)));
+    match &solve {
+        None => {
+            s.push_str("    Outputs {\n");
+            for (i, a) in l.output_assignments().iter().enumerate() {
+                s.push_str(&format!("        {}: {},\n", names.outputs[i], p.print(a.expr)));
+            }
+            s.push_str("    }\n}\n\n");
+        }
+        Some(c) => {
+            for (i, a) in l.output_assignments().iter().enumerate() {
+                s.push_str(&format!("    let {}: f64 = {};\n", names.solve_inputs[i], p.print(a.expr)));
+            }
+            let rows =
+                |m: &[Vec<String>]| m.iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join(", ");
+            let routine = match c.method {
+                SolveMethod::Lu => "robotc_lu_solve",
+                SolveMethod::Cholesky => "robotc_cholesky_solve",
+            };
+            s.push_str(&format!("    let robotc_a: [[f64; {n}]; {n}] = [{}];\n", rows(&c.a), n = c.n));
+            s.push_str(&format!("    let robotc_b: [[f64; {}]; {}] = [{}];\n", c.m, c.n, rows(&c.b)));
+            s.push_str(&format!("    let robotc_x = {routine}(robotc_a, robotc_b)?;\n"));
+            s.push_str("    Ok(Outputs {\n");
+            for (k, id) in names.outputs.iter().enumerate() {
+                s.push_str(&format!("        {id}: robotc_x[{}][{}],\n", k / c.m, k % c.m));
+            }
+            s.push_str("    })\n}\n\n");
+        }
     }
-    s.push_str("    }\n}\n\n");
     s.push_str(&format!("/// [`{function}`] on arrays, in the order of [`INPUT_NAMES`] and [`OUTPUT_NAMES`].\n"));
-    s.push_str(&format!("pub fn {array_fn}({inp}: &[f64; {n}]) -> [f64; {m}] {{\n"));
+    let (ret, q, ok) = if solve.is_some() {
+        (format!("Result<[f64; {m}], SolveError>"), "?", ("Ok(", ")"))
+    } else {
+        (format!("[f64; {m}]"), "", ("", ""))
+    };
+    s.push_str(&format!("pub fn {array_fn}({inp}: &[f64; {n}]) -> {ret} {{\n"));
     let fields: Vec<String> = names.inputs.iter().enumerate().map(|(i, id)| format!("{id}: inp[{i}]")).collect();
-    s.push_str(&format!("    let o = {function}(&Inputs {{ {} }});\n", fields.join(", ")));
+    s.push_str(&format!("    let o = {function}(&Inputs {{ {} }}){q};\n", fields.join(", ")));
     let outs: Vec<String> = names.outputs.iter().map(|id| format!("o.{id}")).collect();
     if m == 0 {
         s.push_str("    let _ = o;\n");
     }
-    s.push_str(&format!("    [{}]\n}}\n", outs.join(", ")));
+    s.push_str(&format!("    {}[{}]{}\n}}\n", ok.0, outs.join(", "), ok.1));
     Source { file_name: format!("{}.rs", l.base_name()), function, text: s }
 }

@@ -11,7 +11,9 @@ use std::process::Command;
 
 use robotc_codegen::{Listing, c, fortran, json, julia, listing, matlab, python, rust};
 use robotc_symbolic::optimize::Options;
-use robotc_symbolic::{ExprId, Graph, Node, Optimized, SymbolId, SymbolKind, evaluate, optimize};
+use robotc_symbolic::{
+    ExprId, Graph, LinearSolve, Node, Optimized, Rhs, SolveMethod, SymbolId, SymbolKind, evaluate, optimize,
+};
 
 // ---- cases ---------------------------------------------------------------------------------
 
@@ -23,11 +25,13 @@ struct Case {
     opt: Optimized,
     /// Extra points (values by symbol name), besides the random ones.
     special: Vec<Vec<(&'static str, f64)>>,
+    /// A numeric linear solve over the outputs.
+    solve: Option<LinearSolve>,
 }
 
 impl Case {
     fn listing(&self) -> Listing<'_> {
-        Listing::new(self.model, self.robot, &self.g, &self.opt)
+        Listing::new(self.model, self.robot, &self.g, &self.opt).with_solve(self.solve.clone())
     }
 }
 
@@ -58,7 +62,7 @@ fn finish(
     } else {
         optimize(&mut g, &outputs, &["*"], Options::default())
     };
-    Case { model, robot, g, roots, opt, special }
+    Case { model, robot, g, roots, opt, special, solve: None }
 }
 
 /// The planar 2R arm: 0T2 (rotation and position) with SYMORO+ names S1, C1, …
@@ -256,6 +260,133 @@ fn random_case(seed: u64, model: &'static str) -> Case {
     finish(model, "rand", g, outputs, false, vec![])
 }
 
+fn matrix_names(p: &str, n: usize, m: usize) -> Vec<Vec<String>> {
+    (0..n).map(|r| (0..m).map(|c| format!("{p}{}{}", r + 1, c + 1)).collect()).collect()
+}
+
+/// A 3×3 LU solve with two right-hand sides, −B, over random entries (pivoting happens).
+fn lu_case() -> Case {
+    let mut g = Graph::new();
+    let vars: Vec<ExprId> = ["q1", "q2", "L"].iter().map(|n| g.var(n, SymbolKind::JOINT_VAR)).collect();
+    let mut rng = Rng(0xABCD);
+    let mut outputs = Vec::new();
+    for (p, cols) in [("A", 3), ("B", 2)] {
+        for row in matrix_names(p, 3, cols) {
+            for name in row {
+                let e = random_expr(&mut g, &mut rng, &vars, 2);
+                outputs.push((name, e));
+            }
+        }
+    }
+    let mut case = finish("lus", "solve", g, outputs, false, vec![]);
+    case.solve = Some(LinearSolve {
+        method: SolveMethod::Lu,
+        a: matrix_names("A", 3, 3),
+        b: Rhs::Matrix(matrix_names("B", 3, 2)),
+        negate: true,
+        x: matrix_names("X", 3, 2),
+    });
+    case
+}
+
+/// A = G·Gᵀ + I (symmetric positive definite) of a random 3×3 G, inverted by Cholesky.
+fn cholesky_case() -> Case {
+    let mut g = Graph::new();
+    let vars: Vec<ExprId> = ["t1", "t2"].iter().map(|n| g.var(n, SymbolKind::JOINT_VAR)).collect();
+    let mut rng = Rng(0x5EED);
+    let gm: Vec<Vec<ExprId>> =
+        (0..3).map(|_| (0..3).map(|_| random_expr(&mut g, &mut rng, &vars, 2)).collect()).collect();
+    let mut outputs = Vec::new();
+    for (r, row) in matrix_names("M", 3, 3).into_iter().enumerate() {
+        for (c, name) in row.into_iter().enumerate() {
+            let mut terms: Vec<ExprId> = (0..3).map(|k| g.mul2(gm[r][k], gm[c][k])).collect();
+            if r == c {
+                terms.push(g.int(1));
+            }
+            outputs.push((name, g.add(&terms)));
+        }
+    }
+    let mut case = finish("chol", "solve", g, outputs, false, vec![]);
+    case.solve = Some(LinearSolve {
+        method: SolveMethod::Cholesky,
+        a: matrix_names("M", 3, 3),
+        b: Rhs::Identity,
+        negate: false,
+        x: matrix_names("MI", 3, 3),
+    });
+    case
+}
+
+/// A 1×1 LU solve with one right-hand side (the degenerate shapes of the emitters).
+fn scalar_solve_case() -> Case {
+    let mut g = Graph::new();
+    let x = g.var("x", SymbolKind::GENERIC);
+    let c = g.cos(x);
+    let two = g.int(2);
+    let a = g.add2(two, c);
+    let b = g.sin(x);
+    let mut case = finish("one", "solve", g, vec![("A11".into(), a), ("B11".into(), b)], false, vec![]);
+    case.solve = Some(LinearSolve {
+        method: SolveMethod::Lu,
+        a: matrix_names("A", 1, 1),
+        b: Rhs::Matrix(matrix_names("B", 1, 1)),
+        negate: false,
+        x: matrix_names("X", 1, 1),
+    });
+    case
+}
+
+/// The cases the compiled and run tests take: [`cases`] and the solve cases.
+fn runnable() -> (Vec<Case>, Vec<Data>) {
+    let mut cases = cases();
+    cases.extend([lu_case(), cholesky_case(), scalar_solve_case()]);
+    let data: Vec<Data> = cases.iter().enumerate().map(|(i, c)| data(c, 1000 + i as u64)).collect();
+    (cases, data)
+}
+
+/// The reference of the solve: A·X = ±B by Gaussian elimination with partial pivoting (a
+/// Cholesky A is symmetric positive definite, which LU solves as well), its residual checked.
+#[allow(clippy::needless_range_loop)] // the textbook loops, indices as in the algorithm
+fn reference_solve(s: &LinearSolve, value: &HashMap<String, f64>) -> Vec<f64> {
+    let (n, m) = (s.n(), s.m());
+    let a0: Vec<Vec<f64>> = s.a.iter().map(|r| r.iter().map(|x| value[x]).collect()).collect();
+    let sign = if s.negate { -1.0 } else { 1.0 };
+    let b0: Vec<Vec<f64>> = match &s.b {
+        Rhs::Identity => (0..n).map(|i| (0..n).map(|j| if i == j { sign } else { 0.0 }).collect()).collect(),
+        Rhs::Matrix(b) => b.iter().map(|r| r.iter().map(|x| sign * value[x]).collect()).collect(),
+    };
+    let (mut a, mut b) = (a0.clone(), b0.clone());
+    for k in 0..n {
+        let p = (k..n).fold(k, |p, i| if a[i][k].abs() > a[p][k].abs() { i } else { p });
+        assert!(a[p][k] != 0.0, "singular reference matrix");
+        a.swap(k, p);
+        b.swap(k, p);
+        for i in k + 1..n {
+            let f = a[i][k] / a[k][k];
+            for j in k..n {
+                a[i][j] -= f * a[k][j];
+            }
+            for j in 0..m {
+                b[i][j] -= f * b[k][j];
+            }
+        }
+    }
+    let mut x = vec![vec![0.0; m]; n];
+    for i in (0..n).rev() {
+        for j in 0..m {
+            let t: f64 = (i + 1..n).map(|c| a[i][c] * x[c][j]).sum();
+            x[i][j] = (b[i][j] - t) / a[i][i];
+        }
+    }
+    for i in 0..n {
+        for j in 0..m {
+            let r: f64 = (0..n).map(|c| a0[i][c] * x[c][j]).sum();
+            assert!(close(r, b0[i][j], 1e-9), "residual of the reference solve: {r} vs {}", b0[i][j]);
+        }
+    }
+    x.into_iter().flatten().collect()
+}
+
 fn cases() -> Vec<Case> {
     vec![arm2r(), mixed(), random_case(0x9e37_79b9_7f4a_7c15, "r1"), random_case(12345, "r2"), random_case(777, "r3")]
 }
@@ -290,8 +421,10 @@ fn data(case: &Case, seed: u64) -> Data {
         // the optimized assignments, in order (the shape the generated code computes)
         let mut vals = by_sym.clone();
         let mut outs = Vec::new();
+        let mut by_name: HashMap<String, f64> = HashMap::new();
         for (k, a) in l.assignments.iter().enumerate() {
             let v = evaluate(&case.g, &[a.expr], &|s| vals.get(&s).copied()).expect("defined before use")[0];
+            by_name.insert(a.name.clone(), v);
             match a.symbol {
                 Some(s) if k < l.intermediates => {
                     vals.insert(s, v);
@@ -301,6 +434,9 @@ fn data(case: &Case, seed: u64) -> Data {
         }
         for (o, e) in orig.iter().zip(&outs) {
             assert!(close(*o, *e, 1e-9), "{}: optimized {e} vs original {o}", case.model);
+        }
+        if let Some(s) = &l.solve {
+            outs = reference_solve(s, &by_name);
         }
         expected.push(outs);
     }
@@ -389,7 +525,7 @@ fn all() -> (Vec<Case>, Vec<Data>) {
 
 #[test]
 fn c_compiles_warning_free_and_matches() {
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     let dir = temp_dir("c");
     let mut driver = String::from("#include <stdio.h>\n");
     let mut body = String::new();
@@ -424,7 +560,7 @@ fn c_compiles_warning_free_and_matches() {
 
 #[test]
 fn rust_compiles_warning_free_and_matches() {
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     let dir = temp_dir("rust");
     let mut main = String::from("#![allow(dead_code)]\n");
     let mut body = String::new();
@@ -454,9 +590,10 @@ fn rust_compiles_warning_free_and_matches() {
         for pt in &d.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             body.push_str(&format!(
-                "    for v in m{i}::{}_array(&[{}]) {{\n        println!(\"{{v:e}}\");\n    }}\n",
+                "    for v in m{i}::{}_array(&[{}]){} {{\n        println!(\"{{v:e}}\");\n    }}\n",
                 src.function,
-                vals.join(", ")
+                vals.join(", "),
+                if l.solve.is_some() { ".unwrap()" } else { "" }
             ));
         }
     }
@@ -484,7 +621,7 @@ fn locked_libm_version() -> String {
 
 #[test]
 fn rust_no_std_compiles_and_matches() {
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     let dir = temp_dir("rust_no_std");
     std::fs::create_dir_all(dir.join("src")).unwrap();
     let version = locked_libm_version();
@@ -519,9 +656,10 @@ fn rust_no_std_compiles_and_matches() {
         for pt in &d.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             body.push_str(&format!(
-                "    for v in robotc_no_std_check::m{i}::{}_array(&[{}]) {{\n        println!(\"{{v:e}}\");\n    }}\n",
+                "    for v in robotc_no_std_check::m{i}::{}_array(&[{}]){} {{\n        println!(\"{{v:e}}\");\n    }}\n",
                 src.function,
-                vals.join(", ")
+                vals.join(", "),
+                if l.solve.is_some() { ".unwrap()" } else { "" }
             ));
         }
     }
@@ -590,7 +728,7 @@ fn python_driver(cases: &[Case], data: &[Data], numpy: bool) -> (PathBuf, String
 
 #[test]
 fn python_math_runs_and_matches() {
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     let (dir, drv) = python_driver(&cases, &data, false);
     std::fs::write(dir.join("driver.py"), drv).unwrap();
     let out = run(&dir, "python3", &["driver.py"]);
@@ -604,7 +742,7 @@ fn python_numpy_runs_and_matches() {
     if !numpy {
         eprintln!("note: numpy is not installed for python3: the numpy variant is only syntax-checked");
     }
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     let (dir, drv) = python_driver(&cases, &data, true);
     if numpy {
         std::fs::write(dir.join("driver.py"), drv).unwrap();
@@ -622,7 +760,7 @@ fn python_numpy_runs_and_matches() {
 
 #[test]
 fn octave_runs_and_matches_if_installed() {
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     if !have("octave") {
         eprintln!(
             "note: octave is not on PATH: the MATLAB output is checked by `matlab_structure` and `transliterated` only"
@@ -652,7 +790,7 @@ fn octave_runs_and_matches_if_installed() {
 
 #[test]
 fn fortran_compiles_and_matches_if_installed() {
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     if !have("gfortran") {
         eprintln!(
             "note: gfortran is not on PATH: the Fortran output is checked by `fortran_structure` and `transliterated` only"
@@ -693,7 +831,7 @@ fn fortran_compiles_and_matches_if_installed() {
 
 #[test]
 fn julia_runs_and_matches_if_installed() {
-    let (cases, data) = all();
+    let (cases, data) = runnable();
     if !have("julia") {
         eprintln!(
             "note: julia is not on PATH: the Julia output is checked by `julia_structure` and `transliterated` only"
@@ -730,7 +868,7 @@ fn julia_parses_with_tree_sitter_if_installed() {
         eprintln!("note: python3 has no tree_sitter_julia: the Julia output is checked by `julia_structure` only");
         return;
     }
-    let (cases, _) = all();
+    let (cases, _) = runnable();
     let dir = temp_dir("julia_ts");
     let mut files = Vec::new();
     for case in &cases {
@@ -1135,5 +1273,76 @@ fn dump() {
         }
         std::fs::write(dir.join(format!("{}.lst", l.model)), listing::emit(&l)).unwrap();
         std::fs::write(dir.join(format!("{}.json", l.model)), json::emit(&l)).unwrap();
+    }
+}
+
+/// A singular matrix (two equal rows at every point) and one that is not positive definite
+/// are reported: C returns 1 (outputs NaN), Rust `Err(SolveError)`, Python raises.
+#[test]
+fn singular_solves_are_reported() {
+    for method in [SolveMethod::Lu, SolveMethod::Cholesky] {
+        let mut g = Graph::new();
+        let x = g.var("x", SymbolKind::GENERIC);
+        let y = g.var("y", SymbolKind::GENERIC);
+        // [[x, y], [x, y]]: singular; [[x, y], [y, x]] at x = 1, y = 2: not positive definite
+        let a21 = if method == SolveMethod::Lu { x } else { y };
+        let a22 = if method == SolveMethod::Lu { y } else { x };
+        let outputs = vec![("A11".into(), x), ("A12".into(), y), ("A21".into(), a21), ("A22".into(), a22)];
+        let mut case = finish("sing", "solve", g, outputs, false, vec![]);
+        case.solve = Some(LinearSolve {
+            method,
+            a: matrix_names("A", 2, 2),
+            b: Rhs::Identity,
+            negate: false,
+            x: matrix_names("X", 2, 2),
+        });
+        let l = case.listing();
+        let dir = temp_dir(&format!("singular_{}", method.key()));
+        let code = c::emit(&l);
+        std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
+        std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
+        let driver = format!(
+            "#include <stdio.h>\n#include <math.h>\n#include \"{}\"\nint main(void)\n{{\n    const double in[2] = {{1.0, 2.0}};\n    double out[4];\n    const int status = {}_array(in, out);\n    printf(\"%d %d\\n\", status, isnan(out[0]) ? 1 : 0);\n    return 0;\n}}\n",
+            code.header_name, code.function
+        );
+        std::fs::write(dir.join("driver.c"), driver).unwrap();
+        run(
+            &dir,
+            "gcc",
+            &[
+                "-std=c99",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-pedantic",
+                "-o",
+                "driver",
+                "driver.c",
+                &code.source_name,
+                "-lm",
+            ],
+        );
+        assert_eq!(run(&dir, "./driver", &[]).trim(), "1 1", "C {method:?}");
+
+        let src = rust::emit(&l);
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        let main = format!(
+            "#[path = \"{}\"]\nmod m;\nfn main() {{\n    assert_eq!(m::{}_array(&[1.0, 2.0]), Err(m::SolveError));\n    println!(\"ok\");\n}}\n",
+            src.file_name, src.function
+        );
+        std::fs::write(dir.join("main.rs"), main).unwrap();
+        run(&dir, "rustc", &["--edition", "2021", "-D", "warnings", "-o", "main", "main.rs"]);
+        assert_eq!(run(&dir, "./main", &[]).trim(), "ok", "Rust {method:?}");
+
+        let py = python::emit(&l);
+        std::fs::write(dir.join(&py.file_name), &py.text).unwrap();
+        let module = py.file_name.trim_end_matches(".py");
+        let script = format!(
+            "import {module}\ntry:\n    {module}.{}(1.0, 2.0)\n    print('no error')\nexcept ZeroDivisionError as e:\n    print('raised')\n",
+            py.function
+        );
+        std::fs::write(dir.join("check.py"), script).unwrap();
+        assert_eq!(run(&dir, "python3", &["check.py"]).trim(), "raised", "Python {method:?}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

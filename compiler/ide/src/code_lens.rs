@@ -98,7 +98,7 @@ impl Analysis {
 /// The listing and C files of a model, as `robotc model` writes them.
 fn emit(robot: &Robot, model: &str, listing: &ModelListing) -> Vec<(String, String)> {
     let optimized = listing.optimized();
-    let l = Listing::new(model, &robot.name, &listing.graph, &optimized);
+    let l = Listing::new(model, &robot.name, &listing.graph, &optimized).with_solve(listing.solve.clone());
     let mut files = robotc_codegen::files(&l, Format::Listing);
     files.extend(robotc_codegen::files(&l, Format::C));
     files

@@ -118,9 +118,14 @@ pub(crate) fn build_model(kind: &ModelKind, robot: &Robot) -> Option<ModelListin
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (kind.build)(robot))).ok().flatten()
 }
 
-/// `Number of operations : A '+' or '-', M '*' or '/'`, as SYMORO+ prints it.
+/// `Number of operations : A '+' or '-', M '*' or '/'`, as SYMORO+ prints it (then, for a
+/// model ending with a numeric solve, `; plus a numeric LU solve …`).
 pub(crate) fn op_count_line(listing: &ModelListing) -> String {
-    format!("Number of operations : {} '+' or '-', {} '*' or '/'", listing.after.add, listing.after.mul)
+    let line = format!("Number of operations : {} '+' or '-', {} '*' or '/'", listing.after.add, listing.after.mul);
+    match &listing.solve {
+        Some(s) => format!("{line}; {}", s.summary()),
+        None => line,
+    }
 }
 
 /// The frames of a joint declared as `name`: one, or every frame of a composite joint

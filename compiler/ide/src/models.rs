@@ -2,6 +2,7 @@
 //! a row here: the server needs no change.
 
 use robotc_ir::Robot;
+use robotc_models::dynamic::{Terms, direct, inertia_matrix, newton_euler};
 use robotc_models::{ModelListing, ModelOptions, geometric, kinematic};
 
 /// A model the IDE can show: its operation count on a robot's hover and a code lens that
@@ -52,6 +53,38 @@ pub const MODEL_KINDS: &[ModelKind] = &[
         id: "vel",
         title: "link velocities",
         build: |r| terminal(r).map(|_| kinematic::velocities::velocity_model(r, &["*"], &ModelOptions::default())),
+        lens: false,
+    },
+    ModelKind {
+        id: "dyn",
+        title: "inverse dynamic model (Newton–Euler)",
+        build: |r| {
+            terminal(r)
+                .map(|_| newton_euler::inverse_dynamic_model(r, Terms::default(), &["GAM*"], &ModelOptions::default()))
+        },
+        lens: true,
+    },
+    ModelKind {
+        id: "inm",
+        title: "inertia matrix",
+        build: |r| {
+            terminal(r)
+                .map(|_| inertia_matrix::inertia_matrix_model(r, Terms::default(), &["*"], &ModelOptions::default()))
+        },
+        lens: false,
+    },
+    ModelKind {
+        id: "ccg",
+        title: "centrifugal, Coriolis and gravity torques",
+        build: |r| terminal(r).map(|_| newton_euler::ccg_model(r, Terms::default(), &["H*"], &ModelOptions::default())),
+        lens: false,
+    },
+    ModelKind {
+        id: "ddm",
+        title: "direct dynamic model",
+        build: |r| {
+            terminal(r).map(|_| direct::direct_dynamic_model(r, Terms::default(), &["QDP*"], &ModelOptions::default()))
+        },
         lens: false,
     },
     ModelKind {

@@ -144,6 +144,24 @@ pub struct Loop {
     pub j: usize,
     /// The first common link of the two branches (footnote of 1.5).
     pub root: usize,
+    /// A composite cut joint (spherical, universal, cylindrical): the frames of its elements
+    /// before the last, from link i on (tree frames, massless virtual links, their variables
+    /// cut variables q̇c; guide 2.6, remark 1); the last element is the cut frame k, and
+    /// `i` = a(k) is the last of them. Empty for an elementary cut joint.
+    pub cut_elements: Vec<usize>,
+}
+
+impl Loop {
+    /// The frames that carry the cut variables q̇c of the loop: the elements of a composite
+    /// cut joint, then the cut frame k.
+    pub fn cut_frames(&self) -> Vec<usize> {
+        self.cut_elements.iter().copied().chain([self.cut]).collect()
+    }
+
+    /// Whether frame `j` carries a cut variable of the loop.
+    pub fn is_cut_frame(&self, j: usize) -> bool {
+        j == self.cut || self.cut_elements.contains(&j)
+    }
 }
 
 /// A declared parameter.

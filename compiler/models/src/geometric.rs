@@ -458,7 +458,7 @@ pub fn transformation_matrix(
         assignments.push(robotc_symbolic::Assignment { name: name.clone(), symbol: None, expr: e });
     }
     let after = assignments.iter().fold(OpCount::default(), |acc, a| acc + count_ops_tree(&g, &[a.expr]));
-    ModelListing { graph: g, outputs, assignments, intermediates, before, after }
+    ModelListing { graph: g, outputs, assignments, intermediates, before, after, solve: None }
 }
 
 /// The fast geometric model (2.2.3, 5.5.2, the `fgm` model): iTj of `pairs` computed from

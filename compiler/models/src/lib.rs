@@ -16,6 +16,7 @@
 
 #![warn(missing_docs)]
 
+pub mod dynamic;
 pub mod geometric;
 pub mod kinematic;
 mod listing;
@@ -23,6 +24,6 @@ pub mod loops;
 mod lower;
 mod options;
 
-pub use listing::{ModelListing, substitute};
+pub use listing::{LinearSolve, ModelListing, Rhs, SolveMethod, solve_numerically, substitute};
 pub use lower::{SymbolMap, lower_expr};
 pub use options::{AngleSums, ModelOptions};

@@ -2,12 +2,20 @@
 
 use std::collections::HashMap;
 
+use nalgebra::DMatrix;
 use robotc_symbolic::optimize::Options;
 use robotc_symbolic::{Assignment, EvalError, ExprId, Graph, OpCount, Optimized, SymbolId, evaluate, optimize};
+pub use robotc_symbolic::{LinearSolve, Rhs, SolveMethod};
 
 /// A generated model: the graph, the named outputs (full expressions over the robot's
 /// symbols), the listing of assignments that computes them (intermediates first, then the
 /// outputs, as SYMORO+ prints a model file), and the operation counts.
+///
+/// A model whose result is a matrix inverse or a linear solve that is not done symbolically
+/// ends with a [`LinearSolve`] ([`ModelListing::solve`]): the assignments after the
+/// intermediates (and `outputs`) are then the entries of A and B, and the model's results are
+/// the entries of X, which the generated code computes numerically (LU with partial pivoting or
+/// Cholesky) and [`ModelListing::run`] computes with nalgebra.
 #[derive(Clone, Debug)]
 pub struct ModelListing {
     /// The graph every id below lives in.
@@ -22,6 +30,9 @@ pub struct ModelListing {
     pub before: OpCount,
     /// The cost of the assignments.
     pub after: OpCount,
+    /// The numeric linear solve after the assignments, if any: its A and B are assignments
+    /// (in the output position), its X the model's results.
+    pub solve: Option<LinearSolve>,
 }
 
 impl ModelListing {
@@ -45,8 +56,20 @@ impl ModelListing {
         s
     }
 
+    /// The names of the model's results: the output assignments, or with a solve, the
+    /// entries of X (row-major).
+    pub fn output_names(&self) -> Vec<String> {
+        match &self.solve {
+            Some(s) => s.outputs(),
+            None => self.assignments[self.intermediates..].iter().map(|a| a.name.clone()).collect(),
+        }
+    }
+
     /// Evaluates the assignments in order (as the generated code would), the caller's symbol
     /// values first, then the symbols' default values; returns the outputs' values by name.
+    /// With a [`solve`](ModelListing::solve), the outputs are its X, solved with nalgebra (LU
+    /// with partial pivoting, or Cholesky); a singular (not positive definite) matrix is an
+    /// [`EvalError::Solve`].
     pub fn run(&self, values: &dyn Fn(SymbolId) -> Option<f64>) -> Result<Vec<(String, f64)>, EvalError> {
         let mut computed: HashMap<SymbolId, f64> = HashMap::new();
         let mut out = Vec::new();
@@ -55,11 +78,68 @@ impl ModelListing {
             if let Some(s) = a.symbol {
                 computed.insert(s, v);
             }
-            if k >= self.intermediates {
+            if k >= self.intermediates || self.solve.is_some() {
                 out.push((a.name.clone(), v));
             }
         }
-        Ok(out)
+        let Some(solve) = &self.solve else { return Ok(out) };
+        let by_name: HashMap<&str, f64> = out.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        let x = solve_numerically(solve, &|name| by_name.get(name).copied())?;
+        Ok(solve.outputs().into_iter().zip(x.transpose().iter().copied()).collect())
+    }
+}
+
+/// X of `solve` by nalgebra, the entries of A and B by name: LU with partial pivoting (an
+/// exactly zero pivot, or a non-finite entry, is an error: the matrix is singular) or Cholesky
+/// (an error when A is not positive definite). The matrix is the n×m X.
+pub fn solve_numerically(solve: &LinearSolve, value: &dyn Fn(&str) -> Option<f64>) -> Result<DMatrix<f64>, EvalError> {
+    solve.check().map_err(|e| EvalError::Solve(e.to_string()))?;
+    let (n, m) = (solve.n(), solve.m());
+    let get = |name: &String| value(name).ok_or_else(|| EvalError::MissingSymbol(name.clone()));
+    let mut a = DMatrix::zeros(n, n);
+    for (r, row) in solve.a.iter().enumerate() {
+        for (c, name) in row.iter().enumerate() {
+            a[(r, c)] = get(name)?;
+        }
+    }
+    let mut b = match &solve.b {
+        Rhs::Identity => DMatrix::identity(n, n),
+        Rhs::Matrix(rows) => {
+            let mut b = DMatrix::zeros(n, m);
+            for (r, row) in rows.iter().enumerate() {
+                for (c, name) in row.iter().enumerate() {
+                    b[(r, c)] = get(name)?;
+                }
+            }
+            b
+        }
+    };
+    if solve.negate {
+        b = -b;
+    }
+    let what = |name: &str| {
+        let first = &solve.a[0][0];
+        let last = &solve.a[n - 1][n - 1];
+        format!("the {n}x{n} matrix [{first} .. {last}] of the numeric linear solve is {name}")
+    };
+    if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
+        return Err(EvalError::Solve(what("not finite (an entry is NaN or infinite)")));
+    }
+    match solve.method {
+        SolveMethod::Lu => {
+            let lu = a.lu();
+            if lu.u().diagonal().iter().any(|d| *d == 0.0) {
+                return Err(EvalError::Solve(what("singular")));
+            }
+            lu.solve(&b).ok_or_else(|| EvalError::Solve(what("singular")))
+        }
+        SolveMethod::Cholesky => {
+            // the lower triangle only, as the generated code reads it
+            let lower = a.lower_triangle();
+            let sym = &lower + lower.transpose() - DMatrix::from_diagonal(&a.diagonal());
+            let chol = sym.cholesky().ok_or_else(|| EvalError::Solve(what("not positive definite")))?;
+            Ok(chol.solve(&b))
+        }
     }
 }
 
@@ -188,5 +268,6 @@ pub(crate) fn optimized_listing(
         intermediates: opt.intermediates,
         before: opt.before,
         after: opt.after,
+        solve: None,
     }
 }

@@ -269,7 +269,7 @@ fn rx90_fast_geometric_model_names_and_op_count() {
     // joints 2 and 3 are parallel (α3 = 0): the customized form writes C23, S23
     assert!(listing.contains("C23 = cos(") && listing.contains("S23 = sin("), "{listing}");
     // the figures of this implementation (a regression guard, not SYMORO+'s own figures)
-    assert_eq!(fgm.after.to_string(), "Number of operations : 19 '+' or '-', 48 '*' or '/'\nFunctions : 6 sin, 6 cos");
+    assert_eq!(fgm.after.to_string(), "Number of operations : 19 '+' or '-', 44 '*' or '/'\nFunctions : 6 sin, 6 cos");
     assert!(fgm.after.add < fgm.before.add && fgm.after.mul < fgm.before.mul);
     // expanded angle sums: the products of each joint's sine and cosine, and more operations
     let expanded = ModelOptions { angle_sums: AngleSums::Expanded };
@@ -277,7 +277,7 @@ fn rx90_fast_geometric_model_names_and_op_count() {
     assert!(!plain.listing().contains("C23"), "{}", plain.listing());
     assert_eq!(
         plain.after.to_string(),
-        "Number of operations : 25 '+' or '-', 62 '*' or '/'\nFunctions : 6 sin, 6 cos"
+        "Number of operations : 25 '+' or '-', 58 '*' or '/'\nFunctions : 6 sin, 6 cos"
     );
     // every intermediate is Sj, Cj, a partial product TxT6rs or a shared Xk
     for a in &fgm.assignments[..fgm.intermediates] {

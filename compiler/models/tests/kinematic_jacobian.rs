@@ -294,11 +294,10 @@ fn inverses_invert() {
             let values = symbol_values(&robot, &mut rng);
             let m = eval_matrix(&g, &sub, &values);
             let out = listing_values(&l, &values);
-            if kind == InverseKind::Numeric {
-                assert!(out.keys().all(|k| k.starts_with("JJ")));
-                assert_eq!(out.len(), n * n);
-                continue;
-            }
+            // the numeric route inverts by the listing's generated LU solve
+            assert_eq!(l.solve.is_some(), kind == InverseKind::Numeric);
+            assert!(out.keys().all(|k| k.starts_with("JI")));
+            assert_eq!(out.len(), n * n);
             let mut inv = DMatrix::zeros(n, n);
             for a in 0..n {
                 for b in 0..n {

@@ -116,8 +116,20 @@ fn sr400_explicit_solution_is_appendix_3() {
     let shown: Vec<String> = relations.iter().map(|(v, e)| format!("{v} = {e}")).collect();
     assert!(shown.contains(&"t3 = Pi/2 - t2 + t7".to_string()), "{shown:?}");
     assert!(shown.contains(&"t8 = t2 - t7".to_string()), "{shown:?}");
-    let listing = loops::explicit_model(&r, &["*"], &ModelOptions::default()).listing();
-    assert!(listing.contains("Q3 = pi/2 - t2 + t7") || listing.contains("Q3 = -t2 + t7 + pi/2"), "{listing}");
+    // the listing computes them (Q3 = pi/2 + X1 with X1 = -t2 + t7 shared with Q9)
+    let model = loops::explicit_model(&r, &["*"], &ModelOptions::default());
+    let (t2, t7) = (0.3, -1.1);
+    let out: HashMap<String, f64> = model
+        .run(&|s| match model.graph.symbol_info(s).name.as_str() {
+            "t2" => Some(t2),
+            "t7" => Some(t7),
+            _ => None,
+        })
+        .unwrap()
+        .into_iter()
+        .collect();
+    assert!((out["Q3"] - (PI / 2.0 - t2 + t7)).abs() < 1e-15, "{}", model.listing());
+    assert!((out["Q8"] - (t2 - t7)).abs() < 1e-15, "{}", model.listing());
     // the relations hold at configurations solved from random active values, in the
     // parallelogram's assembly mode (started near it)
     let mut rng = Rng::new(3);

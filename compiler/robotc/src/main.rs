@@ -119,6 +119,10 @@ struct ModelArgs {
     /// cos(t2 + t3), the guide's customized form) or `expanded` (C2·C3 − S2·S3).
     #[arg(long, value_enum, default_value_t = model::AngleSumsArg::Contracted)]
     angle_sums: model::AngleSumsArg,
+    /// Dynamic models: optional terms of the dynamic table to leave out (taken as 0):
+    /// `friction`, `rotor-inertia`, `wrench`.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    without: Vec<model::TermArg>,
 }
 
 #[derive(Subcommand)]
@@ -322,6 +326,7 @@ fn with_model<T>(
         via: args.via,
         remove_rows: args.remove_rows.clone(),
         remove_cols: args.remove_cols.clone(),
+        terms: model::terms_without(&args.without),
     };
     let listing = model::build(ir, args.model, &request, &options)?;
     if let Some(note) = model::note(ir, args.model, &request, &options) {

@@ -7,6 +7,7 @@ use std::path::Path;
 use clap::ValueEnum;
 use robotc_codegen::Listing;
 use robotc_ir::Robot;
+use robotc_models::dynamic::{self, Terms};
 use robotc_models::geometric::{self, FrameId};
 use robotc_models::{AngleSums, ModelListing, ModelOptions};
 use robotc_models::{kinematic, loops};
@@ -45,6 +46,17 @@ pub enum Model {
     Ckel,
     /// Their resolution W = −Wp⁻¹ Wa (2.39), 5.6.8.
     Ickel,
+    /// The inverse dynamic model by Newton–Euler: GAMj, and the reactions Ekj, Nkj with
+    /// `--outputs 'GAM*,E*,N*'` (5.7.1).
+    Dyn,
+    /// The inertia matrix A by the composite-link algorithm: the lower triangle Aij (5.7.3).
+    Inm,
+    /// The centrifugal, Coriolis and gravity torques H = Γ(q̈ = 0) (5.7.4).
+    Ccg,
+    /// The direct dynamic model: the joint accelerations QDPj from the torques GAMj, by the
+    /// recursive algorithm of Appendix 4, without inverting A; elastic joints take −Kj qj
+    /// (5.7.5).
+    Ddm,
 }
 
 impl Model {
@@ -63,7 +75,42 @@ impl Model {
             Model::LoopSolution => "sol",
             Model::Ckel => "ckel",
             Model::Ickel => "ickel",
+            Model::Dyn => "dyn",
+            Model::Inm => "inm",
+            Model::Ccg => "ccg",
+            Model::Ddm => "ddm",
         }
+    }
+
+    /// The outputs a model keeps when `--outputs` is not given: every output, except for the
+    /// dynamic models, whose reactions are asked for by name.
+    pub fn default_outputs(self) -> &'static str {
+        match self {
+            Model::Dyn => "GAM*",
+            Model::Ccg => "H*",
+            Model::Ddm => "QDP*",
+            _ => "*",
+        }
+    }
+}
+
+/// `--without`: the optional terms of the dynamic table a dynamic model leaves out.
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum TermArg {
+    /// FS sign(q̇) + FV q̇.
+    Friction,
+    /// IA q̈.
+    RotorInertia,
+    /// FX … CZ.
+    Wrench,
+}
+
+/// The [`Terms`] left after `--without`.
+pub fn terms_without(without: &[TermArg]) -> Terms {
+    Terms {
+        friction: !without.contains(&TermArg::Friction),
+        rotor_inertia: !without.contains(&TermArg::RotorInertia),
+        wrench: !without.contains(&TermArg::Wrench),
     }
 }
 
@@ -168,6 +215,8 @@ pub struct Request<'a> {
     /// `--remove-rows`, `--remove-cols`: 1-based rows and columns removed for `det`, `inv`.
     pub remove_rows: Vec<usize>,
     pub remove_cols: Vec<usize>,
+    /// `--without`: the dynamic models' optional terms.
+    pub terms: Terms,
 }
 
 /// The Jacobian's frames (r, i, j) of a request, checked.
@@ -182,10 +231,24 @@ fn jacobian_frames(robot: &Robot, request: &Request<'_>) -> Result<(FrameId, Fra
     Ok((r, i, j))
 }
 
-/// What the user must know about a built model beyond its listing: for `inv`, which route
-/// the inverse takes (5.6.3).
+/// What the user must know about a built model beyond its listing: for `inv` (5.6.3) and
+/// `ickel` (5.6.8), which route the inverse takes ("symbolic", "block-triangular", or a
+/// "generated numeric LU solve" that the emitted code performs itself).
 pub fn note(robot: &Robot, model: Model, request: &Request<'_>, options: &ModelOptions) -> Option<String> {
     use kinematic::inverse::{InverseKind, inverse_kind};
+    if model == Model::Ickel && !robot.loops.is_empty() {
+        return Some(match loops::loop_resolution_route(robot, options) {
+            loops::LoopResolutionRoute::Symbolic => {
+                "W = -Wp^-1 Wa is symbolic (closed-form blocks of at most 3 passive joints)".into()
+            }
+            loops::LoopResolutionRoute::NumericLu => {
+                "a block has more than 3 passive joints: the listing computes WArc, \
+                 WPrc and W = -Wp^-1 Wa by a generated numeric LU solve (the emitted code solves it)"
+                    .into()
+            }
+            loops::LoopResolutionRoute::Unsolvable => "Wp is not square: W = -Wp^-1 Wa does not exist".into(),
+        });
+    }
     if model != Model::Inv {
         return None;
     }
@@ -193,11 +256,18 @@ pub fn note(robot: &Robot, model: Model, request: &Request<'_>, options: &ModelO
     let kind = inverse_kind(robot, r, i, j, &request.remove_rows, &request.remove_cols, options);
     Some(match kind {
         InverseKind::Symbolic => "the inverse is symbolic (adjugate over the determinant)".into(),
-        InverseKind::BlockTriangular => "the inverse is symbolic, by the block-triangular form (2.46)-(2.47)".into(),
+        InverseKind::BlockTriangular => "the inverse is symbolic, block-triangular: by the form (2.46)-(2.47)".into(),
         InverseKind::Numeric => {
-            "the matrix is neither small nor block-triangular: the outputs JJrs are the matrix itself, to be \
-             inverted numerically by the caller"
-                .into()
+            let columns = kinematic::jacobian::jacobian_columns(robot, r).len();
+            let kept = |n: usize, removed: &[usize]| (1..=n).filter(|x| !removed.contains(x)).count();
+            let square = kept(6, &request.remove_rows) == kept(columns, &request.remove_cols);
+            if square {
+                "the matrix is neither small nor block-triangular: the listing computes JJrs and the inverse JIrs \
+                 by a generated numeric LU solve (the emitted code inverts it)"
+                    .into()
+            } else {
+                "the matrix is not square: it has no inverse, the outputs JJrs are the matrix itself".into()
+            }
         }
     })
 }
@@ -214,7 +284,7 @@ pub fn build(
         None => default_frames(robot),
     };
     check_frames(robot, &frames)?;
-    let patterns: Vec<&str> = request.outputs.unwrap_or("*").split(',').map(str::trim).collect();
+    let patterns: Vec<&str> = request.outputs.unwrap_or(model.default_outputs()).split(',').map(str::trim).collect();
     let (rows, cols) = (request.remove_rows.as_slice(), request.remove_cols.as_slice());
     let listing = match model {
         Model::Trm => geometric::transformation_matrix(robot, &frames, &patterns, options),
@@ -241,12 +311,12 @@ pub fn build(
         Model::LoopSolution => loops::explicit_model(robot, &patterns, options),
         Model::Ckel => loops::kinematic_constraints_model(robot, &patterns, options),
         Model::Ickel => loops::loop_resolution_model(robot, &patterns, options).ok_or_else(|| {
-            format!(
-                "W = -Wp^-1 Wa of {} needs a block of more than 3 passive joints: take `--model ckel` and solve \
-                 Wp numerically (robotc_models::loops::numeric_resolution)",
-                robot.name
-            )
+            format!("W = -Wp^-1 Wa of {} does not exist: Wp is not square (see `--model ckel`)", robot.name)
         })?,
+        Model::Dyn => dynamic::newton_euler::inverse_dynamic_model(robot, request.terms, &patterns, options),
+        Model::Inm => dynamic::inertia_matrix::inertia_matrix_model(robot, request.terms, &patterns, options),
+        Model::Ccg => dynamic::newton_euler::ccg_model(robot, request.terms, &patterns, options),
+        Model::Ddm => dynamic::direct::direct_dynamic_model(robot, request.terms, &patterns, options),
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.
             let &[(0, terminal)] = frames.as_slice() else {
@@ -255,6 +325,15 @@ pub fn build(
             geometric::igm_matrices(robot, terminal, model == Model::MpiBackward, &patterns, options)
         }
     };
+    if let Some(solve) = &listing.solve
+        && !solve.outputs().iter().any(|x| patterns.iter().any(|p| robotc_symbolic::optimize::matches(p, x)))
+    {
+        return Err(format!(
+            "no output matches `{}` (the numeric solve gives {} whole)",
+            patterns.join(","),
+            solve.equation()
+        ));
+    }
     if listing.intermediates == listing.assignments.len() {
         return Err(format!("no output matches `{}`", patterns.join(",")));
     }
@@ -264,7 +343,7 @@ pub fn build(
 /// The model as text in the chosen format: `(file name, text)` pairs.
 pub fn emit(robot: &Robot, model: Model, listing: &ModelListing, format: Emit) -> Vec<(String, String)> {
     let optimized = listing.optimized();
-    let l = Listing::new(model.extension(), &robot.name, &listing.graph, &optimized);
+    let l = Listing::new(model.extension(), &robot.name, &listing.graph, &optimized).with_solve(listing.solve.clone());
     robotc_codegen::files(&l, format.into())
 }
 
@@ -283,8 +362,9 @@ pub fn evaluate(listing: &ModelListing, values_path: &Path) -> Result<BTreeMap<S
         values.insert(name.clone(), v);
     }
     let graph = &listing.graph;
-    let outputs = listing
-        .run(&|s| values.get(&graph.symbol_info(s).name).copied())
-        .map_err(|e| format!("{e} (give it in {})", values_path.display()))?;
+    let outputs = listing.run(&|s| values.get(&graph.symbol_info(s).name).copied()).map_err(|e| match e {
+        robotc_symbolic::EvalError::Solve(why) => why,
+        e => format!("{e} (give it in {})", values_path.display()),
+    })?;
     Ok(outputs.into_iter().collect())
 }

@@ -336,7 +336,9 @@ fn igm_matrices_equal_their_definitions() {
 /// One model's emitted C, Rust and Python, compiled and run at one point, against `robotc
 /// eval` at the same point (inputs and outputs in the order of the JSON format's lists).
 fn emitted_code_agrees_with_eval(file: &str, model_args: &[&str], function: &str) {
-    let tag = model_args.join("_").replace(['-', ','], "");
+    // the file too: tests run in parallel and two may emit the same model of different robots
+    let stem = Path::new(file).file_stem().unwrap().to_string_lossy().into_owned();
+    let tag = format!("{stem}{}", model_args.join("_").replace(['-', ','], ""));
     let dir = std::env::temp_dir().join(format!("robotc-emit-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -400,10 +402,12 @@ fn emitted_code_agrees_with_eval(file: &str, model_args: &[&str], function: &str
         .expect("gcc runs");
     assert!(cc.status.success(), "{}", String::from_utf8_lossy(&cc.stderr));
     compare("C", &stdout(&Command::new(dir.join("model_c")).output().unwrap()));
-    // Rust
-    std::fs::write(dir.join("model.rs"), emit("rust", None)).unwrap();
+    // Rust (a model ending with a numeric solve returns a `Result`)
+    let rust = emit("rust", None);
+    let unwrap = if rust.contains("pub struct SolveError") { ".unwrap()" } else { "" };
+    std::fs::write(dir.join("model.rs"), rust).unwrap();
     let main = format!(
-        "mod model;\nfn main() {{\n    let out = model::{function}_array(&[{}]);\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n",
+        "mod model;\nfn main() {{\n    let out = model::{function}_array(&[{}]){unwrap};\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n",
         args.join(", ")
     );
     std::fs::write(dir.join("main.rs"), main).unwrap();
@@ -443,4 +447,112 @@ fn emitted_kinematic_models_agree_with_eval() {
     emitted_code_agrees_with_eval("std/robots/akr3000.symo", &["--model", "ckel"], "ckel");
     emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "ickel"], "ickel");
     emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "cgel"], "cgel");
+}
+
+/// The dynamic models' emitted code (C, Rust, Python) agrees with `robotc eval`: a serial
+/// robot with friction, rotor inertia and wrench symbols, a tree, and the equivalent tree of
+/// a closed loop.
+#[test]
+fn emitted_dynamic_models_agree_with_eval() {
+    emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "dyn"], "dyn");
+    emitted_code_agrees_with_eval("examples/rx90.symo", &["--model", "dyn", "--outputs", "GAM*,E*,N*"], "dyn");
+    emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "inm"], "inm");
+    emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "ccg"], "ccg");
+}
+
+/// The models that end with a generated numeric LU solve (the RX-90's full 0J6, which is not
+/// block-triangular, and a 7R loop with a block of 5 passive joints): their emitted C, Rust and
+/// Python solve it and agree with `robotc eval`.
+#[test]
+fn emitted_numeric_solves_agree_with_eval() {
+    emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "inv", "--projection", "0"], "inv");
+    emitted_code_agrees_with_eval("compiler/robotc/tests/fixtures/spatial_7r.symo", &["--model", "ickel"], "ickel");
+}
+
+/// X of A·X = B by Gauss-Jordan elimination with partial pivoting (the test's own solver).
+#[allow(clippy::needless_range_loop)] // the textbook loops, indices as in the algorithm
+fn gauss_jordan(mut a: Vec<Vec<f64>>, mut b: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    let n = a.len();
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs())).unwrap();
+        a.swap(k, p);
+        b.swap(k, p);
+        for i in 0..n {
+            if i != k {
+                let f = a[i][k] / a[k][k];
+                for j in 0..n {
+                    a[i][j] -= f * a[k][j];
+                }
+                for j in 0..b[i].len() {
+                    b[i][j] -= f * b[k][j];
+                }
+            }
+        }
+    }
+    (0..n).map(|i| b[i].iter().map(|x| x / a[i][i]).collect()).collect()
+}
+
+/// `robotc eval` of a model at `values` (a JSON object), as name → value.
+fn eval_model(file: &str, model_args: &[&str], values: &serde_json::Value) -> serde_json::Value {
+    let path = std::env::temp_dir().join(format!("robotc-solve-{}-{}.json", model_args.join("_"), std::process::id()));
+    std::fs::write(&path, values.to_string()).unwrap();
+    let mut args = vec!["eval", file];
+    args.extend_from_slice(model_args);
+    args.extend_from_slice(&["--values", path.to_str().unwrap()]);
+    let out = robotc(&args);
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(out.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_str(&stdout(&out)).unwrap()
+}
+
+fn entries(v: &serde_json::Value, prefix: &str, rows: usize, cols: usize) -> Vec<Vec<f64>> {
+    (1..=rows)
+        .map(|r| {
+            (1..=cols)
+                .map(|c| v[format!("{prefix}{r}{c}")].as_f64().unwrap_or_else(|| panic!("{prefix}{r}{c}")))
+                .collect()
+        })
+        .collect()
+}
+
+/// `robotc eval` of the numeric `inv` is the inverse of the evaluated `jac` matrix, and of the
+/// numeric `ickel` is −Wp⁻¹Wa of the evaluated `ckel`; `robotc model` says which route it took.
+#[test]
+fn eval_of_numeric_solves_inverts_the_evaluated_matrices() {
+    let values = serde_json::json!({"t1": 0.3, "t2": -0.5, "t3": 0.7, "t4": 0.2, "t5": -0.9, "t6": 0.4,
+        "QP1": 0.0, "QP2": 0.0, "QP3": 0.0, "QP4": 0.0, "QP5": 0.0, "QP6": 0.0});
+    let rx90 = "std/robots/rx90.symo";
+    let inv = eval_model(rx90, &["--model", "inv", "--projection", "0"], &values);
+    let jac = eval_model(rx90, &["--model", "jac", "--projection", "0"], &values);
+    let identity: Vec<Vec<f64>> = (0..6).map(|i| (0..6).map(|j| if i == j { 1.0 } else { 0.0 }).collect()).collect();
+    let expected = gauss_jordan(entries(&jac, "JJ", 6, 6), identity);
+    let got = entries(&inv, "JI", 6, 6);
+    for (r, (g, e)) in got.iter().zip(&expected).enumerate() {
+        for (c, (g, e)) in g.iter().zip(e).enumerate() {
+            assert!((g - e).abs() <= 1e-12 * (1.0 + e.abs()), "JI{}{}: {g} vs {e}", r + 1, c + 1);
+        }
+    }
+    let listing = robotc(&["model", rx90, "--model", "inv", "--projection", "0"]);
+    let text = stdout(&listing);
+    assert!(text.contains("plus a numeric LU solve (partial pivoting): 6x6, 6 right-hand sides"), "{text}");
+    assert!(String::from_utf8_lossy(&listing.stderr).contains("generated numeric LU solve"));
+    let block = robotc(&["model", rx90, "--model", "inv", "--projection", "3", "--via", "4"]);
+    assert!(String::from_utf8_lossy(&block.stderr).contains("block-triangular"));
+
+    let seven = "compiler/robotc/tests/fixtures/spatial_7r.symo";
+    let fixture = std::fs::read_to_string(repo().join(seven)).unwrap();
+    let t7: f64 = fixture.split("t7 = ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let closed = serde_json::json!({"t1": 0.0, "t2": 0.4, "t3": -0.7, "t4": 0.9, "t5": 0.5, "t6": -0.6, "t7": t7});
+    let ickel = eval_model(seven, &["--model", "ickel"], &closed);
+    let ckel = eval_model(seven, &["--model", "ckel", "--outputs", "WA*,WP*"], &closed);
+    let minus_wa: Vec<Vec<f64>> = entries(&ckel, "WA", 5, 1).into_iter().map(|r| vec![-r[0]]).collect();
+    let expected = gauss_jordan(entries(&ckel, "WP", 5, 5), minus_wa);
+    let got = entries(&ickel, "W", 5, 1);
+    for (r, (g, e)) in got.iter().zip(&expected).enumerate() {
+        assert!((g[0] - e[0]).abs() <= 1e-12 * (1.0 + e[0].abs()), "W{}1: {} vs {}", r + 1, g[0], e[0]);
+    }
+    let note = robotc(&["model", seven, "--model", "ickel"]);
+    assert!(String::from_utf8_lossy(&note.stderr).contains("generated numeric LU solve"));
+    let symbolic = robotc(&["model", "std/robots/sr400.symo", "--model", "ickel"]);
+    assert!(String::from_utf8_lossy(&symbolic.stderr).contains("symbolic"));
 }

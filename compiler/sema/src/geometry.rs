@@ -1,6 +1,7 @@
 //! Lowering of the geometric description: parameters, joints and frames, composite joints,
 //! loops; numbering of the frames (a(j) < j, cut joints n+1…n+B, closure frames
-//! n+B+1…n+2B; guide 1.4, 1.5) and the frame errors found while lowering.
+//! n+B+1…n+2B; guide 1.4, 1.5; the inner elements of composite cut joints are frames of the
+//! tree, numbered after the declared ones) and the frame errors found while lowering.
 
 use std::collections::{BTreeSet, HashMap};
 use std::ops::Add;
@@ -113,6 +114,8 @@ struct Proto<'a> {
     composite_block: Option<&'a ast::Block>,
     massless_virtual: bool,
     fixed_joint: bool,
+    /// An inner element of a composite cut joint: a passive frame of the tree (μ = 0).
+    cut_element: bool,
 }
 
 pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
@@ -121,7 +124,6 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
     diagnostics.extend(param_diagnostics);
 
     let mut protos = tree_protos(robot, types, &mut diagnostics);
-    let n_tree = protos.len();
     let loop_decls: Vec<&ast::LoopDecl> = robot
         .stmts
         .iter()
@@ -130,9 +132,30 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
             _ => None,
         })
         .collect();
-    let loop_protos = loop_protos(&loop_decls, &mut diagnostics);
+    let loop_protos = loop_protos(&loop_decls, types, &mut diagnostics);
     let b = loop_protos.len();
-    let (cuts, closures): (Vec<_>, Vec<_>) = loop_protos.into_iter().unzip();
+    // The inner elements of composite cut joints are frames of the tree (massless virtual
+    // links on the i branch), numbered after the declared ones: n counts them.
+    let mut cut_elements: Vec<Vec<usize>> = Vec::with_capacity(b);
+    let mut cuts = Vec::with_capacity(b);
+    let mut closures = Vec::with_capacity(b);
+    for (inner, mut cut, closure) in loop_protos {
+        let first = protos.len();
+        let count = inner.len();
+        for (e, mut proto) in inner.into_iter().enumerate() {
+            if e > 0 {
+                proto.ant = AntRef::Previous(first + e - 1);
+            }
+            protos.push(proto);
+        }
+        if count > 0 {
+            cut.ant = AntRef::Previous(first + count - 1);
+        }
+        cut_elements.push((first + 1..=first + count).collect());
+        cuts.push(cut);
+        closures.push(closure);
+    }
+    let n_tree = protos.len();
     protos.extend(cuts);
     protos.extend(closures);
 
@@ -213,11 +236,15 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
         let Some(cut) = &decl.cut else { continue };
         let k = n_tree + loop_index + 1;
         let closure = k + b;
+        let elements = std::mem::take(&mut cut_elements[loop_index]);
         let i = ants[k - 1];
+        // the link the cut joint is declared on (a composite cut: the antecedent of its first
+        // element)
+        let from = elements.first().map_or(i, |&e| ants[e - 1]);
         let jl = ants[closure - 1];
         loop_index += 1;
-        let (Some(i), Some(jl)) = (i, jl) else { continue };
-        if i == jl {
+        let (Some(i), Some(from), Some(jl)) = (i, from, jl) else { continue };
+        if from == jl {
             diagnostics.push(
                 Diagnostic::error(
                     "E0403",
@@ -235,7 +262,7 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
         // On a valid tree both ends reach the base, so the branches always meet (at the base
         // at worst); on an invalid one the cycle or order error is already reported.
         if tree_valid && let Some(root) = loop_root(&frames, n_tree, i, jl) {
-            loops.push(Loop { name: decl.name.text.clone(), cut: k, closure, i, j: jl, root });
+            loops.push(Loop { name: decl.name.text.clone(), cut: k, closure, i, j: jl, root, cut_elements: elements });
         }
     }
 
@@ -382,6 +409,7 @@ fn tree_protos<'a>(robot: &'a ast::Robot, types: &dyn JointTypes, diagnostics: &
             composite_block: None,
             massless_virtual: joint.is_frame,
             fixed_joint: false,
+            cut_element: false,
         };
         let kind = joint.kind.as_ref();
         match kind.map(|k| &k.value) {
@@ -441,8 +469,18 @@ fn tree_protos<'a>(robot: &'a ast::Robot, types: &dyn JointTypes, diagnostics: &
     protos
 }
 
-/// The cut frame k and the closure frame k+B of each loop.
-fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic>) -> Vec<(Proto<'a>, Proto<'a>)> {
+/// The frames of a loop before numbering: the inner elements of a composite cut joint (tree
+/// frames), the cut frame k and the closure frame k+B.
+type LoopProtos<'a> = (Vec<Proto<'a>>, Proto<'a>, Proto<'a>);
+
+/// The frames of each loop: a composite cut joint of m elements between links i and j gives
+/// m − 1 element frames on i (the first placed by the block's fields, massless, passive),
+/// then its last element as the cut frame k (guide 2.6, remark 1), the closure frame k+B on j.
+fn loop_protos<'a>(
+    decls: &[&'a ast::LoopDecl],
+    types: &dyn JointTypes,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<LoopProtos<'a>> {
     let mut out = Vec::new();
     for decl in decls {
         let Some(cut) = &decl.cut else {
@@ -457,30 +495,8 @@ fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic
             continue;
         };
         let loop_index = out.len();
-        let sigma = match &cut.kind.value {
-            JointKind::Elementary(k) => sigma_of(*k),
-            JointKind::Named(name) => {
-                diagnostics.push(
-                    Diagnostic::error(
-                        "E0307",
-                        cut.kind.span.clone(),
-                        format!("a composite cut joint (`{name}`) is not supported yet"),
-                    )
-                    .with_hint(
-                        "cut the loop at one of its elementary joints and declare the others as joints of the tree",
-                    ),
-                );
-                robotc_ir::Sigma::Revolute
-            }
-        };
-        if sigma == Sigma::Fixed {
-            diagnostics.push(
-                Diagnostic::error("E0307", cut.kind.span.clone(), "a cut joint cannot be fixed")
-                    .with_hint("cut the loop at a passive revolute or prismatic joint (guide 1.5a)"),
-            );
-        }
-        let cut_proto = Proto {
-            name: cut.name.text.clone(),
+        let base = |sigma: Sigma, name: String| Proto {
+            name,
             name_span: cut.name.span.clone(),
             decl: cut.span.clone(),
             sigma,
@@ -494,7 +510,73 @@ fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic
             composite_block: None,
             massless_virtual: false,
             fixed_joint: false,
+            cut_element: false,
         };
+        let mut inner = Vec::new();
+        let cut_proto = match &cut.kind.value {
+            JointKind::Elementary(k) => base(sigma_of(*k), cut.name.text.clone()),
+            JointKind::Named(type_name) => match types.get(type_name) {
+                None => {
+                    let hint = if STD_JOINT_TYPES.contains(&type_name.as_str()) {
+                        format!("add `use std::joints::{type_name};` at the top of the file")
+                    } else {
+                        did_you_mean(type_name, types.names().into_iter().chain(["revolute", "prismatic"]))
+                            .unwrap_or_else(|| {
+                                format!("declare it with `joint_type {type_name} {{ ... }}` or import it with `use`")
+                            })
+                    };
+                    diagnostics.push(
+                        Diagnostic::error("E0101", cut.kind.span.clone(), format!("unknown joint type `{type_name}`"))
+                            .with_hint(hint),
+                    );
+                    base(Sigma::Revolute, cut.name.text.clone())
+                }
+                Some(def) => {
+                    let count = def.elements.len();
+                    let mut var_index = 0;
+                    let mut last = None;
+                    for (e, element) in def.elements.iter().enumerate() {
+                        let is_last = e + 1 == count;
+                        let name = if is_last {
+                            cut.name.text.clone()
+                        } else {
+                            match &element.local_name {
+                                Some(local) => format!("{}.{local}", cut.name.text),
+                                None => format!("{}.{}", cut.name.text, e + 1),
+                            }
+                        };
+                        let mut proto = base(element.sigma, name);
+                        proto.type_fields = element.fields.clone();
+                        proto.composite = Some((def.name.clone(), e + 1, count));
+                        proto.var_index = var_index;
+                        proto.composite_block = cut.block.as_ref();
+                        if e > 0 {
+                            // the antecedent is the previous element (set when numbering)
+                            proto.block = None;
+                        }
+                        if element.sigma != Sigma::Fixed {
+                            var_index += 1;
+                        }
+                        if is_last {
+                            last = Some(proto);
+                        } else {
+                            proto.role = FrameRole::Tree;
+                            proto.modifiers = &[];
+                            proto.massless_virtual = true;
+                            proto.cut_element = true;
+                            inner.push(proto);
+                        }
+                    }
+                    last.unwrap_or_else(|| base(Sigma::Revolute, cut.name.text.clone()))
+                }
+            },
+        };
+        if cut_proto.sigma == Sigma::Fixed {
+            diagnostics.push(
+                Diagnostic::error("E0307", cut.kind.span.clone(), "a cut joint cannot be fixed")
+                    .with_hint("cut the loop at a passive revolute or prismatic joint (guide 1.5a)"),
+            );
+        }
         let closure_proto = Proto {
             name: format!("{}.closure", decl.name.text),
             name_span: decl.name.span.clone(),
@@ -510,8 +592,9 @@ fn loop_protos<'a>(decls: &[&'a ast::LoopDecl], diagnostics: &mut Vec<Diagnostic
             composite_block: None,
             massless_virtual: false,
             fixed_joint: false,
+            cut_element: false,
         };
-        out.push((cut_proto, closure_proto));
+        out.push((inner, cut_proto, closure_proto));
     }
     out
 }
@@ -1014,7 +1097,7 @@ fn lower_frame(
     let mu = match proto.role {
         FrameRole::Closure { .. } => false,
         FrameRole::Cut { .. } => active.is_some(),
-        FrameRole::Tree => proto.sigma != Sigma::Fixed && passive.is_none(),
+        FrameRole::Tree => proto.sigma != Sigma::Fixed && passive.is_none() && !proto.cut_element,
     };
     let stiffness = match (&elastic, proto.sigma) {
         (Some(_), Sigma::Revolute | Sigma::Prismatic) => {

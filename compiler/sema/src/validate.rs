@@ -102,7 +102,8 @@ fn loop_checks(g: &Geometry, index: usize, out: &mut Vec<Diagnostic>) {
     let Some(source) = g.loop_sources.iter().find(|s| s.cut_name.as_ref() == Some(&g.sources[lp.cut - 1].name)) else {
         return;
     };
-    let side_i = branch(g, lp.i, lp.root);
+    // the inner elements of a composite cut joint are not links of the branch
+    let side_i: Vec<usize> = branch(g, lp.i, lp.root).into_iter().filter(|k| !lp.cut_elements.contains(k)).collect();
     let side_j = branch(g, lp.j, lp.root);
 
     // A loop has at least 3 independent constraint equations (a planar loop has 3; guide
@@ -139,7 +140,8 @@ fn loop_checks(g: &Geometry, index: usize, out: &mut Vec<Diagnostic>) {
     for (side, len) in [(&side_i, li), (&side_j, lj)] {
         for (pos_from_link, &k) in side.iter().enumerate() {
             let f = &g.frames[k - 1];
-            if f.sigma == Sigma::Fixed || f.mu {
+            // (not at an element of a composite joint: its virtual links count in the lengths)
+            if f.sigma == Sigma::Fixed || f.mu || f.composite.is_some() {
                 continue;
             }
             let m = len - pos_from_link as i64;

@@ -11,12 +11,16 @@ use crate::graph::{ExprId, Graph, Node, SymbolId};
 pub enum EvalError {
     /// A reachable symbol has neither a caller value nor a default value.
     MissingSymbol(String),
+    /// The numeric linear solve that ends a listing failed (singular or not positive
+    /// definite matrix); the text says which.
+    Solve(String),
 }
 
 impl fmt::Display for EvalError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             EvalError::MissingSymbol(name) => write!(f, "no value for symbol `{name}`"),
+            EvalError::Solve(why) => write!(f, "{why}"),
         }
     }
 }

@@ -403,6 +403,13 @@ impl Graph {
 
     /// `−a` (canonically `Mul([-1, a])`, or the coefficient negated).
     pub fn neg(&mut self, a: ExprId) -> ExprId {
+        // a sum term by term (not through its primitive part: −(−x − 1/2) is x + 1/2, the
+        // form `add` builds, not (1/2)·(2x + 1))
+        if let Node::Add(ts) = self.node(a) {
+            let ts = ts.to_vec();
+            let negated: Vec<ExprId> = ts.iter().map(|&t| self.neg(t)).collect();
+            return self.add(&negated);
+        }
         let m = self.num(Number::MINUS_ONE);
         self.mul(&[m, a])
     }
@@ -417,8 +424,8 @@ impl Graph {
     }
 
     /// The product of `factors`, simplified: nested products flattened, constants folded,
-    /// equal bases collected (`x·x = x²`, `x²/x = x`), 0 and 1 absorbed, and a coefficient times a
-    /// single sum distributed (`−(a + b) = −a − b`).
+    /// equal bases collected (`x·x = x²`, `x²/x = x`), 0 and 1 absorbed, and −1 times a single
+    /// sum distributed (`−(a + b) = −a − b`; other coefficients stay factors: `2·(a + b)`).
     pub fn mul(&mut self, factors: &[ExprId]) -> ExprId {
         let mut coeff = Number::ONE;
         let mut order: Vec<ExprId> = Vec::new();
@@ -484,7 +491,11 @@ impl Graph {
             if coeff.is_one() {
                 return out[0];
             }
-            if let Node::Add(ts) = self.node(out[0]) {
+            // −(a + b) = −a − b; any other coefficient stays a factor (3.879·(a + b) costs one
+            // multiplication, 3.879·a + 3.879·b one a term: numeric inertial parameters)
+            if coeff.is_minus_one()
+                && let Node::Add(ts) = self.node(out[0])
+            {
                 let ts = ts.to_vec();
                 let c = self.num(coeff);
                 let scaled: Vec<ExprId> = ts.iter().map(|&t| self.mul(&[c, t])).collect();

@@ -91,12 +91,133 @@ fn trivial(g: &Graph, e: ExprId) -> bool {
     }
 }
 
+/// The sums and products the outputs use, indexed by their smallest element: where
+/// [`sub_node`] looks for the sub-sums of a long sum (the moment of a link inside the moment
+/// of its antecedent, 3.54).
+type SubIndex = FxHashMap<ExprId, Vec<ExprId>>;
+
+fn sub_index(g: &Graph, reachable: &[bool]) -> SubIndex {
+    let mut index: SubIndex = FxHashMap::default();
+    for (i, &m) in reachable.iter().enumerate() {
+        let id = ExprId(i as u32);
+        if let (true, Node::Add(items) | Node::Mul(items)) = (m, g.node(id))
+            && let Some(&min) = items.iter().min()
+        {
+            index.entry(min).or_default().push(id);
+        }
+    }
+    index
+}
+
+/// Creates, for every used sum of three terms or more, the sum of the terms it shares with the
+/// used sum that shares most with it (at least two terms), and enters it in `reachable` and
+/// `index`: GAMj = N3j + IAj q̈j and N3,j−1 = … + N3j (3.54, 3.55) share the flattened terms of
+/// N3j although no node holds exactly them. [`sub_node`] then finds it; a shared sum that ends
+/// up used once is inlined again.
+/// The sums that contain the negation of a sum (N2,j−1 = … − N3j under a rotation α = −π/2):
+/// `(the sum, the terms that are left)`, keyed by the containing sum.
+type NegatedSubs = FxHashMap<ExprId, (ExprId, Vec<ExprId>)>;
+
+fn common_sums(g: &mut Graph, reachable: &mut Vec<bool>, index: &mut SubIndex) -> NegatedSubs {
+    let sums: Vec<ExprId> = (0..reachable.len())
+        .filter(|&i| reachable[i])
+        .map(|i| ExprId(i as u32))
+        .filter(|&e| matches!(g.node(e), Node::Add(ts) if ts.len() >= 3))
+        .collect();
+    let mut by_term: FxHashMap<ExprId, Vec<ExprId>> = FxHashMap::default();
+    for &s in &sums {
+        if let Node::Add(ts) = g.node(s) {
+            for &t in ts.iter() {
+                by_term.entry(t).or_default().push(s);
+            }
+        }
+    }
+    let mut created: Vec<ExprId> = Vec::new();
+    let mut negated: NegatedSubs = FxHashMap::default();
+    for &s in &sums {
+        let Node::Add(ts) = g.node(s) else { continue };
+        let ts: Vec<ExprId> = ts.to_vec();
+        let neg: Vec<ExprId> = ts.iter().map(|&t| g.neg(t)).collect();
+        let mut shared: FxHashMap<ExprId, u32> = FxHashMap::default();
+        for t in &neg {
+            let others = by_term.get(t).map(Vec::as_slice).unwrap_or(&[]);
+            if others.len() > 64 {
+                continue;
+            }
+            for &o in others.iter().filter(|&&o| o != s) {
+                *shared.entry(o).or_default() += 1;
+            }
+        }
+        let Some((&other, &n)) = shared.iter().max_by_key(|&(&o, &n)| (n, std::cmp::Reverse(o))) else { continue };
+        if n < 2 {
+            continue;
+        }
+        // S = rest − C with C the sum of the terms of `other` that S holds negated
+        let Node::Add(os) = g.node(other) else { continue };
+        let in_other: FxHashSet<ExprId> = os.iter().copied().collect();
+        type Pairs = Vec<(ExprId, ExprId)>;
+        let (common, rest): (Pairs, Pairs) =
+            ts.iter().copied().zip(neg.iter().copied()).partition(|(_, m)| in_other.contains(m));
+        if common.len() < 2 {
+            continue;
+        }
+        let common: Vec<ExprId> = common.into_iter().map(|(_, m)| m).collect();
+        let c = g.add(&common);
+        if g.is_negative_form(c) {
+            // the other orientation: `other` holds −C, found from its side
+            continue;
+        }
+        negated.insert(s, (c, rest.into_iter().map(|(t, _)| t).collect()));
+        created.push(c);
+    }
+    for &s in &sums {
+        let Node::Add(ts) = g.node(s) else { continue };
+        let ts: Vec<ExprId> = ts.to_vec();
+        let mut shared: FxHashMap<ExprId, u32> = FxHashMap::default();
+        for t in &ts {
+            let others = by_term.get(t).map(Vec::as_slice).unwrap_or(&[]);
+            if others.len() > 64 {
+                continue;
+            }
+            for &o in others.iter().filter(|&&o| o != s) {
+                *shared.entry(o).or_default() += 1;
+            }
+        }
+        let Some((&other, &n)) = shared.iter().max_by_key(|&(&o, &n)| (n, std::cmp::Reverse(o))) else { continue };
+        if n < 2 {
+            continue;
+        }
+        let Node::Add(os) = g.node(other) else { continue };
+        let os: FxHashSet<ExprId> = os.iter().copied().collect();
+        let common: Vec<ExprId> = ts.iter().copied().filter(|t| os.contains(t)).collect();
+        if common.len() < 2 || common.len() == ts.len() || common.len() == os.len() {
+            continue;
+        }
+        created.push(g.add(&common));
+    }
+    for c in created {
+        if reachable.len() < g.len() {
+            reachable.resize(g.len(), false);
+        }
+        if std::mem::replace(&mut reachable[c.index()], true) {
+            continue;
+        }
+        if let Node::Add(items) = g.node(c)
+            && let Some(&min) = items.iter().min()
+        {
+            index.entry(min).or_default().push(c);
+        }
+    }
+    negated
+}
+
 /// The sub-product (sub-sum) of `e` that the arena already has, if any: for `C1*C2*L` when
 /// `C1*C2` exists, `(C1*C2, [L])`; for `-2*x*y` when `x*y` does, `(x*y, [-2])`. The largest
-/// such subset is taken, one the outputs use (`reachable`) first among equal sizes (all subsets
-/// up to 6 elements are tried, else the subsets missing one element). A sub-node that ends up
-/// used once is simply inlined again.
-fn sub_node(g: &Graph, e: ExprId, reachable: &[bool]) -> Option<(ExprId, Vec<ExprId>)> {
+/// such subset is taken, one the outputs use (`reachable`) first among equal sizes: all subsets
+/// up to 6 elements are tried, else the subsets missing one element, and, at any size, every
+/// sum or product of `index` (those the outputs use) whose elements are among `e`'s. A
+/// sub-node that ends up used once is simply inlined again.
+fn sub_node(g: &Graph, e: ExprId, reachable: &[bool], index: &SubIndex) -> Option<(ExprId, Vec<ExprId>)> {
     let (is_mul, fixed, items): (bool, Vec<ExprId>, Vec<ExprId>) = match g.node(e) {
         Node::Mul(fs) => match g.node(fs[0]) {
             Node::Num(_) => (true, vec![fs[0]], fs[1..].to_vec()),
@@ -107,31 +228,58 @@ fn sub_node(g: &Graph, e: ExprId, reachable: &[bool]) -> Option<(ExprId, Vec<Exp
     };
     let k = items.len();
     let max = if fixed.is_empty() { k.saturating_sub(1) } else { k };
-    if max < 2 || k >= 64 {
+    if max < 2 {
         return None;
     }
-    let full: u64 = (1u64 << k) - 1;
-    let masks: Vec<u64> = if k <= 6 {
-        (0..=full).filter(|m| (2..=max).contains(&(m.count_ones() as usize))).collect()
-    } else {
-        let mut v: Vec<u64> = (0..k).map(|i| full & !(1 << i)).collect();
-        if !fixed.is_empty() {
-            v.push(full);
-        }
-        v
-    };
+    if k >= 64 {
+        return None;
+    }
     let mut best: Option<(u32, bool, u64, ExprId)> = None;
-    for mask in masks {
-        let sub: Box<[ExprId]> = (0..k).filter(|&i| mask & (1 << i) != 0).map(|i| items[i]).collect();
-        let node = if is_mul { Node::Mul(sub) } else { Node::Add(sub) };
-        let Some(id) = g.lookup(&node) else { continue };
-        if id == e {
-            continue;
+    {
+        // the used sums (products) whose elements all are elements of e
+        let position: FxHashMap<ExprId, usize> = items.iter().enumerate().map(|(i, &x)| (x, i)).collect();
+        for &x in &items {
+            for &c in index.get(&x).map(Vec::as_slice).unwrap_or(&[]).iter().take(256) {
+                let sub = match (g.node(c), is_mul) {
+                    (Node::Add(ts), false) | (Node::Mul(ts), true) => ts,
+                    _ => continue,
+                };
+                if c == e || sub.len() < 2 || sub.len() > max {
+                    continue;
+                }
+                let Some(mask) = sub.iter().try_fold(0u64, |m, t| position.get(t).map(|&i| m | (1 << i))) else {
+                    continue;
+                };
+                let key = (mask.count_ones(), true);
+                if best.is_none_or(|(n, u, _, _)| key > (n, u)) {
+                    best = Some((key.0, key.1, mask, c));
+                }
+            }
         }
-        let used = reachable.get(id.index()).copied().unwrap_or(false);
-        let key = (mask.count_ones(), used);
-        if best.is_none_or(|(n, u, _, _)| key > (n, u)) {
-            best = Some((key.0, key.1, mask, id));
+    }
+    {
+        let full: u64 = (1u64 << k) - 1;
+        let masks: Vec<u64> = if k <= 6 {
+            (0..=full).filter(|m| (2..=max).contains(&(m.count_ones() as usize))).collect()
+        } else {
+            let mut v: Vec<u64> = (0..k).map(|i| full & !(1 << i)).collect();
+            if !fixed.is_empty() {
+                v.push(full);
+            }
+            v
+        };
+        for mask in masks {
+            let sub: Box<[ExprId]> = (0..k).filter(|&i| mask & (1 << i) != 0).map(|i| items[i]).collect();
+            let node = if is_mul { Node::Mul(sub) } else { Node::Add(sub) };
+            let Some(id) = g.lookup(&node) else { continue };
+            if id == e {
+                continue;
+            }
+            let used = reachable.get(id.index()).copied().unwrap_or(false);
+            let key = (mask.count_ones(), used);
+            if best.is_none_or(|(n, u, _, _)| key > (n, u)) {
+                best = Some((key.0, key.1, mask, id));
+            }
         }
     }
     let (_, _, mask, id) = best?;
@@ -165,17 +313,30 @@ pub fn optimize(
     let before = count_ops_tree(graph, &roots);
 
     // effective children: the real ones, or a shared sub-node plus the remaining elements
-    let mark = reachable(graph, &roots);
-    let mut virt: FxHashMap<ExprId, (ExprId, Vec<ExprId>)> = FxHashMap::default();
-    for (i, &m) in mark.iter().enumerate() {
-        let id = ExprId(i as u32);
-        if m && let Some(v) = sub_node(graph, id, &mark) {
-            virt.insert(id, v);
+    let mut mark = reachable(graph, &roots);
+    let mut index = sub_index(graph, &mark);
+    let negated = common_sums(graph, &mut mark, &mut index);
+    // (computed as the walk below reaches a node: a sub-node the outputs did not use before
+    // gets its own sub-node)
+    // (sub-node, whether it is subtracted, the remaining elements)
+    let mut virt: FxHashMap<ExprId, (ExprId, bool, Vec<ExprId>)> = FxHashMap::default();
+    let mut children = |g: &Graph, e: ExprId| -> Vec<ExprId> {
+        let plus = sub_node(g, e, &mark, &index).map(|(sub, rest)| (sub, false, rest));
+        let minus = negated.get(&e).map(|(sub, rest)| (*sub, true, rest.clone()));
+        // the decomposition that leaves fewer elements
+        let best = match (plus, minus) {
+            (Some(p), Some(m)) => {
+                let used = |x: ExprId| mark.get(x.index()).copied().unwrap_or(false);
+                // fewer elements left, then a sub-node the outputs use
+                Some(if (m.2.len(), !used(m.0)) < (p.2.len(), !used(p.0)) { m } else { p })
+            }
+            (p, m) => p.or(m),
+        };
+        if let Some(v) = best {
+            virt.insert(e, v);
         }
-    }
-    let children = |g: &Graph, e: ExprId| -> Vec<ExprId> {
         match virt.get(&e) {
-            Some((sub, rest)) => std::iter::once(*sub).chain(rest.iter().copied()).collect(),
+            Some((sub, _, rest)) => std::iter::once(*sub).chain(rest.iter().copied()).collect(),
             None => g.children(e),
         }
     };
@@ -240,8 +401,9 @@ pub fn optimize(
     };
     for &id in &order {
         let rebuilt = match virt.get(&id) {
-            Some((sub, rest)) => {
-                let items: Vec<ExprId> = std::iter::once(new[sub]).chain(rest.iter().map(|c| new[c])).collect();
+            Some((sub, negated, rest)) => {
+                let sub = if *negated { graph.neg(new[sub]) } else { new[sub] };
+                let items: Vec<ExprId> = std::iter::once(sub).chain(rest.iter().map(|c| new[c])).collect();
                 if matches!(graph.node(id), Node::Mul(_)) { graph.mul(&items) } else { graph.add(&items) }
             }
             None => graph.rebuild_with(id, |c| new[&c]),

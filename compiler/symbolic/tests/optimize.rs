@@ -194,9 +194,32 @@ fn forward_kinematics_of_a_6r_arm() {
     let n2: f64 = (0..3).map(|i| got[i * 4].powi(2)).sum();
     assert!((n2 - 1.0).abs() < 1e-12);
     // pinned: lower is better; update when the optimizer improves
-    assert_eq!(opt.after.to_string(), "Number of operations : 25 '+' or '-', 57 '*' or '/'\nFunctions : 6 sin, 6 cos");
+    assert_eq!(opt.after.to_string(), "Number of operations : 25 '+' or '-', 54 '*' or '/'\nFunctions : 6 sin, 6 cos");
     assert_eq!(
         opt.before.to_string(),
         "Number of operations : 55 '+' or '-', 153 '*' or '/'\nFunctions : 106 sin, 108 cos"
     );
+}
+
+/// The flattened sums of the Newton–Euler backward recursion: N = a·x + b·y + c·z + d·w is a
+/// part of GAM = N + k (no node holds N alone), of P = N + e and, negated, of Q = f − N. The
+/// optimizer computes N once and uses it in all three.
+#[test]
+fn shared_and_negated_sub_sums() {
+    let mut g = Graph::new();
+    let v: Vec<ExprId> = ["a", "b", "c", "d", "x", "y", "z", "w", "k", "e", "f"]
+        .iter()
+        .map(|n| g.var(n, SymbolKind::CONSTANT))
+        .collect();
+    let products: Vec<ExprId> = (0..4).map(|i| g.mul2(v[i], v[i + 4])).collect();
+    let n = g.add(&products);
+    let gam = g.add2(n, v[8]);
+    let p = g.add2(n, v[9]);
+    let q = g.sub(v[10], n);
+    let outputs = vec![("GAM".into(), gam), ("P".into(), p), ("Q".into(), q)];
+    let naive = 3 * (3 + 1);
+    let opt = optimize(&mut g, &outputs, &["*"], Options::default());
+    // N: 3 additions and 4 products once; each output one more addition
+    assert_eq!(opt.after, OpCount { add: 3 + 3, mul: 4, ..OpCount::default() }, "{:?}", opt.assignments);
+    assert_eq!(opt.before.add, naive);
 }

@@ -12,11 +12,13 @@
 //!   invertible symbolically (recursively), J⁻¹ = [A⁻¹ 0; −C⁻¹BA⁻¹ C⁻¹] (2.47); the upper form
 //!   [A B; 0 C] gives [A⁻¹ −A⁻¹BC⁻¹; 0 C⁻¹]. The RX-90's 3J6,4 is of this form (spherical
 //!   wrist, 2.9.2);
-//! - [`InverseKind::Numeric`]: anything else (and a non-square matrix). As the guide advises
-//!   (5.6.3: "it is more efficient in this case to calculate the numerical value of the
-//!   Jacobian matrix, and then invert it numerically"), the model then outputs the matrix
-//!   itself, `JJrs` (the row and column numbers of iJr,j, 1-based), and the generated code must
-//!   solve J·q̇ = L⁻¹·Ẋ numerically; the caller says so in the listing header.
+//! - [`InverseKind::Numeric`]: anything else. As the guide advises (5.6.3: "it is more
+//!   efficient in this case to calculate the numerical value of the Jacobian matrix, and then
+//!   invert it numerically"), the listing computes the matrix, `JJrs` (the row and column
+//!   numbers of iJr,j, 1-based), and ends with a generated numeric LU solve
+//!   ([`crate::LinearSolve`], B = identity) whose X are the outputs `JIrs`: the generated
+//!   code inverts the matrix itself. A non-square matrix has no inverse: the model then outputs
+//!   `JJrs` only.
 //!
 //! # Names
 //!
@@ -30,7 +32,7 @@ use robotc_symbolic::{ExprId, Graph};
 use crate::geometric::{FrameId, sin_cos_name};
 use crate::kinematic::determinant::{laplace, mat_mul, submatrix};
 use crate::kinematic::jacobian::{jacobian_matrix, named};
-use crate::listing::{ModelListing, optimized_listing};
+use crate::listing::{LinearSolve, ModelListing, Rhs, SolveMethod, optimized_listing};
 use crate::lower::SymbolMap;
 use crate::options::ModelOptions;
 
@@ -41,7 +43,8 @@ pub enum InverseKind {
     Symbolic,
     /// Block-triangular (2.46), inverted by (2.47).
     BlockTriangular,
-    /// Neither: the model outputs the matrix, to be inverted numerically.
+    /// Neither: the listing computes the matrix and inverts it by a generated numeric LU
+    /// solve (a non-square matrix: the matrix only).
     Numeric,
 }
 
@@ -166,8 +169,11 @@ pub fn inverse_kind(
 }
 
 /// The `inv` model (5.6.3): `JIrs`, the elements of the inverse of the (sub)matrix of iJr,j,
-/// or for [`InverseKind::Numeric`] the elements `JJrs` of the matrix to invert numerically
-/// (see the module docs), through the optimizer with `Sj`, `Cj` for the sines and cosines.
+/// through the optimizer with `Sj`, `Cj` for the sines and cosines. For
+/// [`InverseKind::Numeric`] the assignments compute the elements `JJrs` of the matrix (all of
+/// them: `select` does not narrow the solve) and the listing's [`crate::LinearSolve`] (LU,
+/// B = identity) gives the `JIrs`; a non-square matrix gives the `JJrs` only (see the module
+/// docs).
 #[allow(clippy::too_many_arguments)]
 pub fn inverse_model(
     robot: &Robot,
@@ -182,20 +188,26 @@ pub fn inverse_model(
     let (symbols, mut g) = SymbolMap::with_graph(robot);
     let parts = jacobian_matrix(robot, &mut g, r, i, j, options);
     let m = submatrix(&parts.jj, remove_rows, remove_cols);
-    let outputs = match symbolic_inverse(&mut g, &m) {
-        Some(inv) => named(&inv, "JI"),
-        None => {
-            let rows: Vec<usize> = (1..=6).filter(|x| !remove_rows.contains(x)).collect();
-            let cols: Vec<usize> = (1..=parts.columns.len()).filter(|x| !remove_cols.contains(x)).collect();
-            let mut out = Vec::new();
-            for (a, &rr) in rows.iter().enumerate() {
-                for (b, &cc) in cols.iter().enumerate() {
-                    out.push((format!("JJ{rr}{cc}"), m[a][b]));
-                }
-            }
-            out
-        }
-    };
     let mut hook = |g: &Graph, e: ExprId| sin_cos_name(g, &symbols, e);
-    optimized_listing(g, outputs, select, &mut hook)
+    if let Some(inv) = symbolic_inverse(&mut g, &m) {
+        return optimized_listing(g, named(&inv, "JI"), select, &mut hook);
+    }
+    let rows: Vec<usize> = (1..=6).filter(|x| !remove_rows.contains(x)).collect();
+    let cols: Vec<usize> = (1..=parts.columns.len()).filter(|x| !remove_cols.contains(x)).collect();
+    let names: Vec<Vec<String>> = rows.iter().map(|rr| cols.iter().map(|cc| format!("JJ{rr}{cc}")).collect()).collect();
+    let mut outputs = Vec::new();
+    for (a, row) in names.iter().enumerate() {
+        for (b, name) in row.iter().enumerate() {
+            outputs.push((name.clone(), m[a][b]));
+        }
+    }
+    if rows.len() != cols.len() || rows.is_empty() {
+        return optimized_listing(g, outputs, select, &mut hook);
+    }
+    // X = J⁻¹: JIrs, r over the kept columns (joints), s over the kept rows
+    let n = rows.len();
+    let x: Vec<Vec<String>> = (1..=n).map(|r| (1..=n).map(|s| format!("JI{r}{s}")).collect()).collect();
+    let mut listing = optimized_listing(g, outputs, &["*"], &mut hook);
+    listing.solve = Some(LinearSolve { method: SolveMethod::Lu, a: names, b: Rhs::Identity, negate: false, x });
+    listing
 }

@@ -90,6 +90,9 @@ pub enum Level {
     Velocities,
     /// ω, V, ω̇, U and V̇ with the joint accelerations q̈j (`QDPj`).
     Accelerations,
+    /// ω, V, ω̇, U and V̇ with q̈ = 0 and the base accelerations as given, named as
+    /// [`Level::Accelerations`] names them: the recursion of H = Γ(q̈ = 0) (3.104), 5.7.4.
+    Bias,
     /// ω, V, and the partial accelerations Ψ = ω̇, U*, Φ = V̇ with q̈ = 0 (3.136)–(3.138);
     /// the base accelerations of [`BaseMotion`] are used as given (the guide's JpQp takes
     /// 0Ψ0 = 0Φ0 = 0: pass them zero, as [`jpqp_model`](super::jpqp::jpqp_model) does).
@@ -195,14 +198,14 @@ impl LinkMotion {
 }
 
 /// jAi x = (iAj)ᵀ x, with iAj the rotation of `t` = iTj.
-fn rotate_back(g: &mut Graph, t: &Mat4, x: &Vec3) -> Vec3 {
+pub(crate) fn rotate_back(g: &mut Graph, t: &Mat4, x: &Vec3) -> Vec3 {
     std::array::from_fn(|r| {
         let terms: Vec<ExprId> = (0..3).map(|k| g.mul2(t.m[k][r], x[k])).collect();
         g.add(&terms)
     })
 }
 
-fn cross(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
+pub(crate) fn cross(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
     std::array::from_fn(|r| {
         let (p, q) = ((r + 1) % 3, (r + 2) % 3);
         let x = g.mul2(a[p], b[q]);
@@ -211,7 +214,7 @@ fn cross(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
     })
 }
 
-fn add3(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
+pub(crate) fn add3(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
     std::array::from_fn(|r| g.add2(a[r], b[r]))
 }
 
@@ -233,7 +236,7 @@ fn u_matrix(g: &mut Graph, w: &Vec3, wp: &Vec3) -> ([Vec3; 3], [ExprId; 6]) {
     (u, [dv11, dv22, dv33, dv12, dv13, dv23])
 }
 
-fn mat_vec(g: &mut Graph, m: &[Vec3; 3], x: &Vec3) -> Vec3 {
+pub(crate) fn mat_vec(g: &mut Graph, m: &[Vec3; 3], x: &Vec3) -> Vec3 {
     std::array::from_fn(|r| {
         let terms: Vec<ExprId> = (0..3).map(|k| g.mul2(m[r][k], x[k])).collect();
         g.add(&terms)
@@ -332,9 +335,21 @@ pub(crate) fn motion_listing(
     outputs: Vec<(String, ExprId)>,
     select: &[&str],
 ) -> ModelListing {
-    let mut names: HashMap<ExprId, String> = HashMap::new();
-    for (n, e) in motion.names() {
-        names.entry(e).or_insert(n);
+    named_listing(g, symbols, motion.names(), outputs, select)
+}
+
+/// The naming hook of the recursive models: `Sj`, `Cj`, then `names` (the first name of a node
+/// wins), never a node that is one of the selected outputs.
+pub(crate) fn named_listing(
+    g: Graph,
+    symbols: &SymbolMap,
+    names: Vec<(String, ExprId)>,
+    outputs: Vec<(String, ExprId)>,
+    select: &[&str],
+) -> ModelListing {
+    let mut by_node: HashMap<ExprId, String> = HashMap::new();
+    for (n, e) in names {
+        by_node.entry(e).or_insert(n);
     }
     let selected: HashSet<ExprId> = outputs
         .iter()
@@ -348,7 +363,7 @@ pub(crate) fn motion_listing(
         if selected.contains(&e) {
             return None;
         }
-        names.get(&e).cloned()
+        by_node.get(&e).cloned()
     };
     optimized_listing(g, outputs, select, &mut hook)
 }

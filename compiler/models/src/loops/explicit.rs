@@ -211,7 +211,9 @@ pub fn explicit_solution(robot: &Robot) -> Vec<(String, Expr)> {
     }
     // the angle sum of planar loops, for their cut variable
     for lp in &sys.loops {
-        let Some(&cut) = lp.vars.iter().find(|&&k| sys.vars[k].kind == VarKind::Cut) else { continue };
+        // the variable of the cut frame k (the last cut variable of the loop: a composite cut
+        // joint's elements come first)
+        let Some(&cut) = lp.vars.iter().rev().find(|&&k| sys.vars[k].kind == VarKind::Cut) else { continue };
         if solved.contains(&cut) || sys.vars[cut].prismatic {
             continue;
         }

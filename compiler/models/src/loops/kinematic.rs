@@ -16,10 +16,19 @@
 //!
 //! - Columns: q̇a every active joint of the robot in frame order (N columns, zero for the
 //!   active joints outside the loops), q̇p the passive joints of the tree in the loops, q̇c the
-//!   cut joints (a cut joint is elementary: composite cut joints are rejected by E0307).
-//! - The row of a loop along its cut joint (ωz for a revolute cut, vz for a prismatic one) is
-//!   the only one where q̇c appears: it is the second block row (Wac Wpc Wc), one row a loop.
-//! - Of the other five rows of each loop, the redundant ones are eliminated (guide 2.6,
+//!   cut variables loop by loop: the cut joint k, or all the element variables of a composite
+//!   cut joint (spherical 3, universal 2, cylindrical 2; guide 2.6, remark 1), the elements
+//!   before k being passive frames of the tree that are not in q̇p.
+//! - The rows of a loop along its cut joint are the only ones where q̇c appears: they are the
+//!   second block row (Wac Wpc Wc), as many rows as the loop has cut variables, so that Wc is
+//!   square (block diagonal over the loops). An elementary cut: ωz (revolute) or vz
+//!   (prismatic). A composite cut: the loop's rows are projected in the frame e1 of its first
+//!   element, at the origin of e1 (the j branch through e1Tk · k+BTx), where the columns of
+//!   the standard types are confined to rows independent of the configuration: spherical
+//!   ωx ωy ωz, universal ωy ωz, cylindrical vz ωz (projected in k, the two axes of a universal
+//!   joint would mix ωx and ωy with the angle of k). A user-defined type whose columns are
+//!   not confined so takes the rows, angular first, that raise the rank of its columns.
+//! - Of the other rows of each loop, the redundant ones are eliminated (guide 2.6,
 //!   remark 3): taking the rows loop by loop, component by component, a row is kept when it
 //!   raises the numeric rank of the kept rows of [Wa Wp] at one of two seeded random closed
 //!   configurations. A planar loop with a revolute cut keeps vx, vy (and ωz in the second
@@ -51,9 +60,10 @@
 //! solution in the active joints (the parallelogram, [`super::explicit_solution`]) takes the
 //! derivative of that solution instead, as SYMORO+ does (guide 2.6a): for the SR400,
 //! θ̇3 = −θ̇2 + θ̇7, θ̇8 = θ̇2 − θ̇7 (Appendix 3), valid in the parallelogram's assembly mode.
-//! Otherwise [`loop_resolution_model`] returns
-//! `None`: the numeric route is to evaluate `WA…`, `WP…` and solve Wp·W = −Wa by LU
-//! ([`numeric_resolution`]).
+//! Otherwise (a block of more than three passive joints, [`LoopResolutionRoute::NumericLu`])
+//! [`loop_resolution_model`] computes `WA…`, `WP…` symbolically and ends the listing with a
+//! generated numeric LU solve Wp·W = −Wa ([`crate::LinearSolve`]): the generated code solves
+//! it itself, and `robotc eval` solves it as [`numeric_resolution`] does.
 //!
 
 use std::collections::HashMap;
@@ -65,7 +75,7 @@ use robotc_symbolic::{ExprId, Graph};
 use super::checks::numeric_rank;
 use super::system::{LoopSystem, Rng, VarKind};
 use crate::geometric::{FrameId, sin_cos_name, transform_between};
-use crate::listing::{ModelListing, optimized_listing};
+use crate::listing::{LinearSolve, ModelListing, Rhs, SolveMethod, optimized_listing};
 use crate::lower::SymbolMap;
 use crate::options::{AngleSums, ModelOptions};
 
@@ -107,14 +117,20 @@ pub fn kinematic_layout(robot: &Robot) -> KinematicLayout {
         .filter_map(|f| f.joint.as_ref().map(|v| v.q.clone()))
         .collect();
     let names = |kind| sys.of_kind(kind).into_iter().map(|k| sys.vars[k].name.clone()).collect::<Vec<_>>();
-    let (passive, cut) = (names(VarKind::Passive), names(VarKind::Cut));
-    let c_rows: Vec<(usize, usize)> = sys
+    let passive = names(VarKind::Passive);
+    // the cut variables loop by loop: the elements of a composite cut joint, then k
+    let cut_vars: Vec<Vec<usize>> = robot
         .loops
         .iter()
-        .enumerate()
-        .map(|(l, lp)| (l, if robot.frames[lp.cut - 1].sigma == Sigma::Prismatic { 2 } else { 5 }))
+        .map(|lp| {
+            let frames = lp.cut_frames();
+            frames.iter().filter_map(|&f| sys.vars.iter().position(|v| v.frame == f)).collect()
+        })
         .collect();
+    let cut: Vec<String> = cut_vars.iter().flatten().map(|&k| sys.vars[k].name.clone()).collect();
     let jacobians = samples(&sys);
+    let c_rows: Vec<(usize, usize)> =
+        (0..sys.loops.len()).flat_map(|l| cut_rows(robot, l, &cut_vars[l], &jacobians)).collect();
     let ap: Vec<usize> = (0..sys.vars.len()).filter(|&k| sys.vars[k].kind != VarKind::Cut).collect();
     let mut rows: Vec<(usize, usize)> = Vec::new();
     let mut ranks = vec![0; jacobians.len()];
@@ -159,12 +175,54 @@ pub fn kinematic_layout(robot: &Robot) -> KinematicLayout {
     KinematicLayout { active, passive, cut, rows, c_rows, zero }
 }
 
+/// The rows of loop `l` along its cut joint, one per cut variable (`vars`): an elementary
+/// cut, ωz (revolute) or vz (prismatic); a composite one, the rows where its columns do not
+/// vanish at the samples when they are as many as its variables (spherical: ωx ωy ωz;
+/// universal: ωy ωz; cylindrical: vz ωz, in the frame of its first element), else the rows,
+/// angular first, that raise the rank of its columns.
+fn cut_rows(robot: &Robot, l: usize, vars: &[usize], jacobians: &[DMatrix<f64>]) -> Vec<(usize, usize)> {
+    let lp = &robot.loops[l];
+    if lp.cut_elements.is_empty() || jacobians.is_empty() {
+        let c = if robot.frames[lp.cut - 1].sigma == Sigma::Prismatic { 2 } else { 5 };
+        return if lp.cut_elements.is_empty() {
+            vec![(l, c)]
+        } else {
+            (6 - vars.len().min(6)..6).map(|c| (l, c)).collect()
+        };
+    }
+    let nonzero: Vec<usize> =
+        (0..6).filter(|&c| jacobians.iter().any(|j| vars.iter().any(|&k| j[(6 * l + c, k)].abs() > 1e-9))).collect();
+    if nonzero.len() == vars.len() {
+        return nonzero.into_iter().map(|c| (l, c)).collect();
+    }
+    let mut rows: Vec<usize> = Vec::new();
+    for c in [5, 4, 3, 2, 1, 0] {
+        if rows.len() == vars.len() {
+            break;
+        }
+        let candidate: Vec<usize> = rows.iter().copied().chain([c]).collect();
+        let raises = jacobians.iter().all(|j| {
+            let m = DMatrix::from_fn(candidate.len(), vars.len(), |r, q| j[(6 * l + candidate[r], vars[q])]);
+            numeric_rank(&m) == candidate.len()
+        });
+        if raises {
+            rows.push(c);
+        }
+    }
+    rows.sort_unstable();
+    rows.into_iter().map(|c| (l, c)).collect()
+}
+
 /// The six symbolic rows of every loop: `columns[l][var]` = the column of variable `var` in
 /// loop l (absent: zero).
 fn loop_columns(robot: &Robot, g: &mut Graph, sums: AngleSums) -> Vec<HashMap<String, [ExprId; 6]>> {
     let mut out = Vec::new();
     for lp in &robot.loops {
         let mut cols = HashMap::new();
+        // a composite cut joint: the rows in the frame e1 of its first element (the j branch
+        // through e1Tk·k+BTx, k = k+B at closure); see `LoopSystem::twist_jacobian`
+        let e1 = lp.cut_elements.first().map(|&e| e as FrameId);
+        let e1_k = e1.map(|e1| transform_between(robot, g, e1, lp.cut as FrameId));
         for f in crate::geometric::chain(robot, lp.closure as FrameId, lp.cut as FrameId) {
             let frame = &robot.frames[f.frame as usize - 1];
             let Some(v) = &frame.joint else { continue };
@@ -172,8 +230,17 @@ fn loop_columns(robot: &Robot, g: &mut Graph, sums: AngleSums) -> Vec<HashMap<St
                 continue;
             }
             // the i branch (direct factors, up to k) in frame k; the j branch in frame k+B
-            let reference = if f.inverse { lp.closure } else { lp.cut } as FrameId;
-            let mut t = transform_between(robot, g, reference, f.frame);
+            let mut t = match (e1, e1_k) {
+                (Some(e1), _) if !f.inverse => transform_between(robot, g, e1, f.frame),
+                (Some(_), Some(e1_k)) => {
+                    let t = transform_between(robot, g, lp.closure as FrameId, f.frame);
+                    e1_k.mul(g, &t)
+                }
+                _ => {
+                    let reference = if f.inverse { lp.closure } else { lp.cut } as FrameId;
+                    transform_between(robot, g, reference, f.frame)
+                }
+            };
             if sums == AngleSums::Contracted {
                 t = t.contracted(g);
             }
@@ -488,15 +555,68 @@ fn solve_blocks(
     Some(solved.into_iter().map(|w| w.unwrap_or_default()).collect())
 }
 
+/// How [`loop_resolution_model`] obtains W = −Wp⁻¹Wa.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoopResolutionRoute {
+    /// Symbolically, block by block (blocks of at most three passive joints, see the module
+    /// docs), with the explicit solution's derivative where it is affine.
+    Symbolic,
+    /// A block of more than three passive joints: Wp and Wa are computed symbolically and W
+    /// by a generated numeric LU solve (Wp·W = −Wa).
+    NumericLu,
+    /// Wp is not square (as many kept rows as passive joints): no resolution.
+    Unsolvable,
+}
+
+/// The route [`loop_resolution_model`] takes for `robot`.
+pub fn loop_resolution_route(robot: &Robot, options: &ModelOptions) -> LoopResolutionRoute {
+    let mut g = Graph::new();
+    let layout = kinematic_layout(robot);
+    if layout.rows.len() != layout.passive.len() || layout.passive.is_empty() {
+        return LoopResolutionRoute::Unsolvable;
+    }
+    let [wa, wp, ..] = blocks(robot, &mut g, &layout, options.angle_sums);
+    match solve_blocks(&mut g, &layout, &wa, &wp) {
+        Some(_) => LoopResolutionRoute::Symbolic,
+        None => LoopResolutionRoute::NumericLu,
+    }
+}
+
+/// The names `{prefix}rc` of an r×c matrix ([`element_name`]).
+fn element_names(prefix: &str, rows: usize, cols: usize) -> Vec<Vec<String>> {
+    let wide = rows > 9 || cols > 9;
+    (0..rows).map(|r| (0..cols).map(|c| element_name(prefix, r, c, wide)).collect()).collect()
+}
+
 /// The `ickel` model: W = −Wp⁻¹Wa (2.39), q̇p = W q̇a, outputs `Wrc` (r over the passive
-/// joints, c over the active ones, the orders of [`kinematic_layout`]); `None` when the
-/// closed form needs a block of more than three unknowns (see the module docs for the
-/// numeric route).
+/// joints, c over the active ones, the orders of [`kinematic_layout`]). When the closed form
+/// needs a block of more than three unknowns ([`LoopResolutionRoute::NumericLu`]), the
+/// assignments compute `WArc` and `WPrc` (as `ckel` does; all of them, `select` does not
+/// narrow the solve) and the listing ends with a generated numeric LU solve Wp·W = −Wa
+/// ([`crate::LinearSolve`]) whose X are the `Wrc`. `None` when Wp is not square.
 pub fn loop_resolution_model(robot: &Robot, select: &[&str], options: &ModelOptions) -> Option<ModelListing> {
     let (symbols, mut g) = SymbolMap::with_graph(robot);
     let layout = kinematic_layout(robot);
     let [wa, wp, ..] = blocks(robot, &mut g, &layout, options.angle_sums);
-    let mut w = solve_blocks(&mut g, &layout, &wa, &wp)?;
+    let Some(mut w) = solve_blocks(&mut g, &layout, &wa, &wp) else {
+        let (p, n) = (layout.passive.len(), layout.active.len());
+        if layout.rows.len() != p || p == 0 || n == 0 {
+            return None;
+        }
+        let mut outputs = Vec::new();
+        named("WA", &wa, &mut outputs);
+        named("WP", &wp, &mut outputs);
+        let mut hook = |g: &Graph, e| sin_cos_name(g, &symbols, e);
+        let mut listing = optimized_listing(g, outputs, &["*"], &mut hook);
+        listing.solve = Some(LinearSolve {
+            method: SolveMethod::Lu,
+            a: element_names("WP", p, p),
+            b: Rhs::Matrix(element_names("WA", p, n)),
+            negate: true,
+            x: element_names("W", p, n),
+        });
+        return Some(listing);
+    };
     // guide 2.6a: where the explicit solution is affine in the active variables (the
     // parallelogram), W is its derivative: constant
     for (var, e) in super::explicit_solution(robot) {

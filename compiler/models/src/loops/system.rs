@@ -19,7 +19,8 @@ pub enum VarKind {
     Active,
     /// qp: a passive joint of the equivalent tree (μ = 0).
     Passive,
-    /// qc: the variable of a cut joint.
+    /// qc: the variable of a cut joint, or of an element of a composite cut joint (a tree
+    /// frame of [`robotc_ir::Loop::cut_elements`]; guide 2.6, remark 1).
     Cut,
 }
 
@@ -49,6 +50,10 @@ pub struct LoopInfo {
     pub vars: Vec<usize>,
     /// The factors of k+BTk, (frame, inverse) in product order.
     pub factors: Vec<(usize, bool)>,
+    /// A composite cut joint: the frames of e1Tk, its elements after the first e1 then k
+    /// (empty for an elementary cut joint, e1 = k). The rows of the loop are projected in e1
+    /// (see [`LoopSystem::twist_jacobian`]).
+    pub reference: Vec<usize>,
 }
 
 /// Why the loops could not be closed.
@@ -179,7 +184,15 @@ impl LoopSystem {
                     frames.push(x);
                 }
             }
-            loops.push(LoopInfo { name: lp.name.clone(), cut: lp.cut, closure: lp.closure, vars: Vec::new(), factors });
+            let reference = if lp.cut_elements.is_empty() { Vec::new() } else { lp.cut_frames()[1..].to_vec() };
+            loops.push(LoopInfo {
+                name: lp.name.clone(),
+                cut: lp.cut,
+                closure: lp.closure,
+                vars: Vec::new(),
+                factors,
+                reference,
+            });
         }
         frames.sort_unstable();
         let mut vars = Vec::new();
@@ -191,6 +204,7 @@ impl LoopSystem {
             }
             let kind = match f.role {
                 FrameRole::Cut { .. } => VarKind::Cut,
+                _ if robot.loops.iter().any(|lp| lp.cut_elements.contains(&x)) => VarKind::Cut,
                 _ if f.mu => VarKind::Active,
                 _ => VarKind::Passive,
             };
@@ -256,6 +270,23 @@ impl LoopSystem {
             .collect()
     }
 
+    /// e1Tk of every loop with a composite cut joint at `x` (`None` for an elementary cut).
+    fn reference_transforms(&self, x: &[f64], scratch: &mut Scratch) -> Vec<Option<M34>> {
+        let Scratch { buf, params } = scratch;
+        self.tape.eval(x, buf, params);
+        self.loops
+            .iter()
+            .map(|lp| {
+                (!lp.reference.is_empty()).then(|| {
+                    lp.reference.iter().fold(m_identity(), |t, f| {
+                        let slot = self.frame_slot[f];
+                        m_mul(&t, &m_frame(&params[6 * slot..6 * slot + 6]))
+                    })
+                })
+            })
+            .collect()
+    }
+
     /// The 12 elements of k+BTk − I4 of every loop, loop after loop (row-major, r ≤ 3).
     pub fn residual(&self, x: &[f64]) -> Vec<f64> {
         let mut s = Scratch::default();
@@ -282,11 +313,18 @@ impl LoopSystem {
     /// The velocity constraint matrix of every loop at `x` (6 rows a loop: the translational
     /// then the rotational velocity of frame k relative to frame k+B, projected in k+B), one
     /// column per variable: (2.35) at a closed configuration. Central differences.
+    ///
+    /// A loop with a composite cut joint has its rows projected in the frame e1 of the first
+    /// element of the cut, the translational velocity taken at the origin of e1 (with
+    /// e1Tk = [R p]: ω' = Rω, v' = Rv + p × ω'): there the columns of the cut variables of the
+    /// standard joint types are confined to as many rows as the joint has variables
+    /// (spherical: ωx ωy ωz; universal: ωy ωz; cylindrical: vz ωz), the block form of (2.36).
     pub fn twist_jacobian(&self, x: &[f64]) -> DMatrix<f64> {
         let mut s = Scratch::default();
         let n = self.vars.len();
         let mut j = DMatrix::zeros(6 * self.loops.len(), n);
         let base = self.products(x, &mut s);
+        let references = self.reference_transforms(x, &mut s);
         let mut xp = x.to_vec();
         for c in 0..n {
             let h = 1e-6;
@@ -305,6 +343,20 @@ impl LoopSystem {
                 j[(6 * l + 3, c)] = 0.5 * (sk(2, 1) - sk(1, 2));
                 j[(6 * l + 4, c)] = 0.5 * (sk(0, 2) - sk(2, 0));
                 j[(6 * l + 5, c)] = 0.5 * (sk(1, 0) - sk(0, 1));
+            }
+        }
+        for (l, reference) in references.iter().enumerate() {
+            let Some(t) = reference else { continue };
+            for c in 0..n {
+                let v: Vec<f64> = (0..6).map(|r| j[(6 * l + r, c)]).collect();
+                let rot = |u: &[f64], r: usize| (0..3).map(|q| t[r][q] * u[q]).sum::<f64>();
+                let w = [rot(&v[3..], 0), rot(&v[3..], 1), rot(&v[3..], 2)];
+                let p = [t[0][3], t[1][3], t[2][3]];
+                let cross = [p[1] * w[2] - p[2] * w[1], p[2] * w[0] - p[0] * w[2], p[0] * w[1] - p[1] * w[0]];
+                for r in 0..3 {
+                    j[(6 * l + r, c)] = rot(&v[..3], r) + cross[r];
+                    j[(6 * l + 3 + r, c)] = w[r];
+                }
             }
         }
         j

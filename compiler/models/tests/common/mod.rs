@@ -7,8 +7,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Matrix4;
-use robotc_ir::Robot;
-use robotc_models::SymbolMap;
+use robotc_ir::{Expr, Robot};
+use robotc_models::dynamic::{Terms, tree_joints};
+use robotc_models::{ModelListing, SymbolMap};
 
 /// The repository root.
 pub fn workspace() -> PathBuf {
@@ -105,4 +106,93 @@ pub fn plain_0tj(robot: &Robot, j: usize, values: &HashMap<String, f64>) -> Matr
         t *= elementary(robot, x, values);
     }
     t
+}
+
+// ---- the dynamic models' evaluation (tests/dynamic.rs, tests/dynamic_direct.rs) ----
+
+/// Every symbol of the description (geometry, dynamic table, gravity, base) with its declared
+/// value or a random one in [-1, 1] (joint variables are set by the caller).
+pub fn parameter_values(robot: &Robot, rng: &mut Rng) -> HashMap<String, f64> {
+    let map = SymbolMap::new(robot);
+    let mut exprs: Vec<&Expr> = robot.frames.iter().flat_map(|f| f.params()).collect();
+    for l in &robot.links {
+        exprs.extend(l.params());
+        exprs.extend(&l.wrench);
+    }
+    exprs.extend(&robot.gravity);
+    let b = &robot.base;
+    exprs.extend(b.w.iter().chain(&b.wp).chain(&b.v).chain(&b.vp).chain(b.z.iter().flatten()));
+    let mut out = HashMap::new();
+    for e in exprs {
+        for s in e.symbols() {
+            if !out.contains_key(s) {
+                out.insert(s.to_string(), map.get(s).1.unwrap_or_else(|| rng.range(-1.0, 1.0)));
+            }
+        }
+    }
+    out
+}
+
+/// One random state: parameters, then q, q̇, q̈ of the tree joints (in `tree_joints` order).
+pub struct State {
+    pub values: HashMap<String, f64>,
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+}
+
+pub fn random_state(robot: &Robot, rng: &mut Rng) -> State {
+    let mut values = parameter_values(robot, rng);
+    let (mut q, mut qd, mut qdd) = (Vec::new(), Vec::new(), Vec::new());
+    for (j, _) in tree_joints(robot) {
+        let v = robot.frame(j).unwrap().joint.as_ref().unwrap();
+        let x = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
+        for (name, x) in [&v.q, &v.qp, &v.qdp].into_iter().zip(x) {
+            values.insert(name.clone(), x);
+        }
+        q.push(x[0]);
+        qd.push(x[1]);
+        qdd.push(x[2]);
+    }
+    // the joint variables of cut frames (not in the tree's dynamics, but in no expression either)
+    State { values, q, qd, qdd }
+}
+
+pub fn run(listing: &ModelListing, values: &HashMap<String, f64>) -> HashMap<String, f64> {
+    let g = &listing.graph;
+    listing
+        .run(&|s| values.get(&g.symbol_info(s).name).copied())
+        .unwrap_or_else(|e| panic!("evaluation: {e:?}"))
+        .into_iter()
+        .collect()
+}
+
+/// The description with the terms `terms` leaves out set to 0, for the reference.
+pub fn without(robot: &Robot, terms: Terms) -> Robot {
+    let mut r = robot.clone();
+    for l in &mut r.links {
+        if !terms.friction {
+            (l.fv, l.fs) = (Expr::zero(), Expr::zero());
+        }
+        if !terms.rotor_inertia {
+            l.ia = Expr::zero();
+        }
+        if !terms.wrench {
+            l.wrench = Default::default();
+        }
+    }
+    r
+}
+
+/// Records a mismatch beyond 1e-9 (relative to 1 + |reference|).
+pub fn close(failures: &mut Vec<String>, what: &str, ours: f64, theirs: f64) {
+    let tol = 1e-9 * (1.0 + theirs.abs());
+    if (ours - theirs).abs() > tol || ours.is_nan() {
+        failures.push(format!("{what}: robotc {ours} vs reference {theirs}"));
+    }
+}
+
+/// A JSON array of numbers.
+pub fn json_vec(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
