@@ -2,7 +2,7 @@
 //! a row here: the server needs no change.
 
 use robotc_ir::Robot;
-use robotc_models::dynamic::{Terms, direct, inertia_matrix, newton_euler};
+use robotc_models::dynamic::{Terms, direct, inertia_matrix, lagrange, newton_euler};
 use robotc_models::{ModelListing, ModelOptions, geometric, kinematic};
 
 /// A model the IDE can show: its operation count on a robot's hover and a code lens that
@@ -71,6 +71,12 @@ pub const MODEL_KINDS: &[ModelKind] = &[
             terminal(r)
                 .map(|_| inertia_matrix::inertia_matrix_model(r, Terms::default(), &["*"], &ModelOptions::default()))
         },
+        lens: false,
+    },
+    ModelKind {
+        id: "lag",
+        title: "Lagrange dynamic coefficients",
+        build: |r| terminal(r).map(|_| lagrange::lagrange_model(r, Terms::default(), &["*"], &ModelOptions::default())),
         lens: false,
     },
     ModelKind {

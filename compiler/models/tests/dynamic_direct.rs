@@ -8,28 +8,11 @@ mod common;
 
 use std::collections::HashMap;
 
-use common::{Rng, State, all_robots, close, json_vec, random_state, run, without};
-use nalgebra::{Matrix3, Rotation3, Vector3};
-use robotc_ir::{Expr, Robot};
+use common::{Rng, State, all_robots, close, json_vec, physical_parameters, random_state, run, without};
+use robotc_ir::Robot;
 use robotc_models::ModelOptions;
 use robotc_models::dynamic::direct::direct_dynamic_model;
 use robotc_models::dynamic::{Terms, newton_euler, tree_joints};
-
-/// A physically valid origin-frame inertial set [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M]: a random
-/// mass, centre of mass and central inertia (the second moments of a mass distribution, turned
-/// by a random rotation), moved to the origin by Huygens–Steiner.
-fn physical_link(rng: &mut Rng) -> [f64; 10] {
-    let m = rng.range(0.5, 5.0);
-    let c = Vector3::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3), rng.range(-0.3, 0.3));
-    let p = [rng.range(0.002, 0.05), rng.range(0.002, 0.05), rng.range(0.002, 0.05)];
-    let principal = Matrix3::from_diagonal(&Vector3::new(p[1] + p[2], p[0] + p[2], p[0] + p[1])) * m;
-    let rot = Rotation3::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
-    let central = rot.matrix() * principal * rot.matrix().transpose();
-    let origin = central + (Matrix3::identity() * c.dot(&c) - c * c.transpose()) * m;
-    let ms = c * m;
-    let o = |r: usize, s: usize| origin[(r, s)];
-    [o(0, 0), o(0, 1), o(0, 2), o(1, 1), o(1, 2), o(2, 2), ms.x, ms.y, ms.z, m]
-}
 
 /// A random state whose links have physical inertial parameters (a link whose ten parameters
 /// are free symbols; massless links, all zero in the IR, stay zero), positive rotor inertias,
@@ -37,27 +20,8 @@ fn physical_link(rng: &mut Rng) -> [f64; 10] {
 /// `tree_joints` order: −Kj qj for an elastic joint).
 fn physical_state(robot: &Robot, rng: &mut Rng) -> (State, Vec<f64>) {
     let mut s = random_state(robot, rng);
+    physical_parameters(robot, &mut s.values, rng);
     let declared = |n: &str| robot.params.iter().any(|p| p.name == n && p.value.is_some());
-    for link in &robot.links {
-        let exprs: Vec<&Expr> = link.inertia.iter().chain(&link.ms).chain([&link.mass]).collect();
-        let names: Vec<Option<&str>> = exprs
-            .iter()
-            .map(|e| match e {
-                Expr::Sym(n) if !declared(n) => Some(n.as_str()),
-                _ => None,
-            })
-            .collect();
-        if names.iter().all(Option::is_some) {
-            for (n, v) in names.iter().zip(physical_link(rng)) {
-                s.values.insert(n.unwrap().to_string(), v);
-            }
-        }
-        for n in link.ia.symbols() {
-            if !declared(n) {
-                s.values.insert(n.to_string(), rng.range(0.01, 0.5));
-            }
-        }
-    }
     let mut gam = Vec::new();
     for (k, (j, _)) in tree_joints(robot).into_iter().enumerate() {
         let frame = robot.frame(j).unwrap();

@@ -4,14 +4,14 @@
 
 mod common;
 
-use common::robot;
+use common::{closed_configurations, robot};
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use nalgebra::DMatrix;
 use robotc_ir::Robot;
-use robotc_models::loops::{self, LoopSystem, Rng, VarKind, generic_value};
+use robotc_models::loops::{self, LoopSystem, Rng, generic_value};
 use robotc_models::{ModelListing, ModelOptions};
 
 fn sr400() -> Robot {
@@ -25,47 +25,6 @@ fn akr3000() -> Robot {
 fn wrap(x: f64) -> f64 {
     let y = x.rem_euclid(2.0 * PI);
     if y > PI { y - 2.0 * PI } else { y }
-}
-
-/// Closed configurations reached by `close_loops` from active values drawn at random around
-/// random closed configurations (the AKR-3000's prismatic joints only reach some lengths), in
-/// the assembly mode of the explicit solution where there is one.
-fn closed_configurations(robot: &Robot, count: usize, seed: u64) -> Vec<HashMap<String, f64>> {
-    let sys = LoopSystem::new(robot, &HashMap::new());
-    let explicit = loops::explicit_solution(robot);
-    let mut rng = Rng::new(seed);
-    let mut out = Vec::new();
-    while out.len() < count {
-        let x = sys.random_closed(&mut rng).expect("the loops close");
-        // away from the boundary of the workspace (the AKR-3000's prismatic joints reach
-        // limits), where a small step of the active joints may leave it
-        let j = sys.twist_jacobian(&x);
-        let pc: Vec<usize> = (0..sys.vars.len()).filter(|&k| sys.vars[k].kind != VarKind::Active).collect();
-        let m = DMatrix::from_fn(j.nrows(), pc.len(), |r, c| j[(r, pc[c])]);
-        if m.svd(false, false).singular_values.min() < 0.1 {
-            continue;
-        }
-        let mut active = HashMap::new();
-        let mut start = HashMap::new();
-        for (v, &q) in sys.vars.iter().zip(&x) {
-            if v.kind == VarKind::Active {
-                active.insert(v.name.clone(), q + rng.sym(0.05));
-            } else {
-                start.insert(v.name.clone(), q);
-            }
-        }
-        // the explicit relations, where there are, choose the assembly mode (the SR400's
-        // parallelogram rather than the crossed one)
-        for (var, e) in &explicit {
-            let lookup = |s: &str| active.get(s).or(start.get(s)).copied().or_else(|| Some(generic_value(s)));
-            if let Some(v) = e.eval(&lookup) {
-                start.insert(var.clone(), v);
-            }
-        }
-        let solved = loops::close_loops(robot, &active, &start).expect("closes");
-        out.push(solved);
-    }
-    out
 }
 
 fn vector(sys: &LoopSystem, values: &HashMap<String, f64>) -> Vec<f64> {

@@ -51,12 +51,25 @@ pub enum Model {
     Dyn,
     /// The inertia matrix A by the composite-link algorithm: the lower triangle Aij (5.7.3).
     Inm,
+    /// The dynamic coefficients of Γ = A q̈ + B q̇q̇ + C q̇² + Q by Lagrange: Aij, Bijk, Cij, Qj,
+    /// and the torques GAMj with `--outputs 'GAM*'` (5.7.2, appendix 2).
+    Lag,
     /// The centrifugal, Coriolis and gravity torques H = Γ(q̈ = 0) (5.7.4).
     Ccg,
     /// The direct dynamic model: the joint accelerations QDPj from the torques GAMj, by the
     /// recursive algorithm of Appendix 4, without inverting A; elastic joints take −Kj qj
     /// (5.7.5).
     Ddm,
+    /// Closed loops: the torques Γm of the active joints, Γa + Wᵀ Γp (4.39), from the positions
+    /// of every joint and the velocities and accelerations of the active ones.
+    DynClosed,
+    /// Closed loops: the inertia matrix Ac of the active joints (4.48).
+    InmClosed,
+    /// Closed loops: Hc, the centrifugal, Coriolis and gravity torques of the active joints
+    /// (4.49).
+    CcgClosed,
+    /// Closed loops: q̈a = Ac⁻¹(Γm − Hc), by a generated Cholesky solve.
+    DdmClosed,
 }
 
 impl Model {
@@ -77,8 +90,13 @@ impl Model {
             Model::Ickel => "ickel",
             Model::Dyn => "dyn",
             Model::Inm => "inm",
+            Model::Lag => "lag",
             Model::Ccg => "ccg",
             Model::Ddm => "ddm",
+            Model::DynClosed => "dyn-closed",
+            Model::InmClosed => "inm-closed",
+            Model::CcgClosed => "ccg-closed",
+            Model::DdmClosed => "ddm-closed",
         }
     }
 
@@ -89,6 +107,8 @@ impl Model {
             Model::Dyn => "GAM*",
             Model::Ccg => "H*",
             Model::Ddm => "QDP*",
+            Model::DynClosed => "GAM*",
+            Model::CcgClosed => "H*",
             _ => "*",
         }
     }
@@ -315,8 +335,20 @@ pub fn build(
         })?,
         Model::Dyn => dynamic::newton_euler::inverse_dynamic_model(robot, request.terms, &patterns, options),
         Model::Inm => dynamic::inertia_matrix::inertia_matrix_model(robot, request.terms, &patterns, options),
+        Model::Lag => dynamic::lagrange::lagrange_model(robot, request.terms, &patterns, options),
         Model::Ccg => dynamic::newton_euler::ccg_model(robot, request.terms, &patterns, options),
         Model::Ddm => dynamic::direct::direct_dynamic_model(robot, request.terms, &patterns, options),
+        Model::DynClosed | Model::InmClosed | Model::CcgClosed | Model::DdmClosed => {
+            use dynamic::closed_loop::{ClosedLoopModel as C, closed_loop_model};
+            let kind = match model {
+                Model::DynClosed => C::InverseDynamics,
+                Model::InmClosed => C::InertiaMatrix,
+                Model::CcgClosed => C::Ccg,
+                _ => C::DirectDynamics,
+            };
+            closed_loop_model(robot, kind, request.terms, &patterns, options)
+                .map_err(|e| format!("{}: {e}", robot.name))?
+        }
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.
             let &[(0, terminal)] = frames.as_slice() else {

@@ -457,7 +457,11 @@ fn emitted_dynamic_models_agree_with_eval() {
     emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "dyn"], "dyn");
     emitted_code_agrees_with_eval("examples/rx90.symo", &["--model", "dyn", "--outputs", "GAM*,E*,N*"], "dyn");
     emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "inm"], "inm");
+    emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "lag"], "lag");
+    emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "ddm"], "ddm");
     emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "ccg"], "ccg");
+    emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "dyn-closed"], "dyn_closed");
+    emitted_code_agrees_with_eval("std/robots/akr3000.symo", &["--model", "ccg-closed"], "ccg_closed");
 }
 
 /// The models that end with a generated numeric LU solve (the RX-90's full 0J6, which is not

@@ -5,14 +5,18 @@
 //!   trees (4.1)–(4.10), `dyn` (5.7.1); with q̈ = 0 it is H, the centrifugal, Coriolis and
 //!   gravity torques, `ccg` (3.104, 5.7.4);
 //! - [`inertia_matrix`]: A by the composite-link algorithm (3.96)–(3.103), `inm` (5.7.3);
+//! - [`lagrange`]: the dynamic coefficients A, B, C, Q of Γ = A q̈ + B q̇q̇ + C q̇² + Q
+//!   (A2.1)–(A2.4), B and C by exact differentiation of A, `lag` (5.7.2);
 //! - [`direct`]: the direct dynamic model q̈ = f(q, q̇, Γ) by the recursive articulated-body
 //!   method of appendix 4, without inverting A, elastic joints included, `ddm` (5.7.5).
 //!
 //! What every dynamic model shares: the link parameters of the dynamic table (5.4.1.2),
 //! lowered ([`LinkParams`]), and the choice of the terms a model includes ([`Terms`]).
 
+pub mod closed_loop;
 pub mod direct;
 pub mod inertia_matrix;
+pub mod lagrange;
 pub mod newton_euler;
 
 use robotc_ir::{Link, Robot};

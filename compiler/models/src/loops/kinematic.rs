@@ -617,8 +617,23 @@ pub fn loop_resolution_model(robot: &Robot, select: &[&str], options: &ModelOpti
         });
         return Some(listing);
     };
-    // guide 2.6a: where the explicit solution is affine in the active variables (the
-    // parallelogram), W is its derivative: constant
+    affine_rows(robot, &mut g, &layout, &mut w, None);
+    let mut outputs = Vec::new();
+    named("W", &w, &mut outputs);
+    let mut hook = |g: &Graph, e| sin_cos_name(g, &symbols, e);
+    Some(optimized_listing(g, outputs, select, &mut hook))
+}
+
+/// Guide 2.6a: where the explicit solution of a passive joint is affine in the active
+/// variables (the parallelogram), its row of W is that solution's derivative, constant, and
+/// its entry of Wp⁻¹Psi (`rho`: −Wp⁻¹Psi, the q̈p of q̈a = 0) is 0.
+fn affine_rows(
+    robot: &Robot,
+    g: &mut Graph,
+    layout: &KinematicLayout,
+    w: &mut [Vec<ExprId>],
+    mut rho: Option<&mut Vec<ExprId>>,
+) {
     for (var, e) in super::explicit_solution(robot) {
         let Some(row) = layout.passive.iter().position(|p| *p == var) else { continue };
         if !e.symbols().iter().all(|s| layout.active.iter().any(|a| a == s)) {
@@ -636,12 +651,99 @@ pub fn loop_resolution_model(robot: &Robot, select: &[&str], options: &ModelOpti
             .collect();
         if let Some(cs) = coefficients {
             w[row] = cs.iter().map(|&c| g.int(c)).collect();
+            if let Some(rho) = rho.as_deref_mut() {
+                rho[row] = g.int(0);
+            }
         }
     }
-    let mut outputs = Vec::new();
-    named("W", &w, &mut outputs);
-    let mut hook = |g: &Graph, e| sin_cos_name(g, &symbols, e);
-    Some(optimized_listing(g, outputs, select, &mut hook))
+}
+
+/// The symbolic resolution of the loops of `robot` in `g`: what the closed-loop dynamic
+/// models project with (guide 4.3.5, (4.42)–(4.49)).
+#[derive(Clone, Debug)]
+pub struct Resolution {
+    /// The rows and columns.
+    pub layout: KinematicLayout,
+    /// W = −Wp⁻¹Wa (2.39), p × N: q̇p = W q̇a.
+    pub w: Vec<Vec<ExprId>>,
+    /// ρ = −Wp⁻¹Psi (4.46): q̈p = W q̈a + ρ, a function of q and of the velocities of the
+    /// active, passive and cut joints.
+    pub rho: Vec<ExprId>,
+    /// Wcut = −Wc⁻¹(Wac + Wpc W), c × N: q̇c = Wcut q̇a (the second row of (2.36)).
+    pub wcut: Vec<Vec<ExprId>>,
+}
+
+/// W and ρ by the symbolic route of [`loop_resolution_model`] (blocks of at most three
+/// passive joints, the parallelogram's derivative); `None` where that route does not apply
+/// ([`LoopResolutionRoute::NumericLu`], [`LoopResolutionRoute::Unsolvable`]).
+pub fn symbolic_resolution(robot: &Robot, g: &mut Graph, options: &ModelOptions) -> Option<Resolution> {
+    let layout = kinematic_layout(robot);
+    if layout.passive.is_empty() || layout.rows.len() != layout.passive.len() {
+        return None;
+    }
+    let [wa, wp, wac, wpc, wc] = blocks(robot, g, &layout, options.angle_sums);
+    let no_cut: Vec<Vec<ExprId>> = vec![Vec::new(); wa.len()];
+    let psi = quadratic_terms(robot, g, &[&wa, &wp, &no_cut], &[&layout.active, &layout.passive, &Vec::new()]);
+    // Psi as one more column of Wa: −Wp⁻¹[Wa Psi] = [W ρ]
+    let extended: Vec<Vec<ExprId>> =
+        wa.iter().zip(&psi).map(|(row, &p)| row.iter().copied().chain([p]).collect()).collect();
+    let mut wide = layout.clone();
+    wide.active.push(String::new());
+    let solved = solve_blocks(g, &wide, &extended, &wp)?;
+    let n = layout.active.len();
+    let mut w: Vec<Vec<ExprId>> = solved.iter().map(|row| row[..n].to_vec()).collect();
+    let mut rho: Vec<ExprId> = solved.iter().map(|row| row[n]).collect();
+    affine_rows(robot, g, &layout, &mut w, Some(&mut rho));
+    let wcut = cut_velocities(g, &layout, &w, &wac, &wpc, &wc)?;
+    Some(Resolution { layout, w, rho, wcut })
+}
+
+/// −Wc⁻¹(Wac + Wpc W) by the diagonal blocks of Wc (one a loop, at most 3×3).
+fn cut_velocities(
+    g: &mut Graph,
+    layout: &KinematicLayout,
+    w: &[Vec<ExprId>],
+    wac: &[Vec<ExprId>],
+    wpc: &[Vec<ExprId>],
+    wc: &[Vec<ExprId>],
+) -> Option<Vec<Vec<ExprId>>> {
+    let (n, c) = (layout.active.len(), layout.cut.len());
+    let is_zero = |g: &Graph, e: ExprId| g.as_num(e).is_some_and(|x| x.is_zero());
+    // the right-hand side Wac + Wpc W, c × N
+    let rhs: Vec<Vec<ExprId>> = (0..c)
+        .map(|r| {
+            (0..n)
+                .map(|a| {
+                    let mut ts = vec![wac[r][a]];
+                    for (p, row) in w.iter().enumerate() {
+                        ts.push(g.mul2(wpc[r][p], row[a]));
+                    }
+                    g.add(&ts)
+                })
+                .collect()
+        })
+        .collect();
+    let zero = g.int(0);
+    let mut out = vec![vec![zero; n]; c];
+    let mut loops: Vec<usize> = layout.c_rows.iter().map(|r| r.0).collect();
+    loops.dedup();
+    for l in loops {
+        let rows: Vec<usize> = (0..c).filter(|&r| layout.c_rows[r].0 == l).collect();
+        let cols: Vec<usize> = (0..c).filter(|&k| rows.iter().any(|&r| !is_zero(g, wc[r][k]))).collect();
+        if cols.len() != rows.len() || rows.len() > 3 {
+            return None;
+        }
+        let block: Vec<Vec<ExprId>> = rows.iter().map(|&r| cols.iter().map(|&k| wc[r][k]).collect()).collect();
+        let inv = inverse(g, &block);
+        for (u, &k) in cols.iter().enumerate() {
+            for a in 0..n {
+                let ts: Vec<ExprId> = rows.iter().enumerate().map(|(v, &r)| g.mul2(inv[u][v], rhs[r][a])).collect();
+                let x = g.add(&ts);
+                out[k][a] = g.neg(x);
+            }
+        }
+    }
+    Some(out)
 }
 
 /// The numeric route of (2.39): W = −Wp⁻¹Wa by LU; `None` when Wp is singular or not square.

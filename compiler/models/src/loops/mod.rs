@@ -29,6 +29,8 @@ pub mod system;
 pub use checks::{LoopProblem, loop_diagnostics, nominal_wp_rank};
 pub use constraints::constraint_model;
 pub use explicit::{explicit_model, explicit_solution};
-pub use kinematic::{KinematicLayout, kinematic_layout, numeric_resolution};
+pub use kinematic::{
+    KinematicLayout, Resolution, element_name, kinematic_layout, numeric_resolution, symbolic_resolution,
+};
 pub use kinematic::{LoopResolutionRoute, kinematic_constraints_model, loop_resolution_model, loop_resolution_route};
 pub use system::{ClosureError, LoopSystem, Rng, TOLERANCE, VarKind, close_loops, generic_value};

@@ -6,10 +6,10 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use nalgebra::Matrix4;
+use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
 use robotc_ir::{Expr, Robot};
 use robotc_models::dynamic::{Terms, tree_joints};
-use robotc_models::{ModelListing, SymbolMap};
+use robotc_models::{ModelListing, SymbolMap, loops};
 
 /// The repository root.
 pub fn workspace() -> PathBuf {
@@ -195,4 +195,90 @@ pub fn close(failures: &mut Vec<String>, what: &str, ours: f64, theirs: f64) {
 /// A JSON array of numbers.
 pub fn json_vec(v: &serde_json::Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+/// A physically valid origin-frame inertial set [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M]: a random
+/// mass, centre of mass and central inertia (the second moments of a mass distribution, turned
+/// by a random rotation), moved to the origin by Huygens–Steiner.
+pub fn physical_link(rng: &mut Rng) -> [f64; 10] {
+    let m = rng.range(0.5, 5.0);
+    let c = Vector3::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3), rng.range(-0.3, 0.3));
+    let p = [rng.range(0.002, 0.05), rng.range(0.002, 0.05), rng.range(0.002, 0.05)];
+    let principal = Matrix3::from_diagonal(&Vector3::new(p[1] + p[2], p[0] + p[2], p[0] + p[1])) * m;
+    let rot = Rotation3::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
+    let central = rot.matrix() * principal * rot.matrix().transpose();
+    let origin = central + (Matrix3::identity() * c.dot(&c) - c * c.transpose()) * m;
+    let ms = c * m;
+    let o = |r: usize, s: usize| origin[(r, s)];
+    [o(0, 0), o(0, 1), o(0, 2), o(1, 1), o(1, 2), o(2, 2), ms.x, ms.y, ms.z, m]
+}
+
+/// Makes the inertial parameters of `robot` in `values` physical: every link whose ten
+/// parameters are free symbols gets a [`physical_link`] (massless links, all zero in the IR,
+/// stay zero), every free rotor inertia a positive value.
+pub fn physical_parameters(robot: &Robot, values: &mut HashMap<String, f64>, rng: &mut Rng) {
+    let declared = |n: &str| robot.params.iter().any(|p| p.name == n && p.value.is_some());
+    for link in &robot.links {
+        let exprs: Vec<&Expr> = link.inertia.iter().chain(&link.ms).chain([&link.mass]).collect();
+        let names: Vec<Option<&str>> = exprs
+            .iter()
+            .map(|e| match e {
+                Expr::Sym(n) if !declared(n) => Some(n.as_str()),
+                _ => None,
+            })
+            .collect();
+        if names.iter().all(Option::is_some) {
+            for (n, v) in names.iter().zip(physical_link(rng)) {
+                values.insert(n.unwrap().to_string(), v);
+            }
+        }
+        for n in link.ia.symbols() {
+            if !declared(n) {
+                values.insert(n.to_string(), rng.range(0.01, 0.5));
+            }
+        }
+    }
+}
+
+// ---- closed loops ----
+
+/// Closed configurations reached by `close_loops` from active values drawn at random around
+/// random closed configurations (the AKR-3000's prismatic joints only reach some lengths), in
+/// the assembly mode of the explicit solution where there is one.
+pub fn closed_configurations(robot: &Robot, count: usize, seed: u64) -> Vec<HashMap<String, f64>> {
+    let sys = loops::LoopSystem::new(robot, &HashMap::new());
+    let explicit = loops::explicit_solution(robot);
+    let mut rng = loops::Rng::new(seed);
+    let mut out = Vec::new();
+    while out.len() < count {
+        let x = sys.random_closed(&mut rng).expect("the loops close");
+        // away from the boundary of the workspace (the AKR-3000's prismatic joints reach
+        // limits), where a small step of the active joints may leave it
+        let j = sys.twist_jacobian(&x);
+        let pc: Vec<usize> = (0..sys.vars.len()).filter(|&k| sys.vars[k].kind != loops::VarKind::Active).collect();
+        let m = nalgebra::DMatrix::from_fn(j.nrows(), pc.len(), |r, c| j[(r, pc[c])]);
+        if m.svd(false, false).singular_values.min() < 0.1 {
+            continue;
+        }
+        let mut active = HashMap::new();
+        let mut start = HashMap::new();
+        for (v, &q) in sys.vars.iter().zip(&x) {
+            if v.kind == loops::VarKind::Active {
+                active.insert(v.name.clone(), q + rng.sym(0.05));
+            } else {
+                start.insert(v.name.clone(), q);
+            }
+        }
+        // the explicit relations, where there are, choose the assembly mode (the SR400's
+        // parallelogram rather than the crossed one)
+        for (var, e) in &explicit {
+            let lookup = |s: &str| active.get(s).or(start.get(s)).copied().or_else(|| Some(loops::generic_value(s)));
+            if let Some(v) = e.eval(&lookup) {
+                start.insert(var.clone(), v);
+            }
+        }
+        let solved = loops::close_loops(robot, &active, &start).expect("closes");
+        out.push(solved);
+    }
+    out
 }
