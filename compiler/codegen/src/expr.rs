@@ -211,13 +211,23 @@ impl Printer<'_> {
                 let mut num: Vec<String> = Vec::new();
                 let mut den: Vec<(String, u8)> = Vec::new();
                 match c {
-                    Number::Rat(p, q) => {
+                    // a power of two divides exactly (`x/2.0`); any other denominator stays in
+                    // the constant, `(5173.0/100000.0)*x`, which the compiler folds to the
+                    // correctly rounded p/q that `evaluate` multiplies by (`5173.0*x/100000.0`
+                    // would round twice and divide at run time)
+                    Number::Rat(p, q) if q != 1 && (q as u64).is_power_of_two() => {
                         if p != 1 {
                             num.push(self.float(p as f64));
                         }
-                        if q != 1 {
-                            den.push((self.float(q as f64), ATOM));
+                        den.push((self.float(q as f64), ATOM));
+                    }
+                    Number::Rat(p, 1) => {
+                        if p != 1 {
+                            num.push(self.float(p as f64));
                         }
+                    }
+                    Number::Rat(p, q) => {
+                        num.push(format!("({}{}{})", self.float(p as f64), self.divide(), self.float(q as f64)))
                     }
                     Number::Float(x) => num.push(self.float(x)),
                 }

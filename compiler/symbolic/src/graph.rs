@@ -511,7 +511,8 @@ impl Graph {
 
     /// Splits a sum into `content · primitive`: the primitive sum has coefficients with no
     /// common rational factor and a positive first term (only the sign is taken out when a
-    /// coefficient is a float). Products keep their sums primitive, so that `(−a − b)·z` and
+    /// coefficient is a float, or when the rational content's numerator or denominator
+    /// exceeds 1000). Products keep their sums primitive, so that `(−a − b)·z` and
     /// `−(a + b)·z` are one node.
     fn primitive(&mut self, e: ExprId) -> (Number, ExprId) {
         let Node::Add(ts) = self.node(e) else { return (Number::ONE, e) };
@@ -542,7 +543,15 @@ impl Graph {
                     }
                 }
             }
-            if ok && let Ok(g) = i64::try_from(sign * g) {
+            // a small content only (`2a + 2b`, `a/2 + b/3`): the contents of decimal data
+            // (0.030756 = 7689/250000) would cost a multiplication in every product that holds
+            // the sum, and share nothing
+            const SMALL: i128 = 1000;
+            if ok
+                && g.abs() <= SMALL
+                && l <= SMALL
+                && let Ok(g) = i64::try_from(sign * g)
+            {
                 content = Number::rat(g, l as i64);
             }
         }
