@@ -40,7 +40,9 @@
 //!   original names with their identifiers, kinds and indices in a comment block.
 //! - **Constants** are `f64` literals with a `.0` or exponent (never integer division):
 //!   `p/q` is printed `p.0/q.0`, which is the same correctly rounded value that
-//!   [`robotc_symbolic::evaluate`] uses; π is the literal `3.141592653589793`.
+//!   [`robotc_symbolic::evaluate`] uses; a coefficient is that constant in parentheses,
+//!   `(5173.0/100000.0)*x`, which compilers fold (a power-of-two denominator divides:
+//!   `x/2.0`, exact); π is the literal `3.141592653589793`.
 //! - **Integer powers** `x^k`: languages with an integer power operator use it (`x**k`,
 //!   `x.^k`, `x^k`, Rust `f64::powi`). In C and `no_std` Rust, `x^2` and `x^3` of a plain
 //!   variable become `(x*x)`, `(x*x*x)`; other powers call `pow(x, k.0)` (`libm::pow`; C has
