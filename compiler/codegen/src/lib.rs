@@ -60,6 +60,7 @@
 pub mod c;
 mod expr;
 pub mod fortran;
+pub mod header;
 pub mod json;
 pub mod julia;
 pub mod listing;

@@ -5,6 +5,10 @@
 //!   elementary transforms (1.1)–(1.4), iTj between any two frames (1.9), the transformation
 //!   matrix in expanded form (`trm`), the fast geometric model with intermediate matrices
 //!   (`fgm`) and the U matrices of Paul's method (`mpi`).
+//! - [`control`]: the generated controllers of 3.6.4: computed torque (3.121)–(3.124), the
+//!   predictive law (3.125), gravity compensation and feed-forward torque, by the Newton–Euler
+//!   algorithm with its inputs substituted, on the active joints of closed-loop robots; and
+//!   the operational-space decoupling control (3.126)–(3.143).
 //! - [`loops`]: closed loops (guide 1.5, 2.2, 2.6–2.7, 5.5.7, 5.6.7–5.6.8): the geometric
 //!   constraint equations (`cgel`), the loop-closure solver, explicit solutions, the
 //!   kinematic constraint equations (`ckel`) and their resolution (`ickel`), and the loop
@@ -16,6 +20,7 @@
 
 #![warn(missing_docs)]
 
+pub mod control;
 pub mod dynamic;
 pub mod geometric;
 pub mod kinematic;

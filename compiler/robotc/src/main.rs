@@ -5,6 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+mod build;
+mod init;
+mod manifest;
 mod model;
 
 use robotc::render;
@@ -84,6 +87,25 @@ enum Command {
     },
     /// Run the language server on standard input and output.
     Lsp,
+    /// Generate every model `robotc.toml` asks for (docs/build.md): deterministic,
+    /// incremental, atomic; files robotc did not write are left alone.
+    Build {
+        /// The manifest (default: `robotc.toml` here or in a parent directory).
+        #[arg(long)]
+        manifest: Option<PathBuf>,
+        /// Write nothing: exit 1, listing them, if generated files are stale or missing.
+        #[arg(long)]
+        check: bool,
+        /// No progress bar, no summary table (errors and out-of-date files are still printed).
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Write a starter project: a `robotc.toml`, one example robot, a README line.
+    Init {
+        /// The project directory (default: the current one).
+        #[arg(default_value = ".")]
+        dir: PathBuf,
+    },
 }
 
 /// Which model of which robot: shared by `model` and `eval`.
@@ -163,6 +185,8 @@ fn main() -> ExitCode {
         }
         Command::Model { model, format, output } => generate(&model, format, output.as_deref()),
         Command::Eval { model, values } => eval(&model, &values),
+        Command::Build { manifest, check, quiet } => build::run(&build::Options { manifest, check, quiet }),
+        Command::Init { dir } => init::run(&dir),
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref()),
         Command::Export { to: ExportTo::Par { file, robot, output } } => {
             export_par(&file, robot.as_deref(), output.as_deref())

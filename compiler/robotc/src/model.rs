@@ -70,6 +70,19 @@ pub enum Model {
     CcgClosed,
     /// Closed loops: q̈a = Ac⁻¹(Γm − Hc), by a generated Cholesky solve.
     DdmClosed,
+    /// Computed-torque control (3.121)–(3.124): GAMj = Newton–Euler at (q, q̇) with q̈ = w,
+    /// w = QDPD + KD (QPD − QP) + KP (QD − q); the active joints of a closed-loop robot.
+    Ctc,
+    /// The predictive computed-torque law (3.125): Newton–Euler at (qd, q̇d) with q̈ = w.
+    CtcPredictive,
+    /// Gravity compensation: GAMj = Newton–Euler at (q, 0, 0).
+    Gravity,
+    /// Feed-forward torque: GAMj = Newton–Euler at the desired state (QD, QPD, QDPD).
+    Feedforward,
+    /// Operational-space decoupling control (3.126)–(3.143) of frame `--link` (default: the
+    /// last): Newton–Euler with q̈ = J⁻¹(W − J̇q̇), J⁻¹ through iJn,j (`--projection i --via j`,
+    /// default: a pair with a symbolic inverse, 3J6,4 for the RX-90).
+    CtcOperational,
 }
 
 impl Model {
@@ -97,6 +110,11 @@ impl Model {
             Model::InmClosed => "inm-closed",
             Model::CcgClosed => "ccg-closed",
             Model::DdmClosed => "ddm-closed",
+            Model::Ctc => "ctc",
+            Model::CtcPredictive => "ctc-predictive",
+            Model::Gravity => "gravity",
+            Model::Feedforward => "feedforward",
+            Model::CtcOperational => "ctc-operational",
         }
     }
 
@@ -109,6 +127,7 @@ impl Model {
             Model::Ddm => "QDP*",
             Model::DynClosed => "GAM*",
             Model::CcgClosed => "H*",
+            Model::Ctc | Model::CtcPredictive | Model::Gravity | Model::Feedforward | Model::CtcOperational => "GAM*",
             _ => "*",
         }
     }
@@ -349,6 +368,26 @@ pub fn build(
             closed_loop_model(robot, kind, request.terms, &patterns, options)
                 .map_err(|e| format!("{}: {e}", robot.name))?
         }
+        Model::Ctc | Model::CtcPredictive | Model::Gravity | Model::Feedforward => {
+            use robotc_models::control::{Law, control_model};
+            let law = match model {
+                Model::Ctc => Law::ComputedTorque,
+                Model::CtcPredictive => Law::Predictive,
+                Model::Gravity => Law::Gravity,
+                _ => Law::FeedForward,
+            };
+            control_model(robot, law, request.terms, &patterns, options).map_err(|e| format!("{}: {e}", robot.name))?
+        }
+        Model::CtcOperational => robotc_models::control::operational::operational_model(
+            robot,
+            request.link,
+            request.projection,
+            request.via,
+            request.terms,
+            &patterns,
+            options,
+        )
+        .map_err(|e| format!("{}: {e}", robot.name))?,
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.
             let &[(0, terminal)] = frames.as_slice() else {

@@ -64,3 +64,27 @@ pub fn json(path: &str, text: &str, d: &Diagnostic) -> Value {
         "labels": d.labels.iter().map(|l| json!({"span": {"start": l.span.start, "end": l.span.end}, "message": l.message})).collect::<Vec<_>>(),
     })
 }
+
+/// An error at a byte range of a file that is not a robot description (the manifest
+/// `robotc.toml`): an ariadne report with the file, line and column.
+pub fn manifest_error(
+    path: &str,
+    text: &str,
+    span: std::ops::Range<usize>,
+    message: &str,
+    help: Option<&str>,
+    color: bool,
+) -> String {
+    let start = span.start.min(text.len());
+    let span = start..span.end.clamp(start, text.len());
+    let mut builder = Report::build(ReportKind::Error, (path, span.clone()))
+        .with_config(Config::new().with_index_type(IndexType::Byte).with_color(color))
+        .with_message(message)
+        .with_label(Label::new((path, span)).with_message(short(message)).with_color(Color::Red));
+    if let Some(help) = help {
+        builder = builder.with_help(help);
+    }
+    let mut out = Vec::new();
+    builder.finish().write((path, Source::from(text)), &mut out).expect("writing to a Vec cannot fail");
+    String::from_utf8_lossy(&out).into_owned()
+}

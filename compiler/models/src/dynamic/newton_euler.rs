@@ -199,7 +199,7 @@ pub fn newton_euler(robot: &Robot, g: &mut Graph, symbols: &SymbolMap, terms: Te
 
 impl NewtonEuler {
     /// The names of the backward recursion (module docs), in priority order.
-    fn names(&self) -> Vec<(String, ExprId)> {
+    pub(crate) fn names(&self) -> Vec<(String, ExprId)> {
         let mut out = self.motion.names();
         for l in &self.links {
             for (prefix, v) in [("F", &l.f), ("PIS", &l.pis), ("No", &l.no), ("E", &l.e), ("N", &l.n), ("FDI", &l.fdi)]

@@ -1,0 +1,225 @@
+//! Decoupling nonlinear control in the operational space (guide 3.6.4.3), for a serial robot
+//! with six joints and a fixed base:
+//!
+//! ```text
+//! Γ = Â J⁻¹ (W − J̇q̇) + Ĥ                                  (3.128)
+//! W = Ẍd + Kd (Ẋd − Ẋ) + Kp ex                             (3.129)
+//! ex = [dXp; dXr], dXp = 0Pnd − 0Pn,                        (3.132)
+//!      dXr = ½ (0sn × 0snd + 0nn × 0nnd + 0an × 0and)       (3.133)
+//! Ẋ = [0Vn; 0ωn]                                           (3.134)
+//! ```
+//!
+//! computed as the guide's figure 3.4 does, by the Newton–Euler algorithm with the current
+//! positions and velocities and the accelerations q̈ = J⁻¹ (W − J̇q̇) (3.131):
+//!
+//! - 0Tn by the geometric model, Ẋ from the velocity recursion (2.28) (nVn, nωn turned by 0An);
+//! - J̇q̇ = [0An nΦn; 0An nΨn] by the recursion of `jpqp` (3.136)–(3.138), q̈ = 0;
+//! - J⁻¹ through the Jacobian iJn,j of the kinematic models, whose inverse is symbolic for the
+//!   frames the guide recommends (2.46)–(2.47): 0Jn = diag(0Ai, 0Ai) [I −L̂; 0 I] iJn,j with
+//!   L = iLj,n, so J⁻¹ y = iJn,j⁻¹ [I L̂; 0 I] diag(iA0, iA0) y. The frames are the caller's,
+//!   else (p, p + 1) with p = n/2 (3J6,4 for six joints, 2.5), else the first pair of frames
+//!   of the chain whose iJn,j has a symbolic inverse;
+//! - the `dyn` recursion with QDPj replaced by q̈j.
+//!
+//! The recursions share their common terms through the graph (the ωj, the U*j of Ψ and of
+//! the dynamic model are the same nodes), but the Newton–Euler step is not rewritten as
+//! V̇j = Φj + bj, ω̇j = Ψj + ej (3.139)–(3.143): the optimizer's common subexpressions do
+//! what they can of it.
+//!
+//! # Names
+//!
+//! Inputs besides q, q̇ and the robot's parameters: the desired situation `PXD PYD PZD`
+//! (0Pnd), `SXD SYD SZD`, `NXD NYD NZD`, `AXD AYD AZD` (the columns 0snd, 0nnd, 0and of the
+//! desired orientation), the desired velocity `VXD VYD VZD WXD WYD WZD` (0Vnd, 0ωnd) and
+//! acceleration `VPXD … WPZD`, and the gains `KPXk`, `KDXk`, k = 1 … 6 over the rows of X
+//! (vx, vy, vz, ωx, ωy, ωz). Intermediates: `EXk` (ex), `XPk` (Ẋ), `QDPCj` (q̈j of the law).
+
+use std::collections::HashMap;
+
+use robotc_ir::{Expr, Robot};
+use robotc_symbolic::{ExprId, Graph, Node, SymbolId, SymbolKind};
+
+use super::ControlError;
+use crate::dynamic::newton_euler::newton_euler;
+use crate::dynamic::{Terms, tree_joints};
+use crate::geometric::{FrameId, transform_between};
+use crate::kinematic::inverse::{InverseKind, inverse_kind, symbolic_inverse};
+use crate::kinematic::jacobian::{jacobian_columns, jacobian_matrix};
+use crate::kinematic::velocities::{BaseMotion, Level, Vec3, cross, link_motion, named_listing};
+use crate::listing::{ModelListing, substitute};
+use crate::lower::SymbolMap;
+use crate::options::ModelOptions;
+
+/// The desired situation, velocity and acceleration inputs, in the order of the module docs.
+pub const DESIRED: [&str; 24] = [
+    "PXD", "PYD", "PZD", "SXD", "SYD", "SZD", "NXD", "NYD", "NZD", "AXD", "AYD", "AZD", "VXD", "VYD", "VZD", "WXD",
+    "WYD", "WZD", "VPXD", "VPYD", "VPZD", "WPXD", "WPYD", "WPZD",
+];
+
+/// The frames (r, i, j) the law of `robot` uses: terminal frame r (default: the last frame),
+/// projection i and intermediate frame j of iJr,j (module docs).
+pub fn operational_frames(
+    robot: &Robot,
+    r: Option<FrameId>,
+    i: Option<FrameId>,
+    j: Option<FrameId>,
+    options: &ModelOptions,
+) -> Result<(FrameId, FrameId, FrameId), ControlError> {
+    let err = |s: String| Err(ControlError::Operational(s));
+    if !robot.loops.is_empty() {
+        return err("closed loops: the operational-space law is for serial robots".into());
+    }
+    let b = &robot.base;
+    let zero = |e: &Expr| e.eval(&|_| None) == Some(0.0);
+    if !b.w.iter().chain(&b.wp).chain(&b.v).chain(&b.vp).all(zero) {
+        return err("a moving base: the operational-space law is for a fixed base".into());
+    }
+    let r = r.unwrap_or(robot.n_links() as FrameId);
+    let columns = jacobian_columns(robot, r);
+    let joints: Vec<FrameId> = tree_joints(robot).iter().map(|&(f, _)| f as FrameId).collect();
+    if columns.len() != 6 || joints != columns {
+        return err(format!(
+            "the operational-space law needs six joints, all on the chain to frame {r} (it has {} of {})",
+            columns.len(),
+            joints.len()
+        ));
+    }
+    let symbolic = |i: FrameId, j: FrameId| inverse_kind(robot, r, i, j, &[], &[], options) != InverseKind::Numeric;
+    if i.is_some() || j.is_some() {
+        let i = i.unwrap_or(0);
+        let j = j.unwrap_or(i);
+        if !symbolic(i, j) {
+            return err(format!("{i}J{r},{j} has no symbolic inverse: try other --projection/--via frames"));
+        }
+        return Ok((r, i, j));
+    }
+    let p = columns[columns.len() / 2 - 1];
+    let mut candidates = vec![(p, columns[columns.len() / 2])];
+    let frames: Vec<FrameId> = std::iter::once(0).chain(columns.iter().copied()).collect();
+    for &a in &frames {
+        for &c in &frames {
+            candidates.push((a, c));
+        }
+    }
+    candidates
+        .into_iter()
+        .find(|&(i, j)| symbolic(i, j))
+        .map(|(i, j)| (r, i, j))
+        .ok_or_else(|| ControlError::Operational(format!("no iJ{r},j of the chain has a symbolic inverse")))
+}
+
+fn rotate(g: &mut Graph, t: &crate::geometric::Mat4, x: &Vec3) -> Vec3 {
+    std::array::from_fn(|row| {
+        let ts: Vec<ExprId> = (0..3).map(|k| g.mul2(t.m[row][k], x[k])).collect();
+        g.add(&ts)
+    })
+}
+
+/// The `ctc-operational` model (module docs): `GAMj` of the six joints.
+#[allow(clippy::too_many_arguments)]
+pub fn operational_model(
+    robot: &Robot,
+    r: Option<FrameId>,
+    i: Option<FrameId>,
+    j: Option<FrameId>,
+    terms: Terms,
+    select: &[&str],
+    options: &ModelOptions,
+) -> Result<ModelListing, ControlError> {
+    let (r, i, j) = operational_frames(robot, r, i, j, options)?;
+    let declared: std::collections::HashSet<&str> = robot.params.iter().map(|p| p.name.as_str()).collect();
+    let (symbols, mut g) = SymbolMap::with_graph(robot);
+    let g = &mut g;
+    let input = |g: &mut Graph, name: &str, kind: SymbolKind| -> Result<ExprId, ControlError> {
+        if declared.contains(name) {
+            return Err(ControlError::NameClash(name.to_string()));
+        }
+        let s = g.symbol(name, kind);
+        Ok(g.sym(s))
+    };
+    let mut desired = Vec::new();
+    for (k, name) in DESIRED.iter().enumerate() {
+        let kind = match k {
+            0..12 => SymbolKind::JOINT_VAR,
+            12..18 => SymbolKind::VELOCITY,
+            _ => SymbolKind::ACCELERATION,
+        };
+        desired.push(input(g, name, kind)?);
+    }
+    let mut kp = Vec::new();
+    let mut kd = Vec::new();
+    for k in 1..=6 {
+        kp.push(input(g, &format!("KPX{k}"), SymbolKind::CONSTANT)?);
+    }
+    for k in 1..=6 {
+        kd.push(input(g, &format!("KDX{k}"), SymbolKind::CONSTANT)?);
+    }
+    // the situation error (3.132), (3.133)
+    let t0r = transform_between(robot, g, 0, r as FrameId);
+    let col = |t: &crate::geometric::Mat4, c: usize| -> Vec3 { [t.m[0][c], t.m[1][c], t.m[2][c]] };
+    let d3 = |k: usize| -> Vec3 { [desired[k], desired[k + 1], desired[k + 2]] };
+    let mut ex: Vec<ExprId> = (0..3).map(|k| g.sub(desired[k], t0r.m[k][3])).collect();
+    let half = g.rat(1, 2);
+    let (sxs, nxn, axa) =
+        (cross(g, &col(&t0r, 0), &d3(3)), cross(g, &col(&t0r, 1), &d3(6)), cross(g, &col(&t0r, 2), &d3(9)));
+    for k in 0..3 {
+        let s = g.add(&[sxs[k], nxn[k], axa[k]]);
+        ex.push(g.mul2(half, s));
+    }
+    // Ẋ (3.134) and J̇q̇ (3.136)–(3.138), projected in frame 0
+    let fixed = BaseMotion::fixed(g);
+    let motion = link_motion(robot, g, &symbols, &fixed, Level::Partial);
+    let fr = *motion.get(r as usize).expect("the terminal frame");
+    let acc = fr.acc.expect("partial accelerations");
+    let xp: Vec<ExprId> = [rotate(g, &t0r, &fr.v), rotate(g, &t0r, &fr.w)].concat();
+    let jpqp: Vec<ExprId> = [rotate(g, &t0r, &acc.vp), rotate(g, &t0r, &acc.wp)].concat();
+    // y = W − J̇q̇ (3.129)
+    let y: Vec<ExprId> = (0..6)
+        .map(|k| {
+            let ev = g.sub(desired[12 + k], xp[k]);
+            let d = g.mul2(kd[k], ev);
+            let p = g.mul2(kp[k], ex[k]);
+            let m = g.neg(jpqp[k]);
+            g.add(&[desired[18 + k], d, p, m])
+        })
+        .collect();
+    // J⁻¹ y = iJr,j⁻¹ [I L̂; 0 I] diag(iA0, iA0) y
+    let ti0 = transform_between(robot, g, i, 0);
+    let uv = rotate(g, &ti0, &[y[0], y[1], y[2]]);
+    let uw = rotate(g, &ti0, &[y[3], y[4], y[5]]);
+    let parts = jacobian_matrix(robot, g, r, i, j, options);
+    let lxu = cross(g, &parts.l, &uw);
+    let z: Vec<ExprId> = (0..3).map(|k| g.add2(uv[k], lxu[k])).chain(uw).collect();
+    let inv = symbolic_inverse(g, &parts.jj).expect("checked symbolic");
+    let qdd: Vec<ExprId> = inv
+        .iter()
+        .map(|row| {
+            let ts: Vec<ExprId> = row.iter().zip(&z).map(|(&a, &b)| g.mul2(a, b)).collect();
+            g.add(&ts)
+        })
+        .collect();
+    // Newton–Euler with q̈ = J⁻¹ (W − J̇q̇) (3.131)
+    let ne = newton_euler(robot, g, &symbols, terms, false);
+    let names = ne.names();
+    let torques: Vec<(String, ExprId)> = ne.torques.iter().map(|&(f, e)| (format!("GAM{f}"), e)).collect();
+    let mut map: HashMap<SymbolId, ExprId> = HashMap::new();
+    let mut extra: Vec<(String, ExprId)> = Vec::new();
+    for (&frame, &a) in parts.columns.iter().zip(&qdd) {
+        let v = robot.frame(frame as usize).and_then(|f| f.joint.as_ref()).expect("joint");
+        let s = g.symbol_by_name(&v.qdp).expect("declared");
+        map.insert(s, a);
+        extra.push((format!("QDPC{frame}"), a));
+    }
+    extra.extend(ex.iter().enumerate().map(|(k, &e)| (format!("EX{}", k + 1), e)));
+    extra.extend(xp.iter().enumerate().map(|(k, &e)| (format!("XP{}", k + 1), e)));
+    let roots: Vec<ExprId> = names.iter().chain(&torques).map(|&(_, e)| e).collect();
+    let new = substitute(g, &roots, |g, e| match g.node(e) {
+        Node::Sym(s) => map.get(s).copied(),
+        _ => None,
+    });
+    extra.extend(names.iter().zip(&new).map(|((n, _), &e)| (n.clone(), e)));
+    let outputs: Vec<(String, ExprId)> =
+        torques.iter().zip(&new[names.len()..]).map(|((n, _), &e)| (n.clone(), e)).collect();
+    let graph = std::mem::take(g);
+    Ok(named_listing(graph, &symbols, extra, outputs, select))
+}

@@ -1,0 +1,99 @@
+/* The C version of the RX-90 controller example: the robot simulated by its generated direct
+ * dynamic model under the generated computed-torque law, exact parameters, RK4. With
+ * Kp = w^2, Kd = 2w the error obeys e'' + 2w e' + w^2 e = 0 (guide 3.124), so
+ * |e(t)| <= (|e0| + (|e0'| + w|e0|) t) exp(-w t). Exits 1 if the error leaves that bound.
+ * Build: cc -std=c99 -Wall -Wextra -Werror main.c controller.c generated/RX90_ctc.c
+ *        generated/RX90_ddm.c -lm */
+#include <math.h>
+#include <stdio.h>
+
+#include "controller.h"
+
+static void reference(double t, struct rx90_reference *r) {
+    static const double a[RX90_N] = {0.5, 0.4, 0.3, 0.6, 0.4, 0.8};
+    static const double nu[RX90_N] = {1.0, 1.3, 0.7, 1.7, 2.0, 1.1};
+    static const double b[RX90_N] = {0.1, -0.4, 0.5, 0.0, 0.8, -0.2};
+    for (int k = 0; k < RX90_N; k++) {
+        r->q[k] = a[k] * sin(nu[k] * t) + b[k];
+        r->qp[k] = a[k] * nu[k] * cos(nu[k] * t);
+        r->qdp[k] = -a[k] * nu[k] * nu[k] * sin(nu[k] * t);
+    }
+}
+
+/* x' = f(t, x): x = (q, q'), the robot under the law. */
+static void derivative(const struct rx90_controller *c, double t, const struct rx90_state *s, struct rx90_state *d) {
+    struct rx90_reference r;
+    double torque[RX90_N];
+    reference(t, &r);
+    rx90_torque(c, s, &r, torque);
+    rx90_acceleration(&c->params, s, torque, d->qp);
+    for (int k = 0; k < RX90_N; k++) d->q[k] = s->qp[k];
+}
+
+static void axpy(const struct rx90_state *x, const struct rx90_state *k, double h, struct rx90_state *out) {
+    for (int i = 0; i < RX90_N; i++) {
+        out->q[i] = x->q[i] + h * k->q[i];
+        out->qp[i] = x->qp[i] + h * k->qp[i];
+    }
+}
+
+int main(void) {
+    static const double mass[RX90_N] = {20.0, 15.0, 6.0, 4.0, 1.0, 0.5};
+    static const double com[RX90_N][3] = {
+        {0.0, 0.0, -0.1}, {0.2, 0.0, 0.05}, {0.02, -0.05, 0.01}, {0.0, 0.01, -0.15}, {0.0, -0.02, 0.0}, {0.0, 0.0, 0.05}};
+    static const double inertia[RX90_N][3] = {{0.6, 0.6, 0.4},     {0.1, 0.5, 0.5},        {0.08, 0.05, 0.08},
+                                              {0.05, 0.05, 0.01}, {0.002, 0.001, 0.002}, {0.0005, 0.0005, 0.0003}};
+    static const double omega[RX90_N] = {8.0, 8.0, 10.0, 12.0, 12.0, 15.0};
+    static const double e0[RX90_N] = {0.2, -0.15, 0.1, -0.3, 0.25, 0.2};
+    static const double ev0[RX90_N] = {0.0, 0.5, -0.4, 0.0, 0.3, -0.6};
+    struct rx90_controller c;
+    c.params.d3 = 0.45;
+    c.params.rl4 = 0.45;
+    c.params.g3 = -9.81;
+    for (int k = 0; k < RX90_N; k++) {
+        c.params.links[k] = rx90_body(mass[k], com[k], inertia[k]);
+        c.params.links[k].ia = 0.5 / (k + 1);
+        c.params.links[k].fv = 1.0 + 0.2 * k;
+        c.params.links[k].fs = 0.5;
+        c.kp[k] = omega[k] * omega[k];
+        c.kd[k] = 2.0 * omega[k];
+    }
+    struct rx90_reference r;
+    reference(0.0, &r);
+    struct rx90_state x;
+    for (int k = 0; k < RX90_N; k++) {
+        x.q[k] = r.q[k] - e0[k];
+        x.qp[k] = r.qp[k] - ev0[k];
+    }
+    const double dt = 1e-3;
+    const int steps = 1500;
+    double worst = 0.0;
+    for (int step = 0; step < steps; step++) {
+        double t = step * dt;
+        struct rx90_state k1, k2, k3, k4, tmp;
+        derivative(&c, t, &x, &k1);
+        axpy(&x, &k1, dt / 2, &tmp);
+        derivative(&c, t + dt / 2, &tmp, &k2);
+        axpy(&x, &k2, dt / 2, &tmp);
+        derivative(&c, t + dt / 2, &tmp, &k3);
+        axpy(&x, &k3, dt, &tmp);
+        derivative(&c, t + dt, &tmp, &k4);
+        for (int i = 0; i < RX90_N; i++) {
+            x.q[i] += dt / 6 * (k1.q[i] + 2 * k2.q[i] + 2 * k3.q[i] + k4.q[i]);
+            x.qp[i] += dt / 6 * (k1.qp[i] + 2 * k2.qp[i] + 2 * k3.qp[i] + k4.qp[i]);
+        }
+        t += dt;
+        reference(t, &r);
+        for (int k = 0; k < RX90_N; k++) {
+            double e = fabs(r.q[k] - x.q[k]);
+            double bound = (fabs(e0[k]) + (fabs(ev0[k]) + omega[k] * fabs(e0[k])) * t) * exp(-omega[k] * t);
+            if (e > bound + 1e-6) {
+                printf("joint %d at t = %g: |e| = %g above the bound %g\n", k + 1, t, e, bound);
+                return 1;
+            }
+            if (e > worst && step == steps - 1) worst = e;
+        }
+    }
+    printf("tracking error after %g s: %.3e\n", steps * dt, worst);
+    return worst < 3e-4 ? 0 : 1;
+}
