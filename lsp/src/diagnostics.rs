@@ -23,15 +23,10 @@ use crate::session::Snapshot;
 /// edit-to-diagnostics latency under 15 ms.
 pub const DEBOUNCE: Duration = Duration::from_millis(10);
 
-/// The language reference of the source tree (`docs/language.md`), if it exists at run time.
-fn language_doc() -> Option<&'static Uri> {
-    static DOC: OnceLock<Option<Uri>> = OnceLock::new();
-    DOC.get_or_init(|| {
-        let docs = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs"));
-        let file = docs.join("language.md").canonicalize().ok()?;
-        Uri::from_file_path(file)
-    })
-    .as_ref()
+/// The docs directory of the source tree (`docs/`), if it exists at run time.
+fn docs_dir() -> Option<&'static Path> {
+    static DOCS: OnceLock<Option<std::path::PathBuf>> = OnceLock::new();
+    DOCS.get_or_init(|| Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs")).canonicalize().ok()).as_deref()
 }
 
 /// One diagnostic in LSP terms.
@@ -42,9 +37,12 @@ pub fn to_lsp(snap: &Snapshot, text: &crate::convert::Text, d: &DiagnosticItem) 
         Severity::Warning => DiagnosticSeverity::WARNING,
         Severity::Hint => DiagnosticSeverity::HINT,
     };
-    let code_description = language_doc().and_then(|doc| {
-        let anchor = d.code.to_ascii_lowercase();
-        let href = Uri::from_str(&format!("{}#{anchor}", doc.as_str())).ok()?;
+    // `language.md#e0301`, `build.md#every-key`
+    let code_description = docs_dir().and_then(|docs| {
+        let anchor = d.doc_anchor();
+        let (page, fragment) = anchor.split_once('#')?;
+        let doc = Uri::from_file_path(docs.join(page).canonicalize().ok()?)?;
+        let href = Uri::from_str(&format!("{}#{fragment}", doc.as_str())).ok()?;
         Some(CodeDescription { href })
     });
     let mut message = d.message.clone();
@@ -73,8 +71,13 @@ pub fn to_lsp(snap: &Snapshot, text: &crate::convert::Text, d: &DiagnosticItem) 
     })
 }
 
-/// The diagnostics of every open document: (uri, version, diagnostics).
-pub fn all_open(snap: &Snapshot) -> Cancellable<Vec<(Uri, i32, Vec<Diagnostic>)>> {
+/// The diagnostics of one file: (uri, version, diagnostics).
+pub type Publication = (Uri, Option<i32>, Vec<Diagnostic>);
+
+/// The diagnostics of every open document: (uri, version, diagnostics); and those of the
+/// project manifest `robotc.toml` when the project has one, open or not (without a version
+/// when it is not open), so that a broken manifest shows in the problems panel.
+pub fn all_open(snap: &Snapshot) -> Cancellable<Vec<Publication>> {
     let mut docs: Vec<(&PathBuf, &crate::session::Document)> = snap.docs.iter().collect();
     docs.sort_by(|a, b| a.0.cmp(b.0));
     let mut out = Vec::new();
@@ -84,7 +87,17 @@ pub fn all_open(snap: &Snapshot) -> Cancellable<Vec<(Uri, i32, Vec<Diagnostic>)>
         for d in &items {
             diags.push(to_lsp(snap, &doc.text, d)?);
         }
-        out.push((doc.uri.clone(), doc.version, diags));
+        out.push((doc.uri.clone(), Some(doc.version), diags));
+    }
+    if let Some(manifest) = snap.analysis.manifest_path()
+        && !snap.docs.contains_key(&manifest)
+        && let (Some(uri), Some(text)) = (snap.uri(&manifest), snap.text(&manifest)?)
+    {
+        let mut diags = Vec::new();
+        for d in &snap.analysis.diagnostics(&manifest)? {
+            diags.push(to_lsp(snap, &text, d)?);
+        }
+        out.push((uri, None, diags));
     }
     Ok(out)
 }
@@ -106,7 +119,7 @@ pub fn schedule(state: Arc<State>) {
             return;
         }
         for (uri, version, diags) in all {
-            state.client.publish_diagnostics(uri, diags, Some(version)).await;
+            state.client.publish_diagnostics(uri, diags, version).await;
         }
     });
 }

@@ -5,7 +5,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use robotc_ide::{
-    ActionKind, Cancellable, CompletionKind, DefKind, FoldKind, InlayKind, SourceChange, TokenKind, modifiers,
+    ActionKind, Cancellable, CompletionKind, DefKind, FoldKind, InlayKind, LensCommand, SourceChange, TokenKind,
+    modifiers,
 };
 use tower_lsp_server::ls_types as lsp;
 use tower_lsp_server::ls_types::{
@@ -16,6 +17,8 @@ use crate::session::Snapshot;
 
 /// The command of the generate code lens.
 pub const GENERATE_COMMAND: &str = "robotc.generate";
+/// The command of the build code lens (a robot the manifest lists): `robotc build`.
+pub const BUILD_COMMAND: &str = "robotc.build";
 
 /// The LSP name of a token kind (the legend).
 pub fn token_type(kind: TokenKind) -> SemanticTokenType {
@@ -299,15 +302,21 @@ pub fn code_lenses(snap: &Snapshot, file: &Path) -> Cancellable<Option<Vec<lsp::
     let lenses = snap.analysis.code_lenses(file)?;
     let mut out = Vec::new();
     for l in lenses {
+        let uri = |p: &Path| serde_json::Value::String(snap.uri(p).map(|u| u.as_str().to_string()).unwrap_or_default());
         let command = match &l.command {
-            Some(c) => lsp::Command {
+            Some(LensCommand::Generate(c)) => lsp::Command {
                 title: l.title.clone(),
                 command: GENERATE_COMMAND.to_string(),
                 arguments: Some(vec![
-                    serde_json::Value::String(snap.uri(&c.file).map(|u| u.as_str().to_string()).unwrap_or_default()),
+                    uri(&c.file),
                     serde_json::Value::String(c.robot.clone()),
                     serde_json::Value::String(c.model.clone()),
                 ]),
+            },
+            Some(LensCommand::Build(c)) => lsp::Command {
+                title: l.title.clone(),
+                command: BUILD_COMMAND.to_string(),
+                arguments: Some(vec![uri(&c.manifest), uri(&c.file), serde_json::Value::String(c.robot.clone())]),
             },
             None => lsp::Command { title: l.title.clone(), command: String::new(), arguments: None },
         };

@@ -6,9 +6,12 @@
 //!   cancellation, with panics turned into error responses.
 //! - [`convert`]: byte offsets ⇄ LSP positions (UTF-8 when the client offers it, else
 //!   UTF-16), paths ⇄ URIs (std modules materialised as read-only files).
-//! - [`diagnostics`]: debounced publication for every open document.
+//! - [`diagnostics`]: debounced publication for every open document, and for the project
+//!   manifest `robotc.toml`.
 //! - [`features`]: the IDE answers in LSP terms; [`server`]: the `LanguageServer`.
+//! - [`build`]: the build code lens runs `robotc build --manifest PATH` as a process.
 
+pub mod build;
 pub mod convert;
 pub mod diagnostics;
 pub mod dispatch;

@@ -14,7 +14,7 @@ use tower_lsp_server::{Client, LanguageServer};
 use crate::convert::{Encoding, uri_to_path};
 use crate::diagnostics;
 use crate::dispatch::{lock, read, request_failed};
-use crate::features::{self, GENERATE_COMMAND};
+use crate::features::{self, BUILD_COMMAND, GENERATE_COMMAND};
 use crate::session::Session;
 
 /// What every handler and background task shares.
@@ -127,6 +127,45 @@ impl Server {
             }
         }
     }
+
+    /// `robotc.build [manifest_uri, file_uri, robot]`: runs `robotc build --manifest PATH` (the
+    /// build lens of a robot the manifest lists). The build is the CLI's, run as a process: the
+    /// server does not link the CLI (which links the server). Incremental, so the targets of the
+    /// other robots, when up to date, cost nothing.
+    async fn build(&self, args: &[serde_json::Value]) -> Result<Option<LSPAny>> {
+        let arg = |i: usize| args.get(i).and_then(|v| v.as_str()).map(str::to_string);
+        let (Some(manifest), Some(robot)) = (arg(0), arg(2)) else {
+            return Err(Error::invalid_params("robotc.build takes [manifest_uri, file_uri, robot]"));
+        };
+        let uri: Uri = manifest.parse().map_err(|_| Error::invalid_params("not a URI"))?;
+        let Some(manifest) = self.path(&uri) else { return Err(Error::invalid_params("not a file URI")) };
+        let Some(robotc) = crate::build::robotc_binary() else {
+            let msg = "robotc: cannot build: no `robotc` next to the server or on PATH (set ROBOTC to its path)";
+            self.state.client.show_message(MessageType::ERROR, msg).await;
+            return Err(request_failed(msg.to_string()));
+        };
+        let outcome = tokio::task::spawn_blocking(move || crate::build::run(&robotc, &manifest))
+            .await
+            .map_err(|e| crate::dispatch::internal_error(e.to_string()))?;
+        match outcome {
+            Ok(out) => {
+                let kind = if out.success { MessageType::INFO } else { MessageType::ERROR };
+                let summary = out.summary();
+                self.state.client.show_message(kind, format!("robotc build ({robot}): {summary}")).await;
+                Ok(Some(serde_json::json!({
+                    "success": out.success,
+                    "code": out.code,
+                    "stdout": out.stdout,
+                    "stderr": out.stderr,
+                })))
+            }
+            Err(e) => {
+                let msg = format!("robotc: cannot run the build: {e}");
+                self.state.client.show_message(MessageType::ERROR, &msg).await;
+                Err(request_failed(msg))
+            }
+        }
+    }
 }
 
 fn capabilities(encoding: Encoding) -> ServerCapabilities {
@@ -161,7 +200,7 @@ fn capabilities(encoding: Encoding) -> ServerCapabilities {
         })),
         folding_range_provider: Some(FoldingRangeProviderCapability::Simple(true)),
         execute_command_provider: Some(ExecuteCommandOptions {
-            commands: vec![GENERATE_COMMAND.to_string()],
+            commands: vec![GENERATE_COMMAND.to_string(), BUILD_COMMAND.to_string()],
             work_done_progress_options: Default::default(),
         }),
         semantic_tokens_provider: Some(SemanticTokensServerCapabilities::SemanticTokensOptions(
@@ -224,11 +263,10 @@ impl LanguageServer for Server {
             let client = self.state.client.clone();
             // not awaited here: the client answers the registration when it likes
             tokio::spawn(async move {
+                let watcher =
+                    |glob: &str| FileSystemWatcher { glob_pattern: GlobPattern::String(glob.to_string()), kind: None };
                 let options = DidChangeWatchedFilesRegistrationOptions {
-                    watchers: vec![FileSystemWatcher {
-                        glob_pattern: GlobPattern::String("**/*.symo".to_string()),
-                        kind: None,
-                    }],
+                    watchers: vec![watcher("**/*.symo"), watcher("**/robotc.toml")],
                 };
                 let registration = Registration {
                     id: "robotc-watch-symo".to_string(),
@@ -265,7 +303,18 @@ impl LanguageServer for Server {
         self.changed();
     }
 
-    async fn did_save(&self, _: DidSaveTextDocumentParams) {
+    async fn did_save(&self, params: DidSaveTextDocumentParams) {
+        {
+            // the manifest saved (from a buffer the server may not have, if the client does not
+            // send TOML documents): read it again
+            let mut session = lock(&self.state.session);
+            if let Some(path) = session.snapshot_path(&params.text_document.uri)
+                && session.host.manifest_path().as_deref() == Some(path.as_path())
+                && !session.docs.contains_key(&path)
+            {
+                session.host.reload_from_disk(&path);
+            }
+        }
         self.changed();
     }
 
@@ -366,6 +415,8 @@ impl LanguageServer for Server {
     async fn execute_command(&self, params: ExecuteCommandParams) -> Result<Option<LSPAny>> {
         if params.command == GENERATE_COMMAND {
             self.generate(&params.arguments).await
+        } else if params.command == BUILD_COMMAND {
+            self.build(&params.arguments).await
         } else {
             Err(Error::invalid_params(format!("unknown command `{}`", params.command)))
         }

@@ -461,3 +461,75 @@ async fn diagnostics_follow_the_files_a_file_uses() {
     }
     assert!(codes(&got).contains(&"E0103".to_string()), "{got:?}");
 }
+
+/// The next `publishDiagnostics` for `uri` whose `version` is `version` (`null` for a file the
+/// client has not opened).
+async fn diagnostics_with(c: &mut Client, uri: &str, version: Value) -> Vec<Value> {
+    let deadline = tokio::time::Instant::now() + std::time::Duration::from_secs(30);
+    loop {
+        let n = tokio::time::timeout_at(deadline, c.notifications.recv())
+            .await
+            .expect("no diagnostics in time")
+            .expect("socket closed");
+        if n["method"] == "textDocument/publishDiagnostics"
+            && n["params"]["uri"] == uri
+            && n["params"]["version"] == version
+        {
+            return n["params"]["diagnostics"].as_array().cloned().unwrap_or_default();
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn manifest_diagnostics_are_published_and_the_build_lens_uses_it() {
+    let dir = temp_dir("manifest");
+    let manifest = dir.join("robotc.toml");
+    let broken = "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"fgm\", \"dyno\"]\n";
+    std::fs::write(&manifest, broken).unwrap();
+    let path = dir.join("rx90.symo");
+    std::fs::write(&path, RX90).unwrap();
+    let (mut c, init) = Client::start(&dir, &["utf-16"], Value::Null).await;
+    let commands = &init["capabilities"]["executeCommandProvider"]["commands"];
+    assert!(commands.as_array().unwrap().contains(&json!("robotc.build")), "{commands}");
+    let uri = file_uri(&path);
+    let manifest_uri = file_uri(&manifest);
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": RX90}}),
+    )
+    .await;
+    // the manifest is not open: its diagnostics come without a version, at the unknown model
+    let diags = diagnostics_with(&mut c, &manifest_uri, Value::Null).await;
+    assert_eq!(diags.len(), 1, "{diags:?}");
+    assert_eq!(diags[0]["range"]["start"], json!({"line": 2, "character": 17}), "{diags:?}");
+    assert!(diags[0]["message"].as_str().unwrap().starts_with("unknown model `dyno`"), "{diags:?}");
+    assert_eq!(diags[0]["code"], "manifest");
+    // a broken manifest: the generate lenses
+    let lenses = c.request("textDocument/codeLens", json!({"textDocument": {"uri": uri}})).await.unwrap();
+    assert!(lenses.as_array().unwrap().iter().all(|l| l["command"]["command"] == "robotc.generate"), "{lenses}");
+
+    // the manifest opened and fixed in the editor: no diagnostics, and the build lens
+    let fixed = "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"fgm\", \"dyn\"]\nlanguages = [\"c\", \"rust\"]\n";
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": manifest_uri, "languageId": "toml", "version": 1, "text": broken}}),
+    )
+    .await;
+    assert_eq!(diagnostics_with(&mut c, &manifest_uri, json!(1)).await.len(), 1);
+    c.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": manifest_uri, "version": 2}, "contentChanges": [{"text": fixed}]}),
+    )
+    .await;
+    assert!(diagnostics_with(&mut c, &manifest_uri, json!(2)).await.is_empty());
+    let lenses = c.request("textDocument/codeLens", json!({"textDocument": {"uri": uri}})).await.unwrap();
+    let lenses = lenses.as_array().unwrap();
+    assert_eq!(lenses.len(), 1, "{lenses:?}");
+    let command = &lenses[0]["command"];
+    assert_eq!(command["title"], "build: 4 targets (fgm, dyn → c, rust)", "{command}");
+    assert_eq!(command["command"], "robotc.build");
+    assert_eq!(command["arguments"], json!([manifest_uri, uri, "RX90"]), "{command}");
+    // bad arguments are an error, not a crash
+    let r = c.request("workspace/executeCommand", json!({"command": "robotc.build", "arguments": [1]})).await;
+    assert!(r.is_err());
+}

@@ -17,7 +17,12 @@ const HEADER_WINDOW: usize = 4096;
 pub fn comment_block(format: Format, lines: &[String]) -> String {
     let (open, close) = match format {
         Format::Listing => ("(* ", " *)"),
-        Format::C | Format::Rust | Format::RustNoStd => ("// ", ""),
+        Format::C
+        | Format::Rust
+        | Format::RustNoStd
+        | Format::RustController
+        | Format::RustControllerNoStd
+        | Format::CController => ("// ", ""),
         Format::Python | Format::Numpy | Format::Julia => ("# ", ""),
         Format::Matlab => ("% ", ""),
         Format::Fortran => ("! ", ""),
@@ -82,6 +87,9 @@ mod tests {
             Format::Matlab,
             Format::Fortran,
             Format::Julia,
+            Format::RustController,
+            Format::RustControllerNoStd,
+            Format::CController,
         ] {
             let text = prepend(format, "body\n", &lines, &hash);
             assert_eq!(read_hash(&text).as_deref(), Some(hash.as_str()), "{format:?}: {text}");

@@ -16,6 +16,7 @@
 //! | [`fortran`] | a Fortran 90 module with one subroutine (`real(8)`, `intent(in/out)`)    |
 //! | [`julia`]   | a Julia function returning a `NamedTuple`                                |
 //! | [`json`]    | the outputs and intermediates as expression trees                        |
+//! | [`controller`] | a control law as a typed Rust module or C header and source: `Params`, `Gains`, `State`, `Reference`, `Controller::torque` |
 //!
 //! # The solve epilogue
 //!
@@ -58,6 +59,7 @@
 #![warn(missing_docs)]
 
 pub mod c;
+pub mod controller;
 mod expr;
 pub mod fortran;
 pub mod header;
@@ -107,6 +109,10 @@ pub struct Listing<'g> {
     /// A numeric linear solve after the assignments ([`Listing::with_solve`]): its A and B
     /// are assignments of the listing, its X the outputs.
     pub solve: Option<LinearSolve>,
+    /// The robot's joints in frame order ([`Listing::with_joints`]): the arrays of a
+    /// [`controller`] module's `State`. Empty: the controller emitters take the joints the
+    /// inputs name.
+    pub joints: Vec<controller::Joint>,
 }
 
 impl<'g> Listing<'g> {
@@ -127,7 +133,14 @@ impl<'g> Listing<'g> {
             before: optimized.before,
             after: optimized.after,
             solve: None,
+            joints: Vec::new(),
         }
+    }
+
+    /// The listing with the robot's joints (for the [`controller`] emitters).
+    pub fn with_joints(mut self, joints: Vec<controller::Joint>) -> Listing<'g> {
+        self.joints = joints;
+        self
     }
 
     /// The listing ending with the numeric linear solve `solve` (none: unchanged). The
@@ -330,6 +343,20 @@ pub enum Format {
     Julia,
     /// Expression trees for tools ([`json`]).
     Json,
+    /// A control law as a typed Rust module on `std` ([`controller::emit_rust`]).
+    RustController,
+    /// The same for `#![no_std]` crates, math through `libm`.
+    RustControllerNoStd,
+    /// A control law as a typed C header and source ([`controller::emit_c`]).
+    CController,
+}
+
+impl Format {
+    /// Whether the format is one of the controller modules ([`controller`]), which only a
+    /// control law (no linear solve) can be emitted in.
+    pub fn is_controller(self) -> bool {
+        matches!(self, Format::RustController | Format::RustControllerNoStd | Format::CController)
+    }
 }
 
 /// The files of a listing in `format`, `(file name, text)`: the emitters' own file names, and
@@ -351,5 +378,11 @@ pub fn files(l: &Listing<'_>, format: Format) -> Vec<(String, String)> {
         Format::Matlab => one(matlab::emit(l)),
         Format::Fortran => one(fortran::emit(l)),
         Format::Julia => one(julia::emit(l)),
+        Format::RustController => one(controller::emit_rust(l, rust::RustMath::Std)),
+        Format::RustControllerNoStd => one(controller::emit_rust(l, rust::RustMath::Libm)),
+        Format::CController => {
+            let c = controller::emit_c(l);
+            vec![(c.header_name, c.header), (c.source_name, c.source)]
+        }
     }
 }

@@ -12,7 +12,8 @@
 //!   [`queries::file_diagnostics`].
 //! - Geometry and dynamics are separate queries: editing a link's mass does not re-run
 //!   geometric validation.
-//! - Only [`Workspace`] touches the file system.
+//! - Only [`Workspace`] touches the file system. It also holds the text of the project
+//!   manifest `robotc.toml` (not a salsa input: the IDE checks it with `robotc_project`).
 
 mod database;
 pub mod queries;
@@ -22,4 +23,4 @@ mod workspace;
 pub use database::{Db, ModuleEntry, Project, RootDatabase, SourceFile};
 pub use queries::RobotLoc;
 pub use std_library::STD_MODULES;
-pub use workspace::{Workspace, module_path_of_use, project_root};
+pub use workspace::{MANIFEST_FILE, Workspace, module_path_of_use, project_root};

@@ -20,7 +20,14 @@ pub struct Workspace {
     pub db: RootDatabase,
     pub root: PathBuf,
     files: BTreeMap<PathBuf, SourceFile>,
+    /// The text of the project manifest `ROOT/robotc.toml` (an editor's buffer, else the
+    /// disk's), `None` when there is none. Not a source file: it is TOML, read by
+    /// `robotc_project`.
+    manifest: Option<String>,
 }
+
+/// The file name of the project manifest.
+pub const MANIFEST_FILE: &str = "robotc.toml";
 
 /// The nearest ancestor of `dir` holding a `robotc.toml`, else `dir` itself.
 pub fn project_root(dir: &Path) -> PathBuf {
@@ -40,13 +47,41 @@ impl Workspace {
         let absolute = std::path::absolute(file)?;
         let dir = absolute.parent().unwrap_or(Path::new("/"));
         let root = project_root(dir).canonicalize()?;
-        Ok(Workspace { db: RootDatabase::new(), root, files: BTreeMap::new() })
+        let manifest = read_text(&root.join(MANIFEST_FILE)).ok();
+        Ok(Workspace { db: RootDatabase::new(), root, files: BTreeMap::new(), manifest })
     }
 
     /// An empty workspace rooted at `root` (a language server's workspace folder).
     pub fn with_root(root: &Path) -> Workspace {
         let root = root.canonicalize().unwrap_or_else(|_| root.to_path_buf());
-        Workspace { db: RootDatabase::new(), root, files: BTreeMap::new() }
+        let manifest = read_text(&root.join(MANIFEST_FILE)).ok();
+        Workspace { db: RootDatabase::new(), root, files: BTreeMap::new(), manifest }
+    }
+
+    /// The path of the project manifest (which may not exist).
+    pub fn manifest_path(&self) -> PathBuf {
+        self.root.join(MANIFEST_FILE)
+    }
+
+    /// Whether `path` is the project manifest.
+    pub fn is_manifest(&self, path: &Path) -> bool {
+        let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        canonical == self.manifest_path()
+    }
+
+    /// The manifest's text, if there is one.
+    pub fn manifest_text(&self) -> Option<&str> {
+        self.manifest.as_deref()
+    }
+
+    /// Sets the manifest's text (an editor's buffer).
+    pub fn set_manifest_text(&mut self, text: String) {
+        self.manifest = Some(text);
+    }
+
+    /// Reads the manifest from the disk again (saved, closed, created or deleted).
+    pub fn reload_manifest(&mut self) {
+        self.manifest = read_text(&self.manifest_path()).ok();
     }
 
     /// Sets the text of `path` (an editor's buffer: it need not match the disk), creating the

@@ -1,6 +1,11 @@
 //! Code lenses: over each robot's name, one lens per model of [`crate::models::MODEL_KINDS`]
 //! marked `lens`, with its operation count and a command that generates it (the files
 //! `robotc model` writes for the listing format and for C).
+//!
+//! A robot that the project manifest (`robotc.toml`) lists gets one lens instead, `build: N
+//! targets (models → languages)`, whose command is `robotc build` of that manifest: the
+//! manifest says what to generate and where, and the build keeps its invariants (headers,
+//! hashes, atomic writes, incremental).
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -25,12 +30,49 @@ pub struct GenerateCommand {
     pub model: String,
 }
 
+/// The command of a code lens: build the targets the manifest lists for a robot
+/// (`robotc build --manifest MANIFEST`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BuildCommand {
+    /// The project manifest, `robotc.toml`.
+    pub manifest: PathBuf,
+    /// The file that declares the robot.
+    pub file: PathBuf,
+    pub robot: String,
+    /// The number of targets (model × language) of the robot.
+    pub targets: usize,
+}
+
+/// What a code lens does when clicked.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LensCommand {
+    /// Generate one model of a robot (a robot the manifest does not list).
+    Generate(GenerateCommand),
+    /// Build a robot's targets through the manifest.
+    Build(BuildCommand),
+}
+
 /// A code lens over a robot.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CodeLens {
     pub range: Range<usize>,
     pub title: String,
-    pub command: Option<GenerateCommand>,
+    pub command: Option<LensCommand>,
+}
+
+/// `fgm, dyn → c, rust`: the distinct models, then the distinct languages, in manifest order.
+fn targets_summary(targets: &[robotc_project::TargetName]) -> String {
+    let mut models: Vec<&str> = Vec::new();
+    let mut languages: Vec<&str> = Vec::new();
+    for t in targets {
+        if !models.contains(&t.model.as_str()) {
+            models.push(&t.model);
+        }
+        if !languages.contains(&t.language.as_str()) {
+            languages.push(&t.language);
+        }
+    }
+    format!("{} → {}", models.join(", "), languages.join(", "))
 }
 
 impl Analysis {
@@ -52,19 +94,41 @@ impl Analysis {
             out
         })?;
         let file_path = self.path(file);
+        let project = self.manifest.as_ref().and_then(|m| m.checked().as_ref().ok().map(|p| (m.path.clone(), p)));
         let mut lenses = Vec::new();
         for (range, name, robot) in robots {
+            if let Some((manifest, project)) = &project {
+                let targets = project.targets_of(&file_path, &name);
+                if !targets.is_empty() {
+                    let n = targets.len();
+                    lenses.push(CodeLens {
+                        range: range.clone(),
+                        title: format!(
+                            "build: {n} target{} ({})",
+                            if n == 1 { "" } else { "s" },
+                            targets_summary(&targets)
+                        ),
+                        command: Some(LensCommand::Build(BuildCommand {
+                            manifest: manifest.clone(),
+                            file: file_path.clone(),
+                            robot: name.clone(),
+                            targets: n,
+                        })),
+                    });
+                    continue;
+                }
+            }
             let Some(robot) = robot.filter(|r| r.n_frames() <= MODEL_FRAME_CAP) else { continue };
             for kind in MODEL_KINDS.iter().filter(|k| k.lens) {
                 let Some(listing) = build_model(kind, &robot) else { continue };
                 lenses.push(CodeLens {
                     range: range.clone(),
                     title: format!("{}: {} mult, {} add · generate", kind.title, listing.after.mul, listing.after.add),
-                    command: Some(GenerateCommand {
+                    command: Some(LensCommand::Generate(GenerateCommand {
                         file: file_path.clone(),
                         robot: name.clone(),
                         model: kind.id.to_string(),
-                    }),
+                    })),
                 });
             }
         }

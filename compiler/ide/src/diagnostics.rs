@@ -30,17 +30,37 @@ pub struct DiagnosticItem {
     pub related: Vec<Related>,
 }
 
+/// The code of the project manifest's errors (`robotc.toml`, documented in `docs/build.md`).
+pub const MANIFEST_CODE: &str = "manifest";
+
 impl DiagnosticItem {
-    /// The anchor of the code in the language reference: `docs/language.md#e0301`.
+    /// The anchor of the code in the docs: `language.md#e0301`, `build.md#every-key` for the
+    /// manifest's errors.
     pub fn doc_anchor(&self) -> String {
+        if self.code == MANIFEST_CODE {
+            return "build.md#every-key".to_string();
+        }
         format!("language.md#{}", self.code.to_ascii_lowercase())
     }
 }
 
 impl Analysis {
     /// The diagnostics of the file at `path` (none for an unknown file), as `robotc check`
-    /// reports them.
+    /// reports them. For the project manifest (`robotc.toml`, see
+    /// [`Analysis::manifest_path`]), its error as `robotc build` reports it.
     pub fn diagnostics(&self, path: &Path) -> Cancellable<Vec<DiagnosticItem>> {
+        if let Some(manifest) = self.manifest_at(path) {
+            let Err(e) = manifest.checked() else { return Ok(Vec::new()) };
+            let range = e.span.start.min(manifest.text.len())..e.span.end.min(manifest.text.len());
+            return Ok(vec![DiagnosticItem {
+                code: MANIFEST_CODE,
+                severity: Severity::Error,
+                range,
+                message: e.message.clone(),
+                hint: e.help.clone(),
+                related: Vec::new(),
+            }]);
+        }
         let Some(file) = self.file(path) else { return Ok(Vec::new()) };
         let path = self.path(file);
         self.with_db(|db| {

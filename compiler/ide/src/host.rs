@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use robotc_db::{ModuleEntry, RootDatabase, SourceFile, Workspace};
 
@@ -13,13 +13,47 @@ pub type Cancellable<T> = Result<T, salsa::Cancelled>;
 /// over the project files on disk, which `use` declarations load.
 pub struct AnalysisHost {
     workspace: Workspace,
+    /// The manifest with its check, shared by the snapshots until it changes.
+    manifest: Option<Arc<ManifestState>>,
+}
+
+/// The project manifest of a snapshot: its path and text, and its check (done once, when
+/// first asked for).
+pub(crate) struct ManifestState {
+    pub(crate) path: PathBuf,
+    pub(crate) text: String,
+    checked: OnceLock<Result<robotc_project::Project, robotc_project::ManifestError>>,
+}
+
+impl ManifestState {
+    /// The manifest checked as `robotc build` checks it.
+    pub(crate) fn checked(&self) -> &Result<robotc_project::Project, robotc_project::ManifestError> {
+        self.checked.get_or_init(|| robotc_project::check(&self.path, &self.text, env!("CARGO_PKG_VERSION")))
+    }
 }
 
 impl AnalysisHost {
     /// A host for the project at `root` (the workspace folder, or the directory of the first
     /// file opened).
     pub fn new(root: &Path) -> AnalysisHost {
-        AnalysisHost { workspace: Workspace::with_root(root) }
+        let mut host = AnalysisHost { workspace: Workspace::with_root(root), manifest: None };
+        host.manifest_changed();
+        host
+    }
+
+    fn manifest_changed(&mut self) {
+        self.manifest = self.workspace.manifest_text().map(|text| {
+            Arc::new(ManifestState {
+                path: self.workspace.manifest_path(),
+                text: text.to_string(),
+                checked: OnceLock::new(),
+            })
+        });
+    }
+
+    /// The path of the project manifest `robotc.toml`, if the project has one.
+    pub fn manifest_path(&self) -> Option<PathBuf> {
+        self.manifest.as_ref().map(|m| m.path.clone())
     }
 
     /// The project root.
@@ -29,13 +63,27 @@ impl AnalysisHost {
 
     /// Sets the text of a file (opened or edited in the editor). Project modules it uses are
     /// loaded from disk.
+    /// The project manifest (`ROOT/robotc.toml`) is not a source file: its text is kept for
+    /// [`Analysis::diagnostics`] and the code lenses.
     pub fn set_file_text(&mut self, path: &Path, text: String) {
+        if self.workspace.is_manifest(path) {
+            self.workspace.set_manifest_text(text);
+            self.manifest_changed();
+            return;
+        }
         self.workspace.set_text(path, text);
     }
 
     /// The file's text is the disk's again (closed in the editor, or changed on disk).
+    /// Any change on disk also checks the manifest again (a robot file it names may have been
+    /// created or deleted).
     pub fn reload_from_disk(&mut self, path: &Path) {
-        self.workspace.reload(path);
+        if self.workspace.is_manifest(path) {
+            self.workspace.reload_manifest();
+        } else {
+            self.workspace.reload(path);
+        }
+        self.manifest_changed();
     }
 
     /// A snapshot for queries.
@@ -50,7 +98,12 @@ impl AnalysisHost {
             }
         }
         let paths = files.iter().map(|(p, f)| (*f, p.clone())).collect();
-        Analysis { db: self.workspace.db.clone(), files: Arc::new(files), paths: Arc::new(paths) }
+        Analysis {
+            db: self.workspace.db.clone(),
+            files: Arc::new(files),
+            paths: Arc::new(paths),
+            manifest: self.manifest.clone(),
+        }
     }
 
     /// The database (for tests that count query executions).
@@ -65,6 +118,7 @@ pub struct Analysis {
     pub(crate) db: RootDatabase,
     files: Arc<HashMap<PathBuf, SourceFile>>,
     paths: Arc<HashMap<SourceFile, PathBuf>>,
+    pub(crate) manifest: Option<Arc<ManifestState>>,
 }
 
 impl Analysis {
@@ -96,6 +150,9 @@ impl Analysis {
 
     /// The text of a file, `None` if unknown.
     pub fn file_text(&self, path: &Path) -> Cancellable<Option<String>> {
+        if let Some(m) = self.manifest_at(path) {
+            return Ok(Some(m.text.clone()));
+        }
         let file = self.file(path);
         self.with_db(|db| file.map(|f| f.text(db).clone()))
     }
@@ -106,6 +163,18 @@ impl Analysis {
         let name = path.to_str()?.strip_prefix("<std>/")?.strip_suffix(".symo")?;
         let module = format!("std::{}", name.replace('/', "::"));
         robotc_db::STD_MODULES.iter().find(|(m, _)| *m == module).map(|(_, t)| t.to_string())
+    }
+
+    /// The path of the project manifest `robotc.toml`, if the project has one: its
+    /// diagnostics are those of [`Analysis::diagnostics`] on this path.
+    pub fn manifest_path(&self) -> Option<PathBuf> {
+        self.manifest.as_ref().map(|m| m.path.clone())
+    }
+
+    /// The manifest, if `path` is it.
+    pub(crate) fn manifest_at(&self, path: &Path) -> Option<&ManifestState> {
+        let m = self.manifest.as_deref()?;
+        (m.path == path || path.canonicalize().is_ok_and(|p| p == m.path)).then_some(m)
     }
 
     /// Whether `path` is a std module (read-only).

@@ -43,9 +43,9 @@ pub use robotc_db::project_root;
 pub use types::{FileRange, NavTarget, SourceChange, TextEdit};
 
 pub use code_actions::{ActionKind, CodeAction};
-pub use code_lens::{CodeLens, GenerateCommand};
+pub use code_lens::{BuildCommand, CodeLens, GenerateCommand, LensCommand};
 pub use completion::{CompletionItem, CompletionKind};
-pub use diagnostics::{DiagnosticItem, Related};
+pub use diagnostics::{DiagnosticItem, MANIFEST_CODE, Related};
 pub use document_symbols::DocumentSymbol;
 pub use folding::{Fold, FoldKind};
 pub use hover::Hover;

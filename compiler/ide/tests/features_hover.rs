@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 
 use common::{Fixture, fixtures, request};
 use robotc_ide::models::MODEL_KINDS;
-use robotc_ide::{Analysis, GenerateCommand};
+use robotc_ide::{Analysis, GenerateCommand, LensCommand};
 
 fn run(text: &str) -> String {
     let f = Fixture::new(text);
@@ -51,7 +51,18 @@ fn run(text: &str) -> String {
         "code_lens" => {
             let path = f.main();
             for l in a.code_lenses(&path).unwrap() {
-                let command = l.command.as_ref().map(|c| format!("{} {} {}", f.name(&c.file), c.robot, c.model));
+                let command = l.command.as_ref().map(|c| match c {
+                    LensCommand::Generate(c) => format!("{} {} {}", f.name(&c.file), c.robot, c.model),
+                    LensCommand::Build(c) => {
+                        format!(
+                            "build --manifest {} ({} {}, {} targets)",
+                            f.name(&c.manifest),
+                            f.name(&c.file),
+                            c.robot,
+                            c.targets
+                        )
+                    }
+                });
                 let _ = writeln!(
                     out,
                     "{} {} → {}",
@@ -149,7 +160,7 @@ fn code_lens_counts_and_generate() {
         );
         assert_eq!(&RX90[lens.range.clone()], "RX90");
     }
-    let command = lenses[0].command.clone().expect("a command");
+    let Some(LensCommand::Generate(command)) = lenses[0].command.clone() else { panic!("a generate command") };
     assert_eq!(command.model, "fgm");
     let files = a.generate(&command).unwrap().expect("generated");
     let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();

@@ -360,6 +360,7 @@ fn with_model<T>(
 }
 
 fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>) -> Result<ExitCode, String> {
+    model::check_format(args.model, format)?;
     let files = with_model(args, |ir, listing| Ok(model::emit(ir, args.model, listing, format)))?;
     match output {
         Some(dir) => {

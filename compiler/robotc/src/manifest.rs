@@ -31,7 +31,7 @@ pub const CONTROLLER_KINDS: &[(&str, &str)] = &[
     ("predictive", "ctc-predictive"),
     ("gravity-compensation", "gravity"),
     ("feed-forward", "feedforward"),
-    ("operational-space", "operational-space"),
+    ("operational-space", "ctc-operational"),
 ];
 
 /// An error of the manifest: a message at a byte range of its text.
@@ -311,6 +311,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, ManifestError> {
         };
         for (model, span) in models {
             for &language in &languages {
+                check_model_language(model, language, &span)?;
                 targets.push(Target {
                     model,
                     frames: None,
@@ -354,6 +355,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, ManifestError> {
                 None => dir.clone(),
             };
             for &language in &model_languages {
+                check_model_language(model, language, &m.model.span())?;
                 targets.push(Target {
                     model,
                     frames: m.frames.clone(),
@@ -405,7 +407,19 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, ManifestError> {
                     ),
                 });
             };
+            let mut formats = Vec::new();
             for &language in &controller_languages {
+                let Some(format) = language.controller() else {
+                    let span = c.languages.as_ref().and_then(|l| l.iter().find(|s| s.get_ref() == &name_of(language)));
+                    return Err(ManifestError {
+                        span: span.map_or_else(|| table.span(), |s| s.span()),
+                        message: format!("no controller module in `{}`", name_of(language)),
+                        help: Some("the controller languages: c, rust, rust-no-std".into()),
+                    });
+                };
+                formats.push(format);
+            }
+            for language in formats {
                 targets.push(Target {
                     model,
                     frames: None,
@@ -434,6 +448,19 @@ pub fn parse(path: &Path, text: &str) -> Result<Plan, ManifestError> {
         }
     }
     Ok(Plan { root, output, robots })
+}
+
+fn name_of(language: Emit) -> String {
+    language.to_possible_value().map(|p| p.get_name().to_string()).unwrap_or_default()
+}
+
+/// A controller format is for the control laws only.
+fn check_model_language(model: Model, language: Emit, span: &Range<usize>) -> Result<(), ManifestError> {
+    crate::model::check_format(model, language).map_err(|message| ManifestError {
+        span: span.clone(),
+        message,
+        help: Some("list controllers in `[[robot.controller]]` tables".into()),
+    })
 }
 
 fn is_glob(text: &str) -> bool {
@@ -470,7 +497,14 @@ fn expand_file(root: &Path, file: &Spanned<String>) -> Result<Vec<(String, PathB
 }
 
 /// The directory of a target: its template with the placeholders filled in.
+/// A controller module's `{language}` is its language (`rust-controller` → `rust`).
 pub fn fill_dir(template: &str, language: Emit, robot: &str, model: Model) -> String {
+    let language = match language {
+        Emit::RustController => Emit::Rust,
+        Emit::RustControllerNoStd => Emit::RustNoStd,
+        Emit::CController => Emit::C,
+        other => other,
+    };
     let language = language.to_possible_value().map(|p| p.get_name().to_string()).unwrap_or_default();
     template
         .replace("{language}", &language)

@@ -86,6 +86,11 @@ pub enum Model {
 }
 
 impl Model {
+    /// Whether the model is a control law (which the controller formats emit).
+    pub fn is_control_law(self) -> bool {
+        matches!(self, Model::Ctc | Model::CtcPredictive | Model::Gravity | Model::Feedforward | Model::CtcOperational)
+    }
+
     pub fn extension(self) -> &'static str {
         match self {
             Model::Trm => "trm",
@@ -185,6 +190,9 @@ impl From<Emit> for robotc_codegen::Format {
             Emit::Fortran => F::Fortran,
             Emit::Julia => F::Julia,
             Emit::Json => F::Json,
+            Emit::RustController => F::RustController,
+            Emit::RustControllerNoStd => F::RustControllerNoStd,
+            Emit::CController => F::CController,
         }
     }
 }
@@ -205,6 +213,31 @@ pub enum Emit {
     Fortran,
     Julia,
     Json,
+    /// A control law as a typed Rust module: `Params`, `Gains`, `State`, `Reference`,
+    /// `Controller::torque` (docs/models/control.md).
+    RustController,
+    /// The same for `#![no_std]` crates: math through the `libm` crate.
+    RustControllerNoStd,
+    /// A control law as a typed C header and source.
+    CController,
+}
+
+impl Emit {
+    /// Whether this is a controller module format, which only the control laws have.
+    pub fn is_controller(self) -> bool {
+        robotc_codegen::Format::from(self).is_controller()
+    }
+
+    /// The controller module format of a language (`rust` → `rust-controller`, …), itself for
+    /// a controller format, none for a language without one.
+    pub fn controller(self) -> Option<Emit> {
+        match self {
+            Emit::Rust | Emit::RustController => Some(Emit::RustController),
+            Emit::RustNoStd | Emit::RustControllerNoStd => Some(Emit::RustControllerNoStd),
+            Emit::C | Emit::CController => Some(Emit::CController),
+            _ => None,
+        }
+    }
 }
 
 /// Parses `i:j,k:l` (frame −1 is the world frame through Z).
@@ -411,11 +444,36 @@ pub fn build(
     Ok(listing)
 }
 
-/// The model as text in the chosen format: `(file name, text)` pairs.
+/// The model as text in the chosen format: `(file name, text)` pairs. A controller format
+/// takes a control law ([`check_format`]).
 pub fn emit(robot: &Robot, model: Model, listing: &ModelListing, format: Emit) -> Vec<(String, String)> {
     let optimized = listing.optimized();
-    let l = Listing::new(model.extension(), &robot.name, &listing.graph, &optimized).with_solve(listing.solve.clone());
+    let joints = robot
+        .frames
+        .iter()
+        .filter_map(|f| {
+            let v = f.joint.as_ref()?;
+            Some(robotc_codegen::controller::Joint { frame: f.j, q: v.q.clone(), qp: v.qp.clone() })
+        })
+        .collect();
+    let l = Listing::new(model.extension(), &robot.name, &listing.graph, &optimized)
+        .with_solve(listing.solve.clone())
+        .with_joints(joints);
     robotc_codegen::files(&l, format.into())
+}
+
+/// An error unless `model` can be emitted in `format`: the controller formats take the
+/// control laws only.
+pub fn check_format(model: Model, format: Emit) -> Result<(), String> {
+    if format.is_controller() && !model.is_control_law() {
+        let name = clap::ValueEnum::to_possible_value(&format).map(|p| p.get_name().to_string()).unwrap_or_default();
+        return Err(format!(
+            "--format {name} is for the control laws (ctc, ctc-predictive, gravity, feedforward, ctc-operational), \
+             not `{}`",
+            model.extension()
+        ));
+    }
+    Ok(())
 }
 
 /// Evaluates a model at the values of a flat JSON object (symbol name → number); symbols

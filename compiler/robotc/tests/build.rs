@@ -230,6 +230,15 @@ fn manifest_errors_carry_lines_and_columns() {
             "[[robot]]\nfile = \"robots/rx90.symo\"\n[[robot.controller]]\nkind = \"pid\"\n",
             &["robotc.toml:4:8", "unknown controller `pid`"],
         ),
+        (
+            "[[robot]]\nfile = \"robots/rx90.symo\"\n[[robot.controller]]\nkind = \"gravity-compensation\"\n\
+             languages = [\"python\"]\n",
+            &["robotc.toml:5:14", "no controller module in `python`"],
+        ),
+        (
+            "[[robot]]\nfile = \"robots/rx90.symo\"\nmodels = [\"fgm\"]\nlanguages = [\"rust-controller\"]\n",
+            &["robotc.toml:3:11", "for the control laws"],
+        ),
     ] {
         write_manifest(&dir.0, manifest);
         let out = robotc(&dir.0, &["build"]);
@@ -239,6 +248,35 @@ fn manifest_errors_carry_lines_and_columns() {
             assert!(err.contains(n), "{manifest}: `{n}` not in\n{err}");
         }
     }
+}
+
+#[test]
+fn controller_tables_write_the_typed_modules() {
+    let dir = project("controllers");
+    write_manifest(
+        &dir.0,
+        "[[robot]]\nfile = \"robots/rx90.symo\"\nmodels = []\n[[robot.controller]]\nkind = \"computed-torque\"\n\
+         languages = [\"rust\", \"c\", \"rust-no-std\"]\n[[robot.controller]]\nkind = \"operational-space\"\n\
+         languages = [\"rust\"]\ndir = \"op\"\n",
+    );
+    ok(&robotc(&dir.0, &["build"]));
+    for file in [
+        "generated/rust/RX90_ctc_controller.rs",
+        "generated/c/RX90_ctc_controller.h",
+        "generated/c/RX90_ctc_controller.c",
+        "generated/rust-no-std/RX90_ctc_controller.rs",
+        "generated/op/RX90_ctc_operational_controller.rs",
+    ] {
+        let text = std::fs::read_to_string(dir.0.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(text.contains("language ") && text.contains("robotc-hash"), "{file}: the header");
+        assert!(text.contains("Controller") || text.contains("controller"), "{file}");
+    }
+    let rust = std::fs::read_to_string(dir.0.join("generated/rust/RX90_ctc_controller.rs")).unwrap();
+    assert!(rust.contains("pub fn torque(&self, state: &State, reference: &Reference) -> [f64; 6]"));
+    assert!(
+        std::fs::read_to_string(dir.0.join("generated/rust-no-std/RX90_ctc_controller.rs")).unwrap().contains("libm::")
+    );
+    ok(&robotc(&dir.0, &["build", "--check"]));
 }
 
 #[test]

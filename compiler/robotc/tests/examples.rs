@@ -1,6 +1,6 @@
 //! The example projects under `examples/`: their checked-in generated modules are what
-//! `robotc model` gives today (so they cannot go stale), and the C version of the RX-90
-//! controller example compiles with -Wall -Wextra -Werror and tracks its trajectory.
+//! `robotc build` gives today (`--check`, so they cannot go stale), and the C version of the
+//! RX-90 controller example compiles with -Wall -Wextra -Werror and tracks its trajectory.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -19,56 +19,93 @@ fn generate(spec: &str, model: &str, format: &str) -> String {
     String::from_utf8(out.stdout).expect("utf-8")
 }
 
-/// The generated modules of examples/rx90-controller, as `(model, checked-in file)`.
-const RX90_MODULES: [(&str, &str); 4] = [
-    ("ctc", "examples/rx90-controller/src/generated/ctc.rs"),
-    ("ctc-operational", "examples/rx90-controller/src/generated/ctc_operational.rs"),
-    ("ddm", "examples/rx90-controller/src/generated/ddm.rs"),
-    ("fgm", "examples/rx90-controller/src/generated/fgm.rs"),
-];
-
+/// The generated files of examples/rx90-controller (its `robotc.toml`: the controller modules,
+/// `ddm`, `fgm`) are what `robotc build` writes today: `robotc build --check` passes.
 #[test]
 fn the_rx90_controller_example_modules_are_up_to_date() {
-    let mut stale = Vec::new();
-    for (model, file) in RX90_MODULES {
-        let fresh = generate("examples/rx90-controller/rx90.symo", model, "rust");
-        let checked_in = std::fs::read_to_string(repo().join(file)).expect("checked in");
-        if fresh != checked_in {
-            stale.push(file);
-        }
-    }
-    assert!(
-        stale.is_empty(),
-        "stale generated files {stale:?}: regenerate with `robotc model examples/rx90-controller/rx90.symo \
-         --model <m> --format rust > <file>` (see examples/rx90-controller/README.md)"
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["build", "--check", "--quiet", "--manifest", "examples/rx90-controller/robotc.toml"])
+        .current_dir(repo())
+        .output()
+        .expect("robotc runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "stale generated files in examples/rx90-controller/generated: run `robotc build` there \
+         (see examples/rx90-controller/README.md)\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
     );
 }
 
+/// `--check` compares the content hashes of the inputs; the bytes below the header are also
+/// exactly what `robotc model` emits today (an emitter change without a version bump shows).
 #[test]
-fn the_rx90_controller_example_c_modules_are_up_to_date() {
-    let dir = std::env::temp_dir().join(format!("robotc-example-c-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+fn the_rx90_controller_example_files_are_the_emitters_bytes() {
+    let dir = std::env::temp_dir().join(format!("robotc-example-bytes-{}", std::process::id()));
     let mut stale = Vec::new();
-    for model in ["ctc", "ddm"] {
+    for (model, format, sub) in [
+        ("ddm", "rust", "rust"),
+        ("ddm", "c", "c"),
+        ("fgm", "rust", "rust"),
+        ("ctc", "rust-controller", "rust"),
+        ("ctc", "c-controller", "c"),
+        ("ctc-operational", "rust-controller", "rust"),
+    ] {
+        let out_dir = dir.join(format!("{model}-{format}"));
         let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
-            .args(["model", "examples/rx90-controller/rx90.symo", "--model", model, "--format", "c", "-o"])
-            .arg(&dir)
+            .args(["model", "examples/rx90-controller/rx90.symo", "--model", model, "--format", format, "-o"])
+            .arg(&out_dir)
             .current_dir(repo())
             .output()
             .expect("robotc runs");
         assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-        for ext in ["h", "c"] {
-            let name = format!("RX90_{model}.{ext}");
-            let fresh = std::fs::read_to_string(dir.join(&name)).expect("generated");
-            let checked_in = std::fs::read_to_string(repo().join("examples/rx90-controller/c/generated").join(&name))
-                .expect("checked in");
-            if fresh != checked_in {
-                stale.push(name);
+        for entry in std::fs::read_dir(&out_dir).unwrap() {
+            let entry = entry.unwrap();
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let fresh = std::fs::read_to_string(entry.path()).unwrap();
+            let path = repo().join("examples/rx90-controller/generated").join(sub).join(&name);
+            let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
+            // the build's header: three comment lines
+            let body: String = checked_in.split_inclusive('\n').skip(3).collect();
+            if body != fresh {
+                stale.push(format!("{sub}/{name}"));
             }
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
-    assert!(stale.is_empty(), "stale generated files {stale:?} in examples/rx90-controller/c/generated");
+    assert!(stale.is_empty(), "stale generated files {stale:?}: run `robotc build` in examples/rx90-controller");
+}
+
+/// The controller modules are `robotc model --format rust-controller|c-controller` below the
+/// build's header, and the controller formats refuse a model that is not a control law.
+#[test]
+fn the_controller_formats_on_the_command_line() {
+    let text = generate("examples/rx90-controller/rx90.symo", "ctc", "rust-controller");
+    let checked_in =
+        std::fs::read_to_string(repo().join("examples/rx90-controller/generated/rust/RX90_ctc_controller.rs"))
+            .expect("checked in");
+    assert!(checked_in.ends_with(&text), "the checked-in module is the emitter's text below a header");
+    for line in [
+        "pub struct Params {",
+        "pub struct Gains {",
+        "pub struct State {",
+        "pub struct Reference {",
+        "pub struct Controller {",
+        "    pub fn torque(&self, state: &State, reference: &Reference) -> [f64; 6] {",
+        "        D3: 0.45,",
+    ] {
+        assert!(text.lines().any(|l| l == line), "`{line}` missing");
+    }
+    let no_std = generate("examples/rx90-controller/rx90.symo", "gravity", "rust-controller-no-std");
+    assert!(no_std.contains("libm::") && !no_std.contains("f64::sin"));
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["model", "examples/rx90-controller/rx90.symo", "--model", "fgm", "--format", "c-controller"])
+        .current_dir(repo())
+        .output()
+        .expect("robotc runs");
+    assert_ne!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("for the control laws"));
 }
 
 /// The C version of the example: -Wall -Wextra -Werror, and its run stays within the bound of
@@ -84,7 +121,7 @@ fn the_rx90_controller_example_in_c_compiles_and_tracks() {
     let compile = Command::new("gcc")
         .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-O1", "-o"])
         .arg(&exe)
-        .args(["main.c", "controller.c", "generated/RX90_ctc.c", "generated/RX90_ddm.c", "-lm"])
+        .args(["main.c", "robot.c", "../generated/c/RX90_ctc_controller.c", "../generated/c/RX90_ddm.c", "-lm"])
         .current_dir(&src)
         .output()
         .expect("gcc runs");

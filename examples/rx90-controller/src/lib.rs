@@ -1,37 +1,40 @@
 //! Computed-torque control of the Stäubli RX-90 (SYMORO+ guide 3.6.4) with the modules robotc
-//! generates from `rx90.symo`:
+//! generates from `rx90.symo` (`robotc build`, see `robotc.toml`, into `generated/rust/`):
 //!
-//! - [`generated::ctc`]: `robotc model rx90.symo --model ctc --format rust`, the law
+//! - [`ctc`]: the controller module of the computed-torque law (`kind = "computed-torque"`):
+//!   `ctc::Controller { params, gains }.torque(&state, &reference)`,
 //!   Γ = Â(q) w + Ĥ(q, q̇), w = q̈d + Kd (q̇d − q̇) + Kp (qd − q), by Newton–Euler with q̈ = w;
-//! - [`generated::ddm`]: `robotc model rx90.symo --model ddm --format rust`, the direct dynamic
-//!   model q̈ = f(q, q̇, Γ), which the example uses as the robot;
-//! - [`generated::ctc_operational`]: `--model ctc-operational`, the operational-space law
-//!   Γ = Â J⁻¹ (W − J̇q̇) + Ĥ, W = Ẍd + Kd (Ẋd − Ẋ) + Kp ex (guide 3.126–3.143);
-//! - [`generated::fgm`]: `--model fgm`, 0T6, the situation of the end effector.
+//! - [`ctc_operational`]: the controller module of the operational-space law
+//!   (`kind = "operational-space"`), Γ = Â J⁻¹ (W − J̇q̇) + Ĥ, W = Ẍd + Kd (Ẋd − Ẋ) + Kp ex;
+//! - [`ddm`]: the direct dynamic model q̈ = f(q, q̇, Γ), which the example uses as the robot;
+//! - [`fgm`]: 0T6, the situation of the end effector.
 //!
-//! The generated files are checked in; `compiler/robotc/tests/examples.rs` regenerates them
-//! and fails when they are stale. This crate adds the typed layer over their flat inputs: the
-//! robot's parameters ([`Params`]), the state and the reference ([`State`], [`Reference`]), a
-//! [`Controller`] with `torque(&self, state, reference)` and a [`Robot`] with `acceleration`.
-//! Nothing allocates. (The modules are `--format rust`, which calls `f64::sin`; a `no_std`
-//! firmware generates `--format rust-no-std` instead, with the `libm` crate.)
+//! The generated files are checked in; `compiler/robotc/tests/examples.rs` runs
+//! `robotc build --check` on the manifest and fails when they are stale. The controller API is
+//! generated (docs/models/control.md); this crate only adds the simulation: the robot's true
+//! dynamic parameters ([`Physical`], from which the generated `Params` are filled by name), the
+//! robot ([`Robot`], over the flat `ddm` module), the situation of the end effector
+//! ([`Situation`]) and an RK4 step. Nothing allocates. (The modules are `rust` modules, which
+//! call `f64::sin`; a `no_std` firmware lists `rust-no-std` instead, with the `libm` crate.)
 
-pub mod generated {
-    //! The modules robotc generated (do not edit: regenerate, see the crate docs).
-    #[rustfmt::skip]
-    pub mod ctc;
-    #[rustfmt::skip]
-    pub mod ctc_operational;
-    #[rustfmt::skip]
-    pub mod ddm;
-    #[rustfmt::skip]
-    pub mod fgm;
-}
-
-use generated::{ctc, ctc_operational, ddm, fgm};
+#[rustfmt::skip]
+#[path = "../generated/rust/RX90_ctc_controller.rs"]
+pub mod ctc;
+#[rustfmt::skip]
+#[path = "../generated/rust/RX90_ctc_operational_controller.rs"]
+pub mod ctc_operational;
+#[rustfmt::skip]
+#[path = "../generated/rust/RX90_ddm.rs"]
+pub mod ddm;
+#[rustfmt::skip]
+#[path = "../generated/rust/RX90_fgm.rs"]
+pub mod fgm;
 
 /// The number of joints.
-pub const N: usize = 6;
+pub const N: usize = ctc::N;
+
+/// The measured state of the simulation (the computed-torque module's).
+pub use ctc::State;
 
 /// The dynamic parameters of one link (the columns of the dynamic table, guide 5.4.1.2):
 /// inertia about the origin of the link's frame, first moments, mass, rotor inertia, friction.
@@ -73,26 +76,23 @@ impl Link {
     }
 }
 
-/// The robot's numeric parameters: the geometry of `rx90.symo`, gravity and the dynamic table.
+/// The simulated robot's true parameters: gravity and the dynamic table (the geometry D3, RL4
+/// is the spec's, the generated `Params::default()`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
-    /// D3, RL4 (m).
-    pub d3: f64,
-    pub rl4: f64,
+pub struct Physical {
     /// G3: gravity along z0 (m/s², −9.81 for z0 up).
     pub g3: f64,
     /// Links 1 … 6.
     pub links: [Link; N],
 }
 
-impl Params {
-    /// The value of a parameter input of the generated modules, by its SYMORO+ name (`D3`,
-    /// `G3`, `XX2`, `FS6`, …).
+impl Physical {
+    /// The value of an input of the generated modules by its SYMORO+ name (`G3`, `XX2`, `FS6`,
+    /// …), or the spec's declared value (`D3`, `RL4`).
     pub fn value(&self, name: &str) -> Option<f64> {
         match name {
-            "D3" => return Some(self.d3),
-            "RL4" => return Some(self.rl4),
             "G3" => return Some(self.g3),
+            "D3" | "RL4" => return ctc::Params::DEFAULT.get(name),
             _ => {}
         }
         let split = name.find(|c: char| c.is_ascii_digit())?;
@@ -116,21 +116,28 @@ impl Params {
             _ => return None,
         })
     }
-}
 
-/// The measured state: positions q (rad) and velocities q̇.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct State {
-    pub q: [f64; N],
-    pub qp: [f64; N],
-}
+    /// The generated `Params` of the computed-torque law: the spec's values, then these.
+    pub fn ctc_params(&self) -> ctc::Params {
+        let mut p = ctc::Params::default();
+        for name in ctc::Params::NAMES {
+            if let Some(v) = self.value(name) {
+                p.set(name, v);
+            }
+        }
+        p
+    }
 
-/// The desired trajectory at one instant: qd, q̇d, q̈d.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Reference {
-    pub q: [f64; N],
-    pub qp: [f64; N],
-    pub qdp: [f64; N],
+    /// The same for the operational-space law.
+    pub fn operational_params(&self) -> ctc_operational::Params {
+        let mut p = ctc_operational::Params::default();
+        for name in ctc_operational::Params::NAMES {
+            if let Some(v) = self.value(name) {
+                p.set(name, v);
+            }
+        }
+        p
+    }
 }
 
 /// The position in `names` of `prefix` followed by the joint number j = k + 1, for each k.
@@ -142,9 +149,9 @@ fn indices<const M: usize>(names: &[&str; M], prefix: &str) -> [Option<usize>; N
     })
 }
 
-/// The generated inputs with every parameter filled (the joint values are set per call).
-fn fill<const M: usize>(names: &[&str; M], params: &Params, extra: &dyn Fn(&str) -> Option<f64>) -> [f64; M] {
-    core::array::from_fn(|k| params.value(names[k]).or_else(|| extra(names[k])).unwrap_or(0.0))
+/// The flat inputs `names` of a generated model with every parameter filled.
+fn fill<const M: usize>(names: &[&str; M], physical: &Physical) -> [f64; M] {
+    core::array::from_fn(|k| physical.value(names[k]).unwrap_or(0.0))
 }
 
 fn set(x: &mut [f64], at: &[Option<usize>; N], v: &[f64; N]) {
@@ -152,51 +159,6 @@ fn set(x: &mut [f64], at: &[Option<usize>; N], v: &[f64; N]) {
         if let Some(i) = at[k] {
             x[i] = v[k];
         }
-    }
-}
-
-/// The computed-torque controller (guide 3.121–3.124) with gains Kp, Kd per joint.
-#[derive(Clone, Copy, Debug)]
-pub struct Controller {
-    base: [f64; ctc::INPUT_NAMES.len()],
-    at: [[Option<usize>; N]; 5],
-}
-
-impl Controller {
-    /// The controller of the robot `params`, gains `kp`, `kd`.
-    pub fn new(params: &Params, kp: [f64; N], kd: [f64; N]) -> Controller {
-        let names = &ctc::INPUT_NAMES;
-        let gain = |name: &str| {
-            let pick = |prefix: &str, g: &[f64; N]| {
-                name.strip_prefix(prefix).and_then(|j| j.parse::<usize>().ok()).and_then(|j| g.get(j - 1)).copied()
-            };
-            pick("KP", &kp).or_else(|| pick("KD", &kd))
-        };
-        Controller {
-            base: fill(names, params, &gain),
-            at: [
-                indices(names, "t"),
-                indices(names, "QP"),
-                indices(names, "QD"),
-                indices(names, "QPD"),
-                indices(names, "QDPD"),
-            ],
-        }
-    }
-
-    /// Critically damped gains for the natural frequencies `omega` (rad/s): Kp = ω², Kd = 2ω,
-    /// so the error obeys ë + 2ω ė + ω² e = 0.
-    pub fn critically_damped(params: &Params, omega: [f64; N]) -> Controller {
-        Controller::new(params, omega.map(|w| w * w), omega.map(|w| 2.0 * w))
-    }
-
-    /// The joint torques Γ of the law at `state` for `reference`.
-    pub fn torque(&self, state: &State, reference: &Reference) -> [f64; N] {
-        let mut x = self.base;
-        for (at, v) in self.at.iter().zip([&state.q, &state.qp, &reference.q, &reference.qp, &reference.qdp]) {
-            set(&mut x, at, v);
-        }
-        ctc::ctc_array(&x)
     }
 }
 
@@ -208,13 +170,10 @@ pub struct Robot {
 }
 
 impl Robot {
-    /// The robot of `params`.
-    pub fn new(params: &Params) -> Robot {
+    /// The robot of `physical`.
+    pub fn new(physical: &Physical) -> Robot {
         let names = &ddm::INPUT_NAMES;
-        Robot {
-            base: fill(names, params, &|_| None),
-            at: [indices(names, "t"), indices(names, "QP"), indices(names, "GAM")],
-        }
+        Robot { base: fill(names, physical), at: [indices(names, "t"), indices(names, "QP"), indices(names, "GAM")] }
     }
 
     /// q̈ at `state` under the torques `torque`.
@@ -260,9 +219,9 @@ pub struct Situation {
 
 impl Situation {
     /// 0T6 at `q` by the generated fast geometric model.
-    pub fn of(params: &Params, q: &[f64; N]) -> Situation {
+    pub fn of(physical: &Physical, q: &[f64; N]) -> Situation {
         let names = &fgm::INPUT_NAMES;
-        let mut x = fill(names, params, &|_| None);
+        let mut x = fill(names, physical);
         set(&mut x, &indices(names, "t"), q);
         let t = fgm::fgm_array(&x);
         // T0T6rs, row-major over r = 1 … 3, s = 1 … 4
@@ -278,66 +237,10 @@ impl Situation {
         let (a, b, c) = (cross(self.s, desired.s), cross(self.n, desired.n), cross(self.a, desired.a));
         core::array::from_fn(|k| if k < 3 { desired.p[k] - self.p[k] } else { 0.5 * (a[k - 3] + b[k - 3] + c[k - 3]) })
     }
-}
 
-/// A Cartesian reference at one instant: the desired situation, velocity [0V6d; 0ω6d] and
-/// acceleration.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct CartesianReference {
-    pub situation: Situation,
-    pub velocity: [f64; 6],
-    pub acceleration: [f64; 6],
-}
-
-/// The operational-space controller (guide 3.126–3.143) with gains Kp, Kd over the rows of
-/// X (vx, vy, vz, ωx, ωy, ωz).
-#[derive(Clone, Copy, Debug)]
-pub struct OperationalController {
-    base: [f64; ctc_operational::INPUT_NAMES.len()],
-    at: [[Option<usize>; N]; 2],
-    desired: [Option<usize>; 24],
-}
-
-impl OperationalController {
-    /// The controller of the robot `params`, critically damped for `omega` (Kp = ω², Kd = 2ω).
-    pub fn critically_damped(params: &Params, omega: [f64; 6]) -> OperationalController {
-        let names = &ctc_operational::INPUT_NAMES;
-        let gain = |name: &str| {
-            let pick = |prefix: &str| {
-                name.strip_prefix(prefix).and_then(|j| j.parse::<usize>().ok()).and_then(|j| omega.get(j - 1)).copied()
-            };
-            pick("KPX").map(|w| w * w).or_else(|| pick("KDX").map(|w| 2.0 * w))
-        };
-        let desired = core::array::from_fn(|k| names.iter().position(|n| *n == DESIRED[k]));
-        OperationalController {
-            base: fill(names, params, &gain),
-            at: [indices(names, "t"), indices(names, "QP")],
-            desired,
-        }
-    }
-
-    /// The joint torques Γ of the law at `state` for `reference`.
-    pub fn torque(&self, state: &State, reference: &CartesianReference) -> [f64; N] {
-        let mut x = self.base;
-        set(&mut x, &self.at[0], &state.q);
-        set(&mut x, &self.at[1], &state.qp);
-        let d = &reference.situation;
-        let values = [d.p, d.s, d.n, d.a];
-        for (k, at) in self.desired.iter().enumerate() {
-            if let Some(i) = at {
-                x[*i] = match k {
-                    0..12 => values[k / 3][k % 3],
-                    12..18 => reference.velocity[k - 12],
-                    _ => reference.acceleration[k - 18],
-                };
-            }
-        }
-        ctc_operational::ctc_operational_array(&x)
+    /// The operational-space law's reference: this situation as the desired one, with the
+    /// desired velocity [0V6d; 0ω6d] and acceleration.
+    pub fn reference(&self, velocity: [f64; 6], acceleration: [f64; 6]) -> ctc_operational::Reference {
+        ctc_operational::Reference { p: self.p, s: self.s, n: self.n, a: self.a, velocity, acceleration }
     }
 }
-
-/// The desired inputs of the operational-space law, in the order of [`CartesianReference`].
-const DESIRED: [&str; 24] = [
-    "PXD", "PYD", "PZD", "SXD", "SYD", "SZD", "NXD", "NYD", "NZD", "AXD", "AYD", "AZD", "VXD", "VYD", "VZD", "WXD",
-    "WYD", "WZD", "VPXD", "VPYD", "VPZD", "WPXD", "WPYD", "WPZD",
-];

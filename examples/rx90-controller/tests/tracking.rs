@@ -3,13 +3,11 @@
 //! (guide 3.124), so with Kp = ω², Kd = 2ω it stays below
 //! (|e0| + (|ė0| + ω|e0|) t) e^{−ωt} and, after a set time, below a bound computed from the gains.
 
-use rx90_controller::{
-    CartesianReference, Controller, Link, N, OperationalController, Params, Reference, Robot, Situation, State,
-    rk4_step,
-};
+use rx90_controller::ctc::{Controller, Gains, Reference};
+use rx90_controller::{Link, N, Physical, Robot, Situation, State, ctc_operational, rk4_step};
 
 /// A physically valid RX-90-like arm (masses, centres of mass and inertias of its links).
-fn params() -> Params {
+fn physical() -> Physical {
     let mut links = [
         Link::body(20.0, [0.0, 0.0, -0.1], [0.6, 0.6, 0.4]),
         Link::body(15.0, [0.2, 0.0, 0.05], [0.1, 0.5, 0.5]),
@@ -23,7 +21,7 @@ fn params() -> Params {
         l.fv = 1.0 + 0.2 * k as f64;
         l.fs = 0.5;
     }
-    Params { d3: 0.45, rl4: 0.45, g3: -9.81, links }
+    Physical { g3: -9.81, links }
 }
 
 /// qd = a sin(ν t) + b per joint.
@@ -40,10 +38,10 @@ fn reference(t: f64) -> Reference {
 
 #[test]
 fn the_tracking_error_decays_as_the_gains_predict() {
-    let params = params();
+    let physical = physical();
     let omega = [8.0, 8.0, 10.0, 12.0, 12.0, 15.0];
-    let controller = Controller::critically_damped(&params, omega);
-    let robot = Robot::new(&params);
+    let controller = Controller::new(physical.ctc_params(), Gains::critically_damped(omega));
+    let robot = Robot::new(&physical);
     let r0 = reference(0.0);
     let e0 = [0.2, -0.15, 0.1, -0.3, 0.25, 0.2];
     let ev0 = [0.0, 0.5, -0.4, 0.0, 0.3, -0.6];
@@ -76,9 +74,9 @@ fn the_tracking_error_decays_as_the_gains_predict() {
 #[test]
 fn the_controller_gives_the_desired_acceleration_when_on_the_trajectory() {
     // on the reference, w = q̈d: the robot under the law accelerates as the reference
-    let params = params();
-    let controller = Controller::critically_damped(&params, [5.0; N]);
-    let robot = Robot::new(&params);
+    let physical = physical();
+    let controller = Controller::new(physical.ctc_params(), Gains::critically_damped([5.0; N]));
+    let robot = Robot::new(&physical);
     let r = reference(0.37);
     let s = State { q: r.q, qp: r.qp };
     let qdd = robot.acceleration(&s, &controller.torque(&s, &r));
@@ -112,12 +110,15 @@ fn column(m: &M3, c: usize) -> [f64; 3] {
 /// orientation error (3.133) decays.
 #[test]
 fn the_operational_space_controller_tracks_a_cartesian_target() {
-    let params = params();
+    let physical = physical();
     let omega = 8.0;
-    let controller = OperationalController::critically_damped(&params, [omega; 6]);
-    let robot = Robot::new(&params);
+    let controller = ctc_operational::Controller::new(
+        physical.operational_params(),
+        ctc_operational::Gains::critically_damped([omega; 6]),
+    );
+    let robot = Robot::new(&physical);
     let q0 = [0.3, -0.5, 0.8, 0.4, 1.0, 0.2];
-    let start = Situation::of(&params, &q0);
+    let start = Situation::of(&physical, &q0);
     let r0: M3 = core::array::from_fn(|r| [start.s[r], start.n[r], start.a[r]]);
     let rd0 = mul(&r0, &rot_x(0.1));
     let e0 = [0.03, -0.02, 0.025];
@@ -127,33 +128,33 @@ fn the_operational_space_controller_tracks_a_cartesian_target() {
         let rd = mul(&rd0, &rot_z(beta * (nu * t).sin()));
         let axis = column(&rd0, 2);
         let (w, wp) = (beta * nu * (nu * t).cos(), -beta * nu * nu * (nu * t).sin());
-        CartesianReference {
-            situation: Situation {
-                p: core::array::from_fn(|k| start.p[k] + e0[k] + amp[k] * (nu * t).sin()),
-                s: column(&rd, 0),
-                n: column(&rd, 1),
-                a: column(&rd, 2),
-            },
-            velocity: core::array::from_fn(|k| if k < 3 { amp[k] * nu * (nu * t).cos() } else { axis[k - 3] * w }),
-            acceleration: core::array::from_fn(|k| {
-                if k < 3 { -amp[k] * nu * nu * (nu * t).sin() } else { axis[k - 3] * wp }
-            }),
-        }
+        let situation = Situation {
+            p: core::array::from_fn(|k| start.p[k] + e0[k] + amp[k] * (nu * t).sin()),
+            s: column(&rd, 0),
+            n: column(&rd, 1),
+            a: column(&rd, 2),
+        };
+        let velocity: [f64; 6] =
+            core::array::from_fn(|k| if k < 3 { amp[k] * nu * (nu * t).cos() } else { axis[k - 3] * w });
+        let acceleration: [f64; 6] =
+            core::array::from_fn(|k| if k < 3 { -amp[k] * nu * nu * (nu * t).sin() } else { axis[k - 3] * wp });
+        (situation, situation.reference(velocity, acceleration))
     };
-    let ex0 = start.error(&target(0.0).situation);
-    let ev0 = target(0.0).velocity; // the robot starts at rest
+    let ex0 = start.error(&target(0.0).0);
+    let ev0 = target(0.0).1.velocity; // the robot starts at rest
     let bound = |k: usize, t: f64| (ex0[k].abs() + (ev0[k].abs() + omega * ex0[k].abs()) * t) * (-omega * t).exp();
     let mut state = State { q: q0, qp: [0.0; N] };
     let (dt, steps) = (1e-3, 1500);
     for step in 0..steps {
         let t = step as f64 * dt;
-        state = rk4_step(&robot, &|t, s| controller.torque(s, &target(t)), t, dt, &state);
-        let ex = Situation::of(&params, &state.q).error(&target(t + dt).situation);
+        let law = |t: f64, s: &State| controller.torque(&ctc_operational::State { q: s.q, qp: s.qp }, &target(t).1);
+        state = rk4_step(&robot, &law, t, dt, &state);
+        let ex = Situation::of(&physical, &state.q).error(&target(t + dt).0);
         for (k, e) in ex.iter().take(3).enumerate() {
             assert!(e.abs() <= bound(k, t + dt) + 1e-6, "axis {} at t = {}: |e| = {e}", k + 1, t + dt);
         }
     }
-    let ex = Situation::of(&params, &state.q).error(&target(steps as f64 * dt).situation);
+    let ex = Situation::of(&physical, &state.q).error(&target(steps as f64 * dt).0);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |m, e| m.max(e.abs()));
     assert!(max(&ex[..3]) < 1e-4, "final position error {:?}", &ex[..3]);
     assert!(max(&ex[3..]) < 1e-2 * max(&ex0[3..]), "final orientation error {:?} from {:?}", &ex[3..], &ex0[3..]);

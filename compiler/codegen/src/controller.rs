@@ -1,0 +1,619 @@
+//! Controller modules: a control-law listing (`ctc`, `ctc-predictive`, `gravity`,
+//! `feedforward`, `ctc-operational`) as a typed API instead of flat inputs.
+//!
+//! The inputs of the listing are [classified](classify) by name and kind into four structs:
+//!
+//! - **`State`**: `q`, `qp` (`[f64; N]`, N the robot's joints in frame order): the joint
+//!   variables ([`SymbolKind::JOINT_VAR`]) and velocities ([`SymbolKind::VELOCITY`]) of the
+//!   robot's joints ([`Listing::joints`]);
+//! - **`Reference`**: the desired trajectory: `q`, `qp`, `qdp` (`QDj`, `QPDj`, `QDPDj`, by the
+//!   joint of frame j) for the joint-space laws; `p`, `s`, `n`, `a` (`[f64; 3]`: `PXD`…, `SXD`…,
+//!   `NXD`…, `AXD`…), `velocity` and `acceleration` (`[f64; 6]`: `VXD VYD VZD WXD WYD WZD`,
+//!   `VPXD`… `WPZD`) for the operational-space law;
+//! - **`Gains`**: `kp`, `kd`: `KPj`, `KDj` (`[f64; N]`, by joint) or `KPXk`, `KDXk`
+//!   (`[f64; 6]`, over the rows of X);
+//! - **`Params`**: every other input (the geometry, gravity, the dynamic table): one `f64` field
+//!   each, named as in the spec, with the value the spec declares as its default (0.0 when it
+//!   declares none).
+//!
+//! A field of `Reference` or `Gains` exists when the law uses one of its inputs (so the gravity
+//! law has an empty `Reference` and empty `Gains`). `Controller { params, gains }` has
+//! `torque(&self, &State, &Reference) -> [f64; M]`, M the outputs (the torques `GAMj` in the
+//! order of `TORQUES`). The body is the listing's code, as the [`rust`](crate::rust) and
+//! [`c`](crate::c) emitters print it, reading the struct fields directly.
+//!
+//! Rust ([`emit_rust`]): no allocation, no `unsafe`; with [`RustMath::Libm`] the module has no
+//! `std` path and compiles in a `#![no_std]` crate that depends on `libm`; with
+//! [`RustMath::Std`] it calls `f64::sin` and needs `std`. C ([`emit_c`]): a header with
+//! `typedef struct`s and the functions `{base}_params_default`, `{base}_params_set`,
+//! `{base}_torque` (and `{base}_gains_critically_damped`), a source with `<math.h>` and
+//! `<string.h>` only, `-Wall -Wextra -Werror -pedantic` clean.
+//!
+//! A listing with a [solve](Listing::solve) is not a control law: the emitters panic on it.
+
+use std::collections::HashMap;
+
+use robotc_symbolic::{SymbolId, SymbolKind};
+
+use crate::c::CCode;
+use crate::expr::{Lang, Printer};
+use crate::names::{C_RESERVED, Namer, Names, RUST_RESERVED};
+use crate::rust::RustMath;
+use crate::{Listing, Source, describe};
+
+/// One joint of the robot: its frame and the names of its variable and velocity.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Joint {
+    /// The frame j of the joint (the j of `QDj`, `KPj`, `GAMj`).
+    pub frame: usize,
+    /// The joint variable (`t3`, `r2`, or the spec's name).
+    pub q: String,
+    /// Its velocity (`QP3`).
+    pub qp: String,
+}
+
+/// Which struct an input of a control law belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Class {
+    /// The measured state.
+    State,
+    /// The desired trajectory.
+    Reference,
+    /// The gains.
+    Gains,
+    /// The robot's parameters.
+    Params,
+}
+
+/// Where an input goes: `class.field[index]`, or for a parameter the field `field` itself.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Role {
+    /// The struct.
+    pub class: Class,
+    /// The field (for [`Class::Params`], the input's name).
+    pub field: String,
+    /// The index in the field's array (none for a parameter).
+    pub index: Option<usize>,
+}
+
+/// The classification of a listing's inputs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// The joints of the state arrays, in order (N = their number).
+    pub joints: Vec<Joint>,
+    /// The role of each input, by input position.
+    pub roles: Vec<Role>,
+    /// The array fields of `Reference`, `(name, length)`, in order.
+    pub reference: Vec<(String, usize)>,
+    /// The array fields of `Gains`, `(name, length)`, in order.
+    pub gains: Vec<(String, usize)>,
+    /// The parameters: input positions, in input order.
+    pub params: Vec<usize>,
+}
+
+/// The joint-space reference: field, name prefix.
+const JOINT_REFERENCE: [(&str, &str); 3] = [("q", "QD"), ("qp", "QPD"), ("qdp", "QDPD")];
+/// The joint-space gains.
+const JOINT_GAINS: [(&str, &str); 2] = [("kp", "KP"), ("kd", "KD")];
+/// The operational-space gains (over the rows of X).
+const OPERATIONAL_GAINS: [(&str, &str); 2] = [("kp", "KPX"), ("kd", "KDX")];
+/// The operational-space reference: field, its inputs in order.
+const OPERATIONAL_REFERENCE: [(&str, &[&str]); 6] = [
+    ("p", &["PXD", "PYD", "PZD"]),
+    ("s", &["SXD", "SYD", "SZD"]),
+    ("n", &["NXD", "NYD", "NZD"]),
+    ("a", &["AXD", "AYD", "AZD"]),
+    ("velocity", &["VXD", "VYD", "VZD", "WXD", "WYD", "WZD"]),
+    ("acceleration", &["VPXD", "VPYD", "VPZD", "WPXD", "WPYD", "WPZD"]),
+];
+
+/// `name` is `prefix` then a positive number: that number.
+fn numbered(name: &str, prefix: &str) -> Option<usize> {
+    let rest = name.strip_prefix(prefix)?;
+    if rest.is_empty() || !rest.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    rest.parse().ok().filter(|&j| j > 0)
+}
+
+/// The joints of `l`: [`Listing::joints`], or when empty, those its inputs name (a joint
+/// variable or velocity whose name ends in the frame number, `t3`, `QP3`).
+fn joints_of(l: &Listing<'_>) -> Vec<Joint> {
+    if !l.joints.is_empty() {
+        return l.joints.clone();
+    }
+    let frame = |name: &str| {
+        let digits = name.trim_start_matches(|c: char| !c.is_ascii_digit());
+        digits.parse::<usize>().ok().filter(|_| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
+    };
+    let mut frames: Vec<usize> = l
+        .inputs
+        .iter()
+        .filter(|i| i.kind == SymbolKind::JOINT_VAR || i.kind == SymbolKind::VELOCITY)
+        .filter(|i| !is_reference_name(&i.name))
+        .filter_map(|i| frame(&i.name))
+        .collect();
+    frames.sort_unstable();
+    frames.dedup();
+    frames
+        .into_iter()
+        .map(|j| {
+            let q = l
+                .inputs
+                .iter()
+                .find(|i| i.kind == SymbolKind::JOINT_VAR && !is_reference_name(&i.name) && frame(&i.name) == Some(j))
+                .map_or_else(|| format!("t{j}"), |i| i.name.clone());
+            Joint { frame: j, q, qp: format!("QP{j}") }
+        })
+        .collect()
+}
+
+fn is_reference_name(name: &str) -> bool {
+    JOINT_REFERENCE.iter().any(|(_, p)| numbered(name, p).is_some())
+        || OPERATIONAL_REFERENCE.iter().any(|(_, names)| names.contains(&name))
+}
+
+/// Classifies the inputs of `l` (see the module documentation).
+pub fn classify(l: &Listing<'_>) -> Layout {
+    let joints = joints_of(l);
+    let n = joints.len();
+    let joint_index = |j: usize| joints.iter().position(|x| x.frame == j);
+    let mut roles = Vec::new();
+    for inp in &l.inputs {
+        let name = inp.name.as_str();
+        let role = |class: Class, field: &str, index: usize| Role { class, field: field.into(), index: Some(index) };
+        let state = match inp.kind {
+            SymbolKind::JOINT_VAR => joints.iter().position(|j| j.q == name).map(|k| role(Class::State, "q", k)),
+            SymbolKind::VELOCITY => joints.iter().position(|j| j.qp == name).map(|k| role(Class::State, "qp", k)),
+            _ => None,
+        };
+        let found = state
+            .or_else(|| {
+                JOINT_REFERENCE.iter().find_map(|(field, prefix)| {
+                    numbered(name, prefix).and_then(joint_index).map(|k| role(Class::Reference, field, k))
+                })
+            })
+            .or_else(|| {
+                OPERATIONAL_REFERENCE.iter().find_map(|(field, names)| {
+                    names.iter().position(|x| *x == name).map(|k| role(Class::Reference, field, k))
+                })
+            })
+            .or_else(|| {
+                OPERATIONAL_GAINS.iter().find_map(|(field, prefix)| {
+                    numbered(name, prefix).filter(|&k| k <= 6).map(|k| role(Class::Gains, field, k - 1))
+                })
+            })
+            .or_else(|| {
+                JOINT_GAINS.iter().find_map(|(field, prefix)| {
+                    numbered(name, prefix).and_then(joint_index).map(|k| role(Class::Gains, field, k))
+                })
+            });
+        roles.push(found.unwrap_or_else(|| Role { class: Class::Params, field: inp.name.clone(), index: None }));
+    }
+    let used = |class: Class, field: &str| roles.iter().any(|r| r.class == class && r.field == field);
+    let mut reference = Vec::new();
+    for (field, _) in JOINT_REFERENCE {
+        if used(Class::Reference, field) {
+            reference.push((field.to_string(), n));
+        }
+    }
+    for (field, names) in OPERATIONAL_REFERENCE {
+        if used(Class::Reference, field) {
+            reference.push((field.to_string(), names.len()));
+        }
+    }
+    let operational = roles
+        .iter()
+        .zip(&l.inputs)
+        .any(|(r, i)| r.class == Class::Gains && OPERATIONAL_GAINS.iter().any(|(_, p)| numbered(&i.name, p).is_some()));
+    let mut gains = Vec::new();
+    for (field, _) in JOINT_GAINS {
+        if used(Class::Gains, field) {
+            gains.push((field.to_string(), if operational { 6 } else { n }));
+        }
+    }
+    let params = roles.iter().enumerate().filter(|(_, r)| r.class == Class::Params).map(|(i, _)| i).collect();
+    Layout { joints, roles, reference, gains, params }
+}
+
+/// A default value as a literal of Rust and C (`0.45`, `-9.81`, `1e-5`, `0.0`).
+fn literal(value: Option<f64>) -> String {
+    let x = value.filter(|x| x.is_finite()).unwrap_or(0.0);
+    format!("{x:?}")
+}
+
+fn value_note(value: Option<f64>) -> String {
+    match value.filter(|x| x.is_finite()) {
+        Some(x) => format!("declared {x:?}"),
+        None => "no value in the spec: 0.0 by default, set it".into(),
+    }
+}
+
+/// The parts shared by both languages.
+struct Prepared {
+    layout: Layout,
+    names: Names,
+    /// The parameter fields' identifiers, by position in `layout.params`.
+    param_ids: Vec<String>,
+    values: Vec<Option<f64>>,
+    refs: HashMap<SymbolId, String>,
+}
+
+fn prepare(l: &Listing<'_>, reserved: &[&str], extra: &[&str], access: impl Fn(&Role, &str) -> String) -> Prepared {
+    assert!(l.solve.is_none(), "a listing with a linear solve is not a control law: no controller module");
+    let layout = classify(l);
+    let mut all: Vec<&str> = reserved.to_vec();
+    all.extend_from_slice(extra);
+    let mut param_namer = Namer::new(&all, false);
+    let param_ids: Vec<String> = layout.params.iter().map(|&i| param_namer.fresh(&l.inputs[i].name)).collect();
+    // the locals (intermediates) must not shadow the bindings of the body
+    let mut namer = Namer::new(&all, false);
+    let names = Names::new(l, &mut namer);
+    let values = layout.params.iter().map(|&i| l.graph.symbol_info(l.inputs[i].symbol).value).collect();
+    let mut refs = names.symbols.clone();
+    let mut param_k = 0;
+    for (inp, role) in l.inputs.iter().zip(&layout.roles) {
+        let id = if role.class == Class::Params {
+            param_k += 1;
+            param_ids[param_k - 1].clone()
+        } else {
+            String::new()
+        };
+        refs.insert(inp.symbol, access(role, &id));
+    }
+    Prepared { layout, names, param_ids, values, refs }
+}
+
+const RUST_EXTRA: &[&str] = &[
+    "state",
+    "reference",
+    "params",
+    "gains",
+    "Params",
+    "Gains",
+    "State",
+    "Reference",
+    "Controller",
+    "N",
+    "TORQUES",
+    "torque",
+    "sign",
+    "libm",
+    "f64",
+    "core",
+    "std",
+];
+
+/// The Rust module (`{robot}_{model}_controller.rs`) of the control law `l`; `function` is
+/// `torque`.
+///
+/// # Panics
+///
+/// If `l` has a [solve](Listing::solve).
+pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
+    let access = |r: &Role, id: &str| match r.class {
+        Class::Params => format!("params.{id}"),
+        Class::State => format!("state.{}[{}]", r.field, r.index.unwrap_or(0)),
+        Class::Reference => format!("reference.{}[{}]", r.field, r.index.unwrap_or(0)),
+        Class::Gains => format!("gains.{}[{}]", r.field, r.index.unwrap_or(0)),
+    };
+    let pr = prepare(l, RUST_RESERVED, RUST_EXTRA, access);
+    let lang = if math == RustMath::Libm { Lang::RustLibm } else { Lang::Rust };
+    let p = Printer { lang, graph: l.graph, names: &pr.refs };
+    let (n, m) = (pr.layout.joints.len(), l.outputs.len());
+    let quoted = |v: &[&str]| v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ");
+
+    let mut s = String::new();
+    for line in describe(l, &|i| pr.refs[&l.inputs[i].symbol].clone(), &|i| format!("torque[{i}]")) {
+        s.push_str(&format!("//! {line}\n"));
+    }
+    s.push_str(
+        "//! Controller module: `Controller { params, gains }.torque(&state, &reference)`; nothing allocates.\n",
+    );
+    match math {
+        RustMath::Libm => {
+            s.push_str("//! Variant: no_std. Functions are `libm::` calls and nothing needs std or alloc, so this\n");
+            s.push_str("//! module compiles in a `#![no_std]` crate; it needs `libm = \"0.2\"` in that crate's\n");
+            s.push_str("//! Cargo.toml `[dependencies]`.\n");
+        }
+        RustMath::Std => {
+            s.push_str(
+                "//! Variant: std (`f64::sin`, …). For a `#![no_std]` crate generate `rust-controller-no-std`\n",
+            );
+            s.push_str("//! (math through the `libm` crate) instead.\n");
+        }
+    }
+    s.push_str("\n#![allow(dead_code, non_snake_case, non_upper_case_globals, unused_parens, unused_variables, clippy::all, clippy::pedantic)]\n\n");
+    s.push_str(&format!(
+        "/// The number of joints: the length of the joint arrays of [`State`].\npub const N: usize = {n};\n\n"
+    ));
+    let outputs: Vec<&str> = l.outputs.iter().map(String::as_str).collect();
+    s.push_str(&format!(
+        "/// The outputs of [`Controller::torque`], in order.\npub const TORQUES: [&str; {m}] = [{}];\n\n",
+        quoted(&outputs)
+    ));
+
+    // Params
+    s.push_str("/// The robot's parameters the law uses (geometry, gravity, dynamic table), named as in the spec.\n");
+    s.push_str("/// [`Params::DEFAULT`] (and `Default`) holds the values the spec declares, 0.0 for the others.\n");
+    s.push_str("#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Params {\n");
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        let name = &l.inputs[pr.layout.params[k]].name;
+        s.push_str(&format!("    /// {name} ({})\n    pub {id}: f64,\n", value_note(pr.values[k])));
+    }
+    s.push_str("}\n\n");
+    let pn = pr.param_ids.len();
+    let param_names: Vec<&str> = pr.layout.params.iter().map(|&i| l.inputs[i].name.as_str()).collect();
+    s.push_str("impl Params {\n");
+    s.push_str("    /// The values the spec declares, 0.0 for the others.\n    pub const DEFAULT: Params = Params {\n");
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        s.push_str(&format!("        {id}: {},\n", literal(pr.values[k])));
+    }
+    s.push_str("    };\n\n");
+    s.push_str(&format!(
+        "    /// The parameters' names in the spec, in the order of the fields.\n    pub const NAMES: [&str; {pn}] = [{}];\n\n",
+        quoted(&param_names)
+    ));
+    s.push_str("    /// The parameter `name` (its name in the spec), if the law uses it.\n");
+    s.push_str("    pub fn get(&self, name: &str) -> Option<f64> {\n        match name {\n");
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        s.push_str(&format!("            {:?} => Some(self.{id}),\n", param_names[k]));
+    }
+    s.push_str("            _ => None,\n        }\n    }\n\n");
+    s.push_str("    /// Sets the parameter `name`; false (and nothing set) if the law does not use it.\n");
+    s.push_str("    pub fn set(&mut self, name: &str, value: f64) -> bool {\n        match name {\n");
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        s.push_str(&format!("            {:?} => self.{id} = value,\n", param_names[k]));
+    }
+    s.push_str("            _ => return false,\n        }\n        true\n    }\n}\n\n");
+    s.push_str("impl Default for Params {\n    fn default() -> Params {\n        Params::DEFAULT\n    }\n}\n\n");
+
+    // Gains
+    let gain_doc = |field: &str| match field {
+        "kp" => "proportional gains Kp",
+        _ => "derivative gains Kd",
+    };
+    let over = if pr.layout.gains.iter().any(|(_, len)| *len == 6) && l.inputs.iter().any(|i| i.name.starts_with("KPX"))
+    {
+        "over the rows of X (vx, vy, vz, ωx, ωy, ωz)"
+    } else {
+        "by joint"
+    };
+    s.push_str("/// The gains of the law.\n#[derive(Clone, Copy, Debug, Default, PartialEq)]\npub struct Gains {\n");
+    for (field, len) in &pr.layout.gains {
+        s.push_str(&format!("    /// The {}, {over}.\n    pub {field}: [f64; {len}],\n", gain_doc(field)));
+    }
+    s.push_str("}\n\n");
+    let has = |f: &str| pr.layout.gains.iter().find(|(x, _)| x == f).map(|(_, len)| *len);
+    if let (Some(a), Some(b)) = (has("kp"), has("kd"))
+        && a == b
+    {
+        s.push_str("impl Gains {\n");
+        s.push_str(
+            "    /// Critically damped gains for the natural frequencies `omega` (rad/s): Kp = ω², Kd = 2ω, so that\n",
+        );
+        s.push_str("    /// with exact parameters the error obeys ë + 2ω ė + ω² e = 0.\n");
+        s.push_str(&format!("    pub fn critically_damped(omega: [f64; {a}]) -> Gains {{\n"));
+        s.push_str("        Gains { kp: omega.map(|w| w * w), kd: omega.map(|w| 2.0 * w) }\n    }\n}\n\n");
+    }
+
+    // State, Reference
+    s.push_str("/// The measured state: joint positions q and velocities q̇, by joint.\n");
+    s.push_str("#[derive(Clone, Copy, Debug, Default, PartialEq)]\npub struct State {\n");
+    s.push_str(&format!("    /// q: {}.\n    pub q: [f64; N],\n", joint_list(&pr.layout.joints, |j| &j.q)));
+    s.push_str(&format!("    /// q̇: {}.\n    pub qp: [f64; N],\n}}\n\n", joint_list(&pr.layout.joints, |j| &j.qp)));
+    s.push_str("/// The desired trajectory at one instant.\n");
+    s.push_str("#[derive(Clone, Copy, Debug, Default, PartialEq)]\npub struct Reference {\n");
+    for (field, len) in &pr.layout.reference {
+        let len_text = if *len == n && JOINT_REFERENCE.iter().any(|(f, _)| f == field) {
+            "N".to_string()
+        } else {
+            len.to_string()
+        };
+        s.push_str(&format!("    /// {}\n    pub {field}: [f64; {len_text}],\n", reference_doc(field)));
+    }
+    s.push_str("}\n\n");
+
+    // sign helper
+    if l.uses_sign() {
+        s.push_str("/// sign(x): 1, -1, or 0 for ±0 (NaN stays NaN).\nfn sign(x: f64) -> f64 {\n");
+        s.push_str("    if x > 0.0 {\n        1.0\n    } else if x < 0.0 {\n        -1.0\n    } else {\n        x * 0.0\n    }\n}\n\n");
+    }
+
+    // Controller
+    s.push_str(&format!(
+        "/// Model {} of robot {} as a controller: the robot's parameters and the gains.\n",
+        l.model, l.robot
+    ));
+    s.push_str("#[derive(Clone, Copy, Debug, Default, PartialEq)]\npub struct Controller {\n");
+    s.push_str("    pub params: Params,\n    pub gains: Gains,\n}\n\n");
+    s.push_str("impl Controller {\n");
+    s.push_str("    /// The controller of `params` with `gains`.\n");
+    s.push_str("    pub const fn new(params: Params, gains: Gains) -> Controller {\n        Controller { params, gains }\n    }\n\n");
+    s.push_str(
+        "    /// The outputs of the law (the torques, in the order of [`TORQUES`]) at `state` for `reference`.\n",
+    );
+    s.push_str(&format!("    pub fn torque(&self, state: &State, reference: &Reference) -> [f64; {m}] {{\n"));
+    s.push_str("        let params = &self.params;\n        let gains = &self.gains;\n");
+    for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&format!("        let {}: f64 = {};\n", pr.names.intermediates[i], p.print(a.expr)));
+    }
+    s.push_str("        [\n");
+    for a in l.output_assignments() {
+        s.push_str(&format!("            {},\n", p.print(a.expr)));
+    }
+    s.push_str("        ]\n    }\n}\n");
+    Source { file_name: format!("{}_controller.rs", l.base_name()), function: "torque".into(), text: s }
+}
+
+fn joint_list(joints: &[Joint], f: impl Fn(&Joint) -> &String) -> String {
+    if joints.is_empty() {
+        return "no joint".into();
+    }
+    joints.iter().map(|j| f(j).as_str()).collect::<Vec<_>>().join(", ")
+}
+
+fn reference_doc(field: &str) -> &'static str {
+    match field {
+        "q" => "qd: the desired positions (QDj), by joint.",
+        "qp" => "q̇d: the desired velocities (QPDj), by joint.",
+        "qdp" => "q̈d: the desired accelerations (QDPDj), by joint.",
+        "p" => "0Pnd: the desired position (PXD, PYD, PZD).",
+        "s" => "0snd: the first column of the desired 0And (SXD, SYD, SZD).",
+        "n" => "0nnd: its second column (NXD, NYD, NZD).",
+        "a" => "0and: its third column (AXD, AYD, AZD).",
+        "velocity" => "[0Vnd; 0ωnd]: the desired velocity (VXD VYD VZD WXD WYD WZD).",
+        _ => "the desired acceleration (VPXD VPYD VPZD WPXD WPYD WPZD).",
+    }
+}
+
+const C_EXTRA: &[&str] = &["c", "s", "r", "p", "g", "tau", "name", "value", "omega", "k", "robotc_sign", "unused_"];
+
+/// The C header and source (`{robot}_{model}_controller.{h,c}`) of the control law `l`;
+/// `function` is `{robot}_{model}_torque`.
+///
+/// # Panics
+///
+/// If `l` has a [solve](Listing::solve).
+pub fn emit_c(l: &Listing<'_>) -> CCode {
+    let access = |r: &Role, id: &str| match r.class {
+        Class::Params => format!("p->{id}"),
+        Class::State => format!("s->{}[{}]", r.field, r.index.unwrap_or(0)),
+        Class::Reference => format!("r->{}[{}]", r.field, r.index.unwrap_or(0)),
+        Class::Gains => format!("g->{}[{}]", r.field, r.index.unwrap_or(0)),
+    };
+    let pr = prepare(l, C_RESERVED, C_EXTRA, access);
+    let p = Printer { lang: Lang::C, graph: l.graph, names: &pr.refs };
+    let base = l.base_name();
+    let (n, m) = (pr.layout.joints.len(), l.outputs.len());
+    let upper = base.to_ascii_uppercase();
+    let guard = format!("ROBOTC_{upper}_CONTROLLER_H");
+    let nn = format!("{upper}_N");
+    let (tp, tg, ts, tr, tc) = (
+        format!("{base}_params"),
+        format!("{base}_gains"),
+        format!("{base}_state"),
+        format!("{base}_reference"),
+        format!("{base}_controller"),
+    );
+    let header_name = format!("{base}_controller.h");
+
+    let mut h = String::from("/*\n");
+    for line in describe(l, &|i| pr.refs[&l.inputs[i].symbol].clone(), &|i| format!("tau[{i}]")) {
+        h.push_str(&format!(" * {}\n", line.replace("*/", "* /")));
+    }
+    h.push_str(&format!(
+        " * Controller module: {base}_torque(&controller, &state, &reference, tau); nothing allocates.\n */\n"
+    ));
+    h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n"));
+    h.push_str(&format!("/* The number of joints: the length of the arrays of {ts}. */\n#define {nn} {}\n", n.max(1)));
+    h.push_str(&format!("/* The number of outputs of {base}_torque. */\n#define {upper}_TORQUES {}\n\n", m.max(1)));
+    h.push_str("/* The robot's parameters the law uses, named as in the spec. */\ntypedef struct {\n");
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        h.push_str(&format!("    double {id}; /* {} */\n", value_note(pr.values[k])));
+    }
+    if pr.param_ids.is_empty() {
+        h.push_str("    double unused_; /* the law has no parameter (C forbids empty structs) */\n");
+    }
+    h.push_str(&format!("}} {tp};\n\n"));
+    h.push_str("/* The gains of the law. */\ntypedef struct {\n");
+    for (field, len) in &pr.layout.gains {
+        h.push_str(&format!("    double {field}[{len}];\n"));
+    }
+    if pr.layout.gains.is_empty() {
+        h.push_str("    double unused_; /* the law has no gain */\n");
+    }
+    h.push_str(&format!("}} {tg};\n\n"));
+    h.push_str(&format!(
+        "/* The measured state: q ({}) and their velocities, by joint. */\ntypedef struct {{\n    double q[{nn}];\n    double qp[{nn}];\n}} {ts};\n\n",
+        joint_list(&pr.layout.joints, |j| &j.q)
+    ));
+    h.push_str("/* The desired trajectory at one instant. */\ntypedef struct {\n");
+    for (field, len) in &pr.layout.reference {
+        h.push_str(&format!("    double {field}[{len}]; /* {} */\n", reference_doc(field)));
+    }
+    if pr.layout.reference.is_empty() {
+        h.push_str("    double unused_; /* the law has no reference */\n");
+    }
+    h.push_str(&format!("}} {tr};\n\n"));
+    h.push_str(&format!("/* The controller: the robot's parameters and the gains. */\ntypedef struct {{\n    {tp} params;\n    {tg} gains;\n}} {tc};\n\n"));
+    h.push_str(&format!(
+        "/* Sets every parameter to the value the spec declares (0 for the others). */\nvoid {tp}_default({tp} *p);\n\n"
+    ));
+    h.push_str(&format!(
+        "/* Sets the parameter `name` (its name in the spec): 0, or 1 when the law does not use it. */\nint {tp}_set({tp} *p, const char *name, double value);\n\n"
+    ));
+    let has = |f: &str| pr.layout.gains.iter().find(|(x, _)| x == f).map(|(_, len)| *len);
+    let damped = match (has("kp"), has("kd")) {
+        (Some(a), Some(b)) if a == b => Some(a),
+        _ => None,
+    };
+    if let Some(len) = damped {
+        h.push_str(&format!(
+            "/* Critically damped gains for the natural frequencies omega (rad/s): Kp = omega^2, Kd = 2 omega. */\nvoid {tg}_critically_damped({tg} *g, const double omega[{len}]);\n\n"
+        ));
+    }
+    let torque_sig =
+        format!("void {base}_torque(const {tc} *c, const {ts} *s, const {tr} *r, double tau[{}])", m.max(1));
+    h.push_str(&format!(
+        "/* The outputs of the law (in the order of the list above) at s for r. */\n{torque_sig};\n\n"
+    ));
+    h.push_str(&format!("#endif /* {guard} */\n"));
+
+    let mut src = format!(
+        "/* Model {} of robot {} as a controller, generated by robotc (do not edit). See {header_name}. */\n",
+        l.model, l.robot
+    );
+    src.push_str(&format!("#include <math.h>\n#include <string.h>\n#include \"{header_name}\"\n\n"));
+    if l.uses_sign() {
+        src.push_str("/* sign(x): 1, -1, or 0 for +-0 (NaN stays NaN). */\n");
+        src.push_str(
+            "static double robotc_sign(double x)\n{\n    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);\n}\n\n",
+        );
+    }
+    src.push_str(&format!("void {tp}_default({tp} *p)\n{{\n"));
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        src.push_str(&format!("    p->{id} = {};\n", literal(pr.values[k])));
+    }
+    if pr.param_ids.is_empty() {
+        src.push_str("    p->unused_ = 0.0;\n");
+    }
+    src.push_str("}\n\n");
+    src.push_str(&format!("int {tp}_set({tp} *p, const char *name, double value)\n{{\n"));
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        let name = &l.inputs[pr.layout.params[k]].name;
+        src.push_str(&format!(
+            "    if (strcmp(name, {name:?}) == 0) {{\n        p->{id} = value;\n        return 0;\n    }}\n"
+        ));
+    }
+    if pr.param_ids.is_empty() {
+        src.push_str("    (void)p;\n    (void)name;\n    (void)value;\n");
+    }
+    src.push_str("    return 1;\n}\n\n");
+    if let Some(len) = damped {
+        src.push_str(&format!("void {tg}_critically_damped({tg} *g, const double omega[{len}])\n{{\n"));
+        src.push_str(&format!(
+            "    int k;\n    for (k = 0; k < {len}; k++) {{\n        g->kp[k] = omega[k] * omega[k];\n        g->kd[k] = 2.0 * omega[k];\n    }}\n}}\n\n"
+        ));
+    }
+    src.push_str(&format!("{torque_sig}\n{{\n"));
+    src.push_str(&format!("    const {tp} *p = &c->params;\n    const {tg} *g = &c->gains;\n"));
+    src.push_str("    (void)p;\n    (void)g;\n    (void)s;\n    (void)r;\n");
+    if m == 0 {
+        src.push_str("    (void)tau;\n");
+    }
+    for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        src.push_str(&format!("    const double {} = {};\n", pr.names.intermediates[i], p.print(a.expr)));
+    }
+    for (k, a) in l.output_assignments().iter().enumerate() {
+        src.push_str(&format!("    tau[{k}] = {};\n", p.print(a.expr)));
+    }
+    src.push_str("}\n");
+    CCode {
+        header_name,
+        header: h,
+        source_name: format!("{base}_controller.c"),
+        source: src,
+        function: format!("{base}_torque"),
+    }
+}

@@ -1,0 +1,610 @@
+//! The project manifest `robotc.toml` (docs/build.md), without the build: its syntax (serde over
+//! `toml`, spans kept with [`Spanned`]) and its validation, as plain data. `robotc build`
+//! (compiler/robotc) and the IDE (compiler/ide) both read the manifest through this crate, so
+//! that the editor reports the errors `robotc build` reports, at the same places.
+//!
+//! - [`parse_raw`]: the text to the [`raw`] tables (unknown keys, wrong types, bad TOML).
+//! - [`check`]: the raw tables checked (names of models, languages, terms, controllers; paths
+//!   that stay inside the project; globs and files that exist), as a [`Project`]: per robot
+//!   file, the names of the models and languages of its targets.
+//!
+//! Invariants:
+//! - Every error is a [`ManifestError`]: a message at a byte range of the manifest's text, and
+//!   a help line when a fix is known. The first error stops the check, as in `robotc build`.
+//! - Knows nothing of the CLI, salsa or LSP. The name lists ([`MODELS`], [`LANGUAGES`], …) are
+//!   the `--model`, `--format`, `--without` and `--angle-sums` values of `robotc model`; a test
+//!   of compiler/robotc keeps them equal.
+//! - Reads the disk only to expand `file = …` (a path that must exist, or a glob), relative to
+//!   the manifest's directory.
+
+use std::ops::Range;
+use std::path::{Component, Path, PathBuf};
+
+pub use toml::Spanned;
+
+/// The manifest's file name, at the project root.
+pub const MANIFEST_FILE: &str = "robotc.toml";
+
+/// The `--model` names of `robotc model`.
+pub const MODELS: &[&str] = &[
+    "trm",
+    "fgm",
+    "mpi",
+    "mpi-backward",
+    "jac",
+    "det",
+    "inv",
+    "vel",
+    "acc",
+    "jpqp",
+    "cgel",
+    "loop-solution",
+    "ckel",
+    "ickel",
+    "dyn",
+    "inm",
+    "lag",
+    "ccg",
+    "ddm",
+    "dyn-closed",
+    "inm-closed",
+    "ccg-closed",
+    "ddm-closed",
+    "ctc",
+    "ctc-predictive",
+    "gravity",
+    "feedforward",
+    "ctc-operational",
+];
+/// The `--format` names of `robotc model`: the languages of a target.
+pub const LANGUAGES: &[&str] = &[
+    "listing",
+    "c",
+    "rust",
+    "rust-no-std",
+    "python",
+    "numpy",
+    "matlab",
+    "fortran",
+    "julia",
+    "json",
+    "rust-controller",
+    "rust-controller-no-std",
+    "c-controller",
+];
+/// The control laws: the models the controller formats emit.
+pub const CONTROL_LAWS: &[&str] = &["ctc", "ctc-predictive", "gravity", "feedforward", "ctc-operational"];
+
+/// The controller module format of a language (`rust` → `rust-controller`), itself for a
+/// controller format, none for a language without one.
+pub fn controller_format(language: &str) -> Option<&'static str> {
+    match language {
+        "rust" | "rust-controller" => Some("rust-controller"),
+        "rust-no-std" | "rust-controller-no-std" => Some("rust-controller-no-std"),
+        "c" | "c-controller" => Some("c-controller"),
+        _ => None,
+    }
+}
+
+/// An error unless `model` can be emitted in `language`: the controller formats take the
+/// control laws only.
+pub fn check_model_language(model: &str, language: &str, span: &Range<usize>) -> Result<(), ManifestError> {
+    let controller = language.ends_with("-controller") || language.ends_with("-controller-no-std");
+    if controller && !CONTROL_LAWS.contains(&model) {
+        return Err(ManifestError {
+            span: span.clone(),
+            message: format!(
+                "--format {language} is for the control laws ({}), not `{model}`",
+                CONTROL_LAWS.join(", ")
+            ),
+            help: Some("list controllers in `[[robot.controller]]` tables".into()),
+        });
+    }
+    Ok(())
+}
+/// The `--without` names: the terms a dynamic model can leave out.
+pub const TERMS: &[&str] = &["friction", "rotor-inertia", "wrench"];
+/// The `--angle-sums` names.
+pub const ANGLE_SUMS: &[&str] = &["contracted", "expanded"];
+
+/// The models a robot gets when its table names none.
+pub const DEFAULT_MODELS: &[&str] = &["fgm", "dyn"];
+/// The languages a model gets when nothing names them.
+pub const DEFAULT_LANGUAGES: &[&str] = &["c"];
+/// The output directory, relative to the manifest.
+pub const DEFAULT_OUTPUT: &str = "generated";
+/// The directory of a target inside the output directory.
+pub const DEFAULT_DIR: &str = "{language}";
+
+/// The controller modules (`[[robot.controller]]`) and the `--model` of the control law each
+/// is generated as. A kind whose model does not exist (yet) is recognised, validated and
+/// refused with an error that says so.
+pub const CONTROLLER_KINDS: &[(&str, &str)] = &[
+    ("computed-torque", "ctc"),
+    ("predictive", "ctc-predictive"),
+    ("gravity-compensation", "gravity"),
+    ("feed-forward", "feedforward"),
+    ("operational-space", "ctc-operational"),
+];
+
+/// An error of the manifest: a message at a byte range of its text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ManifestError {
+    pub span: Range<usize>,
+    pub message: String,
+    pub help: Option<String>,
+}
+
+/// An error without a help line.
+pub fn err(span: Range<usize>, message: impl Into<String>) -> ManifestError {
+    ManifestError { span, message: message.into(), help: None }
+}
+
+/// The tables of the manifest as written (docs/build.md, "Every key"), with their spans.
+pub mod raw {
+    use serde::Deserialize;
+    use toml::Spanned;
+
+    /// A frame number (`robotc_models::geometric::FrameId`; −1 is the world).
+    pub type FrameId = i64;
+
+    #[derive(Deserialize, Debug)]
+    #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+    pub struct RawManifest {
+        #[serde(default)]
+        pub build: Option<RawBuild>,
+        #[serde(default)]
+        pub robot: Vec<Spanned<RawRobot>>,
+    }
+
+    #[derive(Deserialize, Default, Debug)]
+    #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+    pub struct RawBuild {
+        pub output: Option<Spanned<String>>,
+        pub models: Option<Vec<Spanned<String>>>,
+        pub languages: Option<Vec<Spanned<String>>>,
+        pub dir: Option<Spanned<String>>,
+    }
+
+    #[derive(Deserialize, Debug)]
+    #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+    pub struct RawRobot {
+        pub file: Spanned<String>,
+        pub name: Option<Spanned<String>>,
+        pub models: Option<Vec<Spanned<String>>>,
+        #[serde(default)]
+        pub model: Vec<Spanned<RawModel>>,
+        pub languages: Option<Vec<Spanned<String>>>,
+        pub dir: Option<Spanned<String>>,
+        #[serde(default)]
+        pub controller: Vec<Spanned<RawController>>,
+    }
+
+    #[derive(Deserialize, Debug)]
+    #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+    pub struct RawModel {
+        pub model: Spanned<String>,
+        pub frames: Option<String>,
+        pub outputs: Option<String>,
+        pub link: Option<FrameId>,
+        pub projection: Option<FrameId>,
+        pub via: Option<FrameId>,
+        #[serde(default)]
+        pub remove_rows: Vec<usize>,
+        #[serde(default)]
+        pub remove_cols: Vec<usize>,
+        #[serde(default)]
+        pub without: Vec<Spanned<String>>,
+        pub angle_sums: Option<Spanned<String>>,
+        pub languages: Option<Vec<Spanned<String>>>,
+        pub dir: Option<Spanned<String>>,
+    }
+
+    #[derive(Deserialize, Debug)]
+    #[serde(deny_unknown_fields, rename_all = "kebab-case")]
+    pub struct RawController {
+        pub kind: Spanned<String>,
+        pub languages: Option<Vec<Spanned<String>>>,
+        pub dir: Option<Spanned<String>>,
+    }
+}
+
+use raw::RawManifest;
+
+/// The manifest's text as tables: TOML syntax, key names and value types checked.
+pub fn parse_raw(text: &str) -> Result<RawManifest, ManifestError> {
+    toml::from_str(text).map_err(|e| ManifestError {
+        span: e.span().unwrap_or(0..0),
+        message: e.message().trim_end().to_string(),
+        help: Some("the manifest's keys are described in docs/build.md".into()),
+    })
+}
+
+/// One model of one robot in one language, by name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TargetName {
+    pub model: String,
+    pub language: String,
+}
+
+/// The robots of one spec file and what to build of them.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ProjectRobot {
+    /// The file, relative to the manifest's directory (`/`-separated).
+    pub relative: String,
+    pub path: PathBuf,
+    /// The robot of the file to build (none: every robot of the file).
+    pub name: Option<String>,
+    pub targets: Vec<TargetName>,
+    /// The span of `file = …`.
+    pub span: Range<usize>,
+}
+
+/// A checked manifest.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Project {
+    /// The directory of the manifest.
+    pub root: PathBuf,
+    /// The output directory (absolute).
+    pub output: PathBuf,
+    pub robots: Vec<ProjectRobot>,
+}
+
+impl Project {
+    /// The targets of robot `robot` of the spec file at `path` (canonical): those of every
+    /// `[[robot]]` table whose file is `path` and whose `name`, if any, is `robot`. Empty when
+    /// the manifest does not list it.
+    pub fn targets_of(&self, path: &Path, robot: &str) -> Vec<TargetName> {
+        let mut out = Vec::new();
+        for r in &self.robots {
+            let same = r.path == path || r.path.canonicalize().is_ok_and(|p| p == path);
+            if same && r.name.as_deref().is_none_or(|n| n == robot) {
+                out.extend(r.targets.iter().cloned());
+            }
+        }
+        out
+    }
+}
+
+/// Checks that every name of `list` is one of `names`.
+pub fn check_names(list: &[Spanned<String>], what: &str, names: &[&str]) -> Result<Vec<String>, ManifestError> {
+    list.iter()
+        .map(|s| {
+            if names.contains(&s.get_ref().as_str()) {
+                Ok(s.get_ref().clone())
+            } else {
+                Err(ManifestError {
+                    span: s.span(),
+                    message: format!("unknown {what} `{}`", s.get_ref()),
+                    help: Some(format!("the {what}s: {}", names.join(", "))),
+                })
+            }
+        })
+        .collect()
+}
+
+/// A language listed twice.
+pub fn check_languages_once(list: &[Spanned<String>]) -> Result<(), ManifestError> {
+    for (i, a) in list.iter().enumerate() {
+        if list[..i].iter().any(|b| b.get_ref() == a.get_ref()) {
+            return Err(err(a.span(), format!("language `{}` is listed twice", a.get_ref())));
+        }
+    }
+    Ok(())
+}
+
+fn check_languages(list: &[Spanned<String>]) -> Result<Vec<String>, ManifestError> {
+    check_languages_once(list)?;
+    check_names(list, "language", LANGUAGES)
+}
+
+/// Checks a directory template: relative, no `..`, only known placeholders.
+pub fn check_dir(dir: &Spanned<String>) -> Result<String, ManifestError> {
+    let text = dir.get_ref();
+    let mut rest = text.as_str();
+    while let Some(open) = rest.find('{') {
+        let close = rest[open..].find('}').ok_or_else(|| err(dir.span(), format!("`{text}`: an unclosed `{{`")))?;
+        let name = &rest[open + 1..open + close];
+        if !matches!(name, "language" | "robot" | "model") {
+            return Err(ManifestError {
+                span: dir.span(),
+                message: format!("`{text}`: unknown placeholder `{{{name}}}`"),
+                help: Some("the placeholders: {language}, {robot}, {model}".into()),
+            });
+        }
+        rest = &rest[open + close + 1..];
+    }
+    check_relative(text, "directory").map_err(|m| err(dir.span(), m))?;
+    Ok(text.clone())
+}
+
+/// A path that stays inside the directory it is relative to: no root, no prefix, no `..`.
+pub fn check_relative(text: &str, what: &str) -> Result<(), String> {
+    let path = Path::new(text);
+    for c in path.components() {
+        match c {
+            Component::Normal(_) | Component::CurDir => {}
+            Component::ParentDir => {
+                return Err(format!("{what} `{text}` leaves its directory (`..`): paths stay inside it"));
+            }
+            Component::RootDir | Component::Prefix(_) => {
+                return Err(format!("{what} `{text}` is absolute: write it relative to the manifest's directory"));
+            }
+        }
+    }
+    if text.contains('\\') {
+        return Err(format!("{what} `{text}`: write paths with `/`"));
+    }
+    Ok(())
+}
+
+/// Checks `frames = "i:j,k:l"` (the syntax of `--frames`).
+pub fn check_frames(text: &str) -> Result<(), String> {
+    for pair in text.split(',') {
+        let (i, j) = pair.trim().split_once(':').ok_or_else(|| format!("`{pair}`: write frame pairs as `i:j`"))?;
+        for s in [i, j] {
+            s.trim().parse::<raw::FrameId>().map_err(|_| format!("`{s}` is not a frame number"))?;
+        }
+    }
+    Ok(())
+}
+
+/// The output directory of `[build] output` (absolute, under `root`).
+pub fn check_output(root: &Path, output: Option<&Spanned<String>>) -> Result<PathBuf, ManifestError> {
+    match output {
+        Some(o) => {
+            check_relative(o.get_ref(), "output directory").map_err(|m| err(o.span(), m))?;
+            if Path::new(o.get_ref()).components().all(|c| c == Component::CurDir) {
+                return Err(err(o.span(), "the output directory cannot be the project root itself: name a directory"));
+            }
+            Ok(root.join(o.get_ref()))
+        }
+        None => Ok(root.join(DEFAULT_OUTPUT)),
+    }
+}
+
+/// The directory of the manifest at `path`, absolute.
+pub fn root_of(path: &Path) -> Result<PathBuf, ManifestError> {
+    let root = std::path::absolute(path.parent().unwrap_or(Path::new(".")))
+        .map_err(|e| err(0..0, format!("{}: {e}", path.display())))?;
+    Ok(if root.as_os_str().is_empty() { PathBuf::from(".") } else { root })
+}
+
+/// The error of a manifest without `[[robot]]`.
+pub fn no_robot() -> ManifestError {
+    ManifestError {
+        span: 0..0,
+        message: "the manifest lists no robot".into(),
+        help: Some("add one: `[[robot]]` then `file = \"robots/arm.symo\"`".into()),
+    }
+}
+
+/// The model of a controller kind, or the error that says why there is none.
+pub fn controller_model(
+    kind: &Spanned<String>,
+    table: Range<usize>,
+    version: &str,
+    model_exists: impl Fn(&str) -> bool,
+) -> Result<&'static str, ManifestError> {
+    let Some(&(_, model)) = CONTROLLER_KINDS.iter().find(|(k, _)| k == kind.get_ref()) else {
+        return Err(ManifestError {
+            span: kind.span(),
+            message: format!("unknown controller `{}`", kind.get_ref()),
+            help: Some(format!(
+                "the controllers: {}",
+                CONTROLLER_KINDS.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
+            )),
+        });
+    };
+    if !model_exists(model) {
+        return Err(ManifestError {
+            span: table,
+            message: format!("the controller `{}` is not generated by robotc {version} yet", kind.get_ref()),
+            help: Some("controllers are coming (docs/build.md, \"Controllers\"): remove the table for now".into()),
+        });
+    }
+    Ok(model)
+}
+
+/// Reads and checks the manifest `text` of the file at `path`, in the order `robotc build`
+/// does (`version` is robotc's, for the errors that name it).
+pub fn check(path: &Path, text: &str, version: &str) -> Result<Project, ManifestError> {
+    let raw = parse_raw(text)?;
+    let root = root_of(path)?;
+    let build = raw.build.unwrap_or_default();
+    let output = check_output(&root, build.output.as_ref())?;
+    let default_models: Vec<String> = match &build.models {
+        Some(list) => check_names(list, "model", MODELS)?,
+        None => DEFAULT_MODELS.iter().map(|m| m.to_string()).collect(),
+    };
+    let default_languages: Vec<String> = match &build.languages {
+        Some(list) => check_languages(list)?,
+        None => DEFAULT_LANGUAGES.iter().map(|m| m.to_string()).collect(),
+    };
+    if let Some(d) = &build.dir {
+        check_dir(d)?;
+    }
+    if raw.robot.is_empty() {
+        return Err(no_robot());
+    }
+    let mut robots = Vec::new();
+    for robot in &raw.robot {
+        let table_span = robot.span();
+        let robot = robot.get_ref();
+        let languages = match &robot.languages {
+            Some(list) => check_languages(list)?,
+            None => default_languages.clone(),
+        };
+        if let Some(d) = &robot.dir {
+            check_dir(d)?;
+        }
+        let mut targets = Vec::new();
+        let models = match &robot.models {
+            Some(list) => check_names(list, "model", MODELS)?,
+            None if robot.model.is_empty() => default_models.clone(),
+            None => Vec::new(),
+        };
+        let push = |targets: &mut Vec<TargetName>, model: &str, languages: &[String], span: &Range<usize>| {
+            for l in languages {
+                check_model_language(model, l, span)?;
+                targets.push(TargetName { model: model.to_string(), language: l.clone() });
+            }
+            Ok::<(), ManifestError>(())
+        };
+        for model in &models {
+            let span = robot
+                .models
+                .as_ref()
+                .and_then(|list| list.iter().find(|s| s.get_ref() == model).map(|s| s.span()))
+                .unwrap_or_else(|| table_span.clone());
+            push(&mut targets, model, &languages, &span)?;
+        }
+        for table in &robot.model {
+            let m = table.get_ref();
+            let model = check_names(std::slice::from_ref(&m.model), "model", MODELS)?.remove(0);
+            check_names(&m.without, "term", TERMS)?;
+            if let Some(a) = &m.angle_sums {
+                check_names(std::slice::from_ref(a), "angle-sums form", ANGLE_SUMS)?;
+            }
+            if let Some(frames) = &m.frames {
+                check_frames(frames).map_err(|e| err(table.span(), format!("frames: {e}")))?;
+            }
+            let model_languages = match &m.languages {
+                Some(list) => check_languages(list)?,
+                None => languages.clone(),
+            };
+            if let Some(d) = &m.dir {
+                check_dir(d)?;
+            }
+            push(&mut targets, &model, &model_languages, &m.model.span())?;
+        }
+        for table in &robot.controller {
+            let c = table.get_ref();
+            let model = controller_model(&c.kind, table.span(), version, |m| MODELS.contains(&m))?;
+            let controller_languages = match &c.languages {
+                Some(list) => check_languages(list)?,
+                None => languages.clone(),
+            };
+            if let Some(d) = &c.dir {
+                check_dir(d)?;
+            }
+            for language in &controller_languages {
+                let Some(format) = controller_format(language) else {
+                    let span = c.languages.as_ref().and_then(|l| l.iter().find(|s| s.get_ref() == language));
+                    return Err(ManifestError {
+                        span: span.map_or_else(|| table.span(), |s| s.span()),
+                        message: format!("no controller module in `{language}`"),
+                        help: Some("the controller languages: c, rust, rust-no-std".into()),
+                    });
+                };
+                targets.push(TargetName { model: model.to_string(), language: format.to_string() });
+            }
+        }
+        for (relative, path) in expand_file(&root, &robot.file)? {
+            robots.push(ProjectRobot {
+                relative,
+                path,
+                name: robot.name.as_ref().map(|n| n.get_ref().clone()),
+                targets: targets.clone(),
+                span: robot.file.span(),
+            });
+        }
+    }
+    Ok(Project { root, output, robots })
+}
+
+fn is_glob(text: &str) -> bool {
+    text.contains(['*', '?', '['])
+}
+
+/// The files `file = …` names: one path, or the matches of a glob, sorted; relative to `root`.
+pub fn expand_file(root: &Path, file: &Spanned<String>) -> Result<Vec<(String, PathBuf)>, ManifestError> {
+    let text = file.get_ref();
+    check_relative(text, "robot file").map_err(|m| err(file.span(), m))?;
+    if !is_glob(text) {
+        let path = root.join(text);
+        if !path.is_file() {
+            return Err(err(file.span(), format!("there is no file `{text}` (paths are relative to the manifest)")));
+        }
+        return Ok(vec![(text.trim_start_matches("./").to_string(), path)]);
+    }
+    let pattern = glob::Pattern::new(text).map_err(|e| err(file.span(), format!("bad glob `{text}`: {e}")))?;
+    let full = format!("{}/{}", glob::Pattern::escape(&root.to_string_lossy()), pattern.as_str());
+    let mut found: Vec<(String, PathBuf)> = glob::glob(&full)
+        .map_err(|e| err(file.span(), format!("bad glob `{text}`: {e}")))?
+        .filter_map(Result::ok)
+        .filter(|p| p.is_file())
+        .map(|p| {
+            let relative = p.strip_prefix(root).unwrap_or(&p).to_string_lossy().replace('\\', "/");
+            (relative, p)
+        })
+        .collect();
+    found.sort();
+    if found.is_empty() {
+        return Err(err(file.span(), format!("the glob `{text}` matches no file")));
+    }
+    Ok(found)
+}
+
+/// The 1-based line and column (in characters) of a byte offset, for messages.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..text.floor_char_boundary(offset)];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn project(files: &[(&str, &str)]) -> (PathBuf, PathBuf) {
+        static COUNTER: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        let dir = std::env::temp_dir().join(format!("robotc-project-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        for (name, text) in files {
+            let path = dir.join(name);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
+        }
+        (dir.clone(), dir.join(MANIFEST_FILE))
+    }
+
+    #[test]
+    fn short_manifest_defaults() {
+        let (dir, manifest) = project(&[("robots/arm.symo", "robot A {}\n")]);
+        let p = check(&manifest, "[[robot]]\nfile = \"robots/arm.symo\"\n", "0").unwrap();
+        assert_eq!(p.robots.len(), 1);
+        let names: Vec<_> = p.robots[0].targets.iter().map(|t| format!("{} {}", t.model, t.language)).collect();
+        assert_eq!(names, ["fgm c", "dyn c"]);
+        assert_eq!(p.targets_of(&dir.join("robots/arm.symo"), "A").len(), 2);
+        assert!(p.targets_of(&dir.join("robots/other.symo"), "A").is_empty());
+    }
+
+    #[test]
+    fn errors_carry_their_span() {
+        let (_, manifest) = project(&[("a.symo", "robot A {}\n")]);
+        let text = "[[robot]]\nfile = \"a.symo\"\nmodels = [\"fgm\", \"dyno\"]\n";
+        let e = check(&manifest, text, "0").unwrap_err();
+        assert_eq!(e.message, "unknown model `dyno`");
+        assert_eq!(&text[e.span.clone()], "\"dyno\"");
+        assert_eq!(line_column(text, e.span.start), (3, 18));
+        let e = check(&manifest, "[[robot]]\nfile = \"a.symo\"\ncolour = 1\n", "0").unwrap_err();
+        assert!(e.message.contains("unknown field `colour`"), "{}", e.message);
+        assert_eq!(check(&manifest, "", "0").unwrap_err(), no_robot());
+        let e = check(&manifest, "[[robot]]\nfile = \"../a.symo\"\n", "0").unwrap_err();
+        assert!(e.message.contains("leaves its directory"), "{}", e.message);
+        let e = check(&manifest, "[[robot]]\nfile = \"robots/*.symo\"\n", "0").unwrap_err();
+        assert_eq!(e.message, "the glob `robots/*.symo` matches no file");
+        let text =
+            "[[robot]]\nfile = \"a.symo\"\n[[robot.controller]]\nkind = \"feed-forward\"\nlanguages = [\"python\"]\n";
+        let e = check(&manifest, text, "0").unwrap_err();
+        assert_eq!(e.message, "no controller module in `python`");
+        let text = "[[robot]]\nfile = \"a.symo\"\n[[robot.controller]]\nkind = \"computed-torque\"\n";
+        let p = check(&manifest, text, "0").unwrap();
+        let ctc = TargetName { model: "ctc".into(), language: "c-controller".into() };
+        assert_eq!(p.robots[0].targets.last(), Some(&ctc));
+    }
+}
