@@ -29,6 +29,11 @@
 //! `{base}_torque` (and `{base}_gains_critically_damped`), a source with `<math.h>` and
 //! `<string.h>` only, `-Wall -Wextra -Werror -pedantic` clean.
 //!
+//! Python ([`emit_python`]): `@dataclass`es of the same names (lists for the arrays, the
+//! spec's values as the defaults of `Params`), `Controller(params, gains).torque(state,
+//! reference)` returning a list; the body is printed as by [`python::emit`](crate::python::emit)
+//! (on `math`).
+//!
 //! A listing with a [solve](Listing::solve) is not a control law: the emitters panic on it.
 
 use std::collections::HashMap;
@@ -37,7 +42,7 @@ use robotc_symbolic::{SymbolId, SymbolKind};
 
 use crate::c::CCode;
 use crate::expr::{Lang, Printer};
-use crate::names::{C_RESERVED, Namer, Names, RUST_RESERVED};
+use crate::names::{C_RESERVED, Namer, Names, PYTHON_RESERVED, RUST_RESERVED};
 use crate::rust::RustMath;
 use crate::{Listing, Source, describe};
 
@@ -616,4 +621,149 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
         source: src,
         function: format!("{base}_torque"),
     }
+}
+
+const PYTHON_EXTRA: &[&str] = &[
+    "self",
+    "state",
+    "reference",
+    "params",
+    "gains",
+    "Params",
+    "Gains",
+    "State",
+    "Reference",
+    "Controller",
+    "N",
+    "TORQUES",
+    "NAMES",
+    "get",
+    "set",
+    "torque",
+    "dataclass",
+    "field",
+    "float",
+    "list",
+    "_FIELDS",
+];
+
+/// The Python module (`{robot}_{model}_controller.py`) of the control law `l`, on `math`:
+/// dataclasses `Params` (the spec's values as defaults), `Gains`, `State`, `Reference` and
+/// `Controller(params, gains)` with `torque(state, reference)`, a list of floats; `function` is
+/// `torque`.
+///
+/// # Panics
+///
+/// If `l` has a [solve](Listing::solve).
+pub fn emit_python(l: &Listing<'_>) -> Source {
+    let access = |r: &Role, id: &str| match r.class {
+        Class::Params => format!("params.{id}"),
+        Class::State => format!("state.{}[{}]", r.field, r.index.unwrap_or(0)),
+        Class::Reference => format!("reference.{}[{}]", r.field, r.index.unwrap_or(0)),
+        Class::Gains => format!("gains.{}[{}]", r.field, r.index.unwrap_or(0)),
+    };
+    let pr = prepare(l, PYTHON_RESERVED, PYTHON_EXTRA, access);
+    let p = Printer { lang: Lang::Python, graph: l.graph, names: &pr.refs };
+    let n = pr.layout.joints.len();
+    let tuple = |v: &[&str]| {
+        let mut q: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+        if q.len() == 1 {
+            q.push(String::new());
+        }
+        format!("({})", q.join(", "))
+    };
+    let zeros = |len: usize| format!("field(default_factory=lambda: [0.0] * {len})");
+
+    let mut s = String::from("\"\"\"\n");
+    for line in describe(l, &|i| pr.refs[&l.inputs[i].symbol].clone(), &|i| format!("torque[{i}]")) {
+        s.push_str(&format!("{}\n", line.replace('\\', "/").replace("\"\"\"", "'''")));
+    }
+    s.push_str("Controller module: Controller(params, gains).torque(state, reference), a list of floats.\n\"\"\"\n\n");
+    s.push_str("import math\nfrom dataclasses import dataclass, field\n\n");
+    s.push_str(&format!("# The number of joints: the length of the joint lists of State.\nN = {n}\n"));
+    let outputs: Vec<&str> = l.outputs.iter().map(String::as_str).collect();
+    s.push_str(&format!("# The outputs of Controller.torque, in order.\nTORQUES = {}\n", tuple(&outputs)));
+
+    // Params
+    let param_names: Vec<&str> = pr.layout.params.iter().map(|&i| l.inputs[i].name.as_str()).collect();
+    s.push_str("\n\n@dataclass\nclass Params:\n");
+    s.push_str(
+        "    \"\"\"The robot's parameters the law uses (geometry, gravity, dynamic table), named as in the spec.\n\n",
+    );
+    s.push_str("    The defaults are the values the spec declares, 0.0 for the others.\n    \"\"\"\n\n");
+    for (k, id) in pr.param_ids.iter().enumerate() {
+        s.push_str(&format!(
+            "    {id}: float = {}  # {} ({})\n",
+            literal(pr.values[k]),
+            param_names[k],
+            value_note(pr.values[k])
+        ));
+    }
+    s.push_str("\n    # The parameters' names in the spec, in the order of the fields.\n");
+    s.push_str(&format!("    NAMES = {}\n", tuple(&param_names)));
+    let fields: Vec<String> =
+        param_names.iter().zip(&pr.param_ids).map(|(name, id)| format!("{name:?}: {id:?}")).collect();
+    s.push_str(&format!("    _FIELDS = {{{}}}\n", fields.join(", ")));
+    s.push_str("\n    def get(self, name):\n        \"\"\"The parameter `name` (its name in the spec), None if the law does not use it.\"\"\"\n");
+    s.push_str("        f = Params._FIELDS.get(name)\n        return None if f is None else getattr(self, f)\n");
+    s.push_str("\n    def set(self, name, value):\n        \"\"\"Sets the parameter `name`; False (and nothing set) if the law does not use it.\"\"\"\n");
+    s.push_str("        f = Params._FIELDS.get(name)\n        if f is None:\n            return False\n");
+    s.push_str("        setattr(self, f, float(value))\n        return True\n");
+
+    // Gains
+    let over = if pr.layout.gains.iter().any(|(_, len)| *len == 6) && l.inputs.iter().any(|i| i.name.starts_with("KPX"))
+    {
+        "over the rows of X (vx, vy, vz, wx, wy, wz)"
+    } else {
+        "by joint"
+    };
+    s.push_str(&format!("\n\n@dataclass\nclass Gains:\n    \"\"\"The gains of the law, {over}.\"\"\"\n"));
+    for (field, len) in &pr.layout.gains {
+        let doc = if field == "kp" { "proportional gains Kp" } else { "derivative gains Kd" };
+        s.push_str(&format!("\n    {field}: list[float] = {}  # the {doc}\n", zeros(*len)));
+    }
+    let has = |f: &str| pr.layout.gains.iter().find(|(x, _)| x == f).map(|(_, len)| *len);
+    if let (Some(a), Some(b)) = (has("kp"), has("kd"))
+        && a == b
+    {
+        s.push_str("\n    @staticmethod\n    def critically_damped(omega):\n");
+        s.push_str(&format!(
+            "        \"\"\"Critically damped gains for the {a} natural frequencies `omega` (rad/s): Kp = w^2, Kd = 2w.\"\"\"\n"
+        ));
+        s.push_str("        return Gains(kp=[w * w for w in omega], kd=[2.0 * w for w in omega])\n");
+    }
+
+    // State, Reference
+    s.push_str("\n\n@dataclass\nclass State:\n    \"\"\"The measured state: joint positions q and velocities qp, by joint.\"\"\"\n\n");
+    s.push_str(&format!("    q: list[float] = {}  # {}\n", zeros(n), joint_list(&pr.layout.joints, |j| &j.q)));
+    s.push_str(&format!("    qp: list[float] = {}  # {}\n", zeros(n), joint_list(&pr.layout.joints, |j| &j.qp)));
+    s.push_str("\n\n@dataclass\nclass Reference:\n    \"\"\"The desired trajectory at one instant.\"\"\"\n");
+    for (field, len) in &pr.layout.reference {
+        s.push_str(&format!("\n    {field}: list[float] = {}  # {}\n", zeros(*len), reference_doc(field)));
+    }
+
+    if l.uses_sign() {
+        s.push_str("\n\ndef _sign(x):\n    \"\"\"1, -1, or 0 for +-0 (NaN stays NaN).\"\"\"\n");
+        s.push_str("    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else x * 0.0)\n");
+    }
+
+    // Controller
+    s.push_str("\n\n@dataclass\nclass Controller:\n");
+    s.push_str(&format!(
+        "    \"\"\"Model {} of robot {} as a controller: the robot's parameters and the gains.\"\"\"\n\n",
+        l.model, l.robot
+    ));
+    s.push_str("    params: Params = field(default_factory=Params)\n    gains: Gains = field(default_factory=Gains)\n");
+    s.push_str("\n    def torque(self, state, reference):\n");
+    s.push_str("        \"\"\"The outputs of the law (the torques, in the order of TORQUES) at `state` for `reference`.\"\"\"\n");
+    s.push_str("        params = self.params\n        gains = self.gains\n");
+    for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&format!("        {} = {}\n", pr.names.intermediates[i], p.print(a.expr)));
+    }
+    s.push_str("        return [\n");
+    for a in l.output_assignments() {
+        s.push_str(&format!("            {},\n", p.print(a.expr)));
+    }
+    s.push_str("        ]\n");
+    Source { file_name: format!("{}_controller.py", l.base_name()), function: "torque".into(), text: s }
 }

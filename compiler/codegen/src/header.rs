@@ -23,7 +23,7 @@ pub fn comment_block(format: Format, lines: &[String]) -> String {
         | Format::RustController
         | Format::RustControllerNoStd
         | Format::CController => ("// ", ""),
-        Format::Python | Format::Numpy | Format::Julia => ("# ", ""),
+        Format::Python | Format::Numpy | Format::PythonController | Format::Julia => ("# ", ""),
         Format::Matlab => ("% ", ""),
         Format::Fortran => ("! ", ""),
         Format::Json => ("", ""),
@@ -90,6 +90,7 @@ mod tests {
             Format::RustController,
             Format::RustControllerNoStd,
             Format::CController,
+            Format::PythonController,
         ] {
             let text = prepend(format, "body\n", &lines, &hash);
             assert_eq!(read_hash(&text).as_deref(), Some(hash.as_str()), "{format:?}: {text}");

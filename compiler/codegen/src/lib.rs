@@ -16,7 +16,7 @@
 //! | [`fortran`] | a Fortran 90 module with one subroutine (`real(8)`, `intent(in/out)`)    |
 //! | [`julia`]   | a Julia function returning a `NamedTuple`                                |
 //! | [`json`]    | the outputs and intermediates as expression trees                        |
-//! | [`controller`] | a control law as a typed Rust module or C header and source: `Params`, `Gains`, `State`, `Reference`, `Controller::torque` |
+//! | [`controller`] | a control law as a typed Rust module, C header and source, or Python module: `Params`, `Gains`, `State`, `Reference`, `Controller::torque` |
 //!
 //! # The solve epilogue
 //!
@@ -349,13 +349,18 @@ pub enum Format {
     RustControllerNoStd,
     /// A control law as a typed C header and source ([`controller::emit_c`]).
     CController,
+    /// A control law as a typed Python module ([`controller::emit_python`]).
+    PythonController,
 }
 
 impl Format {
     /// Whether the format is one of the controller modules ([`controller`]), which only a
     /// control law (no linear solve) can be emitted in.
     pub fn is_controller(self) -> bool {
-        matches!(self, Format::RustController | Format::RustControllerNoStd | Format::CController)
+        matches!(
+            self,
+            Format::RustController | Format::RustControllerNoStd | Format::CController | Format::PythonController
+        )
     }
 }
 
@@ -384,5 +389,6 @@ pub fn files(l: &Listing<'_>, format: Format) -> Vec<(String, String)> {
             let c = controller::emit_c(l);
             vec![(c.header_name, c.header), (c.source_name, c.source)]
         }
+        Format::PythonController => one(controller::emit_python(l)),
     }
 }

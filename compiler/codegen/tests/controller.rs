@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use robotc_codegen::controller::{Class, Joint, Role, classify, emit_c, emit_rust};
+use robotc_codegen::controller::{Class, Joint, Role, classify, emit_c, emit_python, emit_rust};
 use robotc_codegen::rust::RustMath;
 use robotc_codegen::{Format, Listing, files};
 use robotc_symbolic::optimize::{Options, optimize};
@@ -109,6 +109,18 @@ fn have(tool: &str) -> bool {
     Command::new(tool).arg("--version").output().is_ok_and(|o| o.status.success())
 }
 
+/// [`have`], but a tool named in `ROBOTC_REQUIRE_TOOLS` (comma-separated; CI sets it) must be
+/// here: its absence fails the test instead of skipping it (as in tests/emit.rs).
+fn have_required(tool: &str) -> bool {
+    let found = have(tool);
+    let required = std::env::var("ROBOTC_REQUIRE_TOOLS").unwrap_or_default();
+    assert!(
+        found || !required.split(',').any(|t| t.trim() == tool),
+        "{tool} is required (ROBOTC_REQUIRE_TOOLS) but absent"
+    );
+    found
+}
+
 /// The value of the law at the test point.
 fn expected() -> f64 {
     let (t1, qp1, m1, g3, fs1, qd1, qpd1, qdpd1, kp1, kd1) = (0.3, -0.7, 2.5, -9.81, 0.4, 0.5, 0.2, 1.5, 16.0, 8.0);
@@ -186,6 +198,52 @@ fn the_c_module_compiles_warning_free_and_computes_the_law() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let run = Command::new(dir.join("main")).output().unwrap();
     assert!(run.status.success());
+    let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
+    assert!((v - expected()).abs() < 1e-12, "{v} vs {}", expected());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_python_module_has_the_typed_api_and_computes_the_law() {
+    let (g, opt) = law();
+    let l = Listing::new("ctc", "ARM", &g, &opt).with_joints(joints());
+    let src = emit_python(&l);
+    assert_eq!(src.file_name, "ARM_ctc_controller.py");
+    for line in [
+        "class Params:",
+        "    M1: float = 2.5  # M1 (declared 2.5)",
+        "class Gains:",
+        "    def critically_damped(omega):",
+        "class State:",
+        "class Reference:",
+        "class Controller:",
+        "    def torque(self, state, reference):",
+    ] {
+        assert!(src.text.lines().any(|l| l == line), "`{line}` missing in\n{}", src.text);
+    }
+    assert!(src.text.contains("math.cos(state.q[0])") && src.text.contains("_sign(state.qp[0])"), "{}", src.text);
+    let names: Vec<String> = files(&l, Format::PythonController).into_iter().map(|(n, _)| n).collect();
+    assert_eq!(names, ["ARM_ctc_controller.py"]);
+    if !have_required("python3") {
+        eprintln!("note: python3 not found: the Python controller module was not run");
+        return;
+    }
+    let dir = temp("python");
+    std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+    let main = "import ARM_ctc_controller as law\n\
+        params = law.Params()\n\
+        assert params.M1 == 2.5 and params.G3 == 0.0\n\
+        assert params.set('G3', -9.81) and params.set('FS1', 0.4) and not params.set('KP1', 1.0)\n\
+        assert params.get('G3') == -9.81 and params.get('KP1') is None and law.Params.NAMES == ('M1', 'G3', 'FS1')\n\
+        c = law.Controller(params, law.Gains.critically_damped([4.0]))\n\
+        s = law.State(q=[0.3], qp=[-0.7])\n\
+        r = law.Reference(q=[0.5], qp=[0.2], qdp=[1.5])\n\
+        tau = c.torque(s, r)\n\
+        assert isinstance(tau, list) and len(tau) == len(law.TORQUES) == law.N\n\
+        print(repr(tau[0]))\n";
+    std::fs::write(dir.join("main.py"), main).unwrap();
+    let run = Command::new("python3").arg("main.py").current_dir(&dir).output().unwrap();
+    assert!(run.status.success(), "{}\n{}", String::from_utf8_lossy(&run.stderr), src.text);
     let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
     assert!((v - expected()).abs() < 1e-12, "{v} vs {}", expected());
     let _ = std::fs::remove_dir_all(&dir);

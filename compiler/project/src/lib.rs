@@ -6,14 +6,15 @@
 //! - [`parse_raw`]: the text to the [`raw`] tables (unknown keys, wrong types, bad TOML).
 //! - [`check`]: the raw tables checked (names of models, languages, terms, controllers; paths
 //!   that stay inside the project; globs and files that exist), as a [`Project`]: per robot
-//!   file, the names of the models and languages of its targets.
+//!   file, its targets ([`Target`]: model, language, options, directory template, span), by
+//!   name. `robotc build` converts them to its own types and nothing else.
 //!
 //! Invariants:
 //! - Every error is a [`ManifestError`]: a message at a byte range of the manifest's text, and
 //!   a help line when a fix is known. The first error stops the check, as in `robotc build`.
 //! - Knows nothing of the CLI, salsa or LSP. The name lists ([`MODELS`], [`LANGUAGES`], …) are
-//!   the `--model`, `--format`, `--without` and `--angle-sums` values of `robotc model`; a test
-//!   of compiler/robotc keeps them equal.
+//!   the `--model`, `--format`, `--without` and `--angle-sums` values of `robotc model`; the
+//!   unit tests of compiler/robotc/src/manifest.rs keep them equal.
 //! - Reads the disk only to expand `file = …` (a path that must exist, or a glob), relative to
 //!   the manifest's directory.
 
@@ -71,6 +72,7 @@ pub const LANGUAGES: &[&str] = &[
     "rust-controller",
     "rust-controller-no-std",
     "c-controller",
+    "python-controller",
 ];
 /// The control laws: the models the controller formats emit.
 pub const CONTROL_LAWS: &[&str] = &["ctc", "ctc-predictive", "gravity", "feedforward", "ctc-operational"];
@@ -82,15 +84,20 @@ pub fn controller_format(language: &str) -> Option<&'static str> {
         "rust" | "rust-controller" => Some("rust-controller"),
         "rust-no-std" | "rust-controller-no-std" => Some("rust-controller-no-std"),
         "c" | "c-controller" => Some("c-controller"),
+        "python" | "python-controller" => Some("python-controller"),
         _ => None,
     }
+}
+
+/// The languages with a controller module (`c`, `rust`, …), the formats themselves left out.
+pub fn controller_languages() -> Vec<&'static str> {
+    LANGUAGES.iter().copied().filter(|l| controller_format(l).is_some_and(|f| f != *l)).collect()
 }
 
 /// An error unless `model` can be emitted in `language`: the controller formats take the
 /// control laws only.
 pub fn check_model_language(model: &str, language: &str, span: &Range<usize>) -> Result<(), ManifestError> {
-    let controller = language.ends_with("-controller") || language.ends_with("-controller-no-std");
-    if controller && !CONTROL_LAWS.contains(&model) {
+    if controller_format(language) == Some(language) && !CONTROL_LAWS.contains(&model) {
         return Err(ManifestError {
             span: span.clone(),
             message: format!(
@@ -227,15 +234,63 @@ pub struct TargetName {
     pub language: String,
 }
 
+/// One model of one robot in one language, checked, with its options: what `robotc model
+/// --format` would write. Names are those of the lists ([`MODELS`], [`LANGUAGES`], …).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Target {
+    pub model: String,
+    pub frames: Option<String>,
+    pub outputs: Option<String>,
+    pub link: Option<raw::FrameId>,
+    pub projection: Option<raw::FrameId>,
+    pub via: Option<raw::FrameId>,
+    pub remove_rows: Vec<usize>,
+    pub remove_cols: Vec<usize>,
+    /// [`TERMS`].
+    pub without: Vec<String>,
+    /// One of [`ANGLE_SUMS`], none for the default.
+    pub angle_sums: Option<String>,
+    pub language: String,
+    /// The directory template inside the output directory (`{language}`, `{robot}`, `{model}`).
+    pub dir: String,
+    /// Where the target was asked for, for errors found later (a model that does not apply).
+    pub span: Range<usize>,
+}
+
+impl Target {
+    /// A target of `model` in `language` without options.
+    fn plain(model: &str, language: &str, dir: &str, span: &Range<usize>) -> Target {
+        Target {
+            model: model.to_string(),
+            frames: None,
+            outputs: None,
+            link: None,
+            projection: None,
+            via: None,
+            remove_rows: Vec::new(),
+            remove_cols: Vec::new(),
+            without: Vec::new(),
+            angle_sums: None,
+            language: language.to_string(),
+            dir: dir.to_string(),
+            span: span.clone(),
+        }
+    }
+
+    pub fn name(&self) -> TargetName {
+        TargetName { model: self.model.clone(), language: self.language.clone() }
+    }
+}
+
 /// The robots of one spec file and what to build of them.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ProjectRobot {
-    /// The file, relative to the manifest's directory (`/`-separated).
+    /// The file, relative to the manifest's directory (`/`-separated), as the header names it.
     pub relative: String,
     pub path: PathBuf,
     /// The robot of the file to build (none: every robot of the file).
     pub name: Option<String>,
-    pub targets: Vec<TargetName>,
+    pub targets: Vec<Target>,
     /// The span of `file = …`.
     pub span: Range<usize>,
 }
@@ -243,9 +298,9 @@ pub struct ProjectRobot {
 /// A checked manifest.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Project {
-    /// The directory of the manifest.
+    /// The directory of the manifest: relative paths start there.
     pub root: PathBuf,
-    /// The output directory (absolute).
+    /// The output directory (absolute): nothing is written outside it.
     pub output: PathBuf,
     pub robots: Vec<ProjectRobot>,
 }
@@ -259,7 +314,7 @@ impl Project {
         for r in &self.robots {
             let same = r.path == path || r.path.canonicalize().is_ok_and(|p| p == path);
             if same && r.name.as_deref().is_none_or(|n| n == robot) {
-                out.extend(r.targets.iter().cloned());
+                out.extend(r.targets.iter().map(Target::name));
             }
         }
         out
@@ -338,15 +393,15 @@ pub fn check_relative(text: &str, what: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Checks `frames = "i:j,k:l"` (the syntax of `--frames`).
-pub fn check_frames(text: &str) -> Result<(), String> {
-    for pair in text.split(',') {
-        let (i, j) = pair.trim().split_once(':').ok_or_else(|| format!("`{pair}`: write frame pairs as `i:j`"))?;
-        for s in [i, j] {
-            s.trim().parse::<raw::FrameId>().map_err(|_| format!("`{s}` is not a frame number"))?;
-        }
-    }
-    Ok(())
+/// Parses `frames = "i:j,k:l"` (the syntax of `--frames`; frame −1 is the world frame).
+pub fn parse_frames(text: &str) -> Result<Vec<(raw::FrameId, raw::FrameId)>, String> {
+    text.split(',')
+        .map(|pair| {
+            let (i, j) = pair.trim().split_once(':').ok_or_else(|| format!("`{pair}`: write frame pairs as `i:j`"))?;
+            let frame = |s: &str| s.trim().parse::<raw::FrameId>().map_err(|_| format!("`{s}` is not a frame number"));
+            Ok((frame(i)?, frame(j)?))
+        })
+        .collect()
 }
 
 /// The output directory of `[build] output` (absolute, under `root`).
@@ -379,31 +434,41 @@ pub fn no_robot() -> ManifestError {
     }
 }
 
-/// The model of a controller kind, or the error that says why there is none.
-pub fn controller_model(
-    kind: &Spanned<String>,
-    table: Range<usize>,
-    version: &str,
-    model_exists: impl Fn(&str) -> bool,
-) -> Result<&'static str, ManifestError> {
-    let Some(&(_, model)) = CONTROLLER_KINDS.iter().find(|(k, _)| k == kind.get_ref()) else {
-        return Err(ManifestError {
+/// The `--model` of a controller kind (its control law), or the error of an unknown kind.
+pub fn controller_kind(kind: &Spanned<String>) -> Result<&'static str, ManifestError> {
+    match CONTROLLER_KINDS.iter().find(|(k, _)| k == kind.get_ref()) {
+        Some(&(_, model)) => Ok(model),
+        None => Err(ManifestError {
             span: kind.span(),
             message: format!("unknown controller `{}`", kind.get_ref()),
             help: Some(format!(
                 "the controllers: {}",
                 CONTROLLER_KINDS.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
             )),
-        });
-    };
-    if !model_exists(model) {
-        return Err(ManifestError {
-            span: table,
-            message: format!("the controller `{}` is not generated by robotc {version} yet", kind.get_ref()),
-            help: Some("controllers are coming (docs/build.md, \"Controllers\"): remove the table for now".into()),
-        });
+        }),
     }
-    Ok(model)
+}
+
+/// The error of a controller kind whose model does not exist (yet), at its table.
+pub fn controller_not_generated(kind: &Spanned<String>, table: Range<usize>, version: &str) -> ManifestError {
+    ManifestError {
+        span: table,
+        message: format!("the controller `{}` is not generated by robotc {version} yet", kind.get_ref()),
+        help: Some("controllers are coming (docs/build.md, \"Controllers\"): remove the table for now".into()),
+    }
+}
+
+/// The names of `list` with their spans.
+fn with_spans(names: Vec<String>, list: &[Spanned<String>]) -> Vec<(String, Range<usize>)> {
+    names.into_iter().zip(list.iter().map(|s| s.span())).collect()
+}
+
+/// The directory template `dir`, checked, or `default`.
+fn dir_or(dir: &Option<Spanned<String>>, default: &str) -> Result<String, ManifestError> {
+    match dir {
+        Some(d) => check_dir(d),
+        None => Ok(default.to_string()),
+    }
 }
 
 /// Reads and checks the manifest `text` of the file at `path`, in the order `robotc build`
@@ -413,17 +478,18 @@ pub fn check(path: &Path, text: &str, version: &str) -> Result<Project, Manifest
     let root = root_of(path)?;
     let build = raw.build.unwrap_or_default();
     let output = check_output(&root, build.output.as_ref())?;
-    let default_models: Vec<String> = match &build.models {
-        Some(list) => check_names(list, "model", MODELS)?,
-        None => DEFAULT_MODELS.iter().map(|m| m.to_string()).collect(),
+    // a default model's span: its place in `[build] models`, none (the robot's table) if implicit
+    let default_models: Vec<(String, Option<Range<usize>>)> = match &build.models {
+        Some(list) => {
+            with_spans(check_names(list, "model", MODELS)?, list).into_iter().map(|(m, s)| (m, Some(s))).collect()
+        }
+        None => DEFAULT_MODELS.iter().map(|m| (m.to_string(), None)).collect(),
     };
     let default_languages: Vec<String> = match &build.languages {
         Some(list) => check_languages(list)?,
         None => DEFAULT_LANGUAGES.iter().map(|m| m.to_string()).collect(),
     };
-    if let Some(d) = &build.dir {
-        check_dir(d)?;
-    }
+    let default_dir = dir_or(&build.dir, DEFAULT_DIR)?;
     if raw.robot.is_empty() {
         return Err(no_robot());
     }
@@ -435,69 +501,81 @@ pub fn check(path: &Path, text: &str, version: &str) -> Result<Project, Manifest
             Some(list) => check_languages(list)?,
             None => default_languages.clone(),
         };
-        if let Some(d) = &robot.dir {
-            check_dir(d)?;
-        }
+        let dir = dir_or(&robot.dir, &default_dir)?;
         let mut targets = Vec::new();
         let models = match &robot.models {
-            Some(list) => check_names(list, "model", MODELS)?,
-            None if robot.model.is_empty() => default_models.clone(),
+            Some(list) => with_spans(check_names(list, "model", MODELS)?, list),
+            None if robot.model.is_empty() => default_models
+                .iter()
+                .map(|(m, s)| (m.clone(), s.clone().unwrap_or_else(|| table_span.clone())))
+                .collect(),
             None => Vec::new(),
         };
-        let push = |targets: &mut Vec<TargetName>, model: &str, languages: &[String], span: &Range<usize>| {
-            for l in languages {
-                check_model_language(model, l, span)?;
-                targets.push(TargetName { model: model.to_string(), language: l.clone() });
+        for (model, span) in &models {
+            for language in &languages {
+                check_model_language(model, language, span)?;
+                targets.push(Target::plain(model, language, &dir, span));
             }
-            Ok::<(), ManifestError>(())
-        };
-        for model in &models {
-            let span = robot
-                .models
-                .as_ref()
-                .and_then(|list| list.iter().find(|s| s.get_ref() == model).map(|s| s.span()))
-                .unwrap_or_else(|| table_span.clone());
-            push(&mut targets, model, &languages, &span)?;
         }
         for table in &robot.model {
             let m = table.get_ref();
             let model = check_names(std::slice::from_ref(&m.model), "model", MODELS)?.remove(0);
-            check_names(&m.without, "term", TERMS)?;
-            if let Some(a) = &m.angle_sums {
-                check_names(std::slice::from_ref(a), "angle-sums form", ANGLE_SUMS)?;
-            }
+            let without = check_names(&m.without, "term", TERMS)?;
+            let angle_sums = match &m.angle_sums {
+                Some(a) => Some(check_names(std::slice::from_ref(a), "angle-sums form", ANGLE_SUMS)?.remove(0)),
+                None => None,
+            };
             if let Some(frames) = &m.frames {
-                check_frames(frames).map_err(|e| err(table.span(), format!("frames: {e}")))?;
+                parse_frames(frames).map_err(|e| err(table.span(), format!("frames: {e}")))?;
             }
             let model_languages = match &m.languages {
                 Some(list) => check_languages(list)?,
                 None => languages.clone(),
             };
-            if let Some(d) = &m.dir {
-                check_dir(d)?;
+            let model_dir = dir_or(&m.dir, &dir)?;
+            let span = m.model.span();
+            for language in &model_languages {
+                check_model_language(&model, language, &span)?;
+                targets.push(Target {
+                    frames: m.frames.clone(),
+                    outputs: m.outputs.clone(),
+                    link: m.link,
+                    projection: m.projection,
+                    via: m.via,
+                    remove_rows: m.remove_rows.clone(),
+                    remove_cols: m.remove_cols.clone(),
+                    without: without.clone(),
+                    angle_sums: angle_sums.clone(),
+                    ..Target::plain(&model, language, &model_dir, &span)
+                });
             }
-            push(&mut targets, &model, &model_languages, &m.model.span())?;
         }
         for table in &robot.controller {
             let c = table.get_ref();
-            let model = controller_model(&c.kind, table.span(), version, |m| MODELS.contains(&m))?;
+            let model = controller_kind(&c.kind)?;
             let controller_languages = match &c.languages {
                 Some(list) => check_languages(list)?,
                 None => languages.clone(),
             };
-            if let Some(d) = &c.dir {
-                check_dir(d)?;
+            let controller_dir = dir_or(&c.dir, &dir)?;
+            // a controller is generated as the model of its control law, once that model exists
+            if !MODELS.contains(&model) {
+                return Err(controller_not_generated(&c.kind, table.span(), version));
             }
+            let mut formats = Vec::new();
             for language in &controller_languages {
                 let Some(format) = controller_format(language) else {
                     let span = c.languages.as_ref().and_then(|l| l.iter().find(|s| s.get_ref() == language));
                     return Err(ManifestError {
                         span: span.map_or_else(|| table.span(), |s| s.span()),
                         message: format!("no controller module in `{language}`"),
-                        help: Some("the controller languages: c, rust, rust-no-std".into()),
+                        help: Some(format!("the controller languages: {}", crate::controller_languages().join(", "))),
                     });
                 };
-                targets.push(TargetName { model: model.to_string(), language: format.to_string() });
+                formats.push(format);
+            }
+            for format in formats {
+                targets.push(Target::plain(model, format, &controller_dir, &c.kind.span()));
             }
         }
         for (relative, path) in expand_file(&root, &robot.file)? {
@@ -599,12 +677,12 @@ mod tests {
         let e = check(&manifest, "[[robot]]\nfile = \"robots/*.symo\"\n", "0").unwrap_err();
         assert_eq!(e.message, "the glob `robots/*.symo` matches no file");
         let text =
-            "[[robot]]\nfile = \"a.symo\"\n[[robot.controller]]\nkind = \"feed-forward\"\nlanguages = [\"python\"]\n";
+            "[[robot]]\nfile = \"a.symo\"\n[[robot.controller]]\nkind = \"feed-forward\"\nlanguages = [\"julia\"]\n";
         let e = check(&manifest, text, "0").unwrap_err();
-        assert_eq!(e.message, "no controller module in `python`");
+        assert_eq!(e.message, "no controller module in `julia`");
         let text = "[[robot]]\nfile = \"a.symo\"\n[[robot.controller]]\nkind = \"computed-torque\"\n";
         let p = check(&manifest, text, "0").unwrap();
         let ctc = TargetName { model: "ctc".into(), language: "c-controller".into() };
-        assert_eq!(p.robots[0].targets.last(), Some(&ctc));
+        assert_eq!(p.robots[0].targets.last().map(Target::name), Some(ctc));
     }
 }

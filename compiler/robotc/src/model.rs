@@ -193,6 +193,7 @@ impl From<Emit> for robotc_codegen::Format {
             Emit::RustController => F::RustController,
             Emit::RustControllerNoStd => F::RustControllerNoStd,
             Emit::CController => F::CController,
+            Emit::PythonController => F::PythonController,
         }
     }
 }
@@ -220,6 +221,8 @@ pub enum Emit {
     RustControllerNoStd,
     /// A control law as a typed C header and source.
     CController,
+    /// A control law as a typed Python module (dataclasses, `Controller.torque`).
+    PythonController,
 }
 
 impl Emit {
@@ -235,20 +238,15 @@ impl Emit {
             Emit::Rust | Emit::RustController => Some(Emit::RustController),
             Emit::RustNoStd | Emit::RustControllerNoStd => Some(Emit::RustControllerNoStd),
             Emit::C | Emit::CController => Some(Emit::CController),
+            Emit::Python | Emit::PythonController => Some(Emit::PythonController),
             _ => None,
         }
     }
 }
 
-/// Parses `i:j,k:l` (frame −1 is the world frame through Z).
+/// Parses `i:j,k:l` (frame −1 is the world frame through Z): the manifest's `frames` syntax.
 pub fn parse_frames(text: &str) -> Result<Vec<(FrameId, FrameId)>, String> {
-    text.split(',')
-        .map(|pair| {
-            let (i, j) = pair.trim().split_once(':').ok_or_else(|| format!("`{pair}`: write frame pairs as `i:j`"))?;
-            let frame = |s: &str| s.trim().parse::<FrameId>().map_err(|_| format!("`{s}` is not a frame number"));
-            Ok((frame(i)?, frame(j)?))
-        })
-        .collect()
+    robotc_project::parse_frames(text)
 }
 
 /// The default frames: 0Tn for the last frame of the tree.

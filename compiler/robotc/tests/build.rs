@@ -232,8 +232,8 @@ fn manifest_errors_carry_lines_and_columns() {
         ),
         (
             "[[robot]]\nfile = \"robots/rx90.symo\"\n[[robot.controller]]\nkind = \"gravity-compensation\"\n\
-             languages = [\"python\"]\n",
-            &["robotc.toml:5:14", "no controller module in `python`"],
+             languages = [\"julia\"]\n",
+            &["robotc.toml:5:14", "no controller module in `julia`"],
         ),
         (
             "[[robot]]\nfile = \"robots/rx90.symo\"\nmodels = [\"fgm\"]\nlanguages = [\"rust-controller\"]\n",

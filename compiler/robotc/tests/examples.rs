@@ -106,6 +106,13 @@ fn the_controller_formats_on_the_command_line() {
         .expect("robotc runs");
     assert_ne!(out.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&out.stderr).contains("for the control laws"));
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["model", "examples/rx90-controller/rx90.symo", "--model", "ddm", "--format", "python-controller"])
+        .current_dir(repo())
+        .output()
+        .expect("robotc runs");
+    assert_ne!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--format python-controller is for the control laws"));
 }
 
 /// The C version of the example: -Wall -Wextra -Werror, and its run stays within the bound of
@@ -160,4 +167,192 @@ fn controller_models_on_the_command_line() {
         assert_ne!(out.status.code(), Some(0), "{spec}");
         assert!(stderr.contains(message), "{spec}: {stderr}");
     }
+}
+
+/// Whether `tool` runs here. A tool named in `ROBOTC_REQUIRE_TOOLS` (comma-separated; CI sets
+/// it) must: its absence fails the test instead of skipping it (as in codegen's tests/emit.rs).
+fn have(tool: &str) -> bool {
+    let found = Command::new(tool).arg("--version").output().is_ok_and(|o| o.status.success());
+    let required = std::env::var("ROBOTC_REQUIRE_TOOLS").unwrap_or_default();
+    assert!(
+        found || !required.split(',').any(|t| t.trim() == tool),
+        "{tool} is required (ROBOTC_REQUIRE_TOOLS) but absent"
+    );
+    found
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("robotc-examples-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const RX90: &str = "examples/rx90-controller/rx90.symo";
+
+/// A test point of the RX-90's `ctc`: every input of the law (by name, in input order) with
+/// a value, and the torques `robotc eval` gives there (in the order of the outputs).
+fn rx90_ctc_point(dir: &Path) -> (Vec<(String, f64)>, Vec<f64>) {
+    let json: serde_json::Value = serde_json::from_str(&generate(RX90, "ctc", "json")).expect("json");
+    let values: Vec<(String, f64)> = json["inputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .map(|(k, i)| (i["name"].as_str().unwrap().to_string(), ((k * 37 % 101) as f64 / 101.0 - 0.4) * 1.5))
+        .collect();
+    let object: serde_json::Map<String, serde_json::Value> =
+        values.iter().map(|(n, v)| (n.clone(), serde_json::json!(v))).collect();
+    let path = dir.join("values.json");
+    std::fs::write(&path, serde_json::Value::Object(object).to_string()).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["eval", RX90, "--model", "ctc", "--values"])
+        .arg(&path)
+        .current_dir(repo())
+        .output()
+        .expect("robotc runs");
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let result: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let torques = json["outputs"].as_array().unwrap().iter().map(|o| result[o.as_str().unwrap()].as_f64().unwrap());
+    (values, torques.collect())
+}
+
+/// Agreement to 1e-12, relative above 1 in magnitude.
+fn assert_close(what: &str, got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len(), "{what}: {got:?} vs {want:?}");
+    for (a, b) in got.iter().zip(want) {
+        assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{what}: {got:?} vs {want:?}");
+    }
+}
+
+/// `--format python-controller` of the RX-90's `ctc`: the module runs with python3 and its
+/// `Controller.torque` is `robotc eval` of the law to 1e-12.
+#[test]
+fn the_rx90_python_controller_computes_the_law() {
+    let dir = temp("python-controller");
+    let (_, want) = rx90_ctc_point(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["model", RX90, "--model", "ctc", "--format", "python-controller", "-o"])
+        .arg(&dir)
+        .current_dir(repo())
+        .output()
+        .expect("robotc runs");
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.join("RX90_ctc_controller.py").is_file());
+    if !have("python3") {
+        eprintln!("note: python3 not found: the RX-90 Python controller module was not run");
+        return;
+    }
+    let driver = "import json\nimport RX90_ctc_controller as law\n\
+        v = json.load(open('values.json'))\n\
+        assert law.Params().D3 == 0.45 and law.Params().G3 == 0.0, 'the spec values are the defaults'\n\
+        params = law.Params()\n\
+        for name in law.Params.NAMES:\n    assert params.set(name, v[name])\n\
+        assert not params.set('KP1', 1.0) and params.get('KP1') is None\n\
+        joints = range(1, law.N + 1)\n\
+        gains = law.Gains(kp=[v['KP%d' % j] for j in joints], kd=[v['KD%d' % j] for j in joints])\n\
+        state = law.State(q=[v['t%d' % j] for j in joints], qp=[v['QP%d' % j] for j in joints])\n\
+        reference = law.Reference(q=[v['QD%d' % j] for j in joints], qp=[v['QPD%d' % j] for j in joints], \
+        qdp=[v['QDPD%d' % j] for j in joints])\n\
+        tau = law.Controller(params, gains).torque(state, reference)\n\
+        assert law.TORQUES == tuple('GAM%d' % j for j in joints)\n\
+        print(json.dumps(tau))\n";
+    std::fs::write(dir.join("driver.py"), driver).unwrap();
+    let run = Command::new("python3").arg("driver.py").current_dir(&dir).output().expect("python3 runs");
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let got: Vec<f64> = serde_json::from_slice(&run.stdout).expect("a list of numbers");
+    assert_close("python-controller vs eval", &got, &want);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The `libm` version this workspace locks (the test crate must resolve offline to it).
+fn locked_libm_version() -> String {
+    let lock = std::fs::read_to_string(repo().join("Cargo.lock")).expect("Cargo.lock");
+    let mut lines = lock.lines();
+    while let Some(line) = lines.next() {
+        if line.trim() == "name = \"libm\"" {
+            let v = lines.next().and_then(|v| v.trim().strip_prefix("version = \"")).and_then(|v| v.strip_suffix('"'));
+            return v.expect("a version line after the name").to_owned();
+        }
+    }
+    panic!("libm is not in Cargo.lock (it is a dev-dependency of robotc_codegen)")
+}
+
+/// `--format rust-controller-no-std` of the RX-90's `ctc` compiles in a `#![no_std]`,
+/// `#![deny(warnings)]` library (offline, against the locked `libm`) that calls
+/// `Controller::torque`, and a binary over it agrees with the std variant and `robotc eval`.
+#[test]
+fn the_rx90_no_std_controller_compiles_and_agrees() {
+    let dir = temp("no-std-controller");
+    let (values, want) = rx90_ctc_point(&dir);
+    let src = dir.join("src");
+    std::fs::create_dir_all(&src).unwrap();
+    let no_std = generate(RX90, "ctc", "rust-controller-no-std");
+    assert!(!no_std.contains("std::") && !no_std.contains("f64::sin") && no_std.contains("libm::"));
+    std::fs::write(src.join("ctc_no_std.rs"), &no_std).unwrap();
+    std::fs::write(src.join("ctc_std.rs"), generate(RX90, "ctc", "rust-controller")).unwrap();
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"robotc_no_std_controller_check\"\nversion = \"0.0.0\"\nedition = \"2024\"\n\
+             publish = false\n\n[dependencies]\nlibm = \"={}\"\n\n[workspace]\n",
+            locked_libm_version()
+        ),
+    )
+    .unwrap();
+    let lib = "#![no_std]\n#![deny(warnings)]\n\n#[path = \"ctc_no_std.rs\"]\npub mod ctc;\n\n\
+        /// The law's torques: `Controller::torque` in a no_std crate.\n\
+        pub fn torque(params: &ctc::Params, gains: &ctc::Gains, state: &ctc::State, reference: &ctc::Reference) \
+        -> [f64; ctc::N] {\n    ctc::Controller::new(*params, *gains).torque(state, reference)\n}\n";
+    std::fs::write(src.join("lib.rs"), lib).unwrap();
+    let value = |name: &str| values.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("{name}")).1;
+    let array = |prefix: &str| {
+        let v: Vec<String> = (1..=6).map(|j| format!("{:e}", value(&format!("{prefix}{j}")))).collect();
+        format!("[{}]", v.join(", "))
+    };
+    let sets: String = values.iter().map(|(n, v)| format!("        let _ = p.set({n:?}, {v:e});\n")).collect();
+    let main = format!(
+        "#![deny(warnings)]\n\n#[path = \"ctc_std.rs\"]\nmod ctc_std;\nuse robotc_no_std_controller_check::{{ctc, torque}};\n\n\
+         fn main() {{\n    let no_std = {{\n        let mut p = ctc::Params::default();\n{sets}\
+         let g = ctc::Gains {{ kp: {kp}, kd: {kd} }};\n        \
+         let s = ctc::State {{ q: {q}, qp: {qp} }};\n        \
+         let r = ctc::Reference {{ q: {qd}, qp: {qpd}, qdp: {qdpd} }};\n        torque(&p, &g, &s, &r)\n    }};\n    \
+         let with_std = {{\n        let mut p = ctc_std::Params::default();\n{sets}\
+         let g = ctc_std::Gains {{ kp: {kp}, kd: {kd} }};\n        \
+         let s = ctc_std::State {{ q: {q}, qp: {qp} }};\n        \
+         let r = ctc_std::Reference {{ q: {qd}, qp: {qpd}, qdp: {qdpd} }};\n        \
+         ctc_std::Controller::new(p, g).torque(&s, &r)\n    }};\n    \
+         for v in no_std.iter().chain(&with_std) {{\n        println!(\"{{v:e}}\");\n    }}\n}}\n",
+        kp = array("KP"),
+        kd = array("KD"),
+        q = array("t"),
+        qp = array("QP"),
+        qd = array("QD"),
+        qpd = array("QPD"),
+        qdpd = array("QDPD"),
+    );
+    std::fs::write(src.join("main.rs"), main).unwrap();
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let out = Command::new(cargo)
+        .args(["build", "--offline", "--quiet", "--manifest-path"])
+        .arg(dir.join("Cargo.toml"))
+        .env("CARGO_TARGET_DIR", dir.join("target"))
+        .env("RUSTFLAGS", "-D warnings")
+        .current_dir(&dir)
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "cargo build of the no_std crate in {} failed:\n{}\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = Command::new(dir.join("target/debug/robotc_no_std_controller_check")).output().expect("it runs");
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let got: Vec<f64> = String::from_utf8_lossy(&run.stdout).lines().map(|l| l.parse().expect("a number")).collect();
+    assert_eq!(got.len(), 12, "{got:?}");
+    assert_close("rust-controller-no-std vs eval", &got[..6], &want);
+    assert_close("rust-controller-no-std vs rust-controller", &got[..6], &got[6..]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
