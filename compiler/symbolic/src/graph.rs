@@ -424,8 +424,9 @@ impl Graph {
     }
 
     /// The product of `factors`, simplified: nested products flattened, constants folded,
-    /// equal bases collected (`x·x = x²`, `x²/x = x`), 0 and 1 absorbed, and −1 times a single
-    /// sum distributed (`−(a + b) = −a − b`; other coefficients stay factors: `2·(a + b)`).
+    /// equal bases collected (`x·x = x²`, `x²/x = x`), 0 and 1 absorbed, and a small rational
+    /// coefficient times a single sum distributed (`−(a + b) = −a − b`, `2·(a + b) = 2a + 2b`;
+    /// a float or a rational whose numerator or denominator exceeds 1000 stays a factor).
     pub fn mul(&mut self, factors: &[ExprId]) -> ExprId {
         let mut coeff = Number::ONE;
         let mut order: Vec<ExprId> = Vec::new();
@@ -491,9 +492,11 @@ impl Graph {
             if coeff.is_one() {
                 return out[0];
             }
-            // −(a + b) = −a − b; any other coefficient stays a factor (3.879·(a + b) costs one
-            // multiplication, 3.879·a + 3.879·b one a term: numeric inertial parameters)
-            if coeff.is_minus_one()
+            // a small exact coefficient is distributed (−(a + b) = −a − b, (1/4)·(4a + 3π) =
+            // a + 3π/4: the form `add` builds, so that x/1 = x); a float or a large rational
+            // stays a factor (3.879·(a + b) costs one multiplication, 3.879·a + 3.879·b one a
+            // term: numeric inertial parameters, whose contents `primitive` does not extract)
+            if small_rational(coeff)
                 && let Node::Add(ts) = self.node(out[0])
             {
                 let ts = ts.to_vec();
@@ -546,10 +549,9 @@ impl Graph {
             // a small content only (`2a + 2b`, `a/2 + b/3`): the contents of decimal data
             // (0.030756 = 7689/250000) would cost a multiplication in every product that holds
             // the sum, and share nothing
-            const SMALL: i128 = 1000;
             if ok
-                && g.abs() <= SMALL
-                && l <= SMALL
+                && g.abs() <= SMALL as i128
+                && l <= SMALL as i128
                 && let Ok(g) = i64::try_from(sign * g)
             {
                 content = Number::rat(g, l as i64);
@@ -829,4 +831,13 @@ impl Graph {
             }
         }
     }
+}
+
+/// The largest numerator or denominator of a "small" rational: the contents `primitive` takes
+/// out of sums and the coefficients `mul` distributes over a sum.
+const SMALL: i64 = 1000;
+
+/// Whether `n` is a rational p/q with |p|, q ≤ [`SMALL`].
+fn small_rational(n: Number) -> bool {
+    matches!(n, Number::Rat(p, q) if p.abs() <= SMALL && q <= SMALL)
 }

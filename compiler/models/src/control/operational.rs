@@ -21,10 +21,10 @@
 //!   of the chain whose iJn,j has a symbolic inverse;
 //! - the `dyn` recursion with QDPj replaced by q̈j.
 //!
-//! The recursions share their common terms through the graph (the ωj, the U*j of Ψ and of
-//! the dynamic model are the same nodes), but the Newton–Euler step is not rewritten as
-//! V̇j = Φj + bj, ω̇j = Ψj + ej (3.139)–(3.143): the optimizer's common subexpressions do
-//! what they can of it.
+//! The Newton–Euler step reuses Φj and Ψj (3.139)–(3.143): jV̇j = jΦj + jbj,
+//! jω̇j = jΨj + jej, jUj = jU*j + [jej×], where jbj, jej are the accelerations of q̈ alone
+//! (jbj = jAi (ibi + iei × iPj) + σj q̈j jaj, jej = jAi iei + σ̄j q̈j jaj, 0b0 = −g, 0e0 = 0);
+//! the forces and torques are then those of `dyn`.
 //!
 //! # Names
 //!
@@ -36,18 +36,20 @@
 
 use std::collections::HashMap;
 
-use robotc_ir::{Expr, Robot};
-use robotc_symbolic::{ExprId, Graph, Node, SymbolId, SymbolKind};
+use robotc_ir::{Expr, Robot, Sigma};
+use robotc_symbolic::{ExprId, Graph, SymbolKind};
 
 use super::ControlError;
-use crate::dynamic::newton_euler::newton_euler;
+use crate::dynamic::newton_euler::newton_euler_of_motion;
 use crate::dynamic::{Terms, tree_joints};
 use crate::geometric::{FrameId, transform_between};
 use crate::kinematic::inverse::{InverseKind, inverse_kind, symbolic_inverse};
 use crate::kinematic::jacobian::{jacobian_columns, jacobian_matrix};
-use crate::kinematic::velocities::{BaseMotion, Level, Vec3, cross, link_motion, named_listing};
-use crate::listing::{ModelListing, substitute};
-use crate::lower::SymbolMap;
+use crate::kinematic::velocities::{
+    BaseMotion, Level, LinkMotion, Vec3, add3, cross, link_motion, named_listing, rotate_back,
+};
+use crate::listing::ModelListing;
+use crate::lower::{SymbolMap, lower_expr};
 use crate::options::ModelOptions;
 
 /// The desired situation, velocity and acceleration inputs, in the order of the module docs.
@@ -198,28 +200,76 @@ pub fn operational_model(
             g.add(&ts)
         })
         .collect();
-    // Newton–Euler with q̈ = J⁻¹ (W − J̇q̇) (3.131)
-    let ne = newton_euler(robot, g, &symbols, terms, false);
-    let names = ne.names();
-    let torques: Vec<(String, ExprId)> = ne.torques.iter().map(|&(f, e)| (format!("GAM{f}"), e)).collect();
-    let mut map: HashMap<SymbolId, ExprId> = HashMap::new();
+    // Newton–Euler with q̈ = J⁻¹ (W − J̇q̇) (3.131), its accelerations from Φj, Ψj (3.139)–(3.143)
+    let mut qdd_of: HashMap<usize, ExprId> = HashMap::new();
     let mut extra: Vec<(String, ExprId)> = Vec::new();
     for (&frame, &a) in parts.columns.iter().zip(&qdd) {
-        let v = robot.frame(frame as usize).and_then(|f| f.joint.as_ref()).expect("joint");
-        let s = g.symbol_by_name(&v.qdp).expect("declared");
-        map.insert(s, a);
+        qdd_of.insert(frame as usize, a);
         extra.push((format!("QDPC{frame}"), a));
     }
+    let mut joint_acc = |g: &mut Graph, j: usize| -> Option<ExprId> {
+        if let Some(&a) = qdd_of.get(&j) {
+            return Some(a);
+        }
+        let v = robot.frame(j).and_then(|f| f.joint.as_ref())?;
+        Some(lower_expr(g, &Expr::sym(&v.qdp), &symbols))
+    };
+    let full = accelerations_from_partial(robot, g, &symbols, &motion, &mut joint_acc);
+    let ne = newton_euler_of_motion(robot, g, &symbols, terms, full, &mut joint_acc);
     extra.extend(ex.iter().enumerate().map(|(k, &e)| (format!("EX{}", k + 1), e)));
     extra.extend(xp.iter().enumerate().map(|(k, &e)| (format!("XP{}", k + 1), e)));
-    let roots: Vec<ExprId> = names.iter().chain(&torques).map(|&(_, e)| e).collect();
-    let new = substitute(g, &roots, |g, e| match g.node(e) {
-        Node::Sym(s) => map.get(s).copied(),
-        _ => None,
-    });
-    extra.extend(names.iter().zip(&new).map(|((n, _), &e)| (n.clone(), e)));
-    let outputs: Vec<(String, ExprId)> =
-        torques.iter().zip(&new[names.len()..]).map(|((n, _), &e)| (n.clone(), e)).collect();
+    extra.extend(ne.names());
+    // Ψj, Φj (their U*j are not named: Ursj is jUj's)
+    extra.extend(motion.names().into_iter().filter(|(n, _)| n.starts_with("WPJ") || n.starts_with("VPJ")));
+    let outputs: Vec<(String, ExprId)> = ne.torques.iter().map(|&(f, e)| (format!("GAM{f}"), e)).collect();
     let graph = std::mem::take(g);
     Ok(named_listing(graph, &symbols, extra, outputs, select))
+}
+
+/// The accelerations of the Newton–Euler recursion from the partial ones (q̈ = 0) of `partial`
+/// (3.139)–(3.143): jV̇j = jΦj + jbj, jω̇j = jΨj + jej, jUj = jU*j + [jej×], with
+/// jbj = jAi (ibi + iei × iPj) + σj q̈j jaj, jej = jAi iei + σ̄j q̈j jaj, 0b0 = −g, 0e0 = 0
+/// (the base fixed), q̈j = `qdd(j)`.
+fn accelerations_from_partial(
+    robot: &Robot,
+    g: &mut Graph,
+    symbols: &SymbolMap,
+    partial: &LinkMotion,
+    qdd: &mut dyn FnMut(&mut Graph, usize) -> Option<ExprId>,
+) -> LinkMotion {
+    let zero = g.int(0);
+    let gravity: Vec3 = std::array::from_fn(|k| {
+        let gk = lower_expr(g, &robot.gravity[k], symbols);
+        g.neg(gk)
+    });
+    let mut be: HashMap<usize, (Vec3, Vec3)> = HashMap::from([(0, (gravity, [zero; 3]))]);
+    let mut full = partial.clone();
+    full.level = Level::Accelerations;
+    for f in full.frames.iter_mut().skip(1) {
+        let (bi, ei) = be[&f.ant];
+        let t = f.transform;
+        let p: Vec3 = [t.m[0][3], t.m[1][3], t.m[2][3]];
+        let exp = cross(g, &ei, &p);
+        let s = add3(g, &bi, &exp);
+        let mut b = rotate_back(g, &t, &s);
+        let mut e = rotate_back(g, &t, &ei);
+        let frame = robot.frame(f.frame).expect("frame");
+        if let Some(a) = frame.joint.as_ref().and(qdd(g, f.frame)) {
+            match frame.sigma {
+                Sigma::Prismatic => b[2] = g.add2(b[2], a),
+                Sigma::Revolute => e[2] = g.add2(e[2], a),
+                Sigma::Fixed => {}
+            }
+        }
+        be.insert(f.frame, (b, e));
+        let acc = f.acc.as_mut().expect("partial accelerations");
+        acc.wp = add3(g, &acc.wp, &e);
+        acc.vp = add3(g, &acc.vp, &b);
+        // [e×]
+        let skew = [[zero, g.neg(e[2]), e[1]], [e[2], zero, g.neg(e[0])], [g.neg(e[1]), e[0], zero]];
+        for (row, s) in acc.u.iter_mut().zip(&skew) {
+            *row = add3(g, row, s);
+        }
+    }
+    full
 }

@@ -123,6 +123,25 @@ pub fn newton_euler(robot: &Robot, g: &mut Graph, symbols: &SymbolMap, terms: Te
     }
     let level = if bias { Level::Bias } else { Level::Accelerations };
     let motion = link_motion(robot, g, symbols, &base, level);
+    let mut qdp = |g: &mut Graph, j: usize| {
+        let v = robot.frame(j).and_then(|f| f.joint.as_ref()).expect("joint");
+        (!bias).then(|| lower_expr(g, &robotc_ir::Expr::sym(&v.qdp), symbols))
+    };
+    newton_euler_of_motion(robot, g, symbols, terms, motion, &mut qdp)
+}
+
+/// The Newton–Euler forces and torques (3.50)–(3.55) from a forward recursion already done
+/// (`motion`, with accelerations), `qdp(g, j)` the joint acceleration of frame j in the rotor
+/// term IAj q̈j (`None`: no rotor term, q̈ = 0). The operational-space law passes the
+/// accelerations of (3.139)–(3.143).
+pub(crate) fn newton_euler_of_motion(
+    robot: &Robot,
+    g: &mut Graph,
+    symbols: &SymbolMap,
+    terms: Terms,
+    motion: LinkMotion,
+    qdp: &mut dyn FnMut(&mut Graph, usize) -> Option<ExprId>,
+) -> NewtonEuler {
     let params: HashMap<usize, LinkParams> =
         motion.tree().iter().map(|f| (f.frame, LinkParams::of_frame(robot, f.frame, g, symbols, terms))).collect();
     // forward: F, No (3.50), (3.51)
@@ -187,9 +206,8 @@ pub fn newton_euler(robot: &Robot, g: &mut Graph, symbols: &SymbolMap, terms: Te
         let sign = g.sign(qp);
         ts.push(g.mul2(p.fs, sign));
         ts.push(g.mul2(p.fv, qp));
-        if !bias {
-            let qdp = lower_expr(g, &robotc_ir::Expr::sym(&v.qdp), symbols);
-            ts.push(g.mul2(p.ia, qdp));
+        if let Some(a) = qdp(g, j) {
+            ts.push(g.mul2(p.ia, a));
         }
         debug_assert!(frame.sigma != Sigma::Fixed);
         torques.push((j, g.add(&ts)));
