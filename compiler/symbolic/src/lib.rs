@@ -75,6 +75,7 @@
 #![warn(missing_docs)]
 
 mod count;
+mod derivative;
 mod eval;
 pub mod factor;
 mod graph;
@@ -86,6 +87,7 @@ mod tape;
 mod trig;
 
 pub use count::{OpCount, count_ops, count_ops_tree};
+pub use derivative::derivative;
 pub use eval::{EvalError, evaluate, sign_f64};
 pub use factor::{Factored, factor};
 pub use graph::{ExprId, Graph, Node, Symbol, SymbolId, SymbolKind};

@@ -61,66 +61,7 @@ use crate::options::{AngleSums, ModelOptions};
 
 /// ∂e/∂s, with `memo` the derivatives already known for this `s`.
 fn partial(g: &mut Graph, e: ExprId, s: SymbolId, memo: &mut HashMap<ExprId, ExprId>) -> ExprId {
-    if let Some(&d) = memo.get(&e) {
-        return d;
-    }
-    let d = match g.node(e).clone() {
-        Node::Num(_) | Node::Pi | Node::Sign(_) => g.int(0),
-        Node::Sym(x) => g.int(i64::from(x == s)),
-        Node::Add(ts) => {
-            let ds: Vec<ExprId> = ts.iter().map(|&t| partial(g, t, s, memo)).collect();
-            g.add(&ds)
-        }
-        Node::Mul(fs) => {
-            let mut terms = Vec::new();
-            for i in 0..fs.len() {
-                let di = partial(g, fs[i], s, memo);
-                if g.as_num(di).is_some_and(|n| n.is_zero()) {
-                    continue;
-                }
-                let mut factors: Vec<ExprId> =
-                    fs.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, &f)| f).collect();
-                factors.push(di);
-                terms.push(g.mul(&factors));
-            }
-            g.add(&terms)
-        }
-        Node::Pow(b, k) => {
-            let db = partial(g, b, s, memo);
-            let kk = g.int(i64::from(k));
-            let p = g.pow(b, k - 1);
-            g.mul(&[kk, p, db])
-        }
-        Node::Sin(x) => {
-            let dx = partial(g, x, s, memo);
-            let c = g.cos(x);
-            g.mul2(c, dx)
-        }
-        Node::Cos(x) => {
-            let dx = partial(g, x, s, memo);
-            let sn = g.sin(x);
-            let m = g.mul2(sn, dx);
-            g.neg(m)
-        }
-        Node::Sqrt(x) => {
-            let dx = partial(g, x, s, memo);
-            let two = g.int(2);
-            let r = g.sqrt(x);
-            let den = g.mul2(two, r);
-            g.div(dx, den)
-        }
-        Node::Atan2(y, x) => {
-            let (dy, dx) = (partial(g, y, s, memo), partial(g, x, s, memo));
-            let a = g.mul2(x, dy);
-            let b = g.mul2(y, dx);
-            let num = g.sub(a, b);
-            let (x2, y2) = (g.pow(x, 2), g.pow(y, 2));
-            let den = g.add2(x2, y2);
-            g.div(num, den)
-        }
-    };
-    memo.insert(e, d);
-    d
+    robotc_symbolic::derivative(g, e, &mut |g, x| g.int(i64::from(x == s)), memo)
 }
 
 /// The name `{prefix}` followed by `indices`, separated by `_` when one has two digits.

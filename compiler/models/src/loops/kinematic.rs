@@ -299,67 +299,7 @@ fn time_derivative(
     velocity: &HashMap<robotc_symbolic::SymbolId, ExprId>,
     memo: &mut HashMap<ExprId, ExprId>,
 ) -> ExprId {
-    use robotc_symbolic::Node;
-    if let Some(&d) = memo.get(&e) {
-        return d;
-    }
-    let d = match g.node(e).clone() {
-        Node::Num(_) | Node::Pi | Node::Sign(_) => g.int(0),
-        Node::Sym(s) => velocity.get(&s).copied().unwrap_or_else(|| g.int(0)),
-        Node::Add(ts) => {
-            let ds: Vec<ExprId> = ts.iter().map(|&t| time_derivative(g, t, velocity, memo)).collect();
-            g.add(&ds)
-        }
-        Node::Mul(fs) => {
-            let mut terms = Vec::new();
-            for i in 0..fs.len() {
-                let di = time_derivative(g, fs[i], velocity, memo);
-                if g.as_num(di).is_some_and(|n| n.is_zero()) {
-                    continue;
-                }
-                let mut factors: Vec<ExprId> =
-                    fs.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, &f)| f).collect();
-                factors.push(di);
-                terms.push(g.mul(&factors));
-            }
-            g.add(&terms)
-        }
-        Node::Pow(b, k) => {
-            let db = time_derivative(g, b, velocity, memo);
-            let kk = g.int(k as i64);
-            let p = g.pow(b, k - 1);
-            g.mul(&[kk, p, db])
-        }
-        Node::Sin(x) => {
-            let dx = time_derivative(g, x, velocity, memo);
-            let c = g.cos(x);
-            g.mul2(c, dx)
-        }
-        Node::Cos(x) => {
-            let dx = time_derivative(g, x, velocity, memo);
-            let s = g.sin(x);
-            let m = g.mul2(s, dx);
-            g.neg(m)
-        }
-        Node::Sqrt(x) => {
-            let dx = time_derivative(g, x, velocity, memo);
-            let two = g.int(2);
-            let s = g.sqrt(x);
-            let den = g.mul2(two, s);
-            g.div(dx, den)
-        }
-        Node::Atan2(y, x) => {
-            let (dy, dx) = (time_derivative(g, y, velocity, memo), time_derivative(g, x, velocity, memo));
-            let a = g.mul2(x, dy);
-            let b = g.mul2(y, dx);
-            let num = g.sub(a, b);
-            let (x2, y2) = (g.pow(x, 2), g.pow(y, 2));
-            let den = g.add2(x2, y2);
-            g.div(num, den)
-        }
-    };
-    memo.insert(e, d);
-    d
+    robotc_symbolic::derivative(g, e, &mut |g, s| velocity.get(&s).copied().unwrap_or_else(|| g.int(0)), memo)
 }
 
 /// Psi (or Phi): for each row, Σ over the columns of d/dt(entry)·q̇ (2.40).
