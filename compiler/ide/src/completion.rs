@@ -66,7 +66,7 @@ const JOINT_EXTRA_FIELDS: [(&str, &str); 5] = [
 ];
 
 /// The link fields (`robotc_sema::fields::LINK_FIELDS` and `MASS_FORM_FIELDS`).
-const LINK_FIELDS: [(&str, &str); 16] = [
+const LINK_FIELDS: [(&str, &str); 17] = [
     ("XX", "inertia XXj about the origin of frame j, in frame j (kg·m²)"),
     ("XY", "inertia XYj about the origin of frame j, in frame j (kg·m²)"),
     ("XZ", "inertia XZj about the origin of frame j, in frame j (kg·m²)"),
@@ -80,6 +80,7 @@ const LINK_FIELDS: [(&str, &str); 16] = [
     ("IA", "rotor inertia IAj of the actuator"),
     ("FV", "viscous friction FVj"),
     ("FS", "Coulomb friction FSj"),
+    ("GR", "transmission ratio GRj: motor speed / joint speed (default 1; the `loads` model)"),
     ("mass", "mass form: the mass (kg)"),
     ("com", "mass form: [cx, cy, cz], the centre of mass in frame j (m)"),
     ("inertia_com", "mass form: [XX, XY, XZ, YY, YZ, ZZ] about the centre of mass (kg·m²)"),

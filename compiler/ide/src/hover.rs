@@ -397,6 +397,11 @@ fn link_markdown(db: &dyn Db, file: SourceFile, robot_name: &str, l: &ast::LinkD
             (n.to_string(), format!("{}{unit}", e.guide()))
         })
         .collect();
+    let mut cells = cells;
+    if link.gr != robotc_ir::Expr::one() {
+        // the transmission ratio, shown only when the description gives one (default 1)
+        cells.push(("GR".to_string(), link.gr.guide()));
+    }
     let width = cells.iter().map(|(n, _)| n.len()).max().unwrap_or(0);
     out.push_str("```text\n");
     for (n, v) in &cells {

@@ -113,6 +113,10 @@ pub struct Link {
     /// FV, FS: viscous and Coulomb friction.
     pub fv: Expr,
     pub fs: Expr,
+    /// GR: the total transmission ratio of the joint's drive, joint speed × GR = motor speed
+    /// (dimensionless, default 1; the partial-loads paper's (54): motor torque = Γ / GR). Not a
+    /// parameter of the dynamic table: only the `loads` model uses it.
+    pub gr: Expr,
     /// FX, FY, FZ, CX, CY, CZ: the wrench of the link on the environment.
     pub wrench: [Expr; 6],
     /// A virtual or declared-massless link (every inertial parameter is 0).

@@ -23,6 +23,7 @@
 pub mod control;
 pub mod dynamic;
 pub mod geometric;
+pub mod identification;
 pub mod kinematic;
 mod listing;
 pub mod loops;

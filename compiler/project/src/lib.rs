@@ -46,6 +46,7 @@ pub const MODELS: &[&str] = &[
     "inm",
     "lag",
     "ccg",
+    "loads",
     "ddm",
     "dyn-closed",
     "inm-closed",
@@ -56,6 +57,10 @@ pub const MODELS: &[&str] = &[
     "gravity",
     "feedforward",
     "ctc-operational",
+    "dim",
+    "fdi",
+    "eim",
+    "pim",
 ];
 /// The `--format` names of `robotc model`: the languages of a target.
 pub const LANGUAGES: &[&str] = &[
@@ -202,6 +207,9 @@ pub mod raw {
         pub remove_cols: Vec<usize>,
         #[serde(default)]
         pub without: Vec<Spanned<String>>,
+        /// The base inertial parameters in place of the standard ones (`--base`).
+        #[serde(default)]
+        pub base: bool,
         pub angle_sums: Option<Spanned<String>>,
         pub languages: Option<Vec<Spanned<String>>>,
         pub dir: Option<Spanned<String>>,
@@ -248,6 +256,8 @@ pub struct Target {
     pub remove_cols: Vec<usize>,
     /// [`TERMS`].
     pub without: Vec<String>,
+    /// `base = true`: the base inertial parameters (`--base`).
+    pub base: bool,
     /// One of [`ANGLE_SUMS`], none for the default.
     pub angle_sums: Option<String>,
     pub language: String,
@@ -270,6 +280,7 @@ impl Target {
             remove_rows: Vec::new(),
             remove_cols: Vec::new(),
             without: Vec::new(),
+            base: false,
             angle_sums: None,
             language: language.to_string(),
             dir: dir.to_string(),
@@ -545,6 +556,7 @@ pub fn check(path: &Path, text: &str, version: &str) -> Result<Project, Manifest
                     remove_rows: m.remove_rows.clone(),
                     remove_cols: m.remove_cols.clone(),
                     without: without.clone(),
+                    base: m.base,
                     angle_sums: angle_sums.clone(),
                     ..Target::plain(&model, language, &model_dir, &span)
                 });

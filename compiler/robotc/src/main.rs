@@ -5,8 +5,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+mod base;
 mod build;
+mod identify;
 mod init;
+mod loads;
 mod manifest;
 mod model;
 
@@ -85,6 +88,58 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
+    /// Identify the dynamic parameters from measurements (guide 3.6.3, 5.8.3, 5.8.4): a CSV of
+    /// t, q, q̇, q̈ (or q only with `--model fdi`) and GAMj; weighted least squares on the
+    /// identifiable parameters (docs/models/identification.md).
+    Identify {
+        file: PathBuf,
+        #[arg(long)]
+        robot: Option<String>,
+        /// The CSV: header `t,<q names>,<q̇ names>,<q̈ names>,GAM<j>…` (description's names).
+        #[arg(long)]
+        data: PathBuf,
+        #[arg(long, value_enum, default_value_t = identify::IdModel::Dim)]
+        model: identify::IdModel,
+        /// Start from the base parameters (`robotc base`) instead of the standard ones.
+        #[arg(long)]
+        base: bool,
+        /// `{"G3": 9.81, …}`: values of constants the description leaves symbolic.
+        #[arg(long)]
+        values: Option<PathBuf>,
+        /// Terms not to identify: `friction`, `rotor-inertia`.
+        #[arg(long, value_enum, value_delimiter = ',')]
+        without: Vec<model::TermArg>,
+        /// `fdi`: the filter's a, in rad/s (F(s) = a²/(s+a)²).
+        #[arg(long, default_value_t = 30.0)]
+        cutoff: f64,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// The base inertial parameters (guide 3.5.2, 4.5, 5.8.1): symbolic, checked numerically
+    /// with `--numeric` (appendix 3).
+    Base {
+        file: PathBuf,
+        #[arg(long)]
+        robot: Option<String>,
+        /// Also run the numerical method and report what the symbolic rules left.
+        #[arg(long)]
+        numeric: bool,
+        /// `{"D3": 0.45, …}`: values of constants the description leaves symbolic (the
+        /// numerical method needs the geometry and gravity numeric).
+        #[arg(long)]
+        values: Option<PathBuf>,
+        /// Write the regrouping relations (SYMORO+'s `*.regp`).
+        #[arg(long)]
+        regp: Option<PathBuf>,
+        /// Write the robot with its base parameters as `.symo` (SYMORO+'s `*base.par`).
+        #[arg(long)]
+        symo: Option<PathBuf>,
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// The load decomposition along a trajectory (docs/models/loads.md): total, resultant and
+    /// partial torques on the motor shafts, energies, and plots.
+    Loads(LoadsArgs),
     /// Run the language server on standard input and output.
     Lsp,
     /// Generate every model `robotc.toml` asks for (docs/build.md): deterministic,
@@ -106,6 +161,37 @@ enum Command {
         #[arg(default_value = ".")]
         dir: PathBuf,
     },
+}
+
+/// `robotc loads FILE (--trajectory T.csv | --waypoints W.csv) [--values V.json] [--out DIR]`.
+#[derive(clap::Args)]
+struct LoadsArgs {
+    file: PathBuf,
+    #[arg(long)]
+    robot: Option<String>,
+    /// A CSV `t,<q…>,<qp…>,<qdp…>` with the robot's joint symbols (t1, QP1, QDP1, …).
+    #[arg(long, conflicts_with = "waypoints", required_unless_present = "waypoints")]
+    trajectory: Option<PathBuf>,
+    /// A CSV `duration,accel,decel,<q…>`: via points joined by trapezoidal velocity profiles.
+    #[arg(long)]
+    waypoints: Option<PathBuf>,
+    /// The sampling step of `--waypoints`, in seconds.
+    #[arg(long, default_value_t = 0.005)]
+    dt: f64,
+    /// `{"M2": 10.5, …}`: values of the parameters the description leaves symbolic.
+    #[arg(long)]
+    values: Option<PathBuf>,
+    /// The directory to write into.
+    #[arg(long, default_value = "loads")]
+    out: PathBuf,
+    #[arg(long, value_enum, default_value_t = loads::DataFormat::Csv)]
+    format: loads::DataFormat,
+    /// Also draw the SVG plots (loads.svg, loads-gravity.svg, loads-coriolis.svg, loads-inertial.svg).
+    #[arg(long)]
+    plot: bool,
+    /// `friction`, `rotor-inertia`, `wrench`: terms left out.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    without: Vec<model::TermArg>,
 }
 
 /// Which model of which robot: shared by `model` and `eval`.
@@ -145,6 +231,10 @@ struct ModelArgs {
     /// `friction`, `rotor-inertia`, `wrench`.
     #[arg(long, value_enum, value_delimiter = ',')]
     without: Vec<model::TermArg>,
+    /// Dynamic models: use the base inertial parameters (`robotc base`) in place of the
+    /// standard ones: same torques, fewer operations.
+    #[arg(long)]
+    base: bool,
 }
 
 #[derive(Subcommand)]
@@ -179,6 +269,33 @@ fn main() -> ExitCode {
         }
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
         Command::Fmt { files, check } => fmt(&files, check),
+        Command::Base { file, robot, numeric, values, regp, symo, format } => {
+            let options = base::Options {
+                numeric,
+                values: values.as_deref(),
+                regp: regp.as_deref(),
+                symo: symo.as_deref(),
+                json: format == Format::Json,
+            };
+            load(&file).and_then(|(ws, source)| {
+                checked_ir(&ws.db, source, &file, robot.as_deref()).and_then(|ir| base::run(ir, &options))
+            })
+        }
+        Command::Loads(args) => loads_command(&args),
+        Command::Identify { file, robot, data, model, base, values, without, cutoff, format } => {
+            let options = identify::Options {
+                data: &data,
+                model,
+                base,
+                values: values.as_deref(),
+                terms: robotc_models::dynamic::Terms { wrench: false, ..model::terms_without(&without) },
+                cutoff,
+                json: format == Format::Json,
+            };
+            load(&file).and_then(|(ws, source)| {
+                checked_ir(&ws.db, source, &file, robot.as_deref()).and_then(|ir| identify::run(ir, &options))
+            })
+        }
         Command::Lsp => {
             robotc_lsp::run_stdio();
             Ok(ExitCode::SUCCESS)
@@ -330,6 +447,16 @@ fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>) -> Result
     if !values.is_empty() {
         text.push_str(&format!("(* Parameter values (SI): {} *)\n", values.join(", ")));
     }
+    // a .par has no column for the transmission ratios of the load decomposition
+    let ratios: Vec<String> = ir
+        .links
+        .iter()
+        .filter(|l| l.gr != robotc_ir::Expr::one())
+        .map(|l| format!("{} = {}", l.name, l.gr.guide()))
+        .collect();
+    if !ratios.is_empty() {
+        text.push_str(&format!("(* Gear ratios GR (not a SYMORO+ column): {} *)\n", ratios.join(", ")));
+    }
     write_output(output, &text)?;
     Ok(ExitCode::SUCCESS)
 }
@@ -341,6 +468,14 @@ fn with_model<T>(
 ) -> Result<T, String> {
     let (ws, file) = load(&args.file)?;
     let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
+    let based;
+    let ir = if args.base {
+        use robotc_models::identification::base_symbolic::{base_parameters, base_robot};
+        based = base_robot(ir, &base_parameters(ir));
+        &based
+    } else {
+        ir
+    };
     let options = robotc_models::ModelOptions { angle_sums: args.angle_sums.into() };
     let request = model::Request {
         frames: args.frames.as_deref(),
@@ -351,6 +486,7 @@ fn with_model<T>(
         remove_rows: args.remove_rows.clone(),
         remove_cols: args.remove_cols.clone(),
         terms: model::terms_without(&args.without),
+        base: args.base,
     };
     let listing = model::build(ir, args.model, &request, &options)?;
     if let Some(note) = model::note(ir, args.model, &request, &options) {
@@ -377,6 +513,23 @@ fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>) -> Res
             }
         }
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn loads_command(args: &LoadsArgs) -> Result<ExitCode, String> {
+    let (ws, file) = load(&args.file)?;
+    let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
+    let options = loads::Options {
+        trajectory: args.trajectory.as_deref(),
+        waypoints: args.waypoints.as_deref(),
+        values: args.values.as_deref(),
+        out: &args.out,
+        format: args.format,
+        plot: args.plot,
+        dt: args.dt,
+        terms: model::terms_without(&args.without),
+    };
+    print!("{}", loads::run(ir, &options)?);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -27,6 +27,8 @@ pub struct Target {
     pub remove_rows: Vec<usize>,
     pub remove_cols: Vec<usize>,
     pub without: Vec<TermArg>,
+    /// The base inertial parameters (`--base`).
+    pub base: bool,
     pub angle_sums: AngleSumsArg,
     pub language: Emit,
     /// The directory template inside the output directory (`{language}`, `{robot}`, `{model}`).
@@ -38,9 +40,11 @@ pub struct Target {
 impl Target {
     /// The options, as a stable text for the content hash and the index key.
     pub fn options_key(&self) -> String {
+        // `base` only when set: the keys (and hashes) of the other targets stay as they were
+        let base = if self.base { ";base=true" } else { "" };
         format!(
             "frames={:?};outputs={:?};link={:?};projection={:?};via={:?};remove-rows={:?};remove-cols={:?};\
-             without={:?};angle-sums={:?}",
+             without={:?};angle-sums={:?}{base}",
             self.frames,
             self.outputs,
             self.link,
@@ -88,6 +92,7 @@ fn target(t: robotc_project::Target) -> Result<Target, ManifestError> {
     Ok(Target {
         model: value(&t.model, span)?,
         without: t.without.iter().map(|w| value(w, span)).collect::<Result<_, _>>()?,
+        base: t.base,
         angle_sums: match &t.angle_sums {
             Some(a) => value(a, span)?,
             None => AngleSumsArg::Contracted,

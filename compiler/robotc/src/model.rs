@@ -56,6 +56,10 @@ pub enum Model {
     Lag,
     /// The centrifugal, Coriolis and gravity torques H = Γ(q̈ = 0) (5.7.4).
     Ccg,
+    /// The load decomposition: the gravitational, centrifugal and Coriolis, and inertial loads
+    /// of every joint, resultant (GGj, GCj, GIj) and partial per link (GGj_i, …), friction GFj,
+    /// the total GAMj and the motor-shaft torque GMj = GAMj / GRj (docs/models/loads.md).
+    Loads,
     /// The direct dynamic model: the joint accelerations QDPj from the torques GAMj, by the
     /// recursive algorithm of Appendix 4, without inverting A; elastic joints take −Kj qj
     /// (5.7.5).
@@ -83,6 +87,17 @@ pub enum Model {
     /// last): Newton–Euler with q̈ = J⁻¹(W − J̇q̇), J⁻¹ through iJn,j (`--projection i --via j`,
     /// default: a pair with a symbolic inverse, 3J6,4 for the RX-90).
     CtcOperational,
+    /// The dynamic identification model Γ = D K: DGiKj, element i of the column of the
+    /// parameter Kj, for the standard inertial, rotor and friction parameters (5.8.3).
+    Dim,
+    /// The filtered dynamic identification model Γ = [d/dt D1 + D2] K: DEPiKj (D1) and DLQiKj
+    /// (D2), without q̈ (5.8.4, appendix 5).
+    Fdi,
+    /// The energy identification model H = h K: the coefficients HKi of the inertial
+    /// parameters and rotor inertias in the total energy (3.109)–(3.112), 5.8.2.
+    Eim,
+    /// The power identification model Γᵀq̇ = ḣ K: DHKi = dHKi/dt (3.113).
+    Pim,
 }
 
 impl Model {
@@ -110,6 +125,7 @@ impl Model {
             Model::Inm => "inm",
             Model::Lag => "lag",
             Model::Ccg => "ccg",
+            Model::Loads => "loads",
             Model::Ddm => "ddm",
             Model::DynClosed => "dyn-closed",
             Model::InmClosed => "inm-closed",
@@ -120,6 +136,10 @@ impl Model {
             Model::Gravity => "gravity",
             Model::Feedforward => "feedforward",
             Model::CtcOperational => "ctc-operational",
+            Model::Dim => "dim",
+            Model::Fdi => "fdi",
+            Model::Eim => "eim",
+            Model::Pim => "pim",
         }
     }
 
@@ -287,6 +307,22 @@ pub struct Request<'a> {
     pub remove_cols: Vec<usize>,
     /// `--without`: the dynamic models' optional terms.
     pub terms: Terms,
+    /// `--base`: the robot carries its base parameters ([`base_robot`]); the identification
+    /// models take the base parameters' columns.
+    ///
+    /// [`base_robot`]: robotc_models::identification::base_symbolic::base_robot
+    pub base: bool,
+}
+
+/// The columns of the identification models: the base parameters (`XXR6`, …) with `--base`,
+/// else the standard ones (`XX6`, …), with the rotor inertias and friction parameters that
+/// `--without` keeps (the energy models skip friction).
+pub fn identification_columns(
+    robot: &Robot,
+    request: &Request<'_>,
+) -> Vec<robotc_models::identification::dynamic_model::Column> {
+    use robotc_models::identification::dynamic_model::{base_columns, standard_columns};
+    if request.base { base_columns(robot, request.terms) } else { standard_columns(robot, request.terms) }
 }
 
 /// The Jacobian's frames (r, i, j) of a request, checked.
@@ -387,7 +423,32 @@ pub fn build(
         Model::Inm => dynamic::inertia_matrix::inertia_matrix_model(robot, request.terms, &patterns, options),
         Model::Lag => dynamic::lagrange::lagrange_model(robot, request.terms, &patterns, options),
         Model::Ccg => dynamic::newton_euler::ccg_model(robot, request.terms, &patterns, options),
+        Model::Loads => dynamic::partial_loads::partial_loads_model(robot, request.terms, &patterns, options),
         Model::Ddm => dynamic::direct::direct_dynamic_model(robot, request.terms, &patterns, options),
+        Model::Dim => {
+            robotc_models::identification::dynamic_model::dynamic_identification(
+                robot,
+                &identification_columns(robot, request),
+                &patterns,
+                options,
+            )
+            .listing
+        }
+        Model::Fdi => {
+            robotc_models::identification::filtered_model::filtered_identification(
+                robot,
+                &identification_columns(robot, request),
+                &patterns,
+                options,
+            )
+            .listing
+        }
+        Model::Eim | Model::Pim => {
+            use robotc_models::identification::energy::{energy_identification_model, power_identification_model};
+            let columns = identification_columns(robot, request);
+            let model_fn = if model == Model::Eim { energy_identification_model } else { power_identification_model };
+            model_fn(robot, &columns, &patterns, options).map_err(|e| format!("{}: {e}", robot.name))?
+        }
         Model::DynClosed | Model::InmClosed | Model::CcgClosed | Model::DdmClosed => {
             use dynamic::closed_loop::{ClosedLoopModel as C, closed_loop_model};
             let kind = match model {
@@ -477,21 +538,26 @@ pub fn check_format(model: Model, format: Emit) -> Result<(), String> {
 /// Evaluates a model at the values of a flat JSON object (symbol name → number); symbols
 /// with a value in the spec need not be given. Returns output name → value.
 pub fn evaluate(listing: &ModelListing, values_path: &Path) -> Result<BTreeMap<String, f64>, String> {
-    let text = std::fs::read_to_string(values_path).map_err(|e| format!("{}: {e}", values_path.display()))?;
-    let json: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", values_path.display()))?;
-    let object = json
-        .as_object()
-        .ok_or_else(|| format!("{}: expected an object {{\"name\": number}}", values_path.display()))?;
-    let mut values: BTreeMap<String, f64> = BTreeMap::new();
-    for (name, value) in object {
-        let v = value.as_f64().ok_or_else(|| format!("{}: `{name}` is not a number", values_path.display()))?;
-        values.insert(name.clone(), v);
-    }
+    let values = read_values(values_path)?;
     let graph = &listing.graph;
     let outputs = listing.run(&|s| values.get(&graph.symbol_info(s).name).copied()).map_err(|e| match e {
         robotc_symbolic::EvalError::Solve(why) => why,
         e => format!("{e} (give it in {})", values_path.display()),
     })?;
     Ok(outputs.into_iter().collect())
+}
+
+/// A flat JSON object of symbol values (`--values`): name → number.
+pub fn read_values(path: &Path) -> Result<BTreeMap<String, f64>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let json: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+    let object =
+        json.as_object().ok_or_else(|| format!("{}: expected an object {{\"name\": number}}", path.display()))?;
+    object
+        .iter()
+        .map(|(k, v)| {
+            v.as_f64().map(|x| (k.clone(), x)).ok_or_else(|| format!("{}: `{k}` is not a number", path.display()))
+        })
+        .collect()
 }

@@ -301,7 +301,8 @@ fn model_tables_take_the_options_of_robotc_model() {
         &dir.0,
         "[build]\nlanguages = [\"rust\", \"json\"]\n\n[[robot]]\nfile = \"robots/*.symo\"\nmodels = []\n\n\
          [[robot.model]]\nmodel = \"jac\"\nlink = 6\nprojection = 0\n\n\
-         [[robot.model]]\nmodel = \"dyn\"\nwithout = [\"friction\"]\nlanguages = [\"python\"]\ndir = \"py/{robot}\"\n",
+         [[robot.model]]\nmodel = \"dyn\"\nwithout = [\"friction\"]\nlanguages = [\"python\"]\ndir = \"py/{robot}\"\n\n\
+         [[robot.model]]\nmodel = \"dyn\"\nbase = true\nlanguages = [\"c\"]\ndir = \"base\"\n",
     );
     let out = robotc(&dir.0, &["build", "--quiet"]);
     ok(&out);
@@ -322,4 +323,15 @@ fn model_tables_take_the_options_of_robotc_model() {
         .output()
         .unwrap();
     assert!(jac.ends_with(&text(&model.stdout)), "one code path with `robotc model`");
+    // `base = true` is `--base`: the base inertial parameters
+    let base = std::fs::read_to_string(dir.0.join("generated/base/RX90_dyn.c")).unwrap();
+    let model = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["model", "robots/rx90.symo", "--model", "dyn", "--base", "--format", "c", "-o", "cli"])
+        .current_dir(&dir.0)
+        .output()
+        .unwrap();
+    ok(&model);
+    let cli = std::fs::read_to_string(dir.0.join("cli/RX90_dyn.c")).unwrap();
+    assert!(base.contains("ZZR1") && !base.contains("YY2"), "the base parameters: {base}");
+    assert!(base.ends_with(&cli), "`base = true` is `--base`");
 }

@@ -460,8 +460,20 @@ fn emitted_dynamic_models_agree_with_eval() {
     emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "lag"], "lag");
     emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "ddm"], "ddm");
     emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "ccg"], "ccg");
+    emitted_code_agrees_with_eval("examples/loads/rx90_geared.symo", &["--model", "loads"], "loads");
     emitted_code_agrees_with_eval("std/robots/sr400.symo", &["--model", "dyn-closed"], "dyn_closed");
     emitted_code_agrees_with_eval("std/robots/akr3000.symo", &["--model", "ccg-closed"], "ccg_closed");
+}
+
+/// The identification models' emitted code (C, Rust, Python) agrees with `robotc eval`: `dim`
+/// of the RX-90 (sign(q̇) of the Coulomb friction columns included), `fdi` of a tree, and the
+/// energy (on the base parameters) and power models of the RX-90.
+#[test]
+fn emitted_identification_models_agree_with_eval() {
+    emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "dim"], "dim");
+    emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "fdi"], "fdi");
+    emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "eim", "--base"], "eim");
+    emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "pim"], "pim");
 }
 
 /// The models that end with a generated numeric LU solve (the RX-90's full 0J6, which is not
@@ -559,4 +571,65 @@ fn eval_of_numeric_solves_inverts_the_evaluated_matrices() {
     assert!(String::from_utf8_lossy(&note.stderr).contains("generated numeric LU solve"));
     let symbolic = robotc(&["model", "std/robots/sr400.symo", "--model", "ickel"]);
     assert!(String::from_utf8_lossy(&symbolic.stderr).contains("symbolic"));
+}
+
+/// `robotc base` end to end on a robot with numeric parameters (Tree3): the symbolic and
+/// numerical methods agree, the written base robot (`--symo`) checks and gives the torques of
+/// the original, and `--base` gives them too, with fewer operations.
+#[test]
+fn base_parameters_end_to_end() {
+    let dir = std::env::temp_dir().join(format!("robotc-base-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (symo, regp) = (dir.join("tree3base.symo"), dir.join("tree3.regp"));
+    let out = robotc(&[
+        "base",
+        "examples/tree3.symo",
+        "--numeric",
+        "--format",
+        "json",
+        "--symo",
+        symo.to_str().unwrap(),
+        "--regp",
+        regp.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&out)).expect("json");
+    let count = json["count"].as_u64().unwrap();
+    assert_eq!(json["numeric"]["rank"].as_u64(), Some(count), "{json}");
+    assert!(json["numeric"]["leftovers"].as_array().unwrap().is_empty(), "{json}");
+    let relations = std::fs::read_to_string(&regp).unwrap();
+    assert!(relations.lines().count() >= 5 && relations.contains("XXR3 = XX3 - YY3"), "{relations}");
+    let check = robotc(&["check", symo.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0), "{}", String::from_utf8_lossy(&check.stderr));
+    // the torques: original, --base, and the written base robot, at one state
+    let values = dir.join("state.json");
+    std::fs::write(
+        &values,
+        r#"{"t1": 0.3, "t2": -0.7, "t3": 1.1, "QP1": 0.5, "QP2": -1.2, "QP3": 0.8, "QDP1": 0.9, "QDP2": 0.4, "QDP3": -0.6}"#,
+    )
+    .unwrap();
+    let eval = |args: &[&str]| -> serde_json::Value {
+        let mut all = vec!["eval"];
+        all.extend_from_slice(args);
+        all.extend(["--model", "dyn", "--values", values.to_str().unwrap()]);
+        let o = robotc(&all);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str(&stdout(&o)).unwrap()
+    };
+    let standard = eval(&["examples/tree3.symo"]);
+    for other in [eval(&["examples/tree3.symo", "--base"]), eval(&[symo.to_str().unwrap()])] {
+        for (k, v) in standard.as_object().unwrap() {
+            let (a, b) = (v.as_f64().unwrap(), other[k].as_f64().unwrap());
+            assert!((a - b).abs() < 1e-9 * (1.0 + a.abs()), "{k}: {a} vs {b}");
+        }
+    }
+    let ops = |args: &[&str]| -> u64 {
+        let mut all = vec!["model", "std/robots/rx90.symo", "--model", "dyn"];
+        all.extend_from_slice(args);
+        let text = stdout(&robotc(&all));
+        let line = text.lines().find(|l| l.starts_with("Number of operations")).expect("a count").to_string();
+        line.split(|c: char| !c.is_ascii_digit()).filter_map(|x| x.parse::<u64>().ok()).sum()
+    };
+    assert!(ops(&["--base"]) < ops(&[]), "the base parameters cut the operations");
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -49,6 +49,7 @@ fn default_link(g: &Geometry, j: usize) -> Link {
         ia: if fixed || !frame.mu { zero() } else { general("IA", j) },
         fv: if fixed { zero() } else { general("FV", j) },
         fs: if fixed { zero() } else { general("FS", j) },
+        gr: Expr::one(),
         wrench: Default::default(),
         massless: false,
     }
@@ -64,6 +65,7 @@ fn massless(j: usize, name: &str) -> Link {
         ia: Expr::zero(),
         fv: Expr::zero(),
         fs: Expr::zero(),
+        gr: Expr::one(),
         wrench: Default::default(),
         massless: true,
     }
@@ -368,7 +370,7 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
         let Some(index) = LINK_FIELDS.iter().position(|(n, _)| *n == name) else {
             let candidates = LINK_FIELDS.iter().map(|(n, _)| *n).chain(MASS_FORM_FIELDS);
             let hint = did_you_mean(name, candidates).unwrap_or_else(|| {
-                "the fields are XX XY XZ YY YZ ZZ MX MY MZ M IA FV FS, or mass, com, inertia_com".to_string()
+                "the fields are XX XY XZ YY YZ ZZ MX MY MZ M IA FV FS GR, or mass, com, inertia_com".to_string()
             });
             ctx.diagnostics.push(
                 Diagnostic::error("E0104", field.name.span.clone(), format!("unknown link field `{name}`"))
@@ -387,7 +389,24 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
             9 => link.mass = value,
             10 => link.ia = value,
             11 => link.fv = value,
-            _ => link.fs = value,
+            12 => link.fs = value,
+            _ => {
+                // GR, the transmission ratio: motor speed = GR × joint speed (the partial-loads
+                // paper's (54)); a numeric ratio must be positive.
+                if let Some(x) = value.eval(&|_| None)
+                    && x <= 0.0
+                {
+                    ctx.diagnostics.push(
+                        Diagnostic::error(
+                            "E0504",
+                            e.span.clone(),
+                            format!("the transmission ratio `GR` must be positive, not {x}"),
+                        )
+                        .with_hint("GR is motor speed / joint speed, e.g. `GR = 120`; 1 for a direct drive"),
+                    );
+                }
+                link.gr = value
+            }
         }
     }
     if mass_form.is_empty() {

@@ -20,7 +20,7 @@ pub fn geometric_slot(field: &'static str, sigma: Sigma) -> Slot<'static> {
 }
 
 /// The link block fields of the inertia form, with their dimensions.
-pub const LINK_FIELDS: [(&str, Option<Dim>); 13] = [
+pub const LINK_FIELDS: [(&str, Option<Dim>); 14] = [
     ("XX", Some(Dim::INERTIA)),
     ("XY", Some(Dim::INERTIA)),
     ("XZ", Some(Dim::INERTIA)),
@@ -34,6 +34,7 @@ pub const LINK_FIELDS: [(&str, Option<Dim>); 13] = [
     ("IA", None),
     ("FV", None),
     ("FS", None),
+    ("GR", Some(Dim::NONE)),
 ];
 
 /// The fields of the mass form of a link block.

@@ -8,7 +8,10 @@
 //! - [`lagrange`]: the dynamic coefficients A, B, C, Q of Γ = A q̈ + B q̇q̇ + C q̇² + Q
 //!   (A2.1)–(A2.4), B and C by exact differentiation of A, `lag` (5.7.2);
 //! - [`direct`]: the direct dynamic model q̈ = f(q, q̇, Γ) by the recursive articulated-body
-//!   method of appendix 4, without inverting A, elastic joints included, `ddm` (5.7.5).
+//!   method of appendix 4, without inverting A, elastic joints included, `ddm` (5.7.5);
+//! - [`partial_loads`]: each joint's torque split into gravitational, centrifugal and Coriolis,
+//!   and inertial loads, each the sum of the partial loads of the links it carries, and the
+//!   torque on the motor shaft, `loads` (the partial-loads paper's (80)–(82), (54)).
 //!
 //! What every dynamic model shares: the link parameters of the dynamic table (5.4.1.2),
 //! lowered ([`LinkParams`]), and the choice of the terms a model includes ([`Terms`]).
@@ -18,6 +21,7 @@ pub mod direct;
 pub mod inertia_matrix;
 pub mod lagrange;
 pub mod newton_euler;
+pub mod partial_loads;
 
 use robotc_ir::{Link, Robot};
 use robotc_symbolic::{ExprId, Graph};

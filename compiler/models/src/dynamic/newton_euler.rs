@@ -144,9 +144,41 @@ pub(crate) fn newton_euler_of_motion(
 ) -> NewtonEuler {
     let params: HashMap<usize, LinkParams> =
         motion.tree().iter().map(|f| (f.frame, LinkParams::of_frame(robot, f.frame, g, symbols, terms))).collect();
+    let links = link_forces(g, &motion, &params);
+    let at: HashMap<usize, usize> = links.iter().enumerate().map(|(k, l)| (l.frame, k)).collect();
+    // (3.55)
+    let mut torques = Vec::new();
+    for (j, prismatic) in tree_joints(robot) {
+        let l = &links[at[&j]];
+        let frame = robot.frame(j).expect("frame");
+        let v = frame.joint.as_ref().expect("joint");
+        let p = &params[&j];
+        let qp = lower_expr(g, &robotc_ir::Expr::sym(&v.qp), symbols);
+        let mut ts = vec![joint_component(l, prismatic)];
+        let sign = g.sign(qp);
+        ts.push(g.mul2(p.fs, sign));
+        ts.push(g.mul2(p.fv, qp));
+        if let Some(a) = qdp(g, j) {
+            ts.push(g.mul2(p.ia, a));
+        }
+        debug_assert!(frame.sigma != Sigma::Fixed);
+        torques.push((j, g.add(&ts)));
+    }
+    NewtonEuler { motion, links, torques }
+}
+
+/// (σj jfj + σ̄j jnj)ᵀ jaj: the torque of the forces of link j on its joint (3.55), without
+/// friction and rotor inertia.
+pub(crate) fn joint_component(l: &LinkForces, prismatic: bool) -> ExprId {
+    if prismatic { l.e[2] } else { l.n[2] }
+}
+
+/// The two recursions (3.50)–(3.54) over the tree frames of `motion`, with the parameters
+/// `params` of each link (the wrench included; IA, FV, FS are not used here): the forces of
+/// every link, in frame order.
+pub(crate) fn link_forces(g: &mut Graph, motion: &LinkMotion, params: &HashMap<usize, LinkParams>) -> Vec<LinkForces> {
     // forward: F, No (3.50), (3.51)
     let mut links: Vec<LinkForces> = Vec::new();
-    let mut at: HashMap<usize, usize> = HashMap::new();
     let zero = g.int(0);
     for f in motion.tree() {
         let p = &params[&f.frame];
@@ -157,7 +189,6 @@ pub(crate) fn newton_euler_of_motion(
             g.add2(m, ums[k])
         });
         let (pis, no) = euler_moment(g, p, acc);
-        at.insert(f.frame, links.len());
         links.push(LinkForces { frame: f.frame, f: force, pis, no, e: [zero; 3], n: [zero; 3], fdi: [zero; 3] });
     }
     // backward (3.52)–(3.54): children have larger numbers than their antecedent
@@ -194,25 +225,7 @@ pub(crate) fn newton_euler_of_motion(
         links[idx].n = n;
         links[idx].fdi = fdi;
     }
-    // (3.55)
-    let mut torques = Vec::new();
-    for (j, prismatic) in tree_joints(robot) {
-        let l = &links[at[&j]];
-        let frame = robot.frame(j).expect("frame");
-        let v = frame.joint.as_ref().expect("joint");
-        let p = &params[&j];
-        let qp = lower_expr(g, &robotc_ir::Expr::sym(&v.qp), symbols);
-        let mut ts = vec![if prismatic { l.e[2] } else { l.n[2] }];
-        let sign = g.sign(qp);
-        ts.push(g.mul2(p.fs, sign));
-        ts.push(g.mul2(p.fv, qp));
-        if let Some(a) = qdp(g, j) {
-            ts.push(g.mul2(p.ia, a));
-        }
-        debug_assert!(frame.sigma != Sigma::Fixed);
-        torques.push((j, g.add(&ts)));
-    }
-    NewtonEuler { motion, links, torques }
+    links
 }
 
 impl NewtonEuler {

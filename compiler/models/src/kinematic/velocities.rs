@@ -249,6 +249,19 @@ pub(crate) fn mat_vec(g: &mut Graph, m: &[Vec3; 3], x: &Vec3) -> Vec3 {
 /// # Panics
 /// If a tree frame's antecedent is not a tree frame with a smaller number (or 0).
 pub fn link_motion(robot: &Robot, g: &mut Graph, symbols: &SymbolMap, base: &BaseMotion, level: Level) -> LinkMotion {
+    link_motion_at(robot, g, symbols, base, level, true)
+}
+
+/// [`link_motion`], with the joint velocities q̇j (`velocities`) or with q̇ = 0: the recursion
+/// of the inertial and gravitational loads of [`partial_loads`](crate::dynamic::partial_loads).
+pub(crate) fn link_motion_at(
+    robot: &Robot,
+    g: &mut Graph,
+    symbols: &SymbolMap,
+    base: &BaseMotion,
+    level: Level,
+    velocities: bool,
+) -> LinkMotion {
     let zero = g.int(0);
     let acc_base = (level != Level::Velocities).then(|| {
         let (u, dv) = u_matrix(g, &base.w, &base.wp);
@@ -278,7 +291,7 @@ pub fn link_motion(robot: &Robot, g: &mut Graph, symbols: &SymbolMap, base: &Bas
         let (qp, qdp) = match (&f.joint, f.sigma) {
             (Some(v), Sigma::Revolute | Sigma::Prismatic) => {
                 let qdp = if level == Level::Accelerations { sym(g, &v.qdp) } else { zero };
-                (sym(g, &v.qp), qdp)
+                (if velocities { sym(g, &v.qp) } else { zero }, qdp)
             }
             _ => (zero, zero),
         };
