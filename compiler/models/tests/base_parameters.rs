@@ -128,6 +128,19 @@ fn fixtures_give_the_theorems_groupings() {
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }
 
+/// Every robot of std/ and examples/, and the fixtures for the rules near the base that none of
+/// them exercises: a slide along the first axis (rule 2), across it (rule 3, table 3.2: jaz = 0
+/// and jaz ≠ 0), a SCARA.
+fn robots() -> Vec<(String, Robot)> {
+    let dir = workspace().join("compiler/models/tests/fixtures/base");
+    let mut robots = common::all_robots();
+    for name in ["cylindrical", "scara", "oblique_slide"] {
+        let path = dir.join(format!("{name}.symo"));
+        robots.extend(common::robots_of(&path).into_iter().map(|r| (path.display().to_string(), r)));
+    }
+    robots
+}
+
 /// The values of the base robot's symbols: each regrouped parameter from its relation at the
 /// standard values.
 fn base_values(b: &BaseParameters, standard: &HashMap<String, f64>) -> HashMap<String, f64> {
@@ -161,7 +174,7 @@ fn torques(robot: &Robot, values: &HashMap<String, f64>) -> (HashMap<String, f64
 fn base_parameters_keep_the_torques_and_cut_the_operations() {
     let mut failures = Vec::new();
     let mut checked = 0;
-    for (file, robot) in common::all_robots() {
+    for (file, robot) in robots() {
         let base = base_parameters(&robot);
         let reduced = base_robot(&robot, &base);
         let mut rng = Rng(0x5DEE_CE66_D1CE_4E5B);
@@ -225,7 +238,7 @@ fn symbolic_and_numeric_methods_agree() {
     use robotc_models::identification::parameters::{Extra, standard_parameters};
     let mut failures = Vec::new();
     let mut report = Vec::new();
-    for (file, robot) in common::all_robots() {
+    for (file, robot) in robots() {
         let symbolic = base_parameters(&robot);
         // every link of the tree, the massless virtual ones too: the symbolic method groups on them
         let mut general = robot.clone();
@@ -250,6 +263,6 @@ fn symbolic_and_numeric_methods_agree() {
         report.push(format!("{}: symbolic {}, numeric {}, left {leftovers:?}", robot.name, kept.len(), numeric.rank));
     }
     eprintln!("{}", report.join("\n"));
-    assert!(report.len() >= 12, "every robot");
+    assert!(report.len() >= 16, "every robot and the fixtures");
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }

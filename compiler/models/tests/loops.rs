@@ -4,15 +4,15 @@
 
 mod common;
 
-use common::{closed_configurations, robot};
+use common::{closed_configurations, loop_matrix as matrix, robot, run_generic as run, wrap};
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use nalgebra::DMatrix;
 use robotc_ir::Robot;
+use robotc_models::ModelOptions;
 use robotc_models::loops::{self, LoopSystem, Rng, generic_value};
-use robotc_models::{ModelListing, ModelOptions};
 
 fn sr400() -> Robot {
     robot("std/robots/sr400.symo")
@@ -20,11 +20,6 @@ fn sr400() -> Robot {
 
 fn akr3000() -> Robot {
     robot("std/robots/akr3000.symo")
-}
-
-fn wrap(x: f64) -> f64 {
-    let y = x.rem_euclid(2.0 * PI);
-    if y > PI { y - 2.0 * PI } else { y }
 }
 
 fn vector(sys: &LoopSystem, values: &HashMap<String, f64>) -> Vec<f64> {
@@ -125,19 +120,6 @@ fn akr3000_angle_sums_hold() {
 }
 
 /// The outputs of a listing at a configuration (parameters: the generic values).
-fn run(listing: &ModelListing, q: &HashMap<String, f64>) -> HashMap<String, f64> {
-    let g = &listing.graph;
-    let values = |s| {
-        let name = &g.symbol_info(s).name;
-        q.get(name).copied().or_else(|| Some(generic_value(name)))
-    };
-    listing.run(&values).unwrap().into_iter().collect()
-}
-
-fn matrix(out: &HashMap<String, f64>, prefix: &str, rows: usize, cols: usize) -> DMatrix<f64> {
-    DMatrix::from_fn(rows, cols, |r, c| out[&format!("{prefix}{}{}", r + 1, c + 1)])
-}
-
 #[test]
 fn resolution_and_first_order_closure() {
     let options = ModelOptions::default();
@@ -235,52 +217,8 @@ fn robots_without_loops_have_nothing() {
 /// closure solver gives by central second differences.
 #[test]
 fn accelerations_match_second_differences() {
-    let options = ModelOptions::default();
     for r in [sr400(), akr3000()] {
-        let layout = loops::kinematic_layout(&r);
-        let (n, p, c) = (layout.active.len(), layout.passive.len(), layout.cut.len());
-        let ckel = loops::kinematic_constraints_model(&r, &["*"], &options);
-        let vel: HashMap<String, String> =
-            r.frames.iter().filter_map(|f| f.joint.as_ref()).map(|v| (v.q.clone(), v.qp.clone())).collect();
-        let mut rng = Rng::new(5);
-        for q in closed_configurations(&r, 3, 31) {
-            let k = run(&ckel, &q);
-            let (wa, wp) = (matrix(&k, "WA", p, n), matrix(&k, "WP", p, p));
-            let (wac, wpc, wc) = (matrix(&k, "WAC", c, n), matrix(&k, "WPC", c, p), matrix(&k, "WC", c, c));
-            let qa = DMatrix::from_fn(n, 1, |_, _| rng.sym(1.0));
-            let qp = -(wp.clone().lu().solve(&(&wa * &qa)).unwrap());
-            let qc = -(wc.clone().lu().solve(&(&wac * &qa + &wpc * &qp)).unwrap());
-            let mut state = q.clone();
-            let names: Vec<&String> = layout.active.iter().chain(&layout.passive).chain(&layout.cut).collect();
-            let rates: Vec<f64> = qa.iter().chain(qp.iter()).chain(qc.iter()).copied().collect();
-            for (name, v) in names.iter().zip(&rates) {
-                state.insert(vel[*name].clone(), *v);
-                state.entry((*name).clone()).or_insert(0.0);
-            }
-            let k2 = run(&ckel, &state);
-            let psi = DMatrix::from_fn(p, 1, |i, _| k2[&format!("PSI{}", i + 1)]);
-            let phi = DMatrix::from_fn(c, 1, |i, _| k2[&format!("PHI{}", i + 1)]);
-            let qpp = -(wp.clone().lu().solve(&psi).unwrap());
-            let qcc = -(wc.clone().lu().solve(&(&phi + &wpc * &qpp)).unwrap());
-            // second differences of the closed motion
-            let h = 1e-3;
-            let at = |t: f64| {
-                let active: HashMap<String, f64> =
-                    layout.active.iter().zip(qa.iter()).map(|(a, v)| (a.clone(), state[a] + t * v)).collect();
-                let start: HashMap<String, f64> = layout
-                    .passive
-                    .iter()
-                    .zip(qp.iter())
-                    .chain(layout.cut.iter().zip(qc.iter()))
-                    .map(|(a, v)| (a.clone(), q[a] + t * v))
-                    .collect();
-                loops::close_loops(&r, &active, &start).unwrap()
-            };
-            let (plus, minus) = (at(h), at(-h));
-            for (name, want) in layout.passive.iter().zip(qpp.iter()).chain(layout.cut.iter().zip(qcc.iter())) {
-                let fd = (plus[name] - 2.0 * q[name] + minus[name]) / (h * h);
-                assert!((fd - want).abs() < 1e-3 * (1.0 + want.abs()), "{}: q̈ of {name}: {want} vs {fd}", r.name);
-            }
-        }
+        let configurations = closed_configurations(&r, 3, 31);
+        common::check_accelerations_by_second_differences(&r, configurations);
     }
 }

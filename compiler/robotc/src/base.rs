@@ -113,7 +113,7 @@ pub fn run(robot: &Robot, options: &Options<'_>) -> Result<std::process::ExitCod
             Some(path) => crate::model::read_values(path)?,
             None => BTreeMap::new(),
         };
-        Some(compare(robot, &symbolic, &values).map_err(|e| format!("{e} (give it with --values)"))?)
+        Some(compare(robot, &symbolic, &values).map_err(|e| format!("{e}: give them with --values"))?)
     } else {
         None
     };

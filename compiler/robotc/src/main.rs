@@ -262,6 +262,13 @@ enum ExportTo {
 }
 
 fn main() -> ExitCode {
+    // `robotc model … | head` closes standard output early: end quietly, as Unix tools do,
+    // instead of panicking on the failed write
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Check { files, format, color } => {

@@ -296,6 +296,7 @@ fn constant_values(
         names.extend(e.symbols());
     }
     let mut out = HashMap::new();
+    let mut missing = Vec::new();
     for name in names {
         let (kind, value) = symbols.get(name);
         if kind != SymbolKind::CONSTANT {
@@ -305,15 +306,21 @@ fn constant_values(
             Some(v) => {
                 out.insert(name.to_string(), v);
             }
-            None => {
-                return Err(format!(
-                    "`{name}` needs a numeric value for the numerical method (5.8.1 i: the geometric \
-                     parameters and the gravity must be numeric)"
-                ));
-            }
+            None => missing.push(format!("`{name}`")),
         }
     }
-    Ok(out)
+    match missing.as_slice() {
+        [] => Ok(out),
+        [one] => Err(format!(
+            "{one} needs a numeric value for the numerical method (5.8.1 i: the geometric parameters and the \
+             gravity must be numeric)"
+        )),
+        _ => Err(format!(
+            "{} need numeric values for the numerical method (5.8.1 i: the geometric parameters and the gravity \
+             must be numeric)",
+            missing.join(", ")
+        )),
+    }
 }
 
 enum Sampler {

@@ -4,66 +4,16 @@
 #![allow(dead_code)]
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
-use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
+use nalgebra::Matrix4;
 use robotc_ir::{Expr, Robot};
 use robotc_models::dynamic::{Terms, tree_joints};
 use robotc_models::{ModelListing, SymbolMap, loops};
 
-/// The repository root.
-pub fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The robots of a text, lowered through the real front end.
-pub fn robots_of_text(name: &str, text: String) -> Vec<Robot> {
-    let db = robotc_db::RootDatabase::new();
-    let file = robotc_db::SourceFile::new(&db, name.to_string(), String::new(), text);
-    robotc_db::queries::robots(&db, file)
-        .into_iter()
-        .map(|loc| robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered"))
-        .collect()
-}
-
-/// The robots of a file.
-pub fn robots_of(path: &Path) -> Vec<Robot> {
-    robots_of_text(&path.display().to_string(), std::fs::read_to_string(path).unwrap())
-}
-
-/// The robot of a repository file (`std/robots/rx90.symo`).
-pub fn robot(path: &str) -> Robot {
-    robots_of(&workspace().join(path)).remove(0)
-}
-
-/// Every robot of `std/robots` and `examples`, with its file.
-pub fn all_robots() -> Vec<(String, Robot)> {
-    let mut files: Vec<PathBuf> = ["std/robots", "examples"]
-        .iter()
-        .flat_map(|d| std::fs::read_dir(workspace().join(d)).unwrap().map(|e| e.unwrap().path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "symo"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 10, "std/robots and examples hold the robots");
-    files.iter().flat_map(|f| robots_of(f).into_iter().map(move |r| (f.display().to_string(), r))).collect()
-}
-
-/// xorshift64*: deterministic values without a dependency.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
+#[path = "../../../test-support/robots.rs"]
+mod robots;
+#[allow(unused_imports)]
+pub use robots::{Rng, all_robots, physical_link, robot, robots_of, robots_of_text, workspace};
 
 /// Values for every symbol of the geometry: declared values of parameters, random values for
 /// joint variables and free constants.
@@ -197,22 +147,6 @@ pub fn json_vec(v: &serde_json::Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
-/// A physically valid origin-frame inertial set [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M]: a random
-/// mass, centre of mass and central inertia (the second moments of a mass distribution, turned
-/// by a random rotation), moved to the origin by Huygens–Steiner.
-pub fn physical_link(rng: &mut Rng) -> [f64; 10] {
-    let m = rng.range(0.5, 5.0);
-    let c = Vector3::new(rng.range(-0.3, 0.3), rng.range(-0.3, 0.3), rng.range(-0.3, 0.3));
-    let p = [rng.range(0.002, 0.05), rng.range(0.002, 0.05), rng.range(0.002, 0.05)];
-    let principal = Matrix3::from_diagonal(&Vector3::new(p[1] + p[2], p[0] + p[2], p[0] + p[1])) * m;
-    let rot = Rotation3::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-3.0, 3.0), rng.range(-3.0, 3.0));
-    let central = rot.matrix() * principal * rot.matrix().transpose();
-    let origin = central + (Matrix3::identity() * c.dot(&c) - c * c.transpose()) * m;
-    let ms = c * m;
-    let o = |r: usize, s: usize| origin[(r, s)];
-    [o(0, 0), o(0, 1), o(0, 2), o(1, 1), o(1, 2), o(2, 2), ms.x, ms.y, ms.z, m]
-}
-
 /// Makes the inertial parameters of `robot` in `values` physical: every link whose ten
 /// parameters are free symbols gets a [`physical_link`] (massless links, all zero in the IR,
 /// stay zero), every free rotor inertia a positive value.
@@ -281,4 +215,78 @@ pub fn closed_configurations(robot: &Robot, count: usize, seed: u64) -> Vec<Hash
         out.push(solved);
     }
     out
+}
+
+/// A loop model evaluated at `q`, the symbols not given taking the closure solver's generic
+/// values ([`loops::generic_value`]).
+pub fn run_generic(listing: &ModelListing, q: &HashMap<String, f64>) -> HashMap<String, f64> {
+    let g = &listing.graph;
+    let values = |s| {
+        let name = &g.symbol_info(s).name;
+        q.get(name).copied().or_else(|| Some(loops::generic_value(name)))
+    };
+    listing.run(&values).unwrap().into_iter().collect()
+}
+
+/// An angle difference in (−π, π].
+pub fn wrap(x: f64) -> f64 {
+    let y = x.rem_euclid(2.0 * std::f64::consts::PI);
+    if y > std::f64::consts::PI { y - 2.0 * std::f64::consts::PI } else { y }
+}
+
+/// The matrix `{prefix}{row}{col}` (1-based) of a model's outputs (ckel's WA, WP, …).
+pub fn loop_matrix(out: &HashMap<String, f64>, prefix: &str, rows: usize, cols: usize) -> nalgebra::DMatrix<f64> {
+    nalgebra::DMatrix::from_fn(rows, cols, |r, c| out[&format!("{prefix}{}{}", r + 1, c + 1)])
+}
+
+/// (2.40) against the closure solver: at each closed configuration, with q̈a = 0,
+/// [Wp 0; Wpc Wc] (q̈p, q̈c) = −(Psi, Phi) gives the second derivatives of the passive and cut
+/// variables along qa + t·q̇a, which second differences of `close_loops` measure (angles
+/// wrapped, for the cut variables of composite joints).
+pub fn check_accelerations_by_second_differences(r: &Robot, configurations: Vec<HashMap<String, f64>>) {
+    use nalgebra::DMatrix;
+    let layout = loops::kinematic_layout(r);
+    let (n, p, c) = (layout.active.len(), layout.passive.len(), layout.cut.len());
+    let ckel = loops::kinematic_constraints_model(r, &["*"], &robotc_models::ModelOptions::default());
+    let vel: HashMap<String, String> =
+        r.frames.iter().filter_map(|f| f.joint.as_ref()).map(|v| (v.q.clone(), v.qp.clone())).collect();
+    let mut rng = loops::Rng::new(5);
+    for q in configurations {
+        let k = run_generic(&ckel, &q);
+        let (wa, wp) = (loop_matrix(&k, "WA", p, n), loop_matrix(&k, "WP", p, p));
+        let (wac, wpc, wc) = (loop_matrix(&k, "WAC", c, n), loop_matrix(&k, "WPC", c, p), loop_matrix(&k, "WC", c, c));
+        let qa = DMatrix::from_fn(n, 1, |_, _| rng.sym(1.0));
+        let qp = -(wp.clone().lu().solve(&(&wa * &qa)).unwrap());
+        let qc = -(wc.clone().lu().solve(&(&wac * &qa + &wpc * &qp)).unwrap());
+        let mut state = q.clone();
+        let names: Vec<&String> = layout.active.iter().chain(&layout.passive).chain(&layout.cut).collect();
+        let rates: Vec<f64> = qa.iter().chain(qp.iter()).chain(qc.iter()).copied().collect();
+        for (name, v) in names.iter().zip(&rates) {
+            state.insert(vel[*name].clone(), *v);
+            state.entry((*name).clone()).or_insert(0.0);
+        }
+        let k2 = run_generic(&ckel, &state);
+        let psi = DMatrix::from_fn(p, 1, |i, _| k2[&format!("PSI{}", i + 1)]);
+        let phi = DMatrix::from_fn(c, 1, |i, _| k2[&format!("PHI{}", i + 1)]);
+        let qpp = -(wp.clone().lu().solve(&psi).unwrap());
+        let qcc = -(wc.clone().lu().solve(&(&phi + &wpc * &qpp)).unwrap());
+        let h = 1e-3;
+        let at = |t: f64| {
+            let active: HashMap<String, f64> =
+                layout.active.iter().zip(qa.iter()).map(|(a, v)| (a.clone(), state[a] + t * v)).collect();
+            let start: HashMap<String, f64> = layout
+                .passive
+                .iter()
+                .zip(qp.iter())
+                .chain(layout.cut.iter().zip(qc.iter()))
+                .map(|(a, v)| (a.clone(), q[a] + t * v))
+                .collect();
+            loops::close_loops(r, &active, &start).unwrap()
+        };
+        let (plus, minus) = (at(h), at(-h));
+        for (name, want) in layout.passive.iter().zip(qpp.iter()).chain(layout.cut.iter().zip(qcc.iter())) {
+            let fd = (wrap(plus[name] - q[name]) + wrap(minus[name] - q[name])) / (h * h);
+            assert!((fd - want).abs() < 1e-3 * (1.0 + want.abs()), "{}: q̈ of {name}: {want} vs {fd}", r.name);
+        }
+    }
 }
