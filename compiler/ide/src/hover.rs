@@ -118,6 +118,41 @@ pub(crate) fn build_model(kind: &ModelKind, robot: &Robot) -> Option<ModelListin
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (kind.build)(robot))).ok().flatten()
 }
 
+/// The number of base inertial parameters (guide 3.5.2, `robotc base`) and the cost of the
+/// inverse dynamic model written with them (`dyn --base`); `None` if the robot has no joint
+/// or the method fails.
+fn base_parameters_line(robot: &Robot) -> Option<String> {
+    use robotc_models::dynamic::closed_loop::{ClosedLoopModel, closed_loop_model};
+    use robotc_models::dynamic::{Terms, newton_euler};
+    use robotc_models::identification::base_symbolic::{base_parameters, base_robot};
+    if robot.n_tree_joints() == 0 {
+        return None;
+    }
+    // pure computations, as in `build_model`; with loops the base parameters keep the torques
+    // of the active joints (4.39), so the model shown is `dyn-closed`
+    let closed = !robot.loops.is_empty();
+    let (count, listing) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let base = base_parameters(robot);
+        let reduced = base_robot(robot, &base);
+        let options = robotc_models::ModelOptions::default();
+        let listing = if closed {
+            closed_loop_model(&reduced, ClosedLoopModel::InverseDynamics, Terms::default(), &["GAM*"], &options).ok()
+        } else {
+            Some(newton_euler::inverse_dynamic_model(&reduced, Terms::default(), &["GAM*"], &options))
+        };
+        (base.base.len(), listing)
+    }))
+    .ok()?;
+    let model = if closed { "dyn-closed --base" } else { "dyn --base" };
+    Some(match listing {
+        Some(l) => format!(
+            "- base inertial parameters (`robotc base`): {count}; with them, the inverse dynamic model (`{model}`): `{}`",
+            op_count_line(&l)
+        ),
+        None => format!("- base inertial parameters (`robotc base`): {count}"),
+    })
+}
+
 /// `Number of operations : A '+' or '-', M '*' or '/'`, as SYMORO+ prints it (then, for a
 /// model ending with a numeric solve, `; plus a numeric LU solve …`).
 pub(crate) fn op_count_line(listing: &ModelListing) -> String {
@@ -353,6 +388,9 @@ fn robot_markdown(db: &dyn Db, file: SourceFile, name: &str) -> Option<String> {
         if let Some(listing) = build_model(kind, &robot) {
             let _ = writeln!(models, "- {} (`{}`): `{}`", kind.title, kind.id, op_count_line(&listing));
         }
+    }
+    if let Some(line) = base_parameters_line(&robot) {
+        let _ = writeln!(models, "{line}");
     }
     if !models.is_empty() {
         let _ = writeln!(out, "\nmodels:\n\n{models}");
