@@ -339,9 +339,21 @@ fn jacobian_frames(robot: &Robot, request: &Request<'_>) -> Result<(FrameId, Fra
 
 /// What the user must know about a built model beyond its listing: for `inv` (5.6.3) and
 /// `ickel` (5.6.8), which route the inverse takes ("symbolic", "block-triangular", or a
-/// "generated numeric LU solve" that the emitted code performs itself).
+/// "generated numeric LU solve" that the emitted code performs itself); with `--base` on a
+/// closed-loop robot, that a model of the equivalent tree is not preserved.
 pub fn note(robot: &Robot, model: Model, request: &Request<'_>, options: &ModelOptions) -> Option<String> {
     use kinematic::inverse::{InverseKind, inverse_kind};
+    let closed_model = matches!(
+        model,
+        Model::DynClosed | Model::InmClosed | Model::CcgClosed | Model::DdmClosed | Model::Ckel | Model::Ickel
+    ) || model.is_control_law();
+    if request.base && !robot.loops.is_empty() && !closed_model {
+        return Some(format!(
+            "{} has loops: its base parameters keep the torques of the active joints (`--model dyn-closed \
+             --base`, 4.39); this model of the equivalent tree is not the one of the standard parameters",
+            robot.name
+        ));
+    }
     if model == Model::Ickel && !robot.loops.is_empty() {
         return Some(match loops::loop_resolution_route(robot, options) {
             loops::LoopResolutionRoute::Symbolic => {

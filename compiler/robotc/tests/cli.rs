@@ -631,5 +631,11 @@ fn base_parameters_end_to_end() {
         line.split(|c: char| !c.is_ascii_digit()).filter_map(|x| x.parse::<u64>().ok()).sum()
     };
     assert!(ops(&["--base"]) < ops(&[]), "the base parameters cut the operations");
+    // a closed loop: `dyn --base` of the equivalent tree comes with a note, `dyn-closed --base` not
+    let tree = robotc(&["model", "std/robots/sr400.symo", "--model", "dyn", "--base"]);
+    assert!(String::from_utf8_lossy(&tree.stderr).contains("has loops"), "{}", String::from_utf8_lossy(&tree.stderr));
+    let closed = robotc(&["model", "std/robots/sr400.symo", "--model", "dyn-closed", "--base"]);
+    assert_eq!(closed.status.code(), Some(0));
+    assert!(closed.stderr.is_empty(), "{}", String::from_utf8_lossy(&closed.stderr));
     std::fs::remove_dir_all(&dir).ok();
 }
