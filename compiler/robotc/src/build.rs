@@ -320,14 +320,6 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                     base: target.base,
                 };
                 let model_options = robotc_models::ModelOptions { angle_sums: target.angle_sums.into() };
-                let based;
-                let ir = if target.base {
-                    use robotc_models::identification::base_symbolic::{base_parameters, base_robot};
-                    based = base_robot(ir, &base_parameters(ir));
-                    &based
-                } else {
-                    ir
-                };
                 let listing = match model::build(ir, target.model, &request, &model_options) {
                     Ok(l) => l,
                     Err(e) => {

@@ -475,14 +475,6 @@ fn with_model<T>(
 ) -> Result<T, String> {
     let (ws, file) = load(&args.file)?;
     let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
-    let based;
-    let ir = if args.base {
-        use robotc_models::identification::base_symbolic::{base_parameters, base_robot};
-        based = base_robot(ir, &base_parameters(ir));
-        &based
-    } else {
-        ir
-    };
     let options = robotc_models::ModelOptions { angle_sums: args.angle_sums.into() };
     let request = model::Request {
         frames: args.frames.as_deref(),

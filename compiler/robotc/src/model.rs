@@ -307,8 +307,8 @@ pub struct Request<'a> {
     pub remove_cols: Vec<usize>,
     /// `--without`: the dynamic models' optional terms.
     pub terms: Terms,
-    /// `--base`: the robot carries its base parameters ([`base_robot`]); the identification
-    /// models take the base parameters' columns.
+    /// `--base`: [`build`] builds the model on the robot with its base parameters
+    /// ([`base_robot`]); the identification models take the base parameters' columns.
     ///
     /// [`base_robot`]: robotc_models::identification::base_symbolic::base_robot
     pub base: bool,
@@ -397,6 +397,15 @@ pub fn build(
     request: &Request<'_>,
     options: &ModelOptions,
 ) -> Result<ModelListing, String> {
+    // `--base`: every model is built on the robot that carries its base parameters
+    let based;
+    let robot = if request.base {
+        use robotc_models::identification::base_symbolic::{base_parameters, base_robot};
+        based = base_robot(robot, &base_parameters(robot));
+        &based
+    } else {
+        robot
+    };
     let frames = match request.frames {
         Some(text) => parse_frames(text)?,
         None => default_frames(robot),
