@@ -14,6 +14,13 @@ pub fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// The Pinocchio reference data kept in the repository (`tests/fixtures/pinocchio/README.md`).
+pub fn pinocchio_data(name: &str) -> serde_json::Value {
+    let path = workspace().join("tests/fixtures/pinocchio").join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// The robots of a text, lowered through the real front end.
 pub fn robots_of_text(name: &str, text: String) -> Vec<Robot> {
     let db = robotc_db::RootDatabase::new();

@@ -149,21 +149,7 @@ impl StdFiles {
     pub fn materialise(&self, virtual_path: &Path, text: &str) -> Option<PathBuf> {
         let rel = virtual_path.to_str()?.strip_prefix("<std>/")?;
         let file = self.dir.join(rel);
-        if std::fs::read_to_string(&file).ok().as_deref() != Some(text) {
-            std::fs::create_dir_all(file.parent()?).ok()?;
-            if let Ok(meta) = std::fs::metadata(&file) {
-                let mut perm = meta.permissions();
-                #[allow(clippy::permissions_set_readonly_false)]
-                perm.set_readonly(false);
-                let _ = std::fs::set_permissions(&file, perm);
-            }
-            std::fs::write(&file, text).ok()?;
-            if let Ok(meta) = std::fs::metadata(&file) {
-                let mut perm = meta.permissions();
-                perm.set_readonly(true);
-                let _ = std::fs::set_permissions(&file, perm);
-            }
-        }
+        write_read_only(&file, text)?;
         Some(file)
     }
 
@@ -172,6 +158,27 @@ impl StdFiles {
         let rel = file.strip_prefix(&self.dir).ok()?;
         Some(PathBuf::from(format!("<std>/{}", rel.to_str()?)))
     }
+}
+
+/// Writes `text` to `file` (creating its directory) unless it already holds it, and makes it
+/// read-only: the materialised copies of embedded files (std modules, documentation pages).
+pub fn write_read_only(file: &Path, text: &str) -> Option<()> {
+    if std::fs::read_to_string(file).ok().as_deref() != Some(text) {
+        std::fs::create_dir_all(file.parent()?).ok()?;
+        if let Ok(meta) = std::fs::metadata(file) {
+            let mut perm = meta.permissions();
+            #[allow(clippy::permissions_set_readonly_false)]
+            perm.set_readonly(false);
+            let _ = std::fs::set_permissions(file, perm);
+        }
+        std::fs::write(file, text).ok()?;
+        if let Ok(meta) = std::fs::metadata(file) {
+            let mut perm = meta.permissions();
+            perm.set_readonly(true);
+            let _ = std::fs::set_permissions(file, perm);
+        }
+    }
+    Some(())
 }
 
 /// The path of a file URI, canonical when the file exists; materialised std files map back to

@@ -23,10 +23,51 @@ use crate::session::Snapshot;
 /// edit-to-diagnostics latency under 15 ms.
 pub const DEBOUNCE: Duration = Duration::from_millis(10);
 
-/// The docs directory of the source tree (`docs/`), if it exists at run time.
+/// The documentation pages diagnostics link to, embedded in the server so that the links work
+/// wherever it runs (not only on the machine it was built on): (page, text).
+const DOC_PAGES: &[(&str, &str)] =
+    &[("language.md", include_str!("../../docs/language.md")), ("build.md", include_str!("../../docs/build.md"))];
+
+/// The directory the documentation pages of this version are materialised in (read-only copies,
+/// written once), so that a client can open a diagnostic's `codeDescription.href`.
 fn docs_dir() -> Option<&'static Path> {
-    static DOCS: OnceLock<Option<std::path::PathBuf>> = OnceLock::new();
-    DOCS.get_or_init(|| Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs")).canonicalize().ok()).as_deref()
+    static DOCS: OnceLock<Option<PathBuf>> = OnceLock::new();
+    DOCS.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("robotc-docs-{}", env!("CARGO_PKG_VERSION")));
+        for (page, text) in DOC_PAGES {
+            crate::convert::write_read_only(&dir.join(page), text)?;
+        }
+        Some(dir.canonicalize().unwrap_or(dir))
+    })
+    .as_deref()
+}
+
+/// The link of a documentation anchor (`language.md#e0301`): the materialised page, with the
+/// fragment only if the page has that anchor (an explicit `id`, or a heading's slug).
+pub fn doc_link(anchor: &str) -> Option<Uri> {
+    let (page, fragment) = anchor.split_once('#')?;
+    let (_, text) = DOC_PAGES.iter().find(|(p, _)| *p == page)?;
+    let file = docs_dir()?.join(page);
+    let doc = Uri::from_file_path(&file)?;
+    if has_anchor(text, fragment) { Uri::from_str(&format!("{}#{fragment}", doc.as_str())).ok() } else { Some(doc) }
+}
+
+/// Whether a Markdown page has the anchor `fragment`: an element `id="fragment"`, or a heading
+/// whose slug (lowercase, spaces to `-`, punctuation dropped, as Markdown renderers make it) it is.
+pub fn has_anchor(text: &str, fragment: &str) -> bool {
+    text.contains(&format!("id=\"{fragment}\""))
+        || text.lines().filter_map(|l| l.trim_start().strip_prefix('#')).any(|heading| {
+            let title = heading.trim_start_matches('#').trim();
+            let slug: String = title
+                .chars()
+                .filter_map(|c| match c {
+                    ' ' => Some('-'),
+                    c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c.to_ascii_lowercase()),
+                    _ => None,
+                })
+                .collect();
+            slug == fragment
+        })
 }
 
 /// One diagnostic in LSP terms.
@@ -38,13 +79,7 @@ pub fn to_lsp(snap: &Snapshot, text: &crate::convert::Text, d: &DiagnosticItem) 
         Severity::Hint => DiagnosticSeverity::HINT,
     };
     // `language.md#e0301`, `build.md#every-key`
-    let code_description = docs_dir().and_then(|docs| {
-        let anchor = d.doc_anchor();
-        let (page, fragment) = anchor.split_once('#')?;
-        let doc = Uri::from_file_path(docs.join(page).canonicalize().ok()?)?;
-        let href = Uri::from_str(&format!("{}#{fragment}", doc.as_str())).ok()?;
-        Some(CodeDescription { href })
-    });
+    let code_description = doc_link(&d.doc_anchor()).map(|href| CodeDescription { href });
     let mut message = d.message.clone();
     if let Some(hint) = &d.hint {
         message.push_str("\nhelp: ");
@@ -128,4 +163,19 @@ pub fn schedule(state: Arc<State>) {
 pub async fn clear(state: &State, uri: Uri) {
     let _guard = state.publish_lock.lock().await;
     state.client.publish_diagnostics(uri, Vec::new(), None).await;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn links_keep_only_anchors_the_pages_have() {
+        assert!(doc_link("build.md#every-key").unwrap().as_str().ends_with("build.md#every-key"));
+        assert!(doc_link("language.md#e0301").unwrap().as_str().ends_with("language.md#e0301"));
+        // an anchor the page lacks links to the page itself
+        assert!(doc_link("language.md#e9999").unwrap().as_str().ends_with("language.md"));
+        let (_, build) = DOC_PAGES[1];
+        assert!(has_anchor(build, "every-key") && !has_anchor(build, "every"));
+    }
 }

@@ -4,10 +4,12 @@
 use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
 use std::process::{Child, ChildStdin, Command, Stdio};
+use std::str::FromStr;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use serde_json::{Value, json};
+use tower_lsp_server::ls_types::Uri;
 
 const TIMEOUT: Duration = Duration::from_secs(30);
 
@@ -182,9 +184,12 @@ fn stdio_session_in_utf16() {
     assert_eq!(d["range"]["start"], json!({"line": 4, "character": 43}));
     assert_eq!(d["range"]["start"], pos(&text, bad));
     assert_eq!(d["range"]["end"], pos(&text, bad + 2));
-    if Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/language.md")).exists() {
-        assert!(d["codeDescription"]["href"].as_str().unwrap().ends_with("language.md#e0101"), "{d}");
-    }
+    // the link opens the server's own copy of the page, at an anchor the page has
+    let href = d["codeDescription"]["href"].as_str().unwrap();
+    assert!(href.ends_with("language.md#e0101"), "{d}");
+    let page = Uri::from_str(href.split('#').next().unwrap()).unwrap().to_file_path().unwrap().into_owned();
+    assert!(!page.starts_with(concat!(env!("CARGO_MANIFEST_DIR"), "/..")), "{}", page.display());
+    assert!(std::fs::read_to_string(&page).unwrap().contains("id=\"e0101\""), "{}", page.display());
 
     // hover: a valid response (content may be empty until hover lands)
     let j1 = text.find("on j1").unwrap() + 3;

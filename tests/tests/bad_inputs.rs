@@ -211,7 +211,9 @@ fn compare(expected: &[Expectation], actual: &[Actual]) -> Option<String> {
     Some(table)
 }
 
-/// The table of diagnostic codes of docs/language.md: code → severity.
+/// The table of diagnostic codes of docs/language.md: code → severity. Every row starts with the
+/// anchor the editor's links open (`<a id="e0301"></a>E0301`, the `codeDescription.href` of the
+/// language server).
 fn documented_codes() -> BTreeMap<String, String> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/language.md");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -219,11 +221,13 @@ fn documented_codes() -> BTreeMap<String, String> {
     let mut codes = BTreeMap::new();
     for line in section.lines() {
         let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-        if let [_, code, severity, _, ..] = cells.as_slice()
-            && code.len() == 5
-            && code[1..].bytes().all(|b| b.is_ascii_digit())
-        {
-            codes.insert(code.to_string(), severity.to_string());
+        if let [_, cell, severity, _, ..] = cells.as_slice() {
+            let code = cell.rsplit("</a>").next().unwrap_or(cell);
+            if code.len() == 5 && code[1..].bytes().all(|b| b.is_ascii_digit()) {
+                let anchored = format!("<a id=\"{}\"></a>{code}", code.to_ascii_lowercase());
+                assert_eq!(*cell, anchored, "docs/language.md: the row of {code} must start with its anchor");
+                codes.insert(code.to_string(), severity.to_string());
+            }
         }
     }
     assert!(codes.len() >= 30, "the code table of docs/language.md was not found: {codes:?}");

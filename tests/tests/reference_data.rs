@@ -1,4 +1,4 @@
-//! The robot IR against the Pinocchio reference data of `../shared/reference/`: geometry
+//! The robot IR against the Pinocchio reference data of `tests/fixtures/pinocchio/`: geometry
 //! rows, and the exact conversion of the mass form (mass, centre of mass, inertia about the
 //! centre of mass) into SYMORO's inertial parameters about the frame origin.
 
@@ -14,7 +14,7 @@ fn repo() -> PathBuf {
 }
 
 fn reference(name: &str) -> Value {
-    let path = repo().join("../shared/reference").join(name);
+    let path = repo().join("tests/fixtures/pinocchio").join(name);
     serde_json::from_str(&std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
 }
 

@@ -55,11 +55,10 @@ fn dynamic_models_match_the_reference_dynamics() {
 }
 
 /// `dyn`, `ccg` (with q̇ and with q̇ = 0: the gravity torques) and `inm` against the Pinocchio
-/// data of `shared/reference`, case by case, to 1e-9. Returns the number of values compared.
+/// data of `tests/fixtures/pinocchio`, case by case, to 1e-9. Returns the number of values compared.
 fn pinocchio_check(symo: &str, json: &str) -> usize {
     let robot = common::robot(symo);
-    let text = std::fs::read_to_string(common::workspace().join("../shared/reference").join(json)).unwrap();
-    let data: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let data = common::pinocchio_data(json);
     let mut values: HashMap<String, f64> = HashMap::new();
     for link in data["inertial_symoro"].as_array().unwrap() {
         let j = link["j"].as_u64().unwrap();

@@ -159,8 +159,7 @@ fn elastic_joints_have_no_input_torque() {
 /// ddm against Pinocchio's ABA (`tau_input_for_aba` → `qdd_aba`), case by case, to 1e-9.
 fn pinocchio_check(symo: &str, json: &str) -> usize {
     let robot = common::robot(symo);
-    let text = std::fs::read_to_string(common::workspace().join("../shared/reference").join(json)).unwrap();
-    let data: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let data = common::pinocchio_data(json);
     let mut values: HashMap<String, f64> = HashMap::new();
     for link in data["inertial_symoro"].as_array().unwrap() {
         let j = link["j"].as_u64().unwrap();

@@ -1,5 +1,5 @@
 //! Numeric verification of the geometric models: the Pinocchio reference data of
-//! `../shared/reference`, and, for every std and example robot, the expanded form, the fast
+//! `tests/fixtures/pinocchio`, and, for every std and example robot, the expanded form, the fast
 //! form and an independent nalgebra product of the elementary transforms.
 
 mod common;
@@ -60,8 +60,7 @@ fn assert_close(a: &Matrix4<f64>, b: &Matrix4<f64>, tol: f64, what: &str) {
 
 fn reference_check(robot_file: &str, reference: &str) -> usize {
     let robot = robots_of(&workspace().join(robot_file)).remove(0);
-    let text = std::fs::read_to_string(workspace().join("../shared/reference").join(reference)).unwrap();
-    let data: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let data = pinocchio_data(reference);
     let mut g = Graph::new();
     let n = robot.n_links();
     let mats: Vec<Mat4> = (1..=n).map(|j| transform_between(&robot, &mut g, 0, j as FrameId)).collect();

@@ -62,8 +62,7 @@ fn t4(g: &Graph, m: &Mat4, values: &HashMap<String, f64>) -> Matrix4<f64> {
 #[test]
 fn rx90_matches_the_reference_jacobian() {
     let robot = rx90();
-    let text = std::fs::read_to_string(workspace().join("../shared/reference/rx90_reference.json")).unwrap();
-    let data: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let data = pinocchio_data("rx90_reference.json");
     let mut g = Graph::new();
     let options = ModelOptions::default();
     let parts: Vec<JacobianParts> =

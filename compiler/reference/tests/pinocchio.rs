@@ -1,4 +1,4 @@
-//! The reference model against the Pinocchio data of `shared/reference` (RX-90 and a 3-link
+//! The reference model against the Pinocchio data of `tests/fixtures/pinocchio` (RX-90 and a 3-link
 //! tree): inverse dynamics, inertia matrix, C q̇ + G, G, direct dynamics, transforms and the
 //! Jacobians of the frame origins, to 1e-9.
 
@@ -29,7 +29,7 @@ fn max_abs(a: impl IntoIterator<Item = f64>) -> f64 {
 /// The model of the robot of `symo` with the inertial values of the reference `json`; checks
 /// that the .symo geometry is the JSON geometry.
 fn load(symo: &str, json: &str) -> (Model, Value) {
-    let data: Value = serde_json::from_str(&std::fs::read_to_string(reference_dir().join(json)).unwrap()).unwrap();
+    let data: Value = pinocchio_data(json);
     let robot = robot(symo);
     let mut values: HashMap<String, f64> = HashMap::new();
     for link in data["inertial_symoro"].as_array().unwrap() {

@@ -2,7 +2,7 @@
 //! both compiled `-O3 -march=native` by gcc into one program and timed in the same process.
 //!
 //! - The robot: `std/robots/rx90.symo` with the numeric inertial parameters and gravity of
-//!   `../shared/reference/rx90_reference.json` (no friction, rotor inertia or wrench), so the
+//!   `tests/fixtures/pinocchio/rx90_reference.json` (no friction, rotor inertia or wrench), so the
 //!   generator folds every constant, as SYMORO+ does with numeric parameters;
 //! - the generated code: `robotc model … --model dyn --format c`;
 //! - the baseline: a textbook RNEA in C over arrays (the guide's (3.46)–(3.55) with general
@@ -11,7 +11,7 @@
 //!
 //! Prints the median time per call of each over repeated batches, and their ratio. Run with
 //! `cargo bench -p robotc --bench generated_c` (needs gcc). The peer anchor on this machine
-//! kind is Pinocchio's C++ RNEA at 667 ns per call (../shared/reference/README.md).
+//! kind is Pinocchio's C++ RNEA at 667 ns per call (tests/fixtures/pinocchio/README.md).
 
 use std::path::Path;
 use std::process::Command;
@@ -203,7 +203,7 @@ fn c_array(v: impl IntoIterator<Item = f64>) -> String {
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let data: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(root.join("../shared/reference/rx90_reference.json")).expect("reference data"),
+        &std::fs::read_to_string(root.join("tests/fixtures/pinocchio/rx90_reference.json")).expect("reference data"),
     )
     .unwrap();
     let dir = std::env::temp_dir().join(format!("robotc-bench-c-{}", std::process::id()));

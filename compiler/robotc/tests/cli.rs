@@ -99,9 +99,10 @@ fn fmt_check_accepts_the_formatted_std_library() {
 /// `robotc eval` of the fast geometric model equals the Pinocchio reference transforms.
 #[test]
 fn eval_of_the_fast_geometric_model_matches_the_reference_transforms() {
-    let reference: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(repo().join("../shared/reference/rx90_reference.json")).unwrap())
-            .unwrap();
+    let reference: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(repo().join("tests/fixtures/pinocchio/rx90_reference.json")).unwrap(),
+    )
+    .unwrap();
     let dir = std::env::temp_dir().join(format!("robotc-eval-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (index, case) in reference["cases"].as_array().unwrap().iter().enumerate() {

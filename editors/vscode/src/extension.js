@@ -1,4 +1,4 @@
-// VS Code client for the robotc language server (`robotc-lsp`, LSP over stdio).
+// VS Code client for the robotc language server (`robotc lsp`, or `robotc-lsp`: LSP over stdio).
 //
 // Everything language-aware (diagnostics, hover, code lenses, commands, ...) lives in the server;
 // this client only starts it. Code-lens commands such as "generate" are executed server-side:
@@ -19,8 +19,8 @@ const RESTART_SETTINGS = ['robotc.serverPath', 'robotc.serverArgs', 'robotc.outp
 
 function createClient() {
   const config = vscode.workspace.getConfiguration('robotc');
-  const command = config.get('serverPath') || 'robotc-lsp';
-  const args = config.get('serverArgs') || [];
+  const command = config.get('serverPath') || 'robotc';
+  const args = config.get('serverArgs') || ['lsp'];
   const outputDirectory = config.get('outputDirectory') || 'gen';
 
   const executable = { command, args, transport: TransportKind.stdio };
@@ -46,7 +46,7 @@ async function startClient() {
     const path = vscode.workspace.getConfiguration('robotc').get('serverPath');
     vscode.window.showErrorMessage(
       `robotc: could not start the language server '${path}' (${err && err.message ? err.message : err}). ` +
-        'Install it with `cargo install --path lsp` or set `robotc.serverPath`.'
+        'Install it with `cargo install --locked --path compiler/robotc` (from the robotc repository) or set `robotc.serverPath`.'
     );
   }
 }

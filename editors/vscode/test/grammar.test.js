@@ -349,7 +349,8 @@ test('language configuration and snippets are well-formed', () => {
   assert.equal(pkg.contributes.grammars[0].scopeName, 'source.symo');
   assert.deepEqual(pkg.contributes.languages[0].extensions, ['.symo']);
   const props = pkg.contributes.configuration.properties;
-  assert.equal(props['robotc.serverPath'].default, 'robotc-lsp');
+  assert.equal(props['robotc.serverPath'].default, 'robotc');
+  assert.deepEqual(props['robotc.serverArgs'].default, ['lsp']);
   assert.equal(props['robotc.outputDirectory'].default, 'gen');
   assert.ok(props['robotc.serverArgs'] && props['robotc.trace.server']);
 });

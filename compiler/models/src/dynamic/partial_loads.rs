@@ -1,7 +1,8 @@
 //! The load decomposition (`loads`): the torque of every joint split into its gravitational,
 //! centrifugal and Coriolis, and inertial parts, each the sum of the partial loads of the links
 //! it carries, after the partial-loads paper on the Fanuc AM100iB
-//! (`shared/seeds/fanuc-am100ib-partial-loads.txt`, section 3.2).
+//! (Świder and Zbilski, “The modeling and analysis of a partial loads in the Fanuc AM100iB robot
+//! joints”, Int. J. of Modern Manufacturing Technologies V(2), 2013, section 3.2).
 //!
 //! # The decomposition
 //!

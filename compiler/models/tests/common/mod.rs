@@ -13,7 +13,7 @@ use robotc_models::{ModelListing, SymbolMap, loops};
 #[path = "../../../test-support/robots.rs"]
 mod robots;
 #[allow(unused_imports)]
-pub use robots::{Rng, all_robots, physical_link, robot, robots_of, robots_of_text, workspace};
+pub use robots::{Rng, all_robots, physical_link, pinocchio_data, robot, robots_of, robots_of_text, workspace};
 
 /// Values for every symbol of the geometry: declared values of parameters, random values for
 /// joint variables and free constants.

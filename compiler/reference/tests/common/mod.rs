@@ -4,19 +4,13 @@
 #![allow(dead_code)]
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 
 use robotc_ir::{Expr, Robot};
 
 #[path = "../../../test-support/robots.rs"]
 mod robots;
 #[allow(unused_imports)]
-pub use robots::{Rng, all_robots, physical_link, robot, robots_of, robots_of_text, workspace};
-
-/// The shared reference data directory.
-pub fn reference_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference")
-}
+pub use robots::{Rng, all_robots, physical_link, pinocchio_data, robot, robots_of, robots_of_text, workspace};
 
 /// The symbol of an expression that is a bare symbol.
 fn bare(e: &Expr) -> Option<&str> {

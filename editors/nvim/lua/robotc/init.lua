@@ -1,7 +1,7 @@
--- Neovim support for robotc `.symo` files: filetype detection and the robotc-lsp language server.
+-- Neovim support for robotc `.symo` files: filetype detection and the robotc language server.
 --
 --   require('robotc').setup({
---     cmd = { 'robotc-lsp' },              -- or { '/path/to/target/release/robotc-lsp' }
+--     cmd = { 'robotc', 'lsp' },           -- or { 'robotc-lsp' }, or a full path
 --     output_directory = 'gen',           -- where the "generate" code lens writes the models
 --   })
 --
@@ -9,7 +9,7 @@
 local M = {}
 
 M.defaults = {
-  cmd = { 'robotc-lsp' },
+  cmd = { 'robotc', 'lsp' },
   output_directory = 'gen',
   root_markers = { 'robotc.toml', '.git' },
 }
@@ -59,7 +59,7 @@ function M.setup(opts)
         init_options = { outputDirectory = opts.output_directory },
         single_file_support = true,
       },
-      docs = { description = 'robotc-lsp: the robotc language server for .symo robot descriptions' },
+      docs = { description = 'robotc lsp: the robotc language server for .symo robot descriptions' },
     }
   end
   lspconfig.robotc.setup({})
