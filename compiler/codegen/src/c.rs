@@ -12,6 +12,15 @@
 //! are `const double` locals. The array wrapper takes the inputs and outputs in the order of
 //! the comment block. Compiles with `gcc -std=c99 -Wall -Wextra -Werror -pedantic`.
 //!
+//! The header declares its functions inside `extern "C"` when read by a C++ compiler, and no
+//! identifier is a C++ keyword, so a C++ program (a ROS node, a ros2_control plugin) includes
+//! it as it is and links the object compiled from the C source.
+//!
+//! `void rx90_fgm_defaults(struct rx90_fgm_in *in)` sets the inputs that the spec gives a
+//! numeric value (`param L = 0.45 m`) to that value and leaves the others (the joint variables,
+//! velocities and accelerations, and the parameters without a value, which the comment block
+//! marks `no default`) as they are: fill those, then call the model.
+//!
 //! A listing with a [solve](crate::Listing::solve) computes its inputs as `const double`
 //! locals, copies A and B into local arrays and calls a `static` routine of the source
 //! (`robotc_lu_solve`: Gaussian elimination with partial pivoting, or
@@ -23,7 +32,13 @@ use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, describe, solve_code};
+use crate::{Listing, defaults, describe, solve_code};
+
+/// What opens the declarations of a header for C++ (`extern "C" {`); [`CPP_CLOSE`] closes it.
+pub(crate) const CPP_OPEN: &str = "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
+
+/// What closes the `extern "C"` block of [`CPP_OPEN`].
+pub(crate) const CPP_CLOSE: &str = "#ifdef __cplusplus\n}\n#endif\n\n";
 
 const LU_SOLVE: &str = "/* Solves a x = b by LU with partial pivoting, in place (a n*n, b and x n*m, row-major).
    Returns 0, or 1 when a pivot is zero (a is singular; x is then NaN). */
@@ -148,7 +163,7 @@ pub fn emit(l: &Listing<'_>) -> CCode {
         h.push_str(&format!(" * {}\n", line.replace("*/", "* /")));
     }
     h.push_str(" */\n");
-    h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n"));
+    h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n{CPP_OPEN}"));
     h.push_str(&format!("/* The inputs of {function}. */\nstruct {sin} {{\n"));
     for (i, id) in names.inputs.iter().enumerate() {
         h.push_str(&format!("    double {id}; /* [{i}] */\n"));
@@ -176,7 +191,18 @@ pub fn emit(l: &Listing<'_>) -> CCode {
         n.max(1),
         m.max(1)
     ));
-    h.push_str(&format!("#endif /* {guard} */\n"));
+    let given = defaults::with_values(&l.inputs);
+    let listed: Vec<String> =
+        given.iter().map(|&(k, x)| format!("{} = {}", names.inputs[k], defaults::literal(x))).collect();
+    let listed = match listed.len() {
+        0 => "none has one".to_string(),
+        1..=6 => listed.join(", "),
+        n => format!("the {n} inputs with a default in the list above"),
+    };
+    h.push_str(&format!(
+        "/* Sets the inputs the spec gives a numeric value to that value ({listed}); leaves the\n   others (the joint variables, velocities, accelerations and the inputs marked `no default`) as they are. */\nvoid {function}_defaults(struct {sin} *in);\n\n"
+    ));
+    h.push_str(&format!("{CPP_CLOSE}#endif /* {guard} */\n"));
 
     let header_name = format!("{function}.h");
     let mut s = String::new();
@@ -196,6 +222,14 @@ pub fn emit(l: &Listing<'_>) -> CCode {
         Some(SolveMethod::Cholesky) => s.push_str(CHOLESKY_SOLVE),
         None => {}
     }
+    s.push_str(&format!("void {function}_defaults(struct {sin} *in)\n{{\n"));
+    if given.is_empty() {
+        s.push_str("    (void)in;\n");
+    }
+    for &(k, x) in &given {
+        s.push_str(&format!("    in->{} = {};\n", names.inputs[k], defaults::literal(x)));
+    }
+    s.push_str("}\n\n");
     s.push_str(&format!("{ret} {function}(const struct {sin} *in, struct {sout} *out)\n{{\n"));
     if n == 0 {
         s.push_str("    (void)in;\n");

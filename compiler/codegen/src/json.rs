@@ -3,7 +3,7 @@
 //!
 //! ```json
 //! { "model": "fgm", "robot": "rx90",
-//!   "inputs": [{"index": 0, "name": "th1", "kind": "joint variable", "kind_code": 1}],
+//!   "inputs": [{"index": 0, "name": "th1", "kind": "joint variable", "kind_code": 1, "default": null}],
 //!   "outputs": ["T11"],
 //!   "ops": {"before": {"add": 4, "mul": 10, "sin": 7, ...}, "after": {...}},
 //!   "intermediates": [{"name": "S1", "expr": {"op": "sin", "args": [{"op": "sym", "name": "th1", "ref": "input"}]}}],
@@ -72,7 +72,9 @@ pub fn to_value(l: &Listing<'_>) -> Value {
         .inputs
         .iter()
         .enumerate()
-        .map(|(i, inp)| json!({"index": i, "name": inp.name, "kind": kind_name(inp.kind), "kind_code": inp.kind.0}))
+        .map(|(i, inp)| {
+            json!({"index": i, "name": inp.name, "kind": kind_name(inp.kind), "kind_code": inp.kind.0, "default": inp.value})
+        })
         .collect();
     let assign = |a: &robotc_symbolic::Assignment| json!({"name": a.name, "expr": tree(l, &own, a.expr)});
     let mut v = json!({

@@ -1,5 +1,7 @@
 //! Julia: one function taking the inputs as positional arguments and returning the outputs as
 //! a `NamedTuple` (`(T11 = ..., T21 = ...)`). Scalars; broadcast with `f.(xs...)` for arrays.
+//! The trailing inputs that the spec gives a numeric value are optional arguments with that
+//! default (`RX90_fgm(t1, …, t6)` when `D3`, `RL4` have values).
 //! Note that Julia's `sqrt` of a negative `Float64` throws a `DomainError` (C gives NaN).
 //!
 //! A [solve](crate::Listing::solve) ends the function with `robotc_x = robotc_a \ robotc_b`
@@ -11,7 +13,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{JULIA_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, Source, defaults, describe, solve_code};
 
 /// The function (`{robot}_{model}.jl`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -30,7 +32,8 @@ pub fn emit(l: &Listing<'_>) -> Source {
     if solve.as_ref().is_some_and(|c| c.method == SolveMethod::Cholesky) {
         s.insert_str(0, "import LinearAlgebra\n\n");
     }
-    s.push_str(&format!("function {function}({})\n", names.inputs.join(", ")));
+    let params = defaults::arguments(&l.inputs, &names.inputs);
+    s.push_str(&format!("function {function}({})\n", params.join(", ")));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("    {} = {}\n", names.intermediates[i], p.print(a.expr)));
     }

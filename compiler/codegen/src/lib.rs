@@ -60,6 +60,7 @@
 
 pub mod c;
 pub mod controller;
+mod defaults;
 mod expr;
 pub mod fortran;
 pub mod header;
@@ -82,6 +83,9 @@ pub struct Input {
     pub name: String,
     /// Its kind.
     pub kind: SymbolKind,
+    /// Its default: the symbol's numeric value in the graph (the spec's `param X = …`), if it
+    /// has a finite one: the one place the emitters read the defaults of the generated code from.
+    pub value: Option<f64>,
 }
 
 /// An optimized model ready to be emitted.
@@ -223,7 +227,7 @@ fn find_inputs(graph: &Graph, assignments: &[Assignment], intermediates: usize) 
         .into_iter()
         .map(|s| {
             let info = graph.symbol_info(s);
-            Input { symbol: s, name: info.name.clone(), kind: info.kind }
+            Input { symbol: s, name: info.name.clone(), kind: info.kind, value: info.value.filter(|x| x.is_finite()) }
         })
         .collect()
 }
@@ -288,7 +292,7 @@ pub(crate) fn describe(
     for (i, inp) in l.inputs.iter().enumerate() {
         let id = input_id(i);
         let alias = if id == inp.name { String::new() } else { format!(" (as {id})") };
-        v.push(format!("  [{i}] {}{alias}: {}", inp.name, kind_name(inp.kind)));
+        v.push(format!("  [{i}] {}{alias}: {}{}", inp.name, kind_name(inp.kind), defaults::note(inp)));
     }
     v.push(format!("Outputs ({}):", l.outputs.len()));
     for (i, name) in l.outputs.iter().enumerate() {

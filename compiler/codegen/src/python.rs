@@ -1,6 +1,10 @@
 //! Python: a module with `INPUTS`, `OUTPUTS` (name tuples) and one function taking the inputs
 //! as positional arguments (in `INPUTS` order) and returning the outputs as a tuple.
 //!
+//! `DEFAULTS` maps the inputs the spec gives a numeric value (`param L = 0.45 m`) to it, by
+//! name; the inputs from the last one without a default on are default arguments of the
+//! function (`fgm(t1, t2)` when only `L1`, `L2` follow), the others are passed (`DEFAULTS["L"]`).
+//!
 //! [`emit`] uses `math` (floats only). [`emit_numpy`] uses `numpy` functions (`np.sin`,
 //! `np.arctan2`, `np.sign`, …) and element-wise operators, so the inputs may be arrays of one
 //! broadcastable shape; an output that depends on no input is returned as a Python float.
@@ -16,7 +20,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, PYTHON_RESERVED, sanitize};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, Source, defaults, describe, solve_code};
 
 const LU_SOLVE: &str = "
 
@@ -115,6 +119,13 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
     };
     s.push_str(&format!("\nINPUTS = ({})\n", quoted(l.inputs.iter().map(|i| i.name.as_str()).collect())));
     s.push_str(&format!("OUTPUTS = ({})\n", quoted(l.outputs.iter().map(String::as_str).collect())));
+    let given: Vec<String> = defaults::with_values(&l.inputs)
+        .iter()
+        .map(|&(k, x)| format!("{:?}: {}", l.inputs[k].name, defaults::literal(x)))
+        .collect();
+    s.push_str("# The inputs the spec gives a numeric value, by name: their defaults (the trailing ones are\n");
+    s.push_str("# default arguments of the function too).\n");
+    s.push_str(&format!("DEFAULTS = {{{}}}\n", given.join(", ")));
     if lang == Lang::Python && l.uses_sign() {
         s.push_str("\n\ndef _sign(x):\n    \"\"\"1, -1, or 0 for +-0 (NaN stays NaN).\"\"\"\n");
         s.push_str("    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else x * 0.0)\n");
@@ -128,7 +139,8 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
             SolveMethod::Cholesky => CHOLESKY_SOLVE,
         });
     }
-    s.push_str(&format!("\n\ndef {function}({}):\n", names.inputs.join(", ")));
+    let params = defaults::arguments(&l.inputs, &names.inputs);
+    s.push_str(&format!("\n\ndef {function}({}):\n", params.join(", ")));
     s.push_str(&format!("    \"\"\"Model {} of robot {}: returns {}.\"\"\"\n", l.model, l.robot, "OUTPUTS"));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("    {} = {}\n", names.intermediates[i], p.print(a.expr)));

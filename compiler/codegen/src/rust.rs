@@ -14,6 +14,12 @@
 //!   evaluator far inside the 1e-12 the emitters are tested to). The file has no
 //!   `std::`/`alloc` path, and its `//!` header says that it is this variant and needs `libm`.
 //!
+//! `DEFAULTS` lists the inputs the spec gives a numeric value (`param L = 0.45 m`) with that
+//! value, and `Inputs::with_defaults(self)` (a `const fn`) sets them:
+//! `Inputs { t1: q1, t2: q2, ..Inputs::default() }.with_defaults()`; the joint variables,
+//! velocities, accelerations and the parameters without a value (marked `no default` in the
+//! comment block) have none.
+//!
 //! With a [solve](crate::Listing::solve), the module also defines `SolveError` and a
 //! `robotc_lu_solve` (partial pivoting) or `robotc_cholesky_solve` over fixed-size arrays
 //! (const generics, plain loops, no allocation, also in the `no_std` variant); both entry points
@@ -29,7 +35,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, RUST_RESERVED, sanitize};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, Source, defaults, describe, solve_code};
 
 const SOLVE_ERROR: &str = "/// The linear solve failed: its matrix is singular (a zero pivot) or, for Cholesky, not
 /// positive definite.
@@ -202,6 +208,18 @@ pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
         "/// The output names.\npub const OUTPUT_NAMES: [&str; {m}] = [{}];\n\n",
         quoted(l.outputs.iter().map(String::as_str).collect())
     ));
+    let given = defaults::with_values(&l.inputs);
+    let pairs: Vec<String> =
+        given.iter().map(|&(k, x)| format!("({:?}, {})", l.inputs[k].name, defaults::literal(x))).collect();
+    s.push_str("/// The inputs the spec gives a numeric value, `(name, value)` in input order: the defaults that\n");
+    s.push_str("/// [`Inputs::with_defaults`] sets. The joint variables, velocities, accelerations and the inputs\n");
+    s.push_str("/// marked `no default` above have none.\n");
+    s.push_str(&format!("pub const DEFAULTS: [(&str, f64); {}] = [{}];\n\n", given.len(), pairs.join(", ")));
+    s.push_str("impl Inputs {\n    /// These inputs with the fields that have a default ([`DEFAULTS`]) set to it, the others unchanged.\n");
+    let fields: Vec<String> =
+        given.iter().map(|&(k, x)| format!("{}: {}, ", names.inputs[k], defaults::literal(x))).collect();
+    let body = if given.is_empty() { "self".to_string() } else { format!("Inputs {{ {}..self }}", fields.concat()) };
+    s.push_str(&format!("    pub const fn with_defaults(self) -> Inputs {{\n        {body}\n    }}\n}}\n\n"));
     if l.uses_sign() {
         s.push_str("/// sign(x): 1, -1, or 0 for ±0 (NaN stays NaN).\nfn sign(x: f64) -> f64 {\n");
         s.push_str("    if x > 0.0 {\n        1.0\n    } else if x < 0.0 {\n        -1.0\n    } else {\n        x * 0.0\n    }\n}\n\n");

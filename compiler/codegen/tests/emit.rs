@@ -1171,7 +1171,7 @@ def run_fortran(path, points):
 def run_julia(path, points):
     text = open(path).read().split('"""')[2]
     lines = joined(text, "#")
-    params = [p for p in re.match(r"function \w+\((.*)\)", lines[0]).group(1).split(", ") if p]
+    params = [p.split("=")[0] for p in re.match(r"function \w+\((.*)\)", lines[0]).group(1).split(", ") if p]
     ret = [l for l in lines if l.startswith("return ")][0]
     outs = re.findall(r"(\w+) = \w+", ret)
     funcs = dict(FUNCS, atan="math.atan2")
@@ -1345,4 +1345,212 @@ fn singular_solves_are_reported() {
         assert_eq!(run(&dir, "python3", &["check.py"]).trim(), "raised", "Python {method:?}");
         let _ = std::fs::remove_dir_all(&dir);
     }
+}
+
+// ---- defaults and C++ ----------------------------------------------------------------------
+
+/// Inputs with and without a spec value, in an order where one with a value (`L`) comes
+/// before one without (`M`), and a C++ keyword (`new`) among those with one.
+fn defaults_case() -> Case {
+    let mut g = Graph::new();
+    let q = g.var("q", SymbolKind::JOINT_VAR);
+    let l = g.var("L", SymbolKind::CONSTANT);
+    let m = g.var("M", SymbolKind::CONSTANT);
+    let new = g.var("new", SymbolKind::GRAVITY);
+    let k = g.var("k", SymbolKind::INERTIAL);
+    for (name, value) in [("L", 0.45), ("new", -9.81), ("k", 1e-5)] {
+        let s = g.symbol_by_name(name).unwrap();
+        g.set_value(s, Some(value));
+    }
+    let (s, c) = (g.sin(q), g.cos(q));
+    let ls = g.mul2(l, s);
+    let mg = g.mul(&[m, new, c]);
+    let e1 = g.add2(ls, mg);
+    let kq = g.mul2(k, q);
+    let e2 = g.add(&[kq, l, m]);
+    finish("dflt", "test", g, vec![("E1".into(), e1), ("E2".into(), e2)], false, vec![])
+}
+
+/// The inputs without a default (the caller's) at a few points, and the outputs that
+/// `evaluate` gives there with the symbols' values for the rest.
+fn defaults_data(case: &Case) -> (Vec<Vec<(String, f64)>>, Vec<Vec<f64>>) {
+    let l = case.listing();
+    let mut rng = Rng(4242);
+    let mut points = Vec::new();
+    let mut expected = Vec::new();
+    for _ in 0..3 {
+        let pt: Vec<(String, f64)> =
+            l.inputs.iter().filter(|i| i.value.is_none()).map(|i| (i.name.clone(), rng.uniform(-2.0, 2.0))).collect();
+        let by_sym: HashMap<SymbolId, f64> =
+            pt.iter().map(|(n, v)| (l.inputs.iter().find(|i| i.name == *n).unwrap().symbol, *v)).collect();
+        expected.push(evaluate(&case.g, &case.roots, &|s| by_sym.get(&s).copied()).expect("the rest has values"));
+        points.push(pt);
+    }
+    (points, expected)
+}
+
+fn check_numbers(lang: &str, text: &str, expected: &[Vec<f64>]) {
+    let got: Vec<f64> =
+        text.split_whitespace().map(|t| t.parse().unwrap_or_else(|_| panic!("{lang}: {t:?}"))).collect();
+    let want: Vec<f64> = expected.iter().flatten().copied().collect();
+    assert_eq!(got.len(), want.len(), "{lang}: {text}");
+    for (g, w) in got.iter().zip(&want) {
+        assert!(close(*g, *w, 1e-12), "{lang}: got {g:e}, expected {w:e}");
+    }
+}
+
+/// Every input with a value, and only those, is described as having a default; the others
+/// say they have none (the joint variable says nothing).
+#[test]
+fn defaults_are_the_spec_values() {
+    let case = defaults_case();
+    let l = case.listing();
+    let c = c::emit(&l);
+    for line in [
+        "[0] q: joint variable\n",
+        "[1] L: constant, default 0.45\n",
+        "[2] M: constant, no value in the spec: no default\n",
+        "[3] new (as new_1): gravity, default -9.81\n",
+        "[4] k: inertial parameter, default 1e-5\n",
+    ] {
+        assert!(c.header.contains(line), "{line}{}", c.header);
+    }
+    let rs = rust::emit(&l).text;
+    assert!(
+        rs.contains("pub const DEFAULTS: [(&str, f64); 3] = [(\"L\", 0.45), (\"new\", -9.81), (\"k\", 1e-5)];"),
+        "{rs}"
+    );
+    let py = python::emit(&l).text;
+    assert!(py.contains("DEFAULTS = {\"L\": 0.45, \"new\": -9.81, \"k\": 1e-5}\n"), "{py}");
+    assert!(
+        py.contains("def dflt(q, L, M, new, k=1e-5):") || py.contains("def dflt(q, L, M, new=-9.81, k=1e-5):"),
+        "{py}"
+    );
+    let jl = julia::emit(&l).text;
+    assert!(jl.contains("function test_dflt(q, L, M, new=-9.81, k=1e-5)"), "{jl}");
+    let js: serde_json::Value = serde_json::from_str(&json::emit(&l)).unwrap();
+    let d: Vec<serde_json::Value> = js["inputs"].as_array().unwrap().iter().map(|i| i["default"].clone()).collect();
+    assert_eq!(d, [serde_json::json!(null), 0.45.into(), serde_json::json!(null), (-9.81).into(), 1e-5.into()]);
+}
+
+/// The generated code called with its defaults (C `_defaults`, Rust `with_defaults`, Python
+/// `DEFAULTS` and default arguments) and the other inputs gives what `evaluate` gives with the
+/// symbols' values.
+#[test]
+fn defaults_give_the_evaluator_numbers() {
+    let case = defaults_case();
+    let l = case.listing();
+    let (points, expected) = defaults_data(&case);
+    let dir = temp_dir("defaults");
+    // C
+    let code = c::emit(&l);
+    std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
+    std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
+    let f = &code.function;
+    let mut body = String::new();
+    for pt in &points {
+        body.push_str(&format!(
+            "    {{\n        struct {f}_in in;\n        struct {f}_out out;\n        {f}_defaults(&in);\n"
+        ));
+        for (n, v) in pt {
+            body.push_str(&format!("        in.{n} = {};\n", lit(*v)));
+        }
+        body.push_str(&format!(
+            "        {f}(&in, &out);\n        printf(\"%.17g\\n%.17g\\n\", out.E1, out.E2);\n    }}\n"
+        ));
+    }
+    let driver = format!(
+        "#include <stdio.h>\n#include \"{}\"\n\nint main(void)\n{{\n{body}    return 0;\n}}\n",
+        code.header_name
+    );
+    std::fs::write(dir.join("driver.c"), driver).unwrap();
+    let gcc =
+        ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", "driver", "driver.c", &code.source_name, "-lm"];
+    run(&dir, "gcc", &gcc);
+    check_numbers("C defaults", &run(&dir, "./driver", &[]), &expected);
+    // Rust
+    let src = rust::emit(&l);
+    std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+    let mut body = String::new();
+    for pt in &points {
+        let fields: Vec<String> = pt.iter().map(|(n, v)| format!("{n}: {}", lit(*v))).collect();
+        body.push_str(&format!(
+            "    let o = m::{}(&m::Inputs {{ {}, ..m::Inputs::default() }}.with_defaults());\n    println!(\"{{:e}}\\n{{:e}}\", o.E1, o.E2);\n",
+            src.function,
+            fields.join(", ")
+        ));
+    }
+    std::fs::write(dir.join("main.rs"), format!("#[path = \"{}\"]\nmod m;\n\nfn main() {{\n{body}}}\n", src.file_name))
+        .unwrap();
+    run(&dir, "rustc", &["--edition", "2021", "-D", "warnings", "-o", "main", "main.rs"]);
+    check_numbers("Rust defaults", &run(&dir, "./main", &[]), &expected);
+    // Python: DEFAULTS for an input before one without a value, default arguments after it
+    let py = python::emit(&l);
+    std::fs::write(dir.join(&py.file_name), &py.text).unwrap();
+    let module = py.file_name.trim_end_matches(".py");
+    let mut script = format!("import {module} as m\n");
+    for pt in &points {
+        let get = |n: &str| lit(pt.iter().find(|(x, _)| x == n).unwrap().1);
+        script.push_str(&format!(
+            "for v in m.{}({}, m.DEFAULTS['L'], {}):\n    print(repr(v))\n",
+            py.function,
+            get("q"),
+            get("M")
+        ));
+    }
+    std::fs::write(dir.join("check.py"), script).unwrap();
+    check_numbers("Python defaults", &run(&dir, "python3", &["check.py"]), &expected);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every header, included by a C++ translation unit (g++ -Wall -Wextra -Werror) that calls
+/// the functions compiled from the C sources by gcc: the `extern "C"` guards make the names
+/// link, and the numbers are the evaluator's.
+#[test]
+fn cpp_includes_the_c_headers_and_matches() {
+    if !have("g++") {
+        eprintln!("note: g++ is not on PATH: the headers are not compiled as C++");
+        return;
+    }
+    let (mut cases, mut data) = runnable();
+    let extra = defaults_case();
+    let extra_data = self::data(&extra, 2000);
+    data.push(extra_data);
+    cases.push(extra);
+    let dir = temp_dir("cpp");
+    let mut driver = String::from("#include <cstdio>\n");
+    let mut body = String::new();
+    let mut objects: Vec<String> = Vec::new();
+    for (case, d) in cases.iter().zip(&data) {
+        let l = case.listing();
+        let code = c::emit(&l);
+        assert!(code.header.contains("#ifdef __cplusplus\nextern \"C\" {\n#endif\n"), "{}", code.header);
+        std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
+        std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
+        let object = code.source_name.replace(".c", ".o");
+        run(
+            &dir,
+            "gcc",
+            &["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", "-o", &object, &code.source_name],
+        );
+        objects.push(object);
+        driver.push_str(&format!("#include \"{}\"\n", code.header_name));
+        for pt in &d.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            let vals = if vals.is_empty() { "0.0".to_string() } else { vals.join(", ") };
+            body.push_str(&format!(
+                "    {{\n        const double in[] = {{{vals}}};\n        double out[{m}];\n        {f}_array(in, out);\n        for (double v : out) std::printf(\"%.17g\\n\", v);\n    }}\n",
+                m = l.outputs.len().max(1),
+                f = code.function
+            ));
+        }
+    }
+    driver.push_str(&format!("\nint main()\n{{\n{body}    return 0;\n}}\n"));
+    std::fs::write(dir.join("driver.cpp"), driver).unwrap();
+    let mut args = vec!["-std=c++17", "-Wall", "-Wextra", "-Werror", "-o", "driver", "driver.cpp"];
+    args.extend(objects.iter().map(String::as_str));
+    args.push("-lm");
+    run(&dir, "g++", &args);
+    check_output("C++", &run(&dir, "./driver", &[]), &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
 }
