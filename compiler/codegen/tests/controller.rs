@@ -200,6 +200,37 @@ fn the_c_module_compiles_warning_free_and_computes_the_law() {
     assert!(run.status.success());
     let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
     assert!((v - expected()).abs() < 1e-12, "{v} vs {}", expected());
+    // the same program as C++ (a ros2_control plugin): the header's `extern "C"` links it to
+    // the object gcc compiled
+    if have_required("g++") {
+        let c = |args: &[&str], program: &str| {
+            let out = Command::new(program).args(args).current_dir(&dir).output().unwrap();
+            assert!(out.status.success(), "{program}: {}", String::from_utf8_lossy(&out.stderr));
+        };
+        c(&["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", "-o", "law.o", &code.source_name], "gcc");
+        c(
+            &[
+                "-std=c++17",
+                "-Wall",
+                "-Wextra",
+                "-Werror",
+                "-x",
+                "c++",
+                "-o",
+                "main_cpp",
+                "main.c",
+                "-x",
+                "none",
+                "law.o",
+                "-lm",
+            ],
+            "g++",
+        );
+        let run = Command::new(dir.join("main_cpp")).output().unwrap();
+        assert!(run.status.success());
+        let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
+        assert!((v - expected()).abs() < 1e-12, "C++: {v} vs {}", expected());
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

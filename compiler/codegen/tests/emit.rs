@@ -1422,10 +1422,7 @@ fn defaults_are_the_spec_values() {
     );
     let py = python::emit(&l).text;
     assert!(py.contains("DEFAULTS = {\"L\": 0.45, \"new\": -9.81, \"k\": 1e-5}\n"), "{py}");
-    assert!(
-        py.contains("def dflt(q, L, M, new, k=1e-5):") || py.contains("def dflt(q, L, M, new=-9.81, k=1e-5):"),
-        "{py}"
-    );
+    assert!(py.contains("def dflt(q, L, M, new=-9.81, k=1e-5):"), "{py}");
     let jl = julia::emit(&l).text;
     assert!(jl.contains("function test_dflt(q, L, M, new=-9.81, k=1e-5)"), "{jl}");
     let js: serde_json::Value = serde_json::from_str(&json::emit(&l)).unwrap();
