@@ -13,9 +13,9 @@ use robotc_ir::{FrameRole, Robot};
 use robotc_models::geometric::{FrameId, Mat4, transform_between};
 use robotc_models::kinematic::determinant::{determinant_model, jacobian_determinant, submatrix};
 use robotc_models::kinematic::inverse::{InverseKind, inverse_kind, inverse_model};
-use robotc_models::kinematic::jacobian::{JacobianParts, jacobian_matrix, jacobian_model};
+use robotc_models::kinematic::jacobian::{DEFAULT_OUTPUTS, JacobianParts, jacobian_matrix, jacobian_model};
 use robotc_models::{ModelListing, ModelOptions};
-use robotc_symbolic::{ExprId, Graph, evaluate};
+use robotc_symbolic::{ExprId, Graph, Node, SymbolKind, evaluate};
 
 fn rx90() -> Robot {
     robots_of(&workspace().join("std/robots/rx90.symo")).remove(0)
@@ -306,5 +306,48 @@ fn inverses_invert() {
             }
             close(&(inv * &m), &DMatrix::identity(n, n), 1e-9, &format!("{i}J{r} via {j} {rows:?} {cols:?}"));
         }
+    }
+}
+
+/// The kinds of the symbols the assignments of `l` read.
+fn kinds_read(l: &ModelListing) -> Vec<SymbolKind> {
+    let mut stack: Vec<ExprId> = l.assignments.iter().map(|a| a.expr).collect();
+    let mut seen = std::collections::HashSet::new();
+    let mut kinds = Vec::new();
+    while let Some(e) = stack.pop() {
+        if !seen.insert(e) {
+            continue;
+        }
+        match l.graph.node(e) {
+            Node::Sym(s) => kinds.push(l.graph.symbol_info(*s).kind),
+            _ => stack.extend(l.graph.children(e)),
+        }
+    }
+    kinds
+}
+
+/// `jac` without named outputs ([`DEFAULT_OUTPUTS`]) is L, JJ and J and reads no joint velocity;
+/// with `VQP*` (or `*`) the VQPk are there and read the QPj; the entries are the same numbers.
+#[test]
+fn the_joint_velocities_are_read_only_when_vqp_is_asked_for() {
+    let robot = rx90();
+    let options = ModelOptions::default();
+    let patterns: Vec<&str> = DEFAULT_OUTPUTS.split(',').collect();
+    let plain = jacobian_model(&robot, 6, 0, 0, &patterns, &options);
+    let names = plain.output_names();
+    assert_eq!(names.len(), 9 + 36 + 36, "{names:?}");
+    assert!(names.iter().all(|n| !n.starts_with("VQP")), "{names:?}");
+    assert!(!kinds_read(&plain).contains(&SymbolKind::VELOCITY));
+    for select in [&["VQP*"][..], &["*"][..]] {
+        let with = jacobian_model(&robot, 6, 0, 0, select, &options);
+        assert!(with.output_names().contains(&"VQP6".to_string()), "{select:?}");
+        assert!(kinds_read(&with).contains(&SymbolKind::VELOCITY), "{select:?}");
+    }
+    let all = jacobian_model(&robot, 6, 0, 0, &["*"], &options);
+    let mut values: HashMap<String, f64> = (1..=6).map(|k| (format!("t{k}"), 0.3 * k as f64 - 0.7)).collect();
+    values.extend((1..=6).map(|k| (format!("QP{k}"), 0.1 * k as f64)));
+    let (a, b) = (listing_values(&plain, &values), listing_values(&all, &values));
+    for n in &names {
+        assert_eq!(a[n], b[n], "{n}");
     }
 }

@@ -144,9 +144,11 @@ impl Model {
     }
 
     /// The outputs a model keeps when `--outputs` is not given: every output, except for the
-    /// dynamic models, whose reactions are asked for by name.
+    /// dynamic models, whose reactions are asked for by name, and `jac`, whose joint velocities
+    /// `VQPk` are.
     pub fn default_outputs(self) -> &'static str {
         match self {
+            Model::Jac => kinematic::jacobian::DEFAULT_OUTPUTS,
             Model::Dyn => "GAM*",
             Model::Ccg => "H*",
             Model::Ddm => "QDP*",

@@ -25,7 +25,8 @@
 //!   L is I3, 03, I3);
 //! - `JJrs` (r = 1…6, s = 1…n): the elements of J = iJr,j;
 //! - `Jrs`: the elements of the product L·J = iJr;
-//! - `VQPk` (k = 1…n): the joint velocity of the kth column (`QP3` …): q̇ = VQP.
+//! - `VQPk` (k = 1…n): the joint velocity of the kth column (`QP3` …): q̇ = VQP; only when
+//!   asked for ([`DEFAULT_OUTPUTS`] leaves them out), since they make the velocities inputs.
 //!
 //! r is the row, s the column, 1-based, concatenated (rows are one digit, so `J110` is row 1,
 //! column 10).
@@ -156,6 +157,12 @@ fn expanded_terms(g: &Graph, e: ExprId, memo: &mut HashMap<ExprId, u64>) -> u64 
     memo.insert(e, n);
     n
 }
+
+/// The outputs of the `jac` model when the caller names none (`robotc model --model jac`
+/// without `--outputs`): L, JJ and J (`J*` covers `JJ*`), not the joint velocities `VQPk`, which
+/// would make the generated code take q̇ as inputs it does not need for the matrix. Naming them
+/// (`--outputs 'VQP*'`, or `*`) adds them, and the velocities QPj become inputs.
+pub const DEFAULT_OUTPUTS: &str = "L*,J*";
 
 /// The `jac` model (5.6.1): iJr via frame j as the product L·J, outputs `Lrs`, `JJrs`, `Jrs`
 /// and `VQPk` (see the module docs), through the optimizer with `Sj`, `Cj` (`S23`, `C23`) for
