@@ -567,11 +567,36 @@ mod plot {
         RGBColor(120, 80, 30),
     ];
 
+    /// The frame drawn around each plotting rectangle (the legend is to its right, outside).
+    const FRAME: RGBColor = RGBColor(90, 90, 90);
+
+    /// The width of the legend column at the right of each panel (px).
+    const LEGEND_WIDTH: u32 = 150;
+
+    /// Whether a curve is zero at every sample, up to rounding relative to `scale` (the largest
+    /// magnitude of its panel, at least 1): joint 1's gravity on a vertical axis, the friction
+    /// of a joint without any.
+    fn is_zero(v: &[f64], scale: f64) -> bool {
+        v.iter().all(|x| x.abs() <= 1e-12 * scale.max(1.0))
+    }
+
+    /// A tick label with enough decimals for steps of `span / 10` (one more, then trailing zeros
+    /// dropped: `0.15`, `0.1`, `0`), and never `-0`.
+    fn tick(x: f64, span: f64) -> String {
+        let decimals = (1.0 - (span / 10.0).log10().floor()).clamp(0.0, 12.0) as usize;
+        let mut s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+        }
+        if s == "-0" { "0".to_string() } else { s }
+    }
+
     fn draw(path: &Path, caption: &str, t: &[f64], panels: &[Panel]) -> Result<(), String> {
         let err = |e: String| format!("{}: {e}", path.display());
         let cols = if panels.len() > 3 { 2 } else { 1 };
         let rows = panels.len().div_ceil(cols).max(1);
-        let root = SVGBackend::new(path, (520 * cols as u32, 40 + 260 * rows as u32)).into_drawing_area();
+        let width = 480 + LEGEND_WIDTH;
+        let root = SVGBackend::new(path, (width * cols as u32, 40 + 260 * rows as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
         let root = root.titled(caption, ("sans-serif", 18)).map_err(|e| err(e.to_string()))?;
         let areas = root.split_evenly((rows, cols));
@@ -579,50 +604,78 @@ mod plot {
         let step = t.len().div_ceil(600).max(1);
         let (t0, t1) = (t[0], t[t.len() - 1]);
         for (area, (title, series)) in areas.iter().zip(panels) {
-            let (mut lo, mut hi) = series
+            let scale = series.iter().flat_map(|(_, v)| v.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+            // the curves drawn and in the legend, with their colour index (stable across panels)
+            let shown: Vec<(usize, &String, &Vec<f64>)> = series
                 .iter()
-                .flat_map(|(_, v)| v.iter().copied())
+                .enumerate()
+                .filter(|(_, (_, v))| !is_zero(v, scale))
+                .map(|(k, (l, v))| (k, l, v))
+                .collect();
+            let (mut lo, mut hi) = shown
+                .iter()
+                .flat_map(|(_, _, v)| v.iter().copied())
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
             if !lo.is_finite() || !hi.is_finite() {
                 (lo, hi) = (-1.0, 1.0);
             }
-            // a load that is zero (joint 1's gravity on a vertical axis) up to rounding
             if hi - lo < 1e-9 * (1.0 + lo.abs().max(hi.abs())) {
-                let mid = if (lo + hi).abs() < 1e-9 { 0.0 } else { 0.5 * (lo + hi) };
-                (lo, hi) = (mid - 0.1, mid + 0.1);
+                (lo, hi) = (0.5 * (lo + hi) - 0.1, 0.5 * (lo + hi) + 0.1);
             }
             let pad = ((hi - lo) * 0.05).max(1e-9);
-            let mut chart = ChartBuilder::on(area)
+            let (y0, y1) = (lo - pad, hi + pad);
+            let (plot_area, legend_area) = area.split_horizontally(width - LEGEND_WIDTH);
+            let mut chart = ChartBuilder::on(&plot_area)
                 .caption(title, ("sans-serif", 14))
                 .margin(8)
                 .x_label_area_size(40)
                 .y_label_area_size(64)
-                .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+                .build_cartesian_2d(t0..t1, y0..y1)
                 .map_err(|e| err(e.to_string()))?;
+            let (x_label, y_label) = (|x: &f64| tick(*x, t1 - t0), |y: &f64| tick(*y, y1 - y0));
             chart
                 .configure_mesh()
                 .x_desc("t (s)")
                 .y_desc("N·m")
+                .x_label_formatter(&x_label)
+                .y_label_formatter(&y_label)
                 .light_line_style(WHITE)
                 .draw()
                 .map_err(|e| err(e.to_string()))?;
-            for (k, (label, v)) in series.iter().enumerate() {
+            chart
+                .plotting_area()
+                .draw(&Rectangle::new([(t0, y0), (t1, y1)], FRAME.stroke_width(1)))
+                .map_err(|e| err(e.to_string()))?;
+            for &(k, _, v) in &shown {
                 let color = COLORS[k % COLORS.len()].to_rgba();
                 let points: Vec<(f64, f64)> = t.iter().zip(v).step_by(step).map(|(&x, &y)| (x, y)).collect();
                 chart
                     .draw_series(LineSeries::new(points, color.stroke_width(if k == 0 { 2 } else { 1 })))
-                    .map_err(|e| err(e.to_string()))?
-                    .label(label.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], color));
+                    .map_err(|e| err(e.to_string()))?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 11))
-                .draw()
+            // the legend: to the right of the plotting rectangle, its top at the rectangle's
+            let top = chart.plotting_area().get_base_pixel().1 - legend_area.get_base_pixel().1;
+            let row = 16;
+            if shown.is_empty() {
+                legend_area
+                    .draw(&Text::new("every curve is 0", (8, top + 4), ("sans-serif", 11)))
+                    .map_err(|e| err(e.to_string()))?;
+                continue;
+            }
+            let bottom = top + 8 + row * shown.len() as i32;
+            legend_area
+                .draw(&Rectangle::new([(4, top), (LEGEND_WIDTH as i32 - 8, bottom)], BLACK.stroke_width(1)))
                 .map_err(|e| err(e.to_string()))?;
+            for (e, &(k, label, _)) in shown.iter().enumerate() {
+                let color = COLORS[k % COLORS.len()].to_rgba();
+                let y = top + 4 + row * e as i32 + row / 2;
+                legend_area
+                    .draw(&PathElement::new(vec![(10, y), (26, y)], color.stroke_width(if k == 0 { 2 } else { 1 })))
+                    .map_err(|e| err(e.to_string()))?;
+                legend_area
+                    .draw(&Text::new(label.clone(), (32, y - 6), ("sans-serif", 11)))
+                    .map_err(|e| err(e.to_string()))?;
+            }
         }
         root.present().map_err(|e| err(e.to_string()))?;
         Ok(())

@@ -243,3 +243,161 @@ fn an_infeasible_segment_is_refused() {
     assert!(err.contains("segment 1") && err.contains("`t1`"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+// ---- the plots, read back from the SVG ------------------------------------------------------
+
+/// The elements `<tag …>` of an SVG as (attributes, text content), the content trimmed.
+fn elements(svg: &str, tag: &str) -> Vec<(HashMap<String, String>, String)> {
+    let open = format!("<{tag} ");
+    let mut out = Vec::new();
+    for piece in svg.split(&open).skip(1) {
+        let end = piece.find('>').expect("a closed tag");
+        let (head, rest) = (&piece[..end], &piece[end + 1..]);
+        let mut attrs = HashMap::new();
+        for pair in head.trim_end_matches('/').split("\" ") {
+            if let Some((k, v)) = pair.split_once("=\"") {
+                attrs.insert(k.trim().to_string(), v.trim_end_matches('"').to_string());
+            }
+        }
+        let content = if head.ends_with('/') { "" } else { rest.split(&format!("</{tag}>")).next().unwrap_or("") };
+        out.push((attrs, content.trim().to_string()));
+    }
+    out
+}
+
+/// An axis-aligned rectangle: x0, y0, x1, y1 (px).
+type Rect = [f64; 4];
+
+fn rects(svg: &str, stroke: &str) -> Vec<Rect> {
+    let num = |a: &HashMap<String, String>, k: &str| a[k].parse::<f64>().unwrap();
+    elements(svg, "rect")
+        .into_iter()
+        .filter(|(a, _)| a.get("stroke").map(String::as_str) == Some(stroke))
+        .map(|(a, _)| {
+            let (x, y) = (num(&a, "x"), num(&a, "y"));
+            [x, y, x + num(&a, "width"), y + num(&a, "height")]
+        })
+        .collect()
+}
+
+fn inside(r: &Rect, (x, y): (f64, f64), slack: f64) -> bool {
+    x >= r[0] - slack && x <= r[2] + slack && y >= r[1] - slack && y <= r[3] + slack
+}
+
+fn overlap(a: &Rect, b: &Rect) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// The frame plotters draws around each plotting rectangle (`FRAME` in src/loads.rs) and the
+/// legend's border.
+const FRAME: &str = "#5A5A5A";
+const LEGEND: &str = "#000000";
+
+/// The plots: every legend lies outside every plotting rectangle, to the right of its panel's;
+/// its entries are the panel's curves that are not zero everywhere (from torques.csv), and
+/// only those are drawn, inside the rectangle; no tick reads `-0`.
+#[test]
+fn the_plots_put_legends_outside_and_leave_out_zero_curves() {
+    let dir = out_dir("plots");
+    let d = dir.display().to_string();
+    ok(&robotc(&[
+        "loads",
+        ROBOT,
+        "--waypoints",
+        "examples/loads/rx90_waypoints.csv",
+        "--dt",
+        "0.05",
+        "--plot",
+        "--out",
+        &d,
+    ]));
+    let (header, rows) = read_csv(&dir.join("torques.csv"));
+    let column = |n: &str| -> Option<Vec<f64>> {
+        let c = header.iter().position(|h| h == n)?;
+        Some(rows.iter().map(|r| r[c]).collect())
+    };
+    // the legend keys of a panel: `GG2` for a resultant or total, `link 3` for a partial load
+    let expected = |names: Vec<(String, String)>| -> Vec<String> {
+        let curves: Vec<(String, Vec<f64>)> = names.into_iter().filter_map(|(k, n)| Some((k, column(&n)?))).collect();
+        let scale = curves.iter().flat_map(|(_, v)| v.iter()).fold(1.0f64, |m, x| m.max(x.abs()));
+        let mut keys: Vec<String> =
+            curves.into_iter().filter(|(_, v)| v.iter().any(|x| x.abs() > 1e-12 * scale)).map(|(k, _)| k).collect();
+        keys.sort();
+        keys
+    };
+    let mut omitted = 0;
+    for (file, letter) in [("loads.svg", None), ("loads-gravity.svg", Some('G')), ("loads-inertial.svg", Some('I'))] {
+        let svg = std::fs::read_to_string(dir.join(file)).unwrap();
+        let mut frames = rects(&svg, FRAME);
+        let legends = rects(&svg, LEGEND);
+        assert_eq!(frames.len(), 6, "{file}: one plotting rectangle a joint");
+        // row-major, as the panels are laid out: joint 1 first
+        frames.sort_by(|a, b| (a[1], a[0]).partial_cmp(&(b[1], b[0])).unwrap());
+        let texts: Vec<((f64, f64), String)> = elements(&svg, "text")
+            .into_iter()
+            .map(|(a, c)| ((a["x"].parse().unwrap(), a["y"].parse().unwrap()), c))
+            .collect();
+        for (_, t) in &texts {
+            let negative_zero = t.strip_prefix('-').and_then(|r| r.parse::<f64>().ok()) == Some(0.0);
+            assert!(!negative_zero, "{file}: a tick reads {t:?}");
+        }
+        let mut entries_total = 0;
+        for (j, frame) in frames.iter().enumerate().map(|(k, f)| (k + 1, f)) {
+            let names: Vec<(String, String)> = match letter {
+                None => ["GM", "GG", "GC", "GI", "GF", "GW"]
+                    .iter()
+                    .map(|p| (format!("{p}{j}"), format!("{p}{j}")))
+                    .collect(),
+                Some(l) => {
+                    let mut v = vec![(format!("G{l}{j}"), format!("G{l}{j}"))];
+                    v.extend((j..=6).map(|i| (format!("link {i}"), format!("G{l}{j}_{i}"))));
+                    v
+                }
+            };
+            let want = expected(names.clone());
+            omitted += names.iter().filter(|(_, n)| column(n).is_some()).count() - want.len();
+            // its legend: level with it, to its right, no other plotting rectangle between
+            let between = |l: &Rect| frames.iter().any(|f| f[0] >= frame[2] && f[0] < l[0]);
+            let legend = legends.iter().find(|l| (l[1] - frame[1]).abs() < 1.0 && l[0] >= frame[2] && !between(l));
+            let Some(legend) = legend else {
+                assert!(want.is_empty(), "{file}: joint {j} has curves {want:?} but no legend");
+                continue;
+            };
+            let mut got: Vec<String> = texts
+                .iter()
+                .filter(|(p, _)| inside(legend, *p, 0.0))
+                .map(|(_, t)| t.split_once('(').map_or(t.clone(), |(_, r)| r.trim_end_matches(')').to_string()))
+                .collect();
+            got.sort();
+            assert_eq!(got, want, "{file}: the legend of joint {j}");
+            entries_total += got.len();
+        }
+        for l in &legends {
+            for f in &frames {
+                assert!(!overlap(l, f), "{file}: legend {l:?} over the plotting rectangle {f:?}");
+            }
+        }
+        // the curves: polylines of many points (a legend's sample line has two), each inside a
+        // plotting rectangle, one per legend entry
+        let curves: Vec<Vec<(f64, f64)>> = elements(&svg, "polyline")
+            .into_iter()
+            .map(|(a, _)| {
+                a["points"]
+                    .split_whitespace()
+                    .map(|p| {
+                        let (x, y) = p.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect::<Vec<(f64, f64)>>()
+            })
+            .filter(|p| p.len() > 2)
+            .collect();
+        assert_eq!(curves.len(), entries_total, "{file}: one curve a legend entry");
+        for c in &curves {
+            assert!(frames.iter().any(|f| c.iter().all(|p| inside(f, *p, 1.0))), "{file}: a curve outside the plots");
+        }
+    }
+    // joint 1's axis is vertical: its gravity load and all its partial gravity loads are zero
+    assert!(omitted >= 7, "zero curves left out: {omitted}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
