@@ -16,77 +16,77 @@
  *   [9] QP4 (as s->qp[3]): velocity
  *   [10] QP5 (as s->qp[4]): velocity
  *   [11] QP6 (as s->qp[5]): velocity
- *   [12] D3 (as p->D3): constant
- *   [13] RL4 (as p->RL4): constant
- *   [14] G3 (as p->G3): constant
- *   [15] ZZ1 (as p->ZZ1): constant
- *   [16] IA1 (as p->IA1): constant
- *   [17] FV1 (as p->FV1): constant
- *   [18] FS1 (as p->FS1): constant
- *   [19] XX2 (as p->XX2): constant
- *   [20] XY2 (as p->XY2): constant
- *   [21] XZ2 (as p->XZ2): constant
- *   [22] YY2 (as p->YY2): constant
- *   [23] YZ2 (as p->YZ2): constant
- *   [24] ZZ2 (as p->ZZ2): constant
- *   [25] MX2 (as p->MX2): constant
- *   [26] MY2 (as p->MY2): constant
- *   [27] MZ2 (as p->MZ2): constant
- *   [28] IA2 (as p->IA2): constant
- *   [29] FV2 (as p->FV2): constant
- *   [30] FS2 (as p->FS2): constant
- *   [31] XX3 (as p->XX3): constant
- *   [32] XY3 (as p->XY3): constant
- *   [33] XZ3 (as p->XZ3): constant
- *   [34] YY3 (as p->YY3): constant
- *   [35] YZ3 (as p->YZ3): constant
- *   [36] ZZ3 (as p->ZZ3): constant
- *   [37] MX3 (as p->MX3): constant
- *   [38] MY3 (as p->MY3): constant
- *   [39] MZ3 (as p->MZ3): constant
- *   [40] M3 (as p->M3): constant
- *   [41] IA3 (as p->IA3): constant
- *   [42] FV3 (as p->FV3): constant
- *   [43] FS3 (as p->FS3): constant
- *   [44] XX4 (as p->XX4): constant
- *   [45] XY4 (as p->XY4): constant
- *   [46] XZ4 (as p->XZ4): constant
- *   [47] YY4 (as p->YY4): constant
- *   [48] YZ4 (as p->YZ4): constant
- *   [49] ZZ4 (as p->ZZ4): constant
- *   [50] MX4 (as p->MX4): constant
- *   [51] MY4 (as p->MY4): constant
- *   [52] MZ4 (as p->MZ4): constant
- *   [53] M4 (as p->M4): constant
- *   [54] IA4 (as p->IA4): constant
- *   [55] FV4 (as p->FV4): constant
- *   [56] FS4 (as p->FS4): constant
- *   [57] XX5 (as p->XX5): constant
- *   [58] XY5 (as p->XY5): constant
- *   [59] XZ5 (as p->XZ5): constant
- *   [60] YY5 (as p->YY5): constant
- *   [61] YZ5 (as p->YZ5): constant
- *   [62] ZZ5 (as p->ZZ5): constant
- *   [63] MX5 (as p->MX5): constant
- *   [64] MY5 (as p->MY5): constant
- *   [65] MZ5 (as p->MZ5): constant
- *   [66] M5 (as p->M5): constant
- *   [67] IA5 (as p->IA5): constant
- *   [68] FV5 (as p->FV5): constant
- *   [69] FS5 (as p->FS5): constant
- *   [70] XX6 (as p->XX6): constant
- *   [71] XY6 (as p->XY6): constant
- *   [72] XZ6 (as p->XZ6): constant
- *   [73] YY6 (as p->YY6): constant
- *   [74] YZ6 (as p->YZ6): constant
- *   [75] ZZ6 (as p->ZZ6): constant
- *   [76] MX6 (as p->MX6): constant
- *   [77] MY6 (as p->MY6): constant
- *   [78] MZ6 (as p->MZ6): constant
- *   [79] M6 (as p->M6): constant
- *   [80] IA6 (as p->IA6): constant
- *   [81] FV6 (as p->FV6): constant
- *   [82] FS6 (as p->FS6): constant
+ *   [12] D3 (as p->D3): constant, default 0.45
+ *   [13] RL4 (as p->RL4): constant, default 0.45
+ *   [14] G3 (as p->G3): constant, no value in the spec: no default
+ *   [15] ZZ1 (as p->ZZ1): constant, no value in the spec: no default
+ *   [16] IA1 (as p->IA1): constant, no value in the spec: no default
+ *   [17] FV1 (as p->FV1): constant, no value in the spec: no default
+ *   [18] FS1 (as p->FS1): constant, no value in the spec: no default
+ *   [19] XX2 (as p->XX2): constant, no value in the spec: no default
+ *   [20] XY2 (as p->XY2): constant, no value in the spec: no default
+ *   [21] XZ2 (as p->XZ2): constant, no value in the spec: no default
+ *   [22] YY2 (as p->YY2): constant, no value in the spec: no default
+ *   [23] YZ2 (as p->YZ2): constant, no value in the spec: no default
+ *   [24] ZZ2 (as p->ZZ2): constant, no value in the spec: no default
+ *   [25] MX2 (as p->MX2): constant, no value in the spec: no default
+ *   [26] MY2 (as p->MY2): constant, no value in the spec: no default
+ *   [27] MZ2 (as p->MZ2): constant, no value in the spec: no default
+ *   [28] IA2 (as p->IA2): constant, no value in the spec: no default
+ *   [29] FV2 (as p->FV2): constant, no value in the spec: no default
+ *   [30] FS2 (as p->FS2): constant, no value in the spec: no default
+ *   [31] XX3 (as p->XX3): constant, no value in the spec: no default
+ *   [32] XY3 (as p->XY3): constant, no value in the spec: no default
+ *   [33] XZ3 (as p->XZ3): constant, no value in the spec: no default
+ *   [34] YY3 (as p->YY3): constant, no value in the spec: no default
+ *   [35] YZ3 (as p->YZ3): constant, no value in the spec: no default
+ *   [36] ZZ3 (as p->ZZ3): constant, no value in the spec: no default
+ *   [37] MX3 (as p->MX3): constant, no value in the spec: no default
+ *   [38] MY3 (as p->MY3): constant, no value in the spec: no default
+ *   [39] MZ3 (as p->MZ3): constant, no value in the spec: no default
+ *   [40] M3 (as p->M3): constant, no value in the spec: no default
+ *   [41] IA3 (as p->IA3): constant, no value in the spec: no default
+ *   [42] FV3 (as p->FV3): constant, no value in the spec: no default
+ *   [43] FS3 (as p->FS3): constant, no value in the spec: no default
+ *   [44] XX4 (as p->XX4): constant, no value in the spec: no default
+ *   [45] XY4 (as p->XY4): constant, no value in the spec: no default
+ *   [46] XZ4 (as p->XZ4): constant, no value in the spec: no default
+ *   [47] YY4 (as p->YY4): constant, no value in the spec: no default
+ *   [48] YZ4 (as p->YZ4): constant, no value in the spec: no default
+ *   [49] ZZ4 (as p->ZZ4): constant, no value in the spec: no default
+ *   [50] MX4 (as p->MX4): constant, no value in the spec: no default
+ *   [51] MY4 (as p->MY4): constant, no value in the spec: no default
+ *   [52] MZ4 (as p->MZ4): constant, no value in the spec: no default
+ *   [53] M4 (as p->M4): constant, no value in the spec: no default
+ *   [54] IA4 (as p->IA4): constant, no value in the spec: no default
+ *   [55] FV4 (as p->FV4): constant, no value in the spec: no default
+ *   [56] FS4 (as p->FS4): constant, no value in the spec: no default
+ *   [57] XX5 (as p->XX5): constant, no value in the spec: no default
+ *   [58] XY5 (as p->XY5): constant, no value in the spec: no default
+ *   [59] XZ5 (as p->XZ5): constant, no value in the spec: no default
+ *   [60] YY5 (as p->YY5): constant, no value in the spec: no default
+ *   [61] YZ5 (as p->YZ5): constant, no value in the spec: no default
+ *   [62] ZZ5 (as p->ZZ5): constant, no value in the spec: no default
+ *   [63] MX5 (as p->MX5): constant, no value in the spec: no default
+ *   [64] MY5 (as p->MY5): constant, no value in the spec: no default
+ *   [65] MZ5 (as p->MZ5): constant, no value in the spec: no default
+ *   [66] M5 (as p->M5): constant, no value in the spec: no default
+ *   [67] IA5 (as p->IA5): constant, no value in the spec: no default
+ *   [68] FV5 (as p->FV5): constant, no value in the spec: no default
+ *   [69] FS5 (as p->FS5): constant, no value in the spec: no default
+ *   [70] XX6 (as p->XX6): constant, no value in the spec: no default
+ *   [71] XY6 (as p->XY6): constant, no value in the spec: no default
+ *   [72] XZ6 (as p->XZ6): constant, no value in the spec: no default
+ *   [73] YY6 (as p->YY6): constant, no value in the spec: no default
+ *   [74] YZ6 (as p->YZ6): constant, no value in the spec: no default
+ *   [75] ZZ6 (as p->ZZ6): constant, no value in the spec: no default
+ *   [76] MX6 (as p->MX6): constant, no value in the spec: no default
+ *   [77] MY6 (as p->MY6): constant, no value in the spec: no default
+ *   [78] MZ6 (as p->MZ6): constant, no value in the spec: no default
+ *   [79] M6 (as p->M6): constant, no value in the spec: no default
+ *   [80] IA6 (as p->IA6): constant, no value in the spec: no default
+ *   [81] FV6 (as p->FV6): constant, no value in the spec: no default
+ *   [82] FS6 (as p->FS6): constant, no value in the spec: no default
  *   [83] QD1 (as r->q[0]): joint variable
  *   [84] QD2 (as r->q[1]): joint variable
  *   [85] QD3 (as r->q[2]): joint variable
@@ -105,18 +105,18 @@
  *   [98] QDPD4 (as r->qdp[3]): acceleration
  *   [99] QDPD5 (as r->qdp[4]): acceleration
  *   [100] QDPD6 (as r->qdp[5]): acceleration
- *   [101] KP1 (as g->kp[0]): constant
- *   [102] KP2 (as g->kp[1]): constant
- *   [103] KP3 (as g->kp[2]): constant
- *   [104] KP4 (as g->kp[3]): constant
- *   [105] KP5 (as g->kp[4]): constant
- *   [106] KP6 (as g->kp[5]): constant
- *   [107] KD1 (as g->kd[0]): constant
- *   [108] KD2 (as g->kd[1]): constant
- *   [109] KD3 (as g->kd[2]): constant
- *   [110] KD4 (as g->kd[3]): constant
- *   [111] KD5 (as g->kd[4]): constant
- *   [112] KD6 (as g->kd[5]): constant
+ *   [101] KP1 (as g->kp[0]): constant, no value in the spec: no default
+ *   [102] KP2 (as g->kp[1]): constant, no value in the spec: no default
+ *   [103] KP3 (as g->kp[2]): constant, no value in the spec: no default
+ *   [104] KP4 (as g->kp[3]): constant, no value in the spec: no default
+ *   [105] KP5 (as g->kp[4]): constant, no value in the spec: no default
+ *   [106] KP6 (as g->kp[5]): constant, no value in the spec: no default
+ *   [107] KD1 (as g->kd[0]): constant, no value in the spec: no default
+ *   [108] KD2 (as g->kd[1]): constant, no value in the spec: no default
+ *   [109] KD3 (as g->kd[2]): constant, no value in the spec: no default
+ *   [110] KD4 (as g->kd[3]): constant, no value in the spec: no default
+ *   [111] KD5 (as g->kd[4]): constant, no value in the spec: no default
+ *   [112] KD6 (as g->kd[5]): constant, no value in the spec: no default
  * Outputs (6):
  *   [0] GAM1 (as tau[0])
  *   [1] GAM2 (as tau[1])
@@ -130,6 +130,10 @@
  */
 #ifndef ROBOTC_RX90_CTC_CONTROLLER_H
 #define ROBOTC_RX90_CTC_CONTROLLER_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* The number of joints: the length of the arrays of RX90_ctc_state. */
 #define RX90_CTC_N 6
@@ -247,5 +251,9 @@ void RX90_ctc_gains_critically_damped(RX90_ctc_gains *g, const double omega[6]);
 
 /* The outputs of the law (in the order of the list above) at s for r. */
 void RX90_ctc_torque(const RX90_ctc_controller *c, const RX90_ctc_state *s, const RX90_ctc_reference *r, double tau[6]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* ROBOTC_RX90_CTC_CONTROLLER_H */

@@ -11,6 +11,12 @@ static double robotc_sign(double x)
     return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);
 }
 
+void RX90_ddm_defaults(struct RX90_ddm_in *in)
+{
+    in->D3 = 0.45;
+    in->RL4 = 0.45;
+}
+
 void RX90_ddm(const struct RX90_ddm_in *in, struct RX90_ddm_out *out)
 {
     const double S2 = sin(in->t2);

@@ -15,83 +15,83 @@
  *   [8] QP4: velocity
  *   [9] QP5: velocity
  *   [10] QP6: velocity
- *   [11] D3: constant
- *   [12] RL4: constant
- *   [13] ZZ1: constant
- *   [14] IA1: constant
- *   [15] FV1: constant
- *   [16] FS1: constant
- *   [17] XX2: constant
- *   [18] XY2: constant
- *   [19] XZ2: constant
- *   [20] YY2: constant
- *   [21] YZ2: constant
- *   [22] ZZ2: constant
- *   [23] MX2: constant
- *   [24] MY2: constant
- *   [25] MZ2: constant
- *   [26] IA2: constant
- *   [27] FV2: constant
- *   [28] FS2: constant
- *   [29] XX3: constant
- *   [30] XY3: constant
- *   [31] XZ3: constant
- *   [32] YY3: constant
- *   [33] YZ3: constant
- *   [34] ZZ3: constant
- *   [35] MX3: constant
- *   [36] MY3: constant
- *   [37] MZ3: constant
- *   [38] M3: constant
- *   [39] IA3: constant
- *   [40] FV3: constant
- *   [41] FS3: constant
- *   [42] XX4: constant
- *   [43] XY4: constant
- *   [44] XZ4: constant
- *   [45] YY4: constant
- *   [46] YZ4: constant
- *   [47] ZZ4: constant
- *   [48] MX4: constant
- *   [49] MY4: constant
- *   [50] MZ4: constant
- *   [51] M4: constant
- *   [52] IA4: constant
- *   [53] FV4: constant
- *   [54] FS4: constant
- *   [55] XX5: constant
- *   [56] XY5: constant
- *   [57] XZ5: constant
- *   [58] YY5: constant
- *   [59] YZ5: constant
- *   [60] ZZ5: constant
- *   [61] MX5: constant
- *   [62] MY5: constant
- *   [63] MZ5: constant
- *   [64] M5: constant
- *   [65] IA5: constant
- *   [66] FV5: constant
- *   [67] FS5: constant
- *   [68] XX6: constant
- *   [69] XY6: constant
- *   [70] XZ6: constant
- *   [71] YY6: constant
- *   [72] YZ6: constant
- *   [73] ZZ6: constant
- *   [74] MX6: constant
- *   [75] MY6: constant
- *   [76] MZ6: constant
- *   [77] M6: constant
- *   [78] IA6: constant
- *   [79] FV6: constant
- *   [80] FS6: constant
- *   [81] GAM6: constant
- *   [82] GAM5: constant
- *   [83] GAM4: constant
- *   [84] GAM3: constant
- *   [85] GAM2: constant
- *   [86] GAM1: constant
- *   [87] G3: constant
+ *   [11] D3: constant, default 0.45
+ *   [12] RL4: constant, default 0.45
+ *   [13] ZZ1: constant, no value in the spec: no default
+ *   [14] IA1: constant, no value in the spec: no default
+ *   [15] FV1: constant, no value in the spec: no default
+ *   [16] FS1: constant, no value in the spec: no default
+ *   [17] XX2: constant, no value in the spec: no default
+ *   [18] XY2: constant, no value in the spec: no default
+ *   [19] XZ2: constant, no value in the spec: no default
+ *   [20] YY2: constant, no value in the spec: no default
+ *   [21] YZ2: constant, no value in the spec: no default
+ *   [22] ZZ2: constant, no value in the spec: no default
+ *   [23] MX2: constant, no value in the spec: no default
+ *   [24] MY2: constant, no value in the spec: no default
+ *   [25] MZ2: constant, no value in the spec: no default
+ *   [26] IA2: constant, no value in the spec: no default
+ *   [27] FV2: constant, no value in the spec: no default
+ *   [28] FS2: constant, no value in the spec: no default
+ *   [29] XX3: constant, no value in the spec: no default
+ *   [30] XY3: constant, no value in the spec: no default
+ *   [31] XZ3: constant, no value in the spec: no default
+ *   [32] YY3: constant, no value in the spec: no default
+ *   [33] YZ3: constant, no value in the spec: no default
+ *   [34] ZZ3: constant, no value in the spec: no default
+ *   [35] MX3: constant, no value in the spec: no default
+ *   [36] MY3: constant, no value in the spec: no default
+ *   [37] MZ3: constant, no value in the spec: no default
+ *   [38] M3: constant, no value in the spec: no default
+ *   [39] IA3: constant, no value in the spec: no default
+ *   [40] FV3: constant, no value in the spec: no default
+ *   [41] FS3: constant, no value in the spec: no default
+ *   [42] XX4: constant, no value in the spec: no default
+ *   [43] XY4: constant, no value in the spec: no default
+ *   [44] XZ4: constant, no value in the spec: no default
+ *   [45] YY4: constant, no value in the spec: no default
+ *   [46] YZ4: constant, no value in the spec: no default
+ *   [47] ZZ4: constant, no value in the spec: no default
+ *   [48] MX4: constant, no value in the spec: no default
+ *   [49] MY4: constant, no value in the spec: no default
+ *   [50] MZ4: constant, no value in the spec: no default
+ *   [51] M4: constant, no value in the spec: no default
+ *   [52] IA4: constant, no value in the spec: no default
+ *   [53] FV4: constant, no value in the spec: no default
+ *   [54] FS4: constant, no value in the spec: no default
+ *   [55] XX5: constant, no value in the spec: no default
+ *   [56] XY5: constant, no value in the spec: no default
+ *   [57] XZ5: constant, no value in the spec: no default
+ *   [58] YY5: constant, no value in the spec: no default
+ *   [59] YZ5: constant, no value in the spec: no default
+ *   [60] ZZ5: constant, no value in the spec: no default
+ *   [61] MX5: constant, no value in the spec: no default
+ *   [62] MY5: constant, no value in the spec: no default
+ *   [63] MZ5: constant, no value in the spec: no default
+ *   [64] M5: constant, no value in the spec: no default
+ *   [65] IA5: constant, no value in the spec: no default
+ *   [66] FV5: constant, no value in the spec: no default
+ *   [67] FS5: constant, no value in the spec: no default
+ *   [68] XX6: constant, no value in the spec: no default
+ *   [69] XY6: constant, no value in the spec: no default
+ *   [70] XZ6: constant, no value in the spec: no default
+ *   [71] YY6: constant, no value in the spec: no default
+ *   [72] YZ6: constant, no value in the spec: no default
+ *   [73] ZZ6: constant, no value in the spec: no default
+ *   [74] MX6: constant, no value in the spec: no default
+ *   [75] MY6: constant, no value in the spec: no default
+ *   [76] MZ6: constant, no value in the spec: no default
+ *   [77] M6: constant, no value in the spec: no default
+ *   [78] IA6: constant, no value in the spec: no default
+ *   [79] FV6: constant, no value in the spec: no default
+ *   [80] FS6: constant, no value in the spec: no default
+ *   [81] GAM6: constant, no value in the spec: no default
+ *   [82] GAM5: constant, no value in the spec: no default
+ *   [83] GAM4: constant, no value in the spec: no default
+ *   [84] GAM3: constant, no value in the spec: no default
+ *   [85] GAM2: constant, no value in the spec: no default
+ *   [86] GAM1: constant, no value in the spec: no default
+ *   [87] G3: constant, no value in the spec: no default
  * Outputs (6):
  *   [0] QDP1
  *   [1] QDP2
@@ -104,6 +104,10 @@
  */
 #ifndef ROBOTC_RX90_DDM_H
 #define ROBOTC_RX90_DDM_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* The inputs of RX90_ddm. */
 struct RX90_ddm_in {
@@ -212,5 +216,13 @@ void RX90_ddm(const struct RX90_ddm_in *in, struct RX90_ddm_out *out);
 
 /* The same on arrays, in the order of the list above. */
 void RX90_ddm_array(const double in[88], double out[6]);
+
+/* Sets the inputs the spec gives a numeric value to that value (D3 = 0.45, RL4 = 0.45); leaves the
+   others (the joint variables, velocities, accelerations and the inputs marked `no default`) as they are. */
+void RX90_ddm_defaults(struct RX90_ddm_in *in);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* ROBOTC_RX90_DDM_H */

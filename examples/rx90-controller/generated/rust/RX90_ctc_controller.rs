@@ -15,77 +15,77 @@
 //!   [9] QP4 (as state.qp[3]): velocity
 //!   [10] QP5 (as state.qp[4]): velocity
 //!   [11] QP6 (as state.qp[5]): velocity
-//!   [12] D3 (as params.D3): constant
-//!   [13] RL4 (as params.RL4): constant
-//!   [14] G3 (as params.G3): constant
-//!   [15] ZZ1 (as params.ZZ1): constant
-//!   [16] IA1 (as params.IA1): constant
-//!   [17] FV1 (as params.FV1): constant
-//!   [18] FS1 (as params.FS1): constant
-//!   [19] XX2 (as params.XX2): constant
-//!   [20] XY2 (as params.XY2): constant
-//!   [21] XZ2 (as params.XZ2): constant
-//!   [22] YY2 (as params.YY2): constant
-//!   [23] YZ2 (as params.YZ2): constant
-//!   [24] ZZ2 (as params.ZZ2): constant
-//!   [25] MX2 (as params.MX2): constant
-//!   [26] MY2 (as params.MY2): constant
-//!   [27] MZ2 (as params.MZ2): constant
-//!   [28] IA2 (as params.IA2): constant
-//!   [29] FV2 (as params.FV2): constant
-//!   [30] FS2 (as params.FS2): constant
-//!   [31] XX3 (as params.XX3): constant
-//!   [32] XY3 (as params.XY3): constant
-//!   [33] XZ3 (as params.XZ3): constant
-//!   [34] YY3 (as params.YY3): constant
-//!   [35] YZ3 (as params.YZ3): constant
-//!   [36] ZZ3 (as params.ZZ3): constant
-//!   [37] MX3 (as params.MX3): constant
-//!   [38] MY3 (as params.MY3): constant
-//!   [39] MZ3 (as params.MZ3): constant
-//!   [40] M3 (as params.M3): constant
-//!   [41] IA3 (as params.IA3): constant
-//!   [42] FV3 (as params.FV3): constant
-//!   [43] FS3 (as params.FS3): constant
-//!   [44] XX4 (as params.XX4): constant
-//!   [45] XY4 (as params.XY4): constant
-//!   [46] XZ4 (as params.XZ4): constant
-//!   [47] YY4 (as params.YY4): constant
-//!   [48] YZ4 (as params.YZ4): constant
-//!   [49] ZZ4 (as params.ZZ4): constant
-//!   [50] MX4 (as params.MX4): constant
-//!   [51] MY4 (as params.MY4): constant
-//!   [52] MZ4 (as params.MZ4): constant
-//!   [53] M4 (as params.M4): constant
-//!   [54] IA4 (as params.IA4): constant
-//!   [55] FV4 (as params.FV4): constant
-//!   [56] FS4 (as params.FS4): constant
-//!   [57] XX5 (as params.XX5): constant
-//!   [58] XY5 (as params.XY5): constant
-//!   [59] XZ5 (as params.XZ5): constant
-//!   [60] YY5 (as params.YY5): constant
-//!   [61] YZ5 (as params.YZ5): constant
-//!   [62] ZZ5 (as params.ZZ5): constant
-//!   [63] MX5 (as params.MX5): constant
-//!   [64] MY5 (as params.MY5): constant
-//!   [65] MZ5 (as params.MZ5): constant
-//!   [66] M5 (as params.M5): constant
-//!   [67] IA5 (as params.IA5): constant
-//!   [68] FV5 (as params.FV5): constant
-//!   [69] FS5 (as params.FS5): constant
-//!   [70] XX6 (as params.XX6): constant
-//!   [71] XY6 (as params.XY6): constant
-//!   [72] XZ6 (as params.XZ6): constant
-//!   [73] YY6 (as params.YY6): constant
-//!   [74] YZ6 (as params.YZ6): constant
-//!   [75] ZZ6 (as params.ZZ6): constant
-//!   [76] MX6 (as params.MX6): constant
-//!   [77] MY6 (as params.MY6): constant
-//!   [78] MZ6 (as params.MZ6): constant
-//!   [79] M6 (as params.M6): constant
-//!   [80] IA6 (as params.IA6): constant
-//!   [81] FV6 (as params.FV6): constant
-//!   [82] FS6 (as params.FS6): constant
+//!   [12] D3 (as params.D3): constant, default 0.45
+//!   [13] RL4 (as params.RL4): constant, default 0.45
+//!   [14] G3 (as params.G3): constant, no value in the spec: no default
+//!   [15] ZZ1 (as params.ZZ1): constant, no value in the spec: no default
+//!   [16] IA1 (as params.IA1): constant, no value in the spec: no default
+//!   [17] FV1 (as params.FV1): constant, no value in the spec: no default
+//!   [18] FS1 (as params.FS1): constant, no value in the spec: no default
+//!   [19] XX2 (as params.XX2): constant, no value in the spec: no default
+//!   [20] XY2 (as params.XY2): constant, no value in the spec: no default
+//!   [21] XZ2 (as params.XZ2): constant, no value in the spec: no default
+//!   [22] YY2 (as params.YY2): constant, no value in the spec: no default
+//!   [23] YZ2 (as params.YZ2): constant, no value in the spec: no default
+//!   [24] ZZ2 (as params.ZZ2): constant, no value in the spec: no default
+//!   [25] MX2 (as params.MX2): constant, no value in the spec: no default
+//!   [26] MY2 (as params.MY2): constant, no value in the spec: no default
+//!   [27] MZ2 (as params.MZ2): constant, no value in the spec: no default
+//!   [28] IA2 (as params.IA2): constant, no value in the spec: no default
+//!   [29] FV2 (as params.FV2): constant, no value in the spec: no default
+//!   [30] FS2 (as params.FS2): constant, no value in the spec: no default
+//!   [31] XX3 (as params.XX3): constant, no value in the spec: no default
+//!   [32] XY3 (as params.XY3): constant, no value in the spec: no default
+//!   [33] XZ3 (as params.XZ3): constant, no value in the spec: no default
+//!   [34] YY3 (as params.YY3): constant, no value in the spec: no default
+//!   [35] YZ3 (as params.YZ3): constant, no value in the spec: no default
+//!   [36] ZZ3 (as params.ZZ3): constant, no value in the spec: no default
+//!   [37] MX3 (as params.MX3): constant, no value in the spec: no default
+//!   [38] MY3 (as params.MY3): constant, no value in the spec: no default
+//!   [39] MZ3 (as params.MZ3): constant, no value in the spec: no default
+//!   [40] M3 (as params.M3): constant, no value in the spec: no default
+//!   [41] IA3 (as params.IA3): constant, no value in the spec: no default
+//!   [42] FV3 (as params.FV3): constant, no value in the spec: no default
+//!   [43] FS3 (as params.FS3): constant, no value in the spec: no default
+//!   [44] XX4 (as params.XX4): constant, no value in the spec: no default
+//!   [45] XY4 (as params.XY4): constant, no value in the spec: no default
+//!   [46] XZ4 (as params.XZ4): constant, no value in the spec: no default
+//!   [47] YY4 (as params.YY4): constant, no value in the spec: no default
+//!   [48] YZ4 (as params.YZ4): constant, no value in the spec: no default
+//!   [49] ZZ4 (as params.ZZ4): constant, no value in the spec: no default
+//!   [50] MX4 (as params.MX4): constant, no value in the spec: no default
+//!   [51] MY4 (as params.MY4): constant, no value in the spec: no default
+//!   [52] MZ4 (as params.MZ4): constant, no value in the spec: no default
+//!   [53] M4 (as params.M4): constant, no value in the spec: no default
+//!   [54] IA4 (as params.IA4): constant, no value in the spec: no default
+//!   [55] FV4 (as params.FV4): constant, no value in the spec: no default
+//!   [56] FS4 (as params.FS4): constant, no value in the spec: no default
+//!   [57] XX5 (as params.XX5): constant, no value in the spec: no default
+//!   [58] XY5 (as params.XY5): constant, no value in the spec: no default
+//!   [59] XZ5 (as params.XZ5): constant, no value in the spec: no default
+//!   [60] YY5 (as params.YY5): constant, no value in the spec: no default
+//!   [61] YZ5 (as params.YZ5): constant, no value in the spec: no default
+//!   [62] ZZ5 (as params.ZZ5): constant, no value in the spec: no default
+//!   [63] MX5 (as params.MX5): constant, no value in the spec: no default
+//!   [64] MY5 (as params.MY5): constant, no value in the spec: no default
+//!   [65] MZ5 (as params.MZ5): constant, no value in the spec: no default
+//!   [66] M5 (as params.M5): constant, no value in the spec: no default
+//!   [67] IA5 (as params.IA5): constant, no value in the spec: no default
+//!   [68] FV5 (as params.FV5): constant, no value in the spec: no default
+//!   [69] FS5 (as params.FS5): constant, no value in the spec: no default
+//!   [70] XX6 (as params.XX6): constant, no value in the spec: no default
+//!   [71] XY6 (as params.XY6): constant, no value in the spec: no default
+//!   [72] XZ6 (as params.XZ6): constant, no value in the spec: no default
+//!   [73] YY6 (as params.YY6): constant, no value in the spec: no default
+//!   [74] YZ6 (as params.YZ6): constant, no value in the spec: no default
+//!   [75] ZZ6 (as params.ZZ6): constant, no value in the spec: no default
+//!   [76] MX6 (as params.MX6): constant, no value in the spec: no default
+//!   [77] MY6 (as params.MY6): constant, no value in the spec: no default
+//!   [78] MZ6 (as params.MZ6): constant, no value in the spec: no default
+//!   [79] M6 (as params.M6): constant, no value in the spec: no default
+//!   [80] IA6 (as params.IA6): constant, no value in the spec: no default
+//!   [81] FV6 (as params.FV6): constant, no value in the spec: no default
+//!   [82] FS6 (as params.FS6): constant, no value in the spec: no default
 //!   [83] QD1 (as reference.q[0]): joint variable
 //!   [84] QD2 (as reference.q[1]): joint variable
 //!   [85] QD3 (as reference.q[2]): joint variable
@@ -104,18 +104,18 @@
 //!   [98] QDPD4 (as reference.qdp[3]): acceleration
 //!   [99] QDPD5 (as reference.qdp[4]): acceleration
 //!   [100] QDPD6 (as reference.qdp[5]): acceleration
-//!   [101] KP1 (as gains.kp[0]): constant
-//!   [102] KP2 (as gains.kp[1]): constant
-//!   [103] KP3 (as gains.kp[2]): constant
-//!   [104] KP4 (as gains.kp[3]): constant
-//!   [105] KP5 (as gains.kp[4]): constant
-//!   [106] KP6 (as gains.kp[5]): constant
-//!   [107] KD1 (as gains.kd[0]): constant
-//!   [108] KD2 (as gains.kd[1]): constant
-//!   [109] KD3 (as gains.kd[2]): constant
-//!   [110] KD4 (as gains.kd[3]): constant
-//!   [111] KD5 (as gains.kd[4]): constant
-//!   [112] KD6 (as gains.kd[5]): constant
+//!   [101] KP1 (as gains.kp[0]): constant, no value in the spec: no default
+//!   [102] KP2 (as gains.kp[1]): constant, no value in the spec: no default
+//!   [103] KP3 (as gains.kp[2]): constant, no value in the spec: no default
+//!   [104] KP4 (as gains.kp[3]): constant, no value in the spec: no default
+//!   [105] KP5 (as gains.kp[4]): constant, no value in the spec: no default
+//!   [106] KP6 (as gains.kp[5]): constant, no value in the spec: no default
+//!   [107] KD1 (as gains.kd[0]): constant, no value in the spec: no default
+//!   [108] KD2 (as gains.kd[1]): constant, no value in the spec: no default
+//!   [109] KD3 (as gains.kd[2]): constant, no value in the spec: no default
+//!   [110] KD4 (as gains.kd[3]): constant, no value in the spec: no default
+//!   [111] KD5 (as gains.kd[4]): constant, no value in the spec: no default
+//!   [112] KD6 (as gains.kd[5]): constant, no value in the spec: no default
 //! Outputs (6):
 //!   [0] GAM1 (as torque[0])
 //!   [1] GAM2 (as torque[1])

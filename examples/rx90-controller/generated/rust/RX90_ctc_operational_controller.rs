@@ -15,8 +15,8 @@
 //!   [9] QP4 (as state.qp[3]): velocity
 //!   [10] QP5 (as state.qp[4]): velocity
 //!   [11] QP6 (as state.qp[5]): velocity
-//!   [12] D3 (as params.D3): constant
-//!   [13] RL4 (as params.RL4): constant
+//!   [12] D3 (as params.D3): constant, default 0.45
+//!   [13] RL4 (as params.RL4): constant, default 0.45
 //!   [14] PXD (as reference.p[0]): joint variable
 //!   [15] PYD (as reference.p[1]): joint variable
 //!   [16] PZD (as reference.p[2]): joint variable
@@ -41,87 +41,87 @@
 //!   [35] WPXD (as reference.acceleration[3]): acceleration
 //!   [36] WPYD (as reference.acceleration[4]): acceleration
 //!   [37] WPZD (as reference.acceleration[5]): acceleration
-//!   [38] KPX1 (as gains.kp[0]): constant
-//!   [39] KPX2 (as gains.kp[1]): constant
-//!   [40] KPX3 (as gains.kp[2]): constant
-//!   [41] KPX4 (as gains.kp[3]): constant
-//!   [42] KPX5 (as gains.kp[4]): constant
-//!   [43] KPX6 (as gains.kp[5]): constant
-//!   [44] KDX1 (as gains.kd[0]): constant
-//!   [45] KDX2 (as gains.kd[1]): constant
-//!   [46] KDX3 (as gains.kd[2]): constant
-//!   [47] KDX4 (as gains.kd[3]): constant
-//!   [48] KDX5 (as gains.kd[4]): constant
-//!   [49] KDX6 (as gains.kd[5]): constant
-//!   [50] G3 (as params.G3): constant
-//!   [51] ZZ1 (as params.ZZ1): constant
-//!   [52] IA1 (as params.IA1): constant
-//!   [53] FV1 (as params.FV1): constant
-//!   [54] FS1 (as params.FS1): constant
-//!   [55] XX2 (as params.XX2): constant
-//!   [56] XY2 (as params.XY2): constant
-//!   [57] XZ2 (as params.XZ2): constant
-//!   [58] YY2 (as params.YY2): constant
-//!   [59] YZ2 (as params.YZ2): constant
-//!   [60] ZZ2 (as params.ZZ2): constant
-//!   [61] MX2 (as params.MX2): constant
-//!   [62] MY2 (as params.MY2): constant
-//!   [63] MZ2 (as params.MZ2): constant
-//!   [64] IA2 (as params.IA2): constant
-//!   [65] FV2 (as params.FV2): constant
-//!   [66] FS2 (as params.FS2): constant
-//!   [67] XX3 (as params.XX3): constant
-//!   [68] XY3 (as params.XY3): constant
-//!   [69] XZ3 (as params.XZ3): constant
-//!   [70] YY3 (as params.YY3): constant
-//!   [71] YZ3 (as params.YZ3): constant
-//!   [72] ZZ3 (as params.ZZ3): constant
-//!   [73] MX3 (as params.MX3): constant
-//!   [74] MY3 (as params.MY3): constant
-//!   [75] MZ3 (as params.MZ3): constant
-//!   [76] M3 (as params.M3): constant
-//!   [77] IA3 (as params.IA3): constant
-//!   [78] FV3 (as params.FV3): constant
-//!   [79] FS3 (as params.FS3): constant
-//!   [80] XX4 (as params.XX4): constant
-//!   [81] XY4 (as params.XY4): constant
-//!   [82] XZ4 (as params.XZ4): constant
-//!   [83] YY4 (as params.YY4): constant
-//!   [84] YZ4 (as params.YZ4): constant
-//!   [85] ZZ4 (as params.ZZ4): constant
-//!   [86] MX4 (as params.MX4): constant
-//!   [87] MY4 (as params.MY4): constant
-//!   [88] MZ4 (as params.MZ4): constant
-//!   [89] M4 (as params.M4): constant
-//!   [90] IA4 (as params.IA4): constant
-//!   [91] FV4 (as params.FV4): constant
-//!   [92] FS4 (as params.FS4): constant
-//!   [93] XX5 (as params.XX5): constant
-//!   [94] XY5 (as params.XY5): constant
-//!   [95] XZ5 (as params.XZ5): constant
-//!   [96] YY5 (as params.YY5): constant
-//!   [97] YZ5 (as params.YZ5): constant
-//!   [98] ZZ5 (as params.ZZ5): constant
-//!   [99] MX5 (as params.MX5): constant
-//!   [100] MY5 (as params.MY5): constant
-//!   [101] MZ5 (as params.MZ5): constant
-//!   [102] M5 (as params.M5): constant
-//!   [103] IA5 (as params.IA5): constant
-//!   [104] FV5 (as params.FV5): constant
-//!   [105] FS5 (as params.FS5): constant
-//!   [106] XX6 (as params.XX6): constant
-//!   [107] XY6 (as params.XY6): constant
-//!   [108] XZ6 (as params.XZ6): constant
-//!   [109] YY6 (as params.YY6): constant
-//!   [110] YZ6 (as params.YZ6): constant
-//!   [111] ZZ6 (as params.ZZ6): constant
-//!   [112] MX6 (as params.MX6): constant
-//!   [113] MY6 (as params.MY6): constant
-//!   [114] MZ6 (as params.MZ6): constant
-//!   [115] M6 (as params.M6): constant
-//!   [116] IA6 (as params.IA6): constant
-//!   [117] FV6 (as params.FV6): constant
-//!   [118] FS6 (as params.FS6): constant
+//!   [38] KPX1 (as gains.kp[0]): constant, no value in the spec: no default
+//!   [39] KPX2 (as gains.kp[1]): constant, no value in the spec: no default
+//!   [40] KPX3 (as gains.kp[2]): constant, no value in the spec: no default
+//!   [41] KPX4 (as gains.kp[3]): constant, no value in the spec: no default
+//!   [42] KPX5 (as gains.kp[4]): constant, no value in the spec: no default
+//!   [43] KPX6 (as gains.kp[5]): constant, no value in the spec: no default
+//!   [44] KDX1 (as gains.kd[0]): constant, no value in the spec: no default
+//!   [45] KDX2 (as gains.kd[1]): constant, no value in the spec: no default
+//!   [46] KDX3 (as gains.kd[2]): constant, no value in the spec: no default
+//!   [47] KDX4 (as gains.kd[3]): constant, no value in the spec: no default
+//!   [48] KDX5 (as gains.kd[4]): constant, no value in the spec: no default
+//!   [49] KDX6 (as gains.kd[5]): constant, no value in the spec: no default
+//!   [50] G3 (as params.G3): constant, no value in the spec: no default
+//!   [51] ZZ1 (as params.ZZ1): constant, no value in the spec: no default
+//!   [52] IA1 (as params.IA1): constant, no value in the spec: no default
+//!   [53] FV1 (as params.FV1): constant, no value in the spec: no default
+//!   [54] FS1 (as params.FS1): constant, no value in the spec: no default
+//!   [55] XX2 (as params.XX2): constant, no value in the spec: no default
+//!   [56] XY2 (as params.XY2): constant, no value in the spec: no default
+//!   [57] XZ2 (as params.XZ2): constant, no value in the spec: no default
+//!   [58] YY2 (as params.YY2): constant, no value in the spec: no default
+//!   [59] YZ2 (as params.YZ2): constant, no value in the spec: no default
+//!   [60] ZZ2 (as params.ZZ2): constant, no value in the spec: no default
+//!   [61] MX2 (as params.MX2): constant, no value in the spec: no default
+//!   [62] MY2 (as params.MY2): constant, no value in the spec: no default
+//!   [63] MZ2 (as params.MZ2): constant, no value in the spec: no default
+//!   [64] IA2 (as params.IA2): constant, no value in the spec: no default
+//!   [65] FV2 (as params.FV2): constant, no value in the spec: no default
+//!   [66] FS2 (as params.FS2): constant, no value in the spec: no default
+//!   [67] XX3 (as params.XX3): constant, no value in the spec: no default
+//!   [68] XY3 (as params.XY3): constant, no value in the spec: no default
+//!   [69] XZ3 (as params.XZ3): constant, no value in the spec: no default
+//!   [70] YY3 (as params.YY3): constant, no value in the spec: no default
+//!   [71] YZ3 (as params.YZ3): constant, no value in the spec: no default
+//!   [72] ZZ3 (as params.ZZ3): constant, no value in the spec: no default
+//!   [73] MX3 (as params.MX3): constant, no value in the spec: no default
+//!   [74] MY3 (as params.MY3): constant, no value in the spec: no default
+//!   [75] MZ3 (as params.MZ3): constant, no value in the spec: no default
+//!   [76] M3 (as params.M3): constant, no value in the spec: no default
+//!   [77] IA3 (as params.IA3): constant, no value in the spec: no default
+//!   [78] FV3 (as params.FV3): constant, no value in the spec: no default
+//!   [79] FS3 (as params.FS3): constant, no value in the spec: no default
+//!   [80] XX4 (as params.XX4): constant, no value in the spec: no default
+//!   [81] XY4 (as params.XY4): constant, no value in the spec: no default
+//!   [82] XZ4 (as params.XZ4): constant, no value in the spec: no default
+//!   [83] YY4 (as params.YY4): constant, no value in the spec: no default
+//!   [84] YZ4 (as params.YZ4): constant, no value in the spec: no default
+//!   [85] ZZ4 (as params.ZZ4): constant, no value in the spec: no default
+//!   [86] MX4 (as params.MX4): constant, no value in the spec: no default
+//!   [87] MY4 (as params.MY4): constant, no value in the spec: no default
+//!   [88] MZ4 (as params.MZ4): constant, no value in the spec: no default
+//!   [89] M4 (as params.M4): constant, no value in the spec: no default
+//!   [90] IA4 (as params.IA4): constant, no value in the spec: no default
+//!   [91] FV4 (as params.FV4): constant, no value in the spec: no default
+//!   [92] FS4 (as params.FS4): constant, no value in the spec: no default
+//!   [93] XX5 (as params.XX5): constant, no value in the spec: no default
+//!   [94] XY5 (as params.XY5): constant, no value in the spec: no default
+//!   [95] XZ5 (as params.XZ5): constant, no value in the spec: no default
+//!   [96] YY5 (as params.YY5): constant, no value in the spec: no default
+//!   [97] YZ5 (as params.YZ5): constant, no value in the spec: no default
+//!   [98] ZZ5 (as params.ZZ5): constant, no value in the spec: no default
+//!   [99] MX5 (as params.MX5): constant, no value in the spec: no default
+//!   [100] MY5 (as params.MY5): constant, no value in the spec: no default
+//!   [101] MZ5 (as params.MZ5): constant, no value in the spec: no default
+//!   [102] M5 (as params.M5): constant, no value in the spec: no default
+//!   [103] IA5 (as params.IA5): constant, no value in the spec: no default
+//!   [104] FV5 (as params.FV5): constant, no value in the spec: no default
+//!   [105] FS5 (as params.FS5): constant, no value in the spec: no default
+//!   [106] XX6 (as params.XX6): constant, no value in the spec: no default
+//!   [107] XY6 (as params.XY6): constant, no value in the spec: no default
+//!   [108] XZ6 (as params.XZ6): constant, no value in the spec: no default
+//!   [109] YY6 (as params.YY6): constant, no value in the spec: no default
+//!   [110] YZ6 (as params.YZ6): constant, no value in the spec: no default
+//!   [111] ZZ6 (as params.ZZ6): constant, no value in the spec: no default
+//!   [112] MX6 (as params.MX6): constant, no value in the spec: no default
+//!   [113] MY6 (as params.MY6): constant, no value in the spec: no default
+//!   [114] MZ6 (as params.MZ6): constant, no value in the spec: no default
+//!   [115] M6 (as params.M6): constant, no value in the spec: no default
+//!   [116] IA6 (as params.IA6): constant, no value in the spec: no default
+//!   [117] FV6 (as params.FV6): constant, no value in the spec: no default
+//!   [118] FS6 (as params.FS6): constant, no value in the spec: no default
 //! Outputs (6):
 //!   [0] GAM1 (as torque[0])
 //!   [1] GAM2 (as torque[1])

@@ -9,8 +9,8 @@
 //!   [3] t4: joint variable
 //!   [4] t5: joint variable
 //!   [5] t6: joint variable
-//!   [6] D3: constant
-//!   [7] RL4: constant
+//!   [6] D3: constant, default 0.45
+//!   [7] RL4: constant, default 0.45
 //! Outputs (12):
 //!   [0] T0T611
 //!   [1] T0T612
@@ -84,6 +84,18 @@ pub const INPUT_NAMES: [&str; 8] = ["t1", "t2", "t3", "t4", "t5", "t6", "D3", "R
 
 /// The output names.
 pub const OUTPUT_NAMES: [&str; 12] = ["T0T611", "T0T612", "T0T613", "T0T614", "T0T621", "T0T622", "T0T623", "T0T624", "T0T631", "T0T632", "T0T633", "T0T634"];
+
+/// The inputs the spec gives a numeric value, `(name, value)` in input order: the defaults that
+/// [`Inputs::with_defaults`] sets. The joint variables, velocities, accelerations and the inputs
+/// marked `no default` above have none.
+pub const DEFAULTS: [(&str, f64); 2] = [("D3", 0.45), ("RL4", 0.45)];
+
+impl Inputs {
+    /// These inputs with the fields that have a default ([`DEFAULTS`]) set to it, the others unchanged.
+    pub const fn with_defaults(self) -> Inputs {
+        Inputs { D3: 0.45, RL4: 0.45, ..self }
+    }
+}
 
 /// Model fgm of robot RX90.
 pub fn fgm(inp: &Inputs) -> Outputs {
