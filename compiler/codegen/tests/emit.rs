@@ -1373,7 +1373,10 @@ fn defaults_case() -> Case {
 
 /// The inputs without a default (the caller's) at a few points, and the outputs that
 /// `evaluate` gives there with the symbols' values for the rest.
-fn defaults_data(case: &Case) -> (Vec<Vec<(String, f64)>>, Vec<Vec<f64>>) {
+/// Values by input name.
+type Point = Vec<(String, f64)>;
+
+fn defaults_data(case: &Case) -> (Vec<Point>, Vec<Vec<f64>>) {
     let l = case.listing();
     let mut rng = Rng(4242);
     let mut points = Vec::new();
