@@ -17,13 +17,15 @@
 //! (`robotc_lu_solve`: Gaussian elimination with partial pivoting, or
 //! `robotc_cholesky_solve`), row-major over flat arrays; both functions then return `int`:
 //! 0, or 1 when the matrix is singular (a zero pivot) or not positive definite, the outputs
-//! being NaN.
+//! being NaN. A solve in the middle ([`robotc_symbolic::LinearSolve::then`]) is followed by
+//! `const double` locals for the entries of X that the rest reads (`const double QDPC1 =
+//! robotc_x[0];`), the intermediates after it, and the outputs.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, describe, solve_code};
+use crate::{Listing, SolveCode, describe, solve_code};
 
 const LU_SOLVE: &str = "/* Solves a x = b by LU with partial pivoting, in place (a n*n, b and x n*m, row-major).
    Returns 0, or 1 when a pivot is zero (a is singular; x is then NaN). */
@@ -110,6 +112,45 @@ static int robotc_cholesky_solve(int n, int m, double *a, double *b, double *x)
 
 ";
 
+/// The `static` routine of `method`.
+pub(crate) fn solve_routine(method: SolveMethod) -> &'static str {
+    match method {
+        SolveMethod::Lu => LU_SOLVE,
+        SolveMethod::Cholesky => CHOLESKY_SOLVE,
+    }
+}
+
+/// The statements that copy A and B into local arrays and solve into `robotc_x`, setting
+/// `robotc_status`.
+pub(crate) fn solve_statements(c: &SolveCode) -> String {
+    let flat = |m: &[Vec<String>]| m.iter().flatten().cloned().collect::<Vec<_>>().join(", ");
+    let (nn, mm) = (c.n, c.m);
+    let routine = match c.method {
+        SolveMethod::Lu => "robotc_lu_solve",
+        SolveMethod::Cholesky => "robotc_cholesky_solve",
+    };
+    let mut s = format!("    double robotc_a[{}] = {{{}}};\n", nn * nn, flat(&c.a));
+    s.push_str(&format!("    double robotc_b[{}] = {{{}}};\n", nn * mm, flat(&c.b)));
+    s.push_str(&format!("    double robotc_x[{}];\n", nn * mm));
+    s.push_str(&format!("    const int robotc_status = {routine}({nn}, {mm}, robotc_a, robotc_b, robotc_x);\n"));
+    s
+}
+
+/// After a solve in the middle: the entries of X the rest reads, then the intermediates after
+/// it, as `const double` locals.
+pub(crate) fn then_locals(l: &Listing<'_>, names: &Names, p: &Printer<'_>) -> String {
+    let mut s = String::new();
+    for (k, id) in names.x.iter().enumerate() {
+        if let Some(id) = id {
+            s.push_str(&format!("    const double {id} = robotc_x[{k}];\n"));
+        }
+    }
+    for (i, a) in l.then_intermediate_assignments().iter().enumerate() {
+        s.push_str(&format!("    const double {} = {};\n", names.after[i], p.print(a.expr)));
+    }
+    s
+}
+
 /// A generated header and source.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CCode {
@@ -191,10 +232,8 @@ pub fn emit(l: &Listing<'_>) -> CCode {
             "static double robotc_sign(double x)\n{\n    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);\n}\n\n",
         );
     }
-    match solve.as_ref().map(|c| c.method) {
-        Some(SolveMethod::Lu) => s.push_str(LU_SOLVE),
-        Some(SolveMethod::Cholesky) => s.push_str(CHOLESKY_SOLVE),
-        None => {}
+    if let Some(c) = &solve {
+        s.push_str(solve_routine(c.method));
     }
     s.push_str(&format!("{ret} {function}(const struct {sin} *in, struct {sout} *out)\n{{\n"));
     if n == 0 {
@@ -216,20 +255,16 @@ pub fn emit(l: &Listing<'_>) -> CCode {
             for (i, a) in l.output_assignments().iter().enumerate() {
                 s.push_str(&format!("    const double {} = {};\n", names.solve_inputs[i], p.print(a.expr)));
             }
-            let flat = |m: &[Vec<String>]| m.iter().flatten().cloned().collect::<Vec<_>>().join(", ");
-            let (nn, mm) = (c.n, c.m);
-            s.push_str(&format!("    double robotc_a[{}] = {{{}}};\n", nn * nn, flat(&c.a)));
-            s.push_str(&format!("    double robotc_b[{}] = {{{}}};\n", nn * mm, flat(&c.b)));
-            s.push_str(&format!("    double robotc_x[{}];\n", nn * mm));
-            let routine = match c.method {
-                SolveMethod::Lu => "robotc_lu_solve",
-                SolveMethod::Cholesky => "robotc_cholesky_solve",
-            };
-            s.push_str(&format!(
-                "    const int robotc_status = {routine}({nn}, {mm}, robotc_a, robotc_b, robotc_x);\n"
-            ));
-            for (k, id) in names.outputs.iter().enumerate() {
-                s.push_str(&format!("    out->{id} = robotc_x[{k}];\n"));
+            s.push_str(&solve_statements(c));
+            if l.solve_continues() {
+                s.push_str(&then_locals(l, &names, &p));
+                for (i, a) in l.then_output_assignments().iter().enumerate() {
+                    s.push_str(&format!("    out->{} = {};\n", names.outputs[i], p.print(a.expr)));
+                }
+            } else {
+                for (k, id) in names.outputs.iter().enumerate() {
+                    s.push_str(&format!("    out->{id} = robotc_x[{k}];\n"));
+                }
             }
             s.push_str("    return robotc_status;\n");
         }

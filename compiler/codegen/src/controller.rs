@@ -34,7 +34,12 @@
 //! reference)` returning a list; the body is printed as by [`python::emit`](crate::python::emit)
 //! (on `math`).
 //!
-//! A listing with a [solve](Listing::solve) is not a control law: the emitters panic on it.
+//! A law whose accelerations come from a numeric solve in its middle
+//! ([`robotc_symbolic::LinearSolve::then`]: `ctc-operational` on an arm whose Jacobian has no
+//! symbolic inverse) gets the solve in its body as the flat emitters print it; `torque` can
+//! then fail: Rust returns `Result<[f64; M], SolveError>`, C returns `int` (0, or 1 when the
+//! matrix is singular, `tau` being NaN), Python raises `ZeroDivisionError`. A listing whose
+//! outputs are the results of a solve is not a control law: the emitters panic on it.
 
 use std::collections::HashMap;
 
@@ -44,7 +49,12 @@ use crate::c::CCode;
 use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names, PYTHON_RESERVED, RUST_RESERVED};
 use crate::rust::RustMath;
-use crate::{Listing, Source, describe};
+use crate::{Listing, Source, describe, solve_code};
+
+/// The torques: the outputs, after the solve when there is one.
+fn torques<'l>(l: &'l Listing<'_>) -> &'l [robotc_symbolic::Assignment] {
+    if l.solve_continues() { l.then_output_assignments() } else { l.output_assignments() }
+}
 
 /// One joint of the robot: its frame and the names of its variable and velocity.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -245,7 +255,10 @@ struct Prepared {
 }
 
 fn prepare(l: &Listing<'_>, reserved: &[&str], extra: &[&str], access: impl Fn(&Role, &str) -> String) -> Prepared {
-    assert!(l.solve.is_none(), "a listing with a linear solve is not a control law: no controller module");
+    assert!(
+        l.solve.as_ref().is_none_or(|s| s.then.is_some()),
+        "a listing whose outputs are the results of a linear solve is not a control law: no controller module"
+    );
     let layout = classify(l);
     let mut all: Vec<&str> = reserved.to_vec();
     all.extend_from_slice(extra);
@@ -294,7 +307,7 @@ const RUST_EXTRA: &[&str] = &[
 ///
 /// # Panics
 ///
-/// If `l` has a [solve](Listing::solve).
+/// If the outputs of `l` are the results of a [solve](Listing::solve).
 pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
     let access = |r: &Role, id: &str| match r.class {
         Class::Params => format!("params.{id}"),
@@ -425,6 +438,11 @@ pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
         s.push_str("    if x > 0.0 {\n        1.0\n    } else if x < 0.0 {\n        -1.0\n    } else {\n        x * 0.0\n    }\n}\n\n");
     }
 
+    let solve = solve_code(l, &pr.names, "1.0", "0.0");
+    if let Some(c) = &solve {
+        s.push_str(&crate::rust::solve_items(c.method, math));
+    }
+
     // Controller
     s.push_str(&format!(
         "/// Model {} of robot {} as a controller: the robot's parameters and the gains.\n",
@@ -438,16 +456,29 @@ pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
     s.push_str(
         "    /// The outputs of the law (the torques, in the order of [`TORQUES`]) at `state` for `reference`.\n",
     );
-    s.push_str(&format!("    pub fn torque(&self, state: &State, reference: &Reference) -> [f64; {m}] {{\n"));
+    let ret = if solve.is_some() {
+        s.push_str("    /// `Err` when the matrix of the law's linear solve is singular.\n");
+        format!("Result<[f64; {m}], SolveError>")
+    } else {
+        format!("[f64; {m}]")
+    };
+    s.push_str(&format!("    pub fn torque(&self, state: &State, reference: &Reference) -> {ret} {{\n"));
     s.push_str("        let params = &self.params;\n        let gains = &self.gains;\n");
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("        let {}: f64 = {};\n", pr.names.intermediates[i], p.print(a.expr)));
     }
-    s.push_str("        [\n");
-    for a in l.output_assignments() {
+    if let Some(c) = &solve {
+        for (i, a) in l.output_assignments().iter().enumerate() {
+            s.push_str(&format!("        let {}: f64 = {};\n", pr.names.solve_inputs[i], p.print(a.expr)));
+        }
+        s.push_str(&crate::rust::solve_statements(c, "        "));
+        s.push_str(&crate::rust::then_locals(l, &pr.names, &p, c.m, "        "));
+    }
+    s.push_str(if solve.is_some() { "        Ok([\n" } else { "        [\n" });
+    for a in torques(l) {
         s.push_str(&format!("            {},\n", p.print(a.expr)));
     }
-    s.push_str("        ]\n    }\n}\n");
+    s.push_str(if solve.is_some() { "        ])\n    }\n}\n" } else { "        ]\n    }\n}\n" });
     Source { file_name: format!("{}_controller.rs", l.base_name()), function: "torque".into(), text: s }
 }
 
@@ -479,7 +510,7 @@ const C_EXTRA: &[&str] = &["c", "s", "r", "p", "g", "tau", "name", "value", "ome
 ///
 /// # Panics
 ///
-/// If `l` has a [solve](Listing::solve).
+/// If the outputs of `l` are the results of a [solve](Listing::solve).
 pub fn emit_c(l: &Listing<'_>) -> CCode {
     let access = |r: &Role, id: &str| match r.class {
         Class::Params => format!("p->{id}"),
@@ -558,10 +589,17 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
             "/* Critically damped gains for the natural frequencies omega (rad/s): Kp = omega^2, Kd = 2 omega. */\nvoid {tg}_critically_damped({tg} *g, const double omega[{len}]);\n\n"
         ));
     }
+    let solve = solve_code(l, &pr.names, "1.0", "0.0");
+    let ret = if solve.is_some() { "int" } else { "void" };
     let torque_sig =
-        format!("void {base}_torque(const {tc} *c, const {ts} *s, const {tr} *r, double tau[{}])", m.max(1));
+        format!("{ret} {base}_torque(const {tc} *c, const {ts} *s, const {tr} *r, double tau[{}])", m.max(1));
+    let status = if solve.is_some() {
+        " Returns 0, or 1 when the matrix of\n   the law's linear solve is singular: tau is then NaN."
+    } else {
+        ""
+    };
     h.push_str(&format!(
-        "/* The outputs of the law (in the order of the list above) at s for r. */\n{torque_sig};\n\n"
+        "/* The outputs of the law (in the order of the list above) at s for r.{status} */\n{torque_sig};\n\n"
     ));
     h.push_str(&format!("#endif /* {guard} */\n"));
 
@@ -601,6 +639,9 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
             "    int k;\n    for (k = 0; k < {len}; k++) {{\n        g->kp[k] = omega[k] * omega[k];\n        g->kd[k] = 2.0 * omega[k];\n    }}\n}}\n\n"
         ));
     }
+    if let Some(c) = &solve {
+        src.push_str(crate::c::solve_routine(c.method));
+    }
     src.push_str(&format!("{torque_sig}\n{{\n"));
     src.push_str(&format!("    const {tp} *p = &c->params;\n    const {tg} *g = &c->gains;\n"));
     src.push_str("    (void)p;\n    (void)g;\n    (void)s;\n    (void)r;\n");
@@ -610,8 +651,18 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         src.push_str(&format!("    const double {} = {};\n", pr.names.intermediates[i], p.print(a.expr)));
     }
-    for (k, a) in l.output_assignments().iter().enumerate() {
+    if let Some(c) = &solve {
+        for (i, a) in l.output_assignments().iter().enumerate() {
+            src.push_str(&format!("    const double {} = {};\n", pr.names.solve_inputs[i], p.print(a.expr)));
+        }
+        src.push_str(&crate::c::solve_statements(c));
+        src.push_str(&crate::c::then_locals(l, &pr.names, &p));
+    }
+    for (k, a) in torques(l).iter().enumerate() {
         src.push_str(&format!("    tau[{k}] = {};\n", p.print(a.expr)));
+    }
+    if solve.is_some() {
+        src.push_str("    return robotc_status;\n");
     }
     src.push_str("}\n");
     CCode {
@@ -654,7 +705,7 @@ const PYTHON_EXTRA: &[&str] = &[
 ///
 /// # Panics
 ///
-/// If `l` has a [solve](Listing::solve).
+/// If the outputs of `l` are the results of a [solve](Listing::solve).
 pub fn emit_python(l: &Listing<'_>) -> Source {
     let access = |r: &Role, id: &str| match r.class {
         Class::Params => format!("params.{id}"),
@@ -746,6 +797,10 @@ pub fn emit_python(l: &Listing<'_>) -> Source {
         s.push_str("\n\ndef _sign(x):\n    \"\"\"1, -1, or 0 for +-0 (NaN stays NaN).\"\"\"\n");
         s.push_str("    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else x * 0.0)\n");
     }
+    let solve = solve_code(l, &pr.names, "1.0", "0.0");
+    if let Some(c) = &solve {
+        s.push_str(crate::python::solve_routine(c.method));
+    }
 
     // Controller
     s.push_str("\n\n@dataclass\nclass Controller:\n");
@@ -755,13 +810,32 @@ pub fn emit_python(l: &Listing<'_>) -> Source {
     ));
     s.push_str("    params: Params = field(default_factory=Params)\n    gains: Gains = field(default_factory=Gains)\n");
     s.push_str("\n    def torque(self, state, reference):\n");
-    s.push_str("        \"\"\"The outputs of the law (the torques, in the order of TORQUES) at `state` for `reference`.\"\"\"\n");
+    let raises = if solve.is_some() {
+        "\n\n        Raises ZeroDivisionError when the matrix of the law's linear solve is singular.\n        "
+    } else {
+        ""
+    };
+    s.push_str(&format!(
+        "        \"\"\"The outputs of the law (the torques, in the order of TORQUES) at `state` for `reference`.{raises}\"\"\"\n"
+    ));
     s.push_str("        params = self.params\n        gains = self.gains\n");
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("        {} = {}\n", pr.names.intermediates[i], p.print(a.expr)));
     }
+    if let Some(c) = &solve {
+        for (i, a) in l.output_assignments().iter().enumerate() {
+            s.push_str(&format!("        {} = {}\n", pr.names.solve_inputs[i], p.print(a.expr)));
+        }
+        s.push_str(&crate::python::solve_statement(c, "        "));
+        for (k, id) in pr.names.bound_results() {
+            s.push_str(&format!("        {id} = _x[{}][{}]\n", k / c.m, k % c.m));
+        }
+        for (id, a) in pr.names.after.iter().zip(l.then_intermediate_assignments()) {
+            s.push_str(&format!("        {id} = {}\n", p.print(a.expr)));
+        }
+    }
     s.push_str("        return [\n");
-    for a in l.output_assignments() {
+    for a in torques(l) {
         s.push_str(&format!("            {},\n", p.print(a.expr)));
     }
     s.push_str("        ]\n");

@@ -17,7 +17,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{FORTRAN_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, Source, describe, solve_code, then_assignments};
 
 const LU_SOLVE: &str = "
   ! Solves a x = b by LU with partial pivoting (a, b overwritten); info = 1 when a pivot is
@@ -180,9 +180,12 @@ pub fn emit(l: &Listing<'_>) -> Source {
         };
         body.push_str(&format!("    call {routine}({}, {}, robotc_a, robotc_b, robotc_x, robotc_info)\n", c.n, c.m));
         body.push_str("    if (present(info)) info = robotc_info\n");
-        for (k, id) in names.outputs.iter().enumerate() {
+        for (k, id) in names.bound_results() {
             body.push_str(&format!("    {id} = robotc_x({}, {})\n", k / c.m + 1, k % c.m + 1));
         }
+    }
+    for (id, a) in then_assignments(l, &names) {
+        body.push_str(&continued("    ", &format!("{id} = {}", p.print(a.expr))));
     }
 
     let mut s = String::new();
@@ -208,7 +211,10 @@ pub fn emit(l: &Listing<'_>) -> Source {
     if solve.is_some() {
         s.push_str("    integer, intent(out), optional :: info\n");
     }
-    for id in names.intermediates.iter().chain(&names.solve_inputs) {
+    // the entries of X are locals when the solve is in the middle (else they are the outputs)
+    let bound: Vec<&String> =
+        if l.solve_continues() { names.bound_results().map(|(_, id)| id).collect() } else { vec![] };
+    for id in names.intermediates.iter().chain(&names.solve_inputs).chain(bound).chain(&names.after) {
         s.push_str(&format!("    real(8) :: {id}\n"));
     }
     if let Some(c) = &solve {

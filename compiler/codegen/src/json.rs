@@ -13,7 +13,10 @@
 //! With a [solve](crate::Listing::solve), `"outputs"` are the entries of X,
 //! `"output_assignments"` the solve's inputs, and a `"solve"` key holds it:
 //! `{"method": "lu" | "cholesky", "n": n, "m": m, "a": [[names]], "b": "identity" | [[names]],
-//! "negate": bool, "x": [[names]], "ops": {...}}` (X = A⁻¹B, or −A⁻¹B when `negate`).
+//! "negate": bool, "x": [[names]], "ops": {...}}` (X = A⁻¹B, or −A⁻¹B when `negate`). A solve in
+//! the middle ([`robotc_symbolic::LinearSolve::then`]) has `"then": {"intermediates": [...],
+//! "output_assignments": [...]}`, the assignments after it, whose trees refer to the entries of
+//! X with `"ref": "solve"`; `"outputs"` are then the names of its output assignments.
 //!
 //! Nodes: `{"op": "num", "value": f, "rat": [p, q]}` (`rat` only for exact rationals; a
 //! non-finite value is the string `"nan"`, `"inf"` or `"-inf"`), `{"op": "pi"}`,
@@ -51,7 +54,15 @@ fn tree(l: &Listing<'_>, own: &[SymbolId], e: ExprId) -> Value {
         },
         Node::Pi => json!({"op": "pi"}),
         Node::Sym(s) => {
-            let r = if own.contains(s) { "intermediate" } else { "input" };
+            let r = if own.contains(s) {
+                "intermediate"
+            } else if l.solve_continues()
+                && l.solve.as_ref().is_some_and(|x| x.results().contains(&g.symbol_info(*s).name))
+            {
+                "solve"
+            } else {
+                "input"
+            };
             json!({"op": "sym", "name": g.symbol_info(*s).name, "ref": r})
         }
         Node::Add(ts) => json!({"op": "add", "args": args(ts)}),
@@ -67,7 +78,8 @@ fn tree(l: &Listing<'_>, own: &[SymbolId], e: ExprId) -> Value {
 
 /// The JSON value.
 pub fn to_value(l: &Listing<'_>) -> Value {
-    let own: Vec<SymbolId> = l.intermediate_assignments().iter().filter_map(|a| a.symbol).collect();
+    let own: Vec<SymbolId> =
+        l.intermediate_assignments().iter().chain(l.then_intermediate_assignments()).filter_map(|a| a.symbol).collect();
     let inputs: Vec<Value> = l
         .inputs
         .iter()
@@ -99,6 +111,12 @@ pub fn to_value(l: &Listing<'_>) -> Value {
             "x": s.x,
             "ops": ops(&s.ops()),
         });
+        if s.then.is_some() {
+            v["solve"]["then"] = json!({
+                "intermediates": l.then_intermediate_assignments().iter().map(assign).collect::<Vec<_>>(),
+                "output_assignments": l.then_output_assignments().iter().map(assign).collect::<Vec<_>>(),
+            });
+        }
     }
     v
 }

@@ -11,7 +11,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{JULIA_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, Source, describe, solve_code, then_assignments};
 
 /// The function (`{robot}_{model}.jl`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -57,9 +57,12 @@ pub fn emit(l: &Listing<'_>) -> Source {
                 s.push_str("    robotc_x = LinearAlgebra.cholesky(LinearAlgebra.Symmetric(robotc_a, :L)) \\ robotc_b\n")
             }
         }
-        for (k, id) in names.outputs.iter().enumerate() {
+        for (k, id) in names.bound_results() {
             s.push_str(&format!("    {id} = robotc_x[{}, {}]\n", k / c.m + 1, k % c.m + 1));
         }
+    }
+    for (id, a) in then_assignments(l, &names) {
+        s.push_str(&format!("    {id} = {}\n", p.print(a.expr)));
     }
     let fields: Vec<String> = names.outputs.iter().map(|o| format!("{o} = {o}")).collect();
     let tuple = if fields.len() == 1 { format!("({},)", fields[0]) } else { format!("({})", fields.join(", ")) };

@@ -31,6 +31,12 @@
 //! it. A singular (or, for Cholesky, not positive definite) matrix is reported: C returns 1, Rust
 //! an `Err(SolveError)`, Python, Fortran (`info`), MATLAB and Julia raise or set an error.
 //!
+//! A solve may also be in the middle of the listing ([`robotc_symbolic::LinearSolve::then`]):
+//! after it come intermediates and the outputs, which read X through the symbols of its entries'
+//! names. Every emitter (and the [`controller`] modules) then binds the entries of X that these
+//! assignments read to local variables (C `const double`, Rust `let`, …) after the solve, and
+//! prints the rest as it prints a listing without a solve.
+//!
 //! # Conventions shared by the emitters
 //!
 //! - **Deterministic**: no dates, no hash-map order; the same listing gives the same text.
@@ -106,8 +112,9 @@ pub struct Listing<'g> {
     pub before: OpCount,
     /// The cost of the assignments.
     pub after: OpCount,
-    /// A numeric linear solve after the assignments ([`Listing::with_solve`]): its A and B
-    /// are assignments of the listing, its X the outputs.
+    /// A numeric linear solve after the assignments that compute its A and B
+    /// ([`Listing::with_solve`]); its X are the outputs, or with
+    /// [`then`](LinearSolve::then), what the last assignments read.
     pub solve: Option<LinearSolve>,
     /// The robot's joints in frame order ([`Listing::with_joints`]): the arrays of a
     /// [`controller`] module's `State`. Empty: the controller emitters take the joints the
@@ -120,7 +127,8 @@ impl<'g> Listing<'g> {
     pub fn new(model: &str, robot: &str, graph: &'g Graph, optimized: &Optimized) -> Listing<'g> {
         let assignments = optimized.assignments.clone();
         let intermediates = optimized.intermediates;
-        let inputs = find_inputs(graph, &assignments, intermediates);
+        let own: Vec<SymbolId> = assignments[..intermediates].iter().filter_map(|a| a.symbol).collect();
+        let inputs = find_inputs(graph, &assignments, &own);
         let outputs = assignments[intermediates..].iter().map(|a| a.name.clone()).collect();
         Listing {
             model: model.to_owned(),
@@ -143,24 +151,37 @@ impl<'g> Listing<'g> {
         self
     }
 
-    /// The listing ending with the numeric linear solve `solve` (none: unchanged). The
-    /// assignments after the intermediates become the solve's inputs, the entries of X the
-    /// outputs.
+    /// The listing with the numeric linear solve `solve` (none: unchanged). The assignments
+    /// after the intermediates become the solve's inputs, the entries of X the outputs; with
+    /// [`then`](LinearSolve::then), the last assignments of the listing follow the solve (its
+    /// intermediates, then the outputs), and X's symbols are not inputs.
     ///
     /// # Panics
     ///
-    /// If the solve is malformed ([`LinearSolve::check`]) or reads a name no assignment of the
-    /// listing assigns.
+    /// If the solve is malformed ([`LinearSolve::check`]), reads a name no assignment before it
+    /// assigns, or its `then` does not name the listing's last assignments.
     pub fn with_solve(mut self, solve: Option<LinearSolve>) -> Listing<'g> {
         let Some(solve) = solve else { return self };
         if let Err(e) = solve.check() {
             panic!("{e}");
         }
+        let split = self.assignments.len().checked_sub(solve.after()).filter(|&k| k >= self.intermediates);
+        let split = split.expect("the assignments after the solve follow the intermediates");
         for name in solve.inputs() {
             assert!(
-                self.assignments.iter().any(|a| a.name == name),
-                "the linear solve reads `{name}`, which the listing does not assign"
+                self.assignments[..split].iter().any(|a| a.name == name),
+                "the linear solve reads `{name}`, which the listing does not assign before it"
             );
+        }
+        if let Some(then) = &solve.then {
+            let last: Vec<&str> = self.assignments[self.assignments.len() - then.outputs.len()..]
+                .iter()
+                .map(|a| a.name.as_str())
+                .collect();
+            assert_eq!(last, then.outputs, "the outputs after the solve are the listing's last assignments");
+            let mut own: Vec<SymbolId> = self.assignments.iter().filter_map(|a| a.symbol).collect();
+            own.extend(solve.results().iter().filter_map(|x| self.graph.symbol_by_name(x)));
+            self.inputs = find_inputs(self.graph, &self.assignments, &own);
         }
         self.outputs = solve.outputs();
         self.solve = Some(solve);
@@ -174,7 +195,31 @@ impl<'g> Listing<'g> {
 
     /// The assignments after the intermediates: the outputs, or with a solve, its inputs.
     pub fn output_assignments(&self) -> &[Assignment] {
-        &self.assignments[self.intermediates..]
+        &self.assignments[self.intermediates..self.assignments.len() - self.after_solve()]
+    }
+
+    /// The number of assignments after the solve ([`LinearSolve::then`]; 0 without).
+    fn after_solve(&self) -> usize {
+        self.solve.as_ref().map_or(0, LinearSolve::after)
+    }
+
+    /// The intermediates after a solve in the middle ([`LinearSolve::then`]; empty without).
+    pub fn then_intermediate_assignments(&self) -> &[Assignment] {
+        let n = self.assignments.len();
+        let outputs = self.solve.as_ref().and_then(|s| s.then.as_ref()).map_or(0, |t| t.outputs.len());
+        &self.assignments[n - self.after_solve()..n - outputs]
+    }
+
+    /// The outputs after a solve in the middle ([`LinearSolve::then`]; empty without).
+    pub fn then_output_assignments(&self) -> &[Assignment] {
+        let n = self.assignments.len();
+        let outputs = self.solve.as_ref().and_then(|s| s.then.as_ref()).map_or(0, |t| t.outputs.len());
+        &self.assignments[n - outputs..]
+    }
+
+    /// Whether the solve is in the middle of the listing ([`LinearSolve::then`]).
+    pub fn solve_continues(&self) -> bool {
+        self.solve.as_ref().is_some_and(|s| s.then.is_some())
     }
 
     /// Whether some assignment uses `sign`.
@@ -200,9 +245,8 @@ impl<'g> Listing<'g> {
     }
 }
 
-/// The symbols the assignments use that are not their intermediates, by symbol index.
-fn find_inputs(graph: &Graph, assignments: &[Assignment], intermediates: usize) -> Vec<Input> {
-    let own: Vec<SymbolId> = assignments[..intermediates].iter().filter_map(|a| a.symbol).collect();
+/// The symbols the assignments read, by symbol index.
+pub(crate) fn symbols_read(graph: &Graph, assignments: &[Assignment]) -> Vec<SymbolId> {
     let mut seen = vec![false; graph.len()];
     let mut found: Vec<SymbolId> = Vec::new();
     let mut stack: Vec<ExprId> = assignments.iter().map(|a| a.expr).collect();
@@ -211,7 +255,7 @@ fn find_inputs(graph: &Graph, assignments: &[Assignment], intermediates: usize) 
             continue;
         }
         if let Node::Sym(s) = graph.node(e) {
-            if !own.contains(s) && !found.contains(s) {
+            if !found.contains(s) {
                 found.push(*s);
             }
         } else {
@@ -220,12 +264,25 @@ fn find_inputs(graph: &Graph, assignments: &[Assignment], intermediates: usize) 
     }
     found.sort();
     found
+}
+
+/// The symbols the assignments use that are not `own` (their intermediates), by symbol index.
+fn find_inputs(graph: &Graph, assignments: &[Assignment], own: &[SymbolId]) -> Vec<Input> {
+    symbols_read(graph, assignments)
         .into_iter()
+        .filter(|s| !own.contains(s))
         .map(|s| {
             let info = graph.symbol_info(s);
             Input { symbol: s, name: info.name.clone(), kind: info.kind }
         })
         .collect()
+}
+
+/// The assignments after a solve in the middle with their identifiers: its intermediates, then
+/// the outputs (empty without such a solve).
+pub(crate) fn then_assignments<'a>(l: &'a Listing<'_>, names: &'a names::Names) -> Vec<(&'a str, &'a Assignment)> {
+    let ids = names.after.iter().chain(if l.solve_continues() { &names.outputs[..] } else { &[] });
+    ids.map(String::as_str).zip(l.then_intermediate_assignments().iter().chain(l.then_output_assignments())).collect()
 }
 
 /// The solve of a listing as the expressions an emitter puts into its arrays.

@@ -23,6 +23,9 @@
 //! plus a numeric LU solve (partial pivoting): 6x6, 6 right-hand sides (B = identity: the inverse): 115 '+' or '-', 181 '*' or '/'
 //! ```
 //!
+//! A solve in the middle ([`robotc_symbolic::LinearSolve::then`]) is followed by the line
+//! `(* Then, reading X: *)` and the assignments after it.
+//!
 //! The header is date-free so the text is deterministic. Expressions are printed by
 //! [`robotc_symbolic::Graph::display`] (symbols by their own names).
 
@@ -36,7 +39,8 @@ pub fn emit(l: &Listing<'_>) -> String {
         s.push_str(&format!("(* {line} *)\n"));
     }
     s.push('\n');
-    for a in &l.assignments {
+    let split = l.assignments.len() - l.solve.as_ref().map_or(0, |s| s.after());
+    for a in &l.assignments[..split] {
         s.push_str(&format!("{}={}\n", a.name, l.graph.display(a.expr)));
     }
     if let Some(solve) = &l.solve {
@@ -53,6 +57,12 @@ pub fn emit(l: &Listing<'_>) -> String {
             robotc_symbolic::Rhs::Matrix(b) => s.push_str(&format!("(*   B = [{}] *)\n", mat(b))),
         }
         s.push_str(&format!("(*   X = [{}] *)\n", mat(&solve.x)));
+        if solve.then.is_some() {
+            s.push_str("(* Then, reading X: *)\n");
+            for a in &l.assignments[split..] {
+                s.push_str(&format!("{}={}\n", a.name, l.graph.display(a.expr)));
+            }
+        }
     }
     s.push('\n');
     s.push_str(&l.after.to_string());

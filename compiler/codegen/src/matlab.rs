@@ -14,7 +14,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{MATLAB_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, Source, describe, solve_code, then_assignments};
 
 /// The function file (`{robot}_{model}.m`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -55,9 +55,12 @@ pub fn emit(l: &Listing<'_>) -> Source {
                 s.push_str("  robotc_x = robotc_r' \\ (robotc_r \\ robotc_b);\n");
             }
         }
-        for (k, id) in names.outputs.iter().enumerate() {
+        for (k, id) in names.bound_results() {
             s.push_str(&format!("  {id} = robotc_x({}, {});\n", k / c.m + 1, k % c.m + 1));
         }
+    }
+    for (id, a) in then_assignments(l, &names) {
+        s.push_str(&format!("  {id} = {};\n", p.print(a.expr)));
     }
     s.push_str("end\n");
     Source { file_name: format!("{function}.m"), function, text: s }

@@ -69,6 +69,12 @@ pub(crate) struct Names {
     /// With a solve, the assignments after the intermediates (the solve's inputs), by
     /// position; empty otherwise.
     pub solve_inputs: Vec<String>,
+    /// With a solve, the identifier each entry of X (row-major) is bound to after it: the
+    /// outputs, or for a solve in the middle, the locals of the entries the assignments after
+    /// it read (`None`: not read); empty without a solve.
+    pub x: Vec<Option<String>>,
+    /// The intermediates after a solve in the middle, by position; empty otherwise.
+    pub after: Vec<String>,
     /// Symbol → identifier (inputs and intermediates).
     pub symbols: HashMap<SymbolId, String>,
     /// Assignment name → identifier (intermediates and solve inputs).
@@ -120,11 +126,40 @@ impl Names {
             .collect();
         let (solve_inputs, outputs): (Vec<String>, Vec<String>) = match &l.solve {
             None => (Vec::new(), l.output_assignments().iter().map(|a| namer.fresh(&a.name)).collect()),
+            Some(s) if s.then.is_some() => {
+                (l.output_assignments().iter().map(|a| namer.fresh(&a.name)).collect(), vec![])
+            }
             Some(_) => (
                 l.output_assignments().iter().map(|a| namer.fresh(&a.name)).collect(),
                 l.outputs.iter().map(|o| namer.fresh(o)).collect(),
             ),
         };
+        let (mut x, mut after, mut outputs) = (Vec::new(), Vec::new(), outputs);
+        match &l.solve {
+            Some(s) if s.then.is_some() => {
+                let tail: Vec<_> =
+                    l.then_intermediate_assignments().iter().chain(l.then_output_assignments()).cloned().collect();
+                let read = crate::symbols_read(l.graph, &tail);
+                for name in s.results() {
+                    let sym = l.graph.symbol_by_name(&name).filter(|sym| read.contains(sym));
+                    x.push(sym.map(|sym| {
+                        let id = namer.fresh(&name);
+                        symbols.insert(sym, id.clone());
+                        id
+                    }));
+                }
+                for a in l.then_intermediate_assignments() {
+                    let id = namer.fresh(&a.name);
+                    if let Some(sym) = a.symbol {
+                        symbols.insert(sym, id.clone());
+                    }
+                    after.push(id);
+                }
+                outputs = l.then_output_assignments().iter().map(|a| namer.fresh(&a.name)).collect();
+            }
+            Some(_) => x = outputs.iter().cloned().map(Some).collect(),
+            None => {}
+        }
         let mut assigned = HashMap::new();
         for (a, id) in l.intermediate_assignments().iter().zip(&intermediates) {
             assigned.insert(a.name.clone(), id.clone());
@@ -132,7 +167,12 @@ impl Names {
         for (a, id) in l.output_assignments().iter().zip(&solve_inputs) {
             assigned.insert(a.name.clone(), id.clone());
         }
-        Names { inputs, intermediates, outputs, solve_inputs, symbols, assigned }
+        Names { inputs, intermediates, outputs, solve_inputs, x, after, symbols, assigned }
+    }
+
+    /// The entries of X bound after the solve: (row-major position, identifier).
+    pub(crate) fn bound_results(&self) -> impl Iterator<Item = (usize, &String)> {
+        self.x.iter().enumerate().filter_map(|(k, id)| Some((k, id.as_ref()?)))
     }
 
     /// The identifiers of the solve's A (row-major rows).

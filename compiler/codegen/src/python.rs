@@ -16,7 +16,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, PYTHON_RESERVED, sanitize};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, SolveCode, Source, describe, solve_code, then_assignments};
 
 const LU_SOLVE: &str = "
 
@@ -82,6 +82,24 @@ def _robotc_cholesky_solve(a, b):
     return x
 ";
 
+/// The module-level routine of `method` (on lists, `math`).
+pub(crate) fn solve_routine(method: SolveMethod) -> &'static str {
+    match method {
+        SolveMethod::Lu => LU_SOLVE,
+        SolveMethod::Cholesky => CHOLESKY_SOLVE,
+    }
+}
+
+/// The statement that solves into `_x` (lists of rows) at `indent`.
+pub(crate) fn solve_statement(c: &SolveCode, indent: &str) -> String {
+    let rows = |m: &[Vec<String>]| m.iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join(", ");
+    let routine = match c.method {
+        SolveMethod::Lu => "_robotc_lu_solve",
+        SolveMethod::Cholesky => "_robotc_cholesky_solve",
+    };
+    format!("{indent}_x = {routine}([{}], [{}])\n", rows(&c.a), rows(&c.b))
+}
+
 /// The `math` module (`{robot}_{model}.py`).
 pub fn emit(l: &Listing<'_>) -> Source {
     module(l, Lang::Python)
@@ -123,10 +141,7 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
     if lang == Lang::Python
         && let Some(c) = &solve
     {
-        s.push_str(match c.method {
-            SolveMethod::Lu => LU_SOLVE,
-            SolveMethod::Cholesky => CHOLESKY_SOLVE,
-        });
+        s.push_str(solve_routine(c.method));
     }
     s.push_str(&format!("\n\ndef {function}({}):\n", names.inputs.join(", ")));
     s.push_str(&format!("    \"\"\"Model {} of robot {}: returns {}.\"\"\"\n", l.model, l.robot, "OUTPUTS"));
@@ -138,14 +153,9 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
         s.push_str(&format!("    {} = {}\n", assigned[i], p.print(a.expr)));
     }
     if let Some(c) = &solve {
-        let rows = |m: &[Vec<String>]| m.iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join(", ");
         if lang == Lang::Python {
-            let routine = match c.method {
-                SolveMethod::Lu => "_robotc_lu_solve",
-                SolveMethod::Cholesky => "_robotc_cholesky_solve",
-            };
-            s.push_str(&format!("    _x = {routine}([{}], [{}])\n", rows(&c.a), rows(&c.b)));
-            for (k, id) in names.outputs.iter().enumerate() {
+            s.push_str(&solve_statement(c, "    "));
+            for (k, id) in names.bound_results() {
                 s.push_str(&format!("    {id} = _x[{}][{}]\n", k / c.m, k % c.m));
             }
         } else {
@@ -167,10 +177,13 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
                     s.push_str("    _x = np.linalg.solve(np.swapaxes(_l, -1, -2), np.linalg.solve(_l, _b))\n");
                 }
             }
-            for (k, id) in names.outputs.iter().enumerate() {
+            for (k, id) in names.bound_results() {
                 s.push_str(&format!("    {id} = _x[..., {}, {}]\n", k / c.m, k % c.m));
             }
         }
+    }
+    for (id, a) in then_assignments(l, &names) {
+        s.push_str(&format!("    {id} = {}\n", p.print(a.expr)));
     }
     let mut outs = names.outputs.clone();
     if outs.len() == 1 {

@@ -18,7 +18,8 @@
 //! `robotc_lu_solve` (partial pivoting) or `robotc_cholesky_solve` over fixed-size arrays
 //! (const generics, plain loops, no allocation, also in the `no_std` variant); both entry points
 //! then return `Result<_, SolveError>`, `Err` when the matrix is singular (a zero pivot) or not
-//! positive definite.
+//! positive definite. After a solve in the middle ([`robotc_symbolic::LinearSolve::then`]), the
+//! entries of X that the rest reads are `let` bindings (`let QDPC1: f64 = robotc_x[0][0];`).
 //!
 //! The file starts with `#![allow(...)]` for the naming and style lints
 //! that SYMORO+ names trigger, and for dead code (a user may call one entry point only), so it is an ordinary module file (`#[path] mod x;` or
@@ -29,7 +30,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, RUST_RESERVED, sanitize};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code};
+use crate::{Listing, SolveCode, Source, describe, solve_code};
 
 const SOLVE_ERROR: &str = "/// The linear solve failed: its matrix is singular (a zero pivot) or, for Cholesky, not
 /// positive definite.
@@ -131,6 +132,45 @@ fn robotc_cholesky_solve<const N: usize, const M: usize>(
 
 ";
 
+/// `SolveError` and the routine of `method`, for `math`.
+pub(crate) fn solve_items(method: SolveMethod, math: RustMath) -> String {
+    let routine = match method {
+        SolveMethod::Lu => LU_SOLVE.to_string(),
+        SolveMethod::Cholesky => {
+            CHOLESKY_SOLVE.replace("SQRT(", if math == RustMath::Libm { "libm::sqrt(" } else { "f64::sqrt(" })
+        }
+    };
+    format!("{SOLVE_ERROR}{routine}")
+}
+
+/// The statements that build A and B and solve into `robotc_x` (`?` on the error), at `indent`.
+pub(crate) fn solve_statements(c: &SolveCode, indent: &str) -> String {
+    let rows = |m: &[Vec<String>]| m.iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join(", ");
+    let routine = match c.method {
+        SolveMethod::Lu => "robotc_lu_solve",
+        SolveMethod::Cholesky => "robotc_cholesky_solve",
+    };
+    let mut s = format!("{indent}let robotc_a: [[f64; {n}]; {n}] = [{}];\n", rows(&c.a), n = c.n);
+    s.push_str(&format!("{indent}let robotc_b: [[f64; {}]; {}] = [{}];\n", c.m, c.n, rows(&c.b)));
+    s.push_str(&format!("{indent}let robotc_x = {routine}(robotc_a, robotc_b)?;\n"));
+    s
+}
+
+/// After a solve in the middle: the entries of X the rest reads, then the intermediates after
+/// it, as `let` bindings at `indent`.
+pub(crate) fn then_locals(l: &Listing<'_>, names: &Names, p: &Printer<'_>, m: usize, indent: &str) -> String {
+    let mut s = String::new();
+    for (k, id) in names.x.iter().enumerate() {
+        if let Some(id) = id {
+            s.push_str(&format!("{indent}let {id}: f64 = robotc_x[{}][{}];\n", k / m, k % m));
+        }
+    }
+    for (i, a) in l.then_intermediate_assignments().iter().enumerate() {
+        s.push_str(&format!("{indent}let {}: f64 = {};\n", names.after[i], p.print(a.expr)));
+    }
+    s
+}
+
 /// Which functions the emitted Rust module calls.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum RustMath {
@@ -208,13 +248,7 @@ pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
     }
     let solve = solve_code(l, &names, "1.0", "0.0");
     if let Some(c) = &solve {
-        s.push_str(SOLVE_ERROR);
-        match c.method {
-            SolveMethod::Lu => s.push_str(LU_SOLVE),
-            SolveMethod::Cholesky => s.push_str(
-                &CHOLESKY_SOLVE.replace("SQRT(", if math == RustMath::Libm { "libm::sqrt(" } else { "f64::sqrt(" }),
-            ),
-        }
+        s.push_str(&solve_items(c.method, math));
     }
     s.push_str(&format!("/// Model {} of robot {}.\n", l.model, l.robot));
     let inp = if n == 0 { "_inp" } else { "inp" };
@@ -235,18 +269,18 @@ pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
             for (i, a) in l.output_assignments().iter().enumerate() {
                 s.push_str(&format!("    let {}: f64 = {};\n", names.solve_inputs[i], p.print(a.expr)));
             }
-            let rows =
-                |m: &[Vec<String>]| m.iter().map(|r| format!("[{}]", r.join(", "))).collect::<Vec<_>>().join(", ");
-            let routine = match c.method {
-                SolveMethod::Lu => "robotc_lu_solve",
-                SolveMethod::Cholesky => "robotc_cholesky_solve",
-            };
-            s.push_str(&format!("    let robotc_a: [[f64; {n}]; {n}] = [{}];\n", rows(&c.a), n = c.n));
-            s.push_str(&format!("    let robotc_b: [[f64; {}]; {}] = [{}];\n", c.m, c.n, rows(&c.b)));
-            s.push_str(&format!("    let robotc_x = {routine}(robotc_a, robotc_b)?;\n"));
-            s.push_str("    Ok(Outputs {\n");
-            for (k, id) in names.outputs.iter().enumerate() {
-                s.push_str(&format!("        {id}: robotc_x[{}][{}],\n", k / c.m, k % c.m));
+            s.push_str(&solve_statements(c, "    "));
+            if l.solve_continues() {
+                s.push_str(&then_locals(l, &names, &p, c.m, "    "));
+                s.push_str("    Ok(Outputs {\n");
+                for (i, a) in l.then_output_assignments().iter().enumerate() {
+                    s.push_str(&format!("        {}: {},\n", names.outputs[i], p.print(a.expr)));
+                }
+            } else {
+                s.push_str("    Ok(Outputs {\n");
+                for (k, id) in names.outputs.iter().enumerate() {
+                    s.push_str(&format!("        {id}: robotc_x[{}][{}],\n", k / c.m, k % c.m));
+                }
             }
             s.push_str("    })\n}\n\n");
         }

@@ -30,6 +30,6 @@ pub mod loops;
 mod lower;
 mod options;
 
-pub use listing::{LinearSolve, ModelListing, Rhs, SolveMethod, solve_numerically, substitute};
+pub use listing::{LinearSolve, ModelListing, Rhs, SolveMethod, Then, solve_numerically, substitute};
 pub use lower::{SymbolMap, lower_expr};
 pub use options::{AngleSums, ModelOptions};

@@ -1,11 +1,11 @@
 //! The result of a model generator, and graph rewrites shared by the generators.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use nalgebra::DMatrix;
 use robotc_symbolic::optimize::Options;
 use robotc_symbolic::{Assignment, EvalError, ExprId, Graph, OpCount, Optimized, SymbolId, evaluate, optimize};
-pub use robotc_symbolic::{LinearSolve, Rhs, SolveMethod};
+pub use robotc_symbolic::{LinearSolve, Rhs, SolveMethod, Then};
 
 /// A generated model: the graph, the named outputs (full expressions over the robot's
 /// symbols), the listing of assignments that computes them (intermediates first, then the
@@ -15,7 +15,10 @@ pub use robotc_symbolic::{LinearSolve, Rhs, SolveMethod};
 /// ends with a [`LinearSolve`] ([`ModelListing::solve`]): the assignments after the
 /// intermediates (and `outputs`) are then the entries of A and B, and the model's results are
 /// the entries of X, which the generated code computes numerically (LU with partial pivoting or
-/// Cholesky) and [`ModelListing::run`] computes with nalgebra.
+/// Cholesky) and [`ModelListing::run`] computes with nalgebra. A solve in the middle
+/// ([`LinearSolve::then`]) is followed by the assignments that read X: the model's results are
+/// then the last of them (and `outputs` holds the entries of A and B and these results, over
+/// the symbols of X).
 #[derive(Clone, Debug)]
 pub struct ModelListing {
     /// The graph every id below lives in.
@@ -67,26 +70,98 @@ impl ModelListing {
 
     /// Evaluates the assignments in order (as the generated code would), the caller's symbol
     /// values first, then the symbols' default values; returns the outputs' values by name.
-    /// With a [`solve`](ModelListing::solve), the outputs are its X, solved with nalgebra (LU
-    /// with partial pivoting, or Cholesky); a singular (not positive definite) matrix is an
-    /// [`EvalError::Solve`].
+    /// With a [`solve`](ModelListing::solve), the solve is done with nalgebra (LU with partial
+    /// pivoting, or Cholesky) after the assignments that compute its A and B; a singular (not
+    /// positive definite) matrix is an [`EvalError::Solve`]. The outputs are then its X, or
+    /// when the solve is in the middle ([`LinearSolve::then`]), the assignments after it,
+    /// which read X by the symbols of its entries' names.
     pub fn run(&self, values: &dyn Fn(SymbolId) -> Option<f64>) -> Result<Vec<(String, f64)>, EvalError> {
         let mut computed: HashMap<SymbolId, f64> = HashMap::new();
-        let mut out = Vec::new();
-        for (k, a) in self.assignments.iter().enumerate() {
+        let mut assigned: Vec<(String, f64)> = Vec::new();
+        let split = self.assignments.len() - self.solve.as_ref().map_or(0, LinearSolve::after);
+        let step = |a: &Assignment, computed: &mut HashMap<SymbolId, f64>| -> Result<f64, EvalError> {
             let v = evaluate(&self.graph, &[a.expr], &|s| computed.get(&s).copied().or_else(|| values(s)))?[0];
             if let Some(s) = a.symbol {
                 computed.insert(s, v);
             }
-            if k >= self.intermediates || self.solve.is_some() {
+            Ok(v)
+        };
+        for a in &self.assignments[..split] {
+            let v = step(a, &mut computed)?;
+            assigned.push((a.name.clone(), v));
+        }
+        let Some(solve) = &self.solve else { return Ok(assigned.split_off(self.intermediates)) };
+        let by_name: HashMap<&str, f64> = assigned.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        let x = solve_numerically(solve, &|name| by_name.get(name).copied())?;
+        let results: Vec<(String, f64)> = solve.results().into_iter().zip(x.transpose().iter().copied()).collect();
+        let Some(then) = &solve.then else { return Ok(results) };
+        for (name, v) in &results {
+            if let Some(s) = self.graph.symbol_by_name(name) {
+                computed.insert(s, *v);
+            }
+        }
+        let mut out = Vec::new();
+        let first_output = self.assignments.len() - then.outputs.len();
+        for (k, a) in self.assignments.iter().enumerate().skip(split) {
+            let v = step(a, &mut computed)?;
+            if k >= first_output {
                 out.push((a.name.clone(), v));
             }
         }
-        let Some(solve) = &self.solve else { return Ok(out) };
-        let by_name: HashMap<&str, f64> = out.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-        let x = solve_numerically(solve, &|name| by_name.get(name).copied())?;
-        Ok(solve.outputs().into_iter().zip(x.transpose().iter().copied()).collect())
+        Ok(out)
     }
+
+    /// This listing with `solve` in its middle ([`LinearSolve::then`]). The listing is the
+    /// optimizer's, over outputs that are the solve's inputs (A and B, by their names) and the
+    /// model's outputs, which read X through symbols named as X's entries. The intermediates
+    /// that read X (directly or through other intermediates) move after the solve; the order
+    /// becomes: the other intermediates, the solve's inputs, the intermediates after the solve,
+    /// the outputs.
+    ///
+    /// # Panics
+    ///
+    /// If an input of the solve reads X (a generator's error).
+    pub(crate) fn with_solve_in_the_middle(mut self, mut solve: LinearSolve) -> ModelListing {
+        let mut late: HashSet<SymbolId> =
+            solve.results().iter().filter_map(|name| self.graph.symbol_by_name(name)).collect();
+        let (mut early, mut after) = (Vec::new(), Vec::new());
+        for a in self.assignments.drain(..self.intermediates) {
+            if reads(&self.graph, a.expr, &late) {
+                late.extend(a.symbol);
+                after.push(a);
+            } else {
+                early.push(a);
+            }
+        }
+        let inputs = solve.inputs();
+        let (solve_inputs, outputs): (Vec<Assignment>, Vec<Assignment>) =
+            self.assignments.drain(..).partition(|a| inputs.contains(&a.name));
+        for a in &solve_inputs {
+            assert!(!reads(&self.graph, a.expr, &late), "the solve's input {} reads its result", a.name);
+        }
+        self.intermediates = early.len();
+        solve.then =
+            Some(Then { intermediates: after.len(), outputs: outputs.iter().map(|a| a.name.clone()).collect() });
+        self.assignments = early.into_iter().chain(solve_inputs).chain(after).chain(outputs).collect();
+        self.solve = Some(solve);
+        self
+    }
+}
+
+/// Whether `e` reaches one of the symbols `of`.
+fn reads(g: &Graph, e: ExprId, of: &HashSet<SymbolId>) -> bool {
+    let mut seen: HashSet<ExprId> = HashSet::new();
+    let mut stack = vec![e];
+    while let Some(x) = stack.pop() {
+        if !seen.insert(x) {
+            continue;
+        }
+        match g.node(x) {
+            robotc_symbolic::Node::Sym(s) if of.contains(s) => return true,
+            _ => stack.extend(g.children(x)),
+        }
+    }
+    false
 }
 
 /// X of `solve` by nalgebra, the entries of A and B by name: LU with partial pivoting (an

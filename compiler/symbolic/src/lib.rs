@@ -94,6 +94,6 @@ pub use graph::{ExprId, Graph, Node, Symbol, SymbolId, SymbolKind};
 pub use number::Number;
 pub use optimize::{Assignment, Optimized, Options, optimize};
 pub use print::ExprDisplay;
-pub use solve::{LinearSolve, Rhs, SolveMethod};
+pub use solve::{LinearSolve, Rhs, SolveMethod, Then};
 pub use tape::Tape;
 pub use trig::{contract_trig, contract_trig_sum, expand_trig};

@@ -1,9 +1,15 @@
-//! A numeric linear solve that ends a listing: A·X = B (or −B), where the entries of A and B
-//! are variables of the listing, solved by the generated code itself (LU with partial
-//! pivoting, or Cholesky for a symmetric positive definite A) instead of symbolically.
+//! A numeric linear solve in a listing: A·X = B (or −B), where the entries of A and B are
+//! variables of the listing, solved by the generated code itself (LU with partial pivoting, or
+//! Cholesky for a symmetric positive definite A) instead of symbolically.
+//!
+//! The solve ends the listing (X are the model's outputs), or, with [`LinearSolve::then`], is in
+//! its middle: assignments after it read the entries of X through the graph's symbols of the
+//! same names (kind `INTERMEDIATE`) and compute the outputs, as when a result of the solve feeds
+//! a recursion (the operational-space control law: q̈ = J⁻¹ y, then Newton–Euler with q̈).
 //!
 //! This is plain data: the model generators (`robotc_models`) build it, `ModelListing::run`
-//! evaluates it, and every emitter of `robotc_codegen` prints it after the assignments.
+//! evaluates it, and every emitter of `robotc_codegen` prints it after the assignments that
+//! compute A and B.
 
 use std::fmt;
 
@@ -48,11 +54,16 @@ pub enum Rhs {
     Matrix(Vec<Vec<String>>),
 }
 
-/// A·X = ±B, solved numerically after the assignments of a listing.
+/// A·X = ±B, solved numerically after the assignments of a listing that compute A and B.
 ///
 /// `a` and `b` name variables the listing assigns (its intermediates, or the assignments in
 /// the output position, which then are the inputs of the solve rather than results); `x`
-/// names the results, which are the model's outputs, row-major.
+/// names the results, row-major: the model's outputs, or with [`then`](LinearSolve::then)
+/// the symbols that the assignments after the solve read.
+///
+/// The listing's assignments are, in order: its intermediates, the solve's inputs (the
+/// assignments in the output position), then with `then` the intermediates after the solve
+/// and the outputs ([`Then`]).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct LinearSolve {
     /// The method.
@@ -63,8 +74,34 @@ pub struct LinearSolve {
     pub b: Rhs,
     /// Whether the right-hand side is −B (X = −A⁻¹B).
     pub negate: bool,
-    /// X, n×m: the output names.
+    /// X, n×m: the output names, or with `then`, the names of the symbols that the
+    /// assignments after the solve read.
     pub x: Vec<Vec<String>>,
+    /// The assignments after the solve, if any (`None`: the solve ends the listing).
+    pub then: Option<Then>,
+}
+
+/// The end of a listing whose solve is in its middle: after the solve come `intermediates`
+/// intermediates, then one assignment per output, the last assignments of the listing; they
+/// read X through the graph's symbols named as its entries.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Then {
+    /// The number of intermediates after the solve.
+    pub intermediates: usize,
+    /// The model's outputs, the names of the listing's last assignments, in order.
+    pub outputs: Vec<String>,
+}
+
+impl Then {
+    /// The number of assignments after the solve.
+    pub fn len(&self) -> usize {
+        self.intermediates + self.outputs.len()
+    }
+
+    /// Whether nothing follows the solve.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 /// Why a [`LinearSolve`] is malformed.
@@ -90,9 +127,22 @@ impl LinearSolve {
         self.x.first().map_or(0, Vec::len)
     }
 
-    /// The output names, row-major.
+    /// The model's output names: X row-major, or with `then` its outputs.
     pub fn outputs(&self) -> Vec<String> {
+        match &self.then {
+            Some(t) => t.outputs.clone(),
+            None => self.results(),
+        }
+    }
+
+    /// The entries of X, row-major.
+    pub fn results(&self) -> Vec<String> {
         self.x.iter().flatten().cloned().collect()
+    }
+
+    /// The number of assignments of the listing after the solve (0 when it ends the listing).
+    pub fn after(&self) -> usize {
+        self.then.as_ref().map_or(0, Then::len)
     }
 
     /// The variables the solve reads: A (row-major), then B; each once, in first-use order.
@@ -110,7 +160,8 @@ impl LinearSolve {
         v
     }
 
-    /// Checks the shapes: A n×n with n ≥ 1, B and X n×m with m ≥ 1 (B = I: m = n).
+    /// Checks the shapes: A n×n with n ≥ 1, B and X n×m with m ≥ 1 (B = I: m = n), and that
+    /// what follows the solve has an output.
     pub fn check(&self) -> Result<(), ShapeError> {
         let n = self.n();
         if n == 0 || self.a.iter().any(|r| r.len() != n) {
@@ -124,6 +175,9 @@ impl LinearSolve {
             Rhs::Identity if m != n => Err(ShapeError(format!("B = I needs X {n}×{n}, not {n}×{m}"))),
             Rhs::Matrix(b) if b.len() != n || b.iter().any(|r| r.len() != m) => {
                 Err(ShapeError(format!("B must be {n}×{m} like X")))
+            }
+            _ if self.then.as_ref().is_some_and(|t| t.outputs.is_empty()) => {
+                Err(ShapeError("the assignments after the solve must have an output".into()))
             }
             _ => Ok(()),
         }
@@ -213,6 +267,7 @@ mod tests {
             b: Rhs::Matrix(names("B", 3, 2)),
             negate: true,
             x: names("X", 3, 2),
+            then: None,
         };
         s.check().unwrap();
         assert_eq!((s.n(), s.m()), (3, 2));
@@ -224,6 +279,13 @@ mod tests {
         assert_eq!(s.equation(), "[X11 .. X32] = -[A11 .. A33]^-1 * [B11 .. B32]");
         let bad = LinearSolve { b: Rhs::Identity, ..s.clone() };
         assert!(bad.check().is_err());
+        // a solve in the middle: the outputs are those after it, X stays its results
+        let then = Then { intermediates: 2, outputs: vec!["GAM1".into()] };
+        let mid = LinearSolve { then: Some(then.clone()), ..s.clone() };
+        mid.check().unwrap();
+        assert_eq!((mid.outputs(), mid.results().len(), mid.after()), (vec!["GAM1".to_string()], 6, 3));
+        let empty = LinearSolve { then: Some(Then { outputs: vec![], ..then }), ..s.clone() };
+        assert!(empty.check().is_err());
         // Cholesky 3×3, one rhs: L: 3 sqrt, diagonal 0+1+2 msub, off-diagonal 0·2+1·1 msub,
         // 3 div; solves 2·3 msub, 6 div
         let c =

@@ -16,9 +16,15 @@
 //! - J̇q̇ = [0An nΦn; 0An nΨn] by the recursion of `jpqp` (3.136)–(3.138), q̈ = 0;
 //! - J⁻¹ through the Jacobian iJn,j of the kinematic models, whose inverse is symbolic for the
 //!   frames the guide recommends (2.46)–(2.47): 0Jn = diag(0Ai, 0Ai) [I −L̂; 0 I] iJn,j with
-//!   L = iLj,n, so J⁻¹ y = iJn,j⁻¹ [I L̂; 0 I] diag(iA0, iA0) y. The frames are the caller's,
-//!   else (p, p + 1) with p = n/2 (3J6,4 for six joints, 2.5), else the first pair of frames
-//!   of the chain whose iJn,j has a symbolic inverse;
+//!   L = iLj,n, so J⁻¹ y = iJn,j⁻¹ z, z = [I L̂; 0 I] diag(iA0, iA0) y. The frames are the
+//!   caller's, else (p, p + 1) with p = n/2 (3J6,4 for six joints, 2.5), else the first pair of
+//!   frames of the chain whose iJn,j has a symbolic inverse, else (p, p + 1) again;
+//! - when that iJn,j has no symbolic inverse (no spherical wrist: a UR5-type arm), q̈ is the
+//!   result of a generated numeric LU solve iJn,j q̈ = z in the middle of the listing, as the
+//!   guide advises for such matrices (5.6.3): the listing computes the elements `JJrs` of
+//!   iJn,j and `YJk` of z, the solve gives q̈ as the symbols `QDPCj`
+//!   ([`crate::LinearSolve::then`]), and the assignments after it are the Newton–Euler
+//!   recursion that reads them;
 //! - the `dyn` recursion with QDPj replaced by q̈j.
 //!
 //! The Newton–Euler step reuses Φj and Ψj (3.139)–(3.143): jV̇j = jΦj + jbj,
@@ -32,7 +38,9 @@
 //! (0Pnd), `SXD SYD SZD`, `NXD NYD NZD`, `AXD AYD AZD` (the columns 0snd, 0nnd, 0and of the
 //! desired orientation), the desired velocity `VXD VYD VZD WXD WYD WZD` (0Vnd, 0ωnd) and
 //! acceleration `VPXD … WPZD`, and the gains `KPXk`, `KDXk`, k = 1 … 6 over the rows of X
-//! (vx, vy, vz, ωx, ωy, ωz). Intermediates: `EXk` (ex), `XPk` (Ẋ), `QDPCj` (q̈j of the law).
+//! (vx, vy, vz, ωx, ωy, ωz). Intermediates: `EXk` (ex), `XPk` (Ẋ), `QDPCj` (q̈j of the law;
+//! with the numeric solve, its results), and with the numeric solve the solve's inputs `JJrs`
+//! (iJn,j, 1-based) and `YJk` (z, k = 1 … 6).
 
 use std::collections::HashMap;
 
@@ -49,6 +57,7 @@ use crate::kinematic::velocities::{
     BaseMotion, Level, LinkMotion, Vec3, add3, cross, link_motion, named_listing, rotate_back,
 };
 use crate::listing::ModelListing;
+use crate::listing::{LinearSolve, Rhs, SolveMethod};
 use crate::lower::{SymbolMap, lower_expr};
 use crate::options::ModelOptions;
 
@@ -59,7 +68,9 @@ pub const DESIRED: [&str; 24] = [
 ];
 
 /// The frames (r, i, j) the law of `robot` uses: terminal frame r (default: the last frame),
-/// projection i and intermediate frame j of iJr,j (module docs).
+/// projection i and intermediate frame j of iJr,j (module docs). The caller's i and j are
+/// taken as they are (without a symbolic inverse, the law solves numerically); by default, the
+/// guide's pair or the first with a symbolic inverse, else the guide's pair.
 pub fn operational_frames(
     robot: &Robot,
     r: Option<FrameId>,
@@ -86,28 +97,21 @@ pub fn operational_frames(
             joints.len()
         ));
     }
-    let symbolic = |i: FrameId, j: FrameId| inverse_kind(robot, r, i, j, &[], &[], options) != InverseKind::Numeric;
     if i.is_some() || j.is_some() {
         let i = i.unwrap_or(0);
-        let j = j.unwrap_or(i);
-        if !symbolic(i, j) {
-            return err(format!("{i}J{r},{j} has no symbolic inverse: try other --projection/--via frames"));
-        }
-        return Ok((r, i, j));
+        return Ok((r, i, j.unwrap_or(i)));
     }
-    let p = columns[columns.len() / 2 - 1];
-    let mut candidates = vec![(p, columns[columns.len() / 2])];
+    let symbolic = |i: FrameId, j: FrameId| inverse_kind(robot, r, i, j, &[], &[], options) != InverseKind::Numeric;
+    let guide = (columns[columns.len() / 2 - 1], columns[columns.len() / 2]);
+    let mut candidates = vec![guide];
     let frames: Vec<FrameId> = std::iter::once(0).chain(columns.iter().copied()).collect();
     for &a in &frames {
         for &c in &frames {
             candidates.push((a, c));
         }
     }
-    candidates
-        .into_iter()
-        .find(|&(i, j)| symbolic(i, j))
-        .map(|(i, j)| (r, i, j))
-        .ok_or_else(|| ControlError::Operational(format!("no iJ{r},j of the chain has a symbolic inverse")))
+    let (i, j) = candidates.into_iter().find(|&(i, j)| symbolic(i, j)).unwrap_or(guide);
+    Ok((r, i, j))
 }
 
 fn rotate(g: &mut Graph, t: &crate::geometric::Mat4, x: &Vec3) -> Vec3 {
@@ -192,14 +196,23 @@ pub fn operational_model(
     let parts = jacobian_matrix(robot, g, r, i, j, options);
     let lxu = cross(g, &parts.l, &uw);
     let z: Vec<ExprId> = (0..3).map(|k| g.add2(uv[k], lxu[k])).chain(uw).collect();
-    let inv = symbolic_inverse(g, &parts.jj).expect("checked symbolic");
-    let qdd: Vec<ExprId> = inv
-        .iter()
-        .map(|row| {
-            let ts: Vec<ExprId> = row.iter().zip(&z).map(|(&a, &b)| g.mul2(a, b)).collect();
-            g.add(&ts)
-        })
-        .collect();
+    // q̈ = iJr,j⁻¹ z: symbolic, or the results of a numeric solve iJr,j q̈ = z (module docs)
+    let (qdd, solve) = match symbolic_inverse(g, &parts.jj) {
+        Some(inv) => {
+            let qdd = inv
+                .iter()
+                .map(|row| {
+                    let ts: Vec<ExprId> = row.iter().zip(&z).map(|(&a, &b)| g.mul2(a, b)).collect();
+                    g.add(&ts)
+                })
+                .collect();
+            (qdd, None)
+        }
+        None => {
+            let (qdd, solve, inputs) = numeric_solve(g, &parts.jj, &z, &parts.columns, &declared)?;
+            (qdd, Some((solve, inputs)))
+        }
+    };
     // Newton–Euler with q̈ = J⁻¹ (W − J̇q̇) (3.131), its accelerations from Φj, Ψj (3.139)–(3.143)
     let mut qdd_of: HashMap<usize, ExprId> = HashMap::new();
     let mut extra: Vec<(String, ExprId)> = Vec::new();
@@ -221,9 +234,57 @@ pub fn operational_model(
     extra.extend(ne.names());
     // Ψj, Φj (their U*j are not named: Ursj is jUj's)
     extra.extend(motion.names().into_iter().filter(|(n, _)| n.starts_with("WPJ") || n.starts_with("VPJ")));
-    let outputs: Vec<(String, ExprId)> = ne.torques.iter().map(|&(f, e)| (format!("GAM{f}"), e)).collect();
+    let mut outputs: Vec<(String, ExprId)> = ne.torques.iter().map(|&(f, e)| (format!("GAM{f}"), e)).collect();
     let graph = std::mem::take(g);
-    Ok(named_listing(graph, &symbols, extra, outputs, select))
+    let Some((solve, inputs)) = solve else { return Ok(named_listing(graph, &symbols, extra, outputs, select)) };
+    // the solve's inputs are outputs of the optimizer too, always selected
+    let names: Vec<String> = inputs.iter().map(|(n, _)| n.clone()).collect();
+    let select: Vec<&str> = names.iter().map(String::as_str).chain(select.iter().copied()).collect();
+    outputs.splice(0..0, inputs);
+    Ok(named_listing(graph, &symbols, extra, outputs, &select).with_solve_in_the_middle(solve))
+}
+
+/// The solve iJr,j q̈ = z (module docs) of `jj` (iJr,j, one column per joint of `columns`)
+/// and `z`: the symbols `QDPCj` of its results q̈, the solve, and its inputs `JJrs`, `YJk` (an
+/// error if the robot declares one of these names).
+#[allow(clippy::type_complexity)]
+fn numeric_solve(
+    g: &mut Graph,
+    jj: &[Vec<ExprId>],
+    z: &[ExprId],
+    columns: &[FrameId],
+    declared: &std::collections::HashSet<&str>,
+) -> Result<(Vec<ExprId>, LinearSolve, Vec<(String, ExprId)>), ControlError> {
+    let fresh = |name: String| {
+        if declared.contains(name.as_str()) { Err(ControlError::NameClash(name)) } else { Ok(name) }
+    };
+    let mut a = Vec::new();
+    let mut inputs = Vec::new();
+    for (r, row) in jj.iter().enumerate() {
+        let mut names = Vec::new();
+        for (c, &e) in row.iter().enumerate() {
+            let name = fresh(format!("JJ{}{}", r + 1, c + 1))?;
+            inputs.push((name.clone(), e));
+            names.push(name);
+        }
+        a.push(names);
+    }
+    let mut b = Vec::new();
+    for (k, &e) in z.iter().enumerate() {
+        let name = fresh(format!("YJ{}", k + 1))?;
+        inputs.push((name.clone(), e));
+        b.push(vec![name]);
+    }
+    let mut x = Vec::new();
+    let mut qdd = Vec::new();
+    for &frame in columns {
+        let name = fresh(format!("QDPC{frame}"))?;
+        let s = g.symbol(&name, SymbolKind::INTERMEDIATE);
+        qdd.push(g.sym(s));
+        x.push(vec![name]);
+    }
+    let solve = LinearSolve { method: SolveMethod::Lu, a, b: Rhs::Matrix(b), negate: false, x, then: None };
+    Ok((qdd, solve, inputs))
 }
 
 /// The accelerations of the Newton–Euler recursion from the partial ones (q̈ = 0) of `partial`

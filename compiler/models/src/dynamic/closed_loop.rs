@@ -265,6 +265,7 @@ pub fn closed_loop_model(
                     b: Rhs::Matrix(rhs_names),
                     negate: false,
                     x: pr.active.iter().map(|&(j, _)| vec![format!("QDP{j}")]).collect(),
+                    then: None,
                 });
             }
         }

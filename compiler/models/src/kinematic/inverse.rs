@@ -208,6 +208,7 @@ pub fn inverse_model(
     let n = rows.len();
     let x: Vec<Vec<String>> = (1..=n).map(|r| (1..=n).map(|s| format!("JI{r}{s}")).collect()).collect();
     let mut listing = optimized_listing(g, outputs, &["*"], &mut hook);
-    listing.solve = Some(LinearSolve { method: SolveMethod::Lu, a: names, b: Rhs::Identity, negate: false, x });
+    listing.solve =
+        Some(LinearSolve { method: SolveMethod::Lu, a: names, b: Rhs::Identity, negate: false, x, then: None });
     listing
 }

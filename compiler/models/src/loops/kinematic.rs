@@ -554,6 +554,7 @@ pub fn loop_resolution_model(robot: &Robot, select: &[&str], options: &ModelOpti
             b: Rhs::Matrix(element_names("WA", p, n)),
             negate: true,
             x: element_names("W", p, n),
+            then: None,
         });
         return Some(listing);
     };
