@@ -281,7 +281,6 @@ fn computed_torque_tracks_the_rx90_as_the_gains_predict() {
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use robotc_models::control::operational::{DESIRED, operational_model};
-use robotc_models::kinematic::{accelerations::acceleration_model, velocities::velocity_model};
 
 /// The values of the operational-space inputs: the desired situation (position, rotation
 /// matrix columns), velocity, acceleration, gains.
@@ -319,32 +318,124 @@ fn situation_error(t: &nalgebra::Matrix4<f64>, pd: &Vector3<f64>, rd: &Matrix3<f
     [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z]
 }
 
-fn frame_vector(out: &HashMap<String, f64>, prefix: &str, r: usize) -> Vector3<f64> {
-    Vector3::new(out[&format!("{prefix}1{r}")], out[&format!("{prefix}2{r}")], out[&format!("{prefix}3{r}")])
+/// The operational velocity Ẋ = [0Vr; 0ωr] and acceleration Ẍ = [0V̇r; 0ω̇r] of frame `r` at
+/// (q, q̇, q̈) (in `tree_joints` order), and its Jacobian 0Jr, by the plain recursion over the
+/// reference's 0Tj (axes zj and origins pj in frame 0), independent of the models' recursions:
+/// ωj = ωi + σ̄j q̇j zj, ω̇j = ω̇i + σ̄j (q̈j zj + ωi × q̇j zj), vj = vi + ωi × dj + σj q̇j zj,
+/// aj = ai + ω̇i × dj + ωi × (ωi × dj) + σj (q̈j zj + 2 ωi × q̇j zj), dj = pj − pi.
+fn operational_motion(
+    robot: &Robot,
+    plant: &robotc_reference::Model,
+    r: usize,
+    (q, qd, qdd): (&[f64], &[f64], &[f64]),
+) -> ([f64; 6], [f64; 6], nalgebra::DMatrix<f64>) {
+    let joints: Vec<usize> = tree_joints(robot).iter().map(|&(j, _)| j).collect();
+    let at = |j: usize| {
+        if j == 0 {
+            return (Vector3::zeros(), Vector3::z());
+        }
+        let t = plant.transform(q, j);
+        (Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]), Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]))
+    };
+    let (mut w, mut wp, mut v, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+    let mut p_prev = Vector3::zeros();
+    let mut axes = Vec::new();
+    for &j in robot.path_to_base(r).iter().rev().skip(1) {
+        let (p, z) = at(j);
+        let d = p - p_prev;
+        let (wi, wpi) = (w, wp);
+        a += wpi.cross(&d) + wi.cross(&wi.cross(&d));
+        v += wi.cross(&d);
+        if let Some(k) = joints.iter().position(|&x| x == j) {
+            let frame = robot.frame(j).unwrap();
+            match frame.sigma {
+                robotc_ir::Sigma::Revolute => {
+                    w += z * qd[k];
+                    wp += z * qdd[k] + wi.cross(&(z * qd[k]));
+                }
+                robotc_ir::Sigma::Prismatic => {
+                    v += z * qd[k];
+                    a += z * qdd[k] + 2.0 * wi.cross(&(z * qd[k]));
+                }
+                robotc_ir::Sigma::Fixed => {}
+            }
+            axes.push((k, frame.sigma, p, z));
+        }
+        p_prev = p;
+    }
+    let mut jac = nalgebra::DMatrix::zeros(6, joints.len());
+    for (k, sigma, p, z) in axes {
+        let (lin, ang) =
+            if sigma == robotc_ir::Sigma::Prismatic { (z, Vector3::zeros()) } else { (z.cross(&(p_prev - p)), z) };
+        for row in 0..3 {
+            jac[(row, k)] = lin[row];
+            jac[(row + 3, k)] = ang[row];
+        }
+    }
+    let six = |x: Vector3<f64>, y: Vector3<f64>| [x.x, x.y, x.z, y.x, y.y, y.z];
+    (six(v, w), six(a, wp), jac)
+}
+
+/// A law to check: the robot, its file, the frames (i, j) asked for (`None`: the default), and
+/// whether the law must take the numeric route (a solve in the middle of the listing).
+struct OperationalCase {
+    what: String,
+    robot: Robot,
+    frames: Option<(usize, usize)>,
+    numeric: Option<bool>,
+}
+
+/// Every six-joint serial robot of `std/robots` and `examples` with the default frames (the RX-90
+/// on its symbolic 3J6,4), the RX-90 on 0J6,0 (no symbolic inverse: the numeric route), and the
+/// UR5-type fixture (no spherical wrist: no iJ6,j has a symbolic inverse).
+fn operational_cases() -> Vec<OperationalCase> {
+    let options = ModelOptions::default();
+    let mut cases: Vec<OperationalCase> = all_robots()
+        .into_iter()
+        .filter(|(_, r)| operational_model(r, None, None, None, Terms::default(), &["GAM*"], &options).is_ok())
+        .map(|(file, robot)| {
+            let numeric = (robot.name == "RX90").then_some(false);
+            OperationalCase { what: format!("{file} {}", robot.name), robot, frames: None, numeric }
+        })
+        .collect();
+    let rx90 = common::robot("std/robots/rx90.symo");
+    cases.push(OperationalCase { what: "RX90 0J6,0".into(), robot: rx90, frames: Some((0, 0)), numeric: Some(true) });
+    let ur5 = common::robot("compiler/models/tests/fixtures/control/ur5.symo");
+    cases.push(OperationalCase { what: "UR5".into(), robot: ur5, frames: None, numeric: Some(true) });
+    cases
 }
 
 /// Under the law, the robot (the reference's forward dynamics) has the operational
-/// acceleration Ẍ = [0V̇n; 0ω̇n] = W = Ẍd + Kd (Ẋd − Ẋ) + Kp ex (3.128)–(3.130), for the
-/// six-joint serial robots, at random states away from singularities.
+/// acceleration Ẍ = J q̈ + J̇q̇ = W = Ẍd + Kd (Ẋd − Ẋ) + Kp ex (3.128)–(3.130), Ẋ and Ẍ by the
+/// plain recursion of [`operational_motion`], to 1e-8, at random states away from singularities
+/// (the smallest singular value of 0J6 at least 0.02): by the symbolic inverse, and by the
+/// numeric solve in the middle of the listing where iJr,j has none.
 #[test]
 fn the_operational_space_law_gives_the_commanded_operational_acceleration() {
     let options = ModelOptions::default();
     let mut rng = Rng(0x0BE2_A7E5);
     let mut failures = Vec::new();
-    let mut robots = Vec::new();
-    for (file, robot) in all_robots() {
-        let Ok(law) = operational_model(&robot, None, None, None, Terms::default(), &["GAM*"], &options) else {
-            continue;
-        };
-        robots.push(robot.name.clone());
+    let mut checked = Vec::new();
+    for case in operational_cases() {
+        let robot = &case.robot;
+        let (i, j) = case.frames.map_or((None, None), |(i, j)| (Some(i as _), Some(j as _)));
+        let law = operational_model(robot, None, i, j, Terms::default(), &["GAM*"], &options).unwrap();
+        let numeric = law.solve.as_ref().is_some_and(|s| s.then.is_some());
+        if let Some(expected) = case.numeric {
+            assert_eq!(numeric, expected, "{}: the numeric route", case.what);
+        }
         let r = robot.n_links();
-        let vel = velocity_model(&robot, &["*"], &options);
-        let acc = acceleration_model(&robot, &["*"], &options);
-        let frames: Vec<usize> = tree_joints(&robot).iter().map(|&(j, _)| j).collect();
-        for _ in 0..3 {
-            let mut s = random_state(&robot, &mut rng);
-            common::physical_parameters(&robot, &mut s.values, &mut rng);
-            let plant = reference(&robot, &s.values);
+        let frames: Vec<usize> = tree_joints(robot).iter().map(|&(j, _)| j).collect();
+        let mut states = 0;
+        while states < 3 {
+            let mut s = random_state(robot, &mut rng);
+            common::physical_parameters(robot, &mut s.values, &mut rng);
+            let plant = reference(robot, &s.values);
+            let (xp, _, jac) = operational_motion(robot, &plant, r, (&s.q, &s.qd, &s.qdd));
+            if jac.svd(false, false).singular_values.min() < 0.02 {
+                continue;
+            }
+            states += 1;
             let t = plant.transform(&s.q, r);
             let pd = Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
             let rd = *Rotation3::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-1.5, 1.5), rng.range(-3.0, 3.0))
@@ -357,42 +448,76 @@ fn the_operational_space_law_gives_the_commanded_operational_acceleration() {
                 six(&mut rng, 1.0, 10.0),
             );
             operational_values(&mut s.values, pd, &rd, xpd, xppd, kp, kd);
+            // the accelerations must not matter: make them garbage
+            for &j in &frames {
+                let v = robot.frame(j).unwrap().joint.as_ref().unwrap();
+                s.values.insert(v.qdp.clone(), f64::NAN);
+            }
             let out = run(&law, &s.values);
             let tau: Vec<f64> = frames.iter().map(|j| out[&format!("GAM{j}")]).collect();
             let qdd = plant.forward_dynamics(&s.q, &s.qd, &tau);
-            for (k, &j) in frames.iter().enumerate() {
-                let v = robot.frame(j).unwrap().joint.as_ref().unwrap();
-                s.values.insert(v.qdp.clone(), qdd[k]);
-            }
-            let (vo, ao) = (run(&vel, &s.values), run(&acc, &s.values));
-            let rot: Matrix3<f64> = t.fixed_view::<3, 3>(0, 0).into();
-            let xp: Vec<f64> = (rot * frame_vector(&vo, "V", r))
-                .iter()
-                .chain((rot * frame_vector(&vo, "W", r)).iter())
-                .copied()
-                .collect();
-            let xpp: Vec<f64> = (rot * frame_vector(&ao, "VP", r))
-                .iter()
-                .chain((rot * frame_vector(&ao, "WP", r)).iter())
-                .copied()
-                .collect();
+            let (_, xpp, _) = operational_motion(robot, &plant, r, (&s.q, &s.qd, &qdd));
             let ex = situation_error(&t, &pd, &rd);
             for k in 0..6 {
                 let w = xppd[k] + kd[k] * (xpd[k] - xp[k]) + kp[k] * ex[k];
-                let tol = 1e-7 * (1.0 + w.abs());
+                let tol = 1e-8 * (1.0 + w.abs());
                 if (xpp[k] - w).abs() > tol || xpp[k].is_nan() {
-                    failures.push(format!("{file} {}: Ẍ{} = {} vs W = {w}", robot.name, k + 1, xpp[k]));
+                    failures.push(format!("{}: Ẍ{} = {} vs W = {w}", case.what, k + 1, xpp[k]));
                 }
             }
         }
+        checked.push((case.what.clone(), numeric));
     }
     assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures.join("\n"));
-    assert!(robots.len() >= 3, "{robots:?}");
-    let rx90 = common::robot("std/robots/rx90.symo");
-    assert!(operational_model(&rx90, None, None, None, Terms::default(), &["GAM*"], &options).is_ok());
+    assert!(checked.len() >= 5 && checked.iter().filter(|c| c.1).count() >= 2, "{checked:?}");
     let sr400 = common::robot("std/robots/sr400.symo");
     let e = operational_model(&sr400, None, None, None, Terms::default(), &["GAM*"], &options).unwrap_err();
     assert!(e.to_string().contains("closed loops"), "{e}");
+}
+
+/// On the RX-90 the numeric route (0J6,0, a generated LU solve) and the symbolic one (3J6,4, the
+/// default, no solve) are one law: equal torques at random states.
+#[test]
+fn the_numeric_and_symbolic_routes_give_the_same_torques_on_the_rx90() {
+    let options = ModelOptions::default();
+    let robot = common::robot("std/robots/rx90.symo");
+    let symbolic = operational_model(&robot, None, None, None, Terms::default(), &["GAM*"], &options).unwrap();
+    let numeric = operational_model(&robot, None, Some(0), Some(0), Terms::default(), &["GAM*"], &options).unwrap();
+    assert!(symbolic.solve.is_none(), "the RX-90's default law is symbolic");
+    let solve = numeric.solve.as_ref().expect("0J6,0 has no symbolic inverse");
+    assert_eq!(solve.outputs(), symbolic.output_names());
+    assert_eq!(numeric.output_names(), symbolic.output_names());
+    let mut rng = Rng(0x5EED_0060);
+    let mut failures = Vec::new();
+    for _ in 0..5 {
+        let mut s = random_state(&robot, &mut rng);
+        common::physical_parameters(&robot, &mut s.values, &mut rng);
+        let rd =
+            *Rotation3::from_euler_angles(rng.range(-3.0, 3.0), rng.range(-1.5, 1.5), rng.range(-3.0, 3.0)).matrix();
+        let six = |rng: &mut Rng| -> [f64; 6] { std::array::from_fn(|_| rng.range(-1.0, 1.0)) };
+        let pd = Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+        let (a, b, c, d) = (six(&mut rng), six(&mut rng), six(&mut rng), six(&mut rng));
+        operational_values(&mut s.values, pd, &rd, a, b, c.map(|x| 30.0 + 20.0 * x), d.map(|x| 6.0 + 4.0 * x));
+        let (ours, theirs) = (run(&numeric, &s.values), run(&symbolic, &s.values));
+        for (name, v) in &theirs {
+            close(&mut failures, &format!("RX90 {name}"), ours[name], *v);
+        }
+    }
+    assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures.join("\n"));
+}
+
+/// The names the numeric route adds (the solve's inputs and results) are refused when the robot
+/// declares them, as the law's inputs are.
+#[test]
+fn the_numeric_route_refuses_a_robot_that_declares_its_names() {
+    let text =
+        std::fs::read_to_string(common::workspace().join("compiler/models/tests/fixtures/control/ur5.symo")).unwrap();
+    for name in ["JJ11", "YJ6", "QDPC3"] {
+        let clash = text.replacen("gravity [0, 0, G3]", &format!("gravity [0, 0, G3]\n    param {name} = 1"), 1);
+        let robot = common::robots_of_text("ur5.symo", clash).remove(0);
+        let e = operational_model(&robot, None, None, None, Terms::default(), &["GAM*"], &ModelOptions::default());
+        assert_eq!(e.unwrap_err(), control::ControlError::NameClash(name.to_string()));
+    }
 }
 
 /// The RX-90 under the operational-space law tracks a Cartesian trajectory: the position error
