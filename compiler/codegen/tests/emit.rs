@@ -12,7 +12,7 @@ use std::process::Command;
 use robotc_codegen::{Listing, c, fortran, json, julia, listing, matlab, python, rust};
 use robotc_symbolic::optimize::Options;
 use robotc_symbolic::{
-    ExprId, Graph, LinearSolve, Node, Optimized, Rhs, SolveMethod, SymbolId, SymbolKind, evaluate, optimize,
+    ExprId, Graph, LinearSolve, Node, Optimized, Rhs, SolveMethod, SymbolId, SymbolKind, Then, evaluate, optimize,
 };
 
 // ---- cases ---------------------------------------------------------------------------------
@@ -27,6 +27,9 @@ struct Case {
     special: Vec<Vec<(&'static str, f64)>>,
     /// A numeric linear solve over the outputs.
     solve: Option<LinearSolve>,
+    /// For a solve in the middle: the outputs after it, as expressions over the inputs and the
+    /// symbols of X (`roots` are then those of the solve's inputs).
+    then_roots: Vec<ExprId>,
 }
 
 impl Case {
@@ -62,7 +65,7 @@ fn finish(
     } else {
         optimize(&mut g, &outputs, &["*"], Options::default())
     };
-    Case { model, robot, g, roots, opt, special, solve: None }
+    Case { model, robot, g, roots, opt, special, solve: None, then_roots: Vec::new() }
 }
 
 /// The planar 2R arm: 0T2 (rotation and position) with SYMORO+ names S1, C1, …
@@ -285,6 +288,7 @@ fn lu_case() -> Case {
         b: Rhs::Matrix(matrix_names("B", 3, 2)),
         negate: true,
         x: matrix_names("X", 3, 2),
+        then: None,
     });
     case
 }
@@ -313,6 +317,7 @@ fn cholesky_case() -> Case {
         b: Rhs::Identity,
         negate: false,
         x: matrix_names("MI", 3, 3),
+        then: None,
     });
     case
 }
@@ -332,14 +337,96 @@ fn scalar_solve_case() -> Case {
         b: Rhs::Matrix(matrix_names("B", 1, 1)),
         negate: false,
         x: matrix_names("X", 1, 1),
+        then: None,
     });
     case
+}
+
+/// A solve in the middle: A = G·Gᵀ + I (3×3, so LU never meets a zero pivot) and B (3×1) of
+/// random expressions, W = −A⁻¹B, then outputs that read W11 and W21 (not W31: an entry nothing
+/// reads is not bound) and sines that the part before the solve shares, so that intermediates
+/// after the solve read intermediates before it.
+fn continued_solve_case() -> Case {
+    let mut g = Graph::new();
+    let vars: Vec<ExprId> = ["t1", "t2", "u"].iter().map(|n| g.var(n, SymbolKind::JOINT_VAR)).collect();
+    let mut rng = Rng(0xC0_2719);
+    let gm: Vec<Vec<ExprId>> =
+        (0..3).map(|_| (0..3).map(|_| random_expr(&mut g, &mut rng, &vars, 2)).collect()).collect();
+    let mut before = Vec::new();
+    for (r, row) in matrix_names("A", 3, 3).into_iter().enumerate() {
+        for (c, name) in row.into_iter().enumerate() {
+            let mut terms: Vec<ExprId> = (0..3).map(|k| g.mul2(gm[r][k], gm[c][k])).collect();
+            if r == c {
+                terms.push(g.int(1));
+            }
+            before.push((name, g.add(&terms)));
+        }
+    }
+    let s1 = g.sin(vars[0]);
+    for name in matrix_names("B", 3, 1).into_iter().flatten() {
+        let e = random_expr(&mut g, &mut rng, &vars, 2);
+        before.push((name, g.mul2(s1, e)));
+    }
+    let w: Vec<ExprId> = ["W11", "W21"].iter().map(|n| g.var(n, SymbolKind::INTERMEDIATE)).collect();
+    let shared = g.mul(&[w[0], w[1], s1]);
+    let c2 = g.cos(vars[1]);
+    let after = vec![
+        ("OUT1".to_string(), g.add(&[shared, w[0], vars[2]])),
+        ("OUT2".to_string(), g.add(&[shared, c2])),
+        ("OUT3".to_string(), g.mul(&[w[1], c2, s1])),
+    ];
+    let all: Vec<(String, ExprId)> = before.iter().chain(&after).cloned().collect();
+    let opt = optimize(&mut g, &all, &["*"], Options::default());
+    // the intermediates that read W (through others too) move after the solve
+    let mut late: Vec<SymbolId> = ["W11", "W21"].iter().map(|n| g.symbol_by_name(n).unwrap()).collect();
+    let reads = |g: &Graph, e: ExprId, late: &[SymbolId]| {
+        let mut stack = vec![e];
+        while let Some(x) = stack.pop() {
+            match g.node(x) {
+                Node::Sym(s) if late.contains(s) => return true,
+                _ => stack.extend(g.children(x)),
+            }
+        }
+        false
+    };
+    let (mut early, mut moved) = (Vec::new(), Vec::new());
+    for a in &opt.assignments[..opt.intermediates] {
+        if reads(&g, a.expr, &late) {
+            late.extend(a.symbol);
+            moved.push(a.clone());
+        } else {
+            early.push(a.clone());
+        }
+    }
+    assert!(!early.is_empty() && !moved.is_empty(), "intermediates on both sides of the solve");
+    let outputs = &opt.assignments[opt.intermediates..];
+    let assignments: Vec<_> =
+        early.iter().chain(&outputs[..before.len()]).chain(&moved).chain(&outputs[before.len()..]).cloned().collect();
+    let then = Then { intermediates: moved.len(), outputs: after.iter().map(|(n, _)| n.clone()).collect() };
+    let opt = Optimized { assignments, intermediates: early.len(), ..opt };
+    Case {
+        model: "mid",
+        robot: "solve",
+        roots: before.iter().map(|(_, e)| *e).collect(),
+        then_roots: after.iter().map(|(_, e)| *e).collect(),
+        g,
+        opt,
+        special: vec![],
+        solve: Some(LinearSolve {
+            method: SolveMethod::Lu,
+            a: matrix_names("A", 3, 3),
+            b: Rhs::Matrix(matrix_names("B", 3, 1)),
+            negate: true,
+            x: matrix_names("W", 3, 1),
+            then: Some(then),
+        }),
+    }
 }
 
 /// The cases the compiled and run tests take: [`cases`] and the solve cases.
 fn runnable() -> (Vec<Case>, Vec<Data>) {
     let mut cases = cases();
-    cases.extend([lu_case(), cholesky_case(), scalar_solve_case()]);
+    cases.extend([lu_case(), cholesky_case(), scalar_solve_case(), continued_solve_case()]);
     let data: Vec<Data> = cases.iter().enumerate().map(|(i, c)| data(c, 1000 + i as u64)).collect();
     (cases, data)
 }
@@ -422,7 +509,8 @@ fn data(case: &Case, seed: u64) -> Data {
         let mut vals = by_sym.clone();
         let mut outs = Vec::new();
         let mut by_name: HashMap<String, f64> = HashMap::new();
-        for (k, a) in l.assignments.iter().enumerate() {
+        let split = l.assignments.len() - l.solve.as_ref().map_or(0, LinearSolve::after);
+        for (k, a) in l.assignments[..split].iter().enumerate() {
             let v = evaluate(&case.g, &[a.expr], &|s| vals.get(&s).copied()).expect("defined before use")[0];
             by_name.insert(a.name.clone(), v);
             match a.symbol {
@@ -437,6 +525,14 @@ fn data(case: &Case, seed: u64) -> Data {
         }
         if let Some(s) = &l.solve {
             outs = reference_solve(s, &by_name);
+        }
+        if let Some(s) = l.solve.as_ref().filter(|s| s.then.is_some()) {
+            // the outputs after the solve: the original expressions at X
+            let mut at = by_sym.clone();
+            for (name, v) in s.results().iter().zip(&outs) {
+                at.extend(case.g.symbol_by_name(name).map(|x| (x, *v)));
+            }
+            outs = evaluate(&case.g, &case.then_roots, &|s| at.get(&s).copied()).expect("inputs and X given");
         }
         expected.push(outs);
     }
@@ -1196,6 +1292,38 @@ fn listing_form() {
     assert_eq!(text, listing::emit(&arm2r().listing()));
 }
 
+/// A solve in the middle: X's symbols are not inputs; the text listing, JSON and every language
+/// put the assignments that read X after the solve and bind only the entries they read.
+#[test]
+fn a_solve_in_the_middle_is_followed_by_what_reads_it() {
+    let case = continued_solve_case();
+    let l = case.listing();
+    let inputs: Vec<&str> = l.inputs.iter().map(|i| i.name.as_str()).collect();
+    assert_eq!(inputs, ["t1", "t2", "u"]);
+    assert_eq!(l.outputs, ["OUT1", "OUT2", "OUT3"]);
+    let text = listing::emit(&l);
+    let (before, after) = text.split_once("(* Then, reading X: *)\n").expect(&text);
+    assert!(before.contains("\nA11=") && before.contains("\nB31=") && !before.contains("OUT1="), "{text}");
+    assert!(after.contains("\nOUT3=") && !after.contains("A11="), "{text}");
+    let v: serde_json::Value = serde_json::from_str(&json::emit(&l)).unwrap();
+    assert_eq!(v["outputs"], serde_json::json!(["OUT1", "OUT2", "OUT3"]));
+    assert_eq!(v["output_assignments"].as_array().unwrap().len(), 12);
+    assert_eq!(v["solve"]["then"]["output_assignments"].as_array().unwrap().len(), 3);
+    assert!(v["solve"]["then"].to_string().contains(r#""name":"W11","op":"sym","ref":"solve""#), "{}", v["solve"]);
+    let c = c::emit(&l).source;
+    let rust = rust::emit(&l).text;
+    let python = python::emit(&l).text;
+    for (lang, text, call, bound) in [
+        ("C", &c, "= robotc_lu_solve(", "const double W11 = robotc_x[0];"),
+        ("Rust", &rust, "= robotc_lu_solve(", "let W11: f64 = robotc_x[0][0];"),
+        ("Python", &python, "= _robotc_lu_solve(", "W11 = _x[0][0]"),
+    ] {
+        let solve = text.find(call).unwrap_or_else(|| panic!("{lang}: {text}"));
+        assert!(text.find(bound).is_some_and(|k| k > solve), "{lang}: `{bound}` after the solve in\n{text}");
+        assert!(!text.contains("W31 ="), "{lang}: W31 is read by nothing, so not bound:\n{text}");
+    }
+}
+
 #[test]
 fn inputs_are_the_used_symbols_in_table_order() {
     let case = mixed();
@@ -1295,6 +1423,7 @@ fn singular_solves_are_reported() {
             b: Rhs::Identity,
             negate: false,
             x: matrix_names("X", 2, 2),
+            then: None,
         });
         let l = case.listing();
         let dir = temp_dir(&format!("singular_{}", method.key()));
