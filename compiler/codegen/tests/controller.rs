@@ -9,7 +9,7 @@ use robotc_codegen::controller::{Class, Joint, Role, classify, emit_c, emit_pyth
 use robotc_codegen::rust::RustMath;
 use robotc_codegen::{Format, Listing, files};
 use robotc_symbolic::optimize::{Options, optimize};
-use robotc_symbolic::{Graph, Optimized, SymbolKind};
+use robotc_symbolic::{Graph, LinearSolve, Optimized, Rhs, SolveMethod, SymbolKind, Then};
 
 /// A one-joint law: GAM1 = M1 G3 cos(t1) + FS1 sign(QP1) + KP1 (QD1 − t1) + KD1 (QPD1 − QP1) + QDPD1.
 fn law() -> (Graph, Optimized) {
@@ -246,5 +246,150 @@ fn the_python_module_has_the_typed_api_and_computes_the_law() {
     assert!(run.status.success(), "{}\n{}", String::from_utf8_lossy(&run.stderr), src.text);
     let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
     assert!((v - expected()).abs() < 1e-12, "{v} vs {}", expected());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---- a law whose accelerations come from a numeric solve in its middle ----
+
+/// A two-joint law shaped like `ctc-operational` without a symbolic inverse: A w = b solved
+/// numerically, A = [2 + cos t2, sin t1; sin(t1)/2, 3 + cos t1] (never singular),
+/// b = [KP1 (QD1 − t1) + QDPD1; KD2 (QPD2 − QP2) + QDPD2], then
+/// GAM1 = M1 w1 + G3 cos t1, GAM2 = M1 w2 cos t2 + w1 QP1 (w = `QDPC1`, `QDPC2`).
+fn solved_law() -> (Graph, Optimized, LinearSolve) {
+    let mut g = Graph::new();
+    let [t1, t2] = ["t1", "t2"].map(|n| g.var(n, SymbolKind::JOINT_VAR));
+    let [qp1, qp2] = ["QP1", "QP2"].map(|n| g.var(n, SymbolKind::VELOCITY));
+    let [m1, g3] = ["M1", "G3"].map(|n| g.var(n, SymbolKind::CONSTANT));
+    let m1_symbol = g.symbol("M1", SymbolKind::CONSTANT);
+    g.set_value(m1_symbol, Some(2.5));
+    let qd1 = g.var("QD1", SymbolKind::JOINT_VAR);
+    let qpd2 = g.var("QPD2", SymbolKind::VELOCITY);
+    let [qdpd1, qdpd2] = ["QDPD1", "QDPD2"].map(|n| g.var(n, SymbolKind::ACCELERATION));
+    let [kp1, kd2] = ["KP1", "KD2"].map(|n| g.var(n, SymbolKind::CONSTANT));
+    let (s1, c1, c2) = (g.sin(t1), g.cos(t1), g.cos(t2));
+    let (two, three, half) = (g.int(2), g.int(3), g.rat(1, 2));
+    let e1 = g.sub(qd1, t1);
+    let p1 = g.mul2(kp1, e1);
+    let e2 = g.sub(qpd2, qp2);
+    let d2 = g.mul2(kd2, e2);
+    let before = vec![
+        ("A11".to_string(), g.add2(two, c2)),
+        ("A12".to_string(), s1),
+        ("A21".to_string(), g.mul2(half, s1)),
+        ("A22".to_string(), g.add2(three, c1)),
+        ("B11".to_string(), g.add2(p1, qdpd1)),
+        ("B21".to_string(), g.add2(d2, qdpd2)),
+    ];
+    let [w1, w2] = ["QDPC1", "QDPC2"].map(|n| g.var(n, SymbolKind::INTERMEDIATE));
+    let m1w1 = g.mul2(m1, w1);
+    let gc = g.mul2(g3, c1);
+    let w1qp1 = g.mul2(w1, qp1);
+    let m1w2c2 = g.mul(&[m1, w2, c2]);
+    let after = vec![("GAM1".to_string(), g.add2(m1w1, gc)), ("GAM2".to_string(), g.add2(m1w2c2, w1qp1))];
+    let pre = optimize(&mut g, &before, &["*"], Options { prefix: "P", naming: None });
+    let post = optimize(&mut g, &after, &["*"], Options { prefix: "Q", naming: None });
+    let then = Then { intermediates: post.intermediates, outputs: vec!["GAM1".into(), "GAM2".into()] };
+    let assignments = pre.assignments.iter().chain(&post.assignments).cloned().collect();
+    let opt = Optimized { assignments, intermediates: pre.intermediates, after: pre.after + post.after, ..pre };
+    let names = |p: &str, n: usize, m: usize| -> Vec<Vec<String>> {
+        (1..=n).map(|r| (1..=m).map(|c| format!("{p}{r}{c}")).collect()).collect()
+    };
+    let solve = LinearSolve {
+        method: SolveMethod::Lu,
+        a: names("A", 2, 2),
+        b: Rhs::Matrix(names("B", 2, 1)),
+        negate: false,
+        x: vec![vec!["QDPC1".into()], vec!["QDPC2".into()]],
+        then: Some(then),
+    };
+    (g, opt, solve)
+}
+
+/// The torques of [`solved_law`] at the test point of the three programs, w by Cramer's rule.
+fn solved_expected() -> [f64; 2] {
+    let (t1, t2, qp1, qp2, m1, g3) = (0.3f64, -0.4f64, -0.7, 0.6, 2.5, -9.81);
+    let (qd1, qpd2, qdpd1, qdpd2, kp1, kd2) = (0.5, -0.3, 1.5, -0.8, 16.0, 6.0);
+    let a = [[2.0 + t2.cos(), t1.sin()], [t1.sin() / 2.0, 3.0 + t1.cos()]];
+    let b = [kp1 * (qd1 - t1) + qdpd1, kd2 * (qpd2 - qp2) + qdpd2];
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let w1 = (b[0] * a[1][1] - a[0][1] * b[1]) / det;
+    let w2 = (a[0][0] * b[1] - a[1][0] * b[0]) / det;
+    [m1 * w1 + g3 * t1.cos(), m1 * w2 * t2.cos() + w1 * qp1]
+}
+
+fn two_joints() -> Vec<Joint> {
+    (1..=2).map(|j| Joint { frame: j, q: format!("t{j}"), qp: format!("QP{j}") }).collect()
+}
+
+fn close_to_expected(text: &str) {
+    let v: Vec<f64> = text.split_whitespace().map(|x| x.parse().expect("a number")).collect();
+    let e = solved_expected();
+    assert!(v.len() == 2 && (0..2).all(|k| (v[k] - e[k]).abs() < 1e-12 * (1.0 + e[k].abs())), "{v:?} vs {e:?}");
+}
+
+/// The three controller modules accept a law with a solve in its middle (`ctc-operational` on an
+/// arm without a symbolic inverse): Rust `torque` returns a `Result`, C an `int` status, and each
+/// computes the torques of an independent evaluation (the 2×2 system by Cramer's rule).
+#[test]
+fn a_law_with_a_solve_in_its_middle_compiles_and_computes() {
+    let (g, opt, solve) = solved_law();
+    let l = Listing::new("ctc", "ARM", &g, &opt).with_solve(Some(solve)).with_joints(two_joints());
+    assert!(!l.inputs.iter().any(|i| i.name.starts_with("QDPC")), "the solve's results are not inputs");
+    let dir = temp("solved");
+    let rust = emit_rust(&l, RustMath::Std).text;
+    assert!(rust.contains("-> Result<[f64; 2], SolveError> {"), "{rust}");
+    std::fs::write(dir.join("law.rs"), &rust).unwrap();
+    let main = "#[path = \"law.rs\"]\nmod law;\nfn main() {\n    let mut params = law::Params::default();\n    \
+        assert!(params.set(\"G3\", -9.81));\n    \
+        let c = law::Controller::new(params, law::Gains::critically_damped([4.0, 3.0]));\n    \
+        let s = law::State { q: [0.3, -0.4], qp: [-0.7, 0.6] };\n    \
+        let r = law::Reference { q: [0.5, 0.1], qp: [0.2, -0.3], qdp: [1.5, -0.8] };\n    \
+        let tau = c.torque(&s, &r).expect(\"not singular\");\n    \
+        println!(\"{:?} {:?}\", tau[0], tau[1]);\n}\n";
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = Command::new(&rustc)
+        .args(["--edition", "2024", "-D", "warnings", "-o"])
+        .arg(dir.join("main"))
+        .arg(dir.join("main.rs"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}\n{rust}", String::from_utf8_lossy(&out.stderr));
+    close_to_expected(&String::from_utf8_lossy(&Command::new(dir.join("main")).output().unwrap().stdout));
+
+    let code = emit_c(&l);
+    assert!(code.header.contains("int ARM_ctc_torque("), "{}", code.header);
+    std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
+    std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
+    let main = "#include <stdio.h>\n#include \"ARM_ctc_controller.h\"\nint main(void)\n{\n    \
+        ARM_ctc_controller c;\n    const double omega[2] = {4.0, 3.0};\n    \
+        ARM_ctc_state s = {{0.3, -0.4}, {-0.7, 0.6}};\n    \
+        ARM_ctc_reference r = {{0.5, 0.1}, {0.2, -0.3}, {1.5, -0.8}};\n    double tau[2];\n    \
+        ARM_ctc_params_default(&c.params);\n    if (ARM_ctc_params_set(&c.params, \"G3\", -9.81)) return 2;\n    \
+        ARM_ctc_gains_critically_damped(&c.gains, omega);\n    if (ARM_ctc_torque(&c, &s, &r, tau)) return 3;\n    \
+        printf(\"%.17g %.17g\\n\", tau[0], tau[1]);\n    return 0;\n}\n";
+    std::fs::write(dir.join("main.c"), main).unwrap();
+    let args =
+        ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", "main", "main.c", &code.source_name, "-lm"];
+    let out = Command::new("gcc").args(args).current_dir(&dir).output().unwrap();
+    assert!(out.status.success(), "{}\n{}", String::from_utf8_lossy(&out.stderr), code.source);
+    let run = Command::new(dir.join("main")).output().unwrap();
+    assert!(run.status.success(), "status {:?}", run.status);
+    close_to_expected(&String::from_utf8_lossy(&run.stdout));
+
+    let src = emit_python(&l);
+    if have_required("python3") {
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        let main = "import ARM_ctc_controller as law\nparams = law.Params()\nparams.set('G3', -9.81)\n\
+            c = law.Controller(params, law.Gains.critically_damped([4.0, 3.0]))\n\
+            tau = c.torque(law.State(q=[0.3, -0.4], qp=[-0.7, 0.6]), law.Reference(q=[0.5, 0.1], qp=[0.2, -0.3], qdp=[1.5, -0.8]))\n\
+            print(repr(tau[0]), repr(tau[1]))\n";
+        std::fs::write(dir.join("main.py"), main).unwrap();
+        let run = Command::new("python3").arg("main.py").current_dir(&dir).output().unwrap();
+        assert!(run.status.success(), "{}\n{}", String::from_utf8_lossy(&run.stderr), src.text);
+        close_to_expected(&String::from_utf8_lossy(&run.stdout));
+    } else {
+        eprintln!("note: python3 not found: the Python controller module was not run");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
