@@ -141,7 +141,8 @@ fn the_rx90_controller_example_in_c_compiles_and_tracks() {
 }
 
 /// The controller models through the CLI: the closed-loop robot's law is on its active joints,
-/// the operational-space law refuses what it cannot do, with the robot's name.
+/// the operational-space law refuses what it cannot do, with the robot's name (an iJr,j without
+/// a symbolic inverse is not refused: see the UR5-type test below).
 #[test]
 fn controller_models_on_the_command_line() {
     let json = generate("std/robots/sr400.symo", "ctc", "json");
@@ -153,8 +154,7 @@ fn controller_models_on_the_command_line() {
         assert!(inputs.contains(&format!("\"{name}\"")), "{name} in {inputs}");
     }
     for (spec, args, message) in [
-        ("std/robots/sr400.symo", vec![], "SR400: closed loops"),
-        ("std/robots/rx90.symo", vec!["--projection", "0"], "0J6,0 has no symbolic inverse"),
+        ("std/robots/sr400.symo", Vec::<&str>::new(), "SR400: closed loops"),
         ("std/robots/kuka_iiwa7.symo", vec![], "needs six joints"),
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
@@ -354,5 +354,90 @@ fn the_rx90_no_std_controller_compiles_and_agrees() {
     assert_eq!(got.len(), 12, "{got:?}");
     assert_close("rust-controller-no-std vs eval", &got[..6], &want);
     assert_close("rust-controller-no-std vs rust-controller", &got[..6], &got[6..]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+const UR5: &str = "compiler/models/tests/fixtures/control/ur5.symo";
+
+/// `ctc-operational` on a UR5-type arm (no spherical wrist, so no symbolic inverse of iJ6,j):
+/// the listing solves numerically in its middle; every format is written; the flat C (-Wall
+/// -Wextra -Werror) and Rust (-D warnings) compile and run, and with python3 the Python module,
+/// equal to `robotc eval` to 1e-12; the controller modules compile.
+#[test]
+fn the_operational_law_without_a_symbolic_inverse_compiles_and_agrees() {
+    let dir = temp("ur5-operational");
+    let json: serde_json::Value = serde_json::from_str(&generate(UR5, "ctc-operational", "json")).expect("json");
+    assert!(json["solve"]["then"].is_object(), "a solve in the middle: {}", json["solve"]);
+    let names: Vec<String> =
+        json["inputs"].as_array().unwrap().iter().map(|i| i["name"].as_str().unwrap().into()).collect();
+    let values: Vec<f64> = (0..names.len()).map(|k| ((k * 37 % 101) as f64 / 101.0 - 0.4) * 1.5).collect();
+    let object: serde_json::Map<String, serde_json::Value> =
+        names.iter().zip(&values).map(|(n, v)| (n.clone(), serde_json::json!(v))).collect();
+    std::fs::write(dir.join("values.json"), serde_json::Value::Object(object).to_string()).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["eval", UR5, "--model", "ctc-operational", "--values"])
+        .arg(dir.join("values.json"))
+        .current_dir(repo())
+        .output()
+        .expect("robotc runs");
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let result: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let outputs: Vec<&str> = json["outputs"].as_array().unwrap().iter().map(|o| o.as_str().unwrap()).collect();
+    assert_eq!(outputs, ["GAM1", "GAM2", "GAM3", "GAM4", "GAM5", "GAM6"]);
+    let want: Vec<f64> = outputs.iter().map(|o| result[*o].as_f64().unwrap()).collect();
+    for format in ["c", "rust", "python", "rust-controller", "c-controller", "python-controller"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+            .args(["model", UR5, "--model", "ctc-operational", "--format", format, "-o"])
+            .arg(&dir)
+            .current_dir(repo())
+            .output()
+            .expect("robotc runs");
+        assert_eq!(out.status.code(), Some(0), "{format}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let list = values.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(", ");
+    let driver = format!(
+        "#include <stdio.h>\n#include \"UR5_ctc_operational.h\"\nint main(void)\n{{\n    const double in[] = {{{list}}};\n    \
+         double out[6];\n    int k;\n    if (UR5_ctc_operational_array(in, out)) return 2;\n    \
+         for (k = 0; k < 6; k++) printf(\"%.17g\\n\", out[k]);\n    return 0;\n}}\n"
+    );
+    std::fs::write(dir.join("driver.c"), driver).unwrap();
+    let flags = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+    let gcc = |args: &[&str]| {
+        let out = Command::new("gcc").args(flags).args(args).current_dir(&dir).output().expect("gcc runs");
+        assert!(out.status.success(), "gcc {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    };
+    gcc(&["-o", "driver", "driver.c", "UR5_ctc_operational.c", "-lm"]);
+    gcc(&["-c", "UR5_ctc_operational_controller.c"]);
+    let numbers = |bytes: &[u8]| -> Vec<f64> {
+        String::from_utf8_lossy(bytes).split_whitespace().map(|x| x.parse().expect("a number")).collect()
+    };
+    let run = Command::new(dir.join("driver")).output().expect("the driver runs");
+    assert!(run.status.success(), "C status {:?}", run.status);
+    assert_close("C vs eval", &numbers(&run.stdout), &want);
+    let main = format!(
+        "#[path = \"UR5_ctc_operational.rs\"]\nmod law;\n#[path = \"UR5_ctc_operational_controller.rs\"]\nmod controller;\n\
+         fn main() {{\n    let _ = controller::Controller::torque;\n    \
+         for x in law::ctc_operational_array(&[{list}]).expect(\"not singular\") {{\n        println!(\"{{x:?}}\");\n    }}\n}}\n"
+    );
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let out = Command::new("rustc")
+        .args(["--edition", "2021", "-D", "warnings", "-o", "main", "main.rs"])
+        .current_dir(&dir)
+        .output()
+        .expect("rustc runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let run = Command::new(dir.join("main")).output().expect("the program runs");
+    assert_close("Rust vs eval", &numbers(&run.stdout), &want);
+    if have("python3") {
+        let script = format!(
+            "import UR5_ctc_operational as m\nimport UR5_ctc_operational_controller\nfor x in m.ctc_operational({list}):\n    print(repr(x))\n"
+        );
+        std::fs::write(dir.join("run.py"), script).unwrap();
+        let run = Command::new("python3").arg("run.py").current_dir(&dir).output().expect("python3 runs");
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        assert_close("Python vs eval", &numbers(&run.stdout), &want);
+    } else {
+        eprintln!("note: python3 not found: the UR5-type Python module was not run");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
