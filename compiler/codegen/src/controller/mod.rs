@@ -4,7 +4,7 @@
 //! The inputs of the listing are [classified](classify) by name and kind into four structs:
 //!
 //! - **`State`**: `q`, `qp` (`[f64; N]`, N the robot's joints in frame order): the joint
-//!   variables ([`SymbolKind::JOINT_VAR`](robotc_symbolic::SymbolKind::JOINT_VAR)) and velocities ([`SymbolKind::VELOCITY`](robotc_symbolic::SymbolKind::VELOCITY)) of the
+//!   variables ([`SymbolKind::JOINT_VAR`]) and velocities ([`SymbolKind::VELOCITY`]) of the
 //!   robot's joints ([`Listing::joints`]);
 //! - **`Reference`**: the desired trajectory: `q`, `qp`, `qdp` (`QDj`, `QPDj`, `QDPDj`, by the
 //!   joint of frame j) for the joint-space laws; `p`, `s`, `n`, `a` (`[f64; 3]`: `PXD`…, `SXD`…,
@@ -40,6 +40,9 @@
 //! then fail: Rust returns `Result<[f64; M], SolveError>`, C returns `int` (0, or 1 when the
 //! matrix is singular, `tau` being NaN), Python raises `ZeroDivisionError`. A listing whose
 //! outputs are the results of a solve is not a control law: the emitters panic on it.
+//!
+//! [`SymbolKind::JOINT_VAR`]: robotc_symbolic::SymbolKind::JOINT_VAR
+//! [`SymbolKind::VELOCITY`]: robotc_symbolic::SymbolKind::VELOCITY
 
 mod layout;
 
