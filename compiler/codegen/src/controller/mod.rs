@@ -34,191 +34,33 @@
 //! reference)` returning a list; the body is printed as by [`python::emit`](crate::python::emit)
 //! (on `math`).
 //!
-//! A listing with a [solve](Listing::solve) is not a control law: the emitters panic on it.
+//! A law whose accelerations come from a numeric solve in its middle
+//! ([`robotc_symbolic::LinearSolve::then`]: `ctc-operational` on an arm whose Jacobian has no
+//! symbolic inverse) gets the solve in its body as the flat emitters print it; `torque` can
+//! then fail: Rust returns `Result<[f64; M], SolveError>`, C returns `int` (0, or 1 when the
+//! matrix is singular, `tau` being NaN), Python raises `ZeroDivisionError`. A listing whose
+//! outputs are the results of a solve is not a control law: the emitters panic on it.
+//!
+//! [`SymbolKind::JOINT_VAR`]: robotc_symbolic::SymbolKind::JOINT_VAR
+//! [`SymbolKind::VELOCITY`]: robotc_symbolic::SymbolKind::VELOCITY
+
+mod layout;
 
 use std::collections::HashMap;
 
-use robotc_symbolic::{SymbolId, SymbolKind};
+use robotc_symbolic::SymbolId;
 
 use crate::c::{CCode, CPP_CLOSE, CPP_OPEN};
 use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names, PYTHON_RESERVED, RUST_RESERVED};
 use crate::rust::RustMath;
-use crate::{Listing, Source, defaults, describe};
+use crate::{Listing, Source, defaults, describe, solve_code};
+use layout::JOINT_REFERENCE;
+pub use layout::{Class, Joint, Layout, Role, classify};
 
-/// One joint of the robot: its frame and the names of its variable and velocity.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Joint {
-    /// The frame j of the joint (the j of `QDj`, `KPj`, `GAMj`).
-    pub frame: usize,
-    /// The joint variable (`t3`, `r2`, or the spec's name).
-    pub q: String,
-    /// Its velocity (`QP3`).
-    pub qp: String,
-}
-
-/// Which struct an input of a control law belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Class {
-    /// The measured state.
-    State,
-    /// The desired trajectory.
-    Reference,
-    /// The gains.
-    Gains,
-    /// The robot's parameters.
-    Params,
-}
-
-/// Where an input goes: `class.field[index]`, or for a parameter the field `field` itself.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Role {
-    /// The struct.
-    pub class: Class,
-    /// The field (for [`Class::Params`], the input's name).
-    pub field: String,
-    /// The index in the field's array (none for a parameter).
-    pub index: Option<usize>,
-}
-
-/// The classification of a listing's inputs.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Layout {
-    /// The joints of the state arrays, in order (N = their number).
-    pub joints: Vec<Joint>,
-    /// The role of each input, by input position.
-    pub roles: Vec<Role>,
-    /// The array fields of `Reference`, `(name, length)`, in order.
-    pub reference: Vec<(String, usize)>,
-    /// The array fields of `Gains`, `(name, length)`, in order.
-    pub gains: Vec<(String, usize)>,
-    /// The parameters: input positions, in input order.
-    pub params: Vec<usize>,
-}
-
-/// The joint-space reference: field, name prefix.
-const JOINT_REFERENCE: [(&str, &str); 3] = [("q", "QD"), ("qp", "QPD"), ("qdp", "QDPD")];
-/// The joint-space gains.
-const JOINT_GAINS: [(&str, &str); 2] = [("kp", "KP"), ("kd", "KD")];
-/// The operational-space gains (over the rows of X).
-const OPERATIONAL_GAINS: [(&str, &str); 2] = [("kp", "KPX"), ("kd", "KDX")];
-/// The operational-space reference: field, its inputs in order.
-const OPERATIONAL_REFERENCE: [(&str, &[&str]); 6] = [
-    ("p", &["PXD", "PYD", "PZD"]),
-    ("s", &["SXD", "SYD", "SZD"]),
-    ("n", &["NXD", "NYD", "NZD"]),
-    ("a", &["AXD", "AYD", "AZD"]),
-    ("velocity", &["VXD", "VYD", "VZD", "WXD", "WYD", "WZD"]),
-    ("acceleration", &["VPXD", "VPYD", "VPZD", "WPXD", "WPYD", "WPZD"]),
-];
-
-/// `name` is `prefix` then a positive number: that number.
-fn numbered(name: &str, prefix: &str) -> Option<usize> {
-    let rest = name.strip_prefix(prefix)?;
-    if rest.is_empty() || !rest.bytes().all(|b| b.is_ascii_digit()) {
-        return None;
-    }
-    rest.parse().ok().filter(|&j| j > 0)
-}
-
-/// The joints of `l`: [`Listing::joints`], or when empty, those its inputs name (a joint
-/// variable or velocity whose name ends in the frame number, `t3`, `QP3`).
-fn joints_of(l: &Listing<'_>) -> Vec<Joint> {
-    if !l.joints.is_empty() {
-        return l.joints.clone();
-    }
-    let frame = |name: &str| {
-        let digits = name.trim_start_matches(|c: char| !c.is_ascii_digit());
-        digits.parse::<usize>().ok().filter(|_| !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit()))
-    };
-    let mut frames: Vec<usize> = l
-        .inputs
-        .iter()
-        .filter(|i| i.kind == SymbolKind::JOINT_VAR || i.kind == SymbolKind::VELOCITY)
-        .filter(|i| !is_reference_name(&i.name))
-        .filter_map(|i| frame(&i.name))
-        .collect();
-    frames.sort_unstable();
-    frames.dedup();
-    frames
-        .into_iter()
-        .map(|j| {
-            let q = l
-                .inputs
-                .iter()
-                .find(|i| i.kind == SymbolKind::JOINT_VAR && !is_reference_name(&i.name) && frame(&i.name) == Some(j))
-                .map_or_else(|| format!("t{j}"), |i| i.name.clone());
-            Joint { frame: j, q, qp: format!("QP{j}") }
-        })
-        .collect()
-}
-
-fn is_reference_name(name: &str) -> bool {
-    JOINT_REFERENCE.iter().any(|(_, p)| numbered(name, p).is_some())
-        || OPERATIONAL_REFERENCE.iter().any(|(_, names)| names.contains(&name))
-}
-
-/// Classifies the inputs of `l` (see the module documentation).
-pub fn classify(l: &Listing<'_>) -> Layout {
-    let joints = joints_of(l);
-    let n = joints.len();
-    let joint_index = |j: usize| joints.iter().position(|x| x.frame == j);
-    let mut roles = Vec::new();
-    for inp in &l.inputs {
-        let name = inp.name.as_str();
-        let role = |class: Class, field: &str, index: usize| Role { class, field: field.into(), index: Some(index) };
-        let state = match inp.kind {
-            SymbolKind::JOINT_VAR => joints.iter().position(|j| j.q == name).map(|k| role(Class::State, "q", k)),
-            SymbolKind::VELOCITY => joints.iter().position(|j| j.qp == name).map(|k| role(Class::State, "qp", k)),
-            _ => None,
-        };
-        let found = state
-            .or_else(|| {
-                JOINT_REFERENCE.iter().find_map(|(field, prefix)| {
-                    numbered(name, prefix).and_then(joint_index).map(|k| role(Class::Reference, field, k))
-                })
-            })
-            .or_else(|| {
-                OPERATIONAL_REFERENCE.iter().find_map(|(field, names)| {
-                    names.iter().position(|x| *x == name).map(|k| role(Class::Reference, field, k))
-                })
-            })
-            .or_else(|| {
-                OPERATIONAL_GAINS.iter().find_map(|(field, prefix)| {
-                    numbered(name, prefix).filter(|&k| k <= 6).map(|k| role(Class::Gains, field, k - 1))
-                })
-            })
-            .or_else(|| {
-                JOINT_GAINS.iter().find_map(|(field, prefix)| {
-                    numbered(name, prefix).and_then(joint_index).map(|k| role(Class::Gains, field, k))
-                })
-            });
-        roles.push(found.unwrap_or_else(|| Role { class: Class::Params, field: inp.name.clone(), index: None }));
-    }
-    let used = |class: Class, field: &str| roles.iter().any(|r| r.class == class && r.field == field);
-    let mut reference = Vec::new();
-    for (field, _) in JOINT_REFERENCE {
-        if used(Class::Reference, field) {
-            reference.push((field.to_string(), n));
-        }
-    }
-    for (field, names) in OPERATIONAL_REFERENCE {
-        if used(Class::Reference, field) {
-            reference.push((field.to_string(), names.len()));
-        }
-    }
-    let operational = roles
-        .iter()
-        .zip(&l.inputs)
-        .any(|(r, i)| r.class == Class::Gains && OPERATIONAL_GAINS.iter().any(|(_, p)| numbered(&i.name, p).is_some()));
-    let mut gains = Vec::new();
-    for (field, _) in JOINT_GAINS {
-        if used(Class::Gains, field) {
-            gains.push((field.to_string(), if operational { 6 } else { n }));
-        }
-    }
-    let params = roles.iter().enumerate().filter(|(_, r)| r.class == Class::Params).map(|(i, _)| i).collect();
-    Layout { joints, roles, reference, gains, params }
+/// The torques: the outputs, after the solve when there is one.
+fn torques<'l>(l: &'l Listing<'_>) -> &'l [robotc_symbolic::Assignment] {
+    if l.solve_continues() { l.then_output_assignments() } else { l.output_assignments() }
 }
 
 /// A parameter's default as a literal of Rust, C and Python: the spec's value, `0.0` without one.
@@ -244,7 +86,10 @@ struct Prepared {
 }
 
 fn prepare(l: &Listing<'_>, reserved: &[&str], extra: &[&str], access: impl Fn(&Role, &str) -> String) -> Prepared {
-    assert!(l.solve.is_none(), "a listing with a linear solve is not a control law: no controller module");
+    assert!(
+        l.solve.as_ref().is_none_or(|s| s.then.is_some()),
+        "a listing whose outputs are the results of a linear solve is not a control law: no controller module"
+    );
     let layout = classify(l);
     let mut all: Vec<&str> = reserved.to_vec();
     all.extend_from_slice(extra);
@@ -293,7 +138,7 @@ const RUST_EXTRA: &[&str] = &[
 ///
 /// # Panics
 ///
-/// If `l` has a [solve](Listing::solve).
+/// If the outputs of `l` are the results of a [solve](Listing::solve).
 pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
     let access = |r: &Role, id: &str| match r.class {
         Class::Params => format!("params.{id}"),
@@ -424,6 +269,11 @@ pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
         s.push_str("    if x > 0.0 {\n        1.0\n    } else if x < 0.0 {\n        -1.0\n    } else {\n        x * 0.0\n    }\n}\n\n");
     }
 
+    let solve = solve_code(l, &pr.names, "1.0", "0.0");
+    if let Some(c) = &solve {
+        s.push_str(&crate::rust::solve_items(c.method, math));
+    }
+
     // Controller
     s.push_str(&format!(
         "/// Model {} of robot {} as a controller: the robot's parameters and the gains.\n",
@@ -437,16 +287,29 @@ pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
     s.push_str(
         "    /// The outputs of the law (the torques, in the order of [`TORQUES`]) at `state` for `reference`.\n",
     );
-    s.push_str(&format!("    pub fn torque(&self, state: &State, reference: &Reference) -> [f64; {m}] {{\n"));
+    let ret = if solve.is_some() {
+        s.push_str("    /// `Err` when the matrix of the law's linear solve is singular.\n");
+        format!("Result<[f64; {m}], SolveError>")
+    } else {
+        format!("[f64; {m}]")
+    };
+    s.push_str(&format!("    pub fn torque(&self, state: &State, reference: &Reference) -> {ret} {{\n"));
     s.push_str("        let params = &self.params;\n        let gains = &self.gains;\n");
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("        let {}: f64 = {};\n", pr.names.intermediates[i], p.print(a.expr)));
     }
-    s.push_str("        [\n");
-    for a in l.output_assignments() {
+    if let Some(c) = &solve {
+        for (i, a) in l.output_assignments().iter().enumerate() {
+            s.push_str(&format!("        let {}: f64 = {};\n", pr.names.solve_inputs[i], p.print(a.expr)));
+        }
+        s.push_str(&crate::rust::solve_statements(c, "        "));
+        s.push_str(&crate::rust::then_locals(l, &pr.names, &p, c.m, "        "));
+    }
+    s.push_str(if solve.is_some() { "        Ok([\n" } else { "        [\n" });
+    for a in torques(l) {
         s.push_str(&format!("            {},\n", p.print(a.expr)));
     }
-    s.push_str("        ]\n    }\n}\n");
+    s.push_str(if solve.is_some() { "        ])\n    }\n}\n" } else { "        ]\n    }\n}\n" });
     Source { file_name: format!("{}_controller.rs", l.base_name()), function: "torque".into(), text: s }
 }
 
@@ -478,7 +341,7 @@ const C_EXTRA: &[&str] = &["c", "s", "r", "p", "g", "tau", "name", "value", "ome
 ///
 /// # Panics
 ///
-/// If `l` has a [solve](Listing::solve).
+/// If the outputs of `l` are the results of a [solve](Listing::solve).
 pub fn emit_c(l: &Listing<'_>) -> CCode {
     let access = |r: &Role, id: &str| match r.class {
         Class::Params => format!("p->{id}"),
@@ -557,10 +420,17 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
             "/* Critically damped gains for the natural frequencies omega (rad/s): Kp = omega^2, Kd = 2 omega. */\nvoid {tg}_critically_damped({tg} *g, const double omega[{len}]);\n\n"
         ));
     }
+    let solve = solve_code(l, &pr.names, "1.0", "0.0");
+    let ret = if solve.is_some() { "int" } else { "void" };
     let torque_sig =
-        format!("void {base}_torque(const {tc} *c, const {ts} *s, const {tr} *r, double tau[{}])", m.max(1));
+        format!("{ret} {base}_torque(const {tc} *c, const {ts} *s, const {tr} *r, double tau[{}])", m.max(1));
+    let status = if solve.is_some() {
+        " Returns 0, or 1 when the matrix of\n   the law's linear solve is singular: tau is then NaN."
+    } else {
+        ""
+    };
     h.push_str(&format!(
-        "/* The outputs of the law (in the order of the list above) at s for r. */\n{torque_sig};\n\n"
+        "/* The outputs of the law (in the order of the list above) at s for r.{status} */\n{torque_sig};\n\n"
     ));
     h.push_str(&format!("{CPP_CLOSE}#endif /* {guard} */\n"));
 
@@ -600,6 +470,9 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
             "    int k;\n    for (k = 0; k < {len}; k++) {{\n        g->kp[k] = omega[k] * omega[k];\n        g->kd[k] = 2.0 * omega[k];\n    }}\n}}\n\n"
         ));
     }
+    if let Some(c) = &solve {
+        src.push_str(crate::c::solve_routine(c.method));
+    }
     src.push_str(&format!("{torque_sig}\n{{\n"));
     src.push_str(&format!("    const {tp} *p = &c->params;\n    const {tg} *g = &c->gains;\n"));
     src.push_str("    (void)p;\n    (void)g;\n    (void)s;\n    (void)r;\n");
@@ -609,8 +482,18 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         src.push_str(&format!("    const double {} = {};\n", pr.names.intermediates[i], p.print(a.expr)));
     }
-    for (k, a) in l.output_assignments().iter().enumerate() {
+    if let Some(c) = &solve {
+        for (i, a) in l.output_assignments().iter().enumerate() {
+            src.push_str(&format!("    const double {} = {};\n", pr.names.solve_inputs[i], p.print(a.expr)));
+        }
+        src.push_str(&crate::c::solve_statements(c));
+        src.push_str(&crate::c::then_locals(l, &pr.names, &p));
+    }
+    for (k, a) in torques(l).iter().enumerate() {
         src.push_str(&format!("    tau[{k}] = {};\n", p.print(a.expr)));
+    }
+    if solve.is_some() {
+        src.push_str("    return robotc_status;\n");
     }
     src.push_str("}\n");
     CCode {
@@ -653,7 +536,7 @@ const PYTHON_EXTRA: &[&str] = &[
 ///
 /// # Panics
 ///
-/// If `l` has a [solve](Listing::solve).
+/// If the outputs of `l` are the results of a [solve](Listing::solve).
 pub fn emit_python(l: &Listing<'_>) -> Source {
     let access = |r: &Role, id: &str| match r.class {
         Class::Params => format!("params.{id}"),
@@ -745,6 +628,10 @@ pub fn emit_python(l: &Listing<'_>) -> Source {
         s.push_str("\n\ndef _sign(x):\n    \"\"\"1, -1, or 0 for +-0 (NaN stays NaN).\"\"\"\n");
         s.push_str("    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else x * 0.0)\n");
     }
+    let solve = solve_code(l, &pr.names, "1.0", "0.0");
+    if let Some(c) = &solve {
+        s.push_str(crate::python::solve_routine(c.method));
+    }
 
     // Controller
     s.push_str("\n\n@dataclass\nclass Controller:\n");
@@ -754,13 +641,32 @@ pub fn emit_python(l: &Listing<'_>) -> Source {
     ));
     s.push_str("    params: Params = field(default_factory=Params)\n    gains: Gains = field(default_factory=Gains)\n");
     s.push_str("\n    def torque(self, state, reference):\n");
-    s.push_str("        \"\"\"The outputs of the law (the torques, in the order of TORQUES) at `state` for `reference`.\"\"\"\n");
+    let raises = if solve.is_some() {
+        "\n\n        Raises ZeroDivisionError when the matrix of the law's linear solve is singular.\n        "
+    } else {
+        ""
+    };
+    s.push_str(&format!(
+        "        \"\"\"The outputs of the law (the torques, in the order of TORQUES) at `state` for `reference`.{raises}\"\"\"\n"
+    ));
     s.push_str("        params = self.params\n        gains = self.gains\n");
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
         s.push_str(&format!("        {} = {}\n", pr.names.intermediates[i], p.print(a.expr)));
     }
+    if let Some(c) = &solve {
+        for (i, a) in l.output_assignments().iter().enumerate() {
+            s.push_str(&format!("        {} = {}\n", pr.names.solve_inputs[i], p.print(a.expr)));
+        }
+        s.push_str(&crate::python::solve_statement(c, "        "));
+        for (k, id) in pr.names.bound_results() {
+            s.push_str(&format!("        {id} = _x[{}][{}]\n", k / c.m, k % c.m));
+        }
+        for (id, a) in pr.names.after.iter().zip(l.then_intermediate_assignments()) {
+            s.push_str(&format!("        {id} = {}\n", p.print(a.expr)));
+        }
+    }
     s.push_str("        return [\n");
-    for a in l.output_assignments() {
+    for a in torques(l) {
         s.push_str(&format!("            {},\n", p.print(a.expr)));
     }
     s.push_str("        ]\n");
