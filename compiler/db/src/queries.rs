@@ -316,11 +316,24 @@ pub fn robot_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Diagno
     out
 }
 
+/// W0001 for a file that parses and declares neither a robot nor a joint type (empty, comments
+/// only, or `use` declarations only): nothing to check, nothing another file can use. A file
+/// with syntax errors is not warned (the broken text may be the robot).
+fn declares_nothing(file: &ast::File, syntax: &[Diagnostic]) -> Option<Diagnostic> {
+    let declares = file.items.iter().any(|i| matches!(i, Item::Robot(_) | Item::JointType(_)));
+    (!declares && syntax.is_empty()).then(|| {
+        Diagnostic::warning("W0001", 0..0, "the file declares no robot").with_hint(
+            "declare one: `robot NAME { joint j1 revolute on base }` (or `joint_type NAME { … }` in a module)",
+        )
+    })
+}
+
 /// Every diagnostic of a file, with absolute spans, in source order.
 #[salsa::tracked(returns(ref))]
 pub fn file_diagnostics(db: &dyn Db, file: SourceFile) -> Vec<Diagnostic> {
     let parsed = parse_file(db, file);
     let mut out = parsed.diagnostics.clone();
+    out.extend(declares_nothing(&parsed.file, &parsed.diagnostics));
     out.extend(module_joint_types(db, file).diagnostics.iter().cloned());
     out.extend(visible_joint_types(db, file).diagnostics.iter().cloned());
     let mut seen: HashMap<&str, &ast::Name> = HashMap::new();

@@ -29,6 +29,7 @@ use sha2::{Digest, Sha256};
 
 use crate::manifest::{self, ManifestError, Plan, Target};
 use crate::model;
+use crate::report::Reporter;
 
 /// The file in the output directory that remembers, per target, the hash and the files it
 /// wrote, so that an unchanged target is recognised without building it.
@@ -50,6 +51,8 @@ pub struct Options {
     pub manifest: Option<PathBuf>,
     pub check: bool,
     pub quiet: bool,
+    /// How errors are written (`--color`).
+    pub report: Reporter,
 }
 
 /// The manifest: the one given, or `robotc.toml` in the current directory or an ancestor.
@@ -172,7 +175,7 @@ struct Row {
 pub fn run(options: &Options) -> Result<ExitCode, String> {
     let manifest_path = find_manifest(options.manifest.as_deref())?;
     let text = std::fs::read_to_string(&manifest_path).map_err(|e| format!("{}: {e}", manifest_path.display()))?;
-    let color = std::io::stderr().is_terminal();
+    let color = options.report.color;
     let display = manifest_path.display().to_string();
     let report = |e: &ManifestError| {
         eprint!("{}", render::manifest_error(&display, &text, e.span.clone(), &e.message, e.help.as_deref(), color));
@@ -239,10 +242,10 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
             continue;
         }
         for name in &names {
-            let ir = match crate::checked_ir(db, file, path, Some(name)) {
+            let ir = match crate::checked_ir(db, file, path, Some(name), &options.report) {
                 Ok(ir) => ir,
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    options.report.error(&e);
                     errors += 1;
                     bar.inc(robot_file.targets.len() as u64);
                     continue;
@@ -311,9 +314,9 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                 let request = model::Request {
                     frames: target.frames.as_deref(),
                     outputs: target.outputs.as_deref(),
-                    link: target.link,
-                    projection: target.projection,
-                    via: target.via,
+                    link: target.link.map(model::FrameRef::from),
+                    projection: target.projection.map(model::FrameRef::from),
+                    via: target.via.map(model::FrameRef::from),
                     remove_rows: target.remove_rows.clone(),
                     remove_cols: target.remove_cols.clone(),
                     terms: model::terms_without(&target.without),

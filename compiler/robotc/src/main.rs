@@ -1,6 +1,6 @@
 //! `robotc`: the command-line driver.
 
-use std::io::IsTerminal;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -12,43 +12,67 @@ mod init;
 mod loads;
 mod manifest;
 mod model;
+mod report;
+mod values;
 
+use report::{ColorChoice, Reporter};
 use robotc::render;
 use robotc_db::{RobotLoc, RootDatabase, SourceFile, Workspace, queries};
 use robotc_ir::Robot;
-use robotc_models::geometric::FrameId;
+use robotc_models::ModelListing;
 use robotc_syntax::Severity;
 
 #[derive(Parser)]
 #[command(name = "robotc", version, about = "Robot descriptions in, verified models out")]
 struct Cli {
+    /// Colour the diagnostics and messages on standard error: `auto` (when it is a terminal and
+    /// NO_COLOR is unset or empty), `always`, `never`.
+    #[arg(long, value_enum, global = true, default_value_t = ColorChoice::Auto, hide_possible_values = true)]
+    color: ColorChoice,
     #[command(subcommand)]
     command: Command,
 }
 
+/// `--format` of the commands that print data: text for people, JSON for tools. With `json`,
+/// errors, warnings and notes on standard error are JSON too, one object a line.
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 enum Format {
     Text,
     Json,
 }
 
+/// The help of `--model`: the models in one line, from [`model::Model`] (one source of truth).
+fn model_help() -> String {
+    let names: Vec<String> = model::Model::value_variants()
+        .iter()
+        .filter_map(|m| Some(m.to_possible_value()?.get_name().to_string()))
+        .collect();
+    format!("The model, named as the guide's file extensions (docs/models/): {}", names.join(", "))
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Check robot descriptions: syntax, names, units and frame errors.
+    ///
+    /// A clean file prints `ok: FILE: robot NAME, N joints` on standard output; diagnostics go
+    /// to standard error (with `--format json`: a JSON list on standard output).
     Check {
+        /// The robot descriptions (`.symo`) to check.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// `text`: reports on standard error and a summary line per clean file; `json`: the list
+        /// of diagnostics on standard output.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
-        /// Colour the output (default: when writing to a terminal).
-        #[arg(long)]
-        color: Option<bool>,
     },
     /// Print a robot's parameter tables as the SYMORO+ guide prints them.
     Table {
+        /// The robot description (`.symo`).
         file: PathBuf,
+        /// The robot to print, when the file declares several.
         #[arg(long)]
         robot: Option<String>,
+        /// `text`: the guide's tables; `json`: every column as data.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
@@ -66,6 +90,7 @@ enum Command {
     Model {
         #[command(flatten)]
         model: ModelArgs,
+        /// The language or format of the output (docs/optimizer-and-emitters.md).
         #[arg(long, value_enum, default_value_t = model::Emit::Listing)]
         format: model::Emit,
         /// A directory to write the files into (default: standard output).
@@ -82,6 +107,7 @@ enum Command {
     },
     /// Format files in the canonical style (comments are kept).
     Fmt {
+        /// The `.symo` files to format in place.
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Do not write: exit 1 if a file is not formatted.
@@ -92,12 +118,15 @@ enum Command {
     /// t, q, q̇, q̈ (or q only with `--model fdi`) and GAMj; weighted least squares on the
     /// identifiable parameters (docs/models/identification.md).
     Identify {
+        /// The robot description (`.symo`).
         file: PathBuf,
+        /// The robot to identify, when the file declares several.
         #[arg(long)]
         robot: Option<String>,
         /// The CSV: header `t,<q names>,<q̇ names>,<q̈ names>,GAM<j>…` (description's names).
         #[arg(long)]
         data: PathBuf,
+        /// The identification model: `dim` (q, q̇, q̈ measured) or `fdi` (q only, filtered).
         #[arg(long, value_enum, default_value_t = identify::IdModel::Dim)]
         model: identify::IdModel,
         /// Start from the base parameters (`robotc base`) instead of the standard ones.
@@ -112,13 +141,16 @@ enum Command {
         /// `fdi`: the filter's a, in rad/s (F(s) = a²/(s+a)²).
         #[arg(long, default_value_t = 30.0)]
         cutoff: f64,
+        /// `text`: a table of the estimates; `json`: the estimates as data.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
     /// The base inertial parameters (guide 3.5.2, 4.5, 5.8.1): symbolic, checked numerically
     /// with `--numeric` (appendix 3).
     Base {
+        /// The robot description (`.symo`).
         file: PathBuf,
+        /// The robot, when the file declares several.
         #[arg(long)]
         robot: Option<String>,
         /// Also run the numerical method and report what the symbolic rules left.
@@ -134,6 +166,7 @@ enum Command {
         /// Write the robot with its base parameters as `.symo` (SYMORO+'s `*base.par`).
         #[arg(long)]
         symo: Option<PathBuf>,
+        /// `text`: the relations as the guide writes them; `json`: the same as data.
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
@@ -166,7 +199,9 @@ enum Command {
 /// `robotc loads FILE (--trajectory T.csv | --waypoints W.csv) [--values V.json] [--out DIR]`.
 #[derive(clap::Args)]
 struct LoadsArgs {
+    /// The robot description (`.symo`).
     file: PathBuf,
+    /// The robot, when the file declares several.
     #[arg(long)]
     robot: Option<String>,
     /// A CSV `t,<q…>,<qp…>,<qdp…>` with the robot's joint symbols (t1, QP1, QDP1, …).
@@ -184,6 +219,7 @@ struct LoadsArgs {
     /// The directory to write into.
     #[arg(long, default_value = "loads")]
     out: PathBuf,
+    /// The format of the files written in `--out`.
     #[arg(long, value_enum, default_value_t = loads::DataFormat::Csv)]
     format: loads::DataFormat,
     /// Also draw the SVG plots (loads.svg, loads-gravity.svg, loads-coriolis.svg, loads-inertial.svg).
@@ -197,26 +233,31 @@ struct LoadsArgs {
 /// Which model of which robot: shared by `model` and `eval`.
 #[derive(clap::Args)]
 struct ModelArgs {
+    /// The robot description (`.symo`).
     file: PathBuf,
+    /// The robot, when the file declares several.
     #[arg(long)]
     robot: Option<String>,
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, hide_possible_values = true, help = model_help())]
     model: model::Model,
-    /// Frame pairs `i:j,…` (-1 is the world frame through Z). Default: 0:n.
+    /// Frame pairs `i:j,…`, each frame a number or a name of the description (`0:tool`, `j2:j6`;
+    /// -1 or `world` is the world frame through Z, 0 or `base` the base). Default: 0:n.
     #[arg(long)]
     frames: Option<String>,
     /// Outputs to keep, by name or prefix: `T0T6*`, `T0T614,T0T624`, `*` (default).
     #[arg(long)]
     outputs: Option<String>,
-    /// Jacobian models: the link r whose Jacobian is taken (default: the last frame of the tree).
+    /// Jacobian models: the link r whose Jacobian is taken, a number or a name (default: the last
+    /// frame of the tree).
     #[arg(long)]
-    link: Option<FrameId>,
-    /// Jacobian models: the frame i the Jacobian is projected in (default 0).
+    link: Option<model::FrameRef>,
+    /// Jacobian models: the frame i the Jacobian is projected in, a number or a name (default 0).
     #[arg(long)]
-    projection: Option<FrameId>,
-    /// Jacobian models: the intermediate frame j (default: the projection frame).
+    projection: Option<model::FrameRef>,
+    /// Jacobian models: the intermediate frame j, a number or a name (default: the projection
+    /// frame).
     #[arg(long)]
-    via: Option<FrameId>,
+    via: Option<model::FrameRef>,
     /// `det`, `inv`: 1-based rows of the Jacobian to remove (`4,5,6`: the position part).
     #[arg(long, value_delimiter = ',')]
     remove_rows: Vec<usize>,
@@ -241,6 +282,7 @@ struct ModelArgs {
 enum ImportFrom {
     /// A `.par` file (SYMORO+ native or OpenSYMORO), UTF-8 or Latin-1.
     Par {
+        /// The `.par` file to read.
         file: PathBuf,
         /// The `.symo` file to write (default: standard output).
         #[arg(short, long)]
@@ -252,7 +294,9 @@ enum ImportFrom {
 enum ExportTo {
     /// A SYMORO+ `.par` file.
     Par {
+        /// The robot description (`.symo`).
         file: PathBuf,
+        /// The robot to write, when the file declares several.
         #[arg(long)]
         robot: Option<String>,
         /// The `.par` file to write (default: standard output).
@@ -270,11 +314,18 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
+    let json = match &cli.command {
+        Command::Check { format, .. }
+        | Command::Table { format, .. }
+        | Command::Base { format, .. }
+        | Command::Identify { format, .. } => *format == Format::Json,
+        Command::Model { format, .. } => *format == model::Emit::Json,
+        _ => false,
+    };
+    let out = Reporter::new(cli.color, json);
     let result = match cli.command {
-        Command::Check { files, format, color } => {
-            check(&files, format, color.unwrap_or_else(|| std::io::stderr().is_terminal()))
-        }
-        Command::Table { file, robot, format } => table(&file, robot.as_deref(), format),
+        Command::Check { files, .. } => check(&files, &out),
+        Command::Table { file, robot, format } => table(&file, robot.as_deref(), format, &out),
         Command::Fmt { files, check } => fmt(&files, check),
         Command::Base { file, robot, numeric, values, regp, symo, format } => {
             let options = base::Options {
@@ -285,10 +336,12 @@ fn main() -> ExitCode {
                 json: format == Format::Json,
             };
             load(&file).and_then(|(ws, source)| {
-                checked_ir(&ws.db, source, &file, robot.as_deref()).and_then(|ir| base::run(ir, &options))
+                let ir = checked_ir(&ws.db, source, &file, robot.as_deref(), &out)?;
+                warn_unknown_values_of(&out, ir, options.values)?;
+                base::run(ir, &options)
             })
         }
-        Command::Loads(args) => loads_command(&args),
+        Command::Loads(args) => loads_command(&args, &out),
         Command::Identify { file, robot, data, model, base, values, without, cutoff, format } => {
             let options = identify::Options {
                 data: &data,
@@ -300,26 +353,30 @@ fn main() -> ExitCode {
                 json: format == Format::Json,
             };
             load(&file).and_then(|(ws, source)| {
-                checked_ir(&ws.db, source, &file, robot.as_deref()).and_then(|ir| identify::run(ir, &options))
+                let ir = checked_ir(&ws.db, source, &file, robot.as_deref(), &out)?;
+                warn_unknown_values_of(&out, ir, options.values)?;
+                identify::run(ir, &options)
             })
         }
         Command::Lsp => {
             robotc_lsp::run_stdio();
             Ok(ExitCode::SUCCESS)
         }
-        Command::Model { model, format, output } => generate(&model, format, output.as_deref()),
-        Command::Eval { model, values } => eval(&model, &values),
-        Command::Build { manifest, check, quiet } => build::run(&build::Options { manifest, check, quiet }),
+        Command::Model { model, format, output } => generate(&model, format, output.as_deref(), &out),
+        Command::Eval { model, values } => eval(&model, &values, &out),
+        Command::Build { manifest, check, quiet } => {
+            build::run(&build::Options { manifest, check, quiet, report: out })
+        }
         Command::Init { dir } => init::run(&dir),
-        Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref()),
+        Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref(), &out),
         Command::Export { to: ExportTo::Par { file, robot, output } } => {
-            export_par(&file, robot.as_deref(), output.as_deref())
+            export_par(&file, robot.as_deref(), output.as_deref(), &out)
         }
     };
     match result {
         Ok(code) => code,
         Err(message) => {
-            eprintln!("error: {message}");
+            out.error(&message);
             ExitCode::from(2)
         }
     }
@@ -331,35 +388,79 @@ fn load(path: &Path) -> Result<(Workspace, SourceFile), String> {
     Ok((ws, file))
 }
 
-fn check(files: &[PathBuf], format: Format, color: bool) -> Result<ExitCode, String> {
+/// `robotc check`: the diagnostics of every file (and of the modules it uses); a file without
+/// errors gets its summary line ([`summary`]) on standard output.
+fn check(files: &[PathBuf], out: &Reporter) -> Result<ExitCode, String> {
     let mut errors = 0;
     let mut warnings = 0;
     let mut json = Vec::new();
     for path in files {
-        let (ws, _) = load(path)?;
+        let (ws, main) = load(path)?;
+        let db: &RootDatabase = &ws.db;
+        let mut file_errors = 0;
         for file in ws.files().collect::<Vec<_>>() {
-            let db: &RootDatabase = &ws.db;
             let text = file.text(db);
             let display = file.path(db);
             for d in queries::file_diagnostics(db, file) {
                 match d.severity {
-                    Severity::Error => errors += 1,
+                    Severity::Error => file_errors += 1,
                     Severity::Warning => warnings += 1,
                     Severity::Hint => {}
                 }
-                match format {
-                    Format::Text => eprint!("{}", render::report(display, text, d, color)),
-                    Format::Json => json.push(render::json(display, text, d)),
+                if out.json {
+                    json.push(render::json(display, text, d));
+                } else {
+                    out.diagnostic(display, text, d);
                 }
             }
         }
+        if file_errors == 0 && !out.json {
+            println!("ok: {}: {}", path.display(), summary(db, main));
+        }
+        errors += file_errors;
     }
-    if format == Format::Json {
+    if out.json {
         println!("{}", serde_json::to_string_pretty(&json).expect("serializable"));
     } else if errors + warnings > 0 {
         eprintln!("{errors} error(s), {warnings} warning(s)");
     }
     Ok(if errors > 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}
+
+/// What a file without errors declares: `robot RX90, 6 joints`, `robots A (6 joints), B (3
+/// joints)`, `7 joint types`, or `no robot` (with W0001). Joints are the frames that carry a
+/// joint variable.
+fn summary(db: &RootDatabase, file: SourceFile) -> String {
+    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
+    let robots: Vec<(&str, usize)> = queries::robots(db, file)
+        .iter()
+        .map(|&loc| {
+            let joints = queries::robot_ir(db, loc)
+                .as_ref()
+                .map_or(0, |ir| ir.frames.iter().filter(|f| f.joint.is_some()).count());
+            (loc.name(db).as_str(), joints)
+        })
+        .collect();
+    let joint_types = queries::parse_file(db, file)
+        .file
+        .items
+        .iter()
+        .filter(|i| matches!(i, robotc_syntax::ast::Item::JointType(_)))
+        .count();
+    let mut parts = Vec::new();
+    match robots.as_slice() {
+        [] => {}
+        [(name, joints)] => parts.push(format!("robot {name}, {}", plural(*joints, "joint"))),
+        several => {
+            let each: Vec<String> =
+                several.iter().map(|(name, joints)| format!("{name} ({})", plural(*joints, "joint"))).collect();
+            parts.push(format!("robots {}", each.join(", ")));
+        }
+    }
+    if joint_types > 0 {
+        parts.push(plural(joint_types, "joint type"));
+    }
+    if parts.is_empty() { "no robot".to_string() } else { parts.join("; ") }
 }
 
 /// The robot of a file to act on: the one named, or the only one.
@@ -385,27 +486,53 @@ fn select_robot<'db>(
     }
 }
 
-/// The IR of a robot that checks without errors; the errors are printed otherwise.
+/// The IR of a robot that checks without errors; the errors are reported otherwise.
 fn checked_ir<'db>(
     db: &'db RootDatabase,
     file: SourceFile,
     path: &Path,
     robot: Option<&str>,
+    out: &Reporter,
 ) -> Result<&'db Robot, String> {
     let loc = select_robot(db, file, path, robot)?;
     let errors: Vec<_> = queries::file_diagnostics(db, file).iter().filter(|d| d.severity == Severity::Error).collect();
     if !errors.is_empty() {
         for d in &errors {
-            eprint!("{}", render::report(file.path(db), file.text(db), d, std::io::stderr().is_terminal()));
+            out.diagnostic(file.path(db), file.text(db), d);
         }
         return Err(format!("{} has errors: fix them first", path.display()));
     }
     queries::robot_ir(db, loc).as_ref().ok_or_else(|| "the robot could not be lowered".to_string())
 }
 
-fn table(path: &Path, robot: Option<&str>, format: Format) -> Result<ExitCode, String> {
+/// Warns of every key of `values` (read from `path`) that is no symbol of `known`: a typo such
+/// as `Q1` would otherwise be ignored without a word.
+fn warn_unknown_values(out: &Reporter, path: &Path, values: &BTreeMap<String, f64>, robot: &str, known: &[String]) {
+    for unknown in values::unknown_keys(values, known) {
+        let quoted: Vec<String> = unknown.suggestions.iter().map(|s| format!("`{s}`")).collect();
+        let hint = match quoted.split_last() {
+            None => None,
+            Some((last, [])) => Some(format!("did you mean {last}?")),
+            Some((last, rest)) => Some(format!("did you mean {} or {last}?", rest.join(", "))),
+        };
+        let message = format!("`{}` in {} is not a symbol of {robot}: it is ignored", unknown.key, path.display());
+        out.warning(&message, hint.as_deref());
+    }
+}
+
+/// [`warn_unknown_values`] for a command that reads `--values` itself, against the symbols of
+/// the robot.
+fn warn_unknown_values_of(out: &Reporter, robot: &Robot, path: Option<&Path>) -> Result<(), String> {
+    if let Some(path) = path {
+        let values = model::read_values(path)?;
+        warn_unknown_values(out, path, &values, &robot.name, &values::robot_symbols(robot));
+    }
+    Ok(())
+}
+
+fn table(path: &Path, robot: Option<&str>, format: Format, out: &Reporter) -> Result<ExitCode, String> {
     let (ws, file) = load(path)?;
-    let ir = checked_ir(&ws.db, file, path, robot)?;
+    let ir = checked_ir(&ws.db, file, path, robot, out)?;
     match format {
         Format::Text => print!("{}", robotc_ir::table::render_text(ir)),
         Format::Json => {
@@ -425,7 +552,7 @@ fn write_output(output: Option<&Path>, text: &str) -> Result<(), String> {
     }
 }
 
-fn import_par(path: &Path, output: Option<&Path>) -> Result<ExitCode, String> {
+fn import_par(path: &Path, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     match robotc_par::read_par(&bytes) {
         Ok(robot) => {
@@ -434,10 +561,7 @@ fn import_par(path: &Path, output: Option<&Path>) -> Result<ExitCode, String> {
         }
         Err(errors) => {
             for e in &errors {
-                eprintln!("{}:{}: error: {}", path.display(), e.line, e.message);
-                if let Some(hint) = &e.hint {
-                    eprintln!("  help: {hint}");
-                }
+                out.error_with_hint(&format!("{}:{}: {}", path.display(), e.line, e.message), e.hint.as_deref());
             }
             eprintln!("{} error(s)", errors.len());
             Ok(ExitCode::FAILURE)
@@ -445,9 +569,9 @@ fn import_par(path: &Path, output: Option<&Path>) -> Result<ExitCode, String> {
     }
 }
 
-fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>) -> Result<ExitCode, String> {
+fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
     let (ws, file) = load(path)?;
-    let ir = checked_ir(&ws.db, file, path, robot)?;
+    let ir = checked_ir(&ws.db, file, path, robot, out)?;
     let mut text = robotc_par::write_par(&robotc_par::from_robot(ir));
     let values: Vec<String> =
         ir.params.iter().filter_map(|p| Some(format!("{} = {}", p.name, p.value.as_ref()?.guide()))).collect();
@@ -471,17 +595,18 @@ fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>) -> Result
 /// Loads, checks and lowers the robot, builds the model, and hands both to `then`.
 fn with_model<T>(
     args: &ModelArgs,
-    then: impl FnOnce(&Robot, &robotc_models::ModelListing) -> Result<T, String>,
+    out: &Reporter,
+    then: impl FnOnce(&Robot, &ModelListing) -> Result<T, String>,
 ) -> Result<T, String> {
     let (ws, file) = load(&args.file)?;
-    let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
+    let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref(), out)?;
     let options = robotc_models::ModelOptions { angle_sums: args.angle_sums.into() };
     let request = model::Request {
         frames: args.frames.as_deref(),
         outputs: args.outputs.as_deref(),
-        link: args.link,
-        projection: args.projection,
-        via: args.via,
+        link: args.link.clone(),
+        projection: args.projection.clone(),
+        via: args.via.clone(),
         remove_rows: args.remove_rows.clone(),
         remove_cols: args.remove_cols.clone(),
         terms: model::terms_without(&args.without),
@@ -489,21 +614,21 @@ fn with_model<T>(
     };
     let listing = model::build(ir, args.model, &request, &options)?;
     if let Some(note) = model::note(ir, args.model, &request, &options) {
-        eprintln!("note: {note}");
+        out.note(&note);
     }
     then(ir, &listing)
 }
 
-fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>) -> Result<ExitCode, String> {
+fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
     model::check_format(args.model, format)?;
-    let files = with_model(args, |ir, listing| Ok(model::emit(ir, args.model, listing, format)))?;
+    let files = with_model(args, out, |ir, listing| Ok(model::emit(ir, args.model, listing, format)))?;
     match output {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             for (name, text) in &files {
                 let target = dir.join(name);
                 std::fs::write(&target, text).map_err(|e| format!("{}: {e}", target.display()))?;
-                eprintln!("wrote {}", target.display());
+                out.info(&format!("wrote {}", target.display()));
             }
         }
         None => {
@@ -515,9 +640,10 @@ fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>) -> Res
     Ok(ExitCode::SUCCESS)
 }
 
-fn loads_command(args: &LoadsArgs) -> Result<ExitCode, String> {
+fn loads_command(args: &LoadsArgs, out: &Reporter) -> Result<ExitCode, String> {
     let (ws, file) = load(&args.file)?;
-    let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref())?;
+    let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref(), out)?;
+    warn_unknown_values_of(out, ir, args.values.as_deref())?;
     let options = loads::Options {
         trajectory: args.trajectory.as_deref(),
         waypoints: args.waypoints.as_deref(),
@@ -532,8 +658,12 @@ fn loads_command(args: &LoadsArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn eval(args: &ModelArgs, values: &Path) -> Result<ExitCode, String> {
-    let result = with_model(args, |_, listing| model::evaluate(listing, values))?;
+fn eval(args: &ModelArgs, path: &Path, out: &Reporter) -> Result<ExitCode, String> {
+    let result = with_model(args, out, |ir, listing| {
+        let values = model::read_values(path)?;
+        warn_unknown_values(out, path, &values, &ir.name, &values::model_symbols(ir, listing));
+        model::evaluate(listing, &values, path)
+    })?;
     println!("{}", serde_json::to_string_pretty(&result).expect("serializable"));
     Ok(ExitCode::SUCCESS)
 }
@@ -555,4 +685,42 @@ fn fmt(files: &[PathBuf], check: bool) -> Result<ExitCode, String> {
         }
     }
     Ok(if check && unformatted { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    use super::Cli;
+
+    /// The arguments (positional and options) and subcommands of `cmd` and its subcommands that
+    /// `--help` shows without a description, as `robotc model --link`.
+    fn undocumented(cmd: &clap::Command, path: &str, out: &mut Vec<String>) {
+        for arg in cmd.get_arguments().filter(|a| !a.is_hide_set()) {
+            let described = arg.get_help().is_some_and(|h| !h.to_string().trim().is_empty());
+            if !described {
+                let name = arg.get_long().map_or_else(|| format!("<{}>", arg.get_id()), |l| format!("--{l}"));
+                out.push(format!("{path} {name}"));
+            }
+        }
+        for sub in cmd.get_subcommands() {
+            let path = format!("{path} {}", sub.get_name());
+            if sub.get_about().is_none_or(|a| a.to_string().trim().is_empty()) {
+                out.push(format!("{path} (the subcommand)"));
+            }
+            undocumented(sub, &path, out);
+        }
+    }
+
+    #[test]
+    fn every_subcommand_and_argument_has_a_description() {
+        let mut cmd = Cli::command();
+        cmd.build();
+        let mut missing = Vec::new();
+        undocumented(&cmd, "robotc", &mut missing);
+        assert!(missing.is_empty(), "without a description in --help:\n{}", missing.join("\n"));
+        // the walk reaches the arguments it checks: the global --color in every subcommand
+        let model = cmd.find_subcommand("model").expect("robotc model");
+        assert!(model.get_arguments().any(|a| a.get_long() == Some("color")));
+    }
 }

@@ -264,9 +264,68 @@ impl Emit {
     }
 }
 
-/// Parses `i:j,k:l` (frame −1 is the world frame through Z): the manifest's `frames` syntax.
-pub fn parse_frames(text: &str) -> Result<Vec<(FrameId, FrameId)>, String> {
-    robotc_project::parse_frames(text)
+/// A frame as the command line names it: its number (−1 the world frame through Z, 0 the base)
+/// or its name in the description (`j3`, `tool`, `wrist.1`, `base`, `world`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum FrameRef {
+    Number(FrameId),
+    Name(String),
+}
+
+impl std::str::FromStr for FrameRef {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<FrameRef, String> {
+        let text = text.trim();
+        if text.is_empty() {
+            return Err("a frame is a number or a name".to_string());
+        }
+        Ok(text.parse().map(FrameRef::Number).unwrap_or_else(|_| FrameRef::Name(text.to_string())))
+    }
+}
+
+impl From<FrameId> for FrameRef {
+    fn from(j: FrameId) -> FrameRef {
+        FrameRef::Number(j)
+    }
+}
+
+impl FrameRef {
+    /// The frame's number in `robot`: a name of the description first, then `base` (0) and
+    /// `world` (−1). Numbers are checked where the model takes them ([`check_frames`]).
+    pub fn resolve(&self, robot: &Robot) -> Result<FrameId, String> {
+        let name = match self {
+            FrameRef::Number(j) => return Ok(*j),
+            FrameRef::Name(name) => name,
+        };
+        if let Some(f) = robot.frame_by_name(name) {
+            return Ok(f.j as FrameId);
+        }
+        match name.as_str() {
+            "base" => Ok(0),
+            "world" => Ok(-1),
+            _ => {
+                let frames: Vec<String> = robot.frames.iter().map(|f| format!("{} ({})", f.name, f.j)).collect();
+                Err(format!(
+                    "no frame `{name}` in {}: its frames are world (-1), base (0), {}",
+                    robot.name,
+                    frames.join(", ")
+                ))
+            }
+        }
+    }
+}
+
+/// Parses `i:j,k:l`, each frame a number or a name ([`FrameRef`]): the syntax of `--frames`
+/// (the manifest's `frames` takes the numbers).
+pub fn parse_frames(robot: &Robot, text: &str) -> Result<Vec<(FrameId, FrameId)>, String> {
+    text.split(',')
+        .map(|pair| {
+            let (i, j) = pair.trim().split_once(':').ok_or_else(|| format!("`{pair}`: write frame pairs as `i:j`"))?;
+            let frame = |s: &str| s.parse::<FrameRef>().and_then(|f| f.resolve(robot));
+            Ok((frame(i)?, frame(j)?))
+        })
+        .collect()
 }
 
 /// The default frames: 0Tn for the last frame of the tree.
@@ -297,11 +356,11 @@ pub struct Request<'a> {
     /// `--outputs`: names or prefixes.
     pub outputs: Option<&'a str>,
     /// `--link r` (Jacobian models; default: the last frame of the tree).
-    pub link: Option<FrameId>,
+    pub link: Option<FrameRef>,
     /// `--projection i` (default 0).
-    pub projection: Option<FrameId>,
+    pub projection: Option<FrameRef>,
     /// `--via j` (default: the projection frame).
-    pub via: Option<FrameId>,
+    pub via: Option<FrameRef>,
     /// `--remove-rows`, `--remove-cols`: 1-based rows and columns removed for `det`, `inv`.
     pub remove_rows: Vec<usize>,
     pub remove_cols: Vec<usize>,
@@ -325,11 +384,18 @@ pub fn identification_columns(
     if request.base { base_columns(robot, request.terms) } else { standard_columns(robot, request.terms) }
 }
 
+/// `--link`, `--projection`, `--via` of a request, resolved to numbers.
+fn requested_frames(robot: &Robot, request: &Request<'_>) -> Result<[Option<FrameId>; 3], String> {
+    let resolve = |f: &Option<FrameRef>| f.as_ref().map(|f| f.resolve(robot)).transpose();
+    Ok([resolve(&request.link)?, resolve(&request.projection)?, resolve(&request.via)?])
+}
+
 /// The Jacobian's frames (r, i, j) of a request, checked.
 fn jacobian_frames(robot: &Robot, request: &Request<'_>) -> Result<(FrameId, FrameId, FrameId), String> {
-    let r = request.link.unwrap_or(robot.n_links() as FrameId);
-    let i = request.projection.unwrap_or(0);
-    let j = request.via.unwrap_or(i);
+    let [r, i, j] = requested_frames(robot, request)?;
+    let r = r.unwrap_or(robot.n_links() as FrameId);
+    let i = i.unwrap_or(0);
+    let j = j.unwrap_or(i);
     check_frames(robot, &[(i, r), (j, j)])?;
     if r < 1 {
         return Err(format!("--link {r}: the Jacobian is of a moving link (1 … {})", robot.n_frames()));
@@ -407,7 +473,7 @@ pub fn build(
         robot
     };
     let frames = match request.frames {
-        Some(text) => parse_frames(text)?,
+        Some(text) => parse_frames(robot, text)?,
         None => default_frames(robot),
     };
     check_frames(robot, &frames)?;
@@ -491,16 +557,19 @@ pub fn build(
             };
             control_model(robot, law, request.terms, &patterns, options).map_err(|e| format!("{}: {e}", robot.name))?
         }
-        Model::CtcOperational => robotc_models::control::operational::operational_model(
-            robot,
-            request.link,
-            request.projection,
-            request.via,
-            request.terms,
-            &patterns,
-            options,
-        )
-        .map_err(|e| format!("{}: {e}", robot.name))?,
+        Model::CtcOperational => {
+            let [link, projection, via] = requested_frames(robot, request)?;
+            robotc_models::control::operational::operational_model(
+                robot,
+                link,
+                projection,
+                via,
+                request.terms,
+                &patterns,
+                options,
+            )
+            .map_err(|e| format!("{}: {e}", robot.name))?
+        }
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.
             let &[(0, terminal)] = frames.as_slice() else {
@@ -556,15 +625,38 @@ pub fn check_format(model: Model, format: Emit) -> Result<(), String> {
     Ok(())
 }
 
-/// Evaluates a model at the values of a flat JSON object (symbol name → number); symbols
-/// with a value in the spec need not be given. Returns output name → value.
-pub fn evaluate(listing: &ModelListing, values_path: &Path) -> Result<BTreeMap<String, f64>, String> {
-    let values = read_values(values_path)?;
+/// Evaluates a model at `values` (symbol name → number, read from `source`); symbols with a
+/// value in the spec need not be given. Every symbol without a value is named at once, in table
+/// order. Returns output name → value.
+pub fn evaluate(
+    listing: &ModelListing,
+    values: &BTreeMap<String, f64>,
+    source: &Path,
+) -> Result<BTreeMap<String, f64>, String> {
     let graph = &listing.graph;
-    let outputs = listing.run(&|s| values.get(&graph.symbol_info(s).name).copied()).map_err(|e| match e {
-        robotc_symbolic::EvalError::Solve(why) => why,
-        e => format!("{e} (give it in {})", values_path.display()),
-    })?;
+    let missing = std::cell::RefCell::new(std::collections::BTreeSet::new());
+    let outputs = listing.run(&|s| {
+        let info = graph.symbol_info(s);
+        values.get(&info.name).copied().or_else(|| {
+            // a stand-in, so that the run goes on and meets every missing symbol
+            info.value.is_none().then(|| {
+                missing.borrow_mut().insert(s);
+                1.0
+            })
+        })
+    });
+    let missing = missing.into_inner();
+    if !missing.is_empty() {
+        let names: Vec<&str> = missing.iter().map(|&s| graph.symbol_info(s).name.as_str()).collect();
+        return Err(format!(
+            "no value for {} symbol(s): {}; give them in {} (`{{\"{}\": 0.1, …}}`)",
+            names.len(),
+            names.join(", "),
+            source.display(),
+            names[0]
+        ));
+    }
+    let outputs = outputs.map_err(|e| e.to_string())?;
     Ok(outputs.into_iter().collect())
 }
 

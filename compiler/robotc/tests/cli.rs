@@ -21,7 +21,7 @@ fn check_exits_0_on_a_clean_file_and_1_on_errors() {
     assert_eq!(clean.status.code(), Some(0), "{}", String::from_utf8_lossy(&clean.stderr));
     assert!(clean.stderr.is_empty());
 
-    let bad = robotc(&["check", "--color", "false", "tests/fixtures/bad/060_antecedent_declared_later.symo"]);
+    let bad = robotc(&["check", "--color", "never", "tests/fixtures/bad/060_antecedent_declared_later.symo"]);
     assert_eq!(bad.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&bad.stderr);
     assert!(stderr.contains("[E0301] Error"), "{stderr}");
