@@ -155,7 +155,11 @@ fn eval_of_the_fast_geometric_model_matches_the_reference_transforms() {
         dir.join("partial.json").to_str().unwrap(),
     ]);
     assert_eq!(partial.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&partial.stderr).contains("`t"), "the error names the missing symbol");
+    let stderr = String::from_utf8_lossy(&partial.stderr);
+    assert!(
+        stderr.contains("no value for") && stderr.contains("t2, t3"),
+        "the error names the missing symbols: {stderr}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -10,7 +10,10 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn robotc_env(args: &[&str], env: &[(&str, &str)]) -> Output {
+/// An option or environment variable and its value.
+type Flag = (&'static str, &'static str);
+
+fn robotc_env(args: &[&str], env: &[Flag]) -> Output {
     let mut command = Command::new(env!("CARGO_BIN_EXE_robotc"));
     command.args(args).current_dir(repo()).env_remove("NO_COLOR");
     for (key, value) in env {
@@ -176,7 +179,7 @@ fn numbered(table: &Value, value: &str) -> String {
 #[test]
 fn frames_by_name_give_the_output_of_their_numbers() {
     // (file, model, frame options by name)
-    let cases: &[(&str, &str, &[(&str, &str)])] = &[
+    let cases: &[(&str, &str, &[Flag])] = &[
         ("examples/rx90.symo", "trm", &[("--frames", "base:tool,world:j4.2,j2:j4")]),
         ("examples/rx90.symo", "jac", &[("--link", "tool"), ("--projection", "base"), ("--via", "j3")]),
         ("examples/rx90.symo", "det", &[("--link", "j4"), ("--projection", "j2")]),
@@ -211,7 +214,7 @@ const ESC: &str = "\x1b[";
 fn color_follows_the_flag_and_no_color() {
     let bad = "tests/fixtures/bad/060_antecedent_declared_later.symo";
     // (arguments, environment, coloured)
-    let cases: &[(&[&str], &[(&str, &str)], bool)] = &[
+    let cases: &[(&[&str], &[Flag], bool)] = &[
         (&["check", bad], &[], false), // auto, and standard error is not a terminal
         (&["check", "--color", "always", bad], &[], true),
         (&["check", "--color", "always", bad], &[("NO_COLOR", "1")], true),
