@@ -1,12 +1,12 @@
 //! `robotc`: the command-line driver.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 mod base;
 mod build;
+mod check;
 mod identify;
 mod init;
 mod loads;
@@ -16,7 +16,6 @@ mod report;
 mod values;
 
 use report::{ColorChoice, Reporter};
-use robotc::render;
 use robotc_db::{RobotLoc, RootDatabase, SourceFile, Workspace, queries};
 use robotc_ir::Robot;
 use robotc_models::ModelListing;
@@ -324,7 +323,7 @@ fn main() -> ExitCode {
     };
     let out = Reporter::new(cli.color, json);
     let result = match cli.command {
-        Command::Check { files, .. } => check(&files, &out),
+        Command::Check { files, .. } => check::run(&files, &out),
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format, &out),
         Command::Fmt { files, check } => fmt(&files, check),
         Command::Base { file, robot, numeric, values, regp, symo, format } => {
@@ -337,7 +336,7 @@ fn main() -> ExitCode {
             };
             load(&file).and_then(|(ws, source)| {
                 let ir = checked_ir(&ws.db, source, &file, robot.as_deref(), &out)?;
-                warn_unknown_values_of(&out, ir, options.values)?;
+                values::warn_unknown_of(&out, ir, options.values)?;
                 base::run(ir, &options)
             })
         }
@@ -354,7 +353,7 @@ fn main() -> ExitCode {
             };
             load(&file).and_then(|(ws, source)| {
                 let ir = checked_ir(&ws.db, source, &file, robot.as_deref(), &out)?;
-                warn_unknown_values_of(&out, ir, options.values)?;
+                values::warn_unknown_of(&out, ir, options.values)?;
                 identify::run(ir, &options)
             })
         }
@@ -386,81 +385,6 @@ fn load(path: &Path) -> Result<(Workspace, SourceFile), String> {
     let mut ws = Workspace::for_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let file = ws.load(path, &path.display().to_string()).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok((ws, file))
-}
-
-/// `robotc check`: the diagnostics of every file (and of the modules it uses); a file without
-/// errors gets its summary line ([`summary`]) on standard output.
-fn check(files: &[PathBuf], out: &Reporter) -> Result<ExitCode, String> {
-    let mut errors = 0;
-    let mut warnings = 0;
-    let mut json = Vec::new();
-    for path in files {
-        let (ws, main) = load(path)?;
-        let db: &RootDatabase = &ws.db;
-        let mut file_errors = 0;
-        for file in ws.files().collect::<Vec<_>>() {
-            let text = file.text(db);
-            let display = file.path(db);
-            for d in queries::file_diagnostics(db, file) {
-                match d.severity {
-                    Severity::Error => file_errors += 1,
-                    Severity::Warning => warnings += 1,
-                    Severity::Hint => {}
-                }
-                if out.json {
-                    json.push(render::json(display, text, d));
-                } else {
-                    out.diagnostic(display, text, d);
-                }
-            }
-        }
-        if file_errors == 0 && !out.json {
-            println!("ok: {}: {}", path.display(), summary(db, main));
-        }
-        errors += file_errors;
-    }
-    if out.json {
-        println!("{}", serde_json::to_string_pretty(&json).expect("serializable"));
-    } else if errors + warnings > 0 {
-        eprintln!("{errors} error(s), {warnings} warning(s)");
-    }
-    Ok(if errors > 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS })
-}
-
-/// What a file without errors declares: `robot RX90, 6 joints`, `robots A (6 joints), B (3
-/// joints)`, `7 joint types`, or `no robot` (with W0001). Joints are the frames that carry a
-/// joint variable.
-fn summary(db: &RootDatabase, file: SourceFile) -> String {
-    let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
-    let robots: Vec<(&str, usize)> = queries::robots(db, file)
-        .iter()
-        .map(|&loc| {
-            let joints = queries::robot_ir(db, loc)
-                .as_ref()
-                .map_or(0, |ir| ir.frames.iter().filter(|f| f.joint.is_some()).count());
-            (loc.name(db).as_str(), joints)
-        })
-        .collect();
-    let joint_types = queries::parse_file(db, file)
-        .file
-        .items
-        .iter()
-        .filter(|i| matches!(i, robotc_syntax::ast::Item::JointType(_)))
-        .count();
-    let mut parts = Vec::new();
-    match robots.as_slice() {
-        [] => {}
-        [(name, joints)] => parts.push(format!("robot {name}, {}", plural(*joints, "joint"))),
-        several => {
-            let each: Vec<String> =
-                several.iter().map(|(name, joints)| format!("{name} ({})", plural(*joints, "joint"))).collect();
-            parts.push(format!("robots {}", each.join(", ")));
-        }
-    }
-    if joint_types > 0 {
-        parts.push(plural(joint_types, "joint type"));
-    }
-    if parts.is_empty() { "no robot".to_string() } else { parts.join("; ") }
 }
 
 /// The robot of a file to act on: the one named, or the only one.
@@ -503,31 +427,6 @@ fn checked_ir<'db>(
         return Err(format!("{} has errors: fix them first", path.display()));
     }
     queries::robot_ir(db, loc).as_ref().ok_or_else(|| "the robot could not be lowered".to_string())
-}
-
-/// Warns of every key of `values` (read from `path`) that is no symbol of `known`: a typo such
-/// as `Q1` would otherwise be ignored without a word.
-fn warn_unknown_values(out: &Reporter, path: &Path, values: &BTreeMap<String, f64>, robot: &str, known: &[String]) {
-    for unknown in values::unknown_keys(values, known) {
-        let quoted: Vec<String> = unknown.suggestions.iter().map(|s| format!("`{s}`")).collect();
-        let hint = match quoted.split_last() {
-            None => None,
-            Some((last, [])) => Some(format!("did you mean {last}?")),
-            Some((last, rest)) => Some(format!("did you mean {} or {last}?", rest.join(", "))),
-        };
-        let message = format!("`{}` in {} is not a symbol of {robot}: it is ignored", unknown.key, path.display());
-        out.warning(&message, hint.as_deref());
-    }
-}
-
-/// [`warn_unknown_values`] for a command that reads `--values` itself, against the symbols of
-/// the robot.
-fn warn_unknown_values_of(out: &Reporter, robot: &Robot, path: Option<&Path>) -> Result<(), String> {
-    if let Some(path) = path {
-        let values = model::read_values(path)?;
-        warn_unknown_values(out, path, &values, &robot.name, &values::robot_symbols(robot));
-    }
-    Ok(())
 }
 
 fn table(path: &Path, robot: Option<&str>, format: Format, out: &Reporter) -> Result<ExitCode, String> {
@@ -643,7 +542,7 @@ fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>, out: &
 fn loads_command(args: &LoadsArgs, out: &Reporter) -> Result<ExitCode, String> {
     let (ws, file) = load(&args.file)?;
     let ir = checked_ir(&ws.db, file, &args.file, args.robot.as_deref(), out)?;
-    warn_unknown_values_of(out, ir, args.values.as_deref())?;
+    values::warn_unknown_of(out, ir, args.values.as_deref())?;
     let options = loads::Options {
         trajectory: args.trajectory.as_deref(),
         waypoints: args.waypoints.as_deref(),
@@ -661,7 +560,7 @@ fn loads_command(args: &LoadsArgs, out: &Reporter) -> Result<ExitCode, String> {
 fn eval(args: &ModelArgs, path: &Path, out: &Reporter) -> Result<ExitCode, String> {
     let result = with_model(args, out, |ir, listing| {
         let values = model::read_values(path)?;
-        warn_unknown_values(out, path, &values, &ir.name, &values::model_symbols(ir, listing));
+        values::warn_unknown(out, path, &values, &ir.name, &values::model_symbols(ir, listing));
         model::evaluate(listing, &values, path)
     })?;
     println!("{}", serde_json::to_string_pretty(&result).expect("serializable"));

@@ -3,10 +3,13 @@
 //! warning names the symbols it may have meant.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use robotc_ir::{Expr, Robot};
 use robotc_models::ModelListing;
 use robotc_symbolic::SymbolKind;
+
+use crate::report::Reporter;
 
 /// Every symbol of `robot`, in table order: the joint variables q, q̇, q̈ and the declared
 /// parameters (the inputs' order of generated code), then the other symbols of the tables
@@ -102,6 +105,31 @@ fn edit_distance(a: &str, b: &str) -> usize {
         }
     }
     row[b.len()]
+}
+
+/// Warns of every key of `values` (read from `path`) that is no symbol of `known`: a typo such
+/// as `Q1` would otherwise be ignored without a word.
+pub fn warn_unknown(out: &Reporter, path: &Path, values: &BTreeMap<String, f64>, robot: &str, known: &[String]) {
+    for unknown in unknown_keys(values, known) {
+        let quoted: Vec<String> = unknown.suggestions.iter().map(|s| format!("`{s}`")).collect();
+        let hint = match quoted.split_last() {
+            None => None,
+            Some((last, [])) => Some(format!("did you mean {last}?")),
+            Some((last, rest)) => Some(format!("did you mean {} or {last}?", rest.join(", "))),
+        };
+        let message = format!("`{}` in {} is not a symbol of {robot}: it is ignored", unknown.key, path.display());
+        out.warning(&message, hint.as_deref());
+    }
+}
+
+/// [`warn_unknown`] for a command that reads `--values` itself, against the symbols of
+/// the robot.
+pub fn warn_unknown_of(out: &Reporter, robot: &Robot, path: Option<&Path>) -> Result<(), String> {
+    if let Some(path) = path {
+        let values = crate::model::read_values(path)?;
+        warn_unknown(out, path, &values, &robot.name, &robot_symbols(robot));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
