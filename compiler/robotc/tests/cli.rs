@@ -21,7 +21,7 @@ fn check_exits_0_on_a_clean_file_and_1_on_errors() {
     assert_eq!(clean.status.code(), Some(0), "{}", String::from_utf8_lossy(&clean.stderr));
     assert!(clean.stderr.is_empty());
 
-    let bad = robotc(&["check", "--color", "false", "tests/fixtures/bad/060_antecedent_declared_later.symo"]);
+    let bad = robotc(&["check", "--color", "never", "tests/fixtures/bad/060_antecedent_declared_later.symo"]);
     assert_eq!(bad.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&bad.stderr);
     assert!(stderr.contains("[E0301] Error"), "{stderr}");
@@ -156,7 +156,11 @@ fn eval_of_the_fast_geometric_model_matches_the_reference_transforms() {
         dir.join("partial.json").to_str().unwrap(),
     ]);
     assert_eq!(partial.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&partial.stderr).contains("`t"), "the error names the missing symbol");
+    let stderr = String::from_utf8_lossy(&partial.stderr);
+    assert!(
+        stderr.contains("no value for") && stderr.contains("t2, t3"),
+        "the error names the missing symbols: {stderr}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
