@@ -4,8 +4,8 @@ use ariadne::{Color, Config, IndexType, Label, Report, ReportKind, Source};
 use robotc_syntax::{Diagnostic, LineIndex, Severity};
 use serde_json::{Value, json};
 
-/// Where diagnostic codes are documented.
-const DOCS: &str = "docs/language.md#diagnostics";
+/// The page of the diagnostic codes; every code has an anchor there (`#e0301`).
+const DOCS: &str = "docs/language.md";
 
 /// One diagnostic as an ariadne report.
 pub fn report(path: &str, text: &str, d: &Diagnostic, color: bool) -> String {
@@ -34,7 +34,7 @@ pub fn report(path: &str, text: &str, d: &Diagnostic, color: bool) -> String {
     if let Some(hint) = &d.hint {
         builder = builder.with_help(hint);
     }
-    builder = builder.with_note(format!("see {DOCS} ({})", d.code));
+    builder = builder.with_note(format!("see {DOCS}#{}", d.code.to_ascii_lowercase()));
     let mut out = Vec::new();
     builder.finish().write((path, Source::from(text)), &mut out).expect("writing to a Vec cannot fail");
     String::from_utf8_lossy(&out).into_owned()
