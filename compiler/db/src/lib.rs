@@ -12,14 +12,18 @@
 //!   [`queries::file_diagnostics`].
 //! - Geometry and dynamics are separate queries: editing a link's mass does not re-run
 //!   geometric validation.
+//! - Source files are UTF-8: bytes that are not decode to U+FFFD and the file gets E0003 and
+//!   nothing else ([`decode_source`], [`encoding_diagnostic`]), in every command and the editor.
 //! - Only [`Workspace`] touches the file system. It also holds the text of the project
 //!   manifest `robotc.toml` (not a salsa input: the IDE checks it with `robotc_project`).
 
 mod database;
+mod encoding;
 pub mod queries;
 mod std_library;
 mod workspace;
 
+pub use encoding::{decode_source, encoding_diagnostic};
 pub use database::{Db, ModuleEntry, Project, RootDatabase, SourceFile};
 pub use queries::RobotLoc;
 pub use std_library::STD_MODULES;

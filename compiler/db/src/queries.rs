@@ -169,6 +169,17 @@ pub fn visible_joint_types(db: &dyn Db, file: SourceFile) -> Visible {
         if module == file {
             continue;
         }
+        if let Some(d) = crate::encoding_diagnostic(module.text(db)) {
+            let at = robotc_syntax::LineIndex::new(module.text(db)).line_col(d.span.start);
+            let message = format!(
+                "cannot use `{path}`: {} is not valid UTF-8 (line {}, column {})",
+                module.path(db),
+                at.line + 1,
+                at.col + 1
+            );
+            // its joint types are still imported (from the decoded text): no follow-on E0101
+            diagnostics.push(Diagnostic { span: path_span.clone(), message, labels: Vec::new(), ..d });
+        }
         let available = &module_joint_types(db, module).types;
         match &decl.imports {
             UseImports::Glob(_) => {
@@ -316,9 +327,14 @@ pub fn robot_diagnostics<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Vec<Diagno
     out
 }
 
-/// Every diagnostic of a file, with absolute spans, in source order.
+/// Every diagnostic of a file, with absolute spans, in source order; only E0003 for a text that
+/// was not UTF-8 ([`crate::encoding_diagnostic`]).
 #[salsa::tracked(returns(ref))]
 pub fn file_diagnostics(db: &dyn Db, file: SourceFile) -> Vec<Diagnostic> {
+    // a text that is not what the user wrote is not checked further
+    if let Some(d) = crate::encoding_diagnostic(file.text(db)) {
+        return vec![d];
+    }
     let parsed = parse_file(db, file);
     let mut out = parsed.diagnostics.clone();
     out.extend(module_joint_types(db, file).diagnostics.iter().cloned());

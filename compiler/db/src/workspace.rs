@@ -235,11 +235,8 @@ impl Workspace {
     }
 }
 
-/// Reads a source file: UTF-8, or Latin-1 when the bytes are not UTF-8.
+/// Reads a source file (or the manifest) as text: UTF-8, with the bytes that are not UTF-8
+/// replaced by U+FFFD, which `file_diagnostics` reports as E0003 (`crate::decode_source`).
 pub fn read_text(path: &Path) -> io::Result<String> {
-    let bytes = std::fs::read(path)?;
-    Ok(match String::from_utf8(bytes) {
-        Ok(s) => s,
-        Err(e) => e.into_bytes().iter().map(|&b| b as char).collect(),
-    })
+    Ok(crate::decode_source(&std::fs::read(path)?).0)
 }

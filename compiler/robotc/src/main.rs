@@ -540,8 +540,16 @@ fn eval(args: &ModelArgs, values: &Path) -> Result<ExitCode, String> {
 
 fn fmt(files: &[PathBuf], check: bool) -> Result<ExitCode, String> {
     let mut unformatted = false;
+    let mut undecodable = false;
     for path in files {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        // the encoding policy of every command (E0003): a file that is not UTF-8 is left alone
+        let (text, encoding) = robotc_db::decode_source(&bytes);
+        if let Some(d) = encoding {
+            eprint!("{}", render::report(&path.display().to_string(), &text, &d, std::io::stderr().is_terminal()));
+            undecodable = true;
+            continue;
+        }
         let Some(formatted) = robotc_syntax::fmt::format(&text) else {
             return Err(format!("{} has syntax errors: run `robotc check` first", path.display()));
         };
@@ -554,5 +562,5 @@ fn fmt(files: &[PathBuf], check: bool) -> Result<ExitCode, String> {
             }
         }
     }
-    Ok(if check && unformatted { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+    Ok(if undecodable || (check && unformatted) { ExitCode::FAILURE } else { ExitCode::SUCCESS })
 }
