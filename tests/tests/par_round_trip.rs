@@ -152,3 +152,60 @@ fn imported_tables_equal_the_par_tables_and_round_trips_are_stable() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Every `.symo` of std and the examples.
+fn descriptions() -> Vec<PathBuf> {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut out = Vec::new();
+    for dir in ["std/robots", "examples", "examples/loads", "examples/rx90-controller"] {
+        for entry in std::fs::read_dir(repo.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "symo") {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The W0303 (missing unit) warnings of a `.symo` text.
+fn missing_units(text: &str) -> Vec<String> {
+    let db = RootDatabase::new();
+    let file = SourceFile::new(&db, "x.symo".to_string(), String::new(), text.to_string());
+    queries::file_diagnostics(&db, file).iter().filter(|d| d.code == "W0303").map(|d| d.message.clone()).collect()
+}
+
+/// `.symo` → `export par` → `import par` → `.symo` keeps every parameter's value (the `.par`'s
+/// constants, `D3 = 0.45;`), exactly, for every std robot and example; the values get the unit of
+/// their fields, so the re-imported file has no missing-unit warning (W0303) the source had not.
+#[test]
+fn symo_to_par_to_symo_keeps_the_parameter_values() {
+    let mut failures = Vec::new();
+    let mut compared = 0;
+    let files = descriptions();
+    assert!(files.len() >= 12, "{files:?}");
+    for path in files {
+        let label = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let robot = lower(&source, &label);
+        let par = write_par(&from_robot(&robot));
+        let symo = to_symo(&read_par(par.as_bytes()).unwrap_or_else(|e| panic!("{label}: {e:?}\n{par}")));
+        let again = lower(&symo, &label);
+        for p in robot.params.iter().filter(|p| p.value.is_some()) {
+            compared += 1;
+            match again.params.iter().find(|q| q.name == p.name) {
+                Some(q) if q.value == p.value => {}
+                Some(q) => failures.push(format!("{label}: {} = {:?} came back as {:?}", p.name, p.value, q.value)),
+                None => failures.push(format!("{label}: {} is lost:\n{par}\n{symo}", p.name)),
+            }
+        }
+        let (before, after) = (missing_units(&source), missing_units(&symo));
+        if after.len() > before.len() {
+            failures
+                .push(format!("{label}: missing units after the round trip: {after:?} (before: {before:?})\n{symo}"));
+        }
+    }
+    assert!(compared >= 20, "only {compared} parameter values compared");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

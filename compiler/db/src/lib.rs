@@ -23,8 +23,8 @@ pub mod queries;
 mod std_library;
 mod workspace;
 
-pub use encoding::{decode_source, encoding_diagnostic};
 pub use database::{Db, ModuleEntry, Project, RootDatabase, SourceFile};
+pub use encoding::{decode_source, encoding_diagnostic};
 pub use queries::RobotLoc;
 pub use std_library::STD_MODULES;
 pub use workspace::{MANIFEST_FILE, Workspace, module_path_of_use, project_root};

@@ -9,7 +9,7 @@ fn s(e: &Expr) -> String {
 }
 
 /// The `.par` robot of a lowered robot. Parameters keep their names (the `.par` format has
-/// no declarations); [`write_par`](crate::write_par) lists their values in a comment.
+/// no declarations), and those with a value are its constants (in SI, as the IR holds them).
 pub fn from_robot(robot: &Robot) -> ParRobot {
     let nl = robot.n_links();
     let nj = robot.n_joints();
@@ -48,6 +48,7 @@ pub fn from_robot(robot: &Robot) -> ParRobot {
     par.v0 = vector(&robot.base.v);
     par.vp0 = vector(&robot.base.vp);
     par.g = vector(&robot.gravity);
+    par.constants = robot.params.iter().filter_map(|p| Some((p.name.clone(), s(p.value.as_ref()?)))).collect();
     par.z = std::array::from_fn(|i| match i / 4 {
         3 => if i == 15 { "1" } else { "0" }.to_string(),
         row => s(&robot.base.z[row][i % 4]),

@@ -25,6 +25,8 @@ pub(crate) enum Tok {
     Slash,
     /// `^`, or sympy's `**`.
     Caret,
+    /// `;`: ends a constant's definition `D3 = 0.45;`.
+    Semicolon,
 }
 
 impl Tok {
@@ -46,6 +48,7 @@ impl Tok {
             Tok::Star => "*",
             Tok::Slash => "/",
             Tok::Caret => "^",
+            Tok::Semicolon => ";",
         };
         format!("`{text}`")
     }
@@ -156,6 +159,7 @@ impl Lexer<'_> {
                     '-' => Tok::Minus,
                     '/' => Tok::Slash,
                     '^' => Tok::Caret,
+                    ';' => Tok::Semicolon,
                     '*' if self.peek(0) == Some('*') => {
                         self.pos += 1;
                         Tok::Caret

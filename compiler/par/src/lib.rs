@@ -9,7 +9,9 @@
 //! - **OpenSYMORO** (the Python successor): lower-case keys, lists in braces `{a, b, c}`, sympy
 //!   values (`pi`, `sin(x)`, `x**2`), and the extra keys `is_mobile`, `is_floating`, `eta`, `k`.
 //!
-//! Keys are matched without regard to case; `GAM` and `Dimension` are ignored. The values are kept
+//! Keys are matched without regard to case; `GAM` and `Dimension` are ignored. A line
+//! `name = value;` (with the `;`, the form of SYMORO+'s `.cons` file) whose name is not a key gives
+//! the value of a constant (a parameter), kept in [`ParRobot::constants`]. The values are kept
 //! as **value strings** in the `.symo` expression syntax (see [`ParRobot`]).
 //!
 //! ```

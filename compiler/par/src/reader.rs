@@ -36,13 +36,22 @@ struct Statement {
     string: Option<String>,
 }
 
+/// `name = value;`: the numeric value of a symbol (the form of SYMORO+'s `.cons` file, guide
+/// 5.8.1, remark 2 of the numerical method).
+struct Constant {
+    name: String,
+    line: usize,
+    expr: Expr,
+}
+
 /// Reads a robot from the bytes of a `.par` file (UTF-8, or Latin-1 when not valid UTF-8).
 pub fn read_par(bytes: &[u8]) -> Result<ParRobot, Vec<ParError>> {
     let text = decode(bytes);
     let lexed = lex(&text);
     let mut errors = lexed.errors;
-    let statements = statements(&lexed.tokens, &mut errors);
-    let robot = assemble(statements, lexed.name, &mut errors);
+    let mut constants = Vec::new();
+    let statements = statements(&lexed.tokens, &mut constants, &mut errors);
+    let robot = assemble(statements, constants, lexed.name, &mut errors);
     if errors.is_empty() {
         Ok(robot.expect("a robot when there is no error"))
     } else {
@@ -52,8 +61,9 @@ pub fn read_par(bytes: &[u8]) -> Result<ParRobot, Vec<ParError>> {
     }
 }
 
-/// Splits the tokens into statements and parses their values.
-fn statements(tokens: &[Token], errors: &mut Vec<ParError>) -> Vec<Statement> {
+/// Splits the tokens into statements and parses their values. A statement may end with `;`;
+/// one whose name is not a key and that ends with `;` is a constant.
+fn statements(tokens: &[Token], constants: &mut Vec<Constant>, errors: &mut Vec<ParError>) -> Vec<Statement> {
     let starts_statement = |i: usize| {
         matches!(tokens[i].tok, Tok::Ident(_))
             && tokens[i].nl_before
@@ -74,14 +84,31 @@ fn statements(tokens: &[Token], errors: &mut Vec<ParError>) -> Vec<Statement> {
         let end = starts.get(n + 1).copied().unwrap_or(tokens.len());
         let Tok::Ident(key_text) = &tokens[start].tok else { unreachable!("a statement starts with its key") };
         let line = tokens[start].line;
+        let mut value = &tokens[start + 2..end];
+        let terminated = matches!(value.last(), Some(Token { tok: Tok::Semicolon, .. }));
+        if terminated {
+            value = &value[..value.len() - 1];
+        }
         let Some(key) = Key::lookup(key_text) else {
-            errors.push(
-                ParError::new(line, format!("unknown key `{key_text}`"))
-                    .with_hint(format!("the keys are {KNOWN_KEYS}")),
-            );
+            if terminated {
+                match values(value, key_text, line) {
+                    Ok(mut items) if items.len() == 1 => {
+                        let expr = items.remove(0).expr;
+                        constants.push(Constant { name: key_text.clone(), line, expr });
+                    }
+                    Ok(_) => errors.push(
+                        ParError::new(line, format!("the constant `{key_text}` has several values"))
+                            .with_hint(format!("a constant is one value: `{key_text} = 0.45;`")),
+                    ),
+                    Err(error) => errors.push(error),
+                }
+                continue;
+            }
+            errors.push(ParError::new(line, format!("unknown key `{key_text}`")).with_hint(format!(
+                "the keys are {KNOWN_KEYS}; a constant's value is written `{key_text} = value;` (with the `;`)"
+            )));
             continue;
         };
-        let value = &tokens[start + 2..end];
         let mut statement = Statement { key, key_text: key_text.clone(), line, items: Vec::new(), string: None };
         if key == Key::Ignored {
             continue;
@@ -197,7 +224,12 @@ fn braced(
 }
 
 /// Checks the statements and builds the robot (`None` when the counts are unusable).
-fn assemble(statements: Vec<Statement>, comment_name: Option<String>, errors: &mut Vec<ParError>) -> Option<ParRobot> {
+fn assemble(
+    statements: Vec<Statement>,
+    constants: Vec<Constant>,
+    comment_name: Option<String>,
+    errors: &mut Vec<ParError>,
+) -> Option<ParRobot> {
     let mut by_key: BTreeMap<Key, Statement> = BTreeMap::new();
     for statement in statements {
         if let Some(first) = by_key.get(&statement.key) {
@@ -251,6 +283,15 @@ fn assemble(statements: Vec<Statement>, comment_name: Option<String>, errors: &m
         match s.string {
             Some(name) => robot.name = name,
             None => errors.push(ParError::new(s.line, "`Robotname` must be a quoted name: `Robotname = 'name'`")),
+        }
+    }
+    for c in constants {
+        match robot.constants.iter().position(|(name, _)| *name == c.name) {
+            Some(_) => errors.push(
+                ParError::new(c.line, format!("the constant `{}` is given twice", c.name))
+                    .with_hint("keep one of the two"),
+            ),
+            None => robot.constants.push((c.name, c.expr.canonical())),
         }
     }
     robot.is_mobile = flag(take(Key::IsMobile), errors);

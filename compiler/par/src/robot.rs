@@ -96,6 +96,10 @@ pub struct ParRobot {
     pub z: [String; 16],
     /// `G`: the acceleration of gravity in frame 0.
     pub g: [String; 3],
+    /// The values of the symbols that have one, in SI (lengths in m, masses in kg, angles in
+    /// radians), in order: `D3 = 0.45;` lines, the form SYMORO+'s `.cons` file gives constants
+    /// in (guide 5.8.1). Name and value string.
+    pub constants: Vec<(String, String)>,
 }
 
 impl ParRobot {
@@ -146,6 +150,7 @@ impl ParRobot {
             vp0: vector(""),
             z: identity(),
             g: vector("G"),
+            constants: Vec::new(),
         }
     }
 

@@ -5,13 +5,14 @@
 //! language's defaults is written: nonzero geometric fields, `var` when the joint variable is not
 //! `t<j>` / `r<j>`, `link` blocks with the parameters that are not the general symbols, and so
 //! on. Every symbol that is neither a joint variable nor the default symbol of its field becomes
-//! a `param` (without a value: `.par` files carry no units).
+//! a `param`; the file's constants (`D3 = 0.45;`) give their values, with the SI unit of the
+//! fields they are used in (`param D3 = 0.45 m`) when those agree.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 
 use crate::ParRobot;
-use crate::expr::{Expr, Style, parse_value};
+use crate::expr::{Expr, Op, Style, parse_value};
 use crate::robot::{DYNAMIC_KEYS, INERTIAL_KEYS, WRENCH_KEYS, identity};
 
 /// Translates a robot into an equivalent `.symo` robot. The text follows `docs/language.md` and
@@ -88,6 +89,10 @@ impl<'r> Translator<'r> {
             }
         }
         names.extend(robot.qp.iter().chain(&robot.qdp).map(|v| v.trim().to_string()));
+        for (name, v) in &robot.constants {
+            names.insert(name.clone());
+            names.extend(symbols(&value(v)).into_iter().map(str::to_string));
+        }
         for name in &names {
             if robotc_syntax::KEYWORDS.contains(&name.as_str()) {
                 let mut new = format!("{name}_");
@@ -202,10 +207,14 @@ impl<'r> Translator<'r> {
         }
     }
 
-    /// The symbols that need a `param`, in order of first appearance.
+    /// The symbols that need a `param`: the constants (but joint variables) in their order,
+    /// then the others in order of first appearance.
     fn params(&self) -> Vec<String> {
         let r = self.robot;
         let mut uses: Vec<(Expr, Option<String>)> = Vec::new();
+        for (_, v) in &r.constants {
+            uses.push((value(v), None));
+        }
         for j in 1..=r.nf {
             for list in [&r.gamma, &r.b, &r.alpha, &r.d, &r.theta, &r.r] {
                 uses.push((get(list, j), None));
@@ -229,7 +238,8 @@ impl<'r> Translator<'r> {
         for v in &r.z {
             uses.push((value(v), None));
         }
-        let mut params: Vec<String> = Vec::new();
+        let mut params: Vec<String> =
+            r.constants.iter().map(|(name, _)| name.clone()).filter(|name| !self.is_variable(name)).collect();
         for (e, default) in &uses {
             for s in symbols(e) {
                 let s = s.to_string();
@@ -249,7 +259,25 @@ impl<'r> Translator<'r> {
         let _ = writeln!(out, "robot {} {{", robot_name(&r.name));
         let params = self.params();
         for p in &params {
-            let _ = writeln!(out, "    param {}", self.name(p));
+            match r.constants.iter().find(|(name, _)| name == p) {
+                Some((_, v)) => {
+                    let e = value(v);
+                    let unit = self.unit_of_constant(p).filter(|_| e.number().is_some_and(|n| n != 0.0));
+                    let text = self.print(&e);
+                    let _ = writeln!(
+                        out,
+                        "    param {} = {text}{}",
+                        self.name(p),
+                        unit.map(|u| format!(" {u}")).unwrap_or_default()
+                    );
+                }
+                None => {
+                    let _ = writeln!(out, "    param {}", self.name(p));
+                }
+            }
+        }
+        for (name, v) in r.constants.iter().filter(|(name, _)| self.is_variable(name)) {
+            let _ = writeln!(out, "    // the constant {name} = {v} of the .par names a joint variable: left out");
         }
         if !params.is_empty() {
             out.push('\n');
@@ -481,6 +509,74 @@ impl<'r> Translator<'r> {
         out.push_str(&format!("    wrench {name}"));
         push_block(out, &fields);
         out.push('\n');
+    }
+}
+
+/// The top-level terms of a sum (through negations).
+fn terms<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
+    match e {
+        Expr::Bin(Op::Add | Op::Sub, a, b) => {
+            terms(a, out);
+            terms(b, out);
+        }
+        Expr::Neg(x) => terms(x, out),
+        _ => out.push(e),
+    }
+}
+
+impl Translator<'_> {
+    /// Every value of the robot with the field it is in, for [`unit_of`].
+    fn slots(&self) -> Vec<(Expr, &'static str)> {
+        let r = self.robot;
+        let mut slots = Vec::new();
+        for j in 1..=r.nf {
+            for (field, list) in
+                [("gamma", &r.gamma), ("b", &r.b), ("alpha", &r.alpha), ("d", &r.d), ("theta", &r.theta), ("r", &r.r)]
+            {
+                slots.push((get(list, j), field));
+            }
+        }
+        for v in &r.k {
+            slots.push((value(v), "k"));
+        }
+        for j in 1..=r.nl {
+            for key in INERTIAL_KEYS.iter().chain(&WRENCH_KEYS) {
+                slots.push((self.dynamic(key, j), *key));
+            }
+        }
+        for (field, list) in [("gravity", &r.g), ("W", &r.w0), ("WP", &r.wp0), ("V", &r.v0), ("VP", &r.vp0)] {
+            slots.extend(list.iter().map(|v| (value(v), field)));
+        }
+        // the translation column of Z is a length, its rotation part a number
+        slots.extend(r.z.iter().enumerate().map(|(i, v)| (value(v), if i % 4 == 3 && i < 12 { "d" } else { "Z" })));
+        slots
+    }
+
+    /// The SI unit of a constant: that of the fields it is used in, when it is only ever a term
+    /// of their sums (`d = D3`, `r = -RL4 + 0.1`) and they agree; else none (a number without
+    /// a unit is SI, and inside a product or another constant's value a unit could be wrong).
+    fn unit_of_constant(&self, name: &str) -> Option<&'static str> {
+        let mut unit: Option<&'static str> = None;
+        for (_, v) in &self.robot.constants {
+            if symbols(&value(v)).contains(&name) {
+                return None;
+            }
+        }
+        for (e, field) in self.slots() {
+            let all = symbols(&e).iter().filter(|s| **s == name).count();
+            if all == 0 {
+                continue;
+            }
+            let mut top = Vec::new();
+            terms(&e, &mut top);
+            let whole = top.iter().filter(|t| is_symbol(t, name)).count();
+            let field_unit = unit_of(field)?;
+            if whole != all || unit.is_some_and(|u| u != field_unit) {
+                return None;
+            }
+            unit = Some(field_unit);
+        }
+        unit
     }
 }
 

@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 
 use crate::ParRobot;
 use crate::expr::{Style, parse_value};
+use crate::keys::Key;
 use crate::robot::DYNAMIC_KEYS;
 
 /// Lists longer than this are continued on the next line after a comma.
@@ -12,7 +13,8 @@ const LINE_WIDTH: usize = 100;
 
 /// Writes `robot` as a SYMORO+ `.par` file. OpenSYMORO's extras are written only when they are
 /// set: `is_mobile = True`, `is_floating = True`, `eta` and `k` when not empty, and the base's
-/// dynamic parameters (as a first value of each list) for mobile or floating robots.
+/// dynamic parameters (as a first value of each list) for mobile or floating robots; the
+/// constants' values as `name = value;` lines before the end.
 ///
 /// The robot is trusted: a list whose length does not match the counts is written as it is, and
 /// [`crate::read_par`] will report it.
@@ -81,8 +83,27 @@ pub fn write_par(robot: &ParRobot) -> String {
     values(&mut out, "Z", &robot.z);
     out.push_str("\n(* Acceleration of gravity *)\n");
     values(&mut out, "G", &robot.g);
+    constants(&mut out, &robot.constants);
     out.push_str("\n(* End of definition *)\n");
     out
+}
+
+/// The constants, `D3 = 0.45;` (the form of SYMORO+'s `.cons` file). A symbol named like a key
+/// (`d`, `M`, `k`) cannot be written so: its value stays in a comment.
+fn constants(out: &mut String, constants: &[(String, String)]) {
+    let (as_keys, written): (Vec<_>, Vec<_>) = constants.iter().partition(|(name, _)| Key::lookup(name).is_some());
+    let mathematica =
+        |v: &str| parse_value(v).map_or_else(|_| v.trim().to_string(), |e| e.print(Style::Mathematica, &|_| None));
+    if !written.is_empty() {
+        out.push_str("\n(* Numerical values of the constants, in SI: m, kg, rad *)\n");
+        for (name, value) in written {
+            let _ = writeln!(out, "{name} = {};", mathematica(value));
+        }
+    }
+    if !as_keys.is_empty() {
+        let list: Vec<String> = as_keys.iter().map(|(n, v)| format!("{n} = {}", mathematica(v))).collect();
+        let _ = writeln!(out, "(* Values of symbols named like keys (not read back): {} *)", list.join(", "));
+    }
 }
 
 /// A list of value strings, in Mathematica.
@@ -137,6 +158,22 @@ mod tests {
             assert!(text.contains(line), "{line:?} not in\n{text}");
         }
         assert!(!text.contains("\neta =") && !text.contains("is_mobile"), "{text}");
+        assert_eq!(crate::read_par(text.as_bytes()).unwrap(), robot);
+    }
+
+    #[test]
+    fn constants_are_read_back_and_keys_are_not_constants() {
+        let mut robot = ParRobot::new("R", 1, 1);
+        robot.d[0] = "D1".to_string();
+        robot.constants = vec![("D1".to_string(), "0.45".to_string()), ("A".to_string(), "pi/2".to_string())];
+        let text = write_par(&robot);
+        assert!(text.contains("\nD1 = 0.45;\nA = Pi/2;\n"), "{text}");
+        assert_eq!(crate::read_par(text.as_bytes()).unwrap(), robot);
+
+        robot.constants.push(("d".to_string(), "0.1".to_string()));
+        let text = write_par(&robot);
+        assert!(text.contains("(* Values of symbols named like keys (not read back): d = 0.1 *)"), "{text}");
+        robot.constants.pop();
         assert_eq!(crate::read_par(text.as_bytes()).unwrap(), robot);
     }
 

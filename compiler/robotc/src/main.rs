@@ -448,12 +448,8 @@ fn import_par(path: &Path, output: Option<&Path>) -> Result<ExitCode, String> {
 fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>) -> Result<ExitCode, String> {
     let (ws, file) = load(path)?;
     let ir = checked_ir(&ws.db, file, path, robot)?;
+    // the parameters' values are the .par's constants (`D3 = 0.45;`), read back by `import par`
     let mut text = robotc_par::write_par(&robotc_par::from_robot(ir));
-    let values: Vec<String> =
-        ir.params.iter().filter_map(|p| Some(format!("{} = {}", p.name, p.value.as_ref()?.guide()))).collect();
-    if !values.is_empty() {
-        text.push_str(&format!("(* Parameter values (SI): {} *)\n", values.join(", ")));
-    }
     // a .par has no column for the transmission ratios of the load decomposition
     let ratios: Vec<String> = ir
         .links

@@ -68,14 +68,20 @@ fn a_used_module_that_is_not_utf8_is_e0003_at_the_use() {
     )
     .unwrap();
     let main = dir.join("arm.symo");
-    std::fs::write(&main, "use lib::wrists::ball;\nrobot Arm {\n    joint j1 revolute on base\n    joint w ball on j1\n}\n")
-        .unwrap();
+    std::fs::write(
+        &main,
+        "use lib::wrists::ball;\nrobot Arm {\n    joint j1 revolute on base\n    joint w ball on j1\n}\n",
+    )
+    .unwrap();
     let main = main.to_str().unwrap();
 
     let check = robotc(&["check", "--color", "false", main]);
     assert_eq!(check.status.code(), Some(1), "{}", stderr(&check));
     let text = stderr(&check);
-    assert!(text.contains("cannot use `lib::wrists`: lib/wrists.symo is not valid UTF-8 (line 1, column 15)"), "{text}");
+    assert!(
+        text.contains("cannot use `lib::wrists`: lib/wrists.symo is not valid UTF-8 (line 1, column 15)"),
+        "{text}"
+    );
     assert!(text.contains("arm.symo:1:5"), "{text}");
     assert!(text.contains("wrists.symo:1:15"), "{text}");
     assert_eq!(text.matches("[E0003]").count(), 2, "{text}");
