@@ -38,5 +38,5 @@ mod writer;
 pub use from_ir::from_robot;
 pub use reader::read_par;
 pub use robot::{DYNAMIC_KEYS, INERTIAL_KEYS, ParError, ParRobot, WRENCH_KEYS};
-pub use symo::to_symo;
+pub use symo::{to_symo, unit_of};
 pub use writer::write_par;

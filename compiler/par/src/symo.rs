@@ -580,9 +580,10 @@ impl Translator<'_> {
     }
 }
 
-/// The SI unit of a numeric value in a field (none where the field's unit depends on the
-/// joint type, as for IA, FV, FS).
-fn unit_of(field: &str) -> Option<&'static str> {
+/// The SI unit of a numeric value in a field of the `.par` (`b d r`, `XX … CZ`, `gravity`), the
+/// unit a `.symo` writer gives it; none for angles (radians) and where the unit depends on the
+/// joint type (IA, FV, FS).
+pub fn unit_of(field: &str) -> Option<&'static str> {
     Some(match field {
         "b" | "d" | "r" => "m",
         "XX" | "XY" | "XZ" | "YY" | "YZ" | "ZZ" => "kg*m^2",

@@ -5,6 +5,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use robotc_ir::Robot;
+
+mod symo;
 use robotc_models::identification::base_symbolic::{BaseParameters, base_parameters, base_robot};
 use robotc_models::identification::parameters::{Extra, Parameter, standard_parameters};
 
@@ -60,7 +62,8 @@ fn compare(robot: &Robot, symbolic: &BaseParameters, values: &BTreeMap<String, f
     Ok(Comparison { rank: numeric.rank, samples: numeric.samples, leftovers, disagreements })
 }
 
-/// The `.symo` text of the robot with its base parameters.
+/// The `.symo` text of the robot with its base parameters: the relations as comments, then the
+/// robot as its description named it, with units ([`symo::write`]).
 pub fn base_symo(robot: &Robot, base: &BaseParameters) -> String {
     let robot = base_robot(robot, base);
     let mut text = String::new();
@@ -71,32 +74,7 @@ pub fn base_symo(robot: &Robot, base: &BaseParameters) -> String {
     for b in base.base.iter().filter(|b| b.name != b.param.name()) {
         text.push_str(&format!("// {}\n", b.relation_text(&base.graph)));
     }
-    // the table form of the robot; the parameters keep their values (a .par has none)
-    // and the gear ratios (neither has a column in a .par)
-    let table = robotc_par::to_symo(&robotc_par::from_robot(&robot));
-    let mut ratios: Vec<(&str, String)> =
-        robot.links.iter().filter(|l| l.gr != robotc_ir::Expr::one()).map(|l| (l.name.as_str(), l.gr.symo())).collect();
-    let lines: Vec<&str> = table.lines().filter(|l| !l.starts_with("// ")).collect();
-    for (k, line) in lines.iter().enumerate() {
-        let declared = line.trim().strip_prefix("param ").map(str::trim);
-        let link = line.trim().strip_prefix("link ").and_then(|l| l.split_whitespace().next());
-        if let Some(value) =
-            declared.and_then(|name| robot.params.iter().find(|p| p.name == name)).and_then(|p| p.value.as_ref())
-        {
-            text.push_str(&format!("{line} = {}", value.symo()));
-        } else if let Some(at) = link.and_then(|name| ratios.iter().position(|(n, _)| *n == name)) {
-            let (_, gr) = ratios.remove(at);
-            text.push_str(&format!("{}, GR = {gr} }}", line.trim_end().trim_end_matches('}').trim_end()));
-        } else {
-            if k + 1 == lines.len() {
-                for (name, gr) in ratios.drain(..) {
-                    text.push_str(&format!("    link {name} {{ GR = {gr} }}\n"));
-                }
-            }
-            text.push_str(line);
-        }
-        text.push('\n');
-    }
+    text.push_str(&symo::write(&robot));
     text
 }
 
