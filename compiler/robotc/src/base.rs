@@ -5,10 +5,10 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use robotc_ir::Robot;
-
-mod symo;
 use robotc_models::identification::base_symbolic::{BaseParameters, base_parameters, base_robot};
 use robotc_models::identification::parameters::{Extra, Parameter, standard_parameters};
+
+mod symo;
 
 /// What `robotc base` prints and writes.
 pub struct Options<'a> {

@@ -360,8 +360,12 @@ impl Writer<'_> {
                 "FV" | "FS" => fixed,
                 _ => false,
             };
-            let default = !zero_by_default && matches!(e, Expr::Sym(s) if *s == format!("{field}{}", l.j));
-            if !default && !(zero_by_default && e.is_zero()) {
+            let default = if zero_by_default {
+                e.is_zero()
+            } else {
+                matches!(e, Expr::Sym(s) if *s == format!("{field}{}", l.j))
+            };
+            if !default {
                 fields.push(format!("{field} = {}", print(e, kind(field))));
             }
         }
