@@ -325,7 +325,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Check { files, .. } => check::run(&files, &out),
         Command::Table { file, robot, format } => table(&file, robot.as_deref(), format, &out),
-        Command::Fmt { files, check } => fmt(&files, check),
+        Command::Fmt { files, check } => fmt(&files, check, &out),
         Command::Base { file, robot, numeric, values, regp, symo, format } => {
             let options = base::Options {
                 numeric,
@@ -471,12 +471,8 @@ fn import_par(path: &Path, output: Option<&Path>, out: &Reporter) -> Result<Exit
 fn export_par(path: &Path, robot: Option<&str>, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
     let (ws, file) = load(path)?;
     let ir = checked_ir(&ws.db, file, path, robot, out)?;
+    // the parameters' values are the .par's constants (`D3 = 0.45;`), read back by `import par`
     let mut text = robotc_par::write_par(&robotc_par::from_robot(ir));
-    let values: Vec<String> =
-        ir.params.iter().filter_map(|p| Some(format!("{} = {}", p.name, p.value.as_ref()?.guide()))).collect();
-    if !values.is_empty() {
-        text.push_str(&format!("(* Parameter values (SI): {} *)\n", values.join(", ")));
-    }
     // a .par has no column for the transmission ratios of the load decomposition
     let ratios: Vec<String> = ir
         .links
@@ -567,10 +563,18 @@ fn eval(args: &ModelArgs, path: &Path, out: &Reporter) -> Result<ExitCode, Strin
     Ok(ExitCode::SUCCESS)
 }
 
-fn fmt(files: &[PathBuf], check: bool) -> Result<ExitCode, String> {
+fn fmt(files: &[PathBuf], check: bool, out: &Reporter) -> Result<ExitCode, String> {
     let mut unformatted = false;
+    let mut undecodable = false;
     for path in files {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        // the encoding policy of every command (E0003): a file that is not UTF-8 is left alone
+        let (text, encoding) = robotc_db::decode_source(&bytes);
+        if let Some(d) = encoding {
+            out.diagnostic(&path.display().to_string(), &text, &d);
+            undecodable = true;
+            continue;
+        }
         let Some(formatted) = robotc_syntax::fmt::format(&text) else {
             return Err(format!("{} has syntax errors: run `robotc check` first", path.display()));
         };
@@ -583,7 +587,7 @@ fn fmt(files: &[PathBuf], check: bool) -> Result<ExitCode, String> {
             }
         }
     }
-    Ok(if check && unformatted { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+    Ok(if undecodable || (check && unformatted) { ExitCode::FAILURE } else { ExitCode::SUCCESS })
 }
 
 #[cfg(test)]
