@@ -11,6 +11,7 @@
 
 mod expr;
 mod number;
+pub mod physical;
 mod robot;
 pub mod table;
 

@@ -12,6 +12,7 @@ use crate::expr::{ExprLowerer, Scope, Slot};
 use crate::fields::{BASE_FIELDS, LINK_FIELDS, MASS_FORM_FIELDS, WRENCH_FIELDS};
 use crate::geometry::Geometry;
 use crate::names::did_you_mean;
+use crate::physical;
 use crate::units::Dim;
 
 /// The lowered dynamic and additional parameters of one robot.
@@ -76,6 +77,8 @@ struct Ctx<'g> {
     /// The index of the first frame of each name (what `Geometry::frame_index` returns), built
     /// once: a lookup per `link` statement over every frame is quadratic in large robots.
     frame_by_name: HashMap<&'g str, usize>,
+    /// The numeric values of the parameters, for the physical checks.
+    values: HashMap<String, f64>,
     diagnostics: Vec<Diagnostic>,
 }
 
@@ -195,7 +198,7 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
     for (index, frame) in g.frames.iter().enumerate() {
         frame_by_name.entry(frame.name.as_str()).or_insert(index);
     }
-    let mut ctx = Ctx { g, frame_by_name, diagnostics: Vec::new() };
+    let mut ctx = Ctx { g, frame_by_name, values: physical::param_values(&g.params), diagnostics: Vec::new() };
     let mut links: Vec<Link> = (1..=g.n_tree).map(|j| default_link(g, j)).collect();
     let mut link_decl: HashMap<usize, Span> = HashMap::new();
     let mut wrench_decl: HashMap<usize, Span> = HashMap::new();
@@ -409,9 +412,27 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
             }
         }
     }
-    if mass_form.is_empty() {
-        return;
-    }
+    let inertia_com = if mass_form.is_empty() {
+        None
+    } else {
+        match lower_mass_form(ctx, lowerer, block, link) {
+            Some(inertia_com) => Some(inertia_com),
+            None => return,
+        }
+    };
+    let checks = physical::check_link(block, link, inertia_com.as_ref(), &ctx.values);
+    ctx.diagnostics.extend(checks);
+}
+
+/// The mass form of a link block into `link`; its `inertia_com` (about the centre of mass),
+/// or `None` after a diagnostic.
+fn lower_mass_form(
+    ctx: &mut Ctx<'_>,
+    lowerer: &mut ExprLowerer<'_>,
+    block: &ast::Block,
+    link: &mut Link,
+) -> Option<[Expr; 6]> {
+    let j = link.j;
     // The mass form, converted exactly: MS = M c; J_O = J_G + M (|c|² I − c cᵀ) with the
     // products of inertia of SYMORO (XY = −∫xy dm), so XY = XYc − M cx cy.
     let mass = block.get("mass").and_then(|f| ctx.expr_field(f)).map(|e| {
@@ -423,7 +444,7 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
             Diagnostic::error("E0105", block.span.clone(), "the mass form needs `mass`")
                 .with_hint("write `mass = 5 kg` (and `com`, `inertia_com`)"),
         );
-        return;
+        return None;
     };
     let com: [Expr; 3] = match block.get("com") {
         None => Default::default(),
@@ -438,7 +459,7 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
                     .collect();
                 [v[0].clone(), v[1].clone(), v[2].clone()]
             }
-            None => return,
+            None => return None,
         },
     };
     let inertia_com: [Expr; 6] = match block.get("inertia_com") {
@@ -456,13 +477,13 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
                     .collect();
                 std::array::from_fn(|i| v[i].clone())
             }
-            None => return,
+            None => return None,
         },
     };
     let [cx, cy, cz] = com;
     let sq = |e: &Expr| e.clone().pow(2);
     let m = |e: Expr| mass.clone().mul(e);
-    let [ixx, ixy, ixz, iyy, iyz, izz] = inertia_com;
+    let [ixx, ixy, ixz, iyy, iyz, izz] = inertia_com.clone();
     link.inertia = [
         ixx.add(m(sq(&cy).add(sq(&cz)))),
         ixy.sub(m(cx.clone().mul(cy.clone()))),
@@ -473,6 +494,7 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
     ];
     link.ms = [m(cx), m(cy), m(cz)];
     link.mass = mass;
+    Some(inertia_com)
 }
 
 fn lower_base_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &ast::Block, base: &mut Base) {
