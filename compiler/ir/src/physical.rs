@@ -194,7 +194,9 @@ pub fn pseudo_inertia_defect(inertia: &[f64; 6], ms: &[f64; 3], mass: f64) -> Op
         if ms.iter().any(|&x| x != 0.0) {
             return Some(PseudoInertiaDefect::MasslessWithMoments(*ms));
         }
-        return Some(inertia_defect(inertia).map_or(PseudoInertiaDefect::Eigenvalue(smallest), PseudoInertiaDefect::Origin));
+        return Some(
+            inertia_defect(inertia).map_or(PseudoInertiaDefect::Eigenvalue(smallest), PseudoInertiaDefect::Origin),
+        );
     }
     let com = centre_of_mass_inertia(inertia, ms, mass);
     Some(match inertia_defect(&com) {
@@ -206,7 +208,10 @@ pub fn pseudo_inertia_defect(inertia: &[f64; 6], ms: &[f64; 3], mass: f64) -> Op
 /// The eigenvalues of a symmetric matrix by cyclic Jacobi rotations (unordered).
 pub fn symmetric_eigenvalues<const N: usize>(mut a: [[f64; N]; N]) -> [f64; N] {
     for _sweep in 0..64 {
-        let off: f64 = (0..N).flat_map(|r| (0..N).filter(move |&c| c != r).map(move |c| (r, c))).map(|(r, c)| a[r][c] * a[r][c]).sum();
+        let off: f64 = (0..N)
+            .flat_map(|r| (0..N).filter(move |&c| c != r).map(move |c| (r, c)))
+            .map(|(r, c)| a[r][c] * a[r][c])
+            .sum();
         let diag: f64 = (0..N).map(|k| a[k][k] * a[k][k]).sum();
         if off <= f64::EPSILON * f64::EPSILON * diag || off == 0.0 {
             break;
@@ -345,7 +350,10 @@ mod tests {
         assert_eq!(tri, Some(InertiaDefect::Triangle { names: ["YY", "ZZ", "XX"], values: [0.1, 0.1, 0.5] }));
         // large products of inertia: the eigenvalues 0.2 ± 0.3 and 0.3
         let np = inertia_defect(&[0.2, 0.3, 0.0, 0.2, 0.0, 0.3]);
-        assert!(matches!(np, Some(InertiaDefect::NotPositive { eigenvalue }) if (eigenvalue + 0.1).abs() < 1e-12), "{np:?}");
+        assert!(
+            matches!(np, Some(InertiaDefect::NotPositive { eigenvalue }) if (eigenvalue + 0.1).abs() < 1e-12),
+            "{np:?}"
+        );
         // principal moments 0.1, 0.1, 0.5 seen in rotated axes, where the diagonal satisfies
         // the inequalities
         let hidden = rotated([0.1, 0.0, 0.0, 0.5, 0.0, 0.1], 0.8, 0.9);

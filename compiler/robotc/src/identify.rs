@@ -21,6 +21,14 @@
 //!    system solved again (SVD). σ² = ‖Yw − Ww K̂‖² / (r − b), C = σ² (WwᵀWw)⁻¹, and the
 //!    relative standard deviation %σk = 100 √Ckk / |K̂k|; the condition number of Ww and the
 //!    relative residual ‖Y − W K̂‖ / ‖Y‖ are reported.
+//! 5. Warnings ([`checks`]): too few equations per parameter or a condition number of Ww
+//!    above `--max-condition` (poor excitation; Ww in SI units, not column-scaled: unit columns
+//!    would hide the columns that are small because the trajectory hardly excites them), and estimates that no physical robot has (a mass,
+//!    moment, rotor inertia or friction identified alone and negative; a link whose ten
+//!    inertial parameters are identified alone with a pseudo-inertia matrix that is not positive
+//!    semi-definite). `--strict` makes them exit code 1.
+
+mod checks;
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -31,8 +39,12 @@ use robotc_ir::Robot;
 use robotc_models::dynamic::{Terms, tree_joints};
 use robotc_models::identification::dynamic_model::{Column, base_columns, dynamic_identification, standard_columns};
 use robotc_models::identification::filtered_model::filtered_identification;
+use robotc_models::identification::parameters::Parameter;
 use robotc_models::{ModelListing, ModelOptions};
 use robotc_symbolic::{SymbolId, Tape};
+
+pub use checks::DEFAULT_MAX_CONDITION;
+use checks::Warning;
 
 /// Which identification model builds W.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -60,6 +72,10 @@ pub struct Options<'a> {
     pub cutoff: f64,
     /// JSON output.
     pub json: bool,
+    /// The condition number above which the data are said not to excite the parameters.
+    pub max_condition: f64,
+    /// Exit with code 1 when there is a warning.
+    pub strict: bool,
 }
 
 /// The measurements.
@@ -235,6 +251,9 @@ struct Estimate {
     relation: Vec<(String, f64)>,
     value: f64,
     std: f64,
+    /// The standard parameter, when it is identified alone (not regrouped, not a base
+    /// parameter of the symbolic method that groups others): its estimate can be judged.
+    alone: Option<Parameter>,
 }
 
 struct Report {
@@ -249,6 +268,7 @@ struct Report {
     residual: f64,
     relative_residual: f64,
     joint_sigma: Vec<(String, f64)>,
+    warnings: Vec<Warning>,
 }
 
 /// The columns: standard or base parameters, with friction and rotor inertia as `terms` asks.
@@ -263,8 +283,11 @@ pub fn run(robot: &Robot, options: &Options<'_>) -> Result<ExitCode, String> {
         println!("{}", serde_json::to_string_pretty(&json(&report)).expect("serializable"));
     } else {
         print!("{}", text(&report));
+        for w in &report.warnings {
+            eprintln!("warning: {}", w.message);
+        }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(if options.strict && !report.warnings.is_empty() { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
 
 fn identify(robot: &Robot, options: &Options<'_>) -> Result<Report, String> {
@@ -450,6 +473,9 @@ fn identify(robot: &Robot, options: &Options<'_>) -> Result<Report, String> {
     let resw = &yw - &ww * &kh;
     let s2 = resw.norm_squared() / (r - b) as f64;
     // the singular values of Ww are those of R; C = σ² (WwᵀWw)⁻¹ = σ² R⁻¹ R⁻ᵀ
+    // the condition number of Ww in SI, not column-scaled: scaling the columns to unit norm
+    // hides the columns that are small because the trajectory hardly excites them (module
+    // docs, 5.)
     let sv = ww_qr.r.clone().singular_values();
     let (smax, smin) = (sv.max(), sv.min());
     let r_inv = ww_qr.r.clone().try_inverse().ok_or("the observation matrix is singular")?;
@@ -465,9 +491,13 @@ fn identify(robot: &Robot, options: &Options<'_>) -> Result<Report, String> {
             } else {
                 name.clone()
             };
-            Estimate { name, relation: relation[k].clone(), value: kh[k], std: std[k] }
+            let alone = (relation[k].len() == 1 && name == p.name()).then_some(*p);
+            Estimate { name, relation: relation[k].clone(), value: kh[k], std: std[k], alone }
         })
-        .collect();
+        .collect::<Vec<_>>();
+    let condition = smax / smin;
+    let mut warnings = checks::excitation(r, b, condition, options.max_condition);
+    warnings.extend(checks::consistency(&estimates));
     Ok(Report {
         model: options.model,
         samples,
@@ -475,10 +505,11 @@ fn identify(robot: &Robot, options: &Options<'_>) -> Result<Report, String> {
         rows: r,
         no_effect,
         estimates,
-        condition: smax / smin,
+        condition,
         residual,
         relative_residual: residual / y.norm(),
         joint_sigma: joints.iter().zip(&sigma).map(|(&(j, _), &s)| (format!("GAM{j}"), s)).collect(),
+        warnings,
     })
 }
 
@@ -583,5 +614,10 @@ fn json(r: &Report) -> serde_json::Value {
         "condition_number": r.condition,
         "residual": r.residual,
         "relative_residual": r.relative_residual,
+        "warnings": r.warnings.iter().map(|w| json!({
+            "kind": w.kind.name(),
+            "parameters": w.parameters,
+            "message": w.message,
+        })).collect::<Vec<_>>(),
     })
 }

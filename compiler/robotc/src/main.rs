@@ -103,7 +103,8 @@ enum Command {
         /// Start from the base parameters (`robotc base`) instead of the standard ones.
         #[arg(long)]
         base: bool,
-        /// `{"G3": 9.81, …}`: values of constants the description leaves symbolic.
+        /// `{"G3": -9.81, …}`: values of constants the description leaves symbolic (gravity is
+        /// the acceleration of gravity in frame 0: -9.81 along z0 pointing up).
         #[arg(long)]
         values: Option<PathBuf>,
         /// Terms not to identify: `friction`, `rotor-inertia`.
@@ -112,6 +113,14 @@ enum Command {
         /// `fdi`: the filter's a, in rad/s (F(s) = a²/(s+a)²).
         #[arg(long, default_value_t = 30.0)]
         cutoff: f64,
+        /// Warn that the data do not excite the parameters when the condition number of the
+        /// weighted observation matrix (SI units) is above this.
+        #[arg(long, default_value_t = identify::DEFAULT_MAX_CONDITION)]
+        max_condition: f64,
+        /// Exit with code 1 when there is a warning (poor excitation, physically inconsistent
+        /// estimates); the report is still printed.
+        #[arg(long)]
+        strict: bool,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
@@ -289,7 +298,19 @@ fn main() -> ExitCode {
             })
         }
         Command::Loads(args) => loads_command(&args),
-        Command::Identify { file, robot, data, model, base, values, without, cutoff, format } => {
+        Command::Identify {
+            file,
+            robot,
+            data,
+            model,
+            base,
+            values,
+            without,
+            cutoff,
+            max_condition,
+            strict,
+            format,
+        } => {
             let options = identify::Options {
                 data: &data,
                 model,
@@ -298,6 +319,8 @@ fn main() -> ExitCode {
                 terms: robotc_models::dynamic::Terms { wrench: false, ..model::terms_without(&without) },
                 cutoff,
                 json: format == Format::Json,
+                max_condition,
+                strict,
             };
             load(&file).and_then(|(ws, source)| {
                 checked_ir(&ws.db, source, &file, robot.as_deref()).and_then(|ir| identify::run(ir, &options))

@@ -88,14 +88,18 @@ struct Simulation {
 }
 
 /// RK4 of the reference direct dynamics under a computed-torque law (model-based feedforward
-/// and PD on the tracking error); every sample is (t, q, q̇, q̈, Γ).
-fn simulate(model: &robotc_reference::Model, rng: &mut Rng) -> Simulation {
+/// and PD on the tracking error) for `steps` samples of 2 ms, the harmonics' amplitudes
+/// multiplied by `amplitude`; every sample is (t, q, q̇, q̈, Γ).
+fn simulate(model: &robotc_reference::Model, rng: &mut Rng, amplitude: f64, steps: usize) -> Simulation {
     let n = 3;
     // q_d = Σ a sin(w t + p), three harmonics per joint
     let harmonics: Vec<Vec<[f64; 3]>> = (0..n)
         .map(|_| {
             (1..=3)
-                .map(|m| [rng.range(0.3, 0.8) / m as f64, 0.9 * m as f64 + rng.range(0.0, 0.4), rng.range(0.0, 6.3)])
+                .map(|m| {
+                    let a = amplitude * rng.range(0.3, 0.8) / m as f64;
+                    [a, 0.9 * m as f64 + rng.range(0.0, 0.4), rng.range(0.0, 6.3)]
+                })
                 .collect()
         })
         .collect();
@@ -120,7 +124,6 @@ fn simulate(model: &robotc_reference::Model, rng: &mut Rng) -> Simulation {
         ff
     };
     let h = 0.002;
-    let steps = 5000;
     let [q0, qd0, _] = desired(0.0);
     let (mut q, mut qd) = (q0.to_vec(), qd0.to_vec());
     let mut rows = Vec::with_capacity(steps);
@@ -158,6 +161,48 @@ fn write_csv(path: &Path, sim: &Simulation, columns: &[usize], header: &str) {
         s.push('\n');
     }
     std::fs::write(path, s).unwrap();
+}
+
+const FULL_HEADER: &str = "t,t1,t2,t3,QP1,QP2,QP3,QDP1,QDP2,QDP3,GAM1,GAM2,GAM3";
+
+/// The simulated measurements of the arm with parameters `truth` (see [`simulate`]), with
+/// Gaussian noise of 1 % of the largest torque on Γ.
+fn measured(robot: &Robot, truth: &HashMap<String, f64>, amplitude: f64, steps: usize) -> Simulation {
+    let model = robotc_reference::Model::from_robot(robot, &|s| truth.get(s).copied()).expect("reference model");
+    assert_eq!(model.dof(), 3);
+    let mut sim = simulate(&model, &mut Rng(7), amplitude, steps);
+    let peak = sim.rows.iter().flat_map(|r| r[10..13].iter().map(|x| x.abs())).fold(0.0, f64::max);
+    let mut noise = Rng(8);
+    for row in &mut sim.rows {
+        for g in &mut row[10..13] {
+            *g += 0.01 * peak * noise.gauss();
+        }
+    }
+    sim
+}
+
+/// A fresh temporary directory for one test.
+fn scratch(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("robotc-identify-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_robotc")).args(args).current_dir(repo()).output().expect("robotc runs")
+}
+
+/// The warnings of a JSON report: (kind, parameters, message).
+fn warnings(report: &serde_json::Value) -> Vec<(String, Vec<String>, String)> {
+    report["warnings"]
+        .as_array()
+        .expect("the report has warnings")
+        .iter()
+        .map(|w| {
+            let parameters = w["parameters"].as_array().unwrap().iter().map(|p| p.as_str().unwrap().to_string());
+            (w["kind"].as_str().unwrap().to_string(), parameters.collect(), w["message"].as_str().unwrap().to_string())
+        })
+        .collect()
 }
 
 fn identify(args: &[&str]) -> serde_json::Value {
@@ -203,22 +248,11 @@ fn identify_recovers_simulated_parameters() {
     let robot = robot();
     let mut rng = Rng(0x1DE7_0001);
     let truth = true_parameters(&mut rng);
-    let model = robotc_reference::Model::from_robot(&robot, &|s| truth.get(s).copied()).expect("reference model");
-    assert_eq!(model.dof(), 3);
-    // the torque noise: 1 % of the largest torque
-    let mut sim = simulate(&model, &mut Rng(7));
-    let peak = sim.rows.iter().flat_map(|r| r[10..13].iter().map(|x| x.abs())).fold(0.0, f64::max);
-    let mut noise = Rng(8);
-    for row in &mut sim.rows {
-        for g in &mut row[10..13] {
-            *g += 0.01 * peak * noise.gauss();
-        }
-    }
-    let dir = std::env::temp_dir().join(format!("robotc-identify-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let sim = measured(&robot, &truth, 1.0, 5000);
+    let dir = scratch("recovers");
     let full = dir.join("full.csv");
     let positions = dir.join("positions.csv");
-    write_csv(&full, &sim, &(0..13).collect::<Vec<_>>(), "t,t1,t2,t3,QP1,QP2,QP3,QDP1,QDP2,QDP3,GAM1,GAM2,GAM3");
+    write_csv(&full, &sim, &(0..13).collect::<Vec<_>>(), FULL_HEADER);
     write_csv(&positions, &sim, &[0, 1, 2, 3, 10, 11, 12], "t,t1,t2,t3,GAM1,GAM2,GAM3");
     let (full, positions) = (full.to_str().unwrap(), positions.to_str().unwrap());
 
@@ -231,6 +265,10 @@ fn identify_recovers_simulated_parameters() {
         r["parameters"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap().to_string()).collect()
     };
     assert_eq!(names(&dim), names(&fdi));
+    // exciting data from a physical robot: no warning
+    for (report, what) in [(&dim, "dim"), (&fdi, "fdi")] {
+        assert_eq!(warnings(report), Vec::new(), "{what}");
+    }
     // starting from the base parameters of the symbolic method: the same fit
     let based = identify(&["identify", FIXTURE, "--data", full, "--base", "--format", "json"]);
     assert_eq!(based["parameters"].as_array().unwrap().len(), dim["parameters"].as_array().unwrap().len());
@@ -246,9 +284,9 @@ fn identify_recovers_simulated_parameters() {
         100.0 * worst_fdi
     );
     // the text report, and `dim` refusing data without accelerations
-    let run =
-        |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_robotc")).args(args).current_dir(repo()).output().unwrap();
-    let text = run(&["identify", FIXTURE, "--data", positions, "--model", "fdi"]);
+    let text = run(&["identify", FIXTURE, "--data", positions, "--model", "fdi", "--strict"]);
+    assert_eq!(text.status.code(), Some(0), "{}", String::from_utf8_lossy(&text.stderr));
+    assert!(!String::from_utf8_lossy(&text.stderr).contains("warning"));
     let text = String::from_utf8_lossy(&text.stdout);
     for needle in ["ZZR1", "ZZ1 + IA1 + YY2 + YY3 + 0.202500 M3", "no effect: XX1", "condition number of W"] {
         assert!(text.contains(needle), "{needle} in\n{text}");
@@ -256,5 +294,70 @@ fn identify_recovers_simulated_parameters() {
     let refused = run(&["identify", FIXTURE, "--data", positions]);
     assert_eq!(refused.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("needs the joint velocities"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Data that do not excite the parameters: a trajectory that barely moves (1 % of the
+/// amplitudes: the gravity columns are nearly constant, hence nearly dependent), and an
+/// exciting trajectory sampled too sparsely (fewer than 10 equations per parameter). Each
+/// warns, in the JSON report and on standard error, and `--strict` exits 1.
+#[test]
+fn identify_warns_when_the_data_do_not_excite() {
+    let robot = robot();
+    let truth = true_parameters(&mut Rng(0x1DE7_0001));
+    let dir = scratch("excitation");
+    let still = dir.join("still.csv");
+    write_csv(&still, &measured(&robot, &truth, 0.01, 2500), &(0..13).collect::<Vec<_>>(), FULL_HEADER);
+    let sparse = dir.join("sparse.csv");
+    let mut sim = measured(&robot, &truth, 1.0, 5000);
+    sim.rows = sim.rows.into_iter().step_by(100).collect();
+    write_csv(&sparse, &sim, &(0..13).collect::<Vec<_>>(), FULL_HEADER);
+    for (data, needle) in [(&still, "the condition number"), (&sparse, "fewer than 10 per parameter")] {
+        let data = data.to_str().unwrap();
+        let report = identify(&["identify", FIXTURE, "--data", data, "--format", "json"]);
+        let found = warnings(&report);
+        assert!(
+            found.iter().any(|(kind, _, message)| kind == "excitation" && message.contains(needle)),
+            "{data}: {needle} in {found:?}"
+        );
+        let strict = run(&["identify", FIXTURE, "--data", data, "--strict"]);
+        assert_eq!(strict.status.code(), Some(1), "{data} with --strict");
+        let stderr = String::from_utf8_lossy(&strict.stderr);
+        assert!(stderr.contains("warning: ") && stderr.contains(needle), "{stderr}");
+        assert!(String::from_utf8_lossy(&strict.stdout).contains("identifiable parameters"), "the report is printed");
+    }
+    // the threshold is an option: the still data pass a larger one (their estimates may still
+    // be inconsistent: a barely excited parameter can come out negative)
+    let still = still.to_str().unwrap();
+    let condition =
+        identify(&["identify", FIXTURE, "--data", still, "--format", "json"])["condition_number"].as_f64().unwrap();
+    let lenient = format!("{}", 2.0 * condition);
+    let report = identify(&["identify", FIXTURE, "--data", still, "--max-condition", &lenient, "--format", "json"]);
+    let excitation: Vec<_> = warnings(&report).into_iter().filter(|(kind, _, _)| kind == "excitation").collect();
+    assert_eq!(excitation, Vec::new());
+    eprintln!("condition number of the barely moving trajectory: {condition:.3e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Data generated by a robot with a negative viscous friction on joint 2 (FV2 is identified
+/// alone): the estimate is reported as physically inconsistent, and `--strict` exits 1.
+#[test]
+fn identify_reports_physically_inconsistent_estimates() {
+    let robot = robot();
+    let mut truth = true_parameters(&mut Rng(0x1DE7_0001));
+    truth.insert("FV2".to_string(), -1.5);
+    let dir = scratch("consistency");
+    let data = dir.join("data.csv");
+    write_csv(&data, &measured(&robot, &truth, 1.0, 3000), &(0..13).collect::<Vec<_>>(), FULL_HEADER);
+    let data = data.to_str().unwrap();
+    let report = identify(&["identify", FIXTURE, "--data", data, "--format", "json"]);
+    let found = warnings(&report);
+    assert_eq!(found.len(), 1, "{found:?}");
+    let (kind, parameters, message) = &found[0];
+    assert_eq!((kind.as_str(), parameters.clone()), ("consistency", vec!["FV2".to_string()]));
+    assert!(message.contains("friction dissipates"), "{message}");
+    let strict = run(&["identify", FIXTURE, "--data", data, "--strict"]);
+    assert_eq!(strict.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&strict.stderr).contains("warning: the estimate of FV2 is negative"));
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -53,11 +53,9 @@ pub(crate) fn check_link(
                 .with_hint("a mass is positive or zero (a massless link is `link NAME massless`)"),
         );
     }
-    for (field, value, what) in [
-        ("FV", &link.fv, "viscous friction"),
-        ("FS", &link.fs, "Coulomb friction"),
-        ("IA", &link.ia, "rotor inertia"),
-    ] {
+    for (field, value, what) in
+        [("FV", &link.fv, "viscous friction"), ("FS", &link.fs, "Coulomb friction"), ("IA", &link.ia, "rotor inertia")]
+    {
         if let (Some(x), Some(span)) = (number(value), span_of(field))
             && x < 0.0
         {
