@@ -361,3 +361,16 @@ fn identify_reports_physically_inconsistent_estimates() {
     assert!(String::from_utf8_lossy(&strict.stderr).contains("warning: the estimate of FV2 is negative"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--help` of `--values` gives gravity with the sign the docs use: the acceleration of
+/// gravity in frame 0, `G3` = −9.81 with z0 up.
+#[test]
+fn help_shows_gravity_as_the_docs_do() {
+    let example = r#"{"G3": -9.81"#;
+    let docs = std::fs::read_to_string(repo().join("docs/models/identification.md")).unwrap();
+    assert!(docs.contains(example), "docs/models/identification.md gives {example}");
+    let help = run(&["identify", "--help"]);
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(help.contains(example), "{help}");
+    assert!(!help.contains(r#"{"G3": 9.81"#), "{help}");
+}
