@@ -180,9 +180,12 @@ pub fn pseudo_inertia_defect(inertia: &[f64; 6], ms: &[f64; 3], mass: f64) -> Op
     let mut p = pseudo_inertia(inertia, ms, mass);
     let second_moments = p[0][0] + p[1][1] + p[2][2];
     let gyration = if mass > 0.0 && second_moments > 0.0 { (second_moments / mass).sqrt() } else { 1.0 };
-    for k in 0..4 {
-        p[k][3] *= gyration;
-        p[3][k] *= gyration;
+    // D P D with D = diag(1, 1, 1, ℓ)
+    for row in p.iter_mut() {
+        row[3] *= gyration;
+    }
+    for x in p[3].iter_mut() {
+        *x *= gyration;
     }
     let eigen = symmetric_eigenvalues(p);
     let largest = eigen.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -225,19 +228,17 @@ pub fn symmetric_eigenvalues<const N: usize>(mut a: [[f64; N]; N]) -> [f64; N] {
                 // t² + 2θt − 1 = 0 with θ = (a_qq − a_pp) / (2 a_pq)
                 let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
                 let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for k in 0..N {
-                    let (akp, akq) = (a[k][p], a[k][q]);
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
+                // A ← Gᵀ A G: the columns p and q, then the rows
+                for row in a.iter_mut() {
+                    let (akp, akq) = (row[p], row[q]);
+                    row[p] = c * akp - s * akq;
+                    row[q] = s * akp + c * akq;
                 }
-                for k in 0..N {
-                    let (apk, aqk) = (a[p][k], a[q][k]);
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                }
+                let (row_p, row_q) = (a[p], a[q]);
+                a[p] = std::array::from_fn(|k| c * row_p[k] - s * row_q[k]);
+                a[q] = std::array::from_fn(|k| s * row_p[k] + c * row_q[k]);
             }
         }
     }

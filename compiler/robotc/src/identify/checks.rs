@@ -165,7 +165,7 @@ mod tests {
         assert!(few[0].message.contains("150 equations for 20"), "{}", few[0].message);
         let ill = excitation(1000, 20, 2e4, 1000.0);
         assert_eq!(ill.len(), 1);
-        assert!(ill[0].message.contains("2e4"), "{}", ill[0].message);
+        assert!(ill[0].message.contains("is 20000, above --max-condition 1000"), "{}", ill[0].message);
         assert_eq!(excitation(100, 20, f64::NAN, 1000.0).len(), 2);
     }
 
