@@ -95,7 +95,9 @@ impl PseudoInertiaDefect {
                 inertia.iter().map(|x| show(*x)).collect::<Vec<_>>().join(", "),
                 defect.describe()
             ),
-            PseudoInertiaDefect::Origin(defect) => format!("M = 0 and the inertia {}", defect.describe()),
+            PseudoInertiaDefect::Origin(defect) => {
+                format!("M = 0 and the inertia about the origin: {}", defect.describe())
+            }
             PseudoInertiaDefect::Eigenvalue(e) => {
                 format!("it has the eigenvalue {} (scaled to kg·m²)", show(*e))
             }

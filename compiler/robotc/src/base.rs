@@ -84,9 +84,17 @@ pub fn base_symo(robot: &Robot, base: &BaseParameters) -> String {
             declared.and_then(|name| robot.params.iter().find(|p| p.name == name)).and_then(|p| p.value.as_ref())
         {
             text.push_str(&format!("{line} = {}", value.symo()));
-        } else if let Some(at) = link.and_then(|name| ratios.iter().position(|(n, _)| *n == name)) {
-            let (_, gr) = ratios.remove(at);
-            text.push_str(&format!("{}, GR = {gr} }}", line.trim_end().trim_end_matches('}').trim_end()));
+        } else if let Some(name) = link {
+            // the values are base parameters, not a body's: `base` exempts them from the
+            // physical checks (docs/language.md)
+            let line = line.replacen(&format!("link {name} {{"), &format!("link {name} base {{"), 1);
+            match ratios.iter().position(|(n, _)| *n == name) {
+                Some(at) => {
+                    let (_, gr) = ratios.remove(at);
+                    text.push_str(&format!("{}, GR = {gr} }}", line.trim_end().trim_end_matches('}').trim_end()));
+                }
+                None => text.push_str(&line),
+            }
         } else {
             if k + 1 == lines.len() {
                 for (name, gr) in ratios.drain(..) {

@@ -232,7 +232,9 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
                     LinkBody::Block(block) if virtual_link => {
                         ctx.diagnostics.push(massless_error(g, j, block.span.clone()))
                     }
-                    LinkBody::Block(block) => lower_link_block(&mut ctx, &mut lowerer, block, &mut links[j - 1]),
+                    LinkBody::Block(block) => {
+                        lower_link_block(&mut ctx, &mut lowerer, block, decl.base.is_some(), &mut links[j - 1])
+                    }
                 }
             }
             Stmt::Wrench(decl) => {
@@ -346,7 +348,15 @@ fn massless_error(g: &Geometry, j: usize, span: Span) -> Diagnostic {
     })
 }
 
-fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &ast::Block, link: &mut Link) {
+/// A link block into `link`; `base_values`: the values are base parameters (`link j2 base
+/// { … }`), which the physical checks do not judge.
+fn lower_link_block(
+    ctx: &mut Ctx<'_>,
+    lowerer: &mut ExprLowerer<'_>,
+    block: &ast::Block,
+    base_values: bool,
+    link: &mut Link,
+) {
     let j = link.j;
     ctx.duplicates(block);
     let inertia_form: Vec<&ast::Field> =
@@ -420,8 +430,10 @@ fn lower_link_block(ctx: &mut Ctx<'_>, lowerer: &mut ExprLowerer<'_>, block: &as
             None => return,
         }
     };
-    let checks = physical::check_link(block, link, inertia_com.as_ref(), &ctx.values);
-    ctx.diagnostics.extend(checks);
+    if !base_values {
+        let checks = physical::check_link(block, link, inertia_com.as_ref(), &ctx.values);
+        ctx.diagnostics.extend(checks);
+    }
 }
 
 /// The mass form of a link block into `link`; its `inertia_com` (about the centre of mass),

@@ -196,6 +196,9 @@ pub struct NameRef {
 pub struct LinkDecl {
     pub target: NameRef,
     pub body: LinkBody,
+    /// `link j2 base { … }`: the block's values are base (grouped) inertial parameters, not a
+    /// body's (`robotc base --symo`); the physical checks do not apply to them.
+    pub base: Option<Span>,
     pub span: Span,
 }
 

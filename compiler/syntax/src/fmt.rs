@@ -350,7 +350,8 @@ impl<'a> Printer<'a> {
                 self.with_block(&j.span, &header, j.block.as_ref(), limit);
             }
             Stmt::Link(l) => {
-                let header = format!("link {}", name_ref(&l.target));
+                let base = if l.base.is_some() { " base" } else { "" };
+                let header = format!("link {}{base}", name_ref(&l.target));
                 match &l.body {
                     LinkBody::General(_) => self.line(l.span.start, l.span.end, limit, &format!("{header} general")),
                     LinkBody::Massless(_) => self.line(l.span.start, l.span.end, limit, &format!("{header} massless")),

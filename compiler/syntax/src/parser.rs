@@ -370,15 +370,19 @@ where
         });
 
     let link_body = choice((
-        just(Token::General).map_with(|_, e| LinkBody::General(range(e.span()))),
-        just(Token::Massless).map_with(|_, e| LinkBody::Massless(range(e.span()))),
-        block().map(LinkBody::Block),
+        just(Token::General).map_with(|_, e| (LinkBody::General(range(e.span())), None)),
+        just(Token::Massless).map_with(|_, e| (LinkBody::Massless(range(e.span())), None)),
+        just(Token::Base)
+            .map_with(|_, e| range(e.span()))
+            .or_not()
+            .then(block())
+            .map(|(base, block)| (LinkBody::Block(block), base)),
     ));
     let link = just(Token::Link)
         .ignore_then(name_ref())
         .then(link_body)
         .then_ignore(semi)
-        .map_with(|(target, body), e| Stmt::Link(LinkDecl { target, body, span: range(e.span()) }));
+        .map_with(|(target, (body, base)), e| Stmt::Link(LinkDecl { target, body, base, span: range(e.span()) }));
 
     let wrench = just(Token::Wrench)
         .ignore_then(name_ref())

@@ -141,6 +141,7 @@ impl Rebase for Stmt {
                     LinkBody::General(span) | LinkBody::Massless(span) => span.rebase(offset),
                     LinkBody::Block(block) => block.rebase(offset),
                 }
+                l.base.rebase(offset);
                 l.span.rebase(offset);
             }
             Stmt::Wrench(w) => {
