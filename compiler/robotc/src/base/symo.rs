@@ -373,7 +373,9 @@ impl Writer<'_> {
             fields.push(format!("GR = {}", l.gr.symo()));
         }
         if !fields.is_empty() {
-            let _ = write!(out, "    link {}", self.name(l.j));
+            // base parameters are not a body's: `base` exempts them from the physical checks
+            // (E0505, E0506, W0501; docs/language.md)
+            let _ = write!(out, "    link {} base", self.name(l.j));
             block(out, &fields);
             out.push('\n');
         }
