@@ -71,6 +71,33 @@ const UNITS: [(&str, &str); 13] = [
     ("FS", ""),
 ];
 
+/// Random inertial parameters of a rigid body, keyed as [`UNITS`]: a mass, a centre of mass
+/// near the origin and principal moments a + b, a + c, b + c (the triangle inequality holds), moved
+/// to the frame origin (XX = Ixx + m(cy² + cz²), XY = −m·cx·cy, MX = m·cx, …), so that the front
+/// end's physical checks (E0506) accept them whichever of them the description keeps.
+fn random_body(rng: &mut Lcg) -> BTreeMap<&'static str, f64> {
+    let m = rng.next(1.0, 2.0);
+    let c = [rng.next(-0.05, 0.05), rng.next(-0.05, 0.05), rng.next(-0.05, 0.05)];
+    let (a, b, d) = (rng.next(0.3, 0.6), rng.next(0.3, 0.6), rng.next(0.3, 0.6));
+    let com = [b + d, a + d, a + b];
+    let mut body = BTreeMap::from([
+        ("XX", com[0] + m * (c[1] * c[1] + c[2] * c[2])),
+        ("YY", com[1] + m * (c[0] * c[0] + c[2] * c[2])),
+        ("ZZ", com[2] + m * (c[0] * c[0] + c[1] * c[1])),
+        ("XY", -m * c[0] * c[1]),
+        ("XZ", -m * c[0] * c[2]),
+        ("YZ", -m * c[1] * c[2]),
+        ("MX", m * c[0]),
+        ("MY", m * c[1]),
+        ("MZ", m * c[2]),
+        ("M", m),
+    ]);
+    for key in ["IA", "FV", "FS"] {
+        body.insert(key, rng.next(0.05, 1.0));
+    }
+    body
+}
+
 /// The source with random numbers for its parameters without a value and for the general
 /// inertial symbols (`XX3`, …) of the links it does not declare itself.
 fn numeric_variant(source: &str, table: &Value, rng: &mut Lcg) -> String {
@@ -91,10 +118,11 @@ fn numeric_variant(source: &str, table: &Value, rng: &mut Lcg) -> String {
         if link["massless"].as_bool().unwrap() || name.contains('.') {
             continue;
         }
+        let body = random_body(rng);
         let fields: Vec<String> = UNITS
             .iter()
             .filter(|(key, _)| link[key].as_str() == Some(&format!("{key}{j}")))
-            .map(|(key, unit)| format!("{key} = {:.6}{unit}", rng.next(0.05, 1.0)))
+            .map(|(key, unit)| format!("{key} = {:.9}{unit}", body[key]))
             .collect();
         let declared = format!("link {name} {{");
         if fields.is_empty() {
