@@ -15,9 +15,11 @@ use serde_json::json;
 pub enum ColorChoice {
     /// When standard error is a terminal and `NO_COLOR` is unset or empty.
     Auto,
-    /// Always, `NO_COLOR` notwithstanding.
+    /// Always, `NO_COLOR` notwithstanding (`true`, the old `check --color true`, is an alias).
+    #[value(alias = "true")]
     Always,
-    /// Never.
+    /// Never (alias `false`).
+    #[value(alias = "false")]
     Never,
 }
 
