@@ -2,7 +2,7 @@
 //! inputs into `State`, `Reference`, `Gains` and `Params`, and the generated modules compile
 //! (Rust with `-D warnings`, C with `-Wall -Wextra -Werror -pedantic`) and compute the law.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use robotc_codegen::controller::{Class, Joint, Role, classify, emit_c, emit_python, emit_rust};
@@ -105,22 +105,6 @@ fn temp(name: &str) -> PathBuf {
     dir
 }
 
-fn have(tool: &str) -> bool {
-    Command::new(tool).arg("--version").output().is_ok_and(|o| o.status.success())
-}
-
-/// [`have`], but a tool named in `ROBOTC_REQUIRE_TOOLS` (comma-separated; CI sets it) must be
-/// here: its absence fails the test instead of skipping it (as in tests/emit.rs).
-fn have_required(tool: &str) -> bool {
-    let found = have(tool);
-    let required = std::env::var("ROBOTC_REQUIRE_TOOLS").unwrap_or_default();
-    assert!(
-        found || !required.split(',').any(|t| t.trim() == tool),
-        "{tool} is required (ROBOTC_REQUIRE_TOOLS) but absent"
-    );
-    found
-}
-
 /// The value of the law at the test point.
 fn expected() -> f64 {
     let (t1, qp1, m1, g3, fs1, qd1, qpd1, qdpd1, kp1, kd1) = (0.3, -0.7, 2.5, -9.81, 0.4, 0.5, 0.2, 1.5, 16.0, 8.0);
@@ -128,12 +112,9 @@ fn expected() -> f64 {
 }
 
 #[test]
+#[cfg_attr(not(have_rustc), ignore = "rustc is not on PATH")]
 fn the_rust_module_compiles_and_computes_the_law() {
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    if !have(&rustc) {
-        eprintln!("rustc not found: skipped");
-        return;
-    }
     let (g, opt) = law();
     let l = Listing::new("ctc", "ARM", &g, &opt).with_joints(joints());
     let dir = temp("rust");
@@ -158,16 +139,13 @@ fn the_rust_module_compiles_and_computes_the_law() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn the_c_module_compiles_warning_free_and_computes_the_law() {
-    if !have("gcc") {
-        eprintln!("gcc not found: skipped");
-        return;
-    }
+/// The C controller of [`law`] and a `main.c` that prints its torque at the test point, in a
+/// fresh `temp(name)`: the directory and the name of the controller's source.
+fn c_program(name: &str) -> (PathBuf, String) {
     let (g, opt) = law();
     let l = Listing::new("ctc", "ARM", &g, &opt).with_joints(joints());
     let code = emit_c(&l);
-    let dir = temp("c");
+    let dir = temp(name);
     std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
     std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
     let main = "#include <stdio.h>\n#include \"ARM_ctc_controller.h\"\nint main(void)\n{\n    \
@@ -179,63 +157,51 @@ fn the_c_module_compiles_warning_free_and_computes_the_law() {
         ARM_ctc_gains_critically_damped(&c.gains, omega);\n    ARM_ctc_torque(&c, &s, &r, tau);\n    \
         printf(\"%.17g\\n\", tau[0]);\n    return 0;\n}\n";
     std::fs::write(dir.join("main.c"), main).unwrap();
-    let out = Command::new("gcc")
-        .args([
-            "-std=c99",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-pedantic",
-            "-o",
-            "main",
-            "main.c",
-            &code.source_name,
-            "-lm",
-        ])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let run = Command::new(dir.join("main")).output().unwrap();
-    assert!(run.status.success());
+    (dir, code.source_name)
+}
+
+/// Runs `program` in `dir`; it must succeed.
+fn build(dir: &Path, program: &str, args: &[&str]) {
+    let out = Command::new(program).args(args).current_dir(dir).output().unwrap();
+    assert!(out.status.success(), "{program}: {}", String::from_utf8_lossy(&out.stderr));
+}
+
+/// Runs the program `exe` built in `dir`: it succeeds and prints the law's value.
+fn prints_the_law(dir: &Path, exe: &str) {
+    let run = Command::new(dir.join(exe)).output().unwrap();
+    assert!(run.status.success(), "{exe}: status {:?}", run.status);
     let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
-    assert!((v - expected()).abs() < 1e-12, "{v} vs {}", expected());
-    // the same program as C++ (a ros2_control plugin): the header's `extern "C"` links it to
-    // the object gcc compiled
-    if have_required("g++") {
-        let c = |args: &[&str], program: &str| {
-            let out = Command::new(program).args(args).current_dir(&dir).output().unwrap();
-            assert!(out.status.success(), "{program}: {}", String::from_utf8_lossy(&out.stderr));
-        };
-        c(&["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", "-o", "law.o", &code.source_name], "gcc");
-        c(
-            &[
-                "-std=c++17",
-                "-Wall",
-                "-Wextra",
-                "-Werror",
-                "-x",
-                "c++",
-                "-o",
-                "main_cpp",
-                "main.c",
-                "-x",
-                "none",
-                "law.o",
-                "-lm",
-            ],
-            "g++",
-        );
-        let run = Command::new(dir.join("main_cpp")).output().unwrap();
-        assert!(run.status.success());
-        let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
-        assert!((v - expected()).abs() < 1e-12, "C++: {v} vs {}", expected());
-    }
+    assert!((v - expected()).abs() < 1e-12, "{exe}: {v} vs {}", expected());
+}
+
+#[test]
+#[cfg_attr(not(have_gcc), ignore = "gcc is not on PATH")]
+fn the_c_module_compiles_warning_free_and_computes_the_law() {
+    let (dir, source) = c_program("c");
+    build(
+        &dir,
+        "gcc",
+        &["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", "main", "main.c", &source, "-lm"],
+    );
+    prints_the_law(&dir, "main");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The same program as C++ (a ros2_control plugin): the header's `extern "C"` links it to the
+/// object gcc compiled.
+#[test]
+#[cfg_attr(not(all(have_gcc, have_gxx)), ignore = "needs gcc and g++ on PATH")]
+fn the_c_module_links_into_cpp_and_computes_the_law() {
+    let (dir, source) = c_program("cpp");
+    build(&dir, "gcc", &["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", "-o", "law.o", &source]);
+    let cpp = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-x", "c++", "-o", "main_cpp", "main.c"];
+    build(&dir, "g++", &[&cpp[..], &["-x", "none", "law.o", "-lm"]].concat());
+    prints_the_law(&dir, "main_cpp");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
-fn the_python_module_has_the_typed_api_and_computes_the_law() {
+fn the_python_module_has_the_typed_api() {
     let (g, opt) = law();
     let l = Listing::new("ctc", "ARM", &g, &opt).with_joints(joints());
     let src = emit_python(&l);
@@ -255,10 +221,13 @@ fn the_python_module_has_the_typed_api_and_computes_the_law() {
     assert!(src.text.contains("math.cos(state.q[0])") && src.text.contains("_sign(state.qp[0])"), "{}", src.text);
     let names: Vec<String> = files(&l, Format::PythonController).into_iter().map(|(n, _)| n).collect();
     assert_eq!(names, ["ARM_ctc_controller.py"]);
-    if !have_required("python3") {
-        eprintln!("note: python3 not found: the Python controller module was not run");
-        return;
-    }
+}
+
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn the_python_module_computes_the_law() {
+    let (g, opt) = law();
+    let src = emit_python(&Listing::new("ctc", "ARM", &g, &opt).with_joints(joints()));
     let dir = temp("python");
     std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
     let main = "import ARM_ctc_controller as law\n\
@@ -362,6 +331,7 @@ fn close_to_expected(text: &str) {
 /// arm without a symbolic inverse): Rust `torque` returns a `Result`, C an `int` status, and each
 /// computes the torques of an independent evaluation (the 2×2 system by Cramer's rule).
 #[test]
+#[cfg_attr(not(all(have_rustc, have_gcc)), ignore = "needs rustc and gcc on PATH")]
 fn a_law_with_a_solve_in_its_middle_compiles_and_computes() {
     let (g, opt, solve) = solved_law();
     let l = Listing::new("ctc", "ARM", &g, &opt).with_solve(Some(solve)).with_joints(two_joints());
@@ -407,20 +377,26 @@ fn a_law_with_a_solve_in_its_middle_compiles_and_computes() {
     let run = Command::new(dir.join("main")).output().unwrap();
     assert!(run.status.success(), "status {:?}", run.status);
     close_to_expected(&String::from_utf8_lossy(&run.stdout));
+    let _ = std::fs::remove_dir_all(&dir);
+}
 
+/// The Python controller module of the law with a solve in its middle computes the torques of
+/// the independent evaluation.
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn a_law_with_a_solve_in_its_middle_runs_in_python() {
+    let (g, opt, solve) = solved_law();
+    let l = Listing::new("ctc", "ARM", &g, &opt).with_solve(Some(solve)).with_joints(two_joints());
     let src = emit_python(&l);
-    if have_required("python3") {
-        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
-        let main = "import ARM_ctc_controller as law\nparams = law.Params()\nparams.set('G3', -9.81)\n\
-            c = law.Controller(params, law.Gains.critically_damped([4.0, 3.0]))\n\
-            tau = c.torque(law.State(q=[0.3, -0.4], qp=[-0.7, 0.6]), law.Reference(q=[0.5, 0.1], qp=[0.2, -0.3], qdp=[1.5, -0.8]))\n\
-            print(repr(tau[0]), repr(tau[1]))\n";
-        std::fs::write(dir.join("main.py"), main).unwrap();
-        let run = Command::new("python3").arg("main.py").current_dir(&dir).output().unwrap();
-        assert!(run.status.success(), "{}\n{}", String::from_utf8_lossy(&run.stderr), src.text);
-        close_to_expected(&String::from_utf8_lossy(&run.stdout));
-    } else {
-        eprintln!("note: python3 not found: the Python controller module was not run");
-    }
+    let dir = temp("solved-python");
+    std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+    let main = "import ARM_ctc_controller as law\nparams = law.Params()\nparams.set('G3', -9.81)\n\
+        c = law.Controller(params, law.Gains.critically_damped([4.0, 3.0]))\n\
+        tau = c.torque(law.State(q=[0.3, -0.4], qp=[-0.7, 0.6]), law.Reference(q=[0.5, 0.1], qp=[0.2, -0.3], qdp=[1.5, -0.8]))\n\
+        print(repr(tau[0]), repr(tau[1]))\n";
+    std::fs::write(dir.join("main.py"), main).unwrap();
+    let run = Command::new("python3").arg("main.py").current_dir(&dir).output().unwrap();
+    assert!(run.status.success(), "{}\n{}", String::from_utf8_lossy(&run.stderr), src.text);
+    close_to_expected(&String::from_utf8_lossy(&run.stdout));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -577,24 +577,6 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// Whether `tool` (a program on PATH, or `py:MODULE` for a python3 module) is here. A tool named
-/// in `ROBOTC_REQUIRE_TOOLS` (comma-separated; CI sets it) must be: its absence fails the test
-/// instead of skipping the run, so a missing install step cannot pass unnoticed.
-fn have(tool: &str) -> bool {
-    let found = match tool.strip_prefix("py:") {
-        Some(module) => {
-            Command::new("python3").args(["-c", &format!("import {module}")]).output().is_ok_and(|o| o.status.success())
-        }
-        None => Command::new("which").arg(tool).output().is_ok_and(|o| o.status.success()),
-    };
-    let required = std::env::var("ROBOTC_REQUIRE_TOOLS").unwrap_or_default();
-    assert!(
-        found || !required.split(',').any(|t| t.trim() == tool),
-        "{tool} is required (ROBOTC_REQUIRE_TOOLS) but absent"
-    );
-    found
-}
-
 fn run(dir: &Path, program: &str, args: &[&str]) -> String {
     let out = Command::new(program).args(args).current_dir(dir).output().unwrap_or_else(|e| panic!("{program}: {e}"));
     assert!(
@@ -620,6 +602,7 @@ fn all() -> (Vec<Case>, Vec<Data>) {
 // ---- compiled and run ----------------------------------------------------------------------
 
 #[test]
+#[cfg_attr(not(have_gcc), ignore = "gcc is not on PATH")]
 fn c_compiles_warning_free_and_matches() {
     let (cases, data) = runnable();
     let dir = temp_dir("c");
@@ -655,6 +638,7 @@ fn c_compiles_warning_free_and_matches() {
 }
 
 #[test]
+#[cfg_attr(not(have_rustc), ignore = "rustc is not on PATH")]
 fn rust_compiles_warning_free_and_matches() {
     let (cases, data) = runnable();
     let dir = temp_dir("rust");
@@ -823,6 +807,7 @@ fn python_driver(cases: &[Case], data: &[Data], numpy: bool) -> (PathBuf, String
 }
 
 #[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
 fn python_math_runs_and_matches() {
     let (cases, data) = runnable();
     let (dir, drv) = python_driver(&cases, &data, false);
@@ -833,36 +818,34 @@ fn python_math_runs_and_matches() {
 }
 
 #[test]
+#[cfg_attr(not(have_numpy), ignore = "python3 cannot import numpy (CI installs it from PyPI)")]
 fn python_numpy_runs_and_matches() {
-    let numpy = have("py:numpy");
-    if !numpy {
-        eprintln!("note: numpy is not installed for python3: the numpy variant is only syntax-checked");
-    }
     let (cases, data) = runnable();
     let (dir, drv) = python_driver(&cases, &data, true);
-    if numpy {
-        std::fs::write(dir.join("driver.py"), drv).unwrap();
-        let out = run(&dir, "python3", &["driver.py"]);
-        check_output("numpy", &out, &cases, &data);
-    } else {
-        // compile every module to bytecode (a syntax check that needs no numpy)
-        for e in std::fs::read_dir(&dir).unwrap() {
-            let p = e.unwrap().path();
-            run(&dir, "python3", &["-m", "py_compile", p.to_str().unwrap()]);
-        }
+    std::fs::write(dir.join("driver.py"), drv).unwrap();
+    let out = run(&dir, "python3", &["driver.py"]);
+    check_output("numpy", &out, &cases, &data);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The numpy variant compiles to bytecode: a syntax check that needs no numpy.
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn python_numpy_modules_compile() {
+    let (cases, _) = runnable();
+    let dir = temp_dir("numpy_compile");
+    for case in &cases {
+        let src = python::emit_numpy(&case.listing());
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        run(&dir, "python3", &["-m", "py_compile", &src.file_name]);
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
+#[cfg_attr(not(have_octave), ignore = "octave is not on PATH (CI installs it)")]
 fn octave_runs_and_matches_if_installed() {
     let (cases, data) = runnable();
-    if !have("octave") {
-        eprintln!(
-            "note: octave is not on PATH: the MATLAB output is checked by `matlab_structure` and `transliterated` only"
-        );
-        return;
-    }
     let dir = temp_dir("octave");
     let mut drv = String::from("format long;\n");
     for (case, d) in cases.iter().zip(&data) {
@@ -885,14 +868,9 @@ fn octave_runs_and_matches_if_installed() {
 }
 
 #[test]
+#[cfg_attr(not(have_gfortran), ignore = "gfortran is not on PATH (CI installs it)")]
 fn fortran_compiles_and_matches_if_installed() {
     let (cases, data) = runnable();
-    if !have("gfortran") {
-        eprintln!(
-            "note: gfortran is not on PATH: the Fortran output is checked by `fortran_structure` and `transliterated` only"
-        );
-        return;
-    }
     let dir = temp_dir("fortran");
     let mut uses = String::new();
     let mut body = String::new();
@@ -926,14 +904,9 @@ fn fortran_compiles_and_matches_if_installed() {
 }
 
 #[test]
+#[cfg_attr(not(have_julia), ignore = "julia is not on PATH (CI parses the Julia with tree-sitter instead)")]
 fn julia_runs_and_matches_if_installed() {
     let (cases, data) = runnable();
-    if !have("julia") {
-        eprintln!(
-            "note: julia is not on PATH: the Julia output is checked by `julia_structure` and `transliterated` only"
-        );
-        return;
-    }
     let dir = temp_dir("julia");
     let mut drv = String::new();
     for (case, d) in cases.iter().zip(&data) {
@@ -959,11 +932,8 @@ fn julia_runs_and_matches_if_installed() {
 /// tree-sitter's Julia grammar (PyPI `tree-sitter-julia`): no ERROR or MISSING node anywhere.
 /// The same parser must reject a broken file, so the check can fail.
 #[test]
+#[cfg_attr(not(have_tree_sitter_julia), ignore = "python3 cannot import tree_sitter_julia (CI installs it from PyPI)")]
 fn julia_parses_with_tree_sitter_if_installed() {
-    if !have("py:tree_sitter_julia") {
-        eprintln!("note: python3 has no tree_sitter_julia: the Julia output is checked by `julia_structure` only");
-        return;
-    }
     let (cases, _) = runnable();
     let dir = temp_dir("julia_ts");
     let mut files = Vec::new();
@@ -1157,6 +1127,7 @@ fn julia_structure() {
 /// with python3: checks their expressions (operators, precedence, literals, function names)
 /// numerically even where those toolchains are missing.
 #[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
 fn transliterated() {
     let (cases, data) = all();
     let dir = temp_dir("translit");
@@ -1407,6 +1378,7 @@ fn dump() {
 /// A singular matrix (two equal rows at every point) and one that is not positive definite
 /// are reported: C returns 1 (outputs NaN), Rust `Err(SolveError)`, Python raises.
 #[test]
+#[cfg_attr(not(all(have_gcc, have_rustc, have_python3)), ignore = "needs gcc, rustc and python3 on PATH")]
 fn singular_solves_are_reported() {
     for method in [SolveMethod::Lu, SolveMethod::Cholesky] {
         let mut g = Graph::new();
@@ -1566,6 +1538,7 @@ fn defaults_are_the_spec_values() {
 /// `DEFAULTS` and default arguments) and the other inputs gives what `evaluate` gives with the
 /// symbols' values.
 #[test]
+#[cfg_attr(not(all(have_gcc, have_rustc, have_python3)), ignore = "needs gcc, rustc and python3 on PATH")]
 fn defaults_give_the_evaluator_numbers() {
     let case = defaults_case();
     let l = case.listing();
@@ -1636,11 +1609,8 @@ fn defaults_give_the_evaluator_numbers() {
 /// the functions compiled from the C sources by gcc: the `extern "C"` guards make the names
 /// link, and the numbers are the evaluator's.
 #[test]
+#[cfg_attr(not(all(have_gcc, have_gxx)), ignore = "needs gcc and g++ on PATH")]
 fn cpp_includes_the_c_headers_and_matches() {
-    if !have("g++") {
-        eprintln!("note: g++ is not on PATH: the headers are not compiled as C++");
-        return;
-    }
     let (mut cases, mut data) = runnable();
     let extra = defaults_case();
     let extra_data = self::data(&extra, 2000);

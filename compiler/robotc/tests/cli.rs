@@ -167,11 +167,8 @@ fn eval_of_the_fast_geometric_model_matches_the_reference_transforms() {
 /// The C emitted for the RX-90 fast geometric model compiles with -Wall -Wextra -Werror and
 /// prints the numbers of `robotc eval`.
 #[test]
+#[cfg_attr(not(have_gcc), ignore = "gcc is not on PATH")]
 fn emitted_c_compiles_and_agrees_with_eval() {
-    if Command::new("gcc").arg("--version").output().is_err() {
-        eprintln!("gcc not found: skipped");
-        return;
-    }
     let dir = std::env::temp_dir().join(format!("robotc-c-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out =
@@ -234,20 +231,18 @@ fn emitted_c_compiles_and_agrees_with_eval() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The Rust and the Python emitted for the RX-90 fast geometric model run and print the
-/// numbers of `robotc eval` (inputs in the order of `INPUT_NAMES` / `INPUTS`).
-#[test]
-fn emitted_rust_and_python_run_and_agree_with_eval() {
-    let dir = std::env::temp_dir().join(format!("robotc-rs-py-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// The RX-90 fast geometric model emitted as `format` (`rust` or `python`) into `dir`, the
+/// arguments of a point in the order of its inputs (`INPUT_NAMES` / `INPUTS`), and a check
+/// that printed numbers are those of `robotc eval` there.
+fn rx90_fgm(dir: &Path, format: &str) -> (String, Vec<String>, impl Fn(&str, &str)) {
+    std::fs::create_dir_all(dir).unwrap();
     let source = |format: &str| {
         let out = robotc(&["model", "std/robots/rx90.symo", "--model", "fgm", "--format", format]);
         assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
         stdout(&out)
     };
-    let rust = source("rust");
-    let python = source("python");
     // The input names, in order, from the Rust constant.
+    let rust = source("rust");
     let line = rust.lines().find(|l| l.starts_with("pub const INPUT_NAMES")).expect("INPUT_NAMES");
     let names: Vec<String> = line.split('"').skip(1).step_by(2).map(str::to_string).collect();
     let values: Vec<f64> = (0..names.len()).map(|k| 0.3 - 0.11 * k as f64).collect();
@@ -268,14 +263,24 @@ fn emitted_rust_and_python_run_and_agree_with_eval() {
         .map(|(r, s)| expected[format!("T0T6{r}{s}")].as_f64().unwrap())
         .collect();
     let args: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
-    let compare = |label: &str, printed: &str| {
+    let compare = move |label: &str, printed: &str| {
         let got: Vec<f64> = printed.lines().map(|l| l.trim().parse().unwrap()).collect();
         assert_eq!(got.len(), 12, "{label}: {printed}");
         for (g, e) in got.iter().zip(&expected) {
             assert!((g - e).abs() <= 1e-12 * (1.0 + e.abs()), "{label}: {g} vs eval {e}");
         }
     };
+    let text = if format == "rust" { rust } else { source(format) };
+    (text, args, compare)
+}
 
+/// The Rust emitted for the RX-90 fast geometric model runs and prints the numbers of
+/// `robotc eval`.
+#[test]
+#[cfg_attr(not(have_rustc), ignore = "rustc is not on PATH")]
+fn emitted_rust_runs_and_agrees_with_eval() {
+    let dir = std::env::temp_dir().join(format!("robotc-rs-{}", std::process::id()));
+    let (rust, args, compare) = rx90_fgm(&dir, "rust");
     std::fs::write(dir.join("model.rs"), &rust).unwrap();
     let main = format!(
         "mod model;\nfn main() {{\n    let out = model::fgm_array(&[{}]);\n    for v in out {{ println!(\"{{v:?}}\"); }}\n}}\n",
@@ -289,16 +294,21 @@ fn emitted_rust_and_python_run_and_agree_with_eval() {
         .expect("rustc runs");
     assert!(rustc.status.success(), "{}", String::from_utf8_lossy(&rustc.stderr));
     compare("rust", &stdout(&Command::new(dir.join("model_rs")).output().unwrap()));
+    let _ = std::fs::remove_dir_all(&dir);
+}
 
+/// The Python emitted for the RX-90 fast geometric model runs and prints the numbers of
+/// `robotc eval`.
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn emitted_python_runs_and_agrees_with_eval() {
+    let dir = std::env::temp_dir().join(format!("robotc-py-{}", std::process::id()));
+    let (python, args, compare) = rx90_fgm(&dir, "python");
     std::fs::write(dir.join("model_py.py"), &python).unwrap();
     let script = format!("import model_py\nfor v in model_py.fgm({}):\n    print(repr(v))\n", args.join(", "));
-    match Command::new("python3").arg("-c").arg(&script).current_dir(&dir).output() {
-        Ok(out) => {
-            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-            compare("python", &stdout(&out));
-        }
-        Err(_) => eprintln!("python3 not found: skipped"),
-    }
+    let out = Command::new("python3").arg("-c").arg(&script).current_dir(&dir).output().expect("python3 runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    compare("python", &stdout(&out));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -434,6 +444,7 @@ fn emitted_code_agrees_with_eval(file: &str, model_args: &[&str], function: &str
 
 /// The kinematic and loop models' emitted code (C, Rust, Python) agrees with `robotc eval`.
 #[test]
+#[cfg_attr(not(all(have_gcc, have_rustc, have_python3)), ignore = "needs gcc, rustc and python3 on PATH")]
 fn emitted_kinematic_models_agree_with_eval() {
     emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "jac"], "jac");
     emitted_code_agrees_with_eval(
@@ -458,6 +469,7 @@ fn emitted_kinematic_models_agree_with_eval() {
 /// robot with friction, rotor inertia and wrench symbols, a tree, and the equivalent tree of
 /// a closed loop.
 #[test]
+#[cfg_attr(not(all(have_gcc, have_rustc, have_python3)), ignore = "needs gcc, rustc and python3 on PATH")]
 fn emitted_dynamic_models_agree_with_eval() {
     emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "dyn"], "dyn");
     emitted_code_agrees_with_eval("examples/rx90.symo", &["--model", "dyn", "--outputs", "GAM*,E*,N*"], "dyn");
@@ -474,6 +486,7 @@ fn emitted_dynamic_models_agree_with_eval() {
 /// of the RX-90 (sign(q̇) of the Coulomb friction columns included), `fdi` of a tree, and the
 /// energy (on the base parameters) and power models of the RX-90.
 #[test]
+#[cfg_attr(not(all(have_gcc, have_rustc, have_python3)), ignore = "needs gcc, rustc and python3 on PATH")]
 fn emitted_identification_models_agree_with_eval() {
     emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "dim"], "dim");
     emitted_code_agrees_with_eval("examples/tree3.symo", &["--model", "fdi"], "fdi");
@@ -485,6 +498,7 @@ fn emitted_identification_models_agree_with_eval() {
 /// block-triangular, and a 7R loop with a block of 5 passive joints): their emitted C, Rust and
 /// Python solve it and agree with `robotc eval`.
 #[test]
+#[cfg_attr(not(all(have_gcc, have_rustc, have_python3)), ignore = "needs gcc, rustc and python3 on PATH")]
 fn emitted_numeric_solves_agree_with_eval() {
     emitted_code_agrees_with_eval("std/robots/rx90.symo", &["--model", "inv", "--projection", "0"], "inv");
     emitted_code_agrees_with_eval("compiler/robotc/tests/fixtures/spatial_7r.symo", &["--model", "ickel"], "ickel");

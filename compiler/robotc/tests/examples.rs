@@ -118,11 +118,8 @@ fn the_controller_formats_on_the_command_line() {
 /// The C version of the example: -Wall -Wextra -Werror, and its run stays within the bound of
 /// the gains (it exits 1 otherwise).
 #[test]
+#[cfg_attr(not(have_gcc), ignore = "gcc is not on PATH")]
 fn the_rx90_controller_example_in_c_compiles_and_tracks() {
-    if Command::new("gcc").arg("--version").output().is_err() {
-        eprintln!("gcc not found: skipped");
-        return;
-    }
     let src = repo().join("examples/rx90-controller/c");
     let exe = std::env::temp_dir().join(format!("robotc-rx90-controller-{}", std::process::id()));
     let compile = Command::new("gcc")
@@ -167,18 +164,6 @@ fn controller_models_on_the_command_line() {
         assert_ne!(out.status.code(), Some(0), "{spec}");
         assert!(stderr.contains(message), "{spec}: {stderr}");
     }
-}
-
-/// Whether `tool` runs here. A tool named in `ROBOTC_REQUIRE_TOOLS` (comma-separated; CI sets
-/// it) must: its absence fails the test instead of skipping it (as in codegen's tests/emit.rs).
-fn have(tool: &str) -> bool {
-    let found = Command::new(tool).arg("--version").output().is_ok_and(|o| o.status.success());
-    let required = std::env::var("ROBOTC_REQUIRE_TOOLS").unwrap_or_default();
-    assert!(
-        found || !required.split(',').any(|t| t.trim() == tool),
-        "{tool} is required (ROBOTC_REQUIRE_TOOLS) but absent"
-    );
-    found
 }
 
 fn temp(name: &str) -> PathBuf {
@@ -228,6 +213,7 @@ fn assert_close(what: &str, got: &[f64], want: &[f64]) {
 /// `--format python-controller` of the RX-90's `ctc`: the module runs with python3 and its
 /// `Controller.torque` is `robotc eval` of the law to 1e-12.
 #[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
 fn the_rx90_python_controller_computes_the_law() {
     let dir = temp("python-controller");
     let (_, want) = rx90_ctc_point(&dir);
@@ -239,10 +225,6 @@ fn the_rx90_python_controller_computes_the_law() {
         .expect("robotc runs");
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(dir.join("RX90_ctc_controller.py").is_file());
-    if !have("python3") {
-        eprintln!("note: python3 not found: the RX-90 Python controller module was not run");
-        return;
-    }
     let driver = "import json\nimport RX90_ctc_controller as law\n\
         v = json.load(open('values.json'))\n\
         assert law.Params().D3 == 0.45 and law.Params().G3 == 0.0, 'the spec values are the defaults'\n\
@@ -360,12 +342,9 @@ fn the_rx90_no_std_controller_compiles_and_agrees() {
 const UR5: &str = "compiler/models/tests/fixtures/control/ur5.symo";
 
 /// `ctc-operational` on a UR5-type arm (no spherical wrist, so no symbolic inverse of iJ6,j):
-/// the listing solves numerically in its middle; every format is written; the flat C (-Wall
-/// -Wextra -Werror) and Rust (-D warnings) compile and run, and with python3 the Python module,
-/// equal to `robotc eval` to 1e-12; the controller modules compile.
-#[test]
-fn the_operational_law_without_a_symbolic_inverse_compiles_and_agrees() {
-    let dir = temp("ur5-operational");
+/// the listing solves numerically in its middle; every format is written into `dir`. The
+/// point's values as a C/Rust/Python argument list, and `robotc eval` there.
+fn ur5_operational(dir: &Path) -> (String, Vec<f64>) {
     let json: serde_json::Value = serde_json::from_str(&generate(UR5, "ctc-operational", "json")).expect("json");
     assert!(json["solve"]["then"].is_object(), "a solve in the middle: {}", json["solve"]);
     let names: Vec<String> =
@@ -388,13 +367,26 @@ fn the_operational_law_without_a_symbolic_inverse_compiles_and_agrees() {
     for format in ["c", "rust", "python", "rust-controller", "c-controller", "python-controller"] {
         let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
             .args(["model", UR5, "--model", "ctc-operational", "--format", format, "-o"])
-            .arg(&dir)
+            .arg(dir)
             .current_dir(repo())
             .output()
             .expect("robotc runs");
         assert_eq!(out.status.code(), Some(0), "{format}: {}", String::from_utf8_lossy(&out.stderr));
     }
-    let list = values.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(", ");
+    (values.iter().map(|v| format!("{v:e}")).collect::<Vec<_>>().join(", "), want)
+}
+
+fn numbers(bytes: &[u8]) -> Vec<f64> {
+    String::from_utf8_lossy(bytes).split_whitespace().map(|x| x.parse().expect("a number")).collect()
+}
+
+/// The UR5-type `ctc-operational`: the flat C (-Wall -Wextra -Werror) and Rust (-D warnings)
+/// compile and run, equal to `robotc eval` to 1e-12; the controller modules compile.
+#[test]
+#[cfg_attr(not(all(have_gcc, have_rustc)), ignore = "needs gcc and rustc on PATH")]
+fn the_operational_law_without_a_symbolic_inverse_compiles_and_agrees() {
+    let dir = temp("ur5-operational");
+    let (list, want) = ur5_operational(&dir);
     let driver = format!(
         "#include <stdio.h>\n#include \"UR5_ctc_operational.h\"\nint main(void)\n{{\n    const double in[] = {{{list}}};\n    \
          double out[6];\n    int k;\n    if (UR5_ctc_operational_array(in, out)) return 2;\n    \
@@ -408,9 +400,6 @@ fn the_operational_law_without_a_symbolic_inverse_compiles_and_agrees() {
     };
     gcc(&["-o", "driver", "driver.c", "UR5_ctc_operational.c", "-lm"]);
     gcc(&["-c", "UR5_ctc_operational_controller.c"]);
-    let numbers = |bytes: &[u8]| -> Vec<f64> {
-        String::from_utf8_lossy(bytes).split_whitespace().map(|x| x.parse().expect("a number")).collect()
-    };
     let run = Command::new(dir.join("driver")).output().expect("the driver runs");
     assert!(run.status.success(), "C status {:?}", run.status);
     assert_close("C vs eval", &numbers(&run.stdout), &want);
@@ -428,16 +417,22 @@ fn the_operational_law_without_a_symbolic_inverse_compiles_and_agrees() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let run = Command::new(dir.join("main")).output().expect("the program runs");
     assert_close("Rust vs eval", &numbers(&run.stdout), &want);
-    if have("python3") {
-        let script = format!(
-            "import UR5_ctc_operational as m\nimport UR5_ctc_operational_controller\nfor x in m.ctc_operational({list}):\n    print(repr(x))\n"
-        );
-        std::fs::write(dir.join("run.py"), script).unwrap();
-        let run = Command::new("python3").arg("run.py").current_dir(&dir).output().expect("python3 runs");
-        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-        assert_close("Python vs eval", &numbers(&run.stdout), &want);
-    } else {
-        eprintln!("note: python3 not found: the UR5-type Python module was not run");
-    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The UR5-type `ctc-operational` Python module runs (and the controller module imports),
+/// equal to `robotc eval` to 1e-12.
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn the_operational_law_without_a_symbolic_inverse_runs_in_python() {
+    let dir = temp("ur5-operational-python");
+    let (list, want) = ur5_operational(&dir);
+    let script = format!(
+        "import UR5_ctc_operational as m\nimport UR5_ctc_operational_controller\nfor x in m.ctc_operational({list}):\n    print(repr(x))\n"
+    );
+    std::fs::write(dir.join("run.py"), script).unwrap();
+    let run = Command::new("python3").arg("run.py").current_dir(&dir).output().expect("python3 runs");
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_close("Python vs eval", &numbers(&run.stdout), &want);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -86,12 +86,13 @@ fn check(lang: &str, text: &str, names: &[String], expected: &BTreeMap<String, f
     }
 }
 
-#[test]
-fn the_defaults_give_the_numbers_of_eval() {
-    let dir = temp_dir("defaults");
-    let header = emit_c(&dir, &[]);
+/// A C program over the emitted `jac` that fills the inputs with the header's defaults and
+/// the joint positions of [`eval_at`], and prints the outputs; written to `dir/main.c`. The
+/// joint positions, the output names, and `robotc eval` there.
+fn c_program(dir: &Path) -> (Vec<f64>, Vec<String>, BTreeMap<String, f64>) {
+    let header = emit_c(dir, &[]);
     assert!(header.contains("[6] D3: constant, default 0.45"), "{header}");
-    let (q, expected) = eval_at(&dir);
+    let (q, expected) = eval_at(dir);
     let names: Vec<String> = expected.keys().cloned().collect();
     let mut body = String::from(
         "    struct RX90Tool_jac_in in;\n    struct RX90Tool_jac_out out;\n    RX90Tool_jac_defaults(&in);\n",
@@ -106,16 +107,20 @@ fn the_defaults_give_the_numbers_of_eval() {
     let program =
         format!("#include <stdio.h>\n#include \"RX90Tool_jac.h\"\n\nint main(void)\n{{\n{body}    return 0;\n}}\n");
     std::fs::write(dir.join("main.c"), &program).unwrap();
-    let c = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
-    run(&dir, "gcc", &[&c[..], &["-o", "main", "main.c", "RX90Tool_jac.c", "-lm"]].concat());
+    (q, names, expected)
+}
+
+const C_FLAGS: [&str; 5] = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"];
+
+/// The C and the Python of `jac` fill the constants the caller leaves out with the spec's values:
+/// both print `robotc eval`'s numbers.
+#[test]
+#[cfg_attr(not(all(have_gcc, have_python3)), ignore = "needs gcc and python3 on PATH")]
+fn the_defaults_give_the_numbers_of_eval() {
+    let dir = temp_dir("defaults");
+    let (q, names, expected) = c_program(&dir);
+    run(&dir, "gcc", &[&C_FLAGS[..], &["-o", "main", "main.c", "RX90Tool_jac.c", "-lm"]].concat());
     check("C", &run(&dir, "./main", &[]), &names, &expected);
-    // the same program as C++, linked to the object gcc compiled
-    if Command::new("g++").arg("--version").output().is_ok_and(|o| o.status.success()) {
-        run(&dir, "gcc", &[&c[..], &["-c", "-o", "jac.o", "RX90Tool_jac.c"]].concat());
-        let cpp = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-x", "c++", "-o", "main_cpp", "main.c"];
-        run(&dir, "g++", &[&cpp[..], &["-x", "none", "jac.o", "-lm"]].concat());
-        check("C++", &run(&dir, "./main_cpp", &[]), &names, &expected);
-    }
     // Python: D3 and RL4 are default arguments
     let d = dir.to_str().unwrap();
     ok(robotc(&["model", ROBOT, "--model", "jac", "--format", "python", "-o", d]));
@@ -127,5 +132,18 @@ fn the_defaults_give_the_numbers_of_eval() {
     );
     std::fs::write(dir.join("check.py"), script).unwrap();
     check("Python", &run(&dir, "python3", &["check.py"]), &names, &expected);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The C program of the defaults as C++, linked to the object gcc compiled: the same numbers.
+#[test]
+#[cfg_attr(not(all(have_gcc, have_gxx)), ignore = "needs gcc and g++ on PATH")]
+fn the_defaults_give_the_numbers_of_eval_in_cpp() {
+    let dir = temp_dir("defaults-cpp");
+    let (_, names, expected) = c_program(&dir);
+    run(&dir, "gcc", &[&C_FLAGS[..], &["-c", "-o", "jac.o", "RX90Tool_jac.c"]].concat());
+    let cpp = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-x", "c++", "-o", "main_cpp", "main.c"];
+    run(&dir, "g++", &[&cpp[..], &["-x", "none", "jac.o", "-lm"]].concat());
+    check("C++", &run(&dir, "./main_cpp", &[]), &names, &expected);
     let _ = std::fs::remove_dir_all(&dir);
 }
