@@ -9,9 +9,10 @@
 //! ```
 //!
 //! that is the code, the primary span as 1-based `LINE:COL-LINE:COL` (columns in bytes of the
-//! text as loaded, UTF-8) and a substring of the message. The check is exact: the file must
-//! produce the same multiset of (code, span), each message containing its substring, and no
-//! other diagnostic. The pipeline is the real one (`Workspace` + `file_diagnostics`), with
+//! text as loaded, UTF-8) and a substring of the message. A `// help:` line right after it
+//! gives a substring of the diagnostic's hint (`// help: write `-0.425 m``). The check is
+//! exact: the file must produce the same multiset of (code, span), each message (and hint)
+//! containing its substring, and no other diagnostic. The pipeline is the real one (`Workspace` + `file_diagnostics`), with
 //! `tests/fixtures/bad` as the project root (it holds a `robotc.toml`) so that fixtures can
 //! `use lib::...` modules; those modules must raise no diagnostic themselves.
 //!
@@ -58,6 +59,8 @@ struct Expectation {
     code: String,
     span: (Pos, Pos),
     message: String,
+    /// A substring of the hint, from a `// help:` line.
+    help: Option<String>,
 }
 
 /// One diagnostic reported by the pipeline, positioned.
@@ -67,6 +70,7 @@ struct Actual {
     severity: Severity,
     span: (Pos, Pos),
     message: String,
+    hint: Option<String>,
 }
 
 fn parse_pos(s: &str) -> Option<Pos> {
@@ -77,14 +81,26 @@ fn parse_pos(s: &str) -> Option<Pos> {
 
 /// The expectations of the header: the leading `//` lines, of which the `// expect:` ones.
 fn parse_expectations(text: &str) -> Result<Vec<Expectation>, String> {
-    let mut out = Vec::new();
+    let mut out: Vec<Expectation> = Vec::new();
+    let mut previous_was_expect = false;
     for (number, line) in text.lines().enumerate() {
         let line = line.trim_end_matches('\r');
         if !line.starts_with("//") {
             break;
         }
-        let Some(rest) = line.strip_prefix("// expect:") else { continue };
         let bad = |why: &str| format!("line {}: {why}: `{line}`", number + 1);
+        if let Some(help) = line.strip_prefix("// help:") {
+            let help = help.trim();
+            match out.last_mut() {
+                _ if help.is_empty() => return Err(bad("no hint substring")),
+                Some(Expectation { help: h @ None, .. }) if previous_was_expect => *h = Some(help.to_string()),
+                _ => return Err(bad("a `// help:` line must follow an `// expect:` line")),
+            }
+            previous_was_expect = false;
+            continue;
+        }
+        previous_was_expect = false;
+        let Some(rest) = line.strip_prefix("// expect:") else { continue };
         let mut parts = rest.trim().splitn(3, ' ');
         let code = parts.next().unwrap_or_default();
         let span = parts.next().ok_or_else(|| bad("no span"))?;
@@ -105,7 +121,8 @@ fn parse_expectations(text: &str) -> Result<Vec<Expectation>, String> {
         if message.is_empty() {
             return Err(bad("no message substring"));
         }
-        out.push(Expectation { code: code.to_string(), span: (start, end), message: message.to_string() });
+        out.push(Expectation { code: code.to_string(), span: (start, end), message: message.to_string(), help: None });
+        previous_was_expect = true;
     }
     Ok(out)
 }
@@ -135,6 +152,7 @@ fn analyse(path: &Path, display: &str) -> Result<Analysis, String> {
             severity: d.severity,
             span: (pos(d.span.start), pos(d.span.end)),
             message: d.message.clone(),
+            hint: d.hint.clone(),
         })
         .collect();
     let in_modules = ws
@@ -162,10 +180,13 @@ fn compare(expected: &[Expectation], actual: &[Actual]) -> Option<String> {
     let mut taken = vec![false; actual.len()];
     let mut matched: Vec<Option<usize>> = Vec::with_capacity(expected.len());
     for e in expected {
-        let found = actual
-            .iter()
-            .enumerate()
-            .position(|(i, a)| !taken[i] && a.code == e.code && a.span == e.span && a.message.contains(&e.message));
+        let found = actual.iter().enumerate().position(|(i, a)| {
+            !taken[i]
+                && a.code == e.code
+                && a.span == e.span
+                && a.message.contains(&e.message)
+                && e.help.as_ref().is_none_or(|h| a.hint.as_ref().is_some_and(|hint| hint.contains(h)))
+        });
         if let Some(i) = found {
             taken[i] = true;
         }
@@ -185,11 +206,12 @@ fn compare(expected: &[Expectation], actual: &[Actual]) -> Option<String> {
             None => {
                 let _ = writeln!(
                     table,
-                    "    {:<6} {:<5} {:<15} expected, not reported: \"{}\"",
+                    "    {:<6} {:<5} {:<15} expected, not reported: \"{}\"{}",
                     "MISS",
                     e.code,
                     show_span(e.span),
-                    e.message
+                    e.message,
+                    e.help.as_ref().map_or(String::new(), |h| format!(" with help \"{h}\""))
                 );
             }
         }
@@ -207,6 +229,9 @@ fn compare(expected: &[Expectation], actual: &[Actual]) -> Option<String> {
     let _ = writeln!(table, "    all the diagnostics reported, as header lines:");
     for a in actual {
         let _ = writeln!(table, "      // expect: {} {} {}", a.code, show_span(a.span), a.message);
+        if let Some(hint) = &a.hint {
+            let _ = writeln!(table, "      // help: {hint}");
+        }
     }
     Some(table)
 }
@@ -364,12 +389,19 @@ fn expectation_headers_parse() {
     assert_eq!(e[0].span, ((4, 26), (4, 29)));
     assert_eq!(e[0].message, "unknown link `j11`");
     assert_eq!(e[1].span, ((1, 1), (1, 1)));
+    assert_eq!(e[0].help, None);
+    let e = parse_expectations("// expect: W0303 1:1-1:3 missing unit\n// help: write `-0.425 m`\nrobot A {}\n")
+        .expect("valid");
+    assert_eq!(e[0].help.as_deref(), Some("write `-0.425 m`"));
     for bad in [
         "// expect: E101 1:1-1:2 x",
         "// expect: E0101 1:1 x",
         "// expect: E0101 0:1-1:2 x",
         "// expect: E0101 2:1-1:2 x",
         "// expect: E0101 1:1-1:2",
+        "// help: a hint with no expectation",
+        "// expect: E0101 1:1-1:2 x\n// a comment\n// help: not right after it",
+        "// expect: E0101 1:1-1:2 x\n// help:",
     ] {
         assert!(parse_expectations(bad).is_err(), "{bad}");
     }

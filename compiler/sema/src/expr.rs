@@ -112,25 +112,29 @@ impl<'s> ExprLowerer<'s> {
         (lowered.expr, lowered.dim)
     }
 
-    /// The top-level terms of a sum (through negations and parentheses).
-    fn terms<'e>(e: &'e ast::Expr, out: &mut Vec<&'e ast::Expr>) {
+    /// The top-level terms of a sum (through negations and parentheses), each with the text it
+    /// is written as: itself, or the negation directly around a literal (`-0.425`).
+    fn terms<'e>(e: &'e ast::Expr, out: &mut Vec<(&'e ast::Expr, &'e ast::Expr)>) {
         match &e.kind {
             ExprKind::Binary(BinOp::Add | BinOp::Sub, a, b) => {
                 Self::terms(a, out);
                 Self::terms(b, out);
             }
+            ExprKind::Neg(x) if matches!(x.kind, ExprKind::Number { .. }) => out.push((x, e)),
             ExprKind::Neg(x) | ExprKind::Paren(x) => Self::terms(x, out),
-            _ => out.push(e),
+            _ => out.push((e, e)),
         }
     }
 
     fn warn_bare_terms(&mut self, e: &ast::Expr, field: &str, expected: Dim) {
         let mut terms = Vec::new();
         Self::terms(e, &mut terms);
-        for term in terms {
+        for (term, written) in terms {
             match &term.kind {
                 ExprKind::Number { text, unit: None } if Number::parse_literal(text).is_some_and(|n| !n.is_zero()) => {
-                    self.missing_unit(term.span.clone(), field, expected, text);
+                    // The hint quotes the literal with the minus written before it: `-0.425 m`.
+                    let text = if written.span == term.span { text.clone() } else { format!("-{text}") };
+                    self.missing_unit(written.span.clone(), field, expected, &text);
                 }
                 ExprKind::Ident(name) => {
                     if let Some(ParamInfo { dim: DimInfo::Bare, bare_literal: Some(span) }) =
@@ -167,7 +171,7 @@ impl<'s> ExprLowerer<'s> {
     fn warn_angle_terms(&mut self, e: &ast::Expr) {
         let mut terms = Vec::new();
         Self::terms(e, &mut terms);
-        for term in terms {
+        for (term, _) in terms {
             let ExprKind::Number { text, unit } = &term.kind else { continue };
             let Some(value) = Number::parse_literal(text).map(Number::to_f64) else { continue };
             let v = value.abs();

@@ -9,6 +9,18 @@ use crate::units::Dim;
 /// The six geometric parameters, in the guide's order.
 pub const GEOMETRIC_FIELDS: [&str; 6] = ["gamma", "b", "alpha", "d", "theta", "r"];
 
+/// What to say of a Denavit–Hartenberg parameter name that is not a field of the
+/// Khalil–Kleinfinger notation: the message's reason and the hint. Of DH's a, α, d, θ only `a` is
+/// unknown here, and DH's `d` is another parameter: the guide's (1.1),
+/// j-1Tj = Rot(x, αj) Trans(x, dj) Rot(z, θj) Trans(z, rj), names the distance along x(j-1) dj
+/// and the one along zj rj.
+pub fn denavit_hartenberg(name: &str) -> Option<(&'static str, &'static str)> {
+    (name == "a").then_some((
+        "in Khalil–Kleinfinger notation the DH length a is `d`",
+        "write `d = …` for the distance between z(j-1) and zj along x(j-1); DH's d (along zj) is `r`",
+    ))
+}
+
 /// The fields of a joint block besides the geometric ones.
 pub const JOINT_EXTRA_FIELDS: [&str; 5] = ["var", "qp", "qdp", "k", "vars"];
 

@@ -11,7 +11,7 @@ use robotc_syntax::ast::{self, JointKind, Modifier, Stmt};
 use robotc_syntax::{Diagnostic, Span};
 
 use crate::expr::{DimInfo, ExprLowerer, ParamInfo, Scope, Slot};
-use crate::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, geometric_slot};
+use crate::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, denavit_hartenberg, geometric_slot};
 use crate::joint_type::{JointTypes, sigma_of};
 use crate::names::did_you_mean;
 use crate::units::Dim;
@@ -911,11 +911,15 @@ fn lower_frame(
                 (format!("`{name}` does not apply here"), why.to_string())
             } else {
                 let candidates = GEOMETRIC_FIELDS.iter().chain(JOINT_EXTRA_FIELDS.iter()).copied();
-                (
-                    format!("unknown field `{name}`"),
-                    did_you_mean(name, candidates)
-                        .unwrap_or_else(|| "the fields are gamma, b, alpha, d, theta, r, var, qp, qdp, k".to_string()),
-                )
+                match denavit_hartenberg(name) {
+                    Some((why, hint)) => (format!("unknown field `{name}`: {why}"), hint.to_string()),
+                    None => (
+                        format!("unknown field `{name}`"),
+                        did_you_mean(name, candidates).unwrap_or_else(|| {
+                            "the fields are gamma, b, alpha, d, theta, r, var, qp, qdp, k".to_string()
+                        }),
+                    ),
+                }
             };
             diagnostics.push(
                 Diagnostic::error(

@@ -6,7 +6,7 @@ use robotc_syntax::Diagnostic;
 use robotc_syntax::ast::{self, ElementaryKind};
 
 use crate::expr::{ExprLowerer, Scope, Slot};
-use crate::fields::{GEOMETRIC_FIELDS, geometric_slot};
+use crate::fields::{GEOMETRIC_FIELDS, denavit_hartenberg, geometric_slot};
 
 /// One elementary joint of a composite type, with its constant placement.
 #[derive(Clone, Debug, PartialEq)]
@@ -77,14 +77,15 @@ pub fn lower_joint_type(decl: &ast::JointTypeDecl) -> (JointTypeDef, Vec<Diagnos
             let mut seen = std::collections::HashSet::new();
             for field in &block.fields {
                 let Some(index) = GEOMETRIC_FIELDS.iter().position(|f| *f == field.name.text) else {
-                    diagnostics.push(
-                        Diagnostic::error(
-                            "E0104",
-                            field.name.span.clone(),
-                            format!("unknown field `{}` in a joint type element", field.name.text),
-                        )
-                        .with_hint("an element takes the geometric fields gamma, b, alpha, d, theta, r"),
-                    );
+                    let name = &field.name.text;
+                    let (message, hint) = match denavit_hartenberg(name) {
+                        Some((why, hint)) => (format!("unknown field `{name}` in a joint type element: {why}"), hint),
+                        None => (
+                            format!("unknown field `{name}` in a joint type element"),
+                            "an element takes the geometric fields gamma, b, alpha, d, theta, r",
+                        ),
+                    };
+                    diagnostics.push(Diagnostic::error("E0104", field.name.span.clone(), message).with_hint(hint));
                     continue;
                 };
                 if !seen.insert(index) {

@@ -5,6 +5,7 @@ use chumsky::error::{EmptyErr, LabelError};
 use chumsky::extra::ParserExtra;
 use chumsky::input::{Input, MappedInput, ValueInput};
 use chumsky::prelude::*;
+use chumsky::util::MaybeRef;
 
 use crate::Diagnostic;
 use crate::ast::Spanned;
@@ -134,30 +135,47 @@ where
         .labelled("a joint, frame or link name")
 }
 
+/// The unit of a numeric literal: factors joined by `*`, `/`, each with an optional exponent
+/// (`kg*m^2`, `m/s²`), normalised to that text.
+///
+/// Any other word directly after a number, where nothing else could follow it (not a field
+/// `name =`, not a call `f(`), is read as a unit too, so that sema reports the unknown unit at
+/// the word (E0202) instead of a syntax error further on: `0.4 meter`, `3 inch`, and `0.4 mm m`
+/// (factors not joined by `*`, kept as `mm m`).
+fn unit<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Unit, E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    let unit_name = select! { Token::Ident(s) if UNIT_NAMES.contains(&s) => s }.boxed();
+    let word =
+        select! { Token::Ident(s) => s }.then_ignore(choice((just(Token::Eq), just(Token::LParen))).not()).boxed();
+    let exponent = choice((
+        just(Token::Squared).to("2".to_string()),
+        just(Token::Caret)
+            .ignore_then(select! { Token::Number(s) if s.bytes().all(|b| b.is_ascii_digit()) => s.to_string() }),
+    ));
+    let factor = |name: Boxed<'t, 't, I, &'src str, E>| {
+        name.then(exponent.clone().or_not()).map(|(u, exp)| match exp {
+            Some(exp) => format!("{u}^{exp}"),
+            None => u.to_string(),
+        })
+    };
+    let op = choice((just(Token::Star).to('*'), just(Token::MidDot).to('*'), just(Token::Slash).to('/')));
+    let next = choice((op.then(factor(unit_name.clone())), factor(word.clone()).map(|f| (' ', f))));
+    factor(unit_name.or(word).boxed())
+        .foldl(next.repeated(), |acc, (op, f)| format!("{acc}{op}{f}"))
+        .map_with(|text, e| Unit { text, span: range(e.span()) })
+}
+
 fn expr<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Expr, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
     E: Extra<'t, I>,
 {
     recursive(|expr| {
-        let unit_name = select! { Token::Ident(s) if UNIT_NAMES.contains(&s) => s };
-        let exponent = choice((
-            just(Token::Squared).to("2".to_string()),
-            just(Token::Caret)
-                .ignore_then(select! { Token::Number(s) if s.bytes().all(|b| b.is_ascii_digit()) => s.to_string() }),
-        ));
-        let unit_factor = unit_name.then(exponent.or_not()).map(|(u, exp)| match exp {
-            Some(exp) => format!("{u}^{exp}"),
-            None => u.to_string(),
-        });
-        let unit_op = choice((just(Token::Star).to('*'), just(Token::MidDot).to('*'), just(Token::Slash).to('/')));
-        let unit = unit_factor
-            .clone()
-            .foldl(unit_op.then(unit_factor).repeated(), |acc, (op, f)| format!("{acc}{op}{f}"))
-            .map_with(|text, e| Unit { text, span: range(e.span()) });
-
         let number = select! { Token::Number(s) => s }
-            .then(unit.or_not())
+            .then(unit().or_not())
             .map(|(text, unit)| ExprKind::Number { text: text.to_string(), unit });
 
         let args = expr
@@ -237,9 +255,11 @@ where
     })
 }
 
-/// Skips one token, or a whole balanced `{ ... }` group, for error recovery. `stop` tokens
-/// (closing braces of the enclosing construct) are never skipped.
-fn skip_one<'t, 'src: 't, I, E>(allow_rbrace: bool) -> impl Parser<'t, I, (), E> + Clone
+/// Skips one token, or a whole balanced `{ ... }` group, for error recovery. Inside braces
+/// (`top_level` false) a brace that does not open a balanced group is never skipped, so that
+/// the enclosing block keeps its closing brace; at the top level any token is (a stray `}`, or
+/// the `{` of a block that is never closed).
+fn skip_one<'t, 'src: 't, I, E>(top_level: bool) -> impl Parser<'t, I, (), E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
     E: Extra<'t, I>,
@@ -250,12 +270,31 @@ where
             .then(just(Token::RBrace))
             .ignored()
     });
-    let single = if allow_rbrace {
-        none_of([Token::LBrace]).ignored().boxed()
-    } else {
-        none_of([Token::LBrace, Token::RBrace]).ignored().boxed()
-    };
+    let single =
+        if top_level { any().ignored().boxed() } else { none_of([Token::LBrace, Token::RBrace]).ignored().boxed() };
     choice((group, single))
+}
+
+/// Recovery: the tokens of a broken construct, up to where the next one may start, the closing
+/// brace of the enclosing block, or the end of the file. The first token is always skipped, so
+/// that recovery makes progress; `{ ... }` groups are skipped whole. The next construct may
+/// start at the second token where `second` sees one (the lookahead that tells a keyword
+/// misused as a name, `param link = 0.3 m`, from a statement), and further on where `later`
+/// does. Used through `via_parser`, it replaces the construct by `None` and reports its error
+/// once; unlike a retry, it keeps the next construct's own errors.
+fn junk<'t, 'src: 't, I, E, A, B>(
+    second: impl Parser<'t, I, A, E> + Clone,
+    later: impl Parser<'t, I, B, E> + Clone,
+    top_level: bool,
+) -> impl Parser<'t, I, (), E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    skip_one(top_level)
+        .then(second.not().ignore_then(skip_one(top_level)).or_not())
+        .then(later.not().ignore_then(skip_one(top_level)).repeated())
+        .ignored()
 }
 
 fn block<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Block, E> + Clone
@@ -266,15 +305,17 @@ where
     let field = name()
         .then_ignore(just(Token::Eq))
         .then(value())
-        .map_with(|(name, value), e| Field { name, value, span: range(e.span()) })
-        .labelled("a field `name = value`")
-        .recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));
+        .map_with(|(name, value), e| Some(Field { name, value, span: range(e.span()) }))
+        .labelled("a field `name = value`");
+    // A broken field is skipped up to the next `name =` (not to a `,`, which may be inside its
+    // vector).
     field
+        .recover_with(via_parser(junk(name().then(just(Token::Eq)), name().then(just(Token::Eq)), false).to(None)))
         .then_ignore(just(Token::Comma).or_not())
         .repeated()
         .collect::<Vec<_>>()
         .delimited_by(just(Token::LBrace), just(Token::RBrace))
-        .map_with(|fields, e| Block { fields, span: range(e.span()) })
+        .map_with(|fields, e| Block { fields: fields.into_iter().flatten().collect(), span: range(e.span()) })
         .boxed()
 }
 
@@ -318,6 +359,64 @@ where
     .collect()
 }
 
+/// `token`, or, where it was forgotten before a name (`joint j2 revolute j1`), an error that
+/// names it at that name, and the parse goes on as if it were written: the statement is kept.
+fn keyword_before_name<'t, 'src: 't, I, E>(token: Tok<'src>, label: &'static str) -> impl Parser<'t, I, (), E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    let missing = any()
+        .filter(|t: &Tok<'src>| matches!(t, Token::Ident(_) | Token::Base))
+        .map_with(|t, e| (t, e.span()))
+        .rewind()
+        .validate(move |(t, span), _, emitter| {
+            emitter.emit(LabelError::<'t, I, &'static str>::expected_found([label], Some(MaybeRef::Val(t)), span));
+        });
+    just(token).ignored().or(missing)
+}
+
+/// The keywords of the statements that take no name: `gravity`, and `base` before `mobile` or
+/// `{` (else it is an antecedent).
+fn unnamed_stmt_keyword<'t, 'src: 't, I, E>() -> impl Parser<'t, I, (), E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    choice((
+        just(Token::Gravity).ignored(),
+        just(Token::Base).then(select! { Token::Mobile => (), Token::LBrace => () }).ignored(),
+    ))
+}
+
+/// The keyword of a statement.
+fn stmt_keyword<'t, 'src: 't, I, E>() -> impl Parser<'t, I, (), E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    let named = select! {
+        Token::Param => (), Token::Joint => (), Token::Frame => (), Token::Link => (), Token::Wrench => (), Token::Loop => (),
+    };
+    choice((named, unnamed_stmt_keyword()))
+}
+
+/// Where a statement starts right after the keyword of a broken one: a keyword with the name it
+/// takes, not a keyword misused as that name (`param link = 0.3 m`).
+fn stmt_start<'t, 'src: 't, I, E>() -> impl Parser<'t, I, (), E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    choice((
+        select! { Token::Param => (), Token::Joint => (), Token::Frame => (), Token::Loop => () }
+            .then(name())
+            .ignored(),
+        select! { Token::Link => (), Token::Wrench => () }.then(name_ref()).ignored(),
+        unnamed_stmt_keyword(),
+    ))
+}
+
 fn stmt<'t, 'src: 't, I, E>() -> impl Parser<'t, I, Stmt, E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
@@ -335,7 +434,7 @@ where
         .ignore_then(name())
         .then(joint_kind())
         .then(modifiers())
-        .then_ignore(just(Token::On))
+        .then_ignore(keyword_before_name(Token::On, "`on`"))
         .then(name_ref())
         .then(block().or_not())
         .then_ignore(semi)
@@ -353,7 +452,7 @@ where
 
     let frame = just(Token::Frame)
         .ignore_then(name())
-        .then_ignore(just(Token::On))
+        .then_ignore(keyword_before_name(Token::On, "`on`"))
         .then(name_ref())
         .then(block().or_not())
         .then_ignore(semi)
@@ -471,18 +570,24 @@ where
         .then(block().or_not())
         .then_ignore(just(Token::Semi).or_not())
         .map_with(|((kind, name), block), e| Element { kind, name, block, span: range(e.span()) })
+        .map(Some)
         .labelled("an elementary joint (`revolute`, `prismatic` or `fixed`)")
-        .recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));
+        .recover_with(via_parser(junk(elementary_kind(), elementary_kind(), false).to(None)));
     let joint_type = just(Token::JointType)
         .ignore_then(name())
         .then(element.repeated().collect::<Vec<_>>().delimited_by(just(Token::LBrace), just(Token::RBrace)))
-        .map_with(|(name, elements), e| Item::JointType(JointTypeDecl { name, elements, span: range(e.span()) }));
+        .map_with(|(name, elements), e| {
+            let elements = elements.into_iter().flatten().collect();
+            Item::JointType(JointTypeDecl { name, elements, span: range(e.span()) })
+        });
 
-    let stmt = stmt().recover_with(skip_then_retry_until(skip_one(false), just(Token::RBrace).ignored()));
+    let stmt = stmt().map(Some).recover_with(via_parser(junk(stmt_start(), stmt_keyword(), false).to(None)));
     let robot = just(Token::Robot)
         .ignore_then(name())
         .then(stmt.repeated().collect::<Vec<_>>().delimited_by(just(Token::LBrace), just(Token::RBrace)))
-        .map_with(|(name, stmts), e| Item::Robot(Robot { name, stmts, span: range(e.span()) }));
+        .map_with(|(name, stmts), e| {
+            Item::Robot(Robot { name, stmts: stmts.into_iter().flatten().collect(), span: range(e.span()) })
+        });
 
     choice((use_, joint_type, robot)).labelled("an item (`use`, `joint_type` or `robot`)").boxed()
 }
@@ -492,13 +597,17 @@ where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
     E: Extra<'t, I>,
 {
+    let item_start = choice((
+        just(Token::Use).ignored(),
+        select! { Token::JointType => (), Token::Robot => () }.then(name()).ignored(),
+    ));
     item()
         .map(Some)
-        .recover_with(skip_then_retry_until(skip_one(true), end()))
+        .recover_with(via_parser(junk(item_start.clone(), item_start, true).to(None)))
         .repeated()
         .collect::<Vec<_>>()
         .map(|items| File { items: items.into_iter().flatten().collect() })
-        .then_ignore(end().recover_with(skip_then_retry_until(any().ignored(), end())))
+        .then_ignore(end())
 }
 
 #[cfg(test)]
@@ -530,7 +639,8 @@ mod tests {
         assert_eq!(errors.len(), 2, "{errors:?}");
         assert_eq!(file.items.len(), 2);
         let Item::Robot(a) = &file.items[0] else { panic!() };
-        assert_eq!(a.stmts.len(), 2, "{:?}", a.stmts);
+        // The joint without `on` is kept, and so is the one whose field is broken.
+        assert_eq!(a.stmts.len(), 3, "{:?}", a.stmts);
     }
 
     #[test]
