@@ -19,6 +19,7 @@ const SOURCES: &[&str] = &[
     include_str!("../../../std/robots/rx90.symo"),
     include_str!("../../../std/robots/sr400.symo"),
     include_str!("../../../std/robots/stanford.symo"),
+    include_str!("../../../std/robots/ur5.symo"),
     include_str!("../../../examples/free_flyer.symo"),
     include_str!("../../../examples/mobile_planar_base.symo"),
     include_str!("../../../examples/rx90.symo"),
