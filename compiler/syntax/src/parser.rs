@@ -307,14 +307,24 @@ where
         .then(value())
         .map_with(|(name, value), e| Some(Field { name, value, span: range(e.span()) }))
         .labelled("a field `name = value`");
+    // A block never holds a statement or item keyword: there, its `}` was forgotten.
+    let outside = choice((stmt_keyword(), item_keyword()));
+    let next_field = name().then(just(Token::Eq)).ignored();
     // A broken field is skipped up to the next `name =` (not to a `,`, which may be inside its
     // vector).
-    field
-        .recover_with(via_parser(junk(name().then(just(Token::Eq)), name().then(just(Token::Eq)), false).to(None)))
-        .then_ignore(just(Token::Comma).or_not())
-        .repeated()
-        .collect::<Vec<_>>()
-        .delimited_by(just(Token::LBrace), just(Token::RBrace))
+    let field =
+        field.recover_with(via_parser(junk(next_field.clone(), choice((next_field, outside.clone())), false).to(None)));
+    just(Token::LBrace)
+        .ignore_then(
+            outside
+                .clone()
+                .not()
+                .ignore_then(field)
+                .then_ignore(just(Token::Comma).or_not())
+                .repeated()
+                .collect::<Vec<_>>(),
+        )
+        .then_ignore(assumed(Token::RBrace, "`}`", outside))
         .map_with(|fields, e| Block { fields: fields.into_iter().flatten().collect(), span: range(e.span()) })
         .boxed()
 }
@@ -359,21 +369,42 @@ where
     .collect()
 }
 
-/// `token`, or, where it was forgotten before a name (`joint j2 revolute j1`), an error that
-/// names it at that name, and the parse goes on as if it were written: the statement is kept.
-fn keyword_before_name<'t, 'src: 't, I, E>(token: Tok<'src>, label: &'static str) -> impl Parser<'t, I, (), E> + Clone
+/// `token`, or, where it was forgotten before what `before` sees, an error that names it at the
+/// next token, and the parse goes on as if it were written: a forgotten `on` before the
+/// antecedent (`joint j2 revolute j1`), a forgotten `}` before the next statement or item.
+fn assumed<'t, 'src: 't, I, E, T>(
+    token: Tok<'src>,
+    label: &'static str,
+    before: impl Parser<'t, I, T, E> + Clone,
+) -> impl Parser<'t, I, (), E> + Clone
 where
     I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
     E: Extra<'t, I>,
 {
-    let missing = any()
-        .filter(|t: &Tok<'src>| matches!(t, Token::Ident(_) | Token::Base))
-        .map_with(|t, e| (t, e.span()))
-        .rewind()
-        .validate(move |(t, span), _, emitter| {
+    let missing = before.rewind().ignore_then(any().map_with(|t, e| (t, e.span())).rewind()).validate(
+        move |(t, span), _, emitter| {
             emitter.emit(LabelError::<'t, I, &'static str>::expected_found([label], Some(MaybeRef::Val(t)), span));
-        });
+        },
+    );
     just(token).ignored().or(missing)
+}
+
+/// A forgotten `on`, before the antecedent.
+fn on<'t, 'src: 't, I, E>() -> impl Parser<'t, I, (), E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    assumed(Token::On, "`on`", select! { Token::Ident(_) => (), Token::Base => () })
+}
+
+/// The keywords of items.
+fn item_keyword<'t, 'src: 't, I, E>() -> impl Parser<'t, I, (), E> + Clone
+where
+    I: ValueInput<'t, Token = Tok<'src>, Span = SimpleSpan>,
+    E: Extra<'t, I>,
+{
+    select! { Token::Use => (), Token::JointType => (), Token::Robot => () }
 }
 
 /// The keywords of the statements that take no name: `gravity`, and `base` before `mobile` or
@@ -434,7 +465,7 @@ where
         .ignore_then(name())
         .then(joint_kind())
         .then(modifiers())
-        .then_ignore(keyword_before_name(Token::On, "`on`"))
+        .then_ignore(on())
         .then(name_ref())
         .then(block().or_not())
         .then_ignore(semi)
@@ -452,7 +483,7 @@ where
 
     let frame = just(Token::Frame)
         .ignore_then(name())
-        .then_ignore(keyword_before_name(Token::On, "`on`"))
+        .then_ignore(on())
         .then(name_ref())
         .then(block().or_not())
         .then_ignore(semi)
@@ -581,10 +612,14 @@ where
             Item::JointType(JointTypeDecl { name, elements, span: range(e.span()) })
         });
 
-    let stmt = stmt().map(Some).recover_with(via_parser(junk(stmt_start(), stmt_keyword(), false).to(None)));
+    let stmt = stmt()
+        .map(Some)
+        .recover_with(via_parser(junk(stmt_start(), choice((stmt_keyword(), item_keyword())), false).to(None)));
+    // A robot never holds an item keyword: there, its `}` was forgotten.
+    let stmts = item_keyword().not().ignore_then(stmt).repeated().collect::<Vec<_>>();
     let robot = just(Token::Robot)
         .ignore_then(name())
-        .then(stmt.repeated().collect::<Vec<_>>().delimited_by(just(Token::LBrace), just(Token::RBrace)))
+        .then(just(Token::LBrace).ignore_then(stmts).then_ignore(assumed(Token::RBrace, "`}`", item_keyword())))
         .map_with(|(name, stmts), e| {
             Item::Robot(Robot { name, stmts: stmts.into_iter().flatten().collect(), span: range(e.span()) })
         });
