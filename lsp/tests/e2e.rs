@@ -2,7 +2,6 @@
 //! positions in UTF-16 (the client offers nothing else).
 
 use std::io::{BufRead, BufReader, Write};
-use std::path::Path;
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::str::FromStr;
 use std::sync::mpsc;
