@@ -1350,7 +1350,7 @@ fn keywords_are_renamed() {
 }
 
 #[test]
-#[ignore]
+#[ignore = "a tool for reading the output, not a check: cargo test -p robotc_codegen --test emit dump -- --ignored"]
 /// Writes every emitted file of every case to `$TMPDIR/robotc_codegen_dump` for reading.
 fn dump() {
     let dir = &std::env::temp_dir().join("robotc_codegen_dump");
