@@ -160,6 +160,16 @@ pub mod raw {
     /// A frame number (`robotc_models::geometric::FrameId`; −1 is the world).
     pub type FrameId = i64;
 
+    /// A frame as `link`, `projection` and `via` take it: its number, or its name in the
+    /// description (`link = "tool"`; `base` and `world` are 0 and −1), resolved by `robotc build`
+    /// against the robot, as the command line's `--link tool`.
+    #[derive(Deserialize, Clone, Debug, PartialEq, Eq)]
+    #[serde(untagged)]
+    pub enum Frame {
+        Number(FrameId),
+        Name(String),
+    }
+
     #[derive(Deserialize, Debug)]
     #[serde(deny_unknown_fields, rename_all = "kebab-case")]
     pub struct RawManifest {
@@ -198,9 +208,9 @@ pub mod raw {
         pub model: Spanned<String>,
         pub frames: Option<String>,
         pub outputs: Option<String>,
-        pub link: Option<FrameId>,
-        pub projection: Option<FrameId>,
-        pub via: Option<FrameId>,
+        pub link: Option<Frame>,
+        pub projection: Option<Frame>,
+        pub via: Option<Frame>,
         #[serde(default)]
         pub remove_rows: Vec<usize>,
         #[serde(default)]
@@ -249,9 +259,9 @@ pub struct Target {
     pub model: String,
     pub frames: Option<String>,
     pub outputs: Option<String>,
-    pub link: Option<raw::FrameId>,
-    pub projection: Option<raw::FrameId>,
-    pub via: Option<raw::FrameId>,
+    pub link: Option<raw::Frame>,
+    pub projection: Option<raw::Frame>,
+    pub via: Option<raw::Frame>,
     pub remove_rows: Vec<usize>,
     pub remove_cols: Vec<usize>,
     /// [`TERMS`].
@@ -404,15 +414,27 @@ pub fn check_relative(text: &str, what: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Parses `frames = "i:j,k:l"` (the syntax of `--frames`; frame −1 is the world frame).
-pub fn parse_frames(text: &str) -> Result<Vec<(raw::FrameId, raw::FrameId)>, String> {
+/// Parses `frames = "i:j,k:l"` (the syntax of `--frames`: each frame a number, −1 the world
+/// frame, or a name of the description, which `robotc build` resolves against the robot).
+pub fn parse_frames(text: &str) -> Result<Vec<(raw::Frame, raw::Frame)>, String> {
     text.split(',')
         .map(|pair| {
             let (i, j) = pair.trim().split_once(':').ok_or_else(|| format!("`{pair}`: write frame pairs as `i:j`"))?;
-            let frame = |s: &str| s.trim().parse::<raw::FrameId>().map_err(|_| format!("`{s}` is not a frame number"));
             Ok((frame(i)?, frame(j)?))
         })
         .collect()
+}
+
+/// One frame of `frames`: a number, or a name (letters, digits, `_` and `.`, not starting with a
+/// digit).
+fn frame(text: &str) -> Result<raw::Frame, String> {
+    let text = text.trim();
+    if let Ok(j) = text.parse::<raw::FrameId>() {
+        return Ok(raw::Frame::Number(j));
+    }
+    let name = text.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_')
+        && text.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '.');
+    if name { Ok(raw::Frame::Name(text.to_string())) } else { Err(format!("`{text}` is not a frame number or name")) }
 }
 
 /// The output directory of `[build] output` (absolute, under `root`).
@@ -550,9 +572,9 @@ pub fn check(path: &Path, text: &str, version: &str) -> Result<Project, Manifest
                 targets.push(Target {
                     frames: m.frames.clone(),
                     outputs: m.outputs.clone(),
-                    link: m.link,
-                    projection: m.projection,
-                    via: m.via,
+                    link: m.link.clone(),
+                    projection: m.projection.clone(),
+                    via: m.via.clone(),
                     remove_rows: m.remove_rows.clone(),
                     remove_cols: m.remove_cols.clone(),
                     without: without.clone(),

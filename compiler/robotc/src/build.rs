@@ -314,9 +314,9 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                 let request = model::Request {
                     frames: target.frames.as_deref(),
                     outputs: target.outputs.as_deref(),
-                    link: target.link.map(model::FrameRef::from),
-                    projection: target.projection.map(model::FrameRef::from),
-                    via: target.via.map(model::FrameRef::from),
+                    link: target.link.clone(),
+                    projection: target.projection.clone(),
+                    via: target.via.clone(),
                     remove_rows: target.remove_rows.clone(),
                     remove_cols: target.remove_cols.clone(),
                     terms: model::terms_without(&target.without),

@@ -13,7 +13,7 @@ use clap::ValueEnum;
 
 pub use robotc_project::{ManifestError, check_relative};
 
-use crate::model::{AngleSumsArg, Emit, Model, TermArg};
+use crate::model::{AngleSumsArg, Emit, FrameRef, Model, TermArg};
 
 /// One model of one robot in one language: what `robotc model --format` would write.
 #[derive(Clone, Debug)]
@@ -21,9 +21,9 @@ pub struct Target {
     pub model: Model,
     pub frames: Option<String>,
     pub outputs: Option<String>,
-    pub link: Option<robotc_models::geometric::FrameId>,
-    pub projection: Option<robotc_models::geometric::FrameId>,
-    pub via: Option<robotc_models::geometric::FrameId>,
+    pub link: Option<FrameRef>,
+    pub projection: Option<FrameRef>,
+    pub via: Option<FrameRef>,
     pub remove_rows: Vec<usize>,
     pub remove_cols: Vec<usize>,
     pub without: Vec<TermArg>,
@@ -43,13 +43,13 @@ impl Target {
         // `base` only when set: the keys (and hashes) of the other targets stay as they were
         let base = if self.base { ";base=true" } else { "" };
         format!(
-            "frames={:?};outputs={:?};link={:?};projection={:?};via={:?};remove-rows={:?};remove-cols={:?};\
+            "frames={:?};outputs={:?};link={};projection={};via={};remove-rows={:?};remove-cols={:?};\
              without={:?};angle-sums={:?}{base}",
             self.frames,
             self.outputs,
-            self.link,
-            self.projection,
-            self.via,
+            frame_key(&self.link),
+            frame_key(&self.projection),
+            frame_key(&self.via),
             self.remove_rows,
             self.remove_cols,
             self.without,
@@ -87,6 +87,24 @@ fn value<T: ValueEnum>(name: &str, span: &Range<usize>) -> Result<T, ManifestErr
     T::from_str(name, false).map_err(|e| robotc_project::err(span.clone(), format!("internal: `{name}`: {e}")))
 }
 
+/// A frame option as the options key writes it: `Some(6)` for a number, as before frames had
+/// names (so the hashes of existing builds stay), `Some("tool")` for a name.
+fn frame_key(frame: &Option<FrameRef>) -> String {
+    match frame {
+        None => "None".to_string(),
+        Some(FrameRef::Number(j)) => format!("Some({j})"),
+        Some(FrameRef::Name(name)) => format!("Some({name:?})"),
+    }
+}
+
+/// The command line's frame for the manifest's.
+fn frame_ref(frame: robotc_project::raw::Frame) -> FrameRef {
+    match frame {
+        robotc_project::raw::Frame::Number(j) => FrameRef::Number(j),
+        robotc_project::raw::Frame::Name(name) => FrameRef::Name(name),
+    }
+}
+
 fn target(t: robotc_project::Target) -> Result<Target, ManifestError> {
     let span = &t.span;
     Ok(Target {
@@ -100,9 +118,9 @@ fn target(t: robotc_project::Target) -> Result<Target, ManifestError> {
         language: value(&t.language, span)?,
         frames: t.frames,
         outputs: t.outputs,
-        link: t.link,
-        projection: t.projection,
-        via: t.via,
+        link: t.link.map(frame_ref),
+        projection: t.projection.map(frame_ref),
+        via: t.via.map(frame_ref),
         remove_rows: t.remove_rows,
         remove_cols: t.remove_cols,
         dir: t.dir,
@@ -159,6 +177,14 @@ mod tests {
 
     fn name<T: ValueEnum>(v: &T) -> String {
         v.to_possible_value().map(|p| p.get_name().to_string()).unwrap_or_default()
+    }
+
+    #[test]
+    fn numbered_frames_keep_their_options_key() {
+        // the hashes of the projects built before frames had names do not change
+        assert_eq!(frame_key(&Some(FrameRef::Number(6))), format!("{:?}", Some(6i64)));
+        assert_eq!(frame_key(&None), format!("{:?}", None::<i64>));
+        assert_eq!(frame_key(&Some(FrameRef::Name("tool".into()))), "Some(\"tool\")");
     }
 
     #[test]

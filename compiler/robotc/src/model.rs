@@ -319,7 +319,7 @@ impl FrameRef {
 }
 
 /// Parses `i:j,k:l`, each frame a number or a name ([`FrameRef`]): the syntax of `--frames`
-/// (the manifest's `frames` takes the numbers).
+/// (and of the manifest's `frames`).
 pub fn parse_frames(robot: &Robot, text: &str) -> Result<Vec<(FrameId, FrameId)>, String> {
     text.split(',')
         .map(|pair| {

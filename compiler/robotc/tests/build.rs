@@ -335,3 +335,41 @@ fn model_tables_take_the_options_of_robotc_model() {
     assert!(base.contains("ZZR1") && !base.contains("YY2"), "the base parameters: {base}");
     assert!(base.ends_with(&cli), "`base = true` is `--base`");
 }
+
+#[test]
+fn model_tables_name_frames_as_the_command_line_does() {
+    let dir = project("frame-names");
+    write_manifest(
+        &dir.0,
+        "[build]\nlanguages = [\"rust\"]\n\n[[robot]]\nfile = \"robots/*.symo\"\nmodels = []\n\n\
+         [[robot.model]]\nmodel = \"jac\"\nlink = \"j6\"\nprojection = \"base\"\ndir = \"jac\"\n\n\
+         [[robot.model]]\nmodel = \"trm\"\nframes = \"base:j6,world:j3\"\ndir = \"trm\"\n",
+    );
+    ok(&robotc(&dir.0, &["build", "--quiet"]));
+    for (file, args) in [
+        ("generated/jac/RX90_jac.rs", &["--model", "jac", "--link", "6", "--projection", "0"][..]),
+        ("generated/trm/RX90_trm.rs", &["--model", "trm", "--frames", "0:6,-1:3"][..]),
+    ] {
+        let built = std::fs::read_to_string(dir.0.join(file)).unwrap();
+        let model = Command::new(env!("CARGO_BIN_EXE_robotc"))
+            .args(["model", "robots/rx90.symo", "--format", "rust"])
+            .args(args)
+            .current_dir(&dir.0)
+            .output()
+            .unwrap();
+        ok(&model);
+        assert!(built.ends_with(&text(&model.stdout)), "{file}: the named frames are the numbered ones");
+    }
+    // a name the robot does not have is an error that lists its frames
+    write_manifest(
+        &dir.0,
+        "[[robot]]\nfile = \"robots/*.symo\"\nmodels = []\n\n[[robot.model]]\nmodel = \"jac\"\nlink = \"tool\"\n",
+    );
+    let out = robotc(&dir.0, &["build"]);
+    assert_ne!(out.status.code(), Some(0));
+    assert!(
+        text(&out.stderr).contains("no frame `tool`") && text(&out.stderr).contains("j6 (6)"),
+        "{}",
+        text(&out.stderr)
+    );
+}
