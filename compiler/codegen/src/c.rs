@@ -39,6 +39,15 @@ use crate::{Listing, SolveCode, defaults, describe, solve_code};
 /// What opens the declarations of a header for C++ (`extern "C" {`); [`CPP_CLOSE`] closes it.
 pub(crate) const CPP_OPEN: &str = "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
 
+/// The `sign` of the friction terms, a `static` routine of every C source that uses it.
+pub(crate) const SIGN: &str = "/* sign(x): 1, -1, or 0 for +-0 (NaN stays NaN). */
+static double robotc_sign(double x)
+{
+    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);
+}
+
+";
+
 /// What closes the `extern "C"` block of [`CPP_OPEN`].
 pub(crate) const CPP_CLOSE: &str = "#ifdef __cplusplus\n}\n#endif\n\n";
 
@@ -253,10 +262,7 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     ));
     s.push_str(&format!("#include <math.h>\n#include \"{header_name}\"\n\n"));
     if l.uses_sign() {
-        s.push_str("/* sign(x): 1, -1, or 0 for +-0 (NaN stays NaN). */\n");
-        s.push_str(
-            "static double robotc_sign(double x)\n{\n    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);\n}\n\n",
-        );
+        s.push_str(SIGN);
     }
     if let Some(c) = &solve {
         s.push_str(solve_routine(c.method));

@@ -111,30 +111,36 @@ fn expected() -> f64 {
     m1 * g3 * f64::cos(t1) - fs1 /* sign(QP1) = -1 */ + kp1 * (qd1 - t1) + kd1 * (qpd1 - qp1) + qdpd1
 }
 
-#[test]
-#[cfg_attr(not(have_rustc), ignore = "rustc is not on PATH")]
-fn the_rust_module_compiles_and_computes_the_law() {
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let (g, opt) = law();
-    let l = Listing::new("ctc", "ARM", &g, &opt).with_joints(joints());
-    let dir = temp("rust");
-    std::fs::write(dir.join("law.rs"), emit_rust(&l, RustMath::Std).text).unwrap();
-    let main = "#[path = \"law.rs\"]\nmod law;\nfn main() {\n    let mut params = law::Params::default();\n    \
-        assert!(params.set(\"G3\", -9.81) && params.set(\"FS1\", 0.4) && !params.set(\"KP1\", 1.0));\n    \
-        let c = law::Controller::new(params, law::Gains::critically_damped([4.0]));\n    \
-        let s = law::State { q: [0.3], qp: [-0.7] };\n    \
-        let r = law::Reference { q: [0.5], qp: [0.2], qdp: [1.5] };\n    \
-        println!(\"{:?}\", c.torque(&s, &r)[0]);\n}\n";
+/// Writes `law` (a Rust controller module) and `main` (a program that includes it) into `dir`,
+/// compiles them warning-free and returns what the program prints.
+fn run_rust(dir: &Path, law: &str, main: &str) -> String {
+    std::fs::write(dir.join("law.rs"), law).unwrap();
     std::fs::write(dir.join("main.rs"), main).unwrap();
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
     let out = Command::new(&rustc)
         .args(["--edition", "2024", "-D", "warnings", "-o"])
         .arg(dir.join("main"))
         .arg(dir.join("main.rs"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let run = Command::new(dir.join("main")).output().unwrap();
-    let v: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().expect("a number");
+    assert!(out.status.success(), "{}\n{law}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&Command::new(dir.join("main")).output().unwrap().stdout).into_owned()
+}
+
+#[test]
+#[cfg_attr(not(have_rustc), ignore = "rustc is not on PATH")]
+fn the_rust_module_compiles_and_computes_the_law() {
+    let (g, opt) = law();
+    let l = Listing::new("ctc", "ARM", &g, &opt).with_joints(joints());
+    let dir = temp("rust");
+    let main = "#[path = \"law.rs\"]\nmod law;\nfn main() {\n    let mut params = law::Params::default();\n    \
+        assert!(params.set(\"G3\", -9.81) && params.set(\"FS1\", 0.4) && !params.set(\"KP1\", 1.0));\n    \
+        let c = law::Controller::new(params, law::Gains::critically_damped([4.0]));\n    \
+        let s = law::State { q: [0.3], qp: [-0.7] };\n    \
+        let r = law::Reference { q: [0.5], qp: [0.2], qdp: [1.5] };\n    \
+        println!(\"{:?}\", c.torque(&s, &r)[0]);\n}\n";
+    let printed = run_rust(&dir, &emit_rust(&l, RustMath::Std).text, main);
+    let v: f64 = printed.trim().parse().expect("a number");
     assert!((v - expected()).abs() < 1e-12, "{v} vs {}", expected());
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -339,7 +345,6 @@ fn a_law_with_a_solve_in_its_middle_compiles_and_computes() {
     let dir = temp("solved");
     let rust = emit_rust(&l, RustMath::Std).text;
     assert!(rust.contains("-> Result<[f64; 2], SolveError> {"), "{rust}");
-    std::fs::write(dir.join("law.rs"), &rust).unwrap();
     let main = "#[path = \"law.rs\"]\nmod law;\nfn main() {\n    let mut params = law::Params::default();\n    \
         assert!(params.set(\"G3\", -9.81));\n    \
         let c = law::Controller::new(params, law::Gains::critically_damped([4.0, 3.0]));\n    \
@@ -347,16 +352,7 @@ fn a_law_with_a_solve_in_its_middle_compiles_and_computes() {
         let r = law::Reference { q: [0.5, 0.1], qp: [0.2, -0.3], qdp: [1.5, -0.8] };\n    \
         let tau = c.torque(&s, &r).expect(\"not singular\");\n    \
         println!(\"{:?} {:?}\", tau[0], tau[1]);\n}\n";
-    std::fs::write(dir.join("main.rs"), main).unwrap();
-    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
-    let out = Command::new(&rustc)
-        .args(["--edition", "2024", "-D", "warnings", "-o"])
-        .arg(dir.join("main"))
-        .arg(dir.join("main.rs"))
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}\n{rust}", String::from_utf8_lossy(&out.stderr));
-    close_to_expected(&String::from_utf8_lossy(&Command::new(dir.join("main")).output().unwrap().stdout));
+    close_to_expected(&run_rust(&dir, &rust, main));
 
     let code = emit_c(&l);
     assert!(code.header.contains("int ARM_ctc_torque("), "{}", code.header);

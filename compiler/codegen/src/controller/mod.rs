@@ -50,7 +50,7 @@ use std::collections::HashMap;
 
 use robotc_symbolic::SymbolId;
 
-use crate::c::{CCode, CPP_CLOSE, CPP_OPEN};
+use crate::c::{CCode, CPP_CLOSE, CPP_OPEN, SIGN};
 use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names, PYTHON_RESERVED, RUST_RESERVED};
 use crate::rust::RustMath;
@@ -440,10 +440,7 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
     );
     src.push_str(&format!("#include <math.h>\n#include <string.h>\n#include \"{header_name}\"\n\n"));
     if l.uses_sign() {
-        src.push_str("/* sign(x): 1, -1, or 0 for +-0 (NaN stays NaN). */\n");
-        src.push_str(
-            "static double robotc_sign(double x)\n{\n    return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x * 0.0);\n}\n\n",
-        );
+        src.push_str(SIGN);
     }
     src.push_str(&format!("void {tp}_default({tp} *p)\n{{\n"));
     for (k, id) in pr.param_ids.iter().enumerate() {
