@@ -16,7 +16,8 @@
 //!   the `--model`, `--format`, `--without` and `--angle-sums` values of `robotc model`; the
 //!   unit tests of compiler/robotc/src/manifest.rs keep them equal.
 //! - Reads the disk only to expand `file = …` (a path that must exist, or a glob), relative to
-//!   the manifest's directory.
+//!   the manifest's directory, and to resolve the symbolic links of `file` and `output`: both
+//!   stay inside the project root ([`check_inside`], the rule of `use`).
 
 use std::ops::Range;
 use std::path::{Component, Path, PathBuf};
@@ -437,18 +438,51 @@ fn frame(text: &str) -> Result<raw::Frame, String> {
     if name { Ok(raw::Frame::Name(text.to_string())) } else { Err(format!("`{text}` is not a frame number or name")) }
 }
 
-/// The output directory of `[build] output` (absolute, under `root`).
+/// An error unless `path` (`base` joined with a checked relative path, which may not exist yet)
+/// stays inside `base` once its symbolic links are resolved: the deepest part of it that exists,
+/// canonicalised, is under the canonicalised `base`. The rule `use` applies to modules (E0103).
+/// `within` names `base` (`the project root`), `what` and `text` the path, in the message.
+pub fn check_inside(base: &Path, within: &str, path: &Path, what: &str, text: &str) -> Result<(), String> {
+    let base_real = base.canonicalize().map_err(|e| format!("{within} `{}`: {e}", base.display()))?;
+    let mut existing = path;
+    // a dangling symbolic link exists (`symlink_metadata`) and fails to canonicalise below
+    while std::fs::symlink_metadata(existing).is_err() {
+        match existing.parent() {
+            Some(parent) => existing = parent,
+            None => return Ok(()),
+        }
+    }
+    let real = existing.canonicalize().map_err(|e| format!("{what} `{text}`: `{}`: {e}", existing.display()))?;
+    if real.starts_with(&base_real) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} `{text}` leads outside {within} `{}` (through a symbolic link, to `{}`): refused",
+            base_real.display(),
+            real.display()
+        ))
+    }
+}
+
+/// The output directory of `[build] output` (absolute, under `root`, symbolic links included).
 pub fn check_output(root: &Path, output: Option<&Spanned<String>>) -> Result<PathBuf, ManifestError> {
-    match output {
+    let (text, span) = match output {
         Some(o) => {
             check_relative(o.get_ref(), "output directory").map_err(|m| err(o.span(), m))?;
             if Path::new(o.get_ref()).components().all(|c| c == Component::CurDir) {
                 return Err(err(o.span(), "the output directory cannot be the project root itself: name a directory"));
             }
-            Ok(root.join(o.get_ref()))
+            (o.get_ref().as_str(), o.span())
         }
-        None => Ok(root.join(DEFAULT_OUTPUT)),
-    }
+        None => (DEFAULT_OUTPUT, 0..0),
+    };
+    let path = root.join(text);
+    check_inside(root, "the project root", &path, "output directory", text).map_err(|m| ManifestError {
+        span,
+        message: m,
+        help: Some("write the generated files inside the project: remove the link or set `[build] output`".into()),
+    })?;
+    Ok(path)
 }
 
 /// The directory of the manifest at `path`, absolute.
@@ -633,11 +667,19 @@ fn is_glob(text: &str) -> bool {
 pub fn expand_file(root: &Path, file: &Spanned<String>) -> Result<Vec<(String, PathBuf)>, ManifestError> {
     let text = file.get_ref();
     check_relative(text, "robot file").map_err(|m| err(file.span(), m))?;
+    let inside = |path: &Path, shown: &str| {
+        check_inside(root, "the project root", path, "robot file", shown).map_err(|m| ManifestError {
+            span: file.span(),
+            message: m,
+            help: Some("copy the file into the project: `use` refuses the same link (E0103)".into()),
+        })
+    };
     if !is_glob(text) {
         let path = root.join(text);
         if !path.is_file() {
             return Err(err(file.span(), format!("there is no file `{text}` (paths are relative to the manifest)")));
         }
+        inside(&path, text)?;
         return Ok(vec![(text.trim_start_matches("./").to_string(), path)]);
     }
     let pattern = glob::Pattern::new(text).map_err(|e| err(file.span(), format!("bad glob `{text}`: {e}")))?;
@@ -654,6 +696,9 @@ pub fn expand_file(root: &Path, file: &Spanned<String>) -> Result<Vec<(String, P
     found.sort();
     if found.is_empty() {
         return Err(err(file.span(), format!("the glob `{text}` matches no file")));
+    }
+    for (relative, path) in &found {
+        inside(path, relative)?;
     }
     Ok(found)
 }

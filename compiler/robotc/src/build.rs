@@ -5,16 +5,21 @@
 //! - **deterministic**: targets in manifest order, globs sorted, no dates; the same inputs
 //!   give the same bytes;
 //! - **incremental**: every file's header carries a content hash of its inputs (the spec and
-//!   the modules it uses, the model and its options, the language, the robotc version); a
-//!   target whose files all carry the current hash is not built and nothing is written;
+//!   the modules it uses, the model and its options, the language, the robotc version) and the
+//!   hash of its own content ([`fresh`]); a target whose files all carry the current hash,
+//!   unedited, is not built and nothing is written;
 //! - **atomic**: a file is written to a temporary file in its directory, then renamed over the
-//!   old one;
-//! - **contained**: nothing is written outside the output directory (no `..`, no absolute path,
-//!   no symbolic link leading out);
-//! - **polite**: a file that does not carry robotc's header is reported and left alone.
+//!   old one; the temporary files of interrupted builds are removed ([`output`]);
+//! - **contained**: nothing is read outside the project root nor written outside the output
+//!   directory (no `..`, no absolute path, no symbolic link leading out, none written through);
+//! - **polite**: a file that does not carry robotc's header is reported and left alone;
+//! - **resilient**: a file that cannot be written is reported, and the other targets are built.
+
+mod fresh;
+mod output;
 
 use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -28,16 +33,14 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::manifest::{self, ManifestError, Plan, Target};
+use fresh::State;
+use output::Output;
 use crate::model;
 use crate::report::Reporter;
 
 /// The file in the output directory that remembers, per target, the hash and the files it
 /// wrote, so that an unchanged target is recognised without building it.
 pub const INDEX: &str = ".robotc-index.json";
-
-/// The environment variable that makes the writer fail after writing a temporary file (for the
-/// tests of atomicity).
-const FAIL_AFTER_TEMP: &str = "ROBOTC_TEST_FAIL_AFTER_TEMP";
 
 #[derive(Serialize, Deserialize, Default, PartialEq, Clone, Debug)]
 struct IndexEntry {
@@ -84,83 +87,6 @@ fn language_name(e: model::Emit) -> String {
     clap::ValueEnum::to_possible_value(&e).map(|p| p.get_name().to_string()).unwrap_or_default()
 }
 
-/// The state of one file to write.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum State {
-    Missing,
-    Stale,
-    Fresh,
-    /// It exists and robotc did not write it (no header, or a symbolic link).
-    Foreign,
-}
-
-fn state_of(path: &Path, hash: &str) -> State {
-    match std::fs::symlink_metadata(path) {
-        Err(_) => State::Missing,
-        Ok(m) if !m.is_file() => State::Foreign,
-        Ok(_) => match std::fs::read(path) {
-            Err(_) => State::Foreign,
-            Ok(bytes) => match header::read_hash(&String::from_utf8_lossy(&bytes)) {
-                None => State::Foreign,
-                Some(h) if h == hash => State::Fresh,
-                Some(_) => State::Stale,
-            },
-        },
-    }
-}
-
-/// Writes `bytes` to `path` through a temporary file of the same directory and a rename.
-fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temp = dir.join(format!(".{name}.{}.robotc-tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&temp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        if std::env::var_os(FAIL_AFTER_TEMP).is_some() {
-            return Err(std::io::Error::other(format!("{FAIL_AFTER_TEMP} is set: failing before the rename")));
-        }
-        std::fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
-}
-
-/// The directory `relative` inside `output`, checked to stay inside it (symbolic links
-/// included) and created unless `check`.
-fn safe_dir(output: &Path, relative: &str, check: bool) -> Result<PathBuf, String> {
-    manifest::check_relative(relative, "directory")?;
-    let dir = output.join(relative);
-    if !check {
-        std::fs::create_dir_all(output).map_err(|e| format!("{}: {e}", output.display()))?;
-    }
-    let Ok(output_real) = output.canonicalize() else { return Ok(dir) };
-    // the deepest part that exists must already be inside the output directory
-    let mut existing = dir.as_path();
-    while !existing.exists() {
-        match existing.parent() {
-            Some(p) => existing = p,
-            None => break,
-        }
-    }
-    let real = existing.canonicalize().map_err(|e| format!("{}: {e}", existing.display()))?;
-    if !real.starts_with(&output_real) {
-        return Err(format!(
-            "`{}` leads outside the output directory `{}` (through a symbolic link): refused",
-            dir.display(),
-            output.display()
-        ));
-    }
-    if !check {
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    Ok(dir)
-}
-
 /// A line of the summary table.
 struct Row {
     model: String,
@@ -188,8 +114,13 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
         }
     };
     let index_path = plan.output.join(INDEX);
-    let old_index: BTreeMap<String, IndexEntry> =
-        std::fs::read_to_string(&index_path).ok().and_then(|t| serde_json::from_str(&t).ok()).unwrap_or_default();
+    // not read through a symbolic link (the rename of the next write replaces the link)
+    let index_is_file = std::fs::symlink_metadata(&index_path).is_ok_and(|m| m.is_file());
+    let old_index: BTreeMap<String, IndexEntry> = index_is_file
+        .then(|| std::fs::read_to_string(&index_path).ok())
+        .flatten()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or_default();
     let mut new_index: BTreeMap<String, IndexEntry> = BTreeMap::new();
 
     let total: usize = plan.robots.iter().map(|r| r.targets.len()).sum();
@@ -206,7 +137,18 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
     let mut rows: Vec<Row> = Vec::new();
     let mut claimed: BTreeMap<PathBuf, String> = BTreeMap::new();
     let mut errors = 0usize;
-    let mut out_of_date: Vec<(String, &'static str)> = Vec::new();
+    // the lines of `--check`: `stale: FILE (why)`, `missing: FILE`
+    let mut out_of_date: Vec<String> = Vec::new();
+    let output = Output::new(&plan.root, &plan.output, options.check);
+    // the directories whose stale temporary files were looked for (not by `--check`)
+    let mut swept: std::collections::BTreeSet<PathBuf> = std::collections::BTreeSet::new();
+    let mut removed_temps = 0usize;
+    let mut sweep = |dir: &Path| {
+        if !options.check && swept.insert(dir.to_path_buf()) {
+            removed_temps += output::remove_stale_temps(dir);
+        }
+    };
+    sweep(&plan.output);
     let (mut built, mut written, mut fresh_targets) = (0usize, 0usize, 0usize);
     let relative_to_root = |p: &Path| p.strip_prefix(&plan.root).unwrap_or(p).to_string_lossy().replace('\\', "/");
 
@@ -265,8 +207,11 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                 );
                 let hash = target_hash(&spec_hash, &robot_file.relative, &ir.name, target, &language, &dir_relative);
                 let label = format!("{} {}", ir.name, target.model.extension());
-                let dir = match safe_dir(&plan.output, &dir_relative, options.check) {
-                    Ok(d) => d,
+                let dir = match output.dir(&dir_relative) {
+                    Ok(d) => {
+                        sweep(&d);
+                        d
+                    }
                     Err(e) => {
                         report(&ManifestError { span: target.span.clone(), message: e, help: None });
                         errors += 1;
@@ -278,7 +223,7 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                 if let Some(entry) = old_index.get(&key)
                     && entry.hash == hash
                     && !entry.files.is_empty()
-                    && entry.files.iter().all(|f| state_of(&plan.output.join(f), &hash) == State::Fresh)
+                    && entry.files.iter().all(|f| fresh::state_of(&plan.output.join(f), &hash, None) == State::Fresh)
                 {
                     let mut collision = false;
                     for f in &entry.files {
@@ -354,9 +299,11 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                         language
                     ),
                     "Do not edit: `robotc build` rewrites this file while this header is here.".to_string(),
+                    fresh::content_line(),
                 ];
                 let mut entry = IndexEntry { hash: hash.clone(), ops: ops_text(&listing.after), files: Vec::new() };
                 let mut status = "fresh";
+                let mut failed = false;
                 for (name, body) in &files {
                     let relative = if dir_relative.is_empty() || dir_relative == "." {
                         name.clone()
@@ -371,36 +318,43 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                             help: Some("give one of them another `dir`".into()),
                         });
                         errors += 1;
+                        failed = true;
                         continue;
                     }
                     entry.files.push(relative.clone());
                     let shown = relative_to_root(&target_path);
-                    match state_of(&target_path, &hash) {
-                        State::Fresh => {}
-                        State::Foreign => {
-                            eprintln!(
-                                "error: {shown} exists and was not generated by robotc (no robotc header): left alone"
-                            );
-                            errors += 1;
-                            status = "error";
-                        }
-                        state @ (State::Missing | State::Stale) => {
-                            let what = if state == State::Missing { "missing" } else { "stale" };
+                    let text = fresh::seal(&header::prepend(target.language.into(), body, &lines, &hash));
+                    let refused = match fresh::state_of(&target_path, &hash, Some(&text)) {
+                        State::Fresh => None,
+                        State::Foreign => Some("exists and was not generated by robotc (no robotc header)"),
+                        State::Link => Some("is a symbolic link: robotc does not write through one"),
+                        state @ (State::Missing | State::Stale(_)) => {
                             if options.check {
-                                out_of_date.push((shown, what));
-                                status = what;
+                                out_of_date.push(match state {
+                                    State::Stale(why) => format!("stale: {shown} ({why})"),
+                                    _ => format!("missing: {shown}"),
+                                });
+                                status = if state == State::Missing { "missing" } else { "stale" };
+                            } else if let Err(e) = output::write_atomic(&target_path, text.as_bytes()) {
+                                // reported, and the other files and targets are still built
+                                eprintln!("error: {shown}: {e} (the old file, if any, is unchanged)");
+                                errors += 1;
+                                status = "error";
+                                failed = true;
                             } else {
-                                let text = header::prepend(target.language.into(), body, &lines, &hash);
-                                if let Err(e) = write_atomic(&target_path, text.as_bytes()) {
-                                    bar.finish_and_clear();
-                                    return Err(format!("{shown}: {e} (the old file, if any, is unchanged)"));
-                                }
                                 written += 1;
                                 if status == "fresh" {
                                     status = "written";
                                 }
                             }
+                            None
                         }
+                    };
+                    if let Some(why) = refused {
+                        eprintln!("error: {shown} {why}: left alone");
+                        errors += 1;
+                        status = "error";
+                        failed = true;
                     }
                 }
                 rows.push(Row {
@@ -416,26 +370,31 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                         .join(", "),
                     status,
                 });
-                new_index.insert(key, entry);
+                // a target with a file not written is built again next time
+                if !failed {
+                    new_index.insert(key, entry);
+                }
                 bar.inc(1);
             }
         }
     }
     bar.finish_and_clear();
 
-    if !options.check && errors == 0 && new_index != old_index {
+    if !options.check && new_index != old_index {
         let text = serde_json::to_string_pretty(&new_index).expect("serializable") + "\n";
-        if let Err(e) = std::fs::create_dir_all(&plan.output).and_then(|()| write_atomic(&index_path, text.as_bytes()))
-        {
-            return Err(format!("{}: {e}", index_path.display()));
+        let written =
+            std::fs::create_dir_all(&plan.output).and_then(|()| output::write_atomic(&index_path, text.as_bytes()));
+        if let Err(e) = written {
+            eprintln!("error: {}: {e}", relative_to_root(&index_path));
+            errors += 1;
         }
     }
     if !options.quiet {
         print_table(&rows);
     }
     if options.check {
-        for (file, what) in &out_of_date {
-            println!("{what}: {file}");
+        for line in &out_of_date {
+            println!("{line}");
         }
         if !options.quiet || !out_of_date.is_empty() {
             println!(
@@ -446,6 +405,12 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
             );
         }
     } else if !options.quiet {
+        if removed_temps > 0 {
+            println!(
+                "build: removed {removed_temps} stale temporary file(s) (`.NAME.PID.robotc-tmp` of a process that \
+                 no longer runs)"
+            );
+        }
         println!("build: {} target(s), {built} built, {written} written, {fresh_targets} up to date", rows.len());
     }
     Ok(if errors > 0 {

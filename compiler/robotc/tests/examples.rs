@@ -66,8 +66,8 @@ fn the_rx90_controller_example_files_are_the_emitters_bytes() {
             let fresh = std::fs::read_to_string(entry.path()).unwrap();
             let path = repo().join("examples/rx90-controller/generated").join(sub).join(&name);
             let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-            // the build's header: three comment lines
-            let body: String = checked_in.split_inclusive('\n').skip(3).collect();
+            // the build's header: four comment lines
+            let body: String = checked_in.split_inclusive('\n').skip(4).collect();
             if body != fresh {
                 stale.push(format!("{sub}/{name}"));
             }
