@@ -443,7 +443,8 @@ fn frame(text: &str) -> Result<raw::Frame, String> {
 /// canonicalised, is under the canonicalised `base`. The rule `use` applies to modules (E0103).
 /// `within` names `base` (`the project root`), `what` and `text` the path, in the message.
 pub fn check_inside(base: &Path, within: &str, path: &Path, what: &str, text: &str) -> Result<(), String> {
-    let base_real = base.canonicalize().map_err(|e| format!("{within} `{}`: {e}", base.display()))?;
+    // no base on disk (a manifest not saved yet): nothing under it to lead out
+    let Ok(base_real) = base.canonicalize() else { return Ok(()) };
     let mut existing = path;
     // a dangling symbolic link exists (`symlink_metadata`) and fails to canonicalise below
     while std::fs::symlink_metadata(existing).is_err() {
@@ -763,5 +764,33 @@ mod tests {
         let p = check(&manifest, text, "0").unwrap();
         let ctc = TargetName { model: "ctc".into(), language: "c-controller".into() };
         assert_eq!(p.robots[0].targets.last().map(Target::name), Some(ctc));
+    }
+
+    /// `file` and `output` through symbolic links: refused when they lead out of the project
+    /// (the rule of `use`, E0103), followed when they stay inside.
+    #[cfg(unix)]
+    #[test]
+    fn links_out_of_the_project_are_refused() {
+        use std::os::unix::fs::symlink;
+        let (outside, _) = project(&[("arm.symo", "robot Outside {}\n")]);
+        let (dir, manifest) = project(&[("robots/a.symo", "robot A {}\n")]);
+        symlink(outside.join("arm.symo"), dir.join("robots/out.symo")).unwrap();
+        symlink(dir.join("robots/a.symo"), dir.join("robots/in.symo")).unwrap();
+        symlink(&outside, dir.join("gen")).unwrap();
+        let text = "[[robot]]\nfile = \"robots/out.symo\"\n";
+        let e = check(&manifest, text, "0").unwrap_err();
+        assert_eq!(&text[e.span.clone()], "\"robots/out.symo\"");
+        assert!(e.message.contains("leads outside the project root"), "{}", e.message);
+        let e = check(&manifest, "[[robot]]\nfile = \"robots/*.symo\"\n", "0").unwrap_err();
+        assert!(e.message.starts_with("robot file `robots/out.symo`"), "{}", e.message);
+        assert!(check(&manifest, "[[robot]]\nfile = \"robots/in.symo\"\n", "0").is_ok());
+        for output in ["gen", "gen/not/yet"] {
+            let text = format!("[build]\noutput = \"{output}\"\n[[robot]]\nfile = \"robots/a.symo\"\n");
+            let e = check(&manifest, &text, "0").unwrap_err();
+            assert_eq!(&text[e.span.clone()], format!("\"{output}\""));
+            assert!(e.message.contains("leads outside the project root"), "{}", e.message);
+        }
+        let text = "[build]\noutput = \"robots/new\"\n[[robot]]\nfile = \"robots/a.symo\"\n";
+        assert!(check(&manifest, text, "0").is_ok(), "a directory not made yet, inside");
     }
 }

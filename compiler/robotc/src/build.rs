@@ -33,10 +33,10 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::manifest::{self, ManifestError, Plan, Target};
-use fresh::State;
-use output::Output;
 use crate::model;
 use crate::report::Reporter;
+use fresh::State;
+use output::Output;
 
 /// The file in the output directory that remembers, per target, the hash and the files it
 /// wrote, so that an unchanged target is recognised without building it.

@@ -1,5 +1,6 @@
 //! `robotc build` and `robotc init`, end to end in temporary projects: determinism,
-//! incrementality, `--check`, atomic writes, contained paths, manifest errors, foreign files.
+//! incrementality, `--check`, atomic writes, contained paths (symbolic links included), edited
+//! and truncated files, write errors, stale temporary files, manifest errors, foreign files.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -168,7 +169,12 @@ fn an_interrupted_write_leaves_the_old_file_intact() {
     std::fs::write(&spec, edited).unwrap();
     let failed = robotc_env(&dir.0, &["build"], &[("ROBOTC_TEST_FAIL_AFTER_TEMP", "1")]);
     assert_eq!(failed.status.code(), Some(2));
-    assert!(text(&failed.stderr).contains("the old file, if any, is unchanged"), "{}", text(&failed.stderr));
+    // every file is tried and reported, not only the first
+    let err = text(&failed.stderr);
+    for f in ["RX90_fgm.h", "RX90_fgm.c", "RX90_dyn.h", "RX90_dyn.c"] {
+        assert!(err.contains(&format!("generated/c/{f}: ")), "{f}: {err}");
+    }
+    assert_eq!(err.matches("the old file, if any, is unchanged").count(), 4, "{err}");
     assert_eq!(snapshot(&dir.0.join("generated")), before, "old files intact, no temporary file left");
     // the next build completes
     ok(&robotc(&dir.0, &["build"]));
@@ -372,4 +378,176 @@ fn model_tables_name_frames_as_the_command_line_does() {
         "{}",
         text(&out.stderr)
     );
+}
+
+/// A spec edit that makes every target of the starter project stale.
+fn edit_spec(dir: &Path) {
+    let spec = dir.join("robots/rx90.symo");
+    let edited = std::fs::read_to_string(&spec).unwrap().replace("param D3 = 0.45 m", "param D3 = 0.5 m");
+    std::fs::write(&spec, edited).unwrap();
+}
+
+#[test]
+fn a_truncated_or_edited_generated_file_is_stale_and_rebuilt() {
+    let dir = project("truncated");
+    let before = snapshot(&dir.0.join("generated"));
+    let (c, h) = (dir.0.join("generated/c/RX90_fgm.c"), dir.0.join("generated/c/RX90_dyn.h"));
+    // cut right after the header (its four lines), and one line added by hand
+    let header: String = std::fs::read_to_string(&c).unwrap().split_inclusive('\n').take(4).collect();
+    std::fs::write(&c, header).unwrap();
+    let mut edited = std::fs::read_to_string(&h).unwrap();
+    edited.push_str("int by_hand;\n");
+    std::fs::write(&h, edited).unwrap();
+    for index in [true, false] {
+        if !index {
+            std::fs::remove_file(dir.0.join("generated/.robotc-index.json")).unwrap();
+        }
+        let check = robotc(&dir.0, &["build", "--check"]);
+        assert_eq!(check.status.code(), Some(1), "index {index}: {}", text(&check.stdout));
+        let out = text(&check.stdout);
+        for f in ["RX90_fgm.c", "RX90_dyn.h"] {
+            assert!(out.contains(&format!("stale: generated/c/{f} (edited or truncated since generated)")), "{out}");
+        }
+        assert!(out.contains("2 file(s) out of date"), "index {index}: {out}");
+    }
+    // a generated file edited by hand, header kept, is overwritten (docs/build.md, "The header")
+    let build = robotc(&dir.0, &["build"]);
+    ok(&build);
+    assert!(text(&build.stdout).contains("2 written"), "{}", text(&build.stdout));
+    assert_eq!(snapshot(&dir.0.join("generated")), before, "the files as they were generated");
+}
+
+#[test]
+fn a_write_error_is_reported_and_the_other_targets_are_built() {
+    let dir = project("write-error");
+    edit_spec(&dir.0);
+    // a directory where a file goes: its rename fails, as root too
+    let blocked = dir.0.join("generated/c/RX90_fgm.h");
+    std::fs::remove_file(&blocked).unwrap();
+    std::fs::create_dir_all(blocked.join("inside")).unwrap();
+    let before = snapshot(&dir.0.join("generated"));
+    let build = robotc(&dir.0, &["build"]);
+    assert_eq!(build.status.code(), Some(2), "{}", text(&build.stderr));
+    let err = text(&build.stderr);
+    assert!(err.contains("error: generated/c/RX90_fgm.h: ") && err.contains("os error"), "{err}");
+    assert_eq!(err.matches("error:").count(), 1, "one error: {err}");
+    let after = snapshot(&dir.0.join("generated"));
+    for f in ["c/RX90_fgm.c", "c/RX90_dyn.h", "c/RX90_dyn.c"] {
+        assert_ne!(after.get(Path::new(f)), before.get(Path::new(f)), "{f} is rebuilt");
+    }
+    assert!(
+        !text(&build.stdout).contains("robotc-tmp")
+            && after.keys().all(|p| !p.to_string_lossy().contains("robotc-tmp"))
+    );
+    // the failed target is built again next time; the others are up to date
+    std::fs::remove_dir_all(&blocked).unwrap();
+    let again = robotc(&dir.0, &["build"]);
+    ok(&again);
+    assert!(text(&again.stdout).contains("1 built, 1 written, 1 up to date"), "{}", text(&again.stdout));
+}
+
+#[test]
+fn stale_temporary_files_of_dead_processes_are_removed() {
+    let dir = project("temps");
+    // a process that has ended: its id names no running process
+    let mut child = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .arg("--version")
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    let c = dir.0.join("generated/c");
+    let stale =
+        [c.join(format!(".RX90_fgm.h.{dead}.robotc-tmp")), dir.0.join(format!("generated/.x.{dead}.robotc-tmp"))];
+    let kept = [
+        c.join(format!(".RX90_fgm.h.{}.robotc-tmp", std::process::id())),
+        c.join(".RX90_fgm.h.robotc-tmp"),
+        c.join(format!("RX90_fgm.h.{dead}.robotc-tmp")),
+        c.join(format!(".RX90_fgm.h.{dead}.tmp")),
+    ];
+    for f in stale.iter().chain(&kept) {
+        std::fs::write(f, "partial").unwrap();
+    }
+    let check = robotc(&dir.0, &["build", "--check"]);
+    ok(&check);
+    assert!(stale.iter().all(|f| f.exists()), "--check removes nothing");
+    let build = robotc(&dir.0, &["build"]);
+    ok(&build);
+    assert!(text(&build.stdout).contains("removed 2 stale temporary file(s)"), "{}", text(&build.stdout));
+    assert!(stale.iter().all(|f| !f.exists()), "the temporaries of ended processes are removed");
+    assert!(kept.iter().all(|f| f.exists()), "a running process's and other names are kept");
+    assert!(!text(&robotc(&dir.0, &["build"]).stdout).contains("removed"), "nothing left to remove");
+}
+
+#[cfg(unix)]
+mod links {
+    use super::*;
+    use std::os::unix::fs::symlink;
+
+    #[test]
+    fn an_output_directory_that_links_out_is_refused() {
+        let dir = project("link-output");
+        let outside = TempDir::new("link-output-outside");
+        std::fs::remove_dir_all(dir.0.join("generated")).unwrap();
+        symlink(&outside.0, dir.0.join("generated")).unwrap();
+        // the output directory itself, then one below a linked ancestor
+        for (manifest, output) in [
+            ("[[robot]]\nfile = \"robots/rx90.symo\"\n", "generated"),
+            ("[build]\noutput = \"generated/deeper\"\n[[robot]]\nfile = \"robots/rx90.symo\"\n", "generated/deeper"),
+        ] {
+            write_manifest(&dir.0, manifest);
+            for args in [&["build"][..], &["build", "--check"]] {
+                let out = robotc(&dir.0, args);
+                assert_eq!(out.status.code(), Some(2), "{output} {args:?}");
+                let err = text(&out.stderr);
+                assert!(err.contains(&format!("output directory `{output}` leads outside the project root")), "{err}");
+            }
+        }
+        assert!(snapshot(&outside.0).is_empty(), "nothing written outside");
+        // a link that stays inside the project is followed
+        std::fs::remove_file(dir.0.join("generated")).unwrap();
+        std::fs::create_dir(dir.0.join("real")).unwrap();
+        symlink(dir.0.join("real"), dir.0.join("generated")).unwrap();
+        write_manifest(&dir.0, "[[robot]]\nfile = \"robots/rx90.symo\"\n");
+        ok(&robotc(&dir.0, &["build"]));
+        assert!(dir.0.join("real/c/RX90_fgm.h").is_file());
+    }
+
+    #[test]
+    fn a_robot_file_that_links_out_is_refused_without_its_text() {
+        let dir = project("link-file");
+        let outside = TempDir::new("link-file-outside");
+        std::fs::write(outside.0.join("secret.symo"), "robot Secret { SECRET-LINE }\n").unwrap();
+        symlink(outside.0.join("secret.symo"), dir.0.join("robots/evil.symo")).unwrap();
+        for manifest in ["[[robot]]\nfile = \"robots/evil.symo\"\n", "[[robot]]\nfile = \"robots/*.symo\"\n"] {
+            write_manifest(&dir.0, manifest);
+            let out = robotc(&dir.0, &["build"]);
+            assert_eq!(out.status.code(), Some(2), "{manifest}");
+            let err = text(&out.stderr);
+            assert!(err.contains("robotc.toml:2:8"), "the span of `file =`: {err}");
+            assert!(err.contains("robot file `robots/evil.symo` leads outside the project root"), "{err}");
+            assert!(!err.contains("SECRET-LINE"), "the outside file is not read: {err}");
+        }
+    }
+
+    #[test]
+    fn a_generated_file_that_is_a_link_is_not_written_through() {
+        let dir = project("link-target");
+        let outside = TempDir::new("link-target-outside");
+        let victim = outside.0.join("victim.h");
+        std::fs::write(&victim, "keep me\n").unwrap();
+        let h = dir.0.join("generated/c/RX90_fgm.h");
+        std::fs::remove_file(&h).unwrap();
+        symlink(&victim, &h).unwrap();
+        edit_spec(&dir.0);
+        let before = std::fs::read(dir.0.join("generated/c/RX90_fgm.c")).unwrap();
+        let out = robotc(&dir.0, &["build"]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = text(&out.stderr);
+        assert!(err.contains("generated/c/RX90_fgm.h is a symbolic link: robotc does not write through one"), "{err}");
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me\n");
+        assert!(std::fs::symlink_metadata(&h).unwrap().file_type().is_symlink(), "the link is left alone");
+        assert_ne!(std::fs::read(dir.0.join("generated/c/RX90_fgm.c")).unwrap(), before, "the other files are written");
+    }
 }
