@@ -10,7 +10,10 @@
 //!   first row is the start (its duration 0), each next row a segment reached in `duration`
 //!   seconds with a trapezoidal velocity profile of acceleration `accel` and deceleration
 //!   `decel` (in joint units, rad/s² or m/s², for every joint), as the paper's table 3 gives
-//!   time, acceleration and deceleration per segment; sampled every `--dt` seconds.
+//!   time, acceleration and deceleration per segment; sampled every `--dt` seconds, at most
+//!   [`MAX_SAMPLES`] samples (counted before anything is allocated).
+//!
+//! Every number of either file must be finite, and so must `--dt`.
 
 use std::cell::RefCell;
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -21,6 +24,10 @@ use robotc_ir::Robot;
 use robotc_models::dynamic::partial_loads::{Kind, partial_loads_model, resultant_name};
 use robotc_models::dynamic::{Terms, tree_joints};
 use robotc_models::{ModelListing, ModelOptions};
+
+/// The most samples `--waypoints` is sampled into: the count (total duration / `--dt`) is
+/// checked before allocating (one sample holds q, q̇, q̈ and the torques of every joint).
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// The output format of the data.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -70,15 +77,18 @@ fn joints(robot: &Robot) -> Vec<Joint> {
         .collect()
 }
 
-/// A CSV of numbers with a header: (header, rows). Blank lines and `#` comments are skipped.
-fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
+/// A CSV of finite numbers with a header: (header, rows). Blank lines and `#` comments are
+/// skipped; an empty cell is 0. `row` names a row in messages (`waypoint`, `sample`): a NaN or
+/// an infinity (which `f64` parsing accepts as `nan`, `inf`) is an error naming the row and the
+/// column.
+fn read_csv(path: &Path, row: &str) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let (_, header) = lines.next().ok_or_else(|| format!("{}: empty file", path.display()))?;
     let header: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
     let mut rows = Vec::new();
     for (k, line) in lines {
-        let row: Vec<f64> = line
+        let values: Vec<f64> = line
             .split(',')
             .map(|s| {
                 let s = s.trim();
@@ -86,10 +96,18 @@ fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
             })
             .collect::<Result<_, _>>()
             .map_err(|e| format!("{}:{}: {e}", path.display(), k + 1))?;
-        if row.len() != header.len() {
-            return Err(format!("{}:{}: {} values for {} columns", path.display(), k + 1, row.len(), header.len()));
+        if values.len() != header.len() {
+            return Err(format!("{}:{}: {} values for {} columns", path.display(), k + 1, values.len(), header.len()));
         }
-        rows.push(row);
+        if let Some((name, v)) = header.iter().zip(&values).find(|(_, v)| !v.is_finite()) {
+            return Err(format!(
+                "{}:{}: {row} {}: `{name}` is {v}: every value must be a finite number",
+                path.display(),
+                k + 1,
+                rows.len() + 1
+            ));
+        }
+        rows.push(values);
     }
     Ok((header, rows))
 }
@@ -102,7 +120,7 @@ fn column(header: &[String], name: &str, path: &Path, what: &str) -> Result<usiz
 }
 
 fn read_trajectory(path: &Path, joints: &[Joint]) -> Result<Trajectory, String> {
-    let (header, rows) = read_csv(path)?;
+    let (header, rows) = read_csv(path, "sample")?;
     let t = column(&header, "t", path, "the time, s")?;
     let mut cols = Vec::new();
     for j in joints {
@@ -172,7 +190,7 @@ impl Trapezoid {
 
 /// The trajectory through the waypoints of `path` (module docs), sampled every `dt`.
 pub fn waypoints_trajectory(path: &Path, names: &[String], dt: f64) -> Result<Trajectory, String> {
-    let (header, rows) = read_csv(path)?;
+    let (header, rows) = read_csv(path, "waypoint")?;
     let [dur, acc, dec] = ["duration", "accel", "decel"]
         .map(|c| column(&header, c, path, "the segment's time, acceleration and deceleration"));
     let (dur, acc, dec) = (dur?, acc?, dec?);
@@ -181,14 +199,15 @@ pub fn waypoints_trajectory(path: &Path, names: &[String], dt: f64) -> Result<Tr
     if rows.len() < 2 {
         return Err(format!("{}: give the start point and at least one more", path.display()));
     }
-    if dt.is_nan() || dt <= 0.0 {
-        return Err(format!("--dt {dt}: the step must be positive"));
+    if !dt.is_finite() || dt <= 0.0 {
+        return Err(format!("--dt {dt}: the step must be a positive finite number of seconds"));
     }
     let mut segments: Vec<(f64, Vec<Trapezoid>)> = Vec::new();
     for (k, pair) in rows.windows(2).enumerate() {
         let (from, to) = (&pair[0], &pair[1]);
         let (time, a, d) = (to[dur], to[acc], to[dec]);
-        if [time, a, d].iter().any(|x| x.is_nan() || *x <= 0.0) {
+        // (the file's numbers are finite: `read_csv`)
+        if [time, a, d].iter().any(|x| *x <= 0.0) {
             return Err(format!(
                 "{}: segment {} needs a positive duration, accel and decel (got {time}, {a}, {d})",
                 path.display(),
@@ -213,6 +232,15 @@ pub fn waypoints_trajectory(path: &Path, names: &[String], dt: f64) -> Result<Tr
         segments.push((time, joints));
     }
     let total: f64 = segments.iter().map(|s| s.0).sum();
+    // counted in f64 before anything is allocated: a 1e12 s segment is refused, not sampled
+    let samples = (total / dt).floor() + 2.0;
+    if samples > MAX_SAMPLES as f64 {
+        return Err(format!(
+            "{}: the waypoints last {total} s, {samples:.0} samples at --dt {dt} s: more than the limit of {MAX_SAMPLES} \
+             samples (raise --dt, or shorten the segments)",
+            path.display()
+        ));
+    }
     let steps = (total / dt).floor() as usize;
     let mut times: Vec<f64> = (0..=steps).map(|s| s as f64 * dt).filter(|&t| t < total - 1e-9 * dt).collect();
     times.push(total);

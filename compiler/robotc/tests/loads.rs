@@ -244,6 +244,79 @@ fn an_infeasible_segment_is_refused() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Hostile inputs are refused up front with a message naming what is wrong: NaN or infinite
+/// waypoints (from the file) and `--dt` (from the command line), a duration that is not finite,
+/// and a segment so long that its samples would exhaust the memory (1e12 s at 5 ms is 2e14
+/// samples: the refusal comes before any allocation, so this test is fast).
+#[test]
+fn hostile_waypoints_are_refused_with_the_waypoint_or_the_limit() {
+    const HEADER: &str = "duration,accel,decel,t1,t2,t3,t4,t5,t6\n0,0,0,0,0,0,0,0,0\n";
+    let cases: &[(&str, &str, &[&str], &[&str])] = &[
+        ("nan", "1,2,2,NaN,0,0,0,0,0\n", &[], &["waypoint 2", "`t1` is NaN", "finite"]),
+        ("inf", "1,2,2,0,0,0,0,inf,0\n", &[], &["waypoint 2", "`t5` is inf", "finite"]),
+        ("minus-inf-start", "", &[], &["waypoint 1"]),
+        ("inf-duration", "inf,2,2,0.1,0,0,0,0,0\n", &[], &["waypoint 2", "`duration` is inf"]),
+        ("nan-accel", "1,nan,2,0.1,0,0,0,0,0\n", &[], &["waypoint 2", "`accel` is NaN"]),
+        ("dt-inf", "1,2,2,0.1,0,0,0,0,0\n", &["--dt", "inf"], &["--dt inf", "positive finite"]),
+        ("dt-nan", "1,2,2,0.1,0,0,0,0,0\n", &["--dt", "NaN"], &["--dt NaN", "positive finite"]),
+        ("dt-zero", "1,2,2,0.1,0,0,0,0,0\n", &["--dt", "0"], &["--dt 0", "positive finite"]),
+        (
+            "huge",
+            "1e12,2,2,0.1,0,0,0,0,0\n",
+            &[],
+            &["the waypoints last 1000000000000 s", "limit of 1000000 samples", "raise --dt"],
+        ),
+        ("many", "1e4,2,2,0.1,0,0,0,0,0\n", &["--dt", "0.001"], &["at --dt 0.001 s", "limit of 1000000 samples"]),
+    ];
+    let dir = out_dir("hostile");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut failures = Vec::new();
+    for (name, rows, args, expected) in cases {
+        let wp = dir.join(format!("{name}.csv"));
+        let text = if *name == "minus-inf-start" {
+            HEADER.replace("0,0,0,0,0,0,0,0,0", "0,0,0,-inf,0,0,0,0,0") + "1,2,2,0.1,0,0,0,0,0\n"
+        } else {
+            format!("{HEADER}{rows}")
+        };
+        std::fs::write(&wp, text).unwrap();
+        let (wp, out) = (wp.display().to_string(), dir.join(name).display().to_string());
+        let mut all = vec!["loads", ROBOT, "--waypoints", &wp, "--out", &out];
+        all.extend_from_slice(args);
+        let output = robotc(&all);
+        let err = String::from_utf8_lossy(&output.stderr);
+        if output.status.success() {
+            failures.push(format!("{name}: accepted"));
+        } else if let Some(missing) = expected.iter().find(|e| !err.contains(*e)) {
+            failures.push(format!("{name}: no {missing:?} in: {err}"));
+        }
+        if dir.join(name).exists() {
+            failures.push(format!("{name}: wrote {out} before refusing"));
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The same check for `--trajectory`: a NaN sample is named, not evaluated into NaN torques.
+#[test]
+fn a_non_finite_trajectory_sample_is_refused() {
+    let dir = out_dir("nan-trajectory");
+    std::fs::create_dir_all(&dir).unwrap();
+    let names: Vec<String> = (1..=6).flat_map(|j| [format!("t{j}"), format!("QP{j}"), format!("QDP{j}")]).collect();
+    let zeros = vec!["0"; names.len()].join(",");
+    let mut nan = vec!["0"; names.len()];
+    nan[4] = "nan";
+    let text = format!("t,{}\n0,{zeros}\n0.1,{}\n", names.join(","), nan.join(","));
+    let path = dir.join("traj.csv");
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out").display().to_string();
+    let output = robotc(&["loads", ROBOT, "--trajectory", &path.display().to_string(), "--out", &out]);
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "accepted");
+    assert!(err.contains("sample 2") && err.contains(&format!("`{}` is NaN", names[4])), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 // ---- the plots, read back from the SVG ------------------------------------------------------
 
 /// The elements `<tag …>` of an SVG as (attributes, text content), the content trimmed.
