@@ -141,6 +141,29 @@ pub fn visible_joint_types(db: &dyn Db, file: SourceFile) -> Visible {
     let mut types: HashMap<String, JointTypeDef> =
         module_joint_types(db, file).types.iter().map(|t| (t.name.clone(), t.clone())).collect();
     let mut diagnostics = Vec::new();
+    // Where each visible name comes from: a second one of the same name is E0102 (the first stays).
+    let local = ("declared in this file", "first declared here");
+    let imported = ("imported by an earlier `use`", "first imported here");
+    let mut origins: HashMap<String, (Span, (&str, &str))> = HashMap::new();
+    for item in &parse_file(db, file).file.items {
+        if let Item::JointType(decl) = item {
+            origins.entry(decl.name.text.clone()).or_insert((decl.name.span.clone(), local));
+        }
+    }
+    let mut import = |t: &JointTypeDef, span: &Span, diagnostics: &mut Vec<Diagnostic>| match origins.get(&t.name) {
+        Some((first, (already, label))) => diagnostics.push(
+            Diagnostic::error("E0102", span.clone(), format!("duplicate joint type `{}`: already {already}", t.name))
+                .with_label(first.clone(), *label)
+                .with_hint(
+                    "a joint type has one definition in a file: remove one of the two, or rename the local \
+                     joint type (a `use` cannot rename; import the other names one by one instead of `*`)",
+                ),
+        ),
+        None => {
+            origins.insert(t.name.clone(), (span.clone(), imported));
+            types.insert(t.name.clone(), t.clone());
+        }
+    };
     let modules: &BTreeMap<String, ModuleEntry> = db.project().modules(db);
     for item in &parse_file(db, file).file.items {
         let Item::Use(decl) = item else { continue };
@@ -182,17 +205,15 @@ pub fn visible_joint_types(db: &dyn Db, file: SourceFile) -> Visible {
         }
         let available = &module_joint_types(db, module).types;
         match &decl.imports {
-            UseImports::Glob(_) => {
+            UseImports::Glob(star) => {
                 for t in available {
-                    types.insert(t.name.clone(), t.clone());
+                    import(t, star, &mut diagnostics);
                 }
             }
             UseImports::Names(names) => {
                 for name in names {
                     match available.iter().find(|t| t.name == name.text) {
-                        Some(t) => {
-                            types.insert(t.name.clone(), t.clone());
-                        }
+                        Some(t) => import(t, &name.span, &mut diagnostics),
                         None => {
                             let hint = robotc_sema::did_you_mean(&name.text, available.iter().map(|t| t.name.as_str()))
                                 .unwrap_or_else(|| {
