@@ -8,6 +8,7 @@
 
 use crate::ParError;
 use crate::lexer::{Tok, Token, lex};
+use crate::robot::Pos;
 
 /// An expression tree.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -177,6 +178,16 @@ impl Expr {
         }
     }
 
+    /// A numeric literal with its signs folded (`- -0.45` is `0.45`): its text and whether it
+    /// is negated. The form a unit can follow in `.symo` (`0.45 m`, never `-(-0.45) m`).
+    pub(crate) fn signed_literal(&self) -> Option<(bool, &str)> {
+        match self {
+            Expr::Num(text) => Some((false, text)),
+            Expr::Neg(x) => x.signed_literal().map(|(negative, text)| (!negative, text)),
+            _ => None,
+        }
+    }
+
     pub(crate) fn is_zero(&self) -> bool {
         self.number() == Some(0.0)
     }
@@ -192,7 +203,7 @@ pub(crate) fn parse_value(text: &str) -> Result<Expr, ParError> {
     let expr = parser.expr()?;
     match parser.peek() {
         None => Ok(expr),
-        Some(t) => Err(ParError::new(t.line, format!("unexpected {} after the value", t.tok.describe()))),
+        Some(t) => Err(ParError::new(t.pos, format!("unexpected {} after the value", t.tok.describe()))),
     }
 }
 
@@ -201,11 +212,13 @@ pub(crate) struct Parser<'t> {
     tokens: &'t [Token],
     pos: usize,
     depth: usize,
+    /// Open `(` and `[`: inside them a line break is white space, outside it ends the value.
+    nesting: usize,
 }
 
 impl<'t> Parser<'t> {
     pub(crate) fn new(tokens: &'t [Token]) -> Parser<'t> {
-        Parser { tokens, pos: 0, depth: 0 }
+        Parser { tokens, pos: 0, depth: 0, nesting: 0 }
     }
 
     pub(crate) fn peek(&self) -> Option<&'t Token> {
@@ -222,33 +235,35 @@ impl<'t> Parser<'t> {
         token
     }
 
-    /// The line of the next token, or of the last one at the end.
-    pub(crate) fn line(&self) -> usize {
-        self.peek().or(self.tokens.last()).map_or(1, |t| t.line)
+    /// The place of the next token, or of the last one at the end.
+    pub(crate) fn here(&self) -> Pos {
+        self.peek().or(self.tokens.last()).map_or(Pos::START, |t| t.pos)
     }
 
     fn unexpected(&self, what: &str) -> ParError {
         match self.peek() {
-            Some(t) => ParError::new(t.line, format!("expected {what}, found {}", t.tok.describe())),
-            None => ParError::new(self.line(), format!("expected {what}, found the end of the value")),
+            Some(t) => ParError::new(t.pos, format!("expected {what}, found {}", t.tok.describe())),
+            None => ParError::new(self.here(), format!("expected {what}, found the end of the value")),
         }
     }
 
     fn enter(&mut self) -> Result<(), ParError> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
-            return Err(ParError::new(self.line(), "expression nested too deeply"));
+            return Err(ParError::new(self.here(), "expression nested too deeply"));
         }
         Ok(())
     }
 
-    /// `product (('+' | '-') product)*`
+    /// `product (('+' | '-') product)*`. A `+` or `-` that starts a line (outside parentheses)
+    /// starts the next value of the list: a line break between two values separates them.
     pub(crate) fn expr(&mut self) -> Result<Expr, ParError> {
         let mut left = self.product()?;
         loop {
-            let op = match self.peek().map(|t| &t.tok) {
-                Some(Tok::Plus) => Op::Add,
-                Some(Tok::Minus) => Op::Sub,
+            let op = match self.peek() {
+                Some(Token { nl_before: true, .. }) if self.nesting == 0 => return Ok(left),
+                Some(Token { tok: Tok::Plus, .. }) => Op::Add,
+                Some(Token { tok: Tok::Minus, .. }) => Op::Sub,
                 _ => return Ok(left),
             };
             self.bump();
@@ -257,7 +272,9 @@ impl<'t> Parser<'t> {
         }
     }
 
-    /// `unary (('*' | '/') unary | power)*`: juxtaposition on one line is a product (`2 Pi`).
+    /// `unary (('*' | '/') unary | power)*`: juxtaposition on one line is a product (`2 Pi`,
+    /// `a (b + c)`) when the right factor is a symbol or parenthesised: two numbers side by side
+    /// (`0.45 0.1`) are two values missing their `,`, never a product.
     fn product(&mut self) -> Result<Expr, ParError> {
         let mut left = self.unary()?;
         loop {
@@ -270,9 +287,7 @@ impl<'t> Parser<'t> {
                     self.bump();
                     (Op::Div, self.unary()?)
                 }
-                Some(Token { tok: Tok::Number(_) | Tok::Ident(_) | Tok::LParen, nl_before: false, .. }) => {
-                    (Op::Mul, self.power()?)
-                }
+                Some(Token { tok: Tok::Ident(_) | Tok::LParen, nl_before: false, .. }) => (Op::Mul, self.power()?),
                 _ => return Ok(left),
             };
             left = Expr::Bin(right.0, Box::new(left), Box::new(right.1));
@@ -342,7 +357,9 @@ impl<'t> Parser<'t> {
             }
             Tok::LParen => {
                 self.bump();
+                self.nesting += 1;
                 let inner = self.expr()?;
+                self.nesting -= 1;
                 if !self.at(&Tok::RParen) {
                     return Err(self.unexpected("`)`"));
                 }
@@ -354,6 +371,13 @@ impl<'t> Parser<'t> {
     }
 
     fn arguments(&mut self, close: &Tok) -> Result<Vec<Expr>, ParError> {
+        self.nesting += 1;
+        let args = self.arguments_inner(close);
+        self.nesting -= 1;
+        args
+    }
+
+    fn arguments_inner(&mut self, close: &Tok) -> Result<Vec<Expr>, ParError> {
         let mut args = Vec::new();
         if self.at(close) {
             self.bump();
@@ -417,7 +441,7 @@ mod tests {
             ("(a^b)^c", "(a^b)^c"),
             ("2^-3", "2^-3"),
             ("x**2", "x^2"),
-            ("--a", "-(-a)"),
+            ("- -a", "-(-a)"),
             ("+a", "a"),
             ("Sin[t1] + Sqrt[2]", "sin(t1) + sqrt(2)"),
             ("ArcTan[x, y]", "atan2(y, x)"),
@@ -441,6 +465,19 @@ mod tests {
         assert_eq!(mathematica("a - -b"), "a - -b");
     }
 
+    /// Implicit products never bridge two numbers, and a line break ends a value before a `+` or
+    /// `-` (a list's next value), but not inside parentheses or brackets.
+    #[test]
+    fn juxtaposition_and_line_breaks() {
+        assert_eq!(parse_value("0.45 0.1").unwrap_err().message, "unexpected `0.1` after the value");
+        assert_eq!(parse_value("a 2").unwrap_err().message, "unexpected `2` after the value");
+        assert!(parse_value("0.45\n- 0.1").unwrap_err().message.contains("unexpected `-`"));
+        assert_eq!(canon("(0.45\n- 0.1)"), "0.45 - 0.1");
+        assert_eq!(canon("Sin[a\n+ b]"), "sin(a + b)");
+        assert_eq!(canon("a +\nb"), "a + b");
+        assert_eq!(canon("a\n*b"), "a*b");
+    }
+
     #[test]
     fn errors_and_depth() {
         assert!(parse_value("a + * b").is_err());
@@ -448,7 +485,7 @@ mod tests {
         assert!(parse_value("sin[a").is_err());
         let deep = format!("{}1{}", "(".repeat(500), ")".repeat(500));
         assert!(parse_value(&deep).unwrap_err().message.contains("too deeply"));
-        let minus = "-".repeat(500) + "1";
+        let minus = "- ".repeat(500) + "1";
         assert!(parse_value(&minus).is_err());
     }
 
@@ -456,6 +493,9 @@ mod tests {
     fn numbers_and_symbols() {
         assert!(parse_value("-0.0").unwrap().is_zero());
         assert!(!parse_value("0*x").unwrap().is_zero());
+        assert_eq!(parse_value("- -0.45").unwrap().signed_literal(), Some((false, "0.45")));
+        assert_eq!(parse_value("-(-(-2))").unwrap().signed_literal(), Some((true, "2")));
+        assert_eq!(parse_value("-a").unwrap().signed_literal(), None);
         let e = parse_value("d3 + 2*RL4 - pi*d3").unwrap();
         let mut syms = Vec::new();
         e.symbols(&mut syms);

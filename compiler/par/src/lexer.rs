@@ -2,6 +2,7 @@
 //! robot's name is taken from `(* Robotname = 'name' *)`.
 
 use crate::ParError;
+use crate::robot::Pos;
 
 /// A token's kind.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -54,13 +55,13 @@ impl Tok {
     }
 }
 
-/// A token with its 1-based line, whether a line break separates it from the token before it
+/// A token with its place (1-based line and column), whether a line break separates it from the token before it
 /// (comments between them count as white space), and whether it touches the token before it
 /// (`f(x)` is a call, `a (b + c)` a product).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(crate) struct Token {
     pub tok: Tok,
-    pub line: usize,
+    pub pos: Pos,
     pub nl_before: bool,
     pub joined: bool,
 }
@@ -79,6 +80,7 @@ pub(crate) fn lex(text: &str) -> Lexed {
         chars: &chars,
         pos: 0,
         line: 1,
+        line_start: 0,
         nl_pending: true,
         joined: false,
         out: Vec::new(),
@@ -93,6 +95,8 @@ struct Lexer<'a> {
     chars: &'a [char],
     pos: usize,
     line: usize,
+    /// The index in `chars` of the first character of the current line.
+    line_start: usize,
     nl_pending: bool,
     /// No white space or comment since the last token.
     joined: bool,
@@ -106,8 +110,13 @@ impl Lexer<'_> {
         self.chars.get(self.pos + offset).copied()
     }
 
-    fn push(&mut self, tok: Tok, line: usize) {
-        self.out.push(Token { tok, line, nl_before: self.nl_pending, joined: self.joined });
+    /// The place of the next character.
+    fn here(&self) -> Pos {
+        Pos { line: self.line, column: self.pos - self.line_start + 1 }
+    }
+
+    fn push(&mut self, tok: Tok, pos: Pos) {
+        self.out.push(Token { tok, pos, nl_before: self.nl_pending, joined: self.joined });
         self.nl_pending = false;
         self.joined = true;
     }
@@ -118,6 +127,7 @@ impl Lexer<'_> {
         self.pos += 1;
         if c == '\n' || (c == '\r' && self.peek(0) != Some('\n')) {
             self.line += 1;
+            self.line_start = self.pos;
             self.nl_pending = true;
         }
         c
@@ -125,7 +135,7 @@ impl Lexer<'_> {
 
     fn run(&mut self) {
         while let Some(c) = self.peek(0) {
-            let line = self.line;
+            let at = self.here();
             if c.is_whitespace() {
                 self.bump();
                 self.joined = false;
@@ -133,15 +143,15 @@ impl Lexer<'_> {
                 self.comment();
                 self.joined = false;
             } else if c.is_ascii_digit() || (c == '.' && self.peek(1).is_some_and(|d| d.is_ascii_digit())) {
-                let number = self.number();
-                self.push(Tok::Number(number), line);
+                let number = self.number(at);
+                self.push(Tok::Number(number), at);
             } else if c.is_alphabetic() || c == '_' {
                 let start = self.pos;
                 while self.peek(0).is_some_and(|c| c.is_alphabetic() || c.is_ascii_digit() || c == '_') {
                     self.pos += 1;
                 }
                 let ident: String = self.chars[start..self.pos].iter().collect();
-                self.push(Tok::Ident(ident), line);
+                self.push(Tok::Ident(ident), at);
             } else if c == '\'' || c == '"' {
                 self.string(c);
             } else {
@@ -156,6 +166,16 @@ impl Lexer<'_> {
                     ',' => Tok::Comma,
                     '=' => Tok::Eq,
                     '+' => Tok::Plus,
+                    '-' if self.peek(0) == Some('-') => {
+                        // Mathematica's decrement, never a value: `--0.45` is refused (a `.symo`
+                        // reads `--0.45` as 0.45; write `0.45` or `-(-0.45)`)
+                        self.pos += 1;
+                        self.error(
+                            ParError::new(at, "`--` is not a value (Mathematica reads it as a decrement)")
+                                .with_hint("write the value with one sign, `0.45` for `--0.45`, or `-(-0.45)`"),
+                        );
+                        Tok::Plus
+                    }
                     '-' => Tok::Minus,
                     '/' => Tok::Slash,
                     '^' => Tok::Caret,
@@ -167,13 +187,13 @@ impl Lexer<'_> {
                     '*' => Tok::Star,
                     _ => {
                         self.error(
-                            ParError::new(line, format!("unexpected character `{}`", c.escape_debug()))
+                            ParError::new(at, format!("unexpected character `{}`", c.escape_debug()))
                                 .with_hint("values are numbers, symbols and `+ - * / ^`; comments are `(* … *)`"),
                         );
                         continue;
                     }
                 };
-                self.push(tok, line);
+                self.push(tok, at);
             }
         }
     }
@@ -184,7 +204,7 @@ impl Lexer<'_> {
 
     /// `(* … *)`, possibly nested and spanning lines.
     fn comment(&mut self) {
-        let line = self.line;
+        let at = self.here();
         self.pos += 2;
         let start = self.pos;
         let mut depth = 1;
@@ -192,7 +212,7 @@ impl Lexer<'_> {
             match (self.peek(0), self.peek(1)) {
                 (None, _) => {
                     self.error(
-                        ParError::new(line, "unterminated comment: `(*` without `*)`")
+                        ParError::new(at, "unterminated comment: `(*` without `*)`")
                             .with_hint("close the comment with `*)`"),
                     );
                     return;
@@ -216,8 +236,12 @@ impl Lexer<'_> {
         }
     }
 
-    /// Digits with an optional fraction and exponent (`e-3`, or Mathematica's `*^-3`).
-    fn number(&mut self) -> String {
+    /// Digits with an optional fraction and exponent (`e-3`, or Mathematica's `*^-3`). A number
+    /// must end there: a second `.` (`0.1.5`) or a letter touching it (`0x10`, `1e` without
+    /// exponent digits) is a malformed number, an error at `at` (the token is kept, whole, so that
+    /// no follow-on error counts values wrong). The one letter allowed is Mathematica's `Pi`
+    /// (`2Pi`, the product 2π).
+    fn number(&mut self, at: Pos) -> String {
         let start = self.pos;
         while self.peek(0).is_some_and(|c| c.is_ascii_digit()) {
             self.pos += 1;
@@ -258,19 +282,46 @@ impl Lexer<'_> {
                 self.pos += 1;
             }
         }
+        let word = |c: char| c.is_alphanumeric() || c == '_';
+        let pi_follows = ["Pi", "pi"]
+            .iter()
+            .any(|pi| pi.chars().enumerate().all(|(i, p)| self.peek(i) == Some(p)) && !self.peek(2).is_some_and(word));
+        if self.peek(0).is_some_and(|c| c == '.' || (word(c) && !pi_follows)) {
+            let tail = self.pos;
+            while self.peek(0).is_some_and(|c| c == '.' || word(c)) {
+                self.pos += 1;
+            }
+            let written: String = self.chars[start..self.pos].iter().collect();
+            let rest: String = self.chars[tail..self.pos].iter().collect();
+            let (why, hint) = if rest.starts_with('.') {
+                ("a number has one decimal point", "separate two values with `,`".to_string())
+            } else if rest.eq_ignore_ascii_case("e") {
+                ("the exponent has no digits", format!("write the exponent, `{written}3`, or drop the `{rest}`"))
+            } else {
+                (
+                    "a letter touches the number",
+                    format!(
+                        "a number is digits, `.`, and an exponent `e-3`; a product is written `{}*{rest}`",
+                        &written[..written.len() - rest.len()]
+                    ),
+                )
+            };
+            self.error(ParError::new(at, format!("malformed number `{written}`: {why}")).with_hint(hint));
+            return written;
+        }
         text
     }
 
     /// `'…'` or `"…"` on one line.
     fn string(&mut self, quote: char) {
-        let line = self.line;
+        let at = self.here();
         self.pos += 1;
         let start = self.pos;
         while let Some(c) = self.peek(0) {
             if c == quote {
                 let text: String = self.chars[start..self.pos].iter().collect();
                 self.pos += 1;
-                self.push(Tok::Str(text), line);
+                self.push(Tok::Str(text), at);
                 return;
             }
             if c == '\n' || c == '\r' {
@@ -278,7 +329,7 @@ impl Lexer<'_> {
             }
             self.pos += 1;
         }
-        self.error(ParError::new(line, format!("unterminated string: `{quote}` without its closing `{quote}`")));
+        self.error(ParError::new(at, format!("unterminated string: `{quote}` without its closing `{quote}`")));
     }
 }
 
@@ -320,7 +371,7 @@ mod tests {
     fn comments_lines_and_names() {
         let lexed = lex("(* Robotname = 'RX-90' *)\r\nNL = (* (* nested *) *) 6\r\n  Ant");
         assert_eq!(lexed.name.as_deref(), Some("RX-90"));
-        let lines: Vec<(usize, bool)> = lexed.tokens.iter().map(|t| (t.line, t.nl_before)).collect();
+        let lines: Vec<(usize, bool)> = lexed.tokens.iter().map(|t| (t.pos.line, t.nl_before)).collect();
         assert_eq!(lines, vec![(2, true), (2, false), (2, false), (3, true)]);
         assert_eq!(robot_name(" Robotname = SR400 "), Some("SR400".to_string()));
         assert_eq!(robot_name(" General parameters "), None);
@@ -329,8 +380,30 @@ mod tests {
     #[test]
     fn errors() {
         let lexed = lex("NL = 6 @\n(* open");
-        assert_eq!(lexed.errors.len(), 2);
-        assert_eq!(lexed.errors[0].line, 1);
-        assert_eq!(lexed.errors[1].line, 2);
+        let at: Vec<(usize, usize)> = lexed.errors.iter().map(|e| (e.line, e.column)).collect();
+        assert_eq!(at, [(1, 8), (2, 1)]);
+    }
+
+    /// A number ends at its last digit: what touches it is a malformed number, an error at the
+    /// number's first character; `2Pi` (the product 2π) is the one letter allowed.
+    #[test]
+    fn malformed_numbers() {
+        for (text, message) in [
+            ("0.1.5", "malformed number `0.1.5`: a number has one decimal point"),
+            ("1..", "malformed number `1..`"),
+            ("0x10", "malformed number `0x10`: a letter touches the number"),
+            ("1e", "malformed number `1e`: the exponent has no digits"),
+            ("1E+", "malformed number `1E`: the exponent has no digits"),
+            ("2e5x", "malformed number `2e5x`"),
+            ("2Pix", "malformed number `2Pix`"),
+            ("--0.45", "`--` is not a value"),
+        ] {
+            let lexed = lex(&format!("d = {text}"));
+            assert_eq!(lexed.errors.len(), 1, "{text}: {:?}", lexed.errors);
+            let e = &lexed.errors[0];
+            assert!(e.message.contains(message) && (e.line, e.column) == (1, 5), "{text}: {e:?}");
+        }
+        let num = |s: &str| Tok::Number(s.to_string());
+        assert_eq!(kinds("2pi 1.5e3"), vec![num("2"), Tok::Ident("pi".into()), num("1.5e3")]);
     }
 }

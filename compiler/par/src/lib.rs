@@ -35,8 +35,9 @@ mod robot;
 mod symo;
 mod writer;
 
+pub use decode::Encoding;
 pub use from_ir::from_robot;
-pub use reader::read_par;
+pub use reader::{Imported, import, read_par};
 pub use robot::{DYNAMIC_KEYS, INERTIAL_KEYS, ParError, ParRobot, WRENCH_KEYS};
 pub use symo::{to_symo, unit_of};
 pub use writer::write_par;

@@ -9,28 +9,28 @@
 use std::collections::BTreeMap;
 
 use crate::ParRobot;
-use crate::decode::decode;
+use crate::decode::{Encoding, decode};
 use crate::expr::{Expr, Parser};
 use crate::keys::{FrameKey, KNOWN_KEYS, Key};
 use crate::lexer::{Tok, Token, lex};
-use crate::robot::{DYNAMIC_KEYS, ParError};
+use crate::robot::{DYNAMIC_KEYS, ParError, Pos};
 
 /// Larger robots are refused (SYMORO+ allows NJ ≤ 100, n ≤ 80).
 const MAX_COUNT: usize = 1000;
 /// Reading stops reporting after this many errors.
 const MAX_ERRORS: usize = 100;
 
-/// One value of a list, with its line.
+/// One value of a list, with its place.
 struct Item {
     expr: Expr,
-    line: usize,
+    pos: Pos,
 }
 
 /// `key = values`.
 struct Statement {
     key: Key,
     key_text: String,
-    line: usize,
+    pos: Pos,
     items: Vec<Item>,
     /// A string value (`Robotname = 'x'`).
     string: Option<String>,
@@ -40,14 +40,41 @@ struct Statement {
 /// 5.8.1, remark 2 of the numerical method).
 struct Constant {
     name: String,
-    line: usize,
+    pos: Pos,
     expr: Expr,
 }
 
 /// Reads a robot from the bytes of a `.par` file (UTF-8, or Latin-1 when not valid UTF-8).
 pub fn read_par(bytes: &[u8]) -> Result<ParRobot, Vec<ParError>> {
-    let text = decode(bytes);
-    let lexed = lex(&text);
+    import(bytes).map(|imported| imported.robot)
+}
+
+/// A robot read from a `.par` file, with the encoding it was read in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    /// The robot.
+    pub robot: ParRobot,
+    /// The encoding decided for the whole file.
+    pub encoding: Encoding,
+}
+
+impl Imported {
+    /// The `.symo` translation ([`crate::to_symo`]), its header stating the encoding.
+    pub fn symo(&self) -> String {
+        crate::symo::translate(&self.robot, Some(self.encoding))
+    }
+}
+
+/// Reads a robot from the bytes of a `.par` file: [`read_par`], and the encoding decided for
+/// the file (UTF-8 when valid, else Latin-1 throughout; a file that mixes them is an error).
+pub fn import(bytes: &[u8]) -> Result<Imported, Vec<ParError>> {
+    let (text, encoding) = decode(bytes).map_err(|e| vec![e])?;
+    let robot = read_text(&text)?;
+    Ok(Imported { robot, encoding })
+}
+
+fn read_text(text: &str) -> Result<ParRobot, Vec<ParError>> {
+    let lexed = lex(text);
     let mut errors = lexed.errors;
     let mut constants = Vec::new();
     let statements = statements(&lexed.tokens, &mut constants, &mut errors);
@@ -55,7 +82,7 @@ pub fn read_par(bytes: &[u8]) -> Result<ParRobot, Vec<ParError>> {
     if errors.is_empty() {
         Ok(robot.expect("a robot when there is no error"))
     } else {
-        errors.sort_by_key(|e| e.line);
+        errors.sort_by_key(|e| (e.line, e.column));
         errors.truncate(MAX_ERRORS);
         Err(errors)
     }
@@ -73,7 +100,7 @@ fn statements(tokens: &[Token], constants: &mut Vec<Constant>, errors: &mut Vec<
     if let Some(first) = tokens.first().filter(|_| starts.first() != Some(&0)) {
         errors.push(
             ParError::new(
-                first.line,
+                first.pos,
                 format!("expected `key = value` at the start of a line, found {}", first.tok.describe()),
             )
             .with_hint("each line of a .par file is `key = values` or a continuation of the values above"),
@@ -83,7 +110,7 @@ fn statements(tokens: &[Token], constants: &mut Vec<Constant>, errors: &mut Vec<
     for (n, &start) in starts.iter().enumerate() {
         let end = starts.get(n + 1).copied().unwrap_or(tokens.len());
         let Tok::Ident(key_text) = &tokens[start].tok else { unreachable!("a statement starts with its key") };
-        let line = tokens[start].line;
+        let pos = tokens[start].pos;
         let mut value = &tokens[start + 2..end];
         let terminated = matches!(value.last(), Some(Token { tok: Tok::Semicolon, .. }));
         if terminated {
@@ -91,32 +118,32 @@ fn statements(tokens: &[Token], constants: &mut Vec<Constant>, errors: &mut Vec<
         }
         let Some(key) = Key::lookup(key_text) else {
             if terminated {
-                match values(value, key_text, line) {
+                match values(value, key_text, pos) {
                     Ok(mut items) if items.len() == 1 => {
                         let expr = items.remove(0).expr;
-                        constants.push(Constant { name: key_text.clone(), line, expr });
+                        constants.push(Constant { name: key_text.clone(), pos, expr });
                     }
                     Ok(_) => errors.push(
-                        ParError::new(line, format!("the constant `{key_text}` has several values"))
+                        ParError::new(pos, format!("the constant `{key_text}` has several values"))
                             .with_hint(format!("a constant is one value: `{key_text} = 0.45;`")),
                     ),
                     Err(error) => errors.push(error),
                 }
                 continue;
             }
-            errors.push(ParError::new(line, format!("unknown key `{key_text}`")).with_hint(format!(
+            errors.push(ParError::new(pos, format!("unknown key `{key_text}`")).with_hint(format!(
                 "the keys are {KNOWN_KEYS}; a constant's value is written `{key_text} = value;` (with the `;`)"
             )));
             continue;
         };
-        let mut statement = Statement { key, key_text: key_text.clone(), line, items: Vec::new(), string: None };
+        let mut statement = Statement { key, key_text: key_text.clone(), pos, items: Vec::new(), string: None };
         if key == Key::Ignored {
             continue;
         }
         if let [Token { tok: Tok::Str(s), .. }] = value {
             statement.string = Some(s.clone());
         } else {
-            match values(value, key_text, line) {
+            match values(value, key_text, pos) {
                 Ok(items) => statement.items = items,
                 Err(error) => {
                     errors.push(error);
@@ -130,27 +157,27 @@ fn statements(tokens: &[Token], constants: &mut Vec<Constant>, errors: &mut Vec<
 }
 
 /// The values of one statement.
-fn values(tokens: &[Token], key: &str, line: usize) -> Result<Vec<Item>, ParError> {
+fn values(tokens: &[Token], key: &str, pos: Pos) -> Result<Vec<Item>, ParError> {
     let mut parser = Parser::new(tokens);
     let mut items = Vec::new();
     if parser.peek().is_none() {
         return Err(
-            ParError::new(line, format!("`{key}` has no value")).with_hint(format!("write `{key} = value, value, …`"))
+            ParError::new(pos, format!("`{key}` has no value")).with_hint(format!("write `{key} = value, value, …`"))
         );
     }
     if parser.at(&Tok::LBrace) {
-        braced(&mut parser, &mut items, key, line, 0)?;
+        braced(&mut parser, &mut items, key, pos, 0)?;
         if let Some(extra) = parser.peek() {
             return Err(ParError::new(
-                extra.line,
+                extra.pos,
                 format!("unexpected {} after the closing `}}` of `{key}`", extra.tok.describe()),
             ));
         }
         return Ok(items);
     }
     loop {
-        let item_line = parser.line();
-        items.push(Item { expr: parser.expr()?, line: item_line });
+        let item_pos = parser.here();
+        items.push(Item { expr: parser.expr()?, pos: item_pos });
         match parser.peek() {
             None => return Ok(items),
             Some(Token { tok: Tok::Comma, .. }) => {
@@ -159,13 +186,13 @@ fn values(tokens: &[Token], key: &str, line: usize) -> Result<Vec<Item>, ParErro
                     return Ok(items); // a trailing comma before the next key
                 }
                 if parser.at(&Tok::Comma) {
-                    return Err(ParError::new(parser.line(), format!("empty value in the list of `{key}`")));
+                    return Err(ParError::new(parser.here(), format!("empty value in the list of `{key}`")));
                 }
             }
             Some(Token { nl_before: true, .. }) => {}
             Some(t) => {
                 return Err(ParError::new(
-                    t.line,
+                    t.pos,
                     format!("expected `,` between the values of `{key}`, found {}", t.tok.describe()),
                 ));
             }
@@ -174,19 +201,13 @@ fn values(tokens: &[Token], key: &str, line: usize) -> Result<Vec<Item>, ParErro
 }
 
 /// `{ value, {nested}, … }`, flattened into `items`.
-fn braced(
-    parser: &mut Parser<'_>,
-    items: &mut Vec<Item>,
-    key: &str,
-    line: usize,
-    depth: usize,
-) -> Result<(), ParError> {
+fn braced(parser: &mut Parser<'_>, items: &mut Vec<Item>, key: &str, pos: Pos, depth: usize) -> Result<(), ParError> {
     if depth > 4 {
-        return Err(ParError::new(parser.line(), format!("lists nested too deeply in `{key}`")));
+        return Err(ParError::new(parser.here(), format!("lists nested too deeply in `{key}`")));
     }
     parser.bump(); // `{`
     let unclosed = || {
-        ParError::new(line, format!("the list of `{key}` has no closing `}}`"))
+        ParError::new(pos, format!("the list of `{key}` has no closing `}}`"))
             .with_hint("close the list with `}` before the next key")
     };
     if parser.at(&Tok::RBrace) {
@@ -195,13 +216,13 @@ fn braced(
     }
     loop {
         if parser.at(&Tok::LBrace) {
-            braced(parser, items, key, line, depth + 1)?;
+            braced(parser, items, key, pos, depth + 1)?;
         } else {
             if parser.peek().is_none() {
                 return Err(unclosed());
             }
-            let item_line = parser.line();
-            items.push(Item { expr: parser.expr()?, line: item_line });
+            let item_pos = parser.here();
+            items.push(Item { expr: parser.expr()?, pos: item_pos });
         }
         match parser.peek() {
             None => return Err(unclosed()),
@@ -215,7 +236,7 @@ fn braced(
             Some(Token { nl_before: true, .. }) => {}
             Some(t) => {
                 return Err(ParError::new(
-                    t.line,
+                    t.pos,
                     format!("expected `,` or `}}` in the list of `{key}`, found {}", t.tok.describe()),
                 ));
             }
@@ -235,8 +256,8 @@ fn assemble(
         if let Some(first) = by_key.get(&statement.key) {
             errors.push(
                 ParError::new(
-                    statement.line,
-                    format!("`{}` is given twice (first on line {})", statement.key_text, first.line),
+                    statement.pos,
+                    format!("`{}` is given twice (first on line {})", statement.key_text, first.pos.line),
                 )
                 .with_hint("keep one of the two"),
             );
@@ -252,7 +273,7 @@ fn assemble(
         let statement = take(key);
         if statement.is_none() {
             errors.push(
-                ParError::new(1, format!("missing `{name}`"))
+                ParError::new(Pos::START, format!("missing `{name}`"))
                     .with_hint("a .par file starts with `NF = …`, `NL = …`, `NJ = …` and `Type = …`"),
             );
         }
@@ -261,18 +282,18 @@ fn assemble(
     let nl = required(Key::Nl, "NL", errors);
     let nj = required(Key::Nj, "NJ", errors);
     let nf_statement = take(Key::Nf);
-    let (Some((nl, _)), Some((nj, nj_line))) = (nl, nj) else { return None };
+    let (Some((nl, _)), Some((nj, nj_pos))) = (nl, nj) else { return None };
     if nj < nl {
-        errors.push(ParError::new(nj_line, format!("NJ = {nj} is less than NL = {nl}")).with_hint(
+        errors.push(ParError::new(nj_pos, format!("NJ = {nj} is less than NL = {nl}")).with_hint(
             "a robot has at least one joint per link; a closed structure has NJ = NL + B joints, B the number of loops",
         ));
         return None;
     }
     let nf = nl + 2 * (nj - nl);
-    if let Some((given, line)) = count(nf_statement, "NF", errors)
+    if let Some((given, pos)) = count(nf_statement, "NF", errors)
         && given != nf
     {
-        errors.push(ParError::new(line, format!("NF = {given} but NL = {nl} and NJ = {nj} give {nf} frames")).with_hint(
+        errors.push(ParError::new(pos, format!("NF = {given} but NL = {nl} and NJ = {nj} give {nf} frames")).with_hint(
             "NF = NL + 2 B, where B = NJ − NL is the number of closed loops (each adds a cut frame and a closure frame)",
         ));
         ok = false;
@@ -282,13 +303,13 @@ fn assemble(
     if let Some(s) = take(Key::Name) {
         match s.string {
             Some(name) => robot.name = name,
-            None => errors.push(ParError::new(s.line, "`Robotname` must be a quoted name: `Robotname = 'name'`")),
+            None => errors.push(ParError::new(s.pos, "`Robotname` must be a quoted name: `Robotname = 'name'`")),
         }
     }
     for c in constants {
         match robot.constants.iter().position(|(name, _)| *name == c.name) {
             Some(_) => errors.push(
-                ParError::new(c.line, format!("the constant `{}` is given twice", c.name))
+                ParError::new(c.pos, format!("the constant `{}` is given twice", c.name))
                     .with_hint("keep one of the two"),
             ),
             None => robot.constants.push((c.name, c.expr.canonical())),
@@ -315,18 +336,15 @@ fn assemble(
     let sigma = integers(take(Key::Frame(FrameKey::Sigma)), nf, &frame_count, errors);
     let mu = integers(take(Key::Frame(FrameKey::Mu)), nf, &frame_count, errors);
     if let Some(ant) = ant {
-        for (j, &(a, line)) in (1..).zip(&ant) {
+        for (j, &(a, pos)) in (1..).zip(&ant) {
             if a >= j {
                 errors.push(
-                    ParError::new(
-                        line,
-                        format!("a({j}) = {a}: the antecedent of frame {j} must have a smaller number"),
-                    )
-                    .with_hint("number the links from the base to the terminals, so that a(j) < j"),
+                    ParError::new(pos, format!("a({j}) = {a}: the antecedent of frame {j} must have a smaller number"))
+                        .with_hint("number the links from the base to the terminals, so that a(j) < j"),
                 );
             } else if j > nl && a > nl {
                 errors.push(
-                    ParError::new(line, format!("a({j}) = {a}: frame {j} is a cut or closure frame, its antecedent must be a link 0..NL = {nl}"))
+                    ParError::new(pos, format!("a({j}) = {a}: frame {j} is a cut or closure frame, its antecedent must be a link 0..NL = {nl}"))
                         .with_hint("frames NL+1..NJ are the cut joints and NJ+1..NF their closure frames; both sit on links"),
                 );
             } else {
@@ -335,7 +353,7 @@ fn assemble(
         }
     }
     if let Some(sigma) = sigma {
-        for (j, &(s, line)) in (1..).zip(&sigma) {
+        for (j, &(s, pos)) in (1..).zip(&sigma) {
             let expected = if j > nj {
                 (s != 2).then_some("frames NJ+1..NF are closure frames: σ = 2")
             } else if j > nl {
@@ -345,16 +363,16 @@ fn assemble(
             };
             match expected {
                 Some(hint) => {
-                    errors.push(ParError::new(line, format!("σ{j} = {s} is not allowed here")).with_hint(hint))
+                    errors.push(ParError::new(pos, format!("σ{j} = {s} is not allowed here")).with_hint(hint))
                 }
                 None => robot.sigma[j - 1] = s as u8,
             }
         }
     }
     if let Some(mu) = mu {
-        for (j, &(m, line)) in (1..).zip(&mu) {
+        for (j, &(m, pos)) in (1..).zip(&mu) {
             if m > 1 {
-                errors.push(ParError::new(line, format!("µ{j} = {m}: µ is 1 (active) or 0 (passive)")));
+                errors.push(ParError::new(pos, format!("µ{j} = {m}: µ is 1 (active) or 0 (passive)")));
             } else {
                 robot.mu[j - 1] = m as u8;
             }
@@ -392,9 +410,9 @@ fn assemble(
         robot.k = values;
     }
     if let Some(eta) = integers(take(Key::Eta), nj, &joint_count, errors) {
-        for (j, &(e, line)) in (1..).zip(&eta) {
+        for (j, &(e, pos)) in (1..).zip(&eta) {
             if e > 1 {
-                errors.push(ParError::new(line, format!("eta{j} = {e}: eta is 1 (elastic joint) or 0 (rigid)")));
+                errors.push(ParError::new(pos, format!("eta{j} = {e}: eta is 1 (elastic joint) or 0 (rigid)")));
             }
         }
         robot.eta = eta.iter().map(|&(e, _)| e.min(1) as u8).collect();
@@ -416,7 +434,7 @@ fn assemble(
         if statement.items.len() == 12 {
             // The 3×4 upper part: the last row is implied.
             for value in ["0", "0", "0", "1"] {
-                statement.items.push(Item { expr: Expr::Num(value.into()), line: statement.line });
+                statement.items.push(Item { expr: Expr::Num(value.into()), pos: statement.pos });
             }
         }
         if let Some(values) = expressions(
@@ -441,10 +459,10 @@ fn assemble(
     if let Some(statement) = take(Key::Type) {
         match single_integer(&statement, errors) {
             Some(t) if t > 2 => errors.push(
-                ParError::new(statement.line, format!("Type = {t}")).with_hint("Type is 0 (simple open chain), 1 (tree) or 2 (closed loops)"),
+                ParError::new(statement.pos, format!("Type = {t}")).with_hint("Type is 0 (simple open chain), 1 (tree) or 2 (closed loops)"),
             ),
             Some(t) if (t == 2) != (nj > nl) => errors.push(
-                ParError::new(statement.line, format!("Type = {t} but NL = {nl} and NJ = {nj}")).with_hint(
+                ParError::new(statement.pos, format!("Type = {t} but NL = {nl} and NJ = {nj}")).with_hint(
                     "a closed structure (Type = 2) has more joints than links (NJ = NL + B); open ones (Type 0 or 1) have NJ = NL",
                 ),
             ),
@@ -461,7 +479,7 @@ fn single_integer(statement: &Statement, errors: &mut Vec<ParError>) -> Option<u
     match statement.items.as_slice() {
         [item] => integer(item, &statement.key_text, errors),
         _ => {
-            errors.push(ParError::new(statement.line, format!("`{}` takes one whole number", statement.key_text)));
+            errors.push(ParError::new(statement.pos, format!("`{}` takes one whole number", statement.key_text)));
             None
         }
     }
@@ -474,29 +492,29 @@ fn integer(item: &Item, key: &str, errors: &mut Vec<ParError>) -> Option<usize> 
     };
     if value.is_none() {
         errors.push(
-            ParError::new(item.line, format!("`{key}` takes whole numbers, found `{}`", item.expr.canonical()))
+            ParError::new(item.pos, format!("`{key}` takes whole numbers, found `{}`", item.expr.canonical()))
                 .with_hint("write a non-negative integer such as 0, 1 or 2"),
         );
     }
     value
 }
 
-/// NF, NL or NJ with its line.
-fn count(statement: Option<Statement>, name: &str, errors: &mut Vec<ParError>) -> Option<(usize, usize)> {
+/// NF, NL or NJ with its place.
+fn count(statement: Option<Statement>, name: &str, errors: &mut Vec<ParError>) -> Option<(usize, Pos)> {
     let statement = statement?;
     let value = single_integer(&statement, errors)?;
     if name != "NF" && value == 0 {
-        errors.push(ParError::new(statement.line, format!("{name} = 0: a robot has at least one link and one joint")));
+        errors.push(ParError::new(statement.pos, format!("{name} = 0: a robot has at least one link and one joint")));
         return None;
     }
     if value > MAX_COUNT {
         errors.push(
-            ParError::new(statement.line, format!("{name} = {value} is more than {MAX_COUNT}"))
+            ParError::new(statement.pos, format!("{name} = {value} is more than {MAX_COUNT}"))
                 .with_hint("SYMORO+ allows up to 100 joints"),
         );
         return None;
     }
-    Some((value, statement.line))
+    Some((value, statement.pos))
 }
 
 /// `is_mobile = True | False | 1 | 0`.
@@ -510,12 +528,12 @@ fn flag(statement: Option<Statement>, errors: &mut Vec<ParError>) -> bool {
         _ => None,
     };
     value.unwrap_or_else(|| {
-        errors.push(ParError::new(statement.line, format!("`{}` is True or False (or 1 or 0)", statement.key_text)));
+        errors.push(ParError::new(statement.pos, format!("`{}` is True or False (or 1 or 0)", statement.key_text)));
         false
     })
 }
 
-/// Checks a list's length: an error at the key's line otherwise.
+/// Checks a list's length: an error at the key otherwise.
 fn check_length(statement: &Statement, expected: usize, description: &str, errors: &mut Vec<ParError>) -> bool {
     let n = statement.items.len();
     if n == expected {
@@ -523,7 +541,7 @@ fn check_length(statement: &Statement, expected: usize, description: &str, error
     }
     errors.push(
         ParError::new(
-            statement.line,
+            statement.pos,
             format!("`{}` has {n} value{} but needs {expected}", statement.key_text, if n == 1 { "" } else { "s" }),
         )
         .with_hint(format!("give {description}")),
@@ -549,16 +567,16 @@ fn integers(
     expected: usize,
     description: &str,
     errors: &mut Vec<ParError>,
-) -> Option<Vec<(usize, usize)>> {
+) -> Option<Vec<(usize, Pos)>> {
     let statement = statement?;
     if !check_length(&statement, expected, description, errors) {
         return None;
     }
     let before = errors.len();
-    let values: Vec<(usize, usize)> = statement
+    let values: Vec<(usize, Pos)> = statement
         .items
         .iter()
-        .filter_map(|item| integer(item, &statement.key_text, errors).map(|v| (v, item.line)))
+        .filter_map(|item| integer(item, &statement.key_text, errors).map(|v| (v, item.pos)))
         .collect();
     (errors.len() == before).then_some(values)
 }

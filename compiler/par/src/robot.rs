@@ -172,11 +172,25 @@ pub(crate) fn identity() -> [String; 16] {
     std::array::from_fn(|i| if i % 5 == 0 { "1" } else { "0" }.to_string())
 }
 
-/// An error in a `.par` file, at a line.
+/// A place in a `.par` file: 1-based line and column (in characters of the decoded text).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct Pos {
+    pub line: usize,
+    pub column: usize,
+}
+
+impl Pos {
+    /// The start of the file, for what the file lacks (`missing NL`).
+    pub(crate) const START: Pos = Pos { line: 1, column: 1 };
+}
+
+/// An error in a `.par` file, at a line and column.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ParError {
     /// The 1-based line of the error (of the key, for an error about a whole list).
     pub line: usize,
+    /// The 1-based column of the error on its line, in characters.
+    pub column: usize,
     /// What is wrong, citing the key or value.
     pub message: String,
     /// How to fix it, where that is known.
@@ -184,8 +198,8 @@ pub struct ParError {
 }
 
 impl ParError {
-    pub(crate) fn new(line: usize, message: impl Into<String>) -> ParError {
-        ParError { line, message: message.into(), hint: None }
+    pub(crate) fn new(pos: Pos, message: impl Into<String>) -> ParError {
+        ParError { line: pos.line, column: pos.column, message: message.into(), hint: None }
     }
 
     pub(crate) fn with_hint(mut self, hint: impl Into<String>) -> ParError {
@@ -196,7 +210,7 @@ impl ParError {
 
 impl fmt::Display for ParError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "line {}: {}", self.line, self.message)?;
+        write!(f, "line {}, column {}: {}", self.line, self.column, self.message)?;
         if let Some(hint) = &self.hint {
             write!(f, " (hint: {hint})")?;
         }

@@ -12,6 +12,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 
 use crate::ParRobot;
+use crate::decode::Encoding;
 use crate::expr::{Expr, Op, Style, parse_value};
 use crate::robot::{DYNAMIC_KEYS, INERTIAL_KEYS, WRENCH_KEYS, identity};
 
@@ -19,7 +20,12 @@ use crate::robot::{DYNAMIC_KEYS, INERTIAL_KEYS, WRENCH_KEYS, identity};
 /// parses without errors; its numbers have no units (lengths and masses as in the file, angles
 /// in radians), so the semantic layer will warn about missing units.
 pub fn to_symo(robot: &ParRobot) -> String {
-    Translator::new(robot).run()
+    translate(robot, None)
+}
+
+/// [`to_symo`], with a comment stating the encoding the `.par` was read in, when known.
+pub(crate) fn translate(robot: &ParRobot, encoding: Option<Encoding>) -> String {
+    Translator::new(robot).run(encoding)
 }
 
 /// A joint's kind from σ.
@@ -175,10 +181,20 @@ impl<'r> Translator<'r> {
     /// A value printed with the SI unit of its field when it is a plain number: `.par`
     /// values are in SI, and `.symo` wants the unit said (no missing-unit warnings).
     fn print_in(&self, e: &Expr, field: &str) -> String {
-        let text = self.print(e);
-        match (e.number(), unit_of(field)) {
-            (Some(n), Some(unit)) if n != 0.0 => format!("{text} {unit}"),
-            _ => text,
+        match unit_of(field) {
+            Some(unit) => self.with_unit(e, unit),
+            None => self.print(e),
+        }
+    }
+
+    /// A value with a unit when it is a nonzero number, its signs folded (`- -0.45` gives
+    /// `0.45 m`: `.symo` puts a unit after a literal, not after `-(-0.45)`).
+    fn with_unit(&self, e: &Expr, unit: &str) -> String {
+        match e.signed_literal() {
+            Some((negative, text)) if e.number() != Some(0.0) => {
+                format!("{}{text} {unit}", if negative { "-" } else { "" })
+            }
+            _ => self.print(e),
         }
     }
 
@@ -251,10 +267,13 @@ impl<'r> Translator<'r> {
         params
     }
 
-    fn run(&self) -> String {
+    fn run(&self, encoding: Option<Encoding>) -> String {
         let r = self.robot;
         let mut out = String::new();
         out.push_str("// Translated from a SYMORO+ robot file (.par) by robotc.\n");
+        if let Some(encoding) = encoding {
+            let _ = writeln!(out, "// Encoding: {}.", encoding.describe());
+        }
         out.push_str("// A .par file has no units: lengths and masses are the file's numbers, angles are radians.\n");
         let _ = writeln!(out, "robot {} {{", robot_name(&r.name));
         let params = self.params();
@@ -262,14 +281,11 @@ impl<'r> Translator<'r> {
             match r.constants.iter().find(|(name, _)| name == p) {
                 Some((_, v)) => {
                     let e = value(v);
-                    let unit = self.unit_of_constant(p).filter(|_| e.number().is_some_and(|n| n != 0.0));
-                    let text = self.print(&e);
-                    let _ = writeln!(
-                        out,
-                        "    param {} = {text}{}",
-                        self.name(p),
-                        unit.map(|u| format!(" {u}")).unwrap_or_default()
-                    );
+                    let text = match self.unit_of_constant(p) {
+                        Some(unit) => self.with_unit(&e, unit),
+                        None => self.print(&e),
+                    };
+                    let _ = writeln!(out, "    param {} = {text}", self.name(p));
                 }
                 None => {
                     let _ = writeln!(out, "    param {}", self.name(p));

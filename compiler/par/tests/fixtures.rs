@@ -1,16 +1,17 @@
 //! Data-driven tests over `tests/fixtures/`.
 //!
 //! - every `*.par` reads without error, is stable through `write_par` (reading what was written
-//!   gives the same robot), and translates into `.symo` that `robotc_syntax` parses without
-//!   errors and that equals the checked-in `*.symo` next to it (set `UPDATE_FIXTURES=1` to
-//!   rewrite those);
-//! - every `bad/*.par` fails, with the errors its header announces:
-//!   `(* expect: line N: message substring *)`, one such line per expected error.
+//!   gives the same robot), and translates (as `robotc import par` does, the header stating the
+//!   encoding) into `.symo` that `robotc_syntax` parses without errors and that equals the
+//!   checked-in `*.symo` next to it (set `UPDATE_FIXTURES=1` to rewrite those);
+//! - every `bad/*.par` fails, with exactly the errors its header announces:
+//!   `(* expect: line N:C: message substring *)` (line and column), or `line N: …` (any
+//!   column), one such line per expected error.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use robotc_par::{read_par, to_symo, write_par};
+use robotc_par::{import, read_par, write_par};
 
 fn files(dir: &Path) -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = fs::read_dir(dir)
@@ -29,7 +30,8 @@ fn fixtures_dir() -> PathBuf {
 
 fn check_fixture(path: &Path) -> Result<(), String> {
     let bytes = fs::read(path).unwrap();
-    let robot = read_par(&bytes).map_err(|errors| format!("read_par failed: {errors:#?}"))?;
+    let imported = import(&bytes).map_err(|errors| format!("import failed: {errors:#?}"))?;
+    let robot = imported.robot.clone();
 
     let written = write_par(&robot);
     let again = read_par(written.as_bytes())
@@ -41,7 +43,7 @@ fn check_fixture(path: &Path) -> Result<(), String> {
         return Err("write_par is not a fixed point".to_string());
     }
 
-    let symo = to_symo(&robot);
+    let symo = imported.symo();
     let (_, diagnostics) = robotc_syntax::parse(&symo);
     if !diagnostics.is_empty() {
         return Err(format!("to_symo's output has syntax errors: {diagnostics:#?}\n{symo}"));
@@ -71,13 +73,20 @@ fn fixtures_read_round_trip_and_translate() {
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
 
-/// `(line, substring)` pairs from the `(* expect: line N: text *)` header lines.
-fn expectations(text: &str) -> Vec<(usize, String)> {
+/// `(line, column, substring)` from the `(* expect: line N:C: text *)` header lines (the
+/// column is optional: `line N: text`).
+fn expectations(text: &str) -> Vec<(usize, Option<usize>, String)> {
     text.lines()
         .filter_map(|l| l.trim().strip_prefix("(* expect: line ")?.strip_suffix("*)"))
         .map(|rest| {
-            let (line, message) = rest.split_once(':').expect("`line N: message`");
-            (line.trim().parse().expect("a line number"), message.trim().to_string())
+            let (line, rest) = rest.split_once(':').expect("`line N: message`");
+            let (column, message) = match rest.split_once(':') {
+                Some((column, message)) if column.bytes().all(|b| b.is_ascii_digit()) => {
+                    (Some(column.parse().expect("a column number")), message)
+                }
+                _ => (None, rest),
+            };
+            (line.trim().parse().expect("a line number"), column, message.trim().to_string())
         })
         .collect()
 }
@@ -96,10 +105,11 @@ fn bad_fixtures_fail_with_the_announced_errors() {
             }
             Err(errors) => errors,
         };
-        for (line, message) in &expected {
-            if !errors.iter().any(|e| e.line == *line && e.message.contains(message.as_str())) {
+        for (line, column, message) in &expected {
+            let at = |e: &robotc_par::ParError| e.line == *line && column.is_none_or(|c| e.column == c);
+            if !errors.iter().any(|e| at(e) && e.message.contains(message.as_str())) {
                 failures.push(format!(
-                    "{}: no error at line {line} containing {message:?}; got {errors:#?}",
+                    "{}: no error at line {line}, column {column:?} containing {message:?}; got {errors:#?}",
                     path.display()
                 ));
             }
@@ -115,6 +125,9 @@ fn bad_fixtures_fail_with_the_announced_errors() {
 fn fixture_facts() {
     let read = |name: &str| read_par(&fs::read(fixtures_dir().join(name)).unwrap()).unwrap();
     let latin1 = read("rx90_numeric_latin1.par");
+    let bytes = fs::read(fixtures_dir().join("rx90_numeric_latin1.par")).unwrap();
+    assert_eq!(import(&bytes).unwrap().encoding, robotc_par::Encoding::Latin1);
+    assert!(import(&bytes).unwrap().symo().contains("read as Latin-1 (Windows-1252), the whole file"));
     assert_eq!(latin1.name, "RX90N");
     assert_eq!(latin1.d[2], "0.45");
     assert_eq!(latin1.g, ["0", "0", "-9.81"]);

@@ -476,14 +476,18 @@ fn write_output(output: Option<&Path>, text: &str) -> Result<(), String> {
 
 fn import_par(path: &Path, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    match robotc_par::read_par(&bytes) {
-        Ok(robot) => {
-            write_output(output, &robotc_par::to_symo(&robot))?;
+    match robotc_par::import(&bytes) {
+        Ok(imported) => {
+            if imported.encoding == robotc_par::Encoding::Latin1 {
+                eprintln!("note: {}: {}", path.display(), imported.encoding.describe());
+            }
+            write_output(output, &imported.symo())?;
             Ok(ExitCode::SUCCESS)
         }
         Err(errors) => {
             for e in &errors {
-                out.error_with_hint(&format!("{}:{}: {}", path.display(), e.line, e.message), e.hint.as_deref());
+                let at = format!("{}:{}:{}", path.display(), e.line, e.column);
+                out.error_with_hint(&format!("{at}: {}", e.message), e.hint.as_deref());
             }
             eprintln!("{} error(s)", errors.len());
             Ok(ExitCode::FAILURE)
