@@ -1,11 +1,16 @@
 //! SYMORO+ `.par` files: `robotc table` of the imported robot equals the `.par` tables, and
-//! import → export → import is stable. Fixtures: `compiler/par/tests/fixtures/*.par`.
+//! import → export → import is stable. Fixtures: `compiler/par/tests/fixtures/*.par`. Import
+//! never guesses: with a malformed value spliced in, a fixture gives errors with a place, or a
+//! `.symo` that checks without error through the real front end.
 
 use std::path::{Path, PathBuf};
 
 use robotc_db::{RootDatabase, SourceFile, queries};
 use robotc_ir::Robot;
-use robotc_par::{ParRobot, from_robot, read_par, to_symo, write_par};
+use robotc_par::{ParRobot, from_robot, import, read_par, to_symo, write_par};
+
+#[path = "../../compiler/par/tests/common/malformed.rs"]
+mod malformed;
 
 fn fixtures() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../compiler/par/tests/fixtures");
@@ -18,15 +23,20 @@ fn fixtures() -> Vec<PathBuf> {
     out
 }
 
+/// The errors of a `.symo` text through the front end (`robotc check`'s diagnostics).
+fn front_end_errors(db: &RootDatabase, file: SourceFile, text: &str) -> Vec<String> {
+    queries::file_diagnostics(db, file)
+        .iter()
+        .filter(|d| d.severity == robotc_syntax::Severity::Error)
+        .map(|d| format!("{} {} at {:?}", d.code, d.message, text.get(d.span.clone())))
+        .collect()
+}
+
 /// The robot a `.symo` text lowers to; panics on errors.
 fn lower(text: &str, label: &str) -> Robot {
     let db = RootDatabase::new();
     let file = SourceFile::new(&db, format!("{label}.symo"), String::new(), text.to_string());
-    let errors: Vec<String> = queries::file_diagnostics(&db, file)
-        .iter()
-        .filter(|d| d.severity == robotc_syntax::Severity::Error)
-        .map(|d| format!("{} {} at {:?}", d.code, d.message, &text[d.span.clone()]))
-        .collect();
+    let errors = front_end_errors(&db, file, text);
     assert!(errors.is_empty(), "{label}: {errors:#?}\n{text}");
     let loc = queries::robots(&db, file)[0];
     queries::robot_ir(&db, loc).clone().unwrap()
@@ -150,6 +160,52 @@ fn imported_tables_equal_the_par_tables_and_round_trips_are_stable() {
             failures.push(format!("{label}: a second export → import round changed the text"));
         }
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The errors a well-formed value can rightly cause in a robot that was valid: the base
+/// transform (E0105), units (E0201: `2 Pi` spliced into a first moment), inertia (E05xx), loop
+/// closure (E06xx). Any other error of an imported `.symo` (syntax, names) is the import's fault.
+fn caused_by_the_value(code: &str) -> bool {
+    matches!(code, "E0105" | "E0201") || code.starts_with("E05") || code.starts_with("E06")
+}
+
+/// Each malformed shape spliced into each fixture (at a site that varies with both): the import
+/// fails with every error at a line and column of the file, or it succeeds and the `.symo` it
+/// writes checks without error but those [`caused_by_the_value`]. Both outcomes occur (the
+/// shapes include well-formed values).
+#[test]
+fn malformed_values_give_placed_errors_or_a_symo_that_checks() {
+    let (mut failures, mut refused, mut accepted) = (Vec::new(), 0, 0);
+    for (f, path) in fixtures().iter().enumerate() {
+        let label = path.file_stem().unwrap().to_string_lossy().into_owned();
+        let original = std::fs::read(path).unwrap();
+        for (k, shape) in malformed::MALFORMED.iter().enumerate() {
+            let bytes = malformed::splice(&original, 7 * k + 3 * f + 5, shape);
+            let case = format!("{label} with {:?}", String::from_utf8_lossy(shape));
+            match import(&bytes) {
+                Err(errors) => {
+                    refused += 1;
+                    let lines = String::from_utf8_lossy(&bytes).lines().count();
+                    for e in errors.iter().filter(|e| e.line == 0 || e.line > lines || e.column == 0) {
+                        failures.push(format!("{case}: an error without a place: {e:?}"));
+                    }
+                }
+                Ok(imported) => {
+                    accepted += 1;
+                    let symo = imported.symo();
+                    let db = RootDatabase::new();
+                    let file = SourceFile::new(&db, format!("{label}.symo"), String::new(), symo.clone());
+                    let mut errors = front_end_errors(&db, file, &symo);
+                    errors.retain(|e| !caused_by_the_value(e.split(' ').next().unwrap_or_default()));
+                    if !errors.is_empty() {
+                        failures.push(format!("{case}: the .symo has errors: {errors:#?}\n{symo}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(refused > 0 && accepted > 0, "refused {refused}, accepted {accepted}");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 

@@ -9,6 +9,11 @@
 //! - **OpenSYMORO** (the Python successor): lower-case keys, lists in braces `{a, b, c}`, sympy
 //!   values (`pi`, `sin(x)`, `x**2`), and the extra keys `is_mobile`, `is_floating`, `eta`, `k`.
 //!
+//! Values never guess: a malformed number (`0.1.5`, `0x10`, `1e`), two numbers side by side,
+//! `--` and a mixed-encoding file are errors with a line and column; a line break between two
+//! values separates them, even before a `-`. [`import`] also gives the file's encoding, decided
+//! once per file (UTF-8 when valid, else Latin-1 throughout).
+//!
 //! Keys are matched without regard to case; `GAM` and `Dimension` are ignored. A line
 //! `name = value;` (with the `;`, the form of SYMORO+'s `.cons` file) whose name is not a key gives
 //! the value of a constant (a parameter), kept in [`ParRobot::constants`]. The values are kept
