@@ -640,7 +640,22 @@ fn robot_name(name: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::robot_name;
+    use super::{robot_name, to_symo};
+    use crate::ParRobot;
+
+    /// A unit follows a literal with its signs folded: `-(-0.45) m` does not parse as `.symo`.
+    #[test]
+    fn units_follow_folded_literals() {
+        let mut robot = ParRobot::new("R", 1, 1);
+        robot.d[0] = "-(-0.45)".to_string();
+        robot.b[0] = "-(-(-0.2))".to_string();
+        robot.constants.push(("L".to_string(), "-(-0.3)".to_string()));
+        robot.r[0] = "L".to_string();
+        let symo = to_symo(&robot);
+        assert!(symo.contains("d = 0.45 m") && symo.contains("b = -0.2 m"), "{symo}");
+        assert!(symo.contains("param L = 0.3 m"), "{symo}");
+        assert!(robotc_syntax::parse(&symo).1.is_empty(), "{symo}");
+    }
 
     #[test]
     fn names() {
