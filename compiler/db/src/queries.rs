@@ -371,5 +371,6 @@ pub fn file_diagnostics(db: &dyn Db, file: SourceFile) -> Vec<Diagnostic> {
     }
     out.sort_by_key(|d| (d.span.start, d.code));
     out.dedup();
+    robotc_syntax::cap_diagnostics(&mut out);
     out
 }

@@ -74,3 +74,28 @@ impl Diagnostic {
         self
     }
 }
+
+/// The most diagnostics reported for one file (see `docs/language.md`, "Limits"): past it, one
+/// more (E0006) says how many were left out. A file with more is broken throughout, and
+/// rendering and sending each one would cost more than reading the file.
+pub const MAX_DIAGNOSTICS: usize = 200;
+
+/// Keeps the first [`MAX_DIAGNOSTICS`] of diagnostics in source order, and adds one that
+/// counts the others, as serious as the most serious of them, at the last kept one.
+pub fn cap_diagnostics(diagnostics: &mut Vec<Diagnostic>) {
+    if diagnostics.len() <= MAX_DIAGNOSTICS {
+        return;
+    }
+    let left_out = diagnostics.split_off(MAX_DIAGNOSTICS);
+    let severity = left_out.iter().map(|d| d.severity).min().unwrap_or(Severity::Error);
+    let span = diagnostics.last().map_or(0..0, |d| d.span.clone());
+    diagnostics.push(
+        Diagnostic::new(
+            "E0006",
+            severity,
+            span,
+            format!("… and {} more diagnostics (only the first {MAX_DIAGNOSTICS} are reported)", left_out.len()),
+        )
+        .with_hint("fix the ones above first: one mistake early in a file often causes many"),
+    );
+}

@@ -10,6 +10,7 @@ use chumsky::util::MaybeRef;
 use crate::Diagnostic;
 use crate::ast::Spanned;
 use crate::ast::*;
+use crate::depth::limit_depth;
 use crate::lexer::{Token, lex};
 
 type Tok<'src> = Token<'src>;
@@ -36,6 +37,9 @@ pub const UNIT_NAMES: &[&str] = &["m", "mm", "cm", "rad", "deg", "kg", "g", "s",
 /// Parses a whole file. Never fails: returns the tree of everything that could be read and
 /// the syntax errors found, in source order.
 pub fn parse(text: &str) -> (File, Vec<Diagnostic>) {
+    if text.len() > MAX_FILE_BYTES {
+        return (File::default(), vec![too_large(text.len())]);
+    }
     let mut diagnostics = Vec::new();
     let tokens: Vec<(Tok<'_>, SimpleSpan)> = lex(text)
         .into_iter()
@@ -51,6 +55,7 @@ pub fn parse(text: &str) -> (File, Vec<Diagnostic>) {
             t => Some((t, SimpleSpan::from(span))),
         })
         .collect();
+    let tokens = limit_depth(tokens, &mut diagnostics);
     let eoi = SimpleSpan::from(text.len()..text.len());
     let input: MappedInput<'_, Tok<'_>, SimpleSpan, &[(Tok<'_>, SimpleSpan)]> = tokens.as_slice().split_token_span(eoi);
     let fast = file_parser::<_, extra::Err<EmptyErr>>().parse(input);
@@ -70,6 +75,19 @@ pub fn parse(text: &str) -> (File, Vec<Diagnostic>) {
     }
     diagnostics.sort_by_key(|d| d.span.start);
     (file.unwrap_or_default(), diagnostics)
+}
+
+/// The largest file read, in bytes (see `docs/language.md`, "Limits"): a description of
+/// thousands of robots is far below it, and the memory of checking a file grows with its size.
+pub const MAX_FILE_BYTES: usize = 8 << 20;
+
+fn too_large(len: usize) -> Diagnostic {
+    Diagnostic::error(
+        "E0005",
+        0..0,
+        format!("the file is {len} bytes, more than the limit of {MAX_FILE_BYTES} bytes (8 MiB): nothing was checked"),
+    )
+    .with_hint("split it into several files (a robot per file, shared joint types in a module read with `use`)")
 }
 
 fn rich_to_diagnostic(error: Rich<'_, Tok<'_>, SimpleSpan>) -> Diagnostic {
