@@ -51,7 +51,8 @@ pub fn limit_depth<'src>(tokens: Tokens<'src>, diagnostics: &mut Vec<Diagnostic>
                     }
                     diagnostics.push(too_deep(tokens[start].1.start..tokens[end - 1].1.end, crossing.into_range()));
                     kept.truncate(head);
-                    i = end;
+                    // the `,` after a removed field goes with it
+                    i = if matches!(tokens.get(end), Some((Token::Comma, _))) { end + 1 } else { end };
                     break;
                 }
                 kept.push(tokens[i]);
