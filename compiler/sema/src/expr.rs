@@ -203,29 +203,7 @@ impl<'s> ExprLowerer<'s> {
 
     fn lower(&mut self, e: &ast::Expr, default_symbol: Option<&str>) -> Lowered {
         match &e.kind {
-            ExprKind::Number { text, unit } => {
-                let Some(n) = Number::parse_literal(text) else {
-                    self.diagnostics.push(Diagnostic::error(
-                        "E0002",
-                        e.span.clone(),
-                        format!("invalid number `{text}`"),
-                    ));
-                    return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
-                };
-                match unit {
-                    None => Lowered { expr: Expr::num(n), dim: DimInfo::Bare },
-                    Some(unit) => match parse_unit(&unit.text) {
-                        Some(info) => Lowered { expr: Expr::num(n).mul(info.factor), dim: DimInfo::Known(info.dim) },
-                        None => {
-                            self.diagnostics.push(
-                                Diagnostic::error("E0202", unit.span.clone(), format!("unknown unit `{}`", unit.text))
-                                    .with_hint("units are m, mm, cm, rad, deg, kg, g, s, N and their products, quotients and powers"),
-                            );
-                            Lowered { expr: Expr::num(n), dim: DimInfo::Unknown }
-                        }
-                    },
-                }
-            }
+            ExprKind::Number { text, unit } => self.number(text, unit.as_ref(), &e.span),
             ExprKind::Ident(name) => self.ident(name, e.span.clone(), default_symbol),
             ExprKind::Paren(x) => self.lower(x, default_symbol),
             ExprKind::Neg(x) => {
@@ -233,57 +211,90 @@ impl<'s> ExprLowerer<'s> {
                 Lowered { expr: x.expr.neg(), dim: x.dim }
             }
             ExprKind::Binary(op, a, b) => self.binary(*op, a, b, default_symbol, e.span.clone()),
-            ExprKind::Call(f, args) => {
-                let Some(func) = Func::from_name(&f.text) else {
-                    // The arguments are still resolved: their symbols count as used, and
-                    // their own errors are reported.
-                    for arg in args {
-                        self.lower(arg, default_symbol);
-                    }
-                    self.diagnostics.push(
-                        Diagnostic::error("E0106", f.span.clone(), format!("unknown function `{}`", f.text))
-                            .with_hint("the functions are sin, cos, tan and sqrt"),
+            ExprKind::Call(f, args) => self.call(f, args, &e.span, default_symbol),
+        }
+    }
+
+    // The arms of `lower` that do not recurse are functions of their own, kept out of line:
+    // `lower` and `binary` recurse once per level of the tree, and their frames, small this
+    // way, are what bounds the depth a 2 MB stack handles (see `MAX_EXPR_DEPTH`).
+    #[inline(never)]
+    fn number(&mut self, text: &str, unit: Option<&ast::Unit>, span: &Span) -> Lowered {
+        let Some(n) = Number::parse_literal(text) else {
+            self.diagnostics.push(Diagnostic::error("E0002", span.clone(), format!("invalid number `{text}`")));
+            return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
+        };
+        match unit {
+            None => Lowered { expr: Expr::num(n), dim: DimInfo::Bare },
+            Some(unit) => {
+                match parse_unit(&unit.text) {
+                    Some(info) => Lowered { expr: Expr::num(n).mul(info.factor), dim: DimInfo::Known(info.dim) },
+                    None => {
+                        self.diagnostics.push(
+                        Diagnostic::error("E0202", unit.span.clone(), format!("unknown unit `{}`", unit.text))
+                            .with_hint("units are m, mm, cm, rad, deg, kg, g, s, N and their products, quotients and powers"),
                     );
-                    return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
-                };
-                if args.len() != 1 {
-                    for arg in args {
-                        self.lower(arg, default_symbol);
+                        Lowered { expr: Expr::num(n), dim: DimInfo::Unknown }
                     }
-                    self.diagnostics.push(Diagnostic::error(
-                        "E0106",
-                        e.span.clone(),
-                        format!("`{}` takes 1 argument, {} given", f.text, args.len()),
-                    ));
-                    return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
                 }
-                let arg = self.lower(&args[0], default_symbol);
-                let dim = match (func, arg.dim) {
-                    (Func::Sqrt, DimInfo::Known(d)) if d.l % 2 == 0 && d.m % 2 == 0 && d.t % 2 == 0 => {
-                        DimInfo::Known(Dim { l: d.l / 2, m: d.m / 2, t: d.t / 2 })
-                    }
-                    (Func::Sqrt, DimInfo::Known(d)) => {
-                        self.diagnostics.push(Diagnostic::error(
-                            "E0201",
-                            args[0].span.clone(),
-                            format!("unit mismatch: the square root of {} has no unit", d.describe()),
-                        ));
-                        DimInfo::Unknown
-                    }
-                    (Func::Sqrt, other) => other,
-                    (_, DimInfo::Known(d)) if d != Dim::NONE => {
-                        self.diagnostics.push(Diagnostic::error(
-                            "E0201",
-                            args[0].span.clone(),
-                            format!("unit mismatch: `{}` takes an angle, but this is {}", f.text, d.describe()),
-                        ));
-                        DimInfo::Known(Dim::NONE)
-                    }
-                    _ => DimInfo::Known(Dim::NONE),
-                };
-                Lowered { expr: Expr::call(func, arg.expr), dim }
             }
         }
+    }
+
+    fn call(&mut self, f: &ast::Name, args: &[ast::Expr], span: &Span, default_symbol: Option<&str>) -> Lowered {
+        let Some(func) = Func::from_name(&f.text) else {
+            // The arguments are still resolved: their symbols count as used, and
+            // their own errors are reported.
+            for arg in args {
+                self.lower(arg, default_symbol);
+            }
+            self.diagnostics.push(
+                Diagnostic::error("E0106", f.span.clone(), format!("unknown function `{}`", f.text))
+                    .with_hint("the functions are sin, cos, tan and sqrt"),
+            );
+            return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
+        };
+        if args.len() != 1 {
+            for arg in args {
+                self.lower(arg, default_symbol);
+            }
+            self.diagnostics.push(Diagnostic::error(
+                "E0106",
+                span.clone(),
+                format!("`{}` takes 1 argument, {} given", f.text, args.len()),
+            ));
+            return Lowered { expr: Expr::zero(), dim: DimInfo::Unknown };
+        }
+        let arg = self.lower(&args[0], default_symbol);
+        self.call_result(f, func, arg, &args[0].span)
+    }
+
+    #[inline(never)]
+    fn call_result(&mut self, f: &ast::Name, func: Func, arg: Lowered, arg_span: &Span) -> Lowered {
+        let dim = match (func, arg.dim) {
+            (Func::Sqrt, DimInfo::Known(d)) if d.l % 2 == 0 && d.m % 2 == 0 && d.t % 2 == 0 => {
+                DimInfo::Known(Dim { l: d.l / 2, m: d.m / 2, t: d.t / 2 })
+            }
+            (Func::Sqrt, DimInfo::Known(d)) => {
+                self.diagnostics.push(Diagnostic::error(
+                    "E0201",
+                    arg_span.clone(),
+                    format!("unit mismatch: the square root of {} has no unit", d.describe()),
+                ));
+                DimInfo::Unknown
+            }
+            (Func::Sqrt, other) => other,
+            (_, DimInfo::Known(d)) if d != Dim::NONE => {
+                self.diagnostics.push(Diagnostic::error(
+                    "E0201",
+                    arg_span.clone(),
+                    format!("unit mismatch: `{}` takes an angle, but this is {}", f.text, d.describe()),
+                ));
+                DimInfo::Known(Dim::NONE)
+            }
+            _ => DimInfo::Known(Dim::NONE),
+        };
+        Lowered { expr: Expr::call(func, arg.expr), dim }
     }
 
     fn ident(&mut self, name: &str, span: Span, default_symbol: Option<&str>) -> Lowered {
@@ -325,21 +336,31 @@ impl<'s> ExprLowerer<'s> {
     fn binary(&mut self, op: BinOp, a: &ast::Expr, b: &ast::Expr, default_symbol: Option<&str>, span: Span) -> Lowered {
         if op == BinOp::Pow {
             let base = self.lower(a, default_symbol);
-            let Some(exp) = integer_exponent(b) else {
-                self.diagnostics.push(
-                    Diagnostic::error("E0105", b.span.clone(), "the exponent of `^` must be an integer literal")
-                        .with_hint("use sqrt() for square roots"),
-                );
-                return Lowered { expr: base.expr, dim: DimInfo::Unknown };
-            };
-            let dim = match base.dim {
-                DimInfo::Known(d) => DimInfo::Known(d.pow(exp)),
-                other => other,
-            };
-            return Lowered { expr: base.expr.pow(exp), dim };
+            return self.power(base, b);
         }
         let x = self.lower(a, default_symbol);
         let y = self.lower(b, default_symbol);
+        self.combine(op, x, y, a, b, span)
+    }
+
+    #[inline(never)]
+    fn power(&mut self, base: Lowered, b: &ast::Expr) -> Lowered {
+        let Some(exp) = integer_exponent(b) else {
+            self.diagnostics.push(
+                Diagnostic::error("E0105", b.span.clone(), "the exponent of `^` must be an integer literal")
+                    .with_hint("use sqrt() for square roots"),
+            );
+            return Lowered { expr: base.expr, dim: DimInfo::Unknown };
+        };
+        let dim = match base.dim {
+            DimInfo::Known(d) => DimInfo::Known(d.pow(exp)),
+            other => other,
+        };
+        Lowered { expr: base.expr.pow(exp), dim }
+    }
+
+    #[inline(never)]
+    fn combine(&mut self, op: BinOp, x: Lowered, y: Lowered, a: &ast::Expr, b: &ast::Expr, span: Span) -> Lowered {
         let dim = match op {
             BinOp::Add | BinOp::Sub => match (x.dim, y.dim) {
                 (DimInfo::Known(p), DimInfo::Known(q)) if p != q && !x.expr.is_zero() && !y.expr.is_zero() => {

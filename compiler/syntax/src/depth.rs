@@ -191,3 +191,72 @@ impl Scan {
         self.depth
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::MAX_EXPR_DEPTH;
+    use crate::ast::{Item, Stmt, Value};
+    use crate::parse;
+
+    fn codes(text: &str) -> Vec<&'static str> {
+        parse(text).1.iter().map(|d| d.code).collect()
+    }
+
+    /// Each kind of level counts one: signs, operators, brackets, calls, vectors.
+    #[test]
+    fn every_kind_of_level_counts_one() {
+        let shapes: [fn(usize) -> String; 6] = [
+            |d| format!("param x = {}1", "-".repeat(d)),
+            |d| format!("param x = {}", vec!["1"; d + 1].join(" / ")),
+            |d| format!("param x = {}1{}", "(".repeat(d), ")".repeat(d)),
+            |d| format!("param x = {}1{}", "f(".repeat(d), ")".repeat(d)),
+            |d| format!("param x = 2^{}", vec!["1"; d].join("^")),
+            |d| format!("gravity {}0{}", "[".repeat(d), "]".repeat(d)),
+        ];
+        for shape in shapes {
+            let ok = format!("robot R {{ {} }}", shape(MAX_EXPR_DEPTH));
+            assert_eq!(codes(&ok), Vec::<&str>::new(), "{ok}");
+            let deep = format!("robot R {{ {} }}", shape(MAX_EXPR_DEPTH + 1));
+            assert_eq!(codes(&deep), ["E0004"], "{deep}");
+        }
+    }
+
+    /// A level is counted from where its bracket opens: elements of a vector or arguments do
+    /// not add up, and each field starts again from zero.
+    #[test]
+    fn siblings_do_not_add_up() {
+        let half = vec!["1"; MAX_EXPR_DEPTH / 2].join(" + ");
+        let text = format!(
+            "robot R {{ gravity [{half}, {half}, {half}] joint j1 revolute on base {{ d = {half}, r = {half} }} }}"
+        );
+        assert_eq!(codes(&text), Vec::<&str>::new());
+    }
+
+    /// What holds a deep expression goes with it: a field (and its comma), the value of a
+    /// `param`, a `gravity`; the rest of the robot is read.
+    #[test]
+    fn the_holder_of_a_deep_expression_is_removed() {
+        let deep = "-".repeat(MAX_EXPR_DEPTH + 1) + "1";
+        let text = format!(
+            "robot R {{ param p = {deep} gravity {deep} joint j1 revolute on base {{ d = {deep}, r = 1 m }} }}"
+        );
+        let (file, diagnostics) = parse(&text);
+        assert_eq!(diagnostics.iter().map(|d| d.code).collect::<Vec<_>>(), ["E0004"; 3]);
+        let Item::Robot(robot) = &file.items[0] else { panic!() };
+        let [Stmt::Param(p), Stmt::Joint(j)] = robot.stmts.as_slice() else { panic!("{:?}", robot.stmts) };
+        assert!(p.value.is_none());
+        let fields = &j.block.as_ref().unwrap().fields;
+        assert_eq!(fields.len(), 1);
+        assert_eq!(fields[0].name.text, "r");
+        assert!(matches!(fields[0].value, Value::Expr(_)));
+    }
+
+    /// Braces nested past the limit are removed with what they hold.
+    #[test]
+    fn deep_braces_are_removed() {
+        let text = format!("{}{}\nrobot R {{ joint j1 revolute on base }}", "{".repeat(10_000), "}".repeat(10_000));
+        let (file, diagnostics) = parse(&text);
+        assert!(diagnostics.iter().any(|d| d.code == "E0004"));
+        assert!(matches!(file.items.as_slice(), [Item::Robot(_)]));
+    }
+}
