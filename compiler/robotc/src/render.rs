@@ -16,6 +16,12 @@ pub fn report(path: &str, text: &str, d: &Diagnostic, color: bool) -> String {
     };
     let clamp =
         |r: &std::ops::Range<usize>| r.start.min(text.len())..r.end.min(text.len()).max(r.start.min(text.len()));
+    let (offset, first_line, text) = window(text, std::iter::once(&d.span).chain(d.labels.iter().map(|l| &l.span)));
+    let clamp = |r: &std::ops::Range<usize>| {
+        let r = clamp(r);
+        let shift = |i: usize| i.saturating_sub(offset).min(text.len()) + first_line;
+        shift(r.start)..shift(r.end)
+    };
     let primary = clamp(&d.span);
     let main_color = match d.severity {
         Severity::Error => Color::Red,
@@ -36,8 +42,28 @@ pub fn report(path: &str, text: &str, d: &Diagnostic, color: bool) -> String {
     }
     builder = builder.with_note(format!("see {DOCS}#{}", d.code.to_ascii_lowercase()));
     let mut out = Vec::new();
-    builder.finish().write((path, Source::from(text)), &mut out).expect("writing to a Vec cannot fail");
+    // ariadne 0.6 numbers the lines of the margin from its source's start (its display offset
+    // is applied to the header only), so the lines before the window are given as empty lines
+    let source = Source::from(format!("{}{text}", "\n".repeat(first_line)));
+    builder.finish().write((path, source), &mut out).expect("writing to a Vec cannot fail");
     String::from_utf8_lossy(&out).into_owned()
+}
+
+/// The whole lines of `text` that `spans` touch: their byte offset, the 0-based number of the
+/// first, and the text. ariadne splits its whole source into lines for every report, so a
+/// report on a large file (or one of many) reads only the lines it shows (and as many bytes as
+/// there are lines before them).
+fn window<'t, 's>(text: &'t str, spans: impl Iterator<Item = &'s std::ops::Range<usize>>) -> (usize, usize, &'t str) {
+    let (mut start, mut end) = (text.len(), 0);
+    for span in spans {
+        start = start.min(span.start);
+        end = end.max(span.end);
+    }
+    let (start, end) = (start.min(text.len()), end.clamp(start.min(text.len()), text.len()));
+    let from = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let to = text[end..].find('\n').map_or(text.len(), |i| end + i + 1);
+    let line = text.as_bytes()[..from].iter().filter(|&&b| b == b'\n').count();
+    (from, line, &text[from..to])
 }
 
 /// The first clause of a message, for the label under the code.
