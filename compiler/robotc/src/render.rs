@@ -114,3 +114,25 @@ pub fn manifest_error(
     builder.finish().write((path, Source::from(text)), &mut out).expect("writing to a Vec cannot fail");
     String::from_utf8_lossy(&out).into_owned()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A report shows only the lines of its spans, numbered as in the whole file.
+    #[test]
+    fn a_report_numbers_the_lines_of_its_window_as_in_the_file() {
+        let text = "robot R {\n    joint j1 revolute on base\n    joint j2 revolute on j9\n}\n// after\n";
+        let start = text.find("j9").unwrap();
+        let d = Diagnostic::error("E0101", start..start + 2, "unknown joint `j9`").with_label(10..15, "here");
+        let out = report("f.symo", text, &d, false);
+        assert!(out.contains("f.symo:3:26"), "{out}");
+        assert!(out.contains(" 3 │     joint j2 revolute on j9"), "{out}");
+        assert!(out.contains(" 2 │     joint j1"), "{out}");
+        assert!(!out.contains("robot R") && !out.contains("after"), "{out}");
+        assert_eq!(
+            window(text, [start..start + 2].iter()),
+            (text.find("    joint j2").unwrap(), 2, "    joint j2 revolute on j9\n")
+        );
+    }
+}
