@@ -131,7 +131,7 @@ mod tests {
         assert!(out.contains(" 2 │     joint j1"), "{out}");
         assert!(!out.contains("robot R") && !out.contains("after"), "{out}");
         assert_eq!(
-            window(text, [start..start + 2].iter()),
+            window(text, std::iter::once(&(start..start + 2))),
             (text.find("    joint j2").unwrap(), 2, "    joint j2 revolute on j9\n")
         );
     }

@@ -15,8 +15,11 @@ use robotc_syntax::{MAX_DIAGNOSTICS, MAX_EXPR_DEPTH, MAX_FILE_BYTES};
 /// The stack of a tokio worker thread (the language server's), and of Rust's spawned threads.
 const WORKER_STACK: usize = 2 << 20;
 
-/// The shapes of deep expressions: each as the text of `depth` levels (see `MAX_EXPR_DEPTH`).
-const SHAPES: [(&str, fn(usize) -> String); 5] = [
+/// A deep expression: the text of `depth` levels (see `MAX_EXPR_DEPTH`).
+type Shape = fn(usize) -> String;
+
+/// The shapes of deep expressions, by name.
+const SHAPES: [(&str, Shape); 5] = [
     ("signs", |d| format!("{}y", "-".repeat(d))),
     ("sum", |d| vec!["y"; d + 1].join(" + ")),
     ("product", |d| vec!["y"; d + 1].join(" * ")),
