@@ -11,10 +11,12 @@
 
 mod expr;
 mod number;
+mod params;
 pub mod physical;
 mod robot;
 pub mod table;
 
 pub use expr::{Expr, Func};
 pub use number::Number;
+pub use params::param_values;
 pub use robot::{Base, Frame, FrameRole, JointVar, Link, Loop, Param, Robot, Sigma, Structure};

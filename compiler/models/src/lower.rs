@@ -1,6 +1,6 @@
 //! IR parameter expressions → symbolic graph.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 
 use robotc_ir::{Expr, Func, Robot};
 use robotc_symbolic::{ExprId, Graph, SymbolKind};
@@ -11,7 +11,8 @@ use robotc_symbolic::{ExprId, Graph, SymbolKind};
 /// - qj, q̇j, q̈j of every frame: [`SymbolKind::JOINT_VAR`], [`SymbolKind::VELOCITY`],
 ///   [`SymbolKind::ACCELERATION`], no value;
 /// - declared parameters: [`SymbolKind::CONSTANT`], with the value of their value expression
-///   when it evaluates to a number (recursively through other parameters: `param B = 2*A`);
+///   when it evaluates to a number (through other parameters: `param B = 2*A`; each parameter
+///   is evaluated once, [`robotc_ir::param_values`]);
 /// - any other name (an undeclared constant such as `G3`): [`SymbolKind::CONSTANT`], no value.
 #[derive(Clone, Debug, Default)]
 pub struct SymbolMap {
@@ -38,13 +39,12 @@ impl SymbolMap {
         map.order.extend(joints.iter().map(|v| v.q.clone()));
         map.order.extend(joints.iter().map(|v| v.qp.clone()));
         map.order.extend(joints.iter().map(|v| v.qdp.clone()));
-        let defs: HashMap<&str, &Expr> =
-            robot.params.iter().filter_map(|p| p.value.as_ref().map(|v| (p.name.as_str(), v))).collect();
+        let values = robotc_ir::param_values(&robot.params);
         for p in &robot.params {
             if map.entries.contains_key(&p.name) {
                 continue;
             }
-            let value = param_value(&p.name, &defs, &mut BTreeSet::new());
+            let value = values.get(p.name.as_str()).copied();
             map.entries.insert(p.name.clone(), (SymbolKind::CONSTANT, value));
             map.order.push(p.name.clone());
         }
@@ -85,22 +85,6 @@ impl SymbolMap {
     pub fn joint_frame(&self, name: &str) -> Option<usize> {
         self.joint_frames.get(name).copied()
     }
-}
-
-/// The numeric value of parameter `name`, through the parameters its value uses (cycles give
-/// `None`).
-fn param_value(name: &str, defs: &HashMap<&str, &Expr>, visiting: &mut BTreeSet<String>) -> Option<f64> {
-    let e = defs.get(name)?;
-    if !visiting.insert(name.to_string()) {
-        return None;
-    }
-    let lookup = |s: &str| -> Option<f64> {
-        let mut v = visiting.clone();
-        param_value(s, defs, &mut v)
-    };
-    let value = e.eval(&lookup);
-    visiting.remove(name);
-    value
 }
 
 /// An IR number: an exact rational stays exact, a float stays a float.

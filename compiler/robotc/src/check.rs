@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use robotc::render;
+use robotc::render::FileText;
 use robotc_db::{RootDatabase, SourceFile, queries};
 use robotc_syntax::Severity;
 
@@ -22,7 +22,7 @@ pub fn run(files: &[PathBuf], out: &Reporter) -> Result<ExitCode, String> {
         let mut file_errors = 0;
         for file in ws.files().collect::<Vec<_>>() {
             let text = file.text(db);
-            let display = file.path(db);
+            let rendered = FileText::new(file.path(db), text);
             for d in queries::file_diagnostics(db, file) {
                 match d.severity {
                     Severity::Error => file_errors += 1,
@@ -30,9 +30,9 @@ pub fn run(files: &[PathBuf], out: &Reporter) -> Result<ExitCode, String> {
                     Severity::Hint => {}
                 }
                 if out.json {
-                    json.push(render::json(display, text, d));
+                    json.push(rendered.json(d));
                 } else {
-                    out.diagnostic(display, text, d);
+                    out.diagnostic_in(&rendered, d);
                 }
             }
         }

@@ -444,8 +444,9 @@ fn checked_ir<'db>(
     let loc = select_robot(db, file, path, robot)?;
     let errors: Vec<_> = queries::file_diagnostics(db, file).iter().filter(|d| d.severity == Severity::Error).collect();
     if !errors.is_empty() {
+        let rendered = robotc::render::FileText::new(file.path(db), file.text(db));
         for d in &errors {
-            out.diagnostic(file.path(db), file.text(db), d);
+            out.diagnostic_in(&rendered, d);
         }
         return Err(format!("{} has errors: fix them first", path.display()));
     }

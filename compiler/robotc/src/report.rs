@@ -6,7 +6,7 @@ use std::ffi::OsStr;
 use std::io::IsTerminal;
 
 use clap::ValueEnum;
-use robotc::render;
+use robotc::render::FileText;
 use robotc_syntax::Diagnostic;
 use serde_json::json;
 
@@ -79,10 +79,15 @@ impl Reporter {
 
     /// A diagnostic of a source file: an ariadne report, or the JSON of `robotc check --format json`.
     pub fn diagnostic(&self, path: &str, text: &str, d: &Diagnostic) {
+        self.diagnostic_in(&FileText::new(path, text), d);
+    }
+
+    /// A diagnostic of a file whose lines are found once for all of them.
+    pub fn diagnostic_in(&self, file: &FileText<'_>, d: &Diagnostic) {
         if self.json {
-            eprintln!("{}", render::json(path, text, d));
+            eprintln!("{}", file.json(d));
         } else {
-            eprint!("{}", render::report(path, text, d, self.color));
+            eprint!("{}", file.report(d, self.color));
         }
     }
 

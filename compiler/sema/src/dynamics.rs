@@ -78,7 +78,7 @@ struct Ctx<'g> {
     /// once: a lookup per `link` statement over every frame is quadratic in large robots.
     frame_by_name: HashMap<&'g str, usize>,
     /// The numeric values of the parameters, for the physical checks.
-    values: HashMap<String, f64>,
+    values: HashMap<&'g str, f64>,
     diagnostics: Vec<Diagnostic>,
 }
 
@@ -198,7 +198,7 @@ pub fn lower_dynamics(robot: &ast::Robot, g: &Geometry) -> Dynamics {
     for (index, frame) in g.frames.iter().enumerate() {
         frame_by_name.entry(frame.name.as_str()).or_insert(index);
     }
-    let mut ctx = Ctx { g, frame_by_name, values: physical::param_values(&g.params), diagnostics: Vec::new() };
+    let mut ctx = Ctx { g, frame_by_name, values: robotc_ir::param_values(&g.params), diagnostics: Vec::new() };
     let mut links: Vec<Link> = (1..=g.n_tree).map(|j| default_link(g, j)).collect();
     let mut link_decl: HashMap<usize, Span> = HashMap::new();
     let mut wrench_decl: HashMap<usize, Span> = HashMap::new();

@@ -10,10 +10,11 @@ use robotc_ir::{Expr, Frame, FrameRole, JointVar, Loop, Param, Sigma};
 use robotc_syntax::ast::{self, JointKind, Modifier, Stmt};
 use robotc_syntax::{Diagnostic, Span};
 
-use crate::expr::{DimInfo, ExprLowerer, ParamInfo, Scope, Slot};
+use crate::expr::{ExprLowerer, ParamInfo, Scope, Slot};
 use crate::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, denavit_hartenberg, geometric_slot};
 use crate::joint_type::{JointTypes, sigma_of};
 use crate::names::did_you_mean;
+use crate::params::lower_params;
 use crate::units::Dim;
 
 /// The joint types of `std/joints.symo`, for hints.
@@ -280,113 +281,6 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
         tree_valid,
         diagnostics,
     }
-}
-
-type ParamsLowered = (Vec<Param>, Vec<Span>, Vec<(String, ParamInfo)>, BTreeSet<String>, Vec<Diagnostic>);
-
-/// Declared parameters: unique names, values lowered to SI, dimensions propagated through
-/// parameters defined from others, cycles rejected.
-fn lower_params(robot: &ast::Robot) -> ParamsLowered {
-    let mut diagnostics = Vec::new();
-    let mut decls: Vec<&ast::ParamDecl> = Vec::new();
-    let mut seen: HashMap<&str, &ast::ParamDecl> = HashMap::new();
-    for stmt in &robot.stmts {
-        let Stmt::Param(p) = stmt else { continue };
-        if p.name.text == "pi" {
-            diagnostics.push(Diagnostic::error(
-                "E0102",
-                p.name.span.clone(),
-                "`pi` is reserved and cannot be a parameter",
-            ));
-            continue;
-        }
-        if let Some(first) = seen.get(p.name.text.as_str()) {
-            diagnostics.push(
-                Diagnostic::error("E0102", p.name.span.clone(), format!("duplicate parameter `{}`", p.name.text))
-                    .with_label(first.name.span.clone(), "first declared here"),
-            );
-            continue;
-        }
-        seen.insert(&p.name.text, p);
-        decls.push(p);
-    }
-
-    let bare_literal = |p: &ast::ParamDecl| match p.value.as_ref().map(|v| &v.kind) {
-        Some(ast::ExprKind::Number { text, unit: None }) if text.bytes().any(|b| b.is_ascii_digit() && b != b'0') => {
-            p.value.as_ref().map(|v| v.span.clone())
-        }
-        Some(ast::ExprKind::Neg(x)) if matches!(&x.kind, ast::ExprKind::Number { unit: None, .. }) => {
-            Some(x.span.clone())
-        }
-        _ => None,
-    };
-    let mut info: HashMap<String, ParamInfo> = decls
-        .iter()
-        .map(|p| (p.name.text.clone(), ParamInfo { dim: DimInfo::Unknown, bare_literal: bare_literal(p) }))
-        .collect();
-
-    // Propagate dimensions to a fixed point (at most one pass per parameter).
-    let mut values: Vec<Option<Expr>> = vec![None; decls.len()];
-    let mut used = BTreeSet::new();
-    let mut last_diagnostics = Vec::new();
-    for _ in 0..=decls.len() {
-        let scope = Scope { params: info.clone(), ..Scope::default() };
-        let mut lowerer = ExprLowerer::new(&scope);
-        let mut changed = false;
-        for (index, p) in decls.iter().enumerate() {
-            let Some(value) = &p.value else { continue };
-            let (expr, dim) = lowerer.value(value);
-            values[index] = Some(expr);
-            let entry = info.get_mut(&p.name.text).expect("declared");
-            if entry.dim != dim {
-                entry.dim = dim;
-                changed = true;
-            }
-        }
-        used = lowerer.used;
-        last_diagnostics = lowerer.diagnostics;
-        if !changed {
-            break;
-        }
-    }
-    diagnostics.extend(last_diagnostics);
-
-    // Cycles in definitions.
-    let deps: HashMap<&str, BTreeSet<&str>> = decls
-        .iter()
-        .zip(&values)
-        .map(|(p, v)| (p.name.text.as_str(), v.as_ref().map(|v| v.symbols()).unwrap_or_default()))
-        .collect();
-    for p in &decls {
-        let mut stack = vec![p.name.text.as_str()];
-        let mut visited = BTreeSet::new();
-        let mut cyclic = false;
-        while let Some(n) = stack.pop() {
-            for &dep in deps.get(n).into_iter().flatten() {
-                if dep == p.name.text {
-                    cyclic = true;
-                }
-                if visited.insert(dep) {
-                    stack.push(dep);
-                }
-            }
-        }
-        if cyclic {
-            diagnostics.push(
-                Diagnostic::error(
-                    "E0107",
-                    p.name.span.clone(),
-                    format!("parameter `{}` is defined in terms of itself", p.name.text),
-                )
-                .with_hint("give one parameter of the cycle a value, or leave it symbolic"),
-            );
-        }
-    }
-
-    let params = decls.iter().zip(values).map(|(p, value)| Param { name: p.name.text.clone(), value }).collect();
-    let spans = decls.iter().map(|p| p.name.span.clone()).collect();
-    let info = decls.iter().map(|p| (p.name.text.clone(), info[&p.name.text].clone())).collect();
-    (params, spans, info, used, diagnostics)
 }
 
 /// The frames of the tree in declaration order, composite joints expanded in place.

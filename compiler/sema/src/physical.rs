@@ -10,27 +10,12 @@
 use std::collections::HashMap;
 
 use robotc_ir::physical::{self, show};
-use robotc_ir::{Expr, Link, Param};
+use robotc_ir::{Expr, Link};
 use robotc_syntax::{Diagnostic, Span, ast};
 
 const INERTIA_HINT: &str = "the inertia of a body about its centre of mass is positive semi-definite and its \
     principal moments satisfy the triangle inequality (XX + YY ≥ ZZ, …); check the values, their units and the \
     signs of the products of inertia (XY = −∫xy dm)";
-
-/// The numeric values of the parameters that have one, through the parameters their values
-/// use (a cycle, E0107, has none).
-pub(crate) fn param_values(params: &[Param]) -> HashMap<String, f64> {
-    let defs: HashMap<&str, &Expr> =
-        params.iter().filter_map(|p| p.value.as_ref().map(|v| (p.name.as_str(), v))).collect();
-    fn value(name: &str, defs: &HashMap<&str, &Expr>, depth: usize) -> Option<f64> {
-        // a chain longer than the parameters is a cycle
-        if depth > defs.len() {
-            return None;
-        }
-        defs.get(name)?.eval(&|s| value(s, defs, depth + 1))
-    }
-    defs.keys().filter_map(|&name| value(name, &defs, 0).map(|v| (name.to_string(), v))).collect()
-}
 
 /// The diagnostics of the numeric values of one lowered `link` block. `inertia_com` is the
 /// lowered `inertia_com` of the mass form (`None` for the inertia form).
@@ -38,7 +23,7 @@ pub(crate) fn check_link(
     block: &ast::Block,
     link: &Link,
     inertia_com: Option<&[Expr; 6]>,
-    values: &HashMap<String, f64>,
+    values: &HashMap<&str, f64>,
 ) -> Vec<Diagnostic> {
     let number = |e: &Expr| e.eval(&|s| values.get(s).copied());
     let span_of = |name: &str| block.get(name).map(|f| f.value.span());
