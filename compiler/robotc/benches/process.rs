@@ -6,15 +6,31 @@
 //! Prints the median (and quartiles) of each and their ratio. Run with
 //! `cargo bench -p robotc --bench process`; `ROBOTC_BENCH_RUNS` sets the number of runs
 //! (default 200).
+//!
+//! Then pathological but legal inputs at scale, generated (`tests/common/scale_inputs.rs`, and
+//! the parallelograms here: a test of them would take minutes unoptimised),
+//! each timed `ROBOTC_BENCH_SCALE_RUNS` times (default 5) as a ratio to the start-up baseline:
+//! `fgm` of a chain of 800 and of 5,000 parameter definitions and of a doubling chain of 24
+//! (numeric and symbolic p0), `check` of a cycle of 5,000 definitions, of 8,000 joints on
+//! undeclared antecedents and of 100 parallelograms, `table` of 10,000 robots named `A`.
 
+use std::fmt::Write as _;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 const ROBOTC: &str = env!("CARGO_BIN_EXE_robotc");
 
+#[path = "../tests/common/scale_inputs.rs"]
+mod scale_inputs;
+
 /// Runs `robotc args…` `runs` times (after a few warm-up runs) and returns the sorted times.
 fn time_runs(args: &[&str], runs: usize) -> Vec<Duration> {
+    time_runs_exiting(args, runs, 0)
+}
+
+/// [`time_runs`] of a command that exits with `code` (1: the input has errors).
+fn time_runs_exiting(args: &[&str], runs: usize, code: i32) -> Vec<Duration> {
     let run = || {
         let start = Instant::now();
         let status = Command::new(ROBOTC)
@@ -25,7 +41,7 @@ fn time_runs(args: &[&str], runs: usize) -> Vec<Duration> {
             .status()
             .expect("robotc runs");
         let elapsed = start.elapsed();
-        assert!(status.success(), "robotc {args:?} failed: {status}");
+        assert_eq!(status.code(), Some(code), "robotc {args:?}: {status}");
         elapsed
     };
     for _ in 0..runs.div_ceil(20) {
@@ -81,4 +97,55 @@ fn main() {
         ms(check.saturating_sub(version)),
         check_example.as_secs_f64() / version.as_secs_f64(),
     );
+    scale(version);
+}
+
+/// The inputs at scale, each written to a temporary directory and timed with the command of
+/// the issue that reported it.
+fn scale(baseline: Duration) {
+    use scale_inputs::*;
+    let runs: usize = std::env::var("ROBOTC_BENCH_SCALE_RUNS").ok().and_then(|v| v.parse().ok()).unwrap_or(5);
+    let dir = std::env::temp_dir().join(format!("robotc-bench-scale-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temporary directory");
+    let cases: [(&str, String, &[&str], i32); 8] = [
+        ("chain800", chain(800), &["model", "--model", "fgm", "--format", "c"], 0),
+        ("chain5000", chain(5_000), &["model", "--model", "fgm", "--format", "c"], 0),
+        ("doubling24", doubling(24, true), &["model", "--model", "fgm", "--format", "c"], 0),
+        ("doubling24sym", doubling(24, false), &["model", "--model", "fgm", "--format", "c"], 0),
+        ("cycle5000", cycle(5_000), &["check", "--color", "never"], 1),
+        ("orphans8000", orphans(8_000), &["check", "--color", "never"], 1),
+        ("parallelograms100", parallelograms(100), &["check"], 0),
+        ("robotsA10000", robots_named_a(10_000), &["table", "--color", "never", "--robot", "A"], 2),
+    ];
+    for (name, text, command, code) in cases {
+        let path = dir.join(format!("{name}.symo"));
+        std::fs::write(&path, text).expect("write the input");
+        let path = path.to_str().expect("UTF-8 path");
+        let mut args = command.to_vec();
+        args.push(path);
+        let times = time_runs_exiting(&args, runs, code);
+        let median = report(&format!("robotc {} {name}", command[0]), &times);
+        println!("{:<52} ratio to start-up {:.1}", "", median.as_secs_f64() / baseline.as_secs_f64());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `n` parallelograms on joint 1, each as the SR400's (joints 2, 3, 7, 8 and the cut joint 9).
+fn parallelograms(n: usize) -> String {
+    let mut s = String::from("robot Parallelograms {\n    joint j1 revolute on base\n");
+    for k in 0..n {
+        let _ = write!(
+            s,
+            "    joint a{k} revolute on j1 {{ alpha = -pi / 2, d = 0.15 m }}\n\
+             \x20   joint b{k} revolute passive on a{k} {{ d = 0.4 m }}\n\
+             \x20   joint c{k} revolute on j1 {{ alpha = -pi / 2, d = 0.15 m }}\n\
+             \x20   joint e{k} revolute passive on c{k} {{ d = 0.2 m }}\n\
+             \x20   loop p{k} {{\n\
+             \x20       cut k{k} revolute between e{k} and b{k} {{ d = 0.4 m }}\n\
+             \x20       closure {{ gamma = pi / 2, d = -0.2 m }}\n\
+             \x20   }}\n"
+        );
+    }
+    s.push_str("}\n");
+    s
 }
