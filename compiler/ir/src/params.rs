@@ -87,7 +87,7 @@ mod tests {
     fn a_doubling_chain_is_evaluated_once_per_parameter() {
         let mut params = vec![param("p0", Some(Expr::Num(Number::int(1))))];
         for i in 1..=1100 {
-            let prev = Expr::sym(&format!("p{}", i - 1));
+            let prev = Expr::sym(format!("p{}", i - 1));
             params.push(param(&format!("p{i}"), Some(Expr::Add(Box::new(prev.clone()), Box::new(prev)))));
         }
         let values = param_values(&params);

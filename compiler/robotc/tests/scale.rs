@@ -97,7 +97,8 @@ fn thousands_of_unknown_antecedents_each_get_one_error() {
     let found = diagnostics(&write("orphans", &text));
     let unknown: Vec<_> = found.iter().filter(|d| d.code == "E0101").collect();
     assert_eq!(unknown.len(), 1_001);
-    let suggested: Vec<_> = unknown.iter().filter_map(|d| d.hint.as_deref()).filter(|h| h.starts_with("did you mean")).collect();
+    let suggested: Vec<_> =
+        unknown.iter().filter_map(|d| d.hint.as_deref()).filter(|h| h.starts_with("did you mean")).collect();
     assert_eq!(suggested, ["did you mean `j77`?"]);
 }
 

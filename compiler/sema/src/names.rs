@@ -54,6 +54,7 @@ fn distance(a: &[char], b: &[char], limit: usize) -> Option<usize> {
 /// first among those.
 pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let query: Vec<char> = lowercase(name).collect();
+    let query_ascii = name.is_ascii();
     let (query_set, _) = classes(query.iter().copied());
     let limit = (name.chars().count() / 3).max(1);
     let mut best: Option<(usize, usize, &str)> = None;
@@ -62,12 +63,13 @@ pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         if c == name {
             continue;
         }
-        // ASCII names (nearly all) without the Unicode case mapping
-        let (set, len) = if c.is_ascii() {
-            classes(c.bytes().map(|b| char::from(b.to_ascii_lowercase())))
-        } else {
-            classes(lowercase(c))
-        };
+        // ASCII names (nearly all): the length first, and no Unicode case mapping
+        let ascii = c.is_ascii();
+        if ascii && query_ascii && c.len().abs_diff(query.len()) > limit {
+            continue;
+        }
+        let (set, len) =
+            if ascii { classes(c.bytes().map(|b| char::from(b.to_ascii_lowercase()))) } else { classes(lowercase(c)) };
         if len.abs_diff(query.len()) > limit || (set ^ query_set).count_ones() as usize > 2 * limit {
             continue;
         }
