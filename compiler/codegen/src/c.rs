@@ -25,7 +25,8 @@
 //! locals, copies A and B into local arrays and calls a `static` routine of the source
 //! (`robotc_lu_solve`: Gaussian elimination with partial pivoting, or
 //! `robotc_cholesky_solve`), row-major over flat arrays; both functions then return `int`:
-//! 0, or 1 when the matrix is singular (a zero pivot) or not positive definite, the outputs
+//! 0, or 1 when the matrix is singular or not positive definite by the rule of
+//! [`robotc_symbolic::solve::SINGULARITY_RULE`] (a pivot not above n·ε·‖A‖∞), the outputs
 //! being NaN. A solve in the middle ([`robotc_symbolic::LinearSolve::then`]) is followed by
 //! `const double` locals for the entries of X that the rest reads (`const double QDPC1 =
 //! robotc_x[0];`), the intermediates after it, and the outputs.
@@ -51,11 +52,30 @@ static double robotc_sign(double x)
 /// What closes the `extern "C"` block of [`CPP_OPEN`].
 pub(crate) const CPP_CLOSE: &str = "#ifdef __cplusplus\n}\n#endif\n\n";
 
+/// The tolerance of the singularity rule ([`robotc_symbolic::solve::SINGULARITY_RULE`]), a
+/// `static` routine before the solve (`EPS` is replaced by ε).
+const NORM: &str = "/* n * eps * ||a||inf: a pivot not above it is singular (the largest row sum of |aij|; of
+   the symmetric a of its lower triangle when lower is 1). */
+static double robotc_pivot_tolerance(int n, const double *a, int lower)
+{
+    int i, j;
+    double norm = 0.0;
+    for (i = 0; i < n; i++) {
+        double r = 0.0;
+        for (j = 0; j < n; j++) r += fabs(lower && j > i ? a[j * n + i] : a[i * n + j]);
+        if (r > norm) norm = r;
+    }
+    return n * EPS * norm;
+}
+
+";
+
 const LU_SOLVE: &str = "/* Solves a x = b by LU with partial pivoting, in place (a n*n, b and x n*m, row-major).
-   Returns 0, or 1 when a pivot is zero (a is singular; x is then NaN). */
+   Returns 0, or 1 when a pivot is singular, |p| <= n * eps * ||a||inf (x is then NaN). */
 static int robotc_lu_solve(int n, int m, double *a, double *b, double *x)
 {
     int i, j, k, c;
+    const double tol = robotc_pivot_tolerance(n, a, 0);
     for (k = 0; k < n; k++) {
         int p = k;
         double big = fabs(a[k * n + k]);
@@ -65,7 +85,7 @@ static int robotc_lu_solve(int n, int m, double *a, double *b, double *x)
                 p = i;
             }
         }
-        if (!(big > 0.0)) {
+        if (!(big > tol)) {
             for (i = 0; i < n * m; i++) x[i] = NAN;
             return 1;
         }
@@ -101,14 +121,15 @@ static int robotc_lu_solve(int n, int m, double *a, double *b, double *x)
 
 const CHOLESKY_SOLVE: &str = "/* Solves a x = b for a symmetric positive definite a (its lower triangle is read) by
    a = L L^T, in place (a n*n, b and x n*m, row-major). Returns 0, or 1 when a is not
-   positive definite (x is then NaN). */
+   positive definite, a pivot p <= n * eps * ||a||inf (x is then NaN). */
 static int robotc_cholesky_solve(int n, int m, double *a, double *b, double *x)
 {
     int i, j, k;
+    const double tol = robotc_pivot_tolerance(n, a, 1);
     for (j = 0; j < n; j++) {
         double s = a[j * n + j];
         for (k = 0; k < j; k++) s -= a[j * n + k] * a[j * n + k];
-        if (!(s > 0.0)) {
+        if (!(s > tol)) {
             for (i = 0; i < n * m; i++) x[i] = NAN;
             return 1;
         }
@@ -136,12 +157,13 @@ static int robotc_cholesky_solve(int n, int m, double *a, double *b, double *x)
 
 ";
 
-/// The `static` routine of `method`.
-pub(crate) fn solve_routine(method: SolveMethod) -> &'static str {
-    match method {
+/// The `static` routines of `method`: the tolerance, then the solve.
+pub(crate) fn solve_routine(method: SolveMethod) -> String {
+    let routine = match method {
         SolveMethod::Lu => LU_SOLVE,
         SolveMethod::Cholesky => CHOLESKY_SOLVE,
-    }
+    };
+    format!("{}{routine}", NORM.replace("EPS", &crate::epsilon_literal()))
 }
 
 /// The statements that copy A and B into local arrays and solve into `robotc_x`, setting
@@ -265,7 +287,7 @@ pub fn emit(l: &Listing<'_>) -> CCode {
         s.push_str(SIGN);
     }
     if let Some(c) = &solve {
-        s.push_str(solve_routine(c.method));
+        s.push_str(&solve_routine(c.method));
     }
     s.push_str(&format!("void {function}_defaults(struct {sin} *in)\n{{\n"));
     if given.is_empty() {

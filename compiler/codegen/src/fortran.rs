@@ -21,16 +21,17 @@ use crate::{Listing, Source, describe, solve_code, then_assignments};
 
 const LU_SOLVE: &str = "
   ! Solves a x = b by LU with partial pivoting (a, b overwritten); info = 1 when a pivot is
-  ! zero (a is singular; x is then NaN).
+  ! singular, |p| <= n * eps * ||a||inf (x is then NaN).
   pure subroutine robotc_lu_solve(n, m, a, b, x, info)
     integer, intent(in) :: n, m
     real(8), intent(inout) :: a(n, n), b(n, m)
     real(8), intent(out) :: x(n, m)
     integer, intent(out) :: info
     integer :: i, j, k, p, c
-    real(8) :: big, f, s
+    real(8) :: big, f, s, tol
     real(8) :: ta(n), tb(m)
     info = 0
+    tol = n * epsilon(1.0d0) * maxval(sum(abs(a), dim=2))
     do k = 1, n
       p = k
       big = abs(a(k, k))
@@ -40,7 +41,7 @@ const LU_SOLVE: &str = "
           p = i
         end if
       end do
-      if (.not. (big > 0.0d0)) then
+      if (.not. (big > tol)) then
         x = ieee_value(0.0d0, ieee_quiet_nan)
         info = 1
         return
@@ -77,21 +78,31 @@ const LU_SOLVE: &str = "
 
 const CHOLESKY_SOLVE: &str = "
   ! Solves a x = b for a symmetric positive definite a (its lower triangle is read) by
-  ! a = L L^T (a, b overwritten); info = 1 when a is not positive definite (x is then NaN).
+  ! a = L L^T (a, b overwritten); info = 1 when a is not positive definite, a pivot
+  ! p <= n * eps * ||a||inf of the symmetric a (x is then NaN).
   pure subroutine robotc_cholesky_solve(n, m, a, b, x, info)
     integer, intent(in) :: n, m
     real(8), intent(inout) :: a(n, n), b(n, m)
     real(8), intent(out) :: x(n, m)
     integer, intent(out) :: info
     integer :: i, j, k
-    real(8) :: s
+    real(8) :: s, tol, r
     info = 0
+    tol = 0.0d0
+    do i = 1, n
+      r = 0.0d0
+      do j = 1, n
+        r = r + abs(a(max(i, j), min(i, j)))
+      end do
+      tol = max(tol, r)
+    end do
+    tol = n * epsilon(1.0d0) * tol
     do j = 1, n
       s = a(j, j)
       do k = 1, j - 1
         s = s - a(j, k) * a(j, k)
       end do
-      if (.not. (s > 0.0d0)) then
+      if (.not. (s > tol)) then
         x = ieee_value(0.0d0, ieee_quiet_nan)
         info = 1
         return

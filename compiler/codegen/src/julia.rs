@@ -4,10 +4,11 @@
 //! default (`RX90_fgm(t1, …, t6)` when `D3`, `RL4` have values).
 //! Note that Julia's `sqrt` of a negative `Float64` throws a `DomainError` (C gives NaN).
 //!
-//! A [solve](crate::Listing::solve) ends the function with `robotc_x = robotc_a \ robotc_b`
-//! (LU with partial pivoting; `SingularException` for a singular matrix), or
-//! `LinearAlgebra.cholesky(LinearAlgebra.Symmetric(robotc_a, :L)) \ robotc_b`
-//! (`PosDefException`); the file then starts with `import LinearAlgebra`.
+//! A [solve](crate::Listing::solve) ends the function with `LinearAlgebra.lu(robotc_a; check =
+//! false)` (LU with partial pivoting) or `LinearAlgebra.cholesky(LinearAlgebra.Symmetric(robotc_a,
+//! :L); check = false)`, the singularity rule of [`robotc_symbolic::solve::SINGULARITY_RULE`] on
+//! the pivots (`error("robotc: … singular")` or `… not positive definite`), then `robotc_x =
+//! robotc_f \ robotc_b`; the file then starts with `import LinearAlgebra`.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{JULIA_RESERVED, Namer, Names};
@@ -29,7 +30,7 @@ pub fn emit(l: &Listing<'_>) -> Source {
     }
     s.push_str("\"\"\"\n");
     let solve = solve_code(l, &names, "1.0", "0.0");
-    if solve.as_ref().is_some_and(|c| c.method == SolveMethod::Cholesky) {
+    if solve.is_some() {
         s.insert_str(0, "import LinearAlgebra\n\n");
     }
     let params = defaults::arguments(&l.inputs, &names.inputs);
@@ -55,9 +56,26 @@ pub fn emit(l: &Listing<'_>) -> Source {
         s.push_str(&format!("    robotc_a = {}\n", mat(&c.a)));
         s.push_str(&format!("    robotc_b = {}\n", mat(&c.b)));
         match c.method {
-            SolveMethod::Lu => s.push_str("    robotc_x = robotc_a \\ robotc_b\n"),
+            SolveMethod::Lu => {
+                s.push_str("    robotc_f = LinearAlgebra.lu(robotc_a; check = false)\n");
+                s.push_str(&format!(
+                    "    if any(d -> !(abs(d) > {}), LinearAlgebra.diag(robotc_f.U))\n",
+                    tolerance(c.n, "robotc_a")
+                ));
+                s.push_str("        error(\"robotc: the matrix of the linear solve is singular\")\n    end\n");
+                s.push_str("    robotc_x = robotc_f \\ robotc_b\n");
+            }
             SolveMethod::Cholesky => {
-                s.push_str("    robotc_x = LinearAlgebra.cholesky(LinearAlgebra.Symmetric(robotc_a, :L)) \\ robotc_b\n")
+                s.push_str("    robotc_s = LinearAlgebra.Symmetric(robotc_a, :L)\n");
+                s.push_str("    robotc_f = LinearAlgebra.cholesky(robotc_s; check = false)\n");
+                s.push_str(&format!(
+                    "    if !LinearAlgebra.issuccess(robotc_f) || any(d -> !(d^2 > {}), LinearAlgebra.diag(robotc_f.L))\n",
+                    tolerance(c.n, "robotc_s")
+                ));
+                s.push_str(
+                    "        error(\"robotc: the matrix of the linear solve is not positive definite\")\n    end\n",
+                );
+                s.push_str("    robotc_x = robotc_f \\ robotc_b\n");
             }
         }
         for (k, id) in names.bound_results() {
@@ -71,4 +89,10 @@ pub fn emit(l: &Listing<'_>) -> Source {
     let tuple = if fields.len() == 1 { format!("({},)", fields[0]) } else { format!("({})", fields.join(", ")) };
     s.push_str(&format!("    return {tuple}\nend\n"));
     Source { file_name: format!("{function}.jl"), function, text: s }
+}
+
+/// The tolerance of the singularity rule ([`robotc_symbolic::solve::SINGULARITY_RULE`]) for the
+/// n×n matrix `a`: `n * eps(Float64) * opnorm(a, Inf)`.
+fn tolerance(n: usize, a: &str) -> String {
+    format!("{n} * eps(Float64) * LinearAlgebra.opnorm({a}, Inf)")
 }

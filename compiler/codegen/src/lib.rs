@@ -289,6 +289,12 @@ pub(crate) fn then_assignments<'a>(l: &'a Listing<'_>, names: &'a names::Names) 
     ids.map(String::as_str).zip(l.then_intermediate_assignments().iter().chain(l.then_output_assignments())).collect()
 }
 
+/// ε, the f64 machine epsilon of the singularity rule
+/// ([`robotc_symbolic::solve::SINGULARITY_RULE`]), as a C and Python literal.
+pub(crate) fn epsilon_literal() -> String {
+    format!("{:e}", f64::EPSILON)
+}
+
 /// The solve of a listing as the expressions an emitter puts into its arrays.
 pub(crate) struct SolveCode {
     /// n, m.

@@ -4,10 +4,11 @@
 //! written with spaces around them so that a literal before them (`2.0 .* x`) cannot be read as
 //! `2.` followed by a matrix operator.
 //!
-//! A [solve](crate::Listing::solve) ends the function with `robotc_x = robotc_a \ robotc_b`
-//! (after an `rcond(robotc_a) == 0` check that raises `robotc:singular`), or for Cholesky
-//! `[robotc_r, robotc_p] = chol(robotc_a, 'lower')` and two triangular solves (`robotc:notpd`
-//! when `robotc_p ~= 0`). The matrices are built from the entries, so a model with a solve
+//! A [solve](crate::Listing::solve) ends the function with `[robotc_l, robotc_u, robotc_p] =
+//! lu(robotc_a)` and the triangular solves, after the singularity rule of
+//! [`robotc_symbolic::solve::SINGULARITY_RULE`] on `diag(robotc_u)` (`robotc:singular`), or for
+//! Cholesky `[robotc_r, robotc_p] = chol(robotc_a, 'lower')` and two triangular solves
+//! (`robotc:notpd` when `robotc_p ~= 0` or the rule holds for `diag(robotc_r).^2`). The matrices are built from the entries, so a model with a solve
 //! takes scalar inputs only (no element-wise batch).
 
 use crate::expr::{Lang, Printer};
@@ -43,12 +44,18 @@ pub fn emit(l: &Listing<'_>) -> Source {
         s.push_str(&format!("  robotc_b = [{}];\n", mat(&c.b)));
         match c.method {
             SolveMethod::Lu => {
-                s.push_str("  if rcond(robotc_a) == 0\n");
+                s.push_str("  [robotc_l, robotc_u, robotc_p] = lu(robotc_a);\n");
+                s.push_str(&format!("  if any(~(abs(diag(robotc_u)) > {}))\n", tolerance(c.n, "robotc_a")));
                 s.push_str("    error('robotc:singular', 'the matrix of the linear solve is singular');\n  end\n");
-                s.push_str("  robotc_x = robotc_a \\ robotc_b;\n");
+                s.push_str("  robotc_x = robotc_u \\ (robotc_l \\ (robotc_p * robotc_b));\n");
             }
             SolveMethod::Cholesky => {
-                s.push_str("  [robotc_r, robotc_p] = chol(robotc_a, 'lower');\n  if robotc_p ~= 0\n");
+                s.push_str("  robotc_s = tril(robotc_a) + tril(robotc_a, -1)';\n");
+                s.push_str("  [robotc_r, robotc_p] = chol(robotc_a, 'lower');\n");
+                s.push_str(&format!(
+                    "  if robotc_p ~= 0 || any(~(diag(robotc_r).^2 > {}))\n",
+                    tolerance(c.n, "robotc_s")
+                ));
                 s.push_str(
                     "    error('robotc:notpd', 'the matrix of the linear solve is not positive definite');\n  end\n",
                 );
@@ -64,4 +71,10 @@ pub fn emit(l: &Listing<'_>) -> Source {
     }
     s.push_str("end\n");
     Source { file_name: format!("{function}.m"), function, text: s }
+}
+
+/// The tolerance of the singularity rule ([`robotc_symbolic::solve::SINGULARITY_RULE`]) for the
+/// n×n matrix `a`: `n * eps * norm(a, inf)`.
+fn tolerance(n: usize, a: &str) -> String {
+    format!("{n} * eps * norm({a}, inf)")
 }

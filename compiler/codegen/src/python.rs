@@ -12,9 +12,13 @@
 //!
 //! A [solve](crate::Listing::solve) is done by a module-level `_robotc_lu_solve` (partial
 //! pivoting) or `_robotc_cholesky_solve` over lists with `math`, which raise
-//! `ZeroDivisionError` for a singular (or not positive definite) matrix; with numpy by
-//! `numpy.linalg.solve` (and `cholesky` then two solves) over the broadcast shape of the solve's
-//! inputs, `A` of shape `shape + (n, n)`, so the batch works; numpy raises `LinAlgError`.
+//! `ZeroDivisionError` for a singular (or not positive definite) matrix by the rule of
+//! [`robotc_symbolic::solve::SINGULARITY_RULE`]; with numpy by `numpy.linalg.solve` (and
+//! `cholesky` then two solves) over the broadcast shape of the solve's inputs, `A` of shape
+//! `shape + (n, n)`, so the batch works. numpy exposes no LU pivots: its LU check is the rule's
+//! equivalent on the condition number, κ∞(A) ≥ 1/(n·ε), and raises `ZeroDivisionError` when
+//! a matrix of the batch is singular so (Cholesky: the rule on the squared diagonal of L, and
+//! numpy's own `LinAlgError` turned into the same `ZeroDivisionError`).
 
 use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, PYTHON_RESERVED, sanitize};
@@ -22,11 +26,22 @@ use robotc_symbolic::SolveMethod;
 
 use crate::{Listing, SolveCode, Source, defaults, describe, solve_code, then_assignments};
 
+const NORM: &str = "
+
+def _robotc_pivot_tolerance(a, lower):
+    \"\"\"n * eps * ||a||inf: a pivot not above it is singular (of the symmetric a of its lower
+    triangle when lower is set).\"\"\"
+    n = len(a)
+    at = (lambda i, j: a[j][i] if j > i else a[i][j]) if lower else (lambda i, j: a[i][j])
+    return n * EPS * max(sum(abs(at(i, j)) for j in range(n)) for i in range(n))
+";
+
 const LU_SOLVE: &str = "
 
 def _robotc_lu_solve(a, b):
     \"\"\"Solves a x = b (lists of rows, modified) by LU with partial pivoting.\"\"\"
     n, m = len(a), len(b[0])
+    tol = _robotc_pivot_tolerance(a, False)
     for k in range(n):
         p = k
         big = abs(a[k][k])
@@ -34,7 +49,7 @@ def _robotc_lu_solve(a, b):
             if abs(a[i][k]) > big:
                 big = abs(a[i][k])
                 p = i
-        if not big > 0.0:
+        if not big > tol:
             raise ZeroDivisionError(\"the matrix of the linear solve is singular\")
         a[k], a[p] = a[p], a[k]
         b[k], b[p] = b[p], b[k]
@@ -59,11 +74,12 @@ const CHOLESKY_SOLVE: &str = "
 def _robotc_cholesky_solve(a, b):
     \"\"\"Solves a x = b for a symmetric positive definite a (lower triangle read) by a = L L^T.\"\"\"
     n, m = len(a), len(b[0])
+    tol = _robotc_pivot_tolerance(a, True)
     for j in range(n):
         s = a[j][j]
         for k in range(j):
             s -= a[j][k] * a[j][k]
-        if not s > 0.0:
+        if not s > tol:
             raise ZeroDivisionError(\"the matrix of the linear solve is not positive definite\")
         a[j][j] = math.sqrt(s)
         for i in range(j + 1, n):
@@ -86,12 +102,13 @@ def _robotc_cholesky_solve(a, b):
     return x
 ";
 
-/// The module-level routine of `method` (on lists, `math`).
-pub(crate) fn solve_routine(method: SolveMethod) -> &'static str {
-    match method {
+/// The module-level routines of `method` (on lists, `math`): the tolerance, then the solve.
+pub(crate) fn solve_routine(method: SolveMethod) -> String {
+    let routine = match method {
         SolveMethod::Lu => LU_SOLVE,
         SolveMethod::Cholesky => CHOLESKY_SOLVE,
-    }
+    };
+    format!("{}{routine}", NORM.replace("EPS", &crate::epsilon_literal()))
 }
 
 /// The statement that solves into `_x` (lists of rows) at `indent`.
@@ -152,7 +169,7 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
     if lang == Lang::Python
         && let Some(c) = &solve
     {
-        s.push_str(solve_routine(c.method));
+        s.push_str(&solve_routine(c.method));
     }
     let params = defaults::arguments(&l.inputs, &names.inputs);
     s.push_str(&format!("\n\ndef {function}({}):\n", params.join(", ")));
@@ -183,9 +200,26 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
                 }
             }
             match c.method {
-                SolveMethod::Lu => s.push_str("    _x = np.linalg.solve(_a, _b)\n"),
+                SolveMethod::Lu => {
+                    // numpy exposes no LU pivots: the rule's equivalent on the condition number
+                    s.push_str(&format!(
+                        "    if np.any(~(np.linalg.cond(_a, np.inf) < 1.0 / ({} * {}))):\n",
+                        c.n,
+                        crate::epsilon_literal()
+                    ));
+                    s.push_str("        raise ZeroDivisionError(\"the matrix of the linear solve is singular\")\n");
+                    s.push_str("    _x = np.linalg.solve(_a, _b)\n");
+                }
                 SolveMethod::Cholesky => {
-                    s.push_str("    _l = np.linalg.cholesky(_a)\n");
+                    s.push_str("    try:\n        _l = np.linalg.cholesky(_a)\n    except np.linalg.LinAlgError:\n");
+                    s.push_str("        raise ZeroDivisionError(\"the matrix of the linear solve is not positive definite\") from None\n");
+                    s.push_str("    _s = np.tril(_a) + np.swapaxes(np.tril(_a, -1), -1, -2)\n");
+                    s.push_str(&format!(
+                        "    if np.any(~(np.diagonal(_l, axis1=-2, axis2=-1) ** 2 > {} * {} * np.max(np.sum(np.abs(_s), axis=-1), axis=-1)[..., None])):\n",
+                        c.n,
+                        crate::epsilon_literal()
+                    ));
+                    s.push_str("        raise ZeroDivisionError(\"the matrix of the linear solve is not positive definite\")\n");
                     s.push_str("    _x = np.linalg.solve(np.swapaxes(_l, -1, -2), np.linalg.solve(_l, _b))\n");
                 }
             }

@@ -38,13 +38,29 @@ use robotc_symbolic::SolveMethod;
 
 use crate::{Listing, SolveCode, Source, defaults, describe, solve_code};
 
-const SOLVE_ERROR: &str = "/// The linear solve failed: its matrix is singular (a zero pivot) or, for Cholesky, not
-/// positive definite.
+const SOLVE_ERROR: &str = "/// The linear solve failed: its matrix is singular or, for Cholesky, not positive definite
+/// (a pivot not above n·ε·‖a‖∞).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SolveError;
 
 fn robotc_abs(x: f64) -> f64 {
     if x < 0.0 { -x } else { x }
+}
+
+/// n·ε·‖a‖∞: a pivot not above it is singular (the largest row sum of |aij|; of the symmetric
+/// a of its lower triangle when `lower`).
+fn robotc_pivot_tolerance<const N: usize>(a: &[[f64; N]; N], lower: bool) -> f64 {
+    let mut norm = 0.0;
+    for i in 0..N {
+        let mut r = 0.0;
+        for j in 0..N {
+            r += robotc_abs(if lower && j > i { a[j][i] } else { a[i][j] });
+        }
+        if r > norm {
+            norm = r;
+        }
+    }
+    N as f64 * f64::EPSILON * norm
 }
 
 ";
@@ -54,6 +70,7 @@ fn robotc_lu_solve<const N: usize, const M: usize>(
     mut a: [[f64; N]; N],
     mut b: [[f64; M]; N],
 ) -> Result<[[f64; M]; N], SolveError> {
+    let tol = robotc_pivot_tolerance(&a, false);
     for k in 0..N {
         let mut p = k;
         let mut big = robotc_abs(a[k][k]);
@@ -63,7 +80,7 @@ fn robotc_lu_solve<const N: usize, const M: usize>(
                 p = i;
             }
         }
-        if !(big > 0.0) {
+        if !(big > tol) {
             return Err(SolveError);
         }
         a.swap(k, p);
@@ -99,12 +116,13 @@ fn robotc_cholesky_solve<const N: usize, const M: usize>(
     mut a: [[f64; N]; N],
     mut b: [[f64; M]; N],
 ) -> Result<[[f64; M]; N], SolveError> {
+    let tol = robotc_pivot_tolerance(&a, true);
     for j in 0..N {
         let mut s = a[j][j];
         for k in 0..j {
             s -= a[j][k] * a[j][k];
         }
-        if !(s > 0.0) {
+        if !(s > tol) {
             return Err(SolveError);
         }
         a[j][j] = SQRT(s);

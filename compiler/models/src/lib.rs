@@ -30,6 +30,9 @@ pub mod loops;
 mod lower;
 mod options;
 
-pub use listing::{LinearSolve, ModelListing, Rhs, SolveMethod, Then, solve_numerically, substitute};
+pub use listing::{
+    Condition, LinearSolve, ModelListing, Rhs, Run, SolveMethod, Then, singular_denominator, solve_numerically,
+    substitute,
+};
 pub use lower::{SymbolMap, lower_expr};
 pub use options::{AngleSums, ModelOptions};

@@ -69,20 +69,29 @@ impl ModelListing {
     }
 
     /// Evaluates the assignments in order (as the generated code would), the caller's symbol
-    /// values first, then the symbols' default values; returns the outputs' values by name.
-    /// With a [`solve`](ModelListing::solve), the solve is done with nalgebra (LU with partial
-    /// pivoting, or Cholesky) after the assignments that compute its A and B; a singular (not
-    /// positive definite) matrix is an [`EvalError::Solve`]. The outputs are then its X, or
-    /// when the solve is in the middle ([`LinearSolve::then`]), the assignments after it,
-    /// which read X by the symbols of its entries' names.
+    /// values first, then the symbols' default values; returns the outputs' values by name
+    /// ([`ModelListing::run_checked`] without the condition estimate).
     pub fn run(&self, values: &dyn Fn(SymbolId) -> Option<f64>) -> Result<Vec<(String, f64)>, EvalError> {
-        let mut computed: HashMap<SymbolId, f64> = HashMap::new();
+        self.run_checked(values).map(|r| r.outputs)
+    }
+
+    /// Evaluates the assignments in order, the caller's symbol values first, then the symbols'
+    /// default values. With a [`solve`](ModelListing::solve), the solve is done by
+    /// [`robotc_symbolic::solve::solve_f64`] (the generated code's loops) after the assignments
+    /// that compute its A and B, and its condition estimate is returned; a singular matrix (by
+    /// the rule of [`robotc_symbolic::solve::SINGULARITY_RULE`]) is an [`EvalError::Solve`].
+    /// The outputs are then its X, or when the solve is in the middle
+    /// ([`LinearSolve::then`]), the assignments after it, which read X by the symbols of its
+    /// entries' names. A division by a denominator that is zero to working precision
+    /// ([`singular_denominator`]) is an [`EvalError::Division`] naming the assignment.
+    pub fn run_checked(&self, values: &dyn Fn(SymbolId) -> Option<f64>) -> Result<Run, EvalError> {
+        let mut computed: HashMap<SymbolId, (f64, f64)> = HashMap::new();
         let mut assigned: Vec<(String, f64)> = Vec::new();
         let split = self.assignments.len() - self.solve.as_ref().map_or(0, LinearSolve::after);
-        let step = |a: &Assignment, computed: &mut HashMap<SymbolId, f64>| -> Result<f64, EvalError> {
-            let v = evaluate(&self.graph, &[a.expr], &|s| computed.get(&s).copied().or_else(|| values(s)))?[0];
+        let step = |a: &Assignment, computed: &mut HashMap<SymbolId, (f64, f64)>| -> Result<f64, EvalError> {
+            let (v, mag) = evaluate_checked(&self.graph, a, computed, values)?;
             if let Some(s) = a.symbol {
-                computed.insert(s, v);
+                computed.insert(s, (v, mag));
             }
             Ok(v)
         };
@@ -90,14 +99,17 @@ impl ModelListing {
             let v = step(a, &mut computed)?;
             assigned.push((a.name.clone(), v));
         }
-        let Some(solve) = &self.solve else { return Ok(assigned.split_off(self.intermediates)) };
+        let Some(solve) = &self.solve else {
+            return Ok(Run { outputs: assigned.split_off(self.intermediates), condition: None });
+        };
         let by_name: HashMap<&str, f64> = assigned.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-        let x = solve_numerically(solve, &|name| by_name.get(name).copied())?;
+        let (x, condition) = solve_numerically(solve, &|name| by_name.get(name).copied())?;
+        let condition = Some(Condition { solve: describe_solve(solve), estimate: condition });
         let results: Vec<(String, f64)> = solve.results().into_iter().zip(x.transpose().iter().copied()).collect();
-        let Some(then) = &solve.then else { return Ok(results) };
+        let Some(then) = &solve.then else { return Ok(Run { outputs: results, condition }) };
         for (name, v) in &results {
             if let Some(s) = self.graph.symbol_by_name(name) {
-                computed.insert(s, *v);
+                computed.insert(s, (*v, v.abs()));
             }
         }
         let mut out = Vec::new();
@@ -108,7 +120,7 @@ impl ModelListing {
                 out.push((a.name.clone(), v));
             }
         }
-        Ok(out)
+        Ok(Run { outputs: out, condition })
     }
 
     /// This listing with `solve` in its middle ([`LinearSolve::then`]). The listing is the
@@ -164,10 +176,117 @@ fn reads(g: &Graph, e: ExprId, of: &HashSet<SymbolId>) -> bool {
     false
 }
 
-/// X of `solve` by nalgebra, the entries of A and B by name: LU with partial pivoting (an
-/// exactly zero pivot, or a non-finite entry, is an error: the matrix is singular) or Cholesky
-/// (an error when A is not positive definite). The matrix is the n×m X.
-pub fn solve_numerically(solve: &LinearSolve, value: &dyn Fn(&str) -> Option<f64>) -> Result<DMatrix<f64>, EvalError> {
+/// A successful [`ModelListing::run_checked`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// The outputs' values by name, in order.
+    pub outputs: Vec<(String, f64)>,
+    /// The condition estimate of the listing's solve, if it has one.
+    pub condition: Option<Condition>,
+}
+
+/// The condition of a numeric linear solve that was not singular.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Condition {
+    /// The solve in words: `the 6x6 matrix [JJ11 .. JJ66] of the numeric LU solve`.
+    pub solve: String,
+    /// κ₁(A) = ‖A‖₁·‖A⁻¹‖₁ (A⁻¹ by nalgebra, so that it is not the solve's own factors).
+    pub estimate: f64,
+}
+
+impl Condition {
+    /// Whether the estimate is above [`robotc_symbolic::solve::ill_conditioned`].
+    pub fn is_ill(&self) -> bool {
+        !(self.estimate <= robotc_symbolic::solve::ill_conditioned())
+    }
+}
+
+/// `the 6x6 matrix [JJ11 .. JJ66] of the numeric LU solve`.
+fn describe_solve(solve: &LinearSolve) -> String {
+    let n = solve.n();
+    let method = match solve.method {
+        SolveMethod::Lu => "LU",
+        SolveMethod::Cholesky => "Cholesky",
+    };
+    format!("the {n}x{n} matrix [{} .. {}] of the numeric {method} solve", solve.a[0][0], solve.a[n - 1][n - 1])
+}
+
+/// Evaluates `a` over the values (and magnitudes) of the intermediates computed before it, and
+/// checks each of its divisions: a denominator d with [`singular_denominator`] is an
+/// [`EvalError::Division`]. Returns the value and its magnitude: the value of the expression
+/// with every sum replaced by the sum of its terms' magnitudes (Σ|tᵢ|, through the
+/// intermediates), which bounds what its rounding errors scale with.
+fn evaluate_checked(
+    g: &Graph,
+    a: &Assignment,
+    computed: &HashMap<SymbolId, (f64, f64)>,
+    values: &dyn Fn(SymbolId) -> Option<f64>,
+) -> Result<(f64, f64), EvalError> {
+    use robotc_symbolic::Node;
+    // the nodes of the assignment, children first (smaller ids), not beyond symbols
+    let mut nodes: Vec<ExprId> = Vec::new();
+    let mut seen: HashSet<ExprId> = HashSet::new();
+    let mut stack = vec![a.expr];
+    while let Some(e) = stack.pop() {
+        if seen.insert(e) {
+            nodes.push(e);
+            stack.extend(g.children(e));
+        }
+    }
+    nodes.sort();
+    let lookup = |s: SymbolId| computed.get(&s).map(|c| c.0).or_else(|| values(s));
+    let value: HashMap<ExprId, f64> = nodes.iter().copied().zip(evaluate(g, &nodes, &lookup)?).collect();
+    let mut mag: HashMap<ExprId, f64> = HashMap::with_capacity(nodes.len());
+    for &e in &nodes {
+        let m = match g.node(e) {
+            Node::Sym(s) => computed.get(s).map_or(value[&e].abs(), |c| c.1),
+            Node::Add(ts) => ts.iter().map(|t| mag[t]).sum(),
+            Node::Mul(fs) => fs.iter().map(|f| mag[f]).product(),
+            Node::Pow(b, k) if *k > 0 => mag[b].powi(*k),
+            Node::Pow(b, _) => {
+                let terms = match g.node(*b) {
+                    Node::Add(ts) => ts.len(),
+                    _ => 1,
+                };
+                if singular_denominator(value[b], mag[b], terms) {
+                    return Err(EvalError::Division(format!(
+                        "`{}` divides by `{}`, which is {:e}: zero to working precision (|d| <= {terms}*eps*{:e}, \
+                         the sum of its terms' magnitudes); the configuration is singular for this model",
+                        a.name,
+                        g.display(*b),
+                        value[b],
+                        mag[b]
+                    )));
+                }
+                value[&e].abs()
+            }
+            _ => value[&e].abs(),
+        };
+        mag.insert(e, m);
+    }
+    Ok((value[&a.expr], mag[&a.expr]))
+}
+
+/// Whether a denominator of `value`, whose magnitude (the sum of its `terms` terms' magnitudes,
+/// [`ModelListing::run_checked`]) is `magnitude`, is zero to working precision: the rule of the
+/// solves ([`robotc_symbolic::solve::SINGULARITY_RULE`]) for a 1×1 pivot, |d| ≤ t·ε·Σ|tᵢ| (t
+/// the number of terms, 1 for a product, a symbol or a function), or not a number. A symbol or
+/// a function value is so only when it is exactly zero (its magnitude is its own |d|).
+pub fn singular_denominator(value: f64, magnitude: f64, terms: usize) -> bool {
+    let tolerance = robotc_symbolic::solve::pivot_tolerance(terms, magnitude);
+    robotc_symbolic::solve::singular_pivot(SolveMethod::Lu, value, tolerance)
+}
+
+/// X of `solve` by [`robotc_symbolic::solve::solve_f64`] (the generated code's loops and
+/// singularity rule, [`robotc_symbolic::solve::SINGULARITY_RULE`]), the entries of A and B by
+/// name, and the condition estimate κ₁(A) = ‖A‖₁·‖A⁻¹‖₁ (A⁻¹ by nalgebra; the symmetric A of
+/// the lower triangle for Cholesky). The matrix is the n×m X. A singular (not positive definite)
+/// matrix, or a non-finite entry, is an [`EvalError::Solve`] that gives the pivot and the
+/// tolerance.
+pub fn solve_numerically(
+    solve: &LinearSolve,
+    value: &dyn Fn(&str) -> Option<f64>,
+) -> Result<(DMatrix<f64>, f64), EvalError> {
     solve.check().map_err(|e| EvalError::Solve(e.to_string()))?;
     let (n, m) = (solve.n(), solve.m());
     let get = |name: &String| value(name).ok_or_else(|| EvalError::MissingSymbol(name.clone()));
@@ -192,30 +311,34 @@ pub fn solve_numerically(solve: &LinearSolve, value: &dyn Fn(&str) -> Option<f64
     if solve.negate {
         b = -b;
     }
-    let what = |name: &str| {
-        let first = &solve.a[0][0];
-        let last = &solve.a[n - 1][n - 1];
-        format!("the {n}x{n} matrix [{first} .. {last}] of the numeric linear solve is {name}")
-    };
+    let what = describe_solve(solve);
     if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
-        return Err(EvalError::Solve(what("not finite (an entry is NaN or infinite)")));
+        return Err(EvalError::Solve(format!("{what} is not finite (an entry is NaN or infinite)")));
     }
-    match solve.method {
-        SolveMethod::Lu => {
-            let lu = a.lu();
-            if lu.u().diagonal().iter().any(|d| *d == 0.0) {
-                return Err(EvalError::Solve(what("singular")));
-            }
-            lu.solve(&b).ok_or_else(|| EvalError::Solve(what("singular")))
-        }
+    let row_major = |x: &DMatrix<f64>| x.transpose().iter().copied().collect::<Vec<f64>>();
+    let x = robotc_symbolic::solve::solve_f64(solve.method, n, m, &row_major(&a), &row_major(&b)).map_err(|e| {
+        let name = match solve.method {
+            SolveMethod::Lu => "singular",
+            SolveMethod::Cholesky => "not positive definite",
+        };
+        EvalError::Solve(format!(
+            "{what} is {name}: pivot {} is {:e}, not above the tolerance {:e} ({})",
+            e.step + 1,
+            e.pivot,
+            e.tolerance,
+            robotc_symbolic::solve::SINGULARITY_RULE
+        ))
+    })?;
+    let sym = match solve.method {
+        SolveMethod::Lu => a,
         SolveMethod::Cholesky => {
-            // the lower triangle only, as the generated code reads it
             let lower = a.lower_triangle();
-            let sym = &lower + lower.transpose() - DMatrix::from_diagonal(&a.diagonal());
-            let chol = sym.cholesky().ok_or_else(|| EvalError::Solve(what("not positive definite")))?;
-            Ok(chol.solve(&b))
+            &lower + lower.transpose() - DMatrix::from_diagonal(&a.diagonal())
         }
-    }
+    };
+    let norm1 = |x: &DMatrix<f64>| x.column_iter().map(|c| c.abs().sum()).fold(0.0, f64::max);
+    let condition = sym.clone().try_inverse().map_or(f64::INFINITY, |inv| norm1(&sym) * norm1(&inv));
+    Ok((DMatrix::from_row_slice(n, m, &x), condition))
 }
 
 /// Rewrites `roots` bottom-up: every reachable node `e` for which `f(g, e)` is `Some(r)` is

@@ -582,6 +582,19 @@ fn eval(args: &ModelArgs, path: &Path, out: &Reporter) -> Result<ExitCode, Strin
         values::warn_unknown(out, path, &values, &ir.name, &values::model_symbols(ir, listing));
         model::evaluate(listing, &values, path)
     })?;
+    let (result, condition) = result;
+    if let Some(c) = condition.filter(robotc_models::Condition::is_ill) {
+        out.warning(
+            &format!(
+                "{} is ill-conditioned: condition estimate {:.3e} (||A||1 * ||inv(A)||1), above {:.1e}; the outputs may have lost about {:.0} of their 16 significant digits",
+                c.solve,
+                c.estimate,
+                robotc_symbolic::solve::ill_conditioned(),
+                c.estimate.log10().min(16.0)
+            ),
+            Some("the configuration is close to a singularity of the model"),
+        );
+    }
     println!("{}", serde_json::to_string_pretty(&result).expect("serializable"));
     Ok(ExitCode::SUCCESS)
 }

@@ -629,15 +629,17 @@ pub fn check_format(model: Model, format: Emit) -> Result<(), String> {
 
 /// Evaluates a model at `values` (symbol name → number, read from `source`); symbols with a
 /// value in the spec need not be given. Every symbol without a value is named at once, in table
-/// order. Returns output name → value.
+/// order. Returns output name → value, and the condition of the listing's numeric solve if it
+/// has one. A singular solve or a division by zero (to working precision) is an error: the
+/// outputs would have no correct digit.
 pub fn evaluate(
     listing: &ModelListing,
     values: &BTreeMap<String, f64>,
     source: &Path,
-) -> Result<BTreeMap<String, f64>, String> {
+) -> Result<(BTreeMap<String, f64>, Option<robotc_models::Condition>), String> {
     let graph = &listing.graph;
     let missing = std::cell::RefCell::new(std::collections::BTreeSet::new());
-    let outputs = listing.run(&|s| {
+    let run = listing.run_checked(&|s| {
         let info = graph.symbol_info(s);
         values.get(&info.name).copied().or_else(|| {
             // a stand-in, so that the run goes on and meets every missing symbol
@@ -658,8 +660,8 @@ pub fn evaluate(
             names[0]
         ));
     }
-    let outputs = outputs.map_err(|e| e.to_string())?;
-    Ok(outputs.into_iter().collect())
+    let run = run.map_err(|e| format!("{e}; no output is printed"))?;
+    Ok((run.outputs.into_iter().collect(), run.condition))
 }
 
 /// A flat JSON object of symbol values (`--values`): name → number.

@@ -14,13 +14,16 @@ pub enum EvalError {
     /// The numeric linear solve that ends a listing failed (singular or not positive
     /// definite matrix); the text says which.
     Solve(String),
+    /// A division of a listing by a denominator that is zero to working precision (a zero,
+    /// non-finite, or cancelled sum; `ModelListing::run`); the text says which.
+    Division(String),
 }
 
 impl fmt::Display for EvalError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             EvalError::MissingSymbol(name) => write!(f, "no value for symbol `{name}`"),
-            EvalError::Solve(why) => write!(f, "{why}"),
+            EvalError::Solve(why) | EvalError::Division(why) => write!(f, "{why}"),
         }
     }
 }

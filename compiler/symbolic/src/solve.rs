@@ -15,15 +15,143 @@ use std::fmt;
 
 use crate::OpCount;
 
+/// The singularity rule of every numeric solve, the evaluator's ([`solve_f64`]) and the
+/// generated code's, stated once:
+///
+/// > the solve of the n×n matrix A is singular when a pivot p (LU: the k-th diagonal of U after
+/// > the row swap, in absolute value; Cholesky: the number whose square root is the k-th
+/// > diagonal of L, signed) is not greater than the tolerance n·ε·‖A‖∞ (ε the f64 machine
+/// > epsilon, ‖A‖∞ the largest row sum of |aij|, of the symmetric A for Cholesky), or is not a
+/// > number.
+///
+/// Why: LU with partial pivoting computes the exact factors of a matrix A + E with
+/// ‖E‖∞ ≲ n·ε·‖A‖∞ (times the growth factor, small in practice; Higham, *Accuracy and
+/// Stability of Numerical Algorithms*, 9.3). A pivot below that bound is within the rounding of a
+/// zero pivot: some matrix as close to A as A's own rounding is singular, and the X computed from
+/// that pivot (entries near 1/(n·ε) ≈ 10¹⁵) has no correct digit. The same bound on the Cholesky
+/// pivot (which is the LU pivot of A without row swaps) says that A is not positive definite to
+/// working precision. The tolerance is relative, so a scaled matrix (units) is judged alike; a
+/// zero matrix, NaN or infinity is singular (`!(|p| > tol)`).
+pub const SINGULARITY_RULE: &str = "singular when a pivot p has |p| <= n*eps*||A||inf (Cholesky: p <= n*eps*||A||inf), ||A||inf the largest row sum of |aij|, or p is NaN";
+
+/// The condition number κ₁(A) = ‖A‖₁·‖A⁻¹‖₁ above which the evaluator warns that the solve is
+/// ill-conditioned (while not singular by [`singular_pivot`]): 1/√ε ≈ 6.7·10⁷. X's relative error
+/// is bounded by about κ·ε, so above it more than half of the 16 significant digits of X may be
+/// wrong.
+pub fn ill_conditioned() -> f64 {
+    1.0 / f64::EPSILON.sqrt()
+}
+
+/// The tolerance of [`singular_pivot`] for an n×n matrix of norm ‖A‖∞ = `norm_inf`:
+/// n·ε·‖A‖∞.
+pub fn pivot_tolerance(n: usize, norm_inf: f64) -> f64 {
+    n as f64 * f64::EPSILON * norm_inf
+}
+
+/// Whether `pivot` of `method` is singular for `tolerance` ([`pivot_tolerance`]): LU
+/// `!(|pivot| > tolerance)`, Cholesky `!(pivot > tolerance)` (a negative pivot: not positive
+/// definite); NaN is singular (see [`SINGULARITY_RULE`]).
+pub fn singular_pivot(method: SolveMethod, pivot: f64, tolerance: f64) -> bool {
+    match method {
+        SolveMethod::Lu => !(pivot.abs() > tolerance),
+        SolveMethod::Cholesky => !(pivot > tolerance),
+    }
+}
+
+/// ‖A‖∞ of the n×n row-major `a`: the largest row sum of |aij| (the symmetric matrix of its
+/// lower triangle when `lower` is set, as Cholesky reads it).
+pub fn norm_inf(n: usize, a: &[f64], lower: bool) -> f64 {
+    let at = |i: usize, j: usize| if lower && j > i { a[j * n + i] } else { a[i * n + j] };
+    (0..n).map(|i| (0..n).map(|j| at(i, j).abs()).sum::<f64>()).fold(0.0, f64::max)
+}
+
+/// A singular pivot met by [`solve_f64`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {
+    /// The step (0-based column) of the factorisation.
+    pub step: usize,
+    /// The pivot.
+    pub pivot: f64,
+    /// The tolerance it was compared with.
+    pub tolerance: f64,
+}
+
+/// Solves a·x = b (a n×n, b n×m, row-major) with the loops the generated C, Rust, Python and
+/// Fortran run, so that the evaluator meets the same pivots and the same [rule](SINGULARITY_RULE):
+/// LU with partial pivoting, or Cholesky on the lower triangle of `a`. Returns x (n×m,
+/// row-major) or the first singular pivot.
+pub fn solve_f64(method: SolveMethod, n: usize, m: usize, a: &[f64], b: &[f64]) -> Result<Vec<f64>, Singular> {
+    let (mut a, mut b) = (a.to_vec(), b.to_vec());
+    let tolerance = pivot_tolerance(n, norm_inf(n, &a, method == SolveMethod::Cholesky));
+    let mut x = vec![0.0; n * m];
+    match method {
+        SolveMethod::Lu => {
+            for k in 0..n {
+                let p = (k..n).fold(k, |p, i| if a[i * n + k].abs() > a[p * n + k].abs() { i } else { p });
+                let pivot = a[p * n + k];
+                if singular_pivot(method, pivot, tolerance) {
+                    return Err(Singular { step: k, pivot, tolerance });
+                }
+                for j in 0..n {
+                    a.swap(k * n + j, p * n + j);
+                }
+                for j in 0..m {
+                    b.swap(k * m + j, p * m + j);
+                }
+                for i in k + 1..n {
+                    let f = a[i * n + k] / a[k * n + k];
+                    for j in k + 1..n {
+                        a[i * n + j] -= f * a[k * n + j];
+                    }
+                    for j in 0..m {
+                        b[i * m + j] -= f * b[k * m + j];
+                    }
+                }
+            }
+            for i in (0..n).rev() {
+                for j in 0..m {
+                    let s = (i + 1..n).fold(b[i * m + j], |s, c| s - a[i * n + c] * x[c * m + j]);
+                    x[i * m + j] = s / a[i * n + i];
+                }
+            }
+        }
+        SolveMethod::Cholesky => {
+            for j in 0..n {
+                let pivot = (0..j).fold(a[j * n + j], |s, k| s - a[j * n + k] * a[j * n + k]);
+                if singular_pivot(method, pivot, tolerance) {
+                    return Err(Singular { step: j, pivot, tolerance });
+                }
+                a[j * n + j] = pivot.sqrt();
+                for i in j + 1..n {
+                    let t = (0..j).fold(a[i * n + j], |t, k| t - a[i * n + k] * a[j * n + k]);
+                    a[i * n + j] = t / a[j * n + j];
+                }
+            }
+            for j in 0..m {
+                for i in 0..n {
+                    let s = (0..i).fold(b[i * m + j], |s, k| s - a[i * n + k] * b[k * m + j]);
+                    b[i * m + j] = s / a[i * n + i];
+                }
+                for i in (0..n).rev() {
+                    let s = (i + 1..n).fold(b[i * m + j], |s, k| s - a[k * n + i] * x[k * m + j]);
+                    x[i * m + j] = s / a[i * n + i];
+                }
+            }
+        }
+    }
+    Ok(x)
+}
+
 /// How the system is solved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SolveMethod {
     /// Gaussian elimination with partial pivoting (row swaps to the largest |pivot|). Fails
-    /// when a pivot is exactly zero (or not a number): the matrix is singular.
+    /// when a pivot is singular by [the rule](singular_pivot): the matrix is singular to
+    /// working precision.
     Lu,
     /// A = L·Lᵀ, for a symmetric positive definite A (only its lower triangle is read). Fails
-    /// when a diagonal of the factor would be the square root of a number ≤ 0 (or NaN): A is
-    /// not positive definite.
+    /// when the number whose square root would be a diagonal of the factor (the pivot) is
+    /// singular by [the rule](singular_pivot): A is not positive definite to working precision.
     Cholesky,
 }
 
@@ -292,5 +420,48 @@ mod tests {
             LinearSolve { method: SolveMethod::Cholesky, b: Rhs::Matrix(names("B", 3, 1)), x: names("X", 3, 1), ..s }
                 .ops();
         assert_eq!((c.add, c.mul, c.sqrt), (3 + 1 + 6, 3 + 1 + 3 + 6 + 6, 3));
+    }
+
+    /// A·x − b by plain products: the check of a solve that shares nothing with it.
+    fn residual(n: usize, m: usize, a: &[f64], x: &[f64], b: &[f64]) -> f64 {
+        let mut r: f64 = 0.0;
+        for i in 0..n {
+            for j in 0..m {
+                let ax: f64 = (0..n).map(|k| a[i * n + k] * x[k * m + j]).sum();
+                r = r.max((ax - b[i * m + j]).abs());
+            }
+        }
+        r
+    }
+
+    #[test]
+    fn the_singularity_rule_is_relative() {
+        // regular, and the same scaled by 1e-20 (units must not matter): solved, residual ~ ε
+        let a = [4.0, 1.0, 2.0, 1.0, 3.0, 0.5, 2.0, 0.5, 5.0];
+        let b = [1.0, 2.0, 3.0];
+        for scale in [1.0, 1e-20, 1e20] {
+            let a: Vec<f64> = a.iter().map(|v| v * scale).collect();
+            let b: Vec<f64> = b.iter().map(|v| v * scale).collect();
+            for method in [SolveMethod::Lu, SolveMethod::Cholesky] {
+                let x = solve_f64(method, 3, 1, &a, &b).unwrap();
+                assert!(residual(3, 1, &a, &x, &b) < 1e-14 * scale, "{method:?} at scale {scale}");
+            }
+        }
+        // rank 1 in exact arithmetic; in f64 the second pivot is a rounding error, not zero:
+        // a zero-pivot test would solve it (into entries ~1e16), the rule does not
+        let a = [0.1, 0.3, 0.3, 0.9];
+        let e = solve_f64(SolveMethod::Lu, 2, 1, &a, &[1.0, 1.0]).unwrap_err();
+        assert_eq!(e.step, 1);
+        assert!(e.pivot != 0.0 && e.pivot.abs() <= e.tolerance, "{e:?}");
+        assert_eq!(e.tolerance, 2.0 * f64::EPSILON * 1.2);
+        let e = solve_f64(SolveMethod::Cholesky, 2, 1, &a, &[1.0, 1.0]).unwrap_err();
+        assert!(e.pivot.abs() <= e.tolerance, "{e:?}");
+        // not positive definite (a negative pivot), a zero matrix, NaN: singular
+        assert!(solve_f64(SolveMethod::Cholesky, 2, 1, &[1.0, 2.0, 2.0, 1.0], &[1.0, 1.0]).is_err());
+        assert!(solve_f64(SolveMethod::Lu, 2, 1, &[0.0; 4], &[1.0, 1.0]).is_err());
+        assert!(solve_f64(SolveMethod::Lu, 2, 1, &[f64::NAN, 0.0, 0.0, 1.0], &[1.0, 1.0]).is_err());
+        // the lower triangle only is read by Cholesky, also for the norm
+        assert_eq!(norm_inf(2, &[1.0, 100.0, -2.0, 3.0], true), 5.0);
+        assert_eq!(norm_inf(2, &[1.0, 100.0, -2.0, 3.0], false), 101.0);
     }
 }

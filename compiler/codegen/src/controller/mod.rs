@@ -468,7 +468,7 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
         ));
     }
     if let Some(c) = &solve {
-        src.push_str(crate::c::solve_routine(c.method));
+        src.push_str(&crate::c::solve_routine(c.method));
     }
     src.push_str(&format!("{torque_sig}\n{{\n"));
     src.push_str(&format!("    const {tp} *p = &c->params;\n    const {tg} *g = &c->gains;\n"));
@@ -627,7 +627,7 @@ pub fn emit_python(l: &Listing<'_>) -> Source {
     }
     let solve = solve_code(l, &pr.names, "1.0", "0.0");
     if let Some(c) = &solve {
-        s.push_str(crate::python::solve_routine(c.method));
+        s.push_str(&crate::python::solve_routine(c.method));
     }
 
     // Controller
