@@ -28,8 +28,10 @@
 //! LU-with-partial-pivoting or Cholesky routine of their own (plain loops over local arrays, no
 //! allocation); numpy `numpy.linalg.solve` / `cholesky` over the batch shape of the inputs;
 //! MATLAB/Octave `A \ B` / `chol`; Julia `A \ B` / `cholesky`; the text listing and JSON state
-//! it. A singular (or, for Cholesky, not positive definite) matrix is reported: C returns 1, Rust
-//! an `Err(SolveError)`, Python, Fortran (`info`), MATLAB and Julia raise or set an error.
+//! it. A singular (or, for Cholesky, not positive definite) matrix, by the one rule of
+//! [`robotc_symbolic::solve::SINGULARITY_RULE`] (a pivot not above n·ε·‖A‖∞), is reported: C
+//! returns 1, Rust an `Err(SolveError)`, Python, Fortran (`info`), MATLAB and Julia raise or set
+//! an error.
 //!
 //! A solve may also be in the middle of the listing ([`robotc_symbolic::LinearSolve::then`]):
 //! after it come intermediates and the outputs, which read X through the symbols of its entries'

@@ -197,7 +197,7 @@ pub struct Condition {
 impl Condition {
     /// Whether the estimate is above [`robotc_symbolic::solve::ill_conditioned`].
     pub fn is_ill(&self) -> bool {
-        !(self.estimate <= robotc_symbolic::solve::ill_conditioned())
+        self.estimate > robotc_symbolic::solve::ill_conditioned() || self.estimate.is_nan()
     }
 }
 

@@ -50,11 +50,12 @@ pub fn pivot_tolerance(n: usize, norm_inf: f64) -> f64 {
 
 /// Whether `pivot` of `method` is singular for `tolerance` ([`pivot_tolerance`]): LU
 /// `!(|pivot| > tolerance)`, Cholesky `!(pivot > tolerance)` (a negative pivot: not positive
-/// definite); NaN is singular (see [`SINGULARITY_RULE`]).
+/// definite); a NaN pivot or tolerance is singular, as the generated `!(p > tol)` (see
+/// [`SINGULARITY_RULE`]).
 pub fn singular_pivot(method: SolveMethod, pivot: f64, tolerance: f64) -> bool {
     match method {
-        SolveMethod::Lu => !(pivot.abs() > tolerance),
-        SolveMethod::Cholesky => !(pivot > tolerance),
+        SolveMethod::Lu => pivot.abs() <= tolerance || pivot.is_nan() || tolerance.is_nan(),
+        SolveMethod::Cholesky => pivot <= tolerance || pivot.is_nan() || tolerance.is_nan(),
     }
 }
 
