@@ -85,13 +85,13 @@ impl ModelListing {
     /// entries' names. A division by a denominator that is zero to working precision
     /// ([`singular_denominator`]) is an [`EvalError::Division`] naming the assignment.
     pub fn run_checked(&self, values: &dyn Fn(SymbolId) -> Option<f64>) -> Result<Run, EvalError> {
-        let mut computed: HashMap<SymbolId, (f64, f64)> = HashMap::new();
+        let mut computed: HashMap<SymbolId, f64> = HashMap::new();
         let mut assigned: Vec<(String, f64)> = Vec::new();
         let split = self.assignments.len() - self.solve.as_ref().map_or(0, LinearSolve::after);
-        let step = |a: &Assignment, computed: &mut HashMap<SymbolId, (f64, f64)>| -> Result<f64, EvalError> {
-            let (v, mag) = evaluate_checked(&self.graph, a, computed, values)?;
+        let step = |a: &Assignment, computed: &mut HashMap<SymbolId, f64>| -> Result<f64, EvalError> {
+            let v = evaluate_checked(&self.graph, a, computed, values)?;
             if let Some(s) = a.symbol {
-                computed.insert(s, (v, mag));
+                computed.insert(s, v);
             }
             Ok(v)
         };
@@ -109,7 +109,7 @@ impl ModelListing {
         let Some(then) = &solve.then else { return Ok(Run { outputs: results, condition }) };
         for (name, v) in &results {
             if let Some(s) = self.graph.symbol_by_name(name) {
-                computed.insert(s, (*v, v.abs()));
+                computed.insert(s, *v);
             }
         }
         let mut out = Vec::new();
@@ -211,17 +211,18 @@ fn describe_solve(solve: &LinearSolve) -> String {
     format!("the {n}x{n} matrix [{} .. {}] of the numeric {method} solve", solve.a[0][0], solve.a[n - 1][n - 1])
 }
 
-/// Evaluates `a` over the values (and magnitudes) of the intermediates computed before it, and
-/// checks each of its divisions: a denominator d with [`singular_denominator`] is an
-/// [`EvalError::Division`]. Returns the value and its magnitude: the value of the expression
-/// with every sum replaced by the sum of its terms' magnitudes (Σ|tᵢ|, through the
-/// intermediates), which bounds what its rounding errors scale with.
+/// Evaluates `a` over the values of the intermediates computed before it, and checks each of its
+/// divisions: a denominator d with [`singular_denominator`] is an [`EvalError::Division`]. The
+/// magnitude of a subexpression, which its rounding errors scale with, is its value with every
+/// sum replaced by the sum of its terms' magnitudes (Σ|tᵢ|) within the assignment; a symbol
+/// (an input, or an intermediate computed before) counts by its |value|, so that the bound does
+/// not compound through a deep recursion (ddm's products of articulated inertias).
 fn evaluate_checked(
     g: &Graph,
     a: &Assignment,
-    computed: &HashMap<SymbolId, (f64, f64)>,
+    computed: &HashMap<SymbolId, f64>,
     values: &dyn Fn(SymbolId) -> Option<f64>,
-) -> Result<(f64, f64), EvalError> {
+) -> Result<f64, EvalError> {
     use robotc_symbolic::Node;
     // the nodes of the assignment, children first (smaller ids), not beyond symbols
     let mut nodes: Vec<ExprId> = Vec::new();
@@ -234,12 +235,11 @@ fn evaluate_checked(
         }
     }
     nodes.sort();
-    let lookup = |s: SymbolId| computed.get(&s).map(|c| c.0).or_else(|| values(s));
+    let lookup = |s: SymbolId| computed.get(&s).copied().or_else(|| values(s));
     let value: HashMap<ExprId, f64> = nodes.iter().copied().zip(evaluate(g, &nodes, &lookup)?).collect();
     let mut mag: HashMap<ExprId, f64> = HashMap::with_capacity(nodes.len());
     for &e in &nodes {
         let m = match g.node(e) {
-            Node::Sym(s) => computed.get(s).map_or(value[&e].abs(), |c| c.1),
             Node::Add(ts) => ts.iter().map(|t| mag[t]).sum(),
             Node::Mul(fs) => fs.iter().map(|f| mag[f]).product(),
             Node::Pow(b, k) if *k > 0 => mag[b].powi(*k),
@@ -251,11 +251,12 @@ fn evaluate_checked(
                 if singular_denominator(value[b], mag[b], terms) {
                     return Err(EvalError::Division(format!(
                         "`{}` divides by `{}`, which is {:e}: zero to working precision (|d| <= {terms}*eps*{:e}, \
-                         the sum of its terms' magnitudes); the configuration is singular for this model",
+                         the sum of its terms' magnitudes in `{}`); the configuration is singular for this model",
                         a.name,
                         g.display(*b),
                         value[b],
-                        mag[b]
+                        mag[b],
+                        a.name
                     )));
                 }
                 value[&e].abs()
@@ -264,11 +265,11 @@ fn evaluate_checked(
         };
         mag.insert(e, m);
     }
-    Ok((value[&a.expr], mag[&a.expr]))
+    Ok(value[&a.expr])
 }
 
-/// Whether a denominator of `value`, whose magnitude (the sum of its `terms` terms' magnitudes,
-/// [`ModelListing::run_checked`]) is `magnitude`, is zero to working precision: the rule of the
+/// Whether a denominator of `value`, whose magnitude (the sum of its `terms` terms' magnitudes
+/// within its assignment, [`ModelListing::run_checked`]) is `magnitude`, is zero to working precision: the rule of the
 /// solves ([`robotc_symbolic::solve::SINGULARITY_RULE`]) for a 1×1 pivot, |d| ≤ t·ε·Σ|tᵢ| (t
 /// the number of terms, 1 for a product, a symbol or a function), or not a number. A symbol or
 /// a function value is so only when it is exactly zero (its magnitude is its own |d|).
