@@ -470,3 +470,22 @@ pub(crate) fn optimized_listing(
         solve: None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::singular_denominator;
+
+    #[test]
+    fn a_denominator_is_singular_when_its_sum_cancels_to_rounding() {
+        // 0.1 + 0.2 - 0.3 is 5.55e-17 in f64, a rounding residue of 0: singular
+        let d: f64 = 0.1 + 0.2 - 0.3;
+        assert!(d != 0.0 && singular_denominator(d, 0.6, 3));
+        // a small value that is no cancellation (a product, a symbol): not singular
+        assert!(!singular_denominator(1e-300, 1e-300, 1));
+        // the same sum scaled by 1e-20 stays singular (relative), exact zero and NaN are
+        assert!(singular_denominator(d * 1e-20, 0.6e-20, 3));
+        assert!(singular_denominator(0.0, 0.0, 1) && singular_denominator(f64::NAN, 1.0, 2));
+        // a sum whose value is well above its rounding: regular
+        assert!(!singular_denominator(1e-10, 0.6, 3));
+    }
+}
