@@ -28,8 +28,10 @@
 //! LU-with-partial-pivoting or Cholesky routine of their own (plain loops over local arrays, no
 //! allocation); numpy `numpy.linalg.solve` / `cholesky` over the batch shape of the inputs;
 //! MATLAB/Octave `A \ B` / `chol`; Julia `A \ B` / `cholesky`; the text listing and JSON state
-//! it. A singular (or, for Cholesky, not positive definite) matrix is reported: C returns 1, Rust
-//! an `Err(SolveError)`, Python, Fortran (`info`), MATLAB and Julia raise or set an error.
+//! it. A singular (or, for Cholesky, not positive definite) matrix, by the one rule of
+//! [`robotc_symbolic::solve::SINGULARITY_RULE`] (a pivot not above n·ε·‖A‖∞), is reported: C
+//! returns 1, Rust an `Err(SolveError)`, Python, Fortran (`info`), MATLAB and Julia raise or set
+//! an error.
 //!
 //! A solve may also be in the middle of the listing ([`robotc_symbolic::LinearSolve::then`]):
 //! after it come intermediates and the outputs, which read X through the symbols of its entries'
@@ -287,6 +289,12 @@ fn find_inputs(graph: &Graph, assignments: &[Assignment], own: &[SymbolId]) -> V
 pub(crate) fn then_assignments<'a>(l: &'a Listing<'_>, names: &'a names::Names) -> Vec<(&'a str, &'a Assignment)> {
     let ids = names.after.iter().chain(if l.solve_continues() { &names.outputs[..] } else { &[] });
     ids.map(String::as_str).zip(l.then_intermediate_assignments().iter().chain(l.then_output_assignments())).collect()
+}
+
+/// ε, the f64 machine epsilon of the singularity rule
+/// ([`robotc_symbolic::solve::SINGULARITY_RULE`]), as a C and Python literal.
+pub(crate) fn epsilon_literal() -> String {
+    format!("{:e}", f64::EPSILON)
 }
 
 /// The solve of a listing as the expressions an emitter puts into its arrays.
