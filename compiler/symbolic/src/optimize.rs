@@ -314,6 +314,11 @@ pub fn optimize(
 
     // effective children: the real ones, or a shared sub-node plus the remaining elements
     let mut mark = reachable(graph, &roots);
+    // A non-finite constant (∞, NaN) breaks the identities the sharing relies on (NaN·x is
+    // not a product with a sub-product): such outputs are listed without sharing sub-nodes.
+    let finite = mark.iter().enumerate().all(|(i, &m)| {
+        !m || !matches!(graph.node(ExprId(i as u32)), Node::Num(n) if !n.to_f64().is_finite())
+    });
     let mut index = sub_index(graph, &mark);
     let negated = common_sums(graph, &mut mark, &mut index);
     // (computed as the walk below reaches a node: a sub-node the outputs did not use before
@@ -321,6 +326,9 @@ pub fn optimize(
     // (sub-node, whether it is subtracted, the remaining elements)
     let mut virt: FxHashMap<ExprId, (ExprId, bool, Vec<ExprId>)> = FxHashMap::default();
     let mut children = |g: &Graph, e: ExprId| -> Vec<ExprId> {
+        if !finite {
+            return g.children(e);
+        }
         let plus = sub_node(g, e, &mark, &index).map(|(sub, rest)| (sub, false, rest));
         let minus = negated.get(&e).map(|(sub, rest)| (*sub, true, rest.clone()));
         // the decomposition that leaves fewer elements

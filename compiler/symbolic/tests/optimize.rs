@@ -223,3 +223,28 @@ fn shared_and_negated_sub_sums() {
     assert_eq!(opt.after, OpCount { add: 3 + 3, mul: 4, ..OpCount::default() }, "{:?}", opt.assignments);
     assert_eq!(opt.before.add, naive);
 }
+
+/// Non-finite coefficients (what `alpha = 1/0` gave a Jacobian) break the identities sub-node
+/// sharing relies on; the optimizer still lists every output, without panicking.
+#[test]
+fn non_finite_constants_do_not_break_the_optimizer() {
+    for c in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut g = Graph::new();
+        let (x, y, z) =
+            (g.var("x", SymbolKind::GENERIC), g.var("y", SymbolKind::GENERIC), g.var("z", SymbolKind::GENERIC));
+        let k = g.num(robotc_symbolic::Number::float(c));
+        let (sx, cx) = (g.sin(x), g.cos(x));
+        let a = g.mul(&[k, sx]);
+        let b = g.mul(&[k, cx]);
+        let s1 = g.add(&[a, b, k]);
+        let kxy = g.mul(&[k, x, y]);
+        let s2 = g.add(&[kxy, a, z]);
+        let s3 = g.sub(s1, s2);
+        let p = g.mul(&[s1, s2, k]);
+        let q = g.mul(&[s1, s2]);
+        let outputs: Vec<(String, ExprId)> =
+            [s1, s2, s3, p, q, kxy].iter().enumerate().map(|(i, &e)| (format!("O{i}"), e)).collect();
+        let opt = optimize(&mut g, &outputs, &["*"], Options::default());
+        assert_eq!(opt.assignments.len() - opt.intermediates, outputs.len());
+    }
+}
