@@ -222,3 +222,34 @@ fn accelerations_match_second_differences() {
         common::check_accelerations_by_second_differences(&r, configurations);
     }
 }
+
+/// A non-finite geometric parameter on a frame of the loop (what `alpha = pi / 0` gave the
+/// SR400, on which the rank checks never returned): refused before any iteration, as E0604 on
+/// the loop with the frame named, by every entry point of the solver.
+#[test]
+fn non_finite_parameters_are_refused_before_iterating() {
+    use robotc_ir::{Expr, Number};
+    for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+        for (frame, name) in [(1, "j2"), (2, "j3"), (6, "j7"), (7, "j8")] {
+            let mut r = sr400();
+            assert_eq!(r.frames[frame].name, name);
+            r.frames[frame].alpha = Expr::Num(Number::Float(bad));
+            let problems = loops::loop_diagnostics(&r);
+            assert_eq!(problems.len(), 1, "{name} = {bad}: {problems:?}");
+            assert_eq!((problems[0].code, problems[0].error), ("E0604", true));
+            assert!(problems[0].message.contains(&format!("`alpha` of `{name}`")), "{}", problems[0].message);
+            assert_eq!(problems[0].joints, vec![name.to_string()]);
+            assert_eq!(loops::nominal_wp_rank(&r), None);
+            let err = loops::close_loops(&r, &HashMap::new(), &HashMap::new()).expect_err("refused");
+            assert!(err.non_finite.is_some() && err.to_string().starts_with("loop constraints cannot be evaluated"));
+            let sys = LoopSystem::new(&r, &HashMap::new());
+            assert!(sys.random_closed(&mut Rng::new(1)).is_none());
+            let all: Vec<usize> = (0..sys.vars.len()).collect();
+            assert_eq!(sys.solve(&mut vec![0.0; sys.vars.len()], &all), f64::INFINITY);
+        }
+    }
+    // a non-finite joint value given to the solver
+    let active: HashMap<String, f64> = [("t2".to_string(), f64::NAN), ("t7".to_string(), 0.3)].into();
+    let err = loops::close_loops(&sr400(), &active, &HashMap::new()).expect_err("refused");
+    assert_eq!(err.non_finite.map(|b| b.what), Some("the value of `t2`".to_string()));
+}

@@ -429,7 +429,7 @@ impl ClosedSampler {
             // away from singular configurations of the loops (W must be well conditioned)
             let j = sys.twist_jacobian(&y);
             let m = DMatrix::from_fn(j.nrows(), unknowns.len(), |a, b| j[(a, unknowns[b])]);
-            if m.svd(false, false).singular_values.min() < 0.05 {
+            if loops::limits::svd(m, false, false).is_none_or(|svd| svd.singular_values.min() < 0.05) {
                 continue;
             }
             // the assembly mode of the explicit solution, where there is one
@@ -516,7 +516,10 @@ fn refine(sys: &LoopSystem, x: &mut [f64], unknowns: &[usize]) {
                 jac[(row, col)] = (plus[row] - minus[row]) / (2.0 * h);
             }
         }
-        let Ok(step) = jac.svd(true, true).solve(&DVector::from_column_slice(&r), 1e-9) else { return };
+        let Some(Ok(step)) = loops::limits::svd(jac, true, true).map(|svd| svd.solve(&DVector::from_column_slice(&r), 1e-9))
+        else {
+            return;
+        };
         let mut y = x.to_vec();
         for (col, &k) in unknowns.iter().enumerate() {
             y[k] -= step[col];

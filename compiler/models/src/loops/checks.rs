@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use nalgebra::DMatrix;
 use robotc_ir::Robot;
 
+use super::limits;
 use super::system::{LoopSystem, Rng, TOLERANCE, VarKind};
 
 /// The number of random closed configurations the rank checks sample.
@@ -38,17 +39,19 @@ struct Rank {
     left_null: Vec<Vec<f64>>,
 }
 
-fn rank(m: &DMatrix<f64>) -> Rank {
+/// `None` when the SVD cannot be computed ([`limits::svd`]: a non-finite element, or no
+/// convergence within its bound).
+fn rank(m: &DMatrix<f64>) -> Option<Rank> {
     let (rows, cols) = m.shape();
     if rows == 0 || cols == 0 {
-        return Rank { rank: 0, null: (0..cols).map(|c| unit(cols, c)).collect(), left_null: Vec::new() };
+        return Some(Rank { rank: 0, null: (0..cols).map(|c| unit(cols, c)).collect(), left_null: Vec::new() });
     }
     // pad to a square matrix so that U and V are complete
     let n = rows.max(cols);
     let mut sq = DMatrix::zeros(n, n);
     sq.view_mut((0, 0), (rows, cols)).copy_from(m);
-    let svd = sq.svd(true, true);
-    let (u, vt) = (svd.u.expect("u"), svd.v_t.expect("v_t"));
+    let svd = limits::svd(sq, true, true)?;
+    let (u, vt) = (svd.u?, svd.v_t?);
     let smax = svd.singular_values.iter().fold(0.0_f64, |a, &b| a.max(b));
     let tol = 1e-7 * smax.max(1.0);
     let mut out = Rank { rank: 0, null: Vec::new(), left_null: Vec::new() };
@@ -66,12 +69,13 @@ fn rank(m: &DMatrix<f64>) -> Rank {
             out.left_null.push(w);
         }
     }
-    out
+    Some(out)
 }
 
-/// The numeric rank of `m` (singular values above 1e-7·max(1, σmax)).
-pub(crate) fn numeric_rank(m: &DMatrix<f64>) -> usize {
-    rank(m).rank
+/// The numeric rank of `m` (singular values above 1e-7·max(1, σmax)); `None` when it cannot
+/// be computed (see [`rank`]).
+pub(crate) fn numeric_rank(m: &DMatrix<f64>) -> Option<usize> {
+    rank(m).map(|r| r.rank)
 }
 
 fn unit(n: usize, k: usize) -> Vec<f64> {
@@ -94,14 +98,14 @@ struct Analysis {
     full_rank: usize,
 }
 
-fn analyse(sys: &LoopSystem, x: &[f64]) -> Analysis {
+fn analyse(sys: &LoopSystem, x: &[f64]) -> Option<Analysis> {
     let j = sys.twist_jacobian(x);
     let (active, passive, cut) =
         (sys.of_kind(VarKind::Active), sys.of_kind(VarKind::Passive), sys.of_kind(VarKind::Cut));
     let pc: Vec<usize> = passive.iter().chain(&cut).copied().collect();
     let jpc = columns(&j, &pc);
-    let r_pc = rank(&jpc);
-    let r_all = rank(&j);
+    let r_pc = rank(&jpc)?;
+    let r_all = rank(&j)?;
     let mut free = Vec::new();
     for v in &r_pc.null {
         for (k, &c) in v.iter().enumerate() {
@@ -130,7 +134,7 @@ fn analyse(sys: &LoopSystem, x: &[f64]) -> Analysis {
         }
         best.map(|(_, l, js)| (l, js)).unwrap_or((0, Vec::new()))
     });
-    Analysis { wp_rank: r_pc.rank.saturating_sub(cut.len()), free, over, full_rank: r_all.rank }
+    Some(Analysis { wp_rank: r_pc.rank.saturating_sub(cut.len()), free, over, full_rank: r_all.rank })
 }
 
 /// The loop whose frames carry the most of `vars` (the first loop if none).
@@ -163,11 +167,23 @@ fn quoted(names: &[String]) -> String {
 ///    compared with the number of active loop joints in the messages.
 ///
 /// Parameters without a numeric value take generic values (see [`super::LoopSystem::new`]).
+/// A parameter of the loops that is not finite is E0604, and nothing is iterated; every
+/// iteration is bounded (see [`super::limits`]).
 pub fn loop_diagnostics(robot: &Robot) -> Vec<LoopProblem> {
     if robot.loops.is_empty() {
         return Vec::new();
     }
     let sys = LoopSystem::new(robot, &HashMap::new());
+    if let Some(bad) = &sys.non_finite {
+        return vec![LoopProblem {
+            code: "E0604",
+            error: true,
+            loop_name: sys.loops[0].name.clone(),
+            message: bad.to_string(),
+            hint: "give the parameter a finite value: the closure, compatibility and mobility checks evaluate the loop equations (2.4) numerically".into(),
+            joints: bad.frame.iter().cloned().collect(),
+        }];
+    }
     let mut out = Vec::new();
     let mut rng = Rng::new(0x1005);
     let n = sys.vars.len();
@@ -218,7 +234,7 @@ pub fn loop_diagnostics(robot: &Robot) -> Vec<LoopProblem> {
     let p = sys.of_kind(VarKind::Passive).len();
     let active_n = sys.of_kind(VarKind::Active).len();
     let samples: Vec<Analysis> =
-        (0..SAMPLES).filter_map(|_| sys.random_closed(&mut rng)).map(|x| analyse(&sys, &x)).collect();
+        (0..SAMPLES).filter_map(|_| sys.random_closed(&mut rng)).filter_map(|x| analyse(&sys, &x)).collect();
     if samples.is_empty() {
         return out;
     }
@@ -306,5 +322,5 @@ pub fn nominal_wp_rank(robot: &Robot) -> Option<(usize, usize)> {
     if sys.solve_with_restarts(&mut y, &all, 8, &mut Rng::new(0x1005)) >= TOLERANCE {
         return None;
     }
-    Some((analyse(&sys, &y).wp_rank, sys.of_kind(VarKind::Passive).len()))
+    Some((analyse(&sys, &y)?.wp_rank, sys.of_kind(VarKind::Passive).len()))
 }

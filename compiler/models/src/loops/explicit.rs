@@ -167,7 +167,7 @@ pub fn explicit_solution(robot: &Robot) -> Vec<(String, Expr)> {
         .map(|j| {
             let jpc = DMatrix::from_fn(j.nrows(), pc.len(), |r, c| j[(r, pc[c])]);
             let ja = DMatrix::from_fn(j.nrows(), active.len(), |r, c| -j[(r, active[c])]);
-            let x = jpc.clone().svd(true, true).solve(&ja, 1e-9).ok()?;
+            let x = super::limits::svd(jpc.clone(), true, true)?.solve(&ja, 1e-9).ok()?;
             ((&jpc * &x - &ja).abs().max() < 1e-6).then_some(x)
         })
         .collect();

@@ -151,7 +151,8 @@ pub fn kinematic_layout(robot: &Robot) -> KinematicLayout {
                     let (ll, cc) = candidate[r];
                     j[(6 * ll + cc, ap[q])]
                 });
-                new_ranks[s] = numeric_rank(&m);
+                // a rank the bounded SVD cannot give raises nothing
+                new_ranks[s] = numeric_rank(&m).unwrap_or(0);
                 keep |= new_ranks[s] > ranks[s];
             }
             if keep {
@@ -203,7 +204,7 @@ fn cut_rows(robot: &Robot, l: usize, vars: &[usize], jacobians: &[DMatrix<f64>])
         let candidate: Vec<usize> = rows.iter().copied().chain([c]).collect();
         let raises = jacobians.iter().all(|j| {
             let m = DMatrix::from_fn(candidate.len(), vars.len(), |r, q| j[(6 * l + candidate[r], vars[q])]);
-            numeric_rank(&m) == candidate.len()
+            numeric_rank(&m) == Some(candidate.len())
         });
         if raises {
             rows.push(c);

@@ -10,7 +10,9 @@
 //! - [`kinematic`]: the kinematic constraint equations (2.36), Wa, Wp, Wac, Wpc, Wc (`ckel`,
 //!   [`kinematic_constraints_model`]) and their resolution W = −Wp⁻¹Wa (2.39) (`ickel`,
 //!   [`loop_resolution_model`]);
-//! - [`checks`]: closure, compatibility and mobility checks ([`loop_diagnostics`]).
+//! - [`checks`]: closure, compatibility and mobility checks ([`loop_diagnostics`]);
+//! - [`limits`]: the iteration caps and the time budget of every iterative routine above, and
+//!   the bounded SVD; a non-finite parameter is refused before any iteration (E0604).
 //!
 //! # Parameter values
 //!
@@ -24,6 +26,7 @@ pub mod checks;
 pub mod constraints;
 pub mod explicit;
 pub mod kinematic;
+pub mod limits;
 pub mod system;
 
 pub use checks::{LoopProblem, loop_diagnostics, nominal_wp_rank};
@@ -33,4 +36,4 @@ pub use kinematic::{
     KinematicLayout, Resolution, element_name, kinematic_layout, numeric_resolution, symbolic_resolution,
 };
 pub use kinematic::{LoopResolutionRoute, kinematic_constraints_model, loop_resolution_model, loop_resolution_route};
-pub use system::{ClosureError, LoopSystem, Rng, TOLERANCE, VarKind, close_loops, generic_value};
+pub use system::{ClosureError, LoopSystem, NonFinite, Rng, TOLERANCE, VarKind, close_loops, generic_value};

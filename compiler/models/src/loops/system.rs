@@ -9,6 +9,7 @@ use nalgebra::{DMatrix, DVector};
 use robotc_ir::{FrameRole, Robot, Sigma};
 use robotc_symbolic::{Graph, Tape};
 
+use super::limits::{Deadline, MAX_DAMPING_TRIES, MAX_NEWTON_ITERATIONS, MAX_RANDOM_DRAWS};
 use crate::geometric::{FrameId, chain};
 use crate::lower::{SymbolMap, lower_expr};
 
@@ -56,6 +57,28 @@ pub struct LoopInfo {
     pub reference: Vec<usize>,
 }
 
+/// A value the loops depend on that is not finite (∞ or NaN): a geometric parameter of a frame
+/// of the loops, or a joint value given to [`close_loops`]. The constraint equations cannot be
+/// evaluated, and no iteration is tried.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NonFinite {
+    /// What it is: "`alpha` of `j5`", "the value of `t1`".
+    pub what: String,
+    /// The frame whose parameter it is (its name in the spec), if it is one.
+    pub frame: Option<String>,
+    /// Its value.
+    pub value: f64,
+}
+
+impl fmt::Display for NonFinite {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "loop constraints cannot be evaluated: a non-finite parameter ({} is {})", self.what, self.value)
+    }
+}
+
+/// The names of a frame's geometric parameters, in the order of [`robotc_ir::Frame::params`].
+const PARAM_NAMES: [&str; 6] = ["gamma", "b", "alpha", "d", "theta", "r"];
+
 /// Why the loops could not be closed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClosureError {
@@ -63,11 +86,16 @@ pub struct ClosureError {
     pub loop_name: String,
     /// The largest element of k+BTk − I4 of that loop after the last restart.
     pub residual: f64,
+    /// The loops were not solved at all: a parameter is not finite.
+    pub non_finite: Option<NonFinite>,
 }
 
 impl fmt::Display for ClosureError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "loop `{}` does not close: residual {:.3e}", self.loop_name, self.residual)
+        match &self.non_finite {
+            Some(bad) => write!(f, "{bad}"),
+            None => write!(f, "loop `{}` does not close: residual {:.3e}", self.loop_name, self.residual),
+        }
     }
 }
 
@@ -163,6 +191,10 @@ pub struct LoopSystem {
     pub loops: Vec<LoopInfo>,
     tape: Tape,
     frame_slot: HashMap<usize, usize>,
+    /// The first geometric parameter of the loops that is not finite, if any: every solver
+    /// refuses to iterate on such a system.
+    pub non_finite: Option<NonFinite>,
+    deadline: Deadline,
 }
 
 /// The closure tolerance: the largest element of k+BTk − I4.
@@ -237,7 +269,17 @@ impl LoopSystem {
             Err(symbols.get(name).1.unwrap_or_else(|| generic_value(name)))
         };
         let tape = Tape::new(&g, &roots, &|s| symbol(&g.symbol_info(s).name));
-        LoopSystem { vars, loops, tape, frame_slot }
+        // the parameters at generic joint values (a joint variable at 0 could hide nothing and
+        // reveal a division that no configuration of the loops reaches)
+        let (mut buf, mut params) = (Vec::new(), Vec::new());
+        let generic: Vec<f64> = vars.iter().map(|v| generic_value(&v.name)).collect();
+        tape.eval(&generic, &mut buf, &mut params);
+        let non_finite = params.iter().position(|p| !p.is_finite()).map(|k| NonFinite {
+            what: format!("`{}` of `{}`", PARAM_NAMES[k % 6], robot.frames[frames[k / 6] - 1].name),
+            frame: Some(robot.frames[frames[k / 6] - 1].name.clone()),
+            value: params[k],
+        });
+        LoopSystem { vars, loops, tape, frame_slot, non_finite, deadline: Deadline::start() }
     }
 
     /// The index of a variable by name.
@@ -371,14 +413,17 @@ impl LoopSystem {
         let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
         let mut c = cost(&r);
         let n = unknowns.len();
+        if self.non_finite.is_some() || !c.is_finite() {
+            return f64::INFINITY;
+        }
         if n == 0 {
             return norm(&r);
         }
         let mut lambda = 1e-3;
         let mut xp = x.to_vec();
         let mut stall = 0;
-        for iteration in 0..100 {
-            if norm(&r) < TOLERANCE * 0.1 {
+        for iteration in 0..MAX_NEWTON_ITERATIONS {
+            if norm(&r) < TOLERANCE * 0.1 || self.deadline.passed() {
                 break;
             }
             // damped Newton converges in a few iterations from a start in the basin of a
@@ -403,7 +448,7 @@ impl LoopSystem {
             let a = &jt * &jac;
             let gvec = &jt * DVector::from_column_slice(&r);
             let mut improved = false;
-            for _ in 0..12 {
+            for _ in 0..MAX_DAMPING_TRIES {
                 let mut damped = a.clone();
                 for d in 0..n {
                     damped[(d, d)] += lambda * (1.0 + a[(d, d)]);
@@ -445,7 +490,7 @@ impl LoopSystem {
         let mut best = self.solve(x, unknowns);
         let mut best_x = x.to_vec();
         for _ in 0..restarts {
-            if best < TOLERANCE {
+            if best < TOLERANCE || self.non_finite.is_some() || self.deadline.passed() {
                 break;
             }
             let mut y = start.clone();
@@ -464,10 +509,13 @@ impl LoopSystem {
 
     /// A random closed configuration: every variable drawn at random (angles in [−π, π),
     /// lengths in [−1, 1)), then the whole configuration brought onto the closure manifold by
-    /// damped Newton on all the variables; up to four draws.
+    /// damped Newton on all the variables; up to [`MAX_RANDOM_DRAWS`] draws.
     pub fn random_closed(&self, rng: &mut Rng) -> Option<Vec<f64>> {
         let all: Vec<usize> = (0..self.vars.len()).collect();
-        for _ in 0..4 {
+        for _ in 0..MAX_RANDOM_DRAWS {
+            if self.non_finite.is_some() || self.deadline.passed() {
+                return None;
+            }
             let mut x: Vec<f64> = self
                 .vars
                 .iter()
@@ -501,6 +549,15 @@ pub fn close_loops(
     start: &HashMap<String, f64>,
 ) -> Result<HashMap<String, f64>, ClosureError> {
     let sys = LoopSystem::new(robot, active);
+    let given = active.iter().chain(start).filter(|(_, v)| !v.is_finite()).min_by(|a, b| a.0.cmp(b.0));
+    let given = given.map(|(name, &value)| NonFinite { what: format!("the value of `{name}`"), frame: None, value });
+    if let Some(bad) = sys.non_finite.clone().or(given) {
+        return Err(ClosureError {
+            loop_name: sys.loops.first().map(|lp| lp.name.clone()).unwrap_or_default(),
+            residual: f64::NAN,
+            non_finite: Some(bad),
+        });
+    }
     let mut x: Vec<f64> = sys
         .vars
         .iter()
@@ -518,6 +575,7 @@ pub fn close_loops(
         return Err(ClosureError {
             loop_name: sys.loops.get(l).map(|lp| lp.name.clone()).unwrap_or_default(),
             residual: res,
+            non_finite: None,
         });
     }
     Ok(sys.vars.iter().zip(x).map(|(v, x)| (v.name.clone(), x)).collect())
