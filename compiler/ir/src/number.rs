@@ -103,12 +103,19 @@ impl Number {
         Number::Float(float(self.to_f64(), other.to_f64()))
     }
 
-    /// An integer power, exact for rationals.
+    /// An integer power, exact for rationals; by squaring (O(log |e|) products), so that a huge
+    /// exponent (`1^2000000000`) costs what a small one does.
     pub fn powi(self, e: i32) -> Number {
-        let mut result = Number::ONE;
-        let base = if e < 0 { Number::ONE.div(self) } else { self };
-        for _ in 0..e.unsigned_abs() {
-            result = result.mul(base);
+        let mut base = if e < 0 { Number::ONE.div(self) } else { self };
+        let (mut result, mut k) = (Number::ONE, e.unsigned_abs());
+        while k > 0 {
+            if k & 1 == 1 {
+                result = result.mul(base);
+            }
+            k >>= 1;
+            if k > 0 {
+                base = base.mul(base);
+            }
         }
         result
     }
@@ -219,5 +226,19 @@ mod tests {
         assert_eq!(Number::rational(-1, 3).to_string(), "-1/3");
         assert_eq!(Number::rational(-1, 20).to_string(), "-0.05");
         assert_eq!(Number::parse_literal("30").unwrap().div(Number::int(180)), Number::Rational(1, 6));
+    }
+
+    /// Powers by squaring: exact while they fit, a float past it, and a huge exponent costs
+    /// O(log e) products (sequential products took 2·10⁹ steps for the last two).
+    #[test]
+    fn powers() {
+        assert_eq!(Number::rational(2, 3).powi(5), Number::Rational(32, 243));
+        assert_eq!(Number::int(-3).powi(-3), Number::rational(-1, 27));
+        assert_eq!(Number::int(10).powi(20).to_f64(), 1e20);
+        assert_eq!(Number::int(7).powi(0), Number::ONE);
+        assert_eq!(Number::ONE.powi(2_000_000_000), Number::ONE);
+        assert_eq!(Number::int(-1).powi(-2_000_000_001), Number::int(-1));
+        assert!(Number::int(2).powi(i32::MAX).to_f64().is_infinite());
+        assert!(Number::ZERO.powi(-1).to_f64().is_infinite());
     }
 }

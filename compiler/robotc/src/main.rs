@@ -539,7 +539,10 @@ fn with_model<T>(
 
 fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
     model::check_format(args.model, format)?;
-    let files = with_model(args, out, |ir, listing| Ok(model::emit(ir, args.model, listing, format)))?;
+    let files = with_model(args, out, |ir, listing| {
+        model::refuse_non_finite(listing)?;
+        Ok(model::emit(ir, args.model, listing, format))
+    })?;
     match output {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;

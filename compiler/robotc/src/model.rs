@@ -659,7 +659,27 @@ pub fn evaluate(
         ));
     }
     let outputs = outputs.map_err(|e| e.to_string())?;
+    let bad: Vec<String> =
+        outputs.iter().filter(|(_, v)| !v.is_finite()).map(|(name, v)| format!("`{name}` = {v}")).collect();
+    if !bad.is_empty() {
+        return Err(format!(
+            "the model is not finite at the values of {}: {} (a division by zero or an overflow at these values)",
+            source.display(),
+            bad.join(", ")
+        ));
+    }
     Ok(outputs.into_iter().collect())
+}
+
+/// Refuses a listing that holds a non-finite constant: generated code never says `INFINITY` or
+/// `NAN` (the front end reports the values at fault first, E0203–E0207; this is the last guard).
+pub fn refuse_non_finite(listing: &ModelListing) -> Result<(), String> {
+    match robotc_symbolic::non_finite_constant(&listing.graph, &listing.assignments) {
+        Some((name, value)) => Err(format!(
+            "the model holds a non-finite constant ({value} in `{name}`): check the values of the description"
+        )),
+        None => Ok(()),
+    }
 }
 
 /// A flat JSON object of symbol values (`--values`): name → number.
@@ -672,7 +692,10 @@ pub fn read_values(path: &Path) -> Result<BTreeMap<String, f64>, String> {
     object
         .iter()
         .map(|(k, v)| {
-            v.as_f64().map(|x| (k.clone(), x)).ok_or_else(|| format!("{}: `{k}` is not a number", path.display()))
+            v.as_f64()
+                .filter(|x| x.is_finite())
+                .map(|x| (k.clone(), x))
+                .ok_or_else(|| format!("{}: `{k}` is not a finite number", path.display()))
         })
         .collect()
 }

@@ -36,6 +36,9 @@ pub struct Scope {
     pub params: HashMap<String, ParamInfo>,
     /// Joint variables and their dimension (angle for revolute, length for prismatic).
     pub joint_vars: HashMap<String, Dim>,
+    /// The numeric values of the parameters that have one, for the value checks of
+    /// [`crate::numeric`].
+    pub values: HashMap<String, f64>,
 }
 
 /// The expected dimension and the naming context of a field.
@@ -74,6 +77,7 @@ impl<'s> ExprLowerer<'s> {
     /// Lowers the value of a field, with the checks of its slot.
     pub fn slot(&mut self, e: &ast::Expr, slot: Slot<'_>) -> Expr {
         let lowered = self.lower(e, slot.default_symbol);
+        crate::numeric::check(e, &self.scope.values, &mut self.diagnostics);
         if let (Some(expected), DimInfo::Known(got)) = (slot.dim, lowered.dim)
             && expected != got
         {

@@ -14,6 +14,7 @@ use crate::expr::{DimInfo, ExprLowerer, ParamInfo, Scope, Slot};
 use crate::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, denavit_hartenberg, geometric_slot};
 use crate::joint_type::{JointTypes, sigma_of};
 use crate::names::did_you_mean;
+use crate::numeric;
 use crate::units::Dim;
 
 /// The joint types of `std/joints.symo`, for hints.
@@ -72,7 +73,11 @@ pub struct Geometry {
 impl Geometry {
     /// The names visible in the robot's expressions.
     pub fn scope(&self) -> Scope {
-        let mut scope = Scope { params: self.param_info.iter().cloned().collect(), ..Scope::default() };
+        let mut scope = Scope {
+            params: self.param_info.iter().cloned().collect(),
+            values: numeric::param_values(&self.params),
+            ..Scope::default()
+        };
         for f in &self.frames {
             if let Some(var) = &f.joint {
                 let dim = if f.sigma == Sigma::Prismatic { Dim::LENGTH } else { Dim::NONE };
@@ -187,7 +192,11 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
     // Joint variables: t<j> / r<j> unless renamed.
     let vars = joint_vars(&protos, &params, &param_spans, &mut diagnostics);
 
-    let mut scope = Scope { params: param_info.iter().cloned().collect(), ..Scope::default() };
+    let mut scope = Scope {
+        params: param_info.iter().cloned().collect(),
+        values: numeric::param_values(&params),
+        ..Scope::default()
+    };
     for (proto, var) in protos.iter().zip(&vars) {
         if let Some(var) = var {
             let dim = if proto.sigma == Sigma::Prismatic { Dim::LENGTH } else { Dim::NONE };
@@ -383,7 +392,12 @@ fn lower_params(robot: &ast::Robot) -> ParamsLowered {
         }
     }
 
-    let params = decls.iter().zip(values).map(|(p, value)| Param { name: p.name.text.clone(), value }).collect();
+    let params: Vec<Param> =
+        decls.iter().zip(values).map(|(p, value)| Param { name: p.name.text.clone(), value }).collect();
+    let numeric_values = numeric::param_values(&params);
+    for value in decls.iter().filter_map(|p| p.value.as_ref()) {
+        numeric::check(value, &numeric_values, &mut diagnostics);
+    }
     let spans = decls.iter().map(|p| p.name.span.clone()).collect();
     let info = decls.iter().map(|p| (p.name.text.clone(), info[&p.name.text].clone())).collect();
     (params, spans, info, used, diagnostics)

@@ -15,6 +15,7 @@ pub mod fields;
 mod geometry;
 mod joint_type;
 mod names;
+mod numeric;
 mod physical;
 mod units;
 mod validate;

@@ -92,7 +92,7 @@ pub use eval::{EvalError, evaluate, sign_f64};
 pub use factor::{Factored, factor};
 pub use graph::{ExprId, Graph, Node, Symbol, SymbolId, SymbolKind};
 pub use number::Number;
-pub use optimize::{Assignment, Optimized, Options, optimize};
+pub use optimize::{Assignment, Optimized, Options, non_finite_constant, optimize};
 pub use print::ExprDisplay;
 pub use solve::{LinearSolve, Rhs, SolveMethod, Then};
 pub use tape::Tape;

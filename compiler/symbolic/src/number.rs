@@ -147,14 +147,24 @@ impl Number {
     }
 
     /// `self^k`.
+    ///
+    /// By squaring: O(log |k|) products, so that `1^2000000000` costs what `1^2` does.
     pub fn powi(self, k: i64) -> Number {
-        if k < 0 {
-            return self.powi(-k).recip();
-        }
-        let mut acc = Number::ONE;
-        for _ in 0..k {
-            acc = acc * self;
-            if matches!(acc, Number::Float(_)) {
+        let positive = self.powu(k.unsigned_abs());
+        if k < 0 { positive.recip() } else { positive }
+    }
+
+    fn powu(self, k: u64) -> Number {
+        let (mut acc, mut base, mut e) = (Number::ONE, self, k);
+        while e > 0 {
+            if e & 1 == 1 {
+                acc = acc * base;
+            }
+            e >>= 1;
+            if e > 0 {
+                base = base * base;
+            }
+            if matches!(acc, Number::Float(_)) || matches!(base, Number::Float(_)) {
                 return Number::float(self.to_f64().powf(k as f64));
             }
         }
@@ -216,5 +226,23 @@ impl fmt::Display for Number {
             Number::Rat(p, q) => write!(f, "{p}/{q}"),
             Number::Float(x) => write!(f, "{x:?}"),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Number;
+
+    /// Powers by squaring: exact while they fit, a float past it; a huge exponent costs
+    /// O(log k) products (sequential products took 2·10⁹ steps for ±1).
+    #[test]
+    fn powers_of_huge_exponents() {
+        assert_eq!(Number::ONE.powi(2_000_000_000), Number::ONE);
+        assert_eq!(Number::MINUS_ONE.powi(-2_000_000_001), Number::MINUS_ONE);
+        assert_eq!(Number::rat(-2, 3).powi(3), Number::rat(-8, 27));
+        assert_eq!(Number::int(2).powi(62), Number::Rat(1 << 62, 1));
+        assert_eq!(Number::int(2).powi(64), Number::Float(2f64.powi(64)));
+        assert_eq!(Number::int(10).powi(i32::MAX as i64), Number::Float(f64::INFINITY));
+        assert_eq!(Number::int(10).powi(i64::MIN), Number::ZERO);
     }
 }

@@ -7,7 +7,7 @@ use std::collections::BinaryHeap;
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::count::{OpCount, count_ops_tree};
-use crate::eval::reachable;
+use crate::eval::{reachable, reached};
 use crate::graph::{ExprId, Graph, Node, SymbolId, SymbolKind};
 
 /// Whether `name` is selected by `pattern`: an exact name, a prefix ending in `*` (`GAM*`,
@@ -288,6 +288,18 @@ fn sub_node(g: &Graph, e: ExprId, reachable: &[bool], index: &SubIndex) -> Optio
     Some((id, rest))
 }
 
+/// The first assignment whose expression holds a non-finite constant (∞, NaN), with that
+/// constant: an emitter would write it as `INFINITY` or `NAN`. Costs what the assignments reach
+/// (an intermediate is a symbol in the later ones).
+pub fn non_finite_constant<'a>(graph: &Graph, assignments: &'a [Assignment]) -> Option<(&'a str, f64)> {
+    assignments.iter().find_map(|a| {
+        reached(graph, &[a.expr]).into_iter().find_map(|e| match graph.node(e) {
+            Node::Num(n) if !n.to_f64().is_finite() => Some((a.name.as_str(), n.to_f64())),
+            _ => None,
+        })
+    })
+}
+
 /// Optimizes the outputs selected by `selection` (exact names or `PREFIX*` patterns) among
 /// `outputs`:
 ///
@@ -316,9 +328,10 @@ pub fn optimize(
     let mut mark = reachable(graph, &roots);
     // A non-finite constant (∞, NaN) breaks the identities the sharing relies on (NaN·x is
     // not a product with a sub-product): such outputs are listed without sharing sub-nodes.
-    let finite = mark.iter().enumerate().all(|(i, &m)| {
-        !m || !matches!(graph.node(ExprId(i as u32)), Node::Num(n) if !n.to_f64().is_finite())
-    });
+    let finite = mark
+        .iter()
+        .enumerate()
+        .all(|(i, &m)| !m || !matches!(graph.node(ExprId(i as u32)), Node::Num(n) if !n.to_f64().is_finite()));
     let mut index = sub_index(graph, &mark);
     let negated = common_sums(graph, &mut mark, &mut index);
     // (computed as the walk below reaches a node: a sub-node the outputs did not use before

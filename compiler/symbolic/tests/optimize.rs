@@ -1,7 +1,7 @@
 //! The optimizer on a small hand-made model.
 
 use robotc_symbolic::optimize::{Options, matches};
-use robotc_symbolic::{ExprId, Graph, Node, OpCount, SymbolKind, optimize};
+use robotc_symbolic::{ExprId, Graph, Node, OpCount, SymbolKind, non_finite_constant, optimize};
 
 struct Model {
     g: Graph,
@@ -246,5 +246,11 @@ fn non_finite_constants_do_not_break_the_optimizer() {
             [s1, s2, s3, p, q, kxy].iter().enumerate().map(|(i, &e)| (format!("O{i}"), e)).collect();
         let opt = optimize(&mut g, &outputs, &["*"], Options::default());
         assert_eq!(opt.assignments.len() - opt.intermediates, outputs.len());
+        // what the CLI refuses to emit
+        let (_, found) = non_finite_constant(&g, &opt.assignments).expect("a non-finite constant is found");
+        assert!(found.is_nan() && c.is_nan() || found == c, "{found} for {c}");
     }
+    let Model { mut g, outputs } = model();
+    let opt = optimize(&mut g, &outputs, &["*"], Options::default());
+    assert_eq!(non_finite_constant(&g, &opt.assignments), None);
 }

@@ -516,7 +516,8 @@ fn refine(sys: &LoopSystem, x: &mut [f64], unknowns: &[usize]) {
                 jac[(row, col)] = (plus[row] - minus[row]) / (2.0 * h);
             }
         }
-        let Some(Ok(step)) = loops::limits::svd(jac, true, true).map(|svd| svd.solve(&DVector::from_column_slice(&r), 1e-9))
+        let Some(Ok(step)) =
+            loops::limits::svd(jac, true, true).map(|svd| svd.solve(&DVector::from_column_slice(&r), 1e-9))
         else {
             return;
         };
