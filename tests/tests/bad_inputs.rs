@@ -29,12 +29,17 @@ use robotc_syntax::{LineIndex, Severity};
 
 /// Codes of the docs table that no input can produce today, with the reason.
 ///
-/// Empty: every code is reachable. Two remarks on codes that are reachable only in part:
+/// Two remarks on codes that are reachable only in part:
 /// - E0404 (more active joints than joints of the tree): tree frames are active only when they
 ///   are joints (σ ≠ 2) and closure frames never are, so the count can exceed the tree's
 ///   joints only through an active cut joint, which is E0401. E0404 therefore never comes
 ///   alone (fixture 079 has both).
-const UNREACHABLE: &[(&str, &str)] = &[];
+const UNREACHABLE: &[(&str, &str)] = &[(
+    "E0604",
+    "a non-finite loop parameter is reported at the source first (E0203-E0207), and the loop checks do \
+     not run on a robot with geometry errors; E0604 guards the solver's other callers \
+     (compiler/models/tests/loops.rs)",
+)];
 
 /// Codes the compiler produces that the docs table does not list.
 const UNDOCUMENTED: &[(&str, &str)] = &[];

@@ -154,7 +154,8 @@ impl Checker<'_> {
                 let b = self.value(base);
                 let Some(k) = integer_exponent(exponent) else { return Value::FAULT };
                 if k < 0 && b.finite() && b.holds(|x| x == 0.0) {
-                    return self.division_by_zero(e, base, "a negative power of zero");
+                    let hint = "a negative power divides by its base: check the base, or make the exponent ≥ 0";
+                    return self.division_by_zero(e, base, "a negative power of zero", hint);
                 }
                 let nonzero = b.holds(|x| x != 0.0);
                 self.result(&[b], Value { a: b.a.powi(k), b: b.b.powi(k), decided: b.decided }, &e.span, nonzero)
@@ -167,8 +168,17 @@ impl Checker<'_> {
                     BinOp::Sub => self.result(&[p, q], p.map2(q, |a, b| a - b), &e.span, false),
                     BinOp::Mul => self.result(&[p, q], p.map2(q, |a, b| a * b), &e.span, nonzero),
                     BinOp::Div if p.finite() && q.finite() && q.holds(|v| v == 0.0) => {
-                        let what = if q.decided { "the divisor is zero" } else { "the divisor is identically zero" };
-                        self.division_by_zero(e, y, what)
+                        let what = if q.decided {
+                            "the divisor is zero"
+                        } else {
+                            "the divisor is identically zero (whatever the values of its symbols)"
+                        };
+                        self.division_by_zero(
+                            e,
+                            y,
+                            what,
+                            "a value of a description is a finite number: check the divisor",
+                        )
                     }
                     BinOp::Div => self.result(&[p, q], p.map2(q, |a, b| a / b), &e.span, nonzero),
                     BinOp::Pow => unreachable!("matched above"),
@@ -233,11 +243,11 @@ impl Checker<'_> {
         self.result(&[Value::exact(written), Value::exact(factor)], v, &e.span, written != 0.0)
     }
 
-    fn division_by_zero(&mut self, e: &ast::Expr, divisor: &ast::Expr, what: &str) -> Value {
+    fn division_by_zero(&mut self, e: &ast::Expr, divisor: &ast::Expr, what: &str, hint: &str) -> Value {
         self.out.push(
             Diagnostic::error("E0205", e.span.clone(), format!("division by zero: {what}"))
                 .with_label(divisor.span.clone(), "zero")
-                .with_hint("a value of a description is a finite number: check the divisor"),
+                .with_hint(hint.to_string()),
         );
         Value::FAULT
     }
