@@ -262,3 +262,83 @@ fn integer_exponent(e: &ast::Expr) -> Option<i32> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashMap;
+
+    use robotc_syntax::ast::Item;
+
+    use crate::{JointTypeDef, analyze_robot};
+
+    /// The value codes (E02xx from E0203) reported for a robot whose joint `j2` has the field
+    /// `field`, after `params`.
+    fn codes(params: &str, field: &str) -> Vec<&'static str> {
+        let text =
+            format!("robot R {{\n{params}\n joint j1 revolute on base\n joint j2 revolute on j1 {{ {field} }}\n}}\n");
+        let (file, syntax) = robotc_syntax::parse(&text);
+        assert!(syntax.is_empty(), "{text}: {syntax:?}");
+        let Some(Item::Robot(robot)) = file.items.first() else { panic!("a robot") };
+        let types: HashMap<String, JointTypeDef> = HashMap::new();
+        let analysis = analyze_robot(robot, &types);
+        analysis.diagnostics.iter().map(|d| d.code).filter(|c| ("E0203"..="E0207").contains(c)).collect()
+    }
+
+    #[test]
+    fn faults_are_reported_once_where_they_arise() {
+        let cases: &[(&str, &str, &[&str])] = &[
+            ("", "d = 1 m / 0", &["E0205"]),
+            ("param a = 0 m", "d = 1 m^2 / a", &["E0205"]),
+            ("param a", "d = 1 m^2 / (a - a)", &["E0205"]),
+            ("", "alpha = t2 / (t2 - t2)", &["E0205"]),
+            ("param a", "d = a^-1 * (0 m)^-3 * 1 m^4", &["E0205"]),
+            ("", "alpha = tan(5 * pi / 2)", &["E0206"]),
+            ("", "alpha = tan(90 deg)", &["E0206"]),
+            ("", "d = sqrt(-4 m^2)", &["E0206"]),
+            ("", "d = 1e400 m", &["E0203"]),
+            ("", "d = 1e-400 m", &["E0204"]),
+            ("", "d = 1e-200 m * 1e-200", &["E0204"]),
+            ("", "d = 1e308 m * 10", &["E0207"]),
+            ("param big = 1e300 m", "d = big * big / 1 m", &["E0207"]),
+            // one report at the source, none where the value is used
+            ("param h = 1 m / 0", "d = h + 2 * h", &["E0205"]),
+            ("", "d = 1 m / 0 + sqrt(1 m^2 / 0)", &["E0205", "E0205"]),
+        ];
+        for (params, field, want) in cases {
+            assert_eq!(codes(params, field), *want, "{params} / {field}");
+        }
+    }
+
+    #[test]
+    fn values_that_are_finite_or_undecided_pass() {
+        for (params, field) in [
+            ("param a", "d = 1 m^2 / a"),
+            ("param a", "d = sqrt(a * 1 m)"),
+            ("", "alpha = tan(pi / 4)"),
+            ("", "alpha = tan(t2)"),
+            ("", "d = sqrt(0 m^2)"),
+            ("", "d = 0 m / 7"),
+            ("param a = 2 m", "d = sqrt(a * a - 4 m^2)"),
+            ("", "d = 1.7e308 m"),
+            ("", "d = 2.3e-308 m"),
+            ("", "d = 0.0 m"),
+            ("", "d = 2^1000 m / 2^1000"),
+            ("param a", "d = 1 m^2 / (a - 1 m)"),
+        ] {
+            assert_eq!(codes(params, field), Vec::<&str>::new(), "{params} / {field}");
+        }
+    }
+
+    /// Parameter values resolve through each other, in any order of declaration.
+    #[test]
+    fn parameter_values_resolve_through_definitions() {
+        let (file, _) =
+            robotc_syntax::parse("robot R {\n param c = b * 2\n param b = a + 1\n param a = 3\n param s\n}\n");
+        let Some(Item::Robot(robot)) = file.items.first() else { panic!("a robot") };
+        let types: HashMap<String, JointTypeDef> = HashMap::new();
+        let params = analyze_robot(robot, &types).robot.params;
+        let values = super::param_values(&params);
+        assert_eq!((values["a"], values["b"], values["c"]), (3.0, 4.0, 8.0));
+        assert!(!values.contains_key("s"));
+    }
+}
