@@ -136,3 +136,25 @@ fn eval_at_values_that_make_a_model_non_finite_is_an_error() {
     let out = robotc(&["eval", "--model", "fgm", "--values", huge.to_str().unwrap(), "--color", "never", robot]);
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// What the editor does (helper of the LSP end-to-end test): one database, the SR400 typed
+/// with `alpha = pi / 0` then fixed. Each state is answered (the loop checks no longer spin),
+/// and after the fix salsa re-runs the queries: the diagnostics are those of the original.
+#[test]
+fn the_database_recovers_when_the_value_is_fixed() {
+    use robotc_db::{Workspace, queries};
+    let good = std::fs::read_to_string(repo().join("std/robots/sr400.symo")).unwrap();
+    let bad = good.replacen("joint j7 revolute on j1 { alpha = -pi / 2", "joint j7 revolute on j1 { alpha = pi / 0", 1);
+    assert_ne!(good, bad);
+    let path = std::env::temp_dir().join(format!("robotc-non-finite-{}", std::process::id())).join("editor.symo");
+    let mut ws = Workspace::with_root(path.parent().unwrap());
+    let codes = |ws: &mut Workspace, text: &str| -> Vec<&'static str> {
+        let file = ws.set_text(&path, text.to_string());
+        queries::file_diagnostics(&ws.db, file).iter().map(|d| d.code).collect()
+    };
+    let original = codes(&mut ws, &good);
+    assert!(!original.iter().any(|c| c.starts_with('E')), "{original:?}");
+    assert_eq!(codes(&mut ws, &bad), vec!["E0205"]);
+    assert_eq!(codes(&mut ws, &good), original);
+    assert_eq!(codes(&mut ws, &bad), vec!["E0205"]);
+}
