@@ -25,10 +25,12 @@ pub const MAX_RANDOM_DRAWS: usize = 4;
 /// converges in a few per singular value.
 pub const MAX_SVD_ITERATIONS: usize = 10_000;
 
-/// The wall time one loop system may spend in its iterative routines, counted from its
-/// construction ([`super::LoopSystem::new`]); past it, every routine stops at its next
-/// iteration and reports what it reached (a failure to close). The iteration caps above bound
-/// the work long before this on every robot of the tests.
+/// The wall time of one call of an iterative routine of [`super::LoopSystem`] (a closure, its
+/// restarts, a random closed configuration), counted from its start; past it, the routine stops
+/// at its next iteration and returns what it reached (a failure to close). A last guard only:
+/// the iteration caps above end each call long before on every robot of the tests, so results
+/// do not depend on the machine's speed (a system used for a long identification run is not
+/// limited as a whole).
 pub const TIME_BUDGET: Duration = Duration::from_secs(10);
 
 /// A deadline: [`TIME_BUDGET`] from its creation.

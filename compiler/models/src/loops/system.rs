@@ -194,7 +194,6 @@ pub struct LoopSystem {
     /// The first geometric parameter of the loops that is not finite, if any: every solver
     /// refuses to iterate on such a system.
     pub non_finite: Option<NonFinite>,
-    deadline: Deadline,
 }
 
 /// The closure tolerance: the largest element of k+BTk − I4.
@@ -279,7 +278,7 @@ impl LoopSystem {
             frame: Some(robot.frames[frames[k / 6] - 1].name.clone()),
             value: params[k],
         });
-        LoopSystem { vars, loops, tape, frame_slot, non_finite, deadline: Deadline::start() }
+        LoopSystem { vars, loops, tape, frame_slot, non_finite }
     }
 
     /// The index of a variable by name.
@@ -422,8 +421,9 @@ impl LoopSystem {
         let mut lambda = 1e-3;
         let mut xp = x.to_vec();
         let mut stall = 0;
+        let deadline = Deadline::start();
         for iteration in 0..MAX_NEWTON_ITERATIONS {
-            if norm(&r) < TOLERANCE * 0.1 || self.deadline.passed() {
+            if norm(&r) < TOLERANCE * 0.1 || deadline.passed() {
                 break;
             }
             // damped Newton converges in a few iterations from a start in the basin of a
@@ -487,10 +487,11 @@ impl LoopSystem {
     /// shifted by up to ±π, lengths by up to ±0.5); returns the best residual.
     pub fn solve_with_restarts(&self, x: &mut [f64], unknowns: &[usize], restarts: usize, rng: &mut Rng) -> f64 {
         let start = x.to_vec();
+        let deadline = Deadline::start();
         let mut best = self.solve(x, unknowns);
         let mut best_x = x.to_vec();
         for _ in 0..restarts {
-            if best < TOLERANCE || self.non_finite.is_some() || self.deadline.passed() {
+            if best < TOLERANCE || self.non_finite.is_some() || deadline.passed() {
                 break;
             }
             let mut y = start.clone();
@@ -512,8 +513,9 @@ impl LoopSystem {
     /// damped Newton on all the variables; up to [`MAX_RANDOM_DRAWS`] draws.
     pub fn random_closed(&self, rng: &mut Rng) -> Option<Vec<f64>> {
         let all: Vec<usize> = (0..self.vars.len()).collect();
+        let deadline = Deadline::start();
         for _ in 0..MAX_RANDOM_DRAWS {
-            if self.non_finite.is_some() || self.deadline.passed() {
+            if self.non_finite.is_some() || deadline.passed() {
                 return None;
             }
             let mut x: Vec<f64> = self
