@@ -7,7 +7,7 @@ use crate::{Expr, Param};
 /// The numeric value of every parameter whose value evaluates to a number, through the
 /// parameters its value uses (`param B = 2*A`). A parameter in a cycle of definitions (E0107),
 /// or that uses one, a symbolic parameter or an unknown name has no value. A value may be
-/// infinite or NaN (an overflow, a division by zero): the front end reports it (E0108).
+/// infinite or NaN (an overflow, a division by zero): the front end reports it (E0203–E0207).
 ///
 /// Each value is evaluated once, after the values it uses (an iterative depth-first walk of
 /// the definitions): linear in the parameters and the size of their values, whatever their

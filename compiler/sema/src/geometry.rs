@@ -14,6 +14,7 @@ use crate::expr::{ExprLowerer, ParamInfo, Scope, Slot};
 use crate::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, denavit_hartenberg, geometric_slot};
 use crate::joint_type::{JointTypes, sigma_of};
 use crate::names::did_you_mean;
+use crate::numeric;
 use crate::params::lower_params;
 use crate::units::Dim;
 
@@ -73,7 +74,11 @@ pub struct Geometry {
 impl Geometry {
     /// The names visible in the robot's expressions.
     pub fn scope(&self) -> Scope {
-        let mut scope = Scope { params: self.param_info.iter().cloned().collect(), ..Scope::default() };
+        let mut scope = Scope {
+            params: self.param_info.iter().cloned().collect(),
+            values: numeric::param_values(&self.params),
+            ..Scope::default()
+        };
         for f in &self.frames {
             if let Some(var) = &f.joint {
                 let dim = if f.sigma == Sigma::Prismatic { Dim::LENGTH } else { Dim::NONE };
@@ -188,7 +193,11 @@ pub fn lower_geometry(robot: &ast::Robot, types: &dyn JointTypes) -> Geometry {
     // Joint variables: t<j> / r<j> unless renamed.
     let vars = joint_vars(&protos, &params, &param_spans, &mut diagnostics);
 
-    let mut scope = Scope { params: param_info.iter().cloned().collect(), ..Scope::default() };
+    let mut scope = Scope {
+        params: param_info.iter().cloned().collect(),
+        values: numeric::param_values(&params),
+        ..Scope::default()
+    };
     for (proto, var) in protos.iter().zip(&vars) {
         if let Some(var) = var {
             let dim = if proto.sigma == Sigma::Prismatic { Dim::LENGTH } else { Dim::NONE };

@@ -1,6 +1,6 @@
 //! Lowering of the declared parameters: unique names, values lowered to SI, dimensions
-//! propagated through the parameters a value uses, cycles of definitions (E0107) and values
-//! that are not finite numbers (E0108).
+//! propagated through the parameters a value uses, cycles of definitions (E0107), and the
+//! values checked for what a number may be (E0203–E0207, `numeric`).
 //!
 //! Invariant: linear in the parameters and the size of their values. Each value is lowered
 //! once, after the values it uses (the strongly connected components of the definitions, in
@@ -10,7 +10,7 @@
 
 use std::collections::{BTreeSet, HashMap, VecDeque};
 
-use robotc_ir::{Param, param_values};
+use robotc_ir::Param;
 use robotc_syntax::ast::{self, ExprKind, Stmt};
 use robotc_syntax::{Diagnostic, Span};
 
@@ -95,7 +95,10 @@ pub(crate) fn lower_params(robot: &ast::Robot) -> ParamsLowered {
 
     let params: Vec<Param> =
         decls.iter().zip(values).map(|(p, value)| Param { name: p.name.text.clone(), value }).collect();
-    diagnostics.extend(not_finite(&params, &decls, &deps));
+    let numeric_values = crate::numeric::param_values(&params);
+    for value in decls.iter().filter_map(|p| p.value.as_ref()) {
+        crate::numeric::check(value, &numeric_values, &mut diagnostics);
+    }
     let spans = decls.iter().map(|p| p.name.span.clone()).collect();
     let info = decls.iter().map(|p| (p.name.text.clone(), scope.params[&p.name.text].clone())).collect();
     (params, spans, info, used, diagnostics)
@@ -266,27 +269,4 @@ fn cycle_error(
         d = d.with_label(decls[i].name.span.clone(), "in the cycle");
     }
     d
-}
-
-/// E0108 for the parameters whose value is a number, but not a finite one (an overflow, a
-/// division by zero), where it first becomes so: not for the parameters that use it.
-fn not_finite(params: &[Param], decls: &[&ast::ParamDecl], deps: &[Vec<usize>]) -> Vec<Diagnostic> {
-    let values = param_values(params);
-    let infinite = |i: usize| values.get(params[i].name.as_str()).is_some_and(|v| !v.is_finite());
-    (0..params.len())
-        .filter(|&i| infinite(i) && !deps[i].iter().any(|&w| infinite(w)))
-        .map(|i| {
-            let value = decls[i].value.as_ref().map_or(decls[i].name.span.clone(), |v| v.span.clone());
-            Diagnostic::error(
-                "E0108",
-                value,
-                format!(
-                    "the value of parameter `{}` is not a finite number ({})",
-                    params[i].name,
-                    values[params[i].name.as_str()]
-                ),
-            )
-            .with_hint("check the value for an overflow (beyond 1.8e308 in SI) or a division by zero")
-        })
-        .collect()
 }
