@@ -10,32 +10,26 @@
 //!   manifest `robotc.toml`.
 //! - [`features`]: the IDE answers in LSP terms; [`server`]: the `LanguageServer`.
 //! - [`build`]: the build code lens runs `robotc build --manifest PATH` as a process.
+//! - [`framing`]: the `Content-Length` frames of stdin read by the server itself, so that a
+//!   malformed message gets a JSON-RPC error response instead of ending the input;
+//!   [`run_stdio`] serves tower-lsp-server behind it.
 
 pub mod build;
 pub mod convert;
 pub mod diagnostics;
 pub mod dispatch;
 pub mod features;
+pub mod framing;
 pub mod server;
 pub mod session;
+mod stdio;
 
 pub use server::Server;
+pub use stdio::run_stdio;
 use tower_lsp_server::{ClientSocket, LspService};
 
 /// The service with its client socket (for in-process tests), with the custom request
 /// `robotc/debugText` (`{ uri }` → the server's text of an open document).
 pub fn service() -> (LspService<Server>, ClientSocket) {
     LspService::build(Server::new).custom_method("robotc/debugText", Server::debug_text).finish()
-}
-
-/// Serves the language server on standard input and output until `exit`.
-pub fn run_stdio() {
-    let runtime =
-        tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().expect("a tokio runtime");
-    runtime.block_on(async {
-        let (service, socket) = service();
-        tower_lsp_server::Server::new(tokio::io::stdin(), tokio::io::stdout(), socket).serve(service).await;
-    });
-    // the stdin reader may still block on a read: do not wait for it
-    runtime.shutdown_background();
 }

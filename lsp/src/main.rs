@@ -1,3 +1,3 @@
-fn main() {
+fn main() -> std::process::ExitCode {
     robotc_lsp::run_stdio()
 }

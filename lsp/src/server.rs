@@ -231,6 +231,12 @@ impl LanguageServer for Server {
             .and_then(|v| v.as_str())
             .unwrap_or("gen")
             .to_string();
+        let live_budget = params
+            .initialization_options
+            .as_ref()
+            .and_then(|o| o.get("liveModelBudget"))
+            .and_then(|v| v.as_u64())
+            .unwrap_or(robotc_ide::LIVE_MODEL_BUDGET);
         let dynamic_watch = params
             .capabilities
             .workspace
@@ -246,6 +252,7 @@ impl LanguageServer for Server {
             s.root_from_client = root.is_some();
             s.encoding = encoding;
             s.output_dir = s.host.root().join(&output);
+            s.set_live_budget(live_budget);
             *session = s;
         }
         Ok(InitializeResult {

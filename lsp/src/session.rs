@@ -30,6 +30,9 @@ pub struct Session {
     /// Where `robotc.generate` writes (absolute).
     pub output_dir: PathBuf,
     pub std_files: Arc<StdFiles>,
+    /// The budget of operations of a model built live (the `liveModelBudget` initialization
+    /// option, else [`robotc_ide::LIVE_MODEL_BUDGET`]), kept when the host is re-created.
+    pub live_budget: u64,
 }
 
 /// A consistent view for one request: the analysis snapshot and the texts of the open
@@ -53,7 +56,14 @@ impl Session {
             root_from_client: false,
             output_dir: root.join("gen"),
             std_files: Arc::new(StdFiles::default()),
+            live_budget: robotc_ide::LIVE_MODEL_BUDGET,
         }
+    }
+
+    /// Sets the budget of a model built live.
+    pub fn set_live_budget(&mut self, operations: u64) {
+        self.live_budget = operations;
+        self.host.set_live_model_budget(operations);
     }
 
     /// Opens (or re-opens) a document.
@@ -66,6 +76,7 @@ impl Session {
             && robotc_ide::project_root(dir) != self.host.root()
         {
             self.host = AnalysisHost::new(&robotc_ide::project_root(dir));
+            self.host.set_live_model_budget(self.live_budget);
             self.output_dir = self.host.root().join("gen");
         }
         self.host.set_file_text(&path, text.clone());

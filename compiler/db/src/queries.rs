@@ -34,15 +34,34 @@ pub struct RobotLoc<'db> {
 /// The robots of a file, in order (the first of duplicate names only).
 #[salsa::tracked(returns(ref))]
 pub fn file_robots(db: &dyn Db, file: SourceFile) -> Vec<String> {
-    let mut names: Vec<String> = Vec::new();
-    for item in &parse_file(db, file).file.items {
-        if let Item::Robot(r) = item
-            && !names.contains(&r.name.text)
-        {
-            names.push(r.name.text.clone());
+    let index = robot_items(db, file);
+    let mut names: Vec<(usize, String)> = index.iter().map(|(name, i)| (*i, name.clone())).collect();
+    names.sort();
+    names.into_iter().map(|(_, name)| name).collect()
+}
+
+/// The item index of each robot of a file (the first of duplicate names): one pass over the
+/// file, so that finding a robot's item costs O(1), not a scan (a file of thousands of robots
+/// would otherwise cost O(n²) per edit).
+#[salsa::tracked(returns(ref))]
+pub fn robot_items(db: &dyn Db, file: SourceFile) -> HashMap<String, usize> {
+    let mut index = HashMap::new();
+    for (i, item) in parse_file(db, file).file.items.iter().enumerate() {
+        if let Item::Robot(r) = item {
+            index.entry(r.name.text.clone()).or_insert(i);
         }
     }
-    names
+    index
+}
+
+/// The robot item of `loc`.
+fn robot_item<'a>(db: &'a dyn Db, loc: RobotLoc<'_>) -> Option<&'a ast::Robot> {
+    let file = *loc.file(db);
+    let i = *robot_items(db, file).get(loc.name(db))?;
+    match parse_file(db, file).file.items.get(i) {
+        Some(Item::Robot(r)) => Some(r),
+        _ => None,
+    }
 }
 
 pub fn robots(db: &dyn Db, file: SourceFile) -> Vec<RobotLoc<'_>> {
@@ -50,10 +69,7 @@ pub fn robots(db: &dyn Db, file: SourceFile) -> Vec<RobotLoc<'_>> {
 }
 
 fn robot_span(db: &dyn Db, loc: RobotLoc<'_>) -> Option<Span> {
-    parse_file(db, *loc.file(db)).file.items.iter().find_map(|item| match item {
-        Item::Robot(r) if &r.name.text == loc.name(db) => Some(r.span.clone()),
-        _ => None,
-    })
+    robot_item(db, loc).map(|r| r.span.clone())
 }
 
 /// Where the robot item starts in its file.
@@ -68,10 +84,7 @@ pub fn robot_offset<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<usize> {
 #[salsa::tracked(returns(ref))]
 pub fn robot_ast<'db>(db: &'db dyn Db, loc: RobotLoc<'db>) -> Option<RobotSyntax> {
     let parsed = parse_file(db, *loc.file(db));
-    let mut robot = parsed.file.items.iter().find_map(|item| match item {
-        Item::Robot(r) if &r.name.text == loc.name(db) => Some(r.clone()),
-        _ => None,
-    })?;
+    let mut robot = robot_item(db, loc)?.clone();
     let span = robot.span.clone();
     let complete = !parsed.diagnostics.iter().any(|d| d.span.start > span.start && d.span.start <= span.end);
     robot.rebase(span.start);

@@ -16,8 +16,9 @@ use robotc_ir::Robot;
 use robotc_models::ModelListing;
 use robotc_syntax::ast::Item;
 
-use crate::hover::{MODEL_FRAME_CAP, build_model, robot_ir};
-use crate::models::{MODEL_KINDS, model_kind};
+use crate::hover::{robot_ir, robot_loc};
+use crate::live::{LensCount, TOO_LARGE, catch_generator, lens_counts};
+use crate::models::model_kind;
 use crate::{Analysis, Cancellable};
 
 /// The command of a code lens: generate a model of a robot.
@@ -79,24 +80,21 @@ impl Analysis {
     /// The code lenses of the file.
     pub fn code_lenses(&self, path: &Path) -> Cancellable<Vec<CodeLens>> {
         let Some(file) = self.file(path) else { return Ok(Vec::new()) };
-        let robots: Vec<(Range<usize>, String, Option<Robot>)> = self.with_db(|db| {
-            let mut seen: Vec<String> = Vec::new();
-            let mut out = Vec::new();
-            for item in &queries::parse_file(db, file).file.items {
-                let Item::Robot(r) = item else { continue };
-                if seen.contains(&r.name.text) {
-                    continue;
-                }
-                seen.push(r.name.text.clone());
-                let robot = robot_ir(db, file, &r.name.text).filter(|(_, valid)| *valid).map(|(robot, _)| robot);
-                out.push((r.name.span.clone(), r.name.text.clone(), robot));
-            }
-            out
+        let robots: Vec<(Range<usize>, String)> = self.with_db(|db| {
+            let items = &queries::parse_file(db, file).file.items;
+            let index = queries::robot_items(db, file);
+            queries::file_robots(db, file)
+                .iter()
+                .filter_map(|name| match items.get(*index.get(name)?) {
+                    Some(Item::Robot(r)) => Some((r.name.span.clone(), name.clone())),
+                    _ => None,
+                })
+                .collect()
         })?;
         let file_path = self.path(file);
         let project = self.manifest.as_ref().and_then(|m| m.checked().as_ref().ok().map(|p| (m.path.clone(), p)));
         let mut lenses = Vec::new();
-        for (range, name, robot) in robots {
+        for (range, name) in robots {
             if let Some((manifest, project)) = &project {
                 let targets = project.targets_of(&file_path, &name);
                 if !targets.is_empty() {
@@ -118,18 +116,26 @@ impl Analysis {
                     continue;
                 }
             }
-            let Some(robot) = robot.filter(|r| r.n_frames() <= MODEL_FRAME_CAP) else { continue };
-            for kind in MODEL_KINDS.iter().filter(|k| k.lens) {
-                let Some(listing) = build_model(kind, &robot) else { continue };
-                lenses.push(CodeLens {
-                    range: range.clone(),
-                    title: format!("{}: {} mult, {} add · generate", kind.title, listing.after.mul, listing.after.add),
-                    command: Some(LensCommand::Generate(GenerateCommand {
-                        file: file_path.clone(),
-                        robot: name.clone(),
-                        model: kind.id.to_string(),
-                    })),
-                });
+            // built (or reused) per robot, under the live budget
+            let limit = self.live_budget;
+            let counts = self.with_db(|db| {
+                robot_loc(db, file, &name).map(|loc| lens_counts(db, loc, limit).clone()).unwrap_or_default()
+            })?;
+            for (id, count) in counts {
+                let Some(kind) = model_kind(id) else { continue };
+                let (title, command) = match count {
+                    LensCount::Ops { mul, add } => (
+                        format!("{}: {mul} mult, {add} add · generate", kind.title),
+                        Some(LensCommand::Generate(GenerateCommand {
+                            file: file_path.clone(),
+                            robot: name.clone(),
+                            model: kind.id.to_string(),
+                        })),
+                    ),
+                    // the command line builds it: no command that would build it here
+                    LensCount::TooLarge => (format!("{}: {TOO_LARGE} (use `robotc model`)", kind.title), None),
+                };
+                lenses.push(CodeLens { range: range.clone(), title, command });
             }
         }
         Ok(lenses)
@@ -152,7 +158,9 @@ impl Analysis {
         if !valid {
             return Ok(Err(format!("robot `{}` does not lower: fix its frame errors first", command.robot)));
         }
-        let Some(listing) = build_model(kind, &robot) else {
+        // the command builds in full, as `robotc model` does
+        let built = self.with_db(|_| catch_generator(|| (kind.build)(&robot)))?;
+        let Some(Some(listing)) = built else {
             return Ok(Err(format!("the {} does not apply to robot `{}`", kind.title, command.robot)));
         };
         Ok(Ok(emit(&robot, kind.id, &listing)))

@@ -15,6 +15,8 @@ pub struct AnalysisHost {
     workspace: Workspace,
     /// The manifest with its check, shared by the snapshots until it changes.
     manifest: Option<Arc<ManifestState>>,
+    /// The budget of a model built live ([`crate::LIVE_MODEL_BUDGET`] unless set).
+    live_budget: u64,
 }
 
 /// The project manifest of a snapshot: its path and text, and its check (done once, when
@@ -36,7 +38,11 @@ impl AnalysisHost {
     /// A host for the project at `root` (the workspace folder, or the directory of the first
     /// file opened).
     pub fn new(root: &Path) -> AnalysisHost {
-        let mut host = AnalysisHost { workspace: Workspace::with_root(root), manifest: None };
+        let mut host = AnalysisHost {
+            workspace: Workspace::with_root(root),
+            manifest: None,
+            live_budget: crate::LIVE_MODEL_BUDGET,
+        };
         host.manifest_changed();
         host
     }
@@ -54,6 +60,12 @@ impl AnalysisHost {
     /// The path of the project manifest `robotc.toml`, if the project has one.
     pub fn manifest_path(&self) -> Option<PathBuf> {
         self.manifest.as_ref().map(|m| m.path.clone())
+    }
+
+    /// Sets the budget of operations of a model built live (hover, code lenses): over it, a
+    /// model is reported as too large to build live.
+    pub fn set_live_model_budget(&mut self, operations: u64) {
+        self.live_budget = operations;
     }
 
     /// The project root.
@@ -103,6 +115,7 @@ impl AnalysisHost {
             files: Arc::new(files),
             paths: Arc::new(paths),
             manifest: self.manifest.clone(),
+            live_budget: self.live_budget,
         }
     }
 
@@ -119,12 +132,31 @@ pub struct Analysis {
     files: Arc<HashMap<PathBuf, SourceFile>>,
     paths: Arc<HashMap<SourceFile, PathBuf>>,
     pub(crate) manifest: Option<Arc<ManifestState>>,
+    /// The budget of a model built live.
+    pub(crate) live_budget: u64,
 }
 
 impl Analysis {
-    /// Runs `f` on the database, turning a cancellation into `Err`.
+    /// Runs `f` on the database, turning a cancellation into `Err`. The symbolic graph polls
+    /// salsa's cancellation meanwhile ([`crate::live`]): a model build, which no query boundary
+    /// interrupts, unwinds soon after a write to the host too.
     pub(crate) fn with_db<T>(&self, f: impl FnOnce(&RootDatabase) -> T + std::panic::UnwindSafe) -> Cancellable<T> {
-        salsa::Cancelled::catch(|| f(&self.db))
+        use salsa::Database as _;
+        // the handle's own token (a local cancellation), and a clone that sees a pending write
+        let token = self.db.cancellation_token();
+        let db = self.db.clone();
+        let poll: std::rc::Rc<dyn Fn()> = std::rc::Rc::new(move || {
+            if token.is_cancelled() {
+                std::panic::resume_unwind(Box::new(salsa::Cancelled::Local));
+            }
+            db.unwind_if_revision_cancelled();
+        });
+        // the poll only reads a token and a handle: nothing a caught unwind leaves half-done
+        let poll = std::panic::AssertUnwindSafe(poll);
+        salsa::Cancelled::catch(move || {
+            let poll = poll; // the whole wrapper moves in, not its field
+            robotc_symbolic::budget::polling(poll.0, || f(&self.db))
+        })
     }
 
     /// The file at `path` (canonical project path, or `<std>/…`).

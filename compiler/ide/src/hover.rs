@@ -20,11 +20,12 @@ use robotc_db::{Db, ModuleEntry, RobotLoc, SourceFile, module_path_of_use, queri
 use robotc_ir::{Expr, Frame, FrameRole, Robot, Sigma};
 use robotc_models::ModelListing;
 use robotc_models::geometric::{self, FrameId};
-use robotc_symbolic::Graph;
+use robotc_symbolic::{Graph, budget};
 use robotc_syntax::ast::{self, Item, LinkBody, Stmt, Value};
 
 use crate::index::{DefKind, Definition, index, module_file};
-use crate::models::{MODEL_KINDS, ModelKind};
+use crate::live::{Built, LIVE_MODEL_BUDGET, MODEL_FRAME_CAP, TOO_LARGE, build_model, catch_generator};
+use crate::models::MODEL_KINDS;
 use crate::{Analysis, Cancellable};
 
 /// A hover: markdown for the item under the cursor and the range it covers.
@@ -34,19 +35,17 @@ pub struct Hover {
     pub markdown: String,
 }
 
-/// Robots with more frames than this get no operation counts on hover (building the models
-/// is then too slow for a hover).
-pub(crate) const MODEL_FRAME_CAP: usize = 60;
-
 impl Analysis {
     /// The hover at `offset`.
     pub fn hover(&self, path: &Path, offset: usize) -> Cancellable<Option<Hover>> {
         let Some(file) = self.file(path) else { return Ok(None) };
-        self.with_db(|db| hover_at(db, file, offset))
+        let limit = self.live_budget;
+        self.with_db(|db| hover_at(db, file, offset, limit))
     }
 }
 
-fn hover_at(db: &dyn Db, file: SourceFile, offset: usize) -> Option<Hover> {
+/// The hover at `offset`; a model shown is built under `limit` operations.
+fn hover_at(db: &dyn Db, file: SourceFile, offset: usize, limit: u64) -> Option<Hover> {
     let tree = &queries::parse_file(db, file).file;
     // `use` paths first: only their last segment is a reference in the index
     for item in tree.items.iter() {
@@ -87,7 +86,7 @@ fn hover_at(db: &dyn Db, file: SourceFile, offset: usize) -> Option<Hover> {
     let def = def?;
     let markdown = match def.kind {
         DefKind::Joint | DefKind::Frame | DefKind::CutJoint => joint_markdown(db, &def)?,
-        DefKind::Robot => robot_markdown(db, def.file, &def.name)?,
+        DefKind::Robot => robot_markdown(db, def.file, &def.name, limit)?,
         DefKind::Param => param_markdown(db, &def)?,
         DefKind::Loop => loop_markdown(db, &def)?,
         DefKind::JointType => joint_type_markdown(db, file, &def)?,
@@ -101,7 +100,7 @@ fn hover_at(db: &dyn Db, file: SourceFile, offset: usize) -> Option<Hover> {
 
 /// The robot named `name` of `file`.
 pub(crate) fn robot_loc<'db>(db: &'db dyn Db, file: SourceFile, name: &str) -> Option<RobotLoc<'db>> {
-    queries::robots(db, file).into_iter().find(|loc| loc.name(db) == name)
+    queries::robot_items(db, file).contains_key(name).then(|| RobotLoc::new(db, file, name.to_string()))
 }
 
 /// The IR of a robot and whether its tree is valid (models can be built from it).
@@ -111,38 +110,36 @@ pub(crate) fn robot_ir(db: &dyn Db, file: SourceFile, name: &str) -> Option<(Rob
     queries::robot_ir(db, loc).clone().map(|r| (r, valid))
 }
 
-/// Builds a model of a robot; `None` if it does not apply or its generator fails.
-pub(crate) fn build_model(kind: &ModelKind, robot: &Robot) -> Option<ModelListing> {
-    // The generators are pure (no database access), so catching their panics cannot swallow
-    // a salsa cancellation.
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (kind.build)(robot))).ok().flatten()
-}
-
 /// The number of base inertial parameters (guide 3.5.2, `robotc base`) and the cost of the
 /// inverse dynamic model written with them (`dyn --base`); `None` if the robot has no joint
 /// or the method fails.
-fn base_parameters_line(robot: &Robot) -> Option<String> {
+fn base_parameters_line(robot: &Robot, limit: u64) -> Option<String> {
     use robotc_models::dynamic::closed_loop::{ClosedLoopModel, closed_loop_model};
     use robotc_models::dynamic::{Terms, newton_euler};
     use robotc_models::identification::base_symbolic::{base_parameters, base_robot};
     if robot.n_tree_joints() == 0 {
         return None;
     }
-    // pure computations, as in `build_model`; with loops the base parameters keep the torques
-    // of the active joints (4.39), so the model shown is `dyn-closed`
+    // pure computations, as in `build_model`, under the live budget; with loops the base
+    // parameters keep the torques of the active joints (4.39), so the model shown is `dyn-closed`
     let closed = !robot.loops.is_empty();
-    let (count, listing) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let base = base_parameters(robot);
-        let reduced = base_robot(robot, &base);
-        let options = robotc_models::ModelOptions::default();
-        let listing = if closed {
-            closed_loop_model(&reduced, ClosedLoopModel::InverseDynamics, Terms::default(), &["GAM*"], &options).ok()
-        } else {
-            Some(newton_euler::inverse_dynamic_model(&reduced, Terms::default(), &["GAM*"], &options))
-        };
-        (base.base.len(), listing)
-    }))
-    .ok()?;
+    let built = catch_generator(|| {
+        budget::limited(limit, || {
+            let base = base_parameters(robot);
+            let reduced = base_robot(robot, &base);
+            let options = robotc_models::ModelOptions::default();
+            let listing = if closed {
+                closed_loop_model(&reduced, ClosedLoopModel::InverseDynamics, Terms::default(), &["GAM*"], &options)
+                    .ok()
+            } else {
+                Some(newton_euler::inverse_dynamic_model(&reduced, Terms::default(), &["GAM*"], &options))
+            };
+            (base.base.len(), listing)
+        })
+    })?;
+    let Ok((count, listing)) = built else {
+        return Some(format!("- base inertial parameters (`robotc base`): {TOO_LARGE}"));
+    };
     let model = if closed { "dyn-closed --base" } else { "dyn --base" };
     Some(match listing {
         Some(l) => format!(
@@ -318,13 +315,15 @@ fn frame_section(robot: &Robot, f: &Frame, valid: bool, out: &mut String) {
     if !valid {
         return;
     }
-    let Ok(matrix) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        let mut g = Graph::new();
-        let m = geometric::transform(robot, &mut g, f.j as FrameId);
-        let mut cells: Vec<Vec<String>> = (0..3).map(|r| (0..4).map(|s| g.print(m.get(r, s))).collect()).collect();
-        cells.push(["0", "0", "0", "1"].map(str::to_string).to_vec());
-        cells
-    })) else {
+    let Some(Ok(matrix)) = catch_generator(|| {
+        budget::limited(LIVE_MODEL_BUDGET, || {
+            let mut g = Graph::new();
+            let m = geometric::transform(robot, &mut g, f.j as FrameId);
+            let mut cells: Vec<Vec<String>> = (0..3).map(|r| (0..4).map(|s| g.print(m.get(r, s))).collect()).collect();
+            cells.push(["0", "0", "0", "1"].map(str::to_string).to_vec());
+            cells
+        })
+    }) else {
         return;
     };
     let _ = writeln!(out, "\n{}T{} (1.3):\n", f.ant, f.j);
@@ -351,7 +350,7 @@ fn matrix_block(cells: &[Vec<String>]) -> String {
 // ---------------------------------------------------------------------------------------------
 // robots
 
-fn robot_markdown(db: &dyn Db, file: SourceFile, name: &str) -> Option<String> {
+fn robot_markdown(db: &dyn Db, file: SourceFile, name: &str, limit: u64) -> Option<String> {
     let (robot, valid) = robot_ir(db, file, name)?;
     let mobile = robot_loc(db, file, name)
         .and_then(|loc| queries::robot_ast(db, loc).as_ref())
@@ -385,11 +384,17 @@ fn robot_markdown(db: &dyn Db, file: SourceFile, name: &str) -> Option<String> {
     }
     let mut models = String::new();
     for kind in MODEL_KINDS {
-        if let Some(listing) = build_model(kind, &robot) {
-            let _ = writeln!(models, "- {} (`{}`): `{}`", kind.title, kind.id, op_count_line(&listing));
+        match build_model(kind, &robot, limit) {
+            Built::Model(listing) => {
+                let _ = writeln!(models, "- {} (`{}`): `{}`", kind.title, kind.id, op_count_line(&listing));
+            }
+            Built::TooLarge => {
+                let _ = writeln!(models, "- {} (`{}`): {TOO_LARGE} (use `robotc model`)", kind.title, kind.id);
+            }
+            Built::NotApplicable => {}
         }
     }
-    if let Some(line) = base_parameters_line(&robot) {
+    if let Some(line) = base_parameters_line(&robot, limit) {
         let _ = writeln!(models, "{line}");
     }
     if !models.is_empty() {

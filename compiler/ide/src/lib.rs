@@ -18,6 +18,7 @@
 
 mod host;
 mod index;
+mod live;
 pub mod models;
 mod types;
 
@@ -50,5 +51,6 @@ pub use document_symbols::DocumentSymbol;
 pub use folding::{Fold, FoldKind};
 pub use hover::Hover;
 pub use inlay_hints::{InlayHint, InlayKind};
+pub use live::{LIVE_MODEL_BUDGET, TOO_LARGE};
 pub use semantic_tokens::{SemanticToken, TokenKind, modifiers};
 pub use signature_help::SignatureHelp;

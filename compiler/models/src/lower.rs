@@ -90,6 +90,7 @@ impl SymbolMap {
 /// The numeric value of parameter `name`, through the parameters its value uses (cycles give
 /// `None`).
 fn param_value(name: &str, defs: &HashMap<&str, &Expr>, visiting: &mut BTreeSet<String>) -> Option<f64> {
+    robotc_symbolic::budget::charge();
     let e = defs.get(name)?;
     if !visiting.insert(name.to_string()) {
         return None;

@@ -380,10 +380,7 @@ fn main() -> ExitCode {
                 identify::run(ir, &options)
             })
         }
-        Command::Lsp => {
-            robotc_lsp::run_stdio();
-            Ok(ExitCode::SUCCESS)
-        }
+        Command::Lsp => Ok(robotc_lsp::run_stdio()),
         Command::Model { model, format, output } => generate(&model, format, output.as_deref(), &out),
         Command::Eval { model, values } => eval(&model, &values, &out),
         Command::Build { manifest, check, quiet } => {

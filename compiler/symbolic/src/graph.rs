@@ -171,6 +171,7 @@ impl Graph {
 
     /// Interns `node` as is (no simplification). Children must already exist.
     fn intern(&mut self, node: Node) -> ExprId {
+        crate::budget::charge();
         if let Some(&id) = self.intern.get(&node) {
             return id;
         }

@@ -74,6 +74,7 @@
 
 #![warn(missing_docs)]
 
+pub mod budget;
 mod count;
 mod derivative;
 mod eval;

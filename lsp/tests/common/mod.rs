@@ -12,6 +12,8 @@ use tower::{Service, ServiceExt};
 use tower_lsp_server::LspService;
 use tower_lsp_server::jsonrpc::{Request, Response};
 
+pub mod stdio;
+
 pub struct Client {
     pub service: LspService<robotc_lsp::Server>,
     pub notifications: mpsc::UnboundedReceiver<Value>,
