@@ -100,33 +100,30 @@ mod tests {
     use super::*;
     use crate::AnalysisHost;
 
-    /// `a_{k+1} = a_k·a_k + a_k`: the expanded `d` of `j2` doubles with each parameter.
-    fn doubling(n: usize) -> String {
-        let mut text = String::from("robot Doubling {\n    param a0 = q1\n");
-        for k in 1..=n {
-            text.push_str(&format!("    param a{k} = a{p} * a{p} + a{p}\n", p = k - 1));
-        }
-        text + &format!(
-            "    joint j1 revolute on base\n    joint j2 revolute on j1 {{ alpha = 90 deg, d = a{n} }}\n}}\n"
-        )
-    }
-
     #[test]
     fn a_cancellation_unwinds_a_model_build_in_progress() {
-        let dir = std::env::temp_dir();
-        let path = Path::new("/robotc-live-test/doubling.symo");
-        let mut host = AnalysisHost::new(&dir);
-        host.set_file_text(path, doubling(24));
+        let path = Path::new("/robotc-live-test/rx90.symo");
+        let mut host = AnalysisHost::new(&std::env::temp_dir());
+        host.set_file_text(path, include_str!("../../../std/robots/rx90.symo").to_string());
         let analysis = host.analysis();
         let file = analysis.file(path).expect("the file");
-        let fgm = crate::models::model_kind("fgm").expect("fgm");
+        // the inverse dynamic model of the RX-90 takes several polls' worth of operations
+        let dyn_model = crate::models::model_kind("dyn").expect("dyn");
         let out = analysis.with_db(|db| {
-            let loc = crate::hover::robot_loc(db, file, "Doubling").expect("the robot");
+            let loc = crate::hover::robot_loc(db, file, "RX90").expect("the robot");
             let robot = queries::robot_ir(db, loc).clone().expect("its IR");
             // a cancellation while no query runs: only the graph's poll sees it
             salsa::Database::cancellation_token(db).cancel();
-            matches!(build_model(fgm, &robot, LIVE_MODEL_BUDGET), Built::TooLarge)
+            matches!(build_model(dyn_model, &robot, LIVE_MODEL_BUDGET), Built::Model(_))
         });
         assert!(matches!(out, Err(salsa::Cancelled::Local)), "{out:?}");
+        // a snapshot not cancelled builds it
+        let analysis = host.analysis();
+        let out = analysis.with_db(|db| {
+            let loc = crate::hover::robot_loc(db, file, "RX90").expect("the robot");
+            let robot = queries::robot_ir(db, loc).clone().expect("its IR");
+            matches!(build_model(dyn_model, &robot, LIVE_MODEL_BUDGET), Built::Model(_))
+        });
+        assert!(matches!(out, Ok(true)), "{out:?}");
     }
 }

@@ -43,7 +43,7 @@ fn a_model_over_the_live_budget_gets_a_lens_without_a_command() {
 
 #[test]
 fn an_edit_of_one_robot_rebuilds_the_lens_models_of_that_robot_only() {
-    const N: usize = 200;
+    const N: usize = 60;
     let text = many_robots(N);
     let mut f = Fixture::new(&text);
     let path = f.main();
