@@ -1,9 +1,10 @@
 //! The outline of a file: robots with their joints, frames, parameters and loops; joint types.
 
+use std::collections::HashMap;
 use std::ops::Range;
 use std::path::Path;
 
-use crate::index::{DefKind, index};
+use crate::index::{DefKind, Definition, index};
 use crate::{Analysis, Cancellable};
 
 /// One entry of the outline.
@@ -31,12 +32,19 @@ impl Analysis {
                 (!line.is_empty()).then(|| line.to_string())
             };
             let idx = index(db, file);
+            // the declarations of each robot, grouped once (not a scan of the file per robot)
+            let mut members: HashMap<&str, Vec<&Definition>> = HashMap::new();
+            for c in &idx.defs {
+                if let Some(robot) = c.robot.as_deref() {
+                    members.entry(robot).or_default().push(c);
+                }
+            }
             let mut out: Vec<DocumentSymbol> = Vec::new();
             for d in idx.defs.iter().filter(|d| d.robot.is_none()) {
-                let children = idx
-                    .defs
-                    .iter()
-                    .filter(|c| d.kind == DefKind::Robot && c.robot.as_deref() == Some(d.name.as_str()))
+                let own = if d.kind == DefKind::Robot { members.get(d.name.as_str()) } else { None };
+                let children = own
+                    .into_iter()
+                    .flatten()
                     .map(|c| DocumentSymbol {
                         name: c.name.clone(),
                         kind: c.kind,

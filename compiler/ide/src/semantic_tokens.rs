@@ -212,7 +212,21 @@ fn tokens(db: &dyn Db, file: SourceFile) -> Vec<SemanticToken> {
             by_name.entry(r.range.start).or_insert((def_kind(t.kind), m));
         }
     }
-    let in_unit = |offset: usize| syn.units.iter().any(|u| u.start <= offset && offset < u.end);
+    // the units as sorted disjoint ranges: a lookup per token is a binary search, not a scan
+    // (a file of thousands of robots has thousands of units)
+    let mut units: Vec<Range<usize>> = syn.units.clone();
+    units.sort_by_key(|u| u.start);
+    let mut merged: Vec<Range<usize>> = Vec::with_capacity(units.len());
+    for u in units {
+        match merged.last_mut() {
+            Some(last) if u.start <= last.end => last.end = last.end.max(u.end),
+            _ => merged.push(u),
+        }
+    }
+    let in_unit = |offset: usize| {
+        let i = merged.partition_point(|u| u.start <= offset);
+        i > 0 && offset < merged[i - 1].end
+    };
 
     let mut out = Vec::new();
     for (t, span) in lex(text) {

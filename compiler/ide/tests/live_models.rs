@@ -50,7 +50,9 @@ fn an_edit_of_one_robot_rebuilds_the_lens_models_of_that_robot_only() {
     let per_robot = MODEL_KINDS.iter().filter(|k| k.lens).count();
     assert_eq!(f.analysis().code_lenses(&path).unwrap().len(), N * per_robot);
     f.host.db().start_logging();
-    f.host.set_file_text(&path, text.replacen("d = 150 mm", "d = 151 mm", 1));
+    let edited = text.replacen("d = 30 mm", "d = 31 mm", 1);
+    assert_ne!(edited, text);
+    f.host.set_file_text(&path, edited);
     let a = f.analysis();
     assert_eq!(a.code_lenses(&path).unwrap().len(), N * per_robot);
     assert!(a.diagnostics(&path).unwrap().is_empty());
