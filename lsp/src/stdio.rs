@@ -90,6 +90,10 @@ fn write_loop(rx: mpsc::Receiver<Out>) {
     }
 }
 
+/// How many messages are handled at once (tower-lsp-server's default is 4): requests waiting
+/// on snapshots (a lens over thousands of robots) must not hold back the edits behind them.
+const CONCURRENCY: usize = 32;
+
 /// How long the end of the server waits for its last frames to be written.
 const FINAL_FLUSH: Duration = Duration::from_secs(5);
 
@@ -130,7 +134,7 @@ pub fn run_stdio() -> ExitCode {
     runtime.block_on(async {
         let (service, socket) = crate::service();
         let output = ServerOutput { splitter: FrameSplitter::default(), tx: out_tx.clone() };
-        tower_lsp_server::Server::new(server_input, output, socket).serve(service).await;
+        tower_lsp_server::Server::new(server_input, output, socket).concurrency_level(CONCURRENCY).serve(service).await;
     });
     // the stdin reader may still block on a read: do not wait for it
     runtime.shutdown_background();
