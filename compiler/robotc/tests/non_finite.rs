@@ -113,7 +113,8 @@ fn every_model_refuses_a_non_finite_value_at_the_source() {
 }
 
 /// Values given at run time cannot be checked at the source: a model that is not finite at
-/// them is a CLI error naming the outputs, and a value that is not a finite number is refused.
+/// them is a CLI error: a division by zero names its denominator, an overflow the outputs, and
+/// a value that is not a finite number is refused.
 #[test]
 fn eval_at_values_that_make_a_model_non_finite_is_an_error() {
     let robot = temp(
@@ -126,6 +127,12 @@ fn eval_at_values_that_make_a_model_non_finite_is_an_error() {
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let zero = temp("zero.json", r#"{"a": 0, "t1": 0.1, "t2": 0.2}"#);
     let out = robotc(&["eval", "--model", "fgm", "--values", zero.to_str().unwrap(), "--color", "never", robot]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("`T0T214` divides by `a`, which is 0e0"), "{stderr}");
+    // not zero, but 1/a overflows
+    let tiny = temp("tiny.json", r#"{"a": 1e-310, "t1": 0.1, "t2": 0.2}"#);
+    let out = robotc(&["eval", "--model", "fgm", "--values", tiny.to_str().unwrap(), "--color", "never", robot]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(

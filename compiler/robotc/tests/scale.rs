@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 
 use robotc_db::{Workspace, queries};
 use robotc_models::{ModelOptions, SymbolMap, geometric};
-use robotc_syntax::Diagnostic;
+use robotc_syntax::{Diagnostic, MAX_DIAGNOSTICS};
 
 #[path = "common/scale_inputs.rs"]
 mod scale_inputs;
@@ -90,20 +90,25 @@ fn a_cycle_of_definitions_is_reported_once() {
 
 /// 1,000 joints on antecedents never declared: one E0101 each, each with the generic hint (no
 /// declared name is one edit away), except for a planted typo, which gets its suggestion (the
-/// 8,000 of the issue are timed by the bench).
+/// 8,000 of the issue are timed by the bench). The file reports its first
+/// `MAX_DIAGNOSTICS` (the typo among them, after `j77`) and counts the others (E0006).
 #[test]
 fn thousands_of_unknown_antecedents_each_get_one_error() {
-    let text = orphans(1_000).replace("\n}\n", "\n    joint typo revolute on j77_\n}\n");
+    let text = orphans(1_000).replacen("on x77\n", "on x77\n    joint typo revolute on j77_\n", 1);
     let found = diagnostics(&write("orphans", &text));
     let unknown: Vec<_> = found.iter().filter(|d| d.code == "E0101").collect();
-    assert_eq!(unknown.len(), 1_001);
+    assert_eq!(unknown.len(), MAX_DIAGNOSTICS);
+    let more: Vec<_> = found.iter().filter(|d| d.code == "E0006").collect();
+    assert_eq!(more.len(), 1, "{found:?}");
+    assert!(more[0].message.contains(&format!("and {} more", 1_001 - MAX_DIAGNOSTICS)), "{}", more[0].message);
     let suggested: Vec<_> =
         unknown.iter().filter_map(|d| d.hint.as_deref()).filter(|h| h.starts_with("did you mean")).collect();
     assert_eq!(suggested, ["did you mean `j77`?"]);
 }
 
-/// `robotc table` of a file with 3,000 robots named `A`: 2,999 E0102, each reported once, and
-/// no table (the 10,000 of the issue are timed by the bench).
+/// `robotc table` of a file with 3,000 robots named `A`: 2,999 E0102, each found once, the
+/// first `MAX_DIAGNOSTICS` reported and the others counted (E0006), and no table (the 10,000
+/// of the issue are timed by the bench).
 #[test]
 fn table_of_ten_thousand_robots_of_one_name_reports_each_duplicate() {
     let text = robots_named_a(3_000);
@@ -111,6 +116,7 @@ fn table_of_ten_thousand_robots_of_one_name_reports_each_duplicate() {
     let out = robotc(&["table", "--color", "never", path.to_str().expect("UTF-8")]);
     assert_eq!(out.status.code(), Some(2), "refused: the file has errors");
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(stderr.matches("[E0102] Error: duplicate robot `A`").count(), 2_999);
+    assert_eq!(stderr.matches("[E0102] Error: duplicate robot `A`").count(), MAX_DIAGNOSTICS);
+    assert!(stderr.contains(&format!("and {} more diagnostics", 2_999 - MAX_DIAGNOSTICS)), "{stderr}");
     assert!(out.stdout.is_empty());
 }
