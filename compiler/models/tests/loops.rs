@@ -253,3 +253,41 @@ fn non_finite_parameters_are_refused_before_iterating() {
     let err = loops::close_loops(&sr400(), &active, &HashMap::new()).expect_err("refused");
     assert_eq!(err.non_finite.map(|b| b.what), Some("the value of `t2`".to_string()));
 }
+
+/// `n` parallelograms on joint 1, each as the SR400's; `broken` gets a closure that cannot meet.
+fn parallelograms(n: usize, broken: Option<usize>) -> Robot {
+    let mut s = String::from("robot P {\n    joint j1 revolute on base\n");
+    for k in 0..n {
+        let d = if broken == Some(k) { "0.9 m" } else { "0.4 m" };
+        s += &format!(
+            "    joint a{k} revolute on j1 {{ alpha = -pi / 2, d = 0.15 m }}\n\
+             \x20   joint b{k} revolute passive on a{k} {{ d = 0.4 m }}\n\
+             \x20   joint c{k} revolute on j1 {{ alpha = -pi / 2, d = 0.15 m }}\n\
+             \x20   joint e{k} revolute passive on c{k} {{ d = 0.2 m }}\n\
+             \x20   loop p{k} {{\n\
+             \x20       cut k{k} revolute between e{k} and b{k} {{ d = {d} }}\n\
+             \x20       closure {{ gamma = pi / 2, d = -0.2 m }}\n\
+             \x20   }}\n"
+        );
+    }
+    s.push_str("}\n");
+    common::robots_of_text("parallelograms.symo", s).remove(0)
+}
+
+/// Loops that share no joint are independent systems: the SR400's two loops share joints (one
+/// group), 40 parallelograms on one link are 40 groups, each checked alone, and the loop that
+/// does not close is found among them as it is alone.
+#[test]
+fn independent_loops_are_checked_one_group_at_a_time() {
+    let groups = |r: &Robot| LoopSystem::new(r, &HashMap::new()).independent_groups();
+    assert_eq!(groups(&sr400()).len(), 1);
+    let many = parallelograms(40, None);
+    assert_eq!(groups(&many), (0..40).map(|l| vec![l]).collect::<Vec<_>>());
+    assert_eq!(loops::loop_diagnostics(&many), vec![]);
+    let one = loops::loop_diagnostics(&parallelograms(1, Some(0)));
+    let among = loops::loop_diagnostics(&parallelograms(40, Some(17)));
+    assert_eq!(one.len(), 1, "{one:?}");
+    assert_eq!(among.len(), 1, "{among:?}");
+    assert_eq!((one[0].code, among[0].loop_name.as_str()), ("E0601", "p17"));
+    assert_eq!(among[0].message, one[0].message.replace("p0", "p17"));
+}

@@ -8,7 +8,7 @@
 //! (default 200).
 //!
 //! Then pathological but legal inputs at scale, generated (`tests/common/scale_inputs.rs`, and
-//! the parallelograms here: a test of them would take minutes unoptimised),
+//! the parallelograms here; `compiler/models/tests/loops.rs` checks 40 of them, unoptimised),
 //! each timed `ROBOTC_BENCH_SCALE_RUNS` times (default 5) as a ratio to the start-up baseline:
 //! `fgm` of a chain of 800 and of 5,000 parameter definitions and of a doubling chain of 24
 //! (numeric and symbolic p0), `check` of a cycle of 5,000 definitions, of 8,000 joints on

@@ -166,6 +166,10 @@ fn quoted(names: &[String]) -> String {
 /// 3. The degrees of freedom of the loops, (number of loop variables) − rank [Wa Wp Wc], are
 ///    compared with the number of active loop joints in the messages.
 ///
+/// Loops that share no joint variable are independent systems, checked one group at a time
+/// ([`LoopSystem::independent_groups`]): 100 parallelograms on one link cost 100 small systems,
+/// not one of 400 variables.
+///
 /// Parameters without a numeric value take generic values (see [`super::LoopSystem::new`]).
 /// A parameter of the loops that is not finite is E0604, and nothing is iterated; every
 /// iteration is bounded (see [`super::limits`]).
@@ -184,6 +188,20 @@ pub fn loop_diagnostics(robot: &Robot) -> Vec<LoopProblem> {
             joints: bad.frame.iter().cloned().collect(),
         }];
     }
+    // independent groups of loops (sharing no joint) are checked one by one: the same checks
+    // on systems of a few variables each, instead of one system of all
+    let groups = sys.independent_groups();
+    if groups.len() == 1 {
+        return group_diagnostics(robot, &sys);
+    }
+    groups
+        .iter()
+        .flat_map(|group| group_diagnostics(robot, &LoopSystem::of_loops(robot, &HashMap::new(), group)))
+        .collect()
+}
+
+/// The closure, compatibility and mobility checks of one system of loops.
+fn group_diagnostics(robot: &Robot, sys: &LoopSystem) -> Vec<LoopProblem> {
     let mut out = Vec::new();
     let mut rng = Rng::new(0x1005);
     let n = sys.vars.len();

@@ -203,9 +203,16 @@ impl LoopSystem {
     /// The system of `robot`'s loops. Parameters take the values of `values` first (by name),
     /// then their value in the spec, else a generic value ([`generic_value`]).
     pub fn new(robot: &Robot, values: &HashMap<String, f64>) -> LoopSystem {
+        let all: Vec<usize> = (0..robot.loops.len()).collect();
+        LoopSystem::of_loops(robot, values, &all)
+    }
+
+    /// The system of some of `robot`'s loops (indices into `robot.loops`, in order), as
+    /// [`LoopSystem::new`] builds it for all.
+    pub fn of_loops(robot: &Robot, values: &HashMap<String, f64>, which: &[usize]) -> LoopSystem {
         let mut loops = Vec::new();
         let mut frames: Vec<usize> = Vec::new();
-        for lp in &robot.loops {
+        for lp in which.iter().map(|&l| &robot.loops[l]) {
             let factors: Vec<(usize, bool)> = chain(robot, lp.closure as FrameId, lp.cut as FrameId)
                 .into_iter()
                 .map(|f| (f.frame as usize, f.inverse))
@@ -279,6 +286,39 @@ impl LoopSystem {
             value: params[k],
         });
         LoopSystem { vars, loops, tape, frame_slot, non_finite }
+    }
+
+    /// The loops in groups that share no joint variable, each in order (indices into
+    /// `self.loops`): independent systems, which can be solved and checked one by one.
+    pub fn independent_groups(&self) -> Vec<Vec<usize>> {
+        // union–find over the loops, through the variables they share
+        let mut parent: Vec<usize> = (0..self.loops.len()).collect();
+        fn root(parent: &mut [usize], mut l: usize) -> usize {
+            while parent[l] != l {
+                parent[l] = parent[parent[l]];
+                l = parent[l];
+            }
+            l
+        }
+        let mut owner: HashMap<usize, usize> = HashMap::new();
+        for (l, lp) in self.loops.iter().enumerate() {
+            for &v in &lp.vars {
+                let first = *owner.entry(v).or_insert(l);
+                let (a, b) = (root(&mut parent, first), root(&mut parent, l));
+                parent[a.max(b)] = a.min(b);
+            }
+        }
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        let mut group_of: HashMap<usize, usize> = HashMap::new();
+        for l in 0..self.loops.len() {
+            let r = root(&mut parent, l);
+            let g = *group_of.entry(r).or_insert_with(|| {
+                groups.push(Vec::new());
+                groups.len() - 1
+            });
+            groups[g].push(l);
+        }
+        groups
     }
 
     /// The index of a variable by name.
