@@ -252,7 +252,7 @@ fn group_diagnostics(robot: &Robot, sys: &LoopSystem) -> Vec<LoopProblem> {
     let p = sys.of_kind(VarKind::Passive).len();
     let active_n = sys.of_kind(VarKind::Active).len();
     let samples: Vec<Analysis> =
-        (0..SAMPLES).filter_map(|_| sys.random_closed(&mut rng)).filter_map(|x| analyse(&sys, &x)).collect();
+        (0..SAMPLES).filter_map(|_| sys.random_closed(&mut rng)).filter_map(|x| analyse(sys, &x)).collect();
     if samples.is_empty() {
         return out;
     }
@@ -263,8 +263,8 @@ fn group_diagnostics(robot: &Robot, sys: &LoopSystem) -> Vec<LoopProblem> {
         let mut free: Vec<usize> = samples.iter().flat_map(|a| a.free.iter().copied()).collect();
         free.sort_unstable();
         free.dedup();
-        let l = loop_of(&sys, &free);
-        let joints = names(robot, &sys, &free);
+        let l = loop_of(sys, &free);
+        let joints = names(robot, sys, &free);
         out.push(LoopProblem {
             code: "E0602",
             error: true,
@@ -279,12 +279,12 @@ fn group_diagnostics(robot: &Robot, sys: &LoopSystem) -> Vec<LoopProblem> {
             joints,
         });
     } else if deficient > 0 {
-        out.push(singular(&sys, deficient, samples.len()));
+        out.push(singular(sys, deficient, samples.len()));
     }
     let over = samples.iter().filter(|a| a.over.is_some()).count();
     if over == samples.len() {
         let (l, vars) = samples[0].over.clone().unwrap_or_default();
-        let joints = names(robot, &sys, &vars);
+        let joints = names(robot, sys, &vars);
         out.push(LoopProblem {
             code: "E0603",
             error: true,
@@ -299,7 +299,7 @@ fn group_diagnostics(robot: &Robot, sys: &LoopSystem) -> Vec<LoopProblem> {
             joints,
         });
     } else if over > 0 && deficient == 0 {
-        out.push(singular(&sys, over, samples.len()));
+        out.push(singular(sys, over, samples.len()));
     }
     out
 }
