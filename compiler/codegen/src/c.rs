@@ -35,7 +35,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, SolveCode, defaults, describe, solve_code};
+use crate::{Listing, SolveCode, defaults, describe, divisions, regular_denominator, solve_code};
 
 /// What opens the declarations of a header for C++ (`extern "C" {`); [`CPP_CLOSE`] closes it.
 pub(crate) const CPP_OPEN: &str = "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
@@ -183,8 +183,13 @@ pub(crate) fn solve_statements(c: &SolveCode) -> String {
 }
 
 /// After a solve in the middle: the entries of X the rest reads, then the intermediates after
-/// it, as `const double` locals.
-pub(crate) fn then_locals(l: &Listing<'_>, names: &Names, p: &Printer<'_>) -> String {
+/// it, as `const double` locals, each after the `checks` of its divisions.
+pub(crate) fn then_locals(
+    l: &Listing<'_>,
+    names: &Names,
+    p: &Printer<'_>,
+    checks: &dyn Fn(&robotc_symbolic::Assignment) -> String,
+) -> String {
     let mut s = String::new();
     for (k, id) in names.x.iter().enumerate() {
         if let Some(id) = id {
@@ -192,6 +197,7 @@ pub(crate) fn then_locals(l: &Listing<'_>, names: &Names, p: &Printer<'_>) -> St
         }
     }
     for (i, a) in l.then_intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    const double {} = {};\n", names.after[i], p.print(a.expr)));
     }
     s
@@ -227,7 +233,19 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     let (n, m) = (l.inputs.len(), l.outputs.len());
     let guard = format!("ROBOTC_{}_H", function.to_ascii_uppercase());
     let solve = solve_code(l, &names, "1.0", "0.0");
-    let ret = if solve.is_some() { "int" } else { "void" };
+    let plan = divisions(l);
+    let divides = !plan.is_empty();
+    let status = solve.is_some() || divides;
+    let ret = if status { "int" } else { "void" };
+    // before an assignment: its divisions' checks (`robotc_division`, the outputs NaN at the end)
+    let checks = |a: &robotc_symbolic::Assignment| -> String {
+        let print = |e| p.print(e);
+        plan.get(&a.expr)
+            .into_iter()
+            .flatten()
+            .map(|d| format!("    if (!({})) robotc_division = 1;\n", regular_denominator(l.graph, d, &print, "fabs")))
+            .collect()
+    };
 
     let mut h = String::new();
     h.push_str("/*\n");
@@ -252,12 +270,19 @@ pub fn emit(l: &Listing<'_>) -> CCode {
         h.push_str("    double unused_; /* the model has no output */\n");
     }
     h.push_str("};\n\n");
-    let status = if solve.is_some() {
-        " Returns 0, or 1 when the\n   matrix of the linear solve is singular (or not positive definite): the outputs are then NaN."
-    } else {
-        ""
+    let returns = match (solve.is_some(), divides) {
+        (true, false) => {
+            " Returns 0, or 1 when the\n   matrix of the linear solve is singular (or not positive definite): the outputs are then NaN."
+        }
+        (true, true) => {
+            " Returns 0, or 1 when the\n   matrix of the linear solve is singular (or not positive definite) or a denominator is zero to\n   working precision: the outputs are then NaN."
+        }
+        (false, true) => {
+            " Returns 0, or 1 when a\n   denominator is zero to working precision (a singular configuration): the outputs are then NaN."
+        }
+        (false, false) => "",
     };
-    h.push_str(&format!("/* Computes the outputs from the inputs (`in` and `out` must not overlap).{status} */\n{ret} {function}(const struct {sin} *in, struct {sout} *out);\n\n"));
+    h.push_str(&format!("/* Computes the outputs from the inputs (`in` and `out` must not overlap).{returns} */\n{ret} {function}(const struct {sin} *in, struct {sout} *out);\n\n"));
     h.push_str(&format!(
         "/* The same on arrays, in the order of the list above. */\n{ret} {function}_array(const double in[{}], double out[{}]);\n\n",
         n.max(1),
@@ -304,23 +329,30 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     if m == 0 {
         s.push_str("    (void)out;\n");
     }
+    if divides {
+        s.push_str("    int robotc_division = 0;\n");
+    }
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    const double {} = {};\n", names.intermediates[i], p.print(a.expr)));
     }
     match &solve {
         None => {
             for (i, a) in l.output_assignments().iter().enumerate() {
+                s.push_str(&checks(a));
                 s.push_str(&format!("    out->{} = {};\n", names.outputs[i], p.print(a.expr)));
             }
         }
         Some(c) => {
             for (i, a) in l.output_assignments().iter().enumerate() {
+                s.push_str(&checks(a));
                 s.push_str(&format!("    const double {} = {};\n", names.solve_inputs[i], p.print(a.expr)));
             }
             s.push_str(&solve_statements(c));
             if l.solve_continues() {
-                s.push_str(&then_locals(l, &names, &p));
+                s.push_str(&then_locals(l, &names, &p, &checks));
                 for (i, a) in l.then_output_assignments().iter().enumerate() {
+                    s.push_str(&checks(a));
                     s.push_str(&format!("    out->{} = {};\n", names.outputs[i], p.print(a.expr)));
                 }
             } else {
@@ -328,8 +360,20 @@ pub fn emit(l: &Listing<'_>) -> CCode {
                     s.push_str(&format!("    out->{id} = robotc_x[{k}];\n"));
                 }
             }
-            s.push_str("    return robotc_status;\n");
         }
+    }
+    if divides {
+        s.push_str("    if (robotc_division) {\n");
+        for id in &names.outputs {
+            s.push_str(&format!("        out->{id} = NAN;\n"));
+        }
+        s.push_str("    }\n");
+    }
+    match (solve.is_some(), divides) {
+        (true, true) => s.push_str("    return robotc_status | robotc_division;\n"),
+        (true, false) => s.push_str("    return robotc_status;\n"),
+        (false, true) => s.push_str("    return robotc_division;\n"),
+        (false, false) => {}
     }
     s.push_str("}\n\n");
     s.push_str(&format!("{ret} {function}_array(const double in[{}], double out[{}])\n{{\n", n.max(1), m.max(1)));
@@ -340,7 +384,7 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     for (k, id) in names.inputs.iter().enumerate() {
         s.push_str(&format!("    i.{id} = in[{k}];\n"));
     }
-    if solve.is_some() {
+    if status {
         s.push_str(&format!("    const int robotc_status = {function}(&i, &o);\n"));
     } else {
         s.push_str(&format!("    {function}(&i, &o);\n"));
@@ -351,7 +395,7 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     for (k, id) in names.outputs.iter().enumerate() {
         s.push_str(&format!("    out[{k}] = o.{id};\n"));
     }
-    if solve.is_some() {
+    if status {
         s.push_str("    return robotc_status;\n");
     }
     s.push_str("}\n");

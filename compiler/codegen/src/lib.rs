@@ -80,6 +80,8 @@ mod names;
 pub mod python;
 pub mod rust;
 
+use std::collections::{HashMap, HashSet};
+
 use robotc_symbolic::{Assignment, ExprId, Graph, LinearSolve, Node, OpCount, Optimized, SymbolId, SymbolKind};
 
 /// An input of a listing: a symbol the assignments use that is not one of its intermediates.
@@ -460,4 +462,77 @@ pub fn files(l: &Listing<'_>, format: Format) -> Vec<(String, String)> {
         }
         Format::PythonController => one(controller::emit_python(l)),
     }
+}
+
+/// A division of an assignment by a non-constant denominator (`1/H2`, `x/det`): the generated
+/// code checks it with the evaluator's rule (`robotc_models::listing::singular_denominator`, the
+/// 1×1 case of [`robotc_symbolic::solve::SINGULARITY_RULE`]) before the assignment.
+pub(crate) struct Division {
+    /// The denominator.
+    pub denominator: ExprId,
+    /// Its number of terms (1 when it is not a sum).
+    pub terms: usize,
+}
+
+/// The divisions of `l`'s assignments by a non-constant denominator, by assignment expression:
+/// each denominator under the first assignment that divides by it (the generated locals are
+/// constant, so one check covers the later ones), in node order.
+pub(crate) fn divisions(l: &Listing<'_>) -> HashMap<ExprId, Vec<Division>> {
+    let g = l.graph;
+    let mut seen = vec![false; g.len()];
+    let mut checked: HashSet<ExprId> = HashSet::new();
+    let mut plan: HashMap<ExprId, Vec<Division>> = HashMap::new();
+    for a in &l.assignments {
+        let mut found: Vec<ExprId> = Vec::new();
+        let mut stack = vec![a.expr];
+        while let Some(e) = stack.pop() {
+            if std::mem::replace(&mut seen[e.index()], true) {
+                continue;
+            }
+            if let Node::Pow(b, k) = g.node(e)
+                && *k < 0
+                && reads_a_symbol(g, *b)
+                && checked.insert(*b)
+            {
+                found.push(*b);
+            }
+            stack.extend(g.children(e));
+        }
+        found.sort();
+        let found = found
+            .into_iter()
+            .map(|d| Division { denominator: d, terms: if let Node::Add(ts) = g.node(d) { ts.len() } else { 1 } });
+        plan.entry(a.expr).or_default().extend(found);
+    }
+    plan.retain(|_, v| !v.is_empty());
+    plan
+}
+
+/// Whether `e` reads a symbol (is not a constant).
+fn reads_a_symbol(g: &Graph, e: ExprId) -> bool {
+    matches!(g.node(e), Node::Sym(_)) || g.children(e).into_iter().any(|c| reads_a_symbol(g, c))
+}
+
+/// The test that `d` is regular, `ABS(d) > t*ε*Σ|tᵢ|`, in a language whose expressions
+/// `print` gives and whose absolute value is `abs`: the negation of the evaluator's
+/// `singular_denominator` (NaN fails it). The magnitude Σ|tᵢ| is the evaluator's: a sum, the
+/// sum of its terms' magnitudes; a product, their product; a positive power, the power of the
+/// base's; anything else (a symbol, a function, a quotient), its absolute value.
+pub(crate) fn regular_denominator(g: &Graph, d: &Division, print: &dyn Fn(ExprId) -> String, abs: &str) -> String {
+    fn magnitude(g: &Graph, e: ExprId, print: &dyn Fn(ExprId) -> String, abs: &str) -> String {
+        let join = |fs: Vec<String>, op: &str| format!("({})", fs.join(op));
+        match g.node(e) {
+            Node::Add(ts) => join(ts.iter().map(|&t| magnitude(g, t, print, abs)).collect(), " + "),
+            Node::Mul(fs) => join(fs.iter().map(|&f| magnitude(g, f, print, abs)).collect(), "*"),
+            Node::Pow(b, k) if *k > 0 => join(vec![magnitude(g, *b, print, abs); *k as usize], "*"),
+            _ => format!("{abs}({})", print(e)),
+        }
+    }
+    format!(
+        "{abs}({}) > {}.0 * {} * {}",
+        print(d.denominator),
+        d.terms,
+        epsilon_literal(),
+        magnitude(g, d.denominator, print, abs)
+    )
 }

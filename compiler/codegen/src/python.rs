@@ -171,14 +171,32 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
     {
         s.push_str(&solve_routine(c.method));
     }
+    let plan = crate::divisions(l);
+    // before an assignment: its divisions' checks
+    let checks = |a: &robotc_symbolic::Assignment| -> String {
+        let print = |e| p.print(e);
+        let (abs, open, close) =
+            if lang == Lang::Numpy { ("np.abs", "np.any(~(", "))") } else { ("abs", "not (", ")") };
+        plan.get(&a.expr).into_iter().flatten()
+            .map(|d| {
+                format!(
+                    "    if {open}{}{close}:\n        raise ZeroDivisionError(\"{} divides by a denominator that is zero to working precision\")\n",
+                    crate::regular_denominator(l.graph, d, &print, abs),
+                    a.name.replace(['\\', '"'], "_")
+                )
+            })
+            .collect()
+    };
     let params = defaults::arguments(&l.inputs, &names.inputs);
     s.push_str(&format!("\n\ndef {function}({}):\n", params.join(", ")));
     s.push_str(&format!("    \"\"\"Model {} of robot {}: returns {}.\"\"\"\n", l.model, l.robot, "OUTPUTS"));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {} = {}\n", names.intermediates[i], p.print(a.expr)));
     }
     let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {} = {}\n", assigned[i], p.print(a.expr)));
     }
     if let Some(c) = &solve {
@@ -229,6 +247,7 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
         }
     }
     for (id, a) in then_assignments(l, &names) {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {id} = {}\n", p.print(a.expr)));
     }
     let mut outs = names.outputs.clone();

@@ -38,16 +38,28 @@ use robotc_symbolic::SolveMethod;
 
 use crate::{Listing, SolveCode, Source, defaults, describe, solve_code};
 
-const SOLVE_ERROR: &str = "/// The linear solve failed: its matrix is singular or, for Cholesky, not positive definite
+/// The doc of `SolveError` with a solve ([`DIVISION_DOC`] without), then [`ERROR`].
+const SOLVE_DOC: &str = "/// The linear solve failed: its matrix is singular or, for Cholesky, not positive definite
 /// (a pivot not above n·ε·‖a‖∞).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+";
+
+/// The doc of `SolveError` of a module whose only checks are its divisions.
+const DIVISION_DOC: &str = "/// The configuration is singular: a denominator d is zero to working precision (|d| not
+/// above t·ε·Σ|tᵢ|, t the number of terms of d, Σ|tᵢ| their magnitudes).
+";
+
+/// `SolveError` and the absolute value of the checks.
+const ERROR: &str = "#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SolveError;
 
 fn robotc_abs(x: f64) -> f64 {
     if x < 0.0 { -x } else { x }
 }
 
-/// n·ε·‖a‖∞: a pivot not above it is singular (the largest row sum of |aij|; of the symmetric
+";
+
+const PIVOT_TOLERANCE: &str =
+    "/// n·ε·‖a‖∞: a pivot not above it is singular (the largest row sum of |aij|; of the symmetric
 /// a of its lower triangle when `lower`).
 fn robotc_pivot_tolerance<const N: usize>(a: &[[f64; N]; N], lower: bool) -> f64 {
     let mut norm = 0.0;
@@ -164,7 +176,7 @@ pub(crate) fn solve_items(method: SolveMethod, math: RustMath) -> String {
             CHOLESKY_SOLVE.replace("SQRT(", if math == RustMath::Libm { "libm::sqrt(" } else { "f64::sqrt(" })
         }
     };
-    format!("{SOLVE_ERROR}{routine}")
+    format!("{SOLVE_DOC}{ERROR}{PIVOT_TOLERANCE}{routine}")
 }
 
 /// The statements that build A and B and solve into `robotc_x` (`?` on the error), at `indent`.
@@ -181,8 +193,15 @@ pub(crate) fn solve_statements(c: &SolveCode, indent: &str) -> String {
 }
 
 /// After a solve in the middle: the entries of X the rest reads, then the intermediates after
-/// it, as `let` bindings at `indent`.
-pub(crate) fn then_locals(l: &Listing<'_>, names: &Names, p: &Printer<'_>, m: usize, indent: &str) -> String {
+/// it, as `let` bindings at `indent`, each after the `checks` of its divisions.
+pub(crate) fn then_locals(
+    l: &Listing<'_>,
+    names: &Names,
+    p: &Printer<'_>,
+    m: usize,
+    indent: &str,
+    checks: &dyn Fn(&robotc_symbolic::Assignment) -> String,
+) -> String {
     let mut s = String::new();
     for (k, id) in names.x.iter().enumerate() {
         if let Some(id) = id {
@@ -190,6 +209,7 @@ pub(crate) fn then_locals(l: &Listing<'_>, names: &Names, p: &Printer<'_>, m: us
         }
     }
     for (i, a) in l.then_intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("{indent}let {}: f64 = {};\n", names.after[i], p.print(a.expr)));
     }
     s
@@ -283,31 +303,56 @@ pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
         s.push_str("    if x > 0.0 {\n        1.0\n    } else if x < 0.0 {\n        -1.0\n    } else {\n        x * 0.0\n    }\n}\n\n");
     }
     let solve = solve_code(l, &names, "1.0", "0.0");
-    if let Some(c) = &solve {
-        s.push_str(&solve_items(c.method, math));
+    let plan = crate::divisions(l);
+    let divides = !plan.is_empty();
+    match &solve {
+        Some(c) => s.push_str(&solve_items(c.method, math)),
+        None if divides => s.push_str(&format!("{DIVISION_DOC}{ERROR}")),
+        None => {}
     }
+    let status = solve.is_some() || divides;
+    // before an assignment: its divisions' checks (`Err(SolveError)`)
+    let checks = |a: &robotc_symbolic::Assignment| -> String {
+        let print = |e| p.print(e);
+        plan.get(&a.expr)
+            .into_iter()
+            .flatten()
+            .map(|d| {
+                let test = crate::regular_denominator(l.graph, d, &print, "robotc_abs");
+                format!("    if !({test}) {{\n        return Err(SolveError);\n    }}\n")
+            })
+            .collect()
+    };
     s.push_str(&format!("/// Model {} of robot {}.\n", l.model, l.robot));
     let inp = if n == 0 { "_inp" } else { "inp" };
-    let ret = if solve.is_some() { "Result<Outputs, SolveError>" } else { "Outputs" };
+    let ret = if status { "Result<Outputs, SolveError>" } else { "Outputs" };
     s.push_str(&format!("pub fn {function}({inp}: &Inputs) -> {ret} {{\n"));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    let {}: f64 = {};\n", names.intermediates[i], p.print(a.expr)));
     }
     match &solve {
         None => {
-            s.push_str("    Outputs {\n");
+            for a in l.output_assignments() {
+                s.push_str(&checks(a));
+            }
+            s.push_str(if divides { "    Ok(Outputs {\n" } else { "    Outputs {\n" });
             for (i, a) in l.output_assignments().iter().enumerate() {
                 s.push_str(&format!("        {}: {},\n", names.outputs[i], p.print(a.expr)));
             }
-            s.push_str("    }\n}\n\n");
+            s.push_str(if divides { "    })\n}\n\n" } else { "    }\n}\n\n" });
         }
         Some(c) => {
             for (i, a) in l.output_assignments().iter().enumerate() {
+                s.push_str(&checks(a));
                 s.push_str(&format!("    let {}: f64 = {};\n", names.solve_inputs[i], p.print(a.expr)));
             }
             s.push_str(&solve_statements(c, "    "));
             if l.solve_continues() {
-                s.push_str(&then_locals(l, &names, &p, c.m, "    "));
+                s.push_str(&then_locals(l, &names, &p, c.m, "    ", &checks));
+                for a in l.then_output_assignments() {
+                    s.push_str(&checks(a));
+                }
                 s.push_str("    Ok(Outputs {\n");
                 for (i, a) in l.then_output_assignments().iter().enumerate() {
                     s.push_str(&format!("        {}: {},\n", names.outputs[i], p.print(a.expr)));
@@ -322,7 +367,7 @@ pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
         }
     }
     s.push_str(&format!("/// [`{function}`] on arrays, in the order of [`INPUT_NAMES`] and [`OUTPUT_NAMES`].\n"));
-    let (ret, q, ok) = if solve.is_some() {
+    let (ret, q, ok) = if status {
         (format!("Result<[f64; {m}], SolveError>"), "?", ("Ok(", ")"))
     } else {
         (format!("[f64; {m}]"), "", ("", ""))

@@ -314,3 +314,162 @@ fn fortran_reports_the_singular_configuration() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// A listing that divides (no solve): y = x/(a + b − c), z = x/(a·b). At a = 0.1, b = 0.2,
+/// c = 0.3 the sum a + b − c is a rounding residue (5.6e−17, not 0): the evaluator's rule for a
+/// 1×1 pivot (|d| ≤ 3·ε·(|a| + |b| + |c|)) calls it zero, and so must the generated code (a
+/// zero test would return y ≈ 1.8e16); at c = 0.25 the status is 0 and y, z are the evaluator's.
+struct Quotient {
+    g: Graph,
+    opt: Optimized,
+    /// a + b − c, and the outputs.
+    d: ExprId,
+    outputs: [ExprId; 2],
+}
+
+fn quotient() -> Quotient {
+    let mut g = Graph::new();
+    let [a, b, c, x] = ["a", "b", "c", "x"].map(|n| g.var(n, SymbolKind::GENERIC));
+    let ab = g.add2(a, b);
+    let d = g.sub(ab, c);
+    let y = g.div(x, d);
+    let p = g.mul2(a, b);
+    let z = g.div(x, p);
+    let opt = optimize(&mut g, &[("y".into(), y), ("z".into(), z)], &["*"], Default::default());
+    Quotient { g, opt, d, outputs: [y, z] }
+}
+
+impl Quotient {
+    fn listing(&self) -> Listing<'_> {
+        Listing::new("quot", "sing", &self.g, &self.opt)
+    }
+
+    /// The singular point (a residue) and the regular one, as (a, b, c, x).
+    fn points() -> [[f64; 4]; 2] {
+        [[0.1, 0.2, 0.3, 1.0], [0.1, 0.2, 0.25, 1.0]]
+    }
+
+    /// The evaluator at `p`: `None` when a + b − c is zero to working precision by the rule of
+    /// the solves for a 1×1 pivot with the magnitude |a| + |b| + |c|; else y and z.
+    fn evaluator(&self, p: &[f64; 4]) -> Option<Vec<f64>> {
+        let l = self.listing();
+        assert_eq!(l.inputs.iter().map(|i| i.name.as_str()).collect::<Vec<_>>(), ["a", "b", "c", "x"]);
+        let value = |s| l.inputs.iter().position(|i| i.symbol == s).map(|k| p[k]);
+        let d = evaluate(&self.g, &[self.d], &value).unwrap()[0];
+        let magnitude = p[0].abs() + p[1].abs() + p[2].abs();
+        if robotc_symbolic::solve::singular_pivot(
+            SolveMethod::Lu,
+            d,
+            robotc_symbolic::solve::pivot_tolerance(3, magnitude),
+        ) {
+            return None;
+        }
+        Some(evaluate(&self.g, &self.outputs, &value).unwrap())
+    }
+
+    /// The expected lines of a driver, per point the status then (status 0) y and z.
+    fn check(&self, lang: &str, text: &str) {
+        let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+        for (k, p) in Self::points().iter().enumerate() {
+            let status = lines.next().unwrap_or_else(|| panic!("{lang}: output ends early:\n{text}"));
+            match self.evaluator(p) {
+                None => assert_eq!(status, "1", "{lang}: point {k} is singular for the evaluator:\n{text}"),
+                Some(want) => {
+                    assert_eq!(status, "0", "{lang}: point {k} is regular for the evaluator:\n{text}");
+                    for (j, want) in want.iter().enumerate() {
+                        let got: f64 = lines.next().unwrap().parse().unwrap();
+                        assert!(
+                            (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                            "{lang} output {j}: {got} vs {want}"
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(lines.next(), None, "{lang}: {text}");
+    }
+}
+
+#[test]
+fn the_quotient_s_singular_point_is_a_residue_and_its_neighbour_is_regular() {
+    let q = quotient();
+    let [singular, regular] = Quotient::points();
+    let l = q.listing();
+    let value = |s| l.inputs.iter().position(|i| i.symbol == s).map(|k| singular[k]);
+    assert_ne!(evaluate(&q.g, &[q.d], &value).unwrap()[0], 0.0, "a zero test would not report it");
+    assert!(q.evaluator(&singular).is_none() && q.evaluator(&regular).is_some());
+}
+
+#[test]
+#[cfg_attr(not(have_gcc), ignore = "needs gcc on PATH")]
+fn c_reports_a_zero_denominator() {
+    let q = quotient();
+    let code = c::emit(&q.listing());
+    let dir = temp_dir("c_quotient");
+    std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
+    std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
+    let mut body = String::new();
+    for p in Quotient::points() {
+        body.push_str(&format!(
+            "    {{\n        const double in[4] = {{{}}};\n        double out[2];\n        const int st = {}_array(in, out);\n        printf(\"%d\\n\", st);\n        if (st == 0) for (k = 0; k < 2; k++) printf(\"%.17g\\n\", out[k]);\n        else if (!isnan(out[0]) || !isnan(out[1])) printf(\"not NaN\\n\");\n    }}\n",
+            list(&p),
+            code.function
+        ));
+    }
+    let driver = format!(
+        "#include <stdio.h>\n#include <math.h>\n#include \"{}\"\nint main(void)\n{{\n    int k;\n{body}    return 0;\n}}\n",
+        code.header_name
+    );
+    std::fs::write(dir.join("driver.c"), driver).unwrap();
+    let args = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", "driver", "driver.c"];
+    run(&dir, "gcc", &[&args[..], &[code.source_name.as_str(), "-lm"]].concat());
+    q.check("C", &run(&dir, "./driver", &[]));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_rustc), ignore = "needs rustc on PATH")]
+fn rust_reports_a_zero_denominator() {
+    let q = quotient();
+    let src = rust::emit(&q.listing());
+    let dir = temp_dir("rust_quotient");
+    std::fs::write(dir.join("m.rs"), &src.text).unwrap();
+    let mut body = String::new();
+    for p in Quotient::points() {
+        body.push_str(&format!(
+            "    match m::{}_array(&[{}]) {{\n        Ok(x) => {{\n            println!(\"0\");\n            for v in x {{\n                println!(\"{{v:e}}\");\n            }}\n        }}\n        Err(m::SolveError) => println!(\"1\"),\n    }}\n",
+            src.function,
+            list(&p)
+        ));
+    }
+    std::fs::write(dir.join("main.rs"), format!("#[path = \"m.rs\"]\nmod m;\nfn main() {{\n{body}}}\n")).unwrap();
+    run(&dir, "rustc", &["--edition", "2021", "-D", "warnings", "-o", "main", "main.rs"]);
+    q.check("Rust", &run(&dir, "./main", &[]));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_python3), ignore = "needs python3 on PATH")]
+fn python_reports_a_zero_denominator() {
+    let q = quotient();
+    for numpy in [false, true] {
+        if numpy && Command::new("python3").args(["-c", "import numpy"]).output().is_ok_and(|o| !o.status.success()) {
+            continue;
+        }
+        let dir = temp_dir(&format!("python_quotient_{numpy}"));
+        let src = if numpy { python::emit_numpy(&q.listing()) } else { python::emit(&q.listing()) };
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        let module = src.file_name.trim_end_matches(".py");
+        let mut s = format!("import {module}\n");
+        for p in Quotient::points() {
+            s.push_str(&format!(
+                "try:\n    x = {module}.{}({})\n    print(0)\n    for v in x:\n        print(repr(float(v)))\nexcept ZeroDivisionError:\n    print(1)\n",
+                src.function,
+                list(&p)
+            ));
+        }
+        std::fs::write(dir.join("check.py"), s).unwrap();
+        q.check(if numpy { "numpy" } else { "Python" }, &run(&dir, "python3", &["check.py"]));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

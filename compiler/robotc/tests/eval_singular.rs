@@ -85,26 +85,138 @@ const PLANAR: &str = "robot Planar2 {
 }
 ";
 
+/// The planar arm's values for `ddm`, with ZZ2 = `zz2` (IA2 = 0: ZZ2 = 0 is the singular
+/// inertia).
+fn planar_values(zz2: f64) -> Vec<(&'static str, f64)> {
+    let names = ["t1", "t2", "QP1", "QP2", "ZZ1", "MX1", "MY1", "IA1", "FV1", "FS1", "ZZ2"];
+    let mut v: Vec<(&str, f64)> =
+        names.into_iter().zip([0.1, 0.2, 0.3, -0.2, 0.2, 0.1, 0.0, 0.0, 0.0, 0.0, zz2]).collect();
+    let more = ["MX2", "MY2", "M2", "IA2", "FV2", "FS2", "GAM1", "GAM2"];
+    v.extend(more.into_iter().zip([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.5]));
+    v
+}
+
+fn eval_ddm(dir: &Path, zz2: f64) -> Output {
+    let json: Vec<String> = planar_values(zz2).iter().map(|(n, v)| format!("\"{n}\": {v:e}")).collect();
+    std::fs::write(dir.join("v.json"), format!("{{{}}}", json.join(", "))).unwrap();
+    robotc(dir, &["eval", "--color", "never", "--model", "ddm", "--values", "v.json", "planar.symo"])
+}
+
 #[test]
 fn eval_of_ddm_reports_a_division_by_a_zero_inertia() {
     let dir = temp_dir("ddm");
     std::fs::write(dir.join("planar.symo"), PLANAR).unwrap();
-    let values = |zz2: f64| {
-        let json = format!(
-            "{{\"t1\": 0.1, \"t2\": 0.2, \"QP1\": 0.3, \"QP2\": -0.2, \"ZZ1\": 0.2, \"MX1\": 0.1, \"MY1\": 0, \"IA1\": 0, \"FV1\": 0, \"FS1\": 0, \"ZZ2\": {zz2}, \"MX2\": 0, \"MY2\": 0, \"M2\": 1, \"IA2\": 0, \"FV2\": 0, \"FS2\": 0, \"GAM1\": 1, \"GAM2\": 0.5}}"
-        );
-        std::fs::write(dir.join("v.json"), json).unwrap();
-        robotc(&dir, &["eval", "--color", "never", "--model", "ddm", "--values", "v.json", "planar.symo"])
-    };
-    let out = values(0.0);
+    let out = eval_ddm(&dir, 0.0);
     let text = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{text}");
     assert!(out.stdout.is_empty());
     assert!(text.contains("divides by `H2`, which is 0e0: zero to working precision"), "{text}");
-    let out = values(0.05);
+    let out = eval_ddm(&dir, 0.05);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(outputs(&out).values().all(|v| v.is_finite()));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The generated `ddm` of the planar arm in `format`, run by `driver` (which writes, per value
+/// of ZZ2 in [0, 0.05], the status then the outputs `name value`, and the files it needs into
+/// the directory): status 1 at ZZ2 = 0, where `robotc eval` reports the division; status 0 and
+/// the outputs of `robotc eval` at ZZ2 = 0.05.
+fn check_generated_ddm(format: &str, driver: &dyn Fn(&Path, &[Vec<(&'static str, f64)>]) -> String) {
+    let dir = temp_dir(&format!("ddm_{format}"));
+    std::fs::write(dir.join("planar.symo"), PLANAR).unwrap();
+    let out = robotc(&dir, &["model", "--model", "ddm", "--format", format, "-o", ".", "planar.symo"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = driver(&dir, &[planar_values(0.0), planar_values(0.05)]);
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    assert_eq!(lines.next(), Some("1"), "{format}: ZZ2 = 0 is singular for the generated code:\n{text}");
+    assert_eq!(eval_ddm(&dir, 0.0).status.code(), Some(2));
+    assert_eq!(lines.next(), Some("0"), "{format}: ZZ2 = 0.05 is regular for the generated code:\n{text}");
+    let reference = outputs(&eval_ddm(&dir, 0.05));
+    let got: BTreeMap<String, f64> = lines
+        .map(|l| {
+            let (name, v) = l.split_once(' ').unwrap();
+            (name.to_string(), v.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(got.keys().collect::<Vec<_>>(), reference.keys().collect::<Vec<_>>(), "{format}: {text}");
+    for (name, want) in &reference {
+        let v = got[name];
+        assert!((v - want).abs() <= 1e-12 * want.abs().max(1.0), "{format} {name}: {v}, eval {want}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+const DDM_OUTPUTS: [&str; 2] = ["QDP1", "QDP2"];
+
+#[test]
+#[cfg_attr(not(have_gcc), ignore = "needs gcc on PATH")]
+fn the_generated_c_of_ddm_reports_a_zero_inertia() {
+    check_generated_ddm("c", &|dir, points| {
+        let mut body = String::new();
+        for p in points {
+            body.push_str(
+                "    {\n        struct Planar2_ddm_in in;\n        struct Planar2_ddm_out out;\n        int st;\n",
+            );
+            for (n, v) in p {
+                body.push_str(&format!("        in.{n} = {v:e};\n"));
+            }
+            body.push_str("        st = Planar2_ddm(&in, &out);\n        printf(\"%d\\n\", st);\n");
+            body.push_str("        if (st != 0 && !isnan(out.QDP1)) printf(\"not NaN\\n\");\n");
+            for o in DDM_OUTPUTS {
+                body.push_str(&format!("        if (st == 0) printf(\"{o} %.17g\\n\", out.{o});\n"));
+            }
+            body.push_str("    }\n");
+        }
+        let driver = format!(
+            "#include <stdio.h>\n#include <math.h>\n#include \"Planar2_ddm.h\"\nint main(void)\n{{\n{body}    return 0;\n}}\n"
+        );
+        std::fs::write(dir.join("driver.c"), driver).unwrap();
+        let args =
+            ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", "driver", "driver.c", "Planar2_ddm.c"];
+        run(dir, "gcc", &[&args[..], &["-lm"]].concat());
+        run(dir, "./driver", &[])
+    });
+}
+
+#[test]
+#[cfg_attr(not(have_rustc), ignore = "needs rustc on PATH")]
+fn the_generated_rust_of_ddm_reports_a_zero_inertia() {
+    check_generated_ddm("rust", &|dir, points| {
+        let mut body = String::new();
+        for p in points {
+            let fields: Vec<String> = p.iter().map(|(n, v)| format!("{n}: {v:e}")).collect();
+            body.push_str(&format!("    match m::ddm(&m::Inputs {{ {} }}) {{\n", fields.join(", ")));
+            body.push_str(
+                "        Err(m::SolveError) => println!(\"1\"),\n        Ok(o) => {\n            println!(\"0\");\n",
+            );
+            for o in DDM_OUTPUTS {
+                body.push_str(&format!("            println!(\"{o} {{:e}}\", o.{o});\n"));
+            }
+            body.push_str("        }\n    }\n");
+        }
+        let main = format!("#[path = \"Planar2_ddm.rs\"]\nmod m;\nfn main() {{\n{body}}}\n");
+        std::fs::write(dir.join("main.rs"), main).unwrap();
+        run(dir, "rustc", &["--edition", "2021", "-D", "warnings", "-A", "dead_code", "-o", "main", "main.rs"]);
+        run(dir, "./main", &[])
+    });
+}
+
+#[test]
+#[cfg_attr(not(have_python3), ignore = "needs python3 on PATH")]
+fn the_generated_python_of_ddm_reports_a_zero_inertia() {
+    check_generated_ddm("python", &|dir, points| {
+        let mut s = String::from("import Planar2_ddm as m\n");
+        for p in points {
+            let args: Vec<String> = p.iter().map(|(n, v)| format!("{n}={v:e}")).collect();
+            s.push_str(&format!("try:\n    o = m.ddm({})\n    print(0)\n", args.join(", ")));
+            for (k, name) in DDM_OUTPUTS.iter().enumerate() {
+                s.push_str(&format!("    print(\"{name}\", repr(o[{k}]))\n"));
+            }
+            s.push_str("except ZeroDivisionError:\n    print(1)\n");
+        }
+        std::fs::write(dir.join("check.py"), s).unwrap();
+        run(dir, "python3", &["check.py"])
+    });
 }
 
 fn run(dir: &Path, program: &str, args: &[&str]) -> String {

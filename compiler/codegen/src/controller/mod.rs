@@ -303,7 +303,7 @@ pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
             s.push_str(&format!("        let {}: f64 = {};\n", pr.names.solve_inputs[i], p.print(a.expr)));
         }
         s.push_str(&crate::rust::solve_statements(c, "        "));
-        s.push_str(&crate::rust::then_locals(l, &pr.names, &p, c.m, "        "));
+        s.push_str(&crate::rust::then_locals(l, &pr.names, &p, c.m, "        ", &|_| String::new()));
     }
     s.push_str(if solve.is_some() { "        Ok([\n" } else { "        [\n" });
     for a in torques(l) {
@@ -484,7 +484,7 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
             src.push_str(&format!("    const double {} = {};\n", pr.names.solve_inputs[i], p.print(a.expr)));
         }
         src.push_str(&crate::c::solve_statements(c));
-        src.push_str(&crate::c::then_locals(l, &pr.names, &p));
+        src.push_str(&crate::c::then_locals(l, &pr.names, &p, &|_| String::new()));
     }
     for (k, a) in torques(l).iter().enumerate() {
         src.push_str(&format!("    tau[{k}] = {};\n", p.print(a.expr)));
