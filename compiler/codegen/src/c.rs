@@ -35,7 +35,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, SolveCode, defaults, describe, divisions, regular_denominator, solve_code};
+use crate::{CheckSyntax, Listing, SolveCode, defaults, describe, divisions, regular_denominator, solve_code};
 
 /// What opens the declarations of a header for C++ (`extern "C" {`); [`CPP_CLOSE`] closes it.
 pub(crate) const CPP_OPEN: &str = "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
@@ -240,10 +240,16 @@ pub fn emit(l: &Listing<'_>) -> CCode {
     // before an assignment: its divisions' checks (`robotc_division`, the outputs NaN at the end)
     let checks = |a: &robotc_symbolic::Assignment| -> String {
         let print = |e| p.print(e);
+        let epsilon = crate::epsilon_literal();
         plan.get(&a.expr)
             .into_iter()
             .flatten()
-            .map(|d| format!("    if (!({})) robotc_division = 1;\n", regular_denominator(l.graph, d, &print, "fabs")))
+            .map(|d| {
+                format!(
+                    "    if (!({})) robotc_division = 1;\n",
+                    regular_denominator(l.graph, d, &print, &CheckSyntax::plain("fabs", &epsilon))
+                )
+            })
             .collect()
     };
 

@@ -17,7 +17,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{FORTRAN_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code, then_assignments};
+use crate::{CheckSyntax, Listing, Source, describe, divisions, regular_denominator, solve_code, then_assignments};
 
 const LU_SOLVE: &str = "
   ! Solves a x = b by LU with partial pivoting (a, b overwritten); info = 1 when a pivot is
@@ -168,13 +168,33 @@ pub fn emit(l: &Listing<'_>) -> Source {
     let names = Names::new(l, &mut namer);
     let p = Printer { lang: Lang::Fortran, graph: l.graph, names: &names.symbols };
 
+    let plan = divisions(l);
+    let divides = !plan.is_empty();
+    // before an assignment: its divisions' checks (`robotc_division`, the outputs NaN at the end)
+    let checks = |a: &robotc_symbolic::Assignment| -> String {
+        let print = |e| p.print(e);
+        let syntax = CheckSyntax { abs: "abs", times: "*", epsilon: "epsilon(1.0d0)", float: ".0d0" };
+        plan.get(&a.expr)
+            .into_iter()
+            .flatten()
+            .map(|d| {
+                let test = regular_denominator(l.graph, d, &print, &syntax);
+                continued("    ", &format!("if (.not. ({test})) robotc_division = 1"))
+            })
+            .collect()
+    };
     let mut body = String::new();
+    if divides {
+        body.push_str("    robotc_division = 0\n");
+    }
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        body.push_str(&checks(a));
         body.push_str(&continued("    ", &format!("{} = {}", names.intermediates[i], p.print(a.expr))));
     }
     let solve = solve_code(l, &names, "1.0d0", "0.0d0");
     let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
+        body.push_str(&checks(a));
         body.push_str(&continued("    ", &format!("{} = {}", assigned[i], p.print(a.expr))));
     }
     if let Some(c) = &solve {
@@ -190,14 +210,27 @@ pub fn emit(l: &Listing<'_>) -> Source {
             SolveMethod::Cholesky => "robotc_cholesky_solve",
         };
         body.push_str(&format!("    call {routine}({}, {}, robotc_a, robotc_b, robotc_x, robotc_info)\n", c.n, c.m));
-        body.push_str("    if (present(info)) info = robotc_info\n");
+        if !divides {
+            body.push_str("    if (present(info)) info = robotc_info\n");
+        }
         for (k, id) in names.bound_results() {
             body.push_str(&format!("    {id} = robotc_x({}, {})\n", k / c.m + 1, k % c.m + 1));
         }
     }
     for (id, a) in then_assignments(l, &names) {
+        body.push_str(&checks(a));
         body.push_str(&continued("    ", &format!("{id} = {}", p.print(a.expr))));
     }
+    if divides {
+        body.push_str("    if (robotc_division /= 0) then\n");
+        for id in &names.outputs {
+            body.push_str(&format!("      {id} = ieee_value(0.0d0, ieee_quiet_nan)\n"));
+        }
+        body.push_str("    end if\n");
+        let info = if solve.is_some() { "max(robotc_info, robotc_division)" } else { "robotc_division" };
+        body.push_str(&format!("    if (present(info)) info = {info}\n"));
+    }
+    let status = solve.is_some() || divides;
 
     let mut s = String::new();
     for line in describe(l, &|i| names.inputs[i].clone(), &|i| names.outputs[i].clone()) {
@@ -209,7 +242,7 @@ pub fn emit(l: &Listing<'_>) -> Source {
     }
     s.push_str(&format!("  implicit none\n  private\n  public :: {function}\ncontains\n\n"));
     let mut args: Vec<String> = names.inputs.iter().chain(&names.outputs).cloned().collect();
-    if solve.is_some() {
+    if status {
         args.push("info".into());
     }
     s.push_str(&continued("  ", &format!("subroutine {function}({})", args.join(", "))));
@@ -219,7 +252,7 @@ pub fn emit(l: &Listing<'_>) -> Source {
     for id in &names.outputs {
         s.push_str(&format!("    real(8), intent(out) :: {id}\n"));
     }
-    if solve.is_some() {
+    if status {
         s.push_str("    integer, intent(out), optional :: info\n");
     }
     // the entries of X are locals when the solve is in the middle (else they are the outputs)
@@ -234,6 +267,9 @@ pub fn emit(l: &Listing<'_>) -> Source {
             n = c.n,
             m = c.m
         ));
+    }
+    if divides {
+        s.push_str("    integer :: robotc_division\n");
     }
     s.push_str(&body);
     s.push_str(&format!("  end subroutine {function}\n"));

@@ -14,7 +14,9 @@ use crate::expr::{Lang, Printer};
 use crate::names::{JULIA_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, defaults, describe, solve_code, then_assignments};
+use crate::{
+    CheckSyntax, Listing, Source, defaults, describe, divisions, regular_denominator, solve_code, then_assignments,
+};
 
 /// The function (`{robot}_{model}.jl`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -35,11 +37,30 @@ pub fn emit(l: &Listing<'_>) -> Source {
     }
     let params = defaults::arguments(&l.inputs, &names.inputs);
     s.push_str(&format!("function {function}({})\n", params.join(", ")));
+    let plan = divisions(l);
+    // before an assignment: its divisions' checks
+    let checks = |a: &robotc_symbolic::Assignment| -> String {
+        let print = |e| p.print(e);
+        let epsilon = crate::epsilon_literal();
+        plan.get(&a.expr)
+            .into_iter()
+            .flatten()
+            .map(|d| {
+                format!(
+                    "    if !({})\n        error(\"robotc: {} divides by a denominator that is zero to working precision\")\n    end\n",
+                    regular_denominator(l.graph, d, &print, &CheckSyntax::plain("abs", &epsilon)),
+                    a.name.replace(['\\', '"', '$'], "_")
+                )
+            })
+            .collect()
+    };
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {} = {}\n", names.intermediates[i], p.print(a.expr)));
     }
     let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {} = {}\n", assigned[i], p.print(a.expr)));
     }
     if let Some(c) = &solve {
@@ -83,6 +104,7 @@ pub fn emit(l: &Listing<'_>) -> Source {
         }
     }
     for (id, a) in then_assignments(l, &names) {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {id} = {}\n", p.print(a.expr)));
     }
     let fields: Vec<String> = names.outputs.iter().map(|o| format!("{o} = {o}")).collect();

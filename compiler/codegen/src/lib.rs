@@ -513,26 +513,54 @@ fn reads_a_symbol(g: &Graph, e: ExprId) -> bool {
     matches!(g.node(e), Node::Sym(_)) || g.children(e).into_iter().any(|c| reads_a_symbol(g, c))
 }
 
+/// How a language writes the test of [`regular_denominator`].
+pub(crate) struct CheckSyntax<'a> {
+    /// The absolute value (`fabs`, `abs`, `np.abs`, `robotc_abs`).
+    pub abs: &'a str,
+    /// The product operator (`*`; MATLAB's element-wise ` .* `).
+    pub times: &'a str,
+    /// ε (a literal, or Fortran's `epsilon(1.0d0)`).
+    pub epsilon: &'a str,
+    /// What makes the number of terms a floating-point literal (`.0`, Fortran's `.0d0`).
+    pub float: &'a str,
+}
+
+impl CheckSyntax<'_> {
+    /// C, Rust (`abs` = `robotc_abs`), Python (`abs`, numpy `np.abs`) and Julia: `*` and ε's
+    /// literal ([`epsilon_literal`]).
+    pub(crate) fn plain<'a>(abs: &'a str, epsilon: &'a str) -> CheckSyntax<'a> {
+        CheckSyntax { abs, times: "*", epsilon, float: ".0" }
+    }
+}
+
 /// The test that `d` is regular, `ABS(d) > t*ε*Σ|tᵢ|`, in a language whose expressions
-/// `print` gives and whose absolute value is `abs`: the negation of the evaluator's
-/// `singular_denominator` (NaN fails it). The magnitude Σ|tᵢ| is the evaluator's: a sum, the
-/// sum of its terms' magnitudes; a product, their product; a positive power, the power of the
-/// base's; anything else (a symbol, a function, a quotient), its absolute value.
-pub(crate) fn regular_denominator(g: &Graph, d: &Division, print: &dyn Fn(ExprId) -> String, abs: &str) -> String {
-    fn magnitude(g: &Graph, e: ExprId, print: &dyn Fn(ExprId) -> String, abs: &str) -> String {
+/// `print` gives, written by `syntax`: the negation of the evaluator's `singular_denominator`
+/// (NaN fails it). The magnitude Σ|tᵢ| is the evaluator's: a sum, the sum of its terms'
+/// magnitudes; a product, their product; a positive power, the power of the base's; anything
+/// else (a symbol, a function, a quotient), its absolute value.
+pub(crate) fn regular_denominator(
+    g: &Graph,
+    d: &Division,
+    print: &dyn Fn(ExprId) -> String,
+    syntax: &CheckSyntax<'_>,
+) -> String {
+    fn magnitude(g: &Graph, e: ExprId, print: &dyn Fn(ExprId) -> String, syntax: &CheckSyntax<'_>) -> String {
         let join = |fs: Vec<String>, op: &str| format!("({})", fs.join(op));
         match g.node(e) {
-            Node::Add(ts) => join(ts.iter().map(|&t| magnitude(g, t, print, abs)).collect(), " + "),
-            Node::Mul(fs) => join(fs.iter().map(|&f| magnitude(g, f, print, abs)).collect(), "*"),
-            Node::Pow(b, k) if *k > 0 => join(vec![magnitude(g, *b, print, abs); *k as usize], "*"),
-            _ => format!("{abs}({})", print(e)),
+            Node::Add(ts) => join(ts.iter().map(|&t| magnitude(g, t, print, syntax)).collect(), " + "),
+            Node::Mul(fs) => join(fs.iter().map(|&f| magnitude(g, f, print, syntax)).collect(), syntax.times),
+            Node::Pow(b, k) if *k > 0 => join(vec![magnitude(g, *b, print, syntax); *k as usize], syntax.times),
+            _ => format!("{}({})", syntax.abs, print(e)),
         }
     }
+    let times = syntax.times;
     format!(
-        "{abs}({}) > {}.0 * {} * {}",
+        "{}({}) > {}{}{times}{}{times}{}",
+        syntax.abs,
         print(d.denominator),
         d.terms,
-        epsilon_literal(),
-        magnitude(g, d.denominator, print, abs)
+        syntax.float,
+        syntax.epsilon,
+        magnitude(g, d.denominator, print, syntax)
     )
 }

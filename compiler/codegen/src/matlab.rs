@@ -15,7 +15,7 @@ use crate::expr::{Lang, Printer};
 use crate::names::{MATLAB_RESERVED, Namer, Names};
 use robotc_symbolic::SolveMethod;
 
-use crate::{Listing, Source, describe, solve_code, then_assignments};
+use crate::{CheckSyntax, Listing, Source, describe, divisions, regular_denominator, solve_code, then_assignments};
 
 /// The function file (`{robot}_{model}.m`).
 pub fn emit(l: &Listing<'_>) -> Source {
@@ -30,12 +30,31 @@ pub fn emit(l: &Listing<'_>) -> Source {
     for line in describe(l, &|i| names.inputs[i].clone(), &|i| names.outputs[i].clone()) {
         s.push_str(&format!("%   {line}\n"));
     }
+    let plan = divisions(l);
+    // before an assignment: its divisions' checks (`robotc:division`)
+    let checks = |a: &robotc_symbolic::Assignment| -> String {
+        let print = |e| p.print(e);
+        let syntax = CheckSyntax { abs: "abs", times: " .* ", epsilon: "eps", float: ".0" };
+        plan.get(&a.expr)
+            .into_iter()
+            .flatten()
+            .map(|d| {
+                format!(
+                    "  robotc_ok = {};\n  if ~all(robotc_ok(:))\n    error('robotc:division', '{} divides by a denominator that is zero to working precision');\n  end\n",
+                    regular_denominator(l.graph, d, &print, &syntax),
+                    a.name.replace('\'', "''")
+                )
+            })
+            .collect()
+    };
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("  {} = {};\n", names.intermediates[i], p.print(a.expr)));
     }
     let solve = solve_code(l, &names, "1.0", "0.0");
     let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("  {} = {};\n", assigned[i], p.print(a.expr)));
     }
     if let Some(c) = &solve {
@@ -67,6 +86,7 @@ pub fn emit(l: &Listing<'_>) -> Source {
         }
     }
     for (id, a) in then_assignments(l, &names) {
+        s.push_str(&checks(a));
         s.push_str(&format!("  {id} = {};\n", p.print(a.expr)));
     }
     s.push_str("end\n");

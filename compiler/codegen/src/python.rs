@@ -175,13 +175,14 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
     // before an assignment: its divisions' checks
     let checks = |a: &robotc_symbolic::Assignment| -> String {
         let print = |e| p.print(e);
+        let epsilon = crate::epsilon_literal();
         let (abs, open, close) =
             if lang == Lang::Numpy { ("np.abs", "np.any(~(", "))") } else { ("abs", "not (", ")") };
         plan.get(&a.expr).into_iter().flatten()
             .map(|d| {
                 format!(
                     "    if {open}{}{close}:\n        raise ZeroDivisionError(\"{} divides by a denominator that is zero to working precision\")\n",
-                    crate::regular_denominator(l.graph, d, &print, abs),
+                    crate::regular_denominator(l.graph, d, &print, &crate::CheckSyntax::plain(abs, &epsilon)),
                     a.name.replace(['\\', '"'], "_")
                 )
             })

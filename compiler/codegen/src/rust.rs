@@ -314,11 +314,13 @@ pub fn emit_with(l: &Listing<'_>, math: RustMath) -> Source {
     // before an assignment: its divisions' checks (`Err(SolveError)`)
     let checks = |a: &robotc_symbolic::Assignment| -> String {
         let print = |e| p.print(e);
+        let epsilon = crate::epsilon_literal();
         plan.get(&a.expr)
             .into_iter()
             .flatten()
             .map(|d| {
-                let test = crate::regular_denominator(l.graph, d, &print, "robotc_abs");
+                let test =
+                    crate::regular_denominator(l.graph, d, &print, &crate::CheckSyntax::plain("robotc_abs", &epsilon));
                 format!("    if !({test}) {{\n        return Err(SolveError);\n    }}\n")
             })
             .collect()

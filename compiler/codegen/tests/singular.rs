@@ -473,3 +473,47 @@ fn python_reports_a_zero_denominator() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+#[test]
+#[cfg_attr(not(have_octave), ignore = "octave is not on PATH (CI installs it)")]
+fn octave_reports_a_zero_denominator() {
+    let q = quotient();
+    let dir = temp_dir("octave_quotient");
+    let src = matlab::emit(&q.listing());
+    std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+    let mut drv = String::new();
+    for p in Quotient::points() {
+        drv.push_str(&format!(
+            "try\n  [o0, o1] = {}({});\n  printf(\"0\\n\");\n  printf(\"%.17g\\n\", [o0, o1]);\ncatch err\n  printf(\"1\\n\");\nend\n",
+            src.function,
+            list(&p)
+        ));
+    }
+    std::fs::write(dir.join("driver.m"), drv).unwrap();
+    q.check("Octave", &run(&dir, "octave", &["--no-gui", "--quiet", "--no-init-file", "driver.m"]));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_gfortran), ignore = "gfortran is not on PATH (CI installs it)")]
+fn fortran_reports_a_zero_denominator() {
+    let q = quotient();
+    let dir = temp_dir("fortran_quotient");
+    let src = fortran::emit(&q.listing());
+    std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+    let mut body = String::new();
+    for p in Quotient::points() {
+        let args: Vec<String> = p.iter().map(|v| format!("{v:e}").replace('e', "d")).collect();
+        body.push_str(&format!("  call {}({}, o(1), o(2), info)\n", src.function, args.join(", ")));
+        body.push_str("  write(*, '(i1)') info\n  if (info == 0) then\n    write(*, '(es25.17)') o(1)\n    write(*, '(es25.17)') o(2)\n  else if (.not. (ieee_is_nan(o(1)) .and. ieee_is_nan(o(2)))) then\n    write(*, '(a)') 'not NaN'\n  end if\n");
+    }
+    let prog = format!(
+        "program driver\n  use, intrinsic :: ieee_arithmetic, only: ieee_is_nan\n  use {}_mod\n  implicit none\n  real(8) :: o(2)\n  integer :: info\n{body}end program driver\n",
+        src.function
+    );
+    std::fs::write(dir.join("driver.f90"), prog).unwrap();
+    let args = ["-std=f2008", "-Wall", "-Werror", "-ffree-line-length-132", "-o", "driver"];
+    run(&dir, "gfortran", &[&args[..], &[src.file_name.as_str(), "driver.f90"]].concat());
+    q.check("Fortran", &run(&dir, "./driver", &[]));
+    let _ = std::fs::remove_dir_all(&dir);
+}
