@@ -230,6 +230,13 @@ impl<'g> Listing<'g> {
         self.solve.as_ref().is_some_and(|s| s.then.is_some())
     }
 
+    /// Whether the generated functions report a status (C `int`, Rust `Result`, Fortran `info`;
+    /// Python, MATLAB and Julia raise): the listing has a solve, or divides by a non-constant
+    /// denominator ([`divisions`]), which they check by the evaluator's rule.
+    pub fn has_status(&self) -> bool {
+        self.solve.is_some() || !divisions(self).is_empty()
+    }
+
     /// Whether some assignment uses `sign`.
     pub(crate) fn uses_sign(&self) -> bool {
         let mut seen = vec![false; self.graph.len()];

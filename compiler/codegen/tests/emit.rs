@@ -673,7 +673,7 @@ fn rust_compiles_warning_free_and_matches() {
                 "    for v in m{i}::{}_array(&[{}]){} {{\n        println!(\"{{v:e}}\");\n    }}\n",
                 src.function,
                 vals.join(", "),
-                if l.solve.is_some() { ".unwrap()" } else { "" }
+                if l.has_status() { ".unwrap()" } else { "" }
             ));
         }
     }
@@ -739,7 +739,7 @@ fn rust_no_std_compiles_and_matches() {
                 "    for v in robotc_no_std_check::m{i}::{}_array(&[{}]){} {{\n        println!(\"{{v:e}}\");\n    }}\n",
                 src.function,
                 vals.join(", "),
-                if l.solve.is_some() { ".unwrap()" } else { "" }
+                if l.has_status() { ".unwrap()" } else { "" }
             ));
         }
     }
@@ -1004,6 +1004,45 @@ fn statements(text: &str, comment: &str) -> Vec<String> {
     out
 }
 
+/// `stmts` without the checks of the divisions (`lang`: "matlab", "julia" or "fortran"), and
+/// their number.
+fn without_checks(stmts: Vec<String>, lang: &str) -> (Vec<String>, usize) {
+    let (mut out, mut checks) = (Vec::new(), 0);
+    let mut it = stmts.into_iter();
+    while let Some(s) = it.next() {
+        let skip = match lang {
+            "matlab" if s.starts_with("robotc_ok = ") => 3,
+            "julia" if s.starts_with("if !(") => 2,
+            "fortran" if s.starts_with("if (.not. (") => 0,
+            "fortran" if s == "if (robotc_division /= 0) then" => {
+                it.by_ref().take_while(|x| x != "end if").for_each(drop);
+                continue;
+            }
+            "fortran"
+                if s == "robotc_division = 0"
+                    || s == "integer :: robotc_division"
+                    || s == "integer, intent(out), optional :: info"
+                    || s.starts_with("if (present(info)) info = ") =>
+            {
+                continue;
+            }
+            _ => {
+                out.push(s);
+                continue;
+            }
+        };
+        assert!(balanced(&s), "{s}");
+        checks += 1;
+        it.by_ref().take(skip).for_each(drop);
+    }
+    (out, checks)
+}
+
+/// The number of division checks of the C source of `l`, which the other languages repeat.
+fn c_checks(l: &Listing<'_>) -> usize {
+    c::emit(l).source.matches("robotc_division = 1;").count()
+}
+
 fn lhs(stmt: &str) -> Option<&str> {
     let (l, r) = stmt.split_once(" = ")?;
     (l.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !r.is_empty()).then_some(l)
@@ -1016,7 +1055,8 @@ fn matlab_structure() {
         let src = matlab::emit(&l);
         let t = &src.text;
         assert!(t.starts_with("function ["), "{t}");
-        let stmts = statements(t, "%");
+        let (stmts, checks) = without_checks(statements(t, "%"), "matlab");
+        assert_eq!(checks, c_checks(&l), "{t}");
         let opens = stmts
             .iter()
             .filter(|s| s.starts_with("function ") || s.starts_with("if ") || s.starts_with("for "))
@@ -1061,7 +1101,8 @@ fn fortran_structure() {
         for line in t.lines() {
             assert!(line.len() <= 132, "line too long: {line}");
         }
-        let stmts = statements(t, "!");
+        let (stmts, checks) = without_checks(statements(t, "!"), "fortran");
+        assert_eq!(checks, c_checks(&l), "{t}");
         let f = &src.function;
         let pos = |s: &str| stmts.iter().position(|x| x == s).unwrap_or_else(|| panic!("missing `{s}` in\n{t}"));
         let (m0, m1) = (pos(&format!("module {f}_mod")), pos(&format!("end module {f}_mod")));
@@ -1106,7 +1147,9 @@ fn julia_structure() {
     for case in cases() {
         let l = case.listing();
         let src = julia::emit(&l);
-        let stmts = statements(src.text.split("\"\"\"").nth(2).expect("docstring then code"), "#");
+        let (stmts, checks) =
+            without_checks(statements(src.text.split("\"\"\"").nth(2).expect("docstring then code"), "#"), "julia");
+        assert_eq!(checks, c_checks(&l), "{}", src.text);
         assert!(stmts[0].starts_with(&format!("function {}(", src.function)) && balanced(&stmts[0]));
         assert_eq!(stmts.last().map(String::as_str), Some("end"));
         assert_eq!(stmts.iter().filter(|s| s.as_str() == "end").count(), 1);
@@ -1209,8 +1252,13 @@ def joined(text, comment):
     return out
 
 def assignments(lines):
-    res = []
+    # the checks of the divisions are not assignments of the model
+    res, nan_block = [], False
     for s in lines:
+        nan_block = nan_block or s == "if (robotc_division /= 0) then"
+        if nan_block or s.startswith("robotc_ok = "):
+            nan_block = nan_block and s != "end if"
+            continue
         m = re.match(r"^(\w+) = (.*)$", s)
         if m:
             res.append((m.group(1), m.group(2)))
