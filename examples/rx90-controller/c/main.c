@@ -2,11 +2,13 @@
  * dynamic model under the generated computed-torque controller module
  * (../generated/c/RX90_ctc_controller.h), exact parameters, RK4. With
  * Kp = w^2, Kd = 2w the error obeys e'' + 2w e' + w^2 e = 0 (guide 3.124), so
- * |e(t)| <= (|e0| + (|e0'| + w|e0|) t) exp(-w t). Exits 1 if the error leaves that bound.
+ * |e(t)| <= (|e0| + (|e0'| + w|e0|) t) exp(-w t). Exits 1 if the error leaves that bound
+ * or the direct dynamic model reports a singular configuration.
  * Build: cc -std=c99 -Wall -Wextra -Werror main.c robot.c ../generated/c/RX90_ctc_controller.c
  *        ../generated/c/RX90_ddm.c -lm */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "../generated/c/RX90_ctc_controller.h"
 #include "robot.h"
@@ -55,7 +57,10 @@ static void derivative(const RX90_ctc_controller *c, double t, const RX90_ctc_st
     double torque[RX90_N];
     reference(t, &r);
     RX90_ctc_torque(c, s, &r, torque);
-    rx90_acceleration(&c->params, s, torque, d->qp);
+    if (rx90_acceleration(&c->params, s, torque, d->qp) != 0) {
+        fprintf(stderr, "the robot's direct dynamic model is singular at t = %g\n", t);
+        exit(1);
+    }
     for (int k = 0; k < RX90_N; k++) d->q[k] = s->qp[k];
 }
 

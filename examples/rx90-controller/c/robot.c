@@ -3,7 +3,7 @@
 #include "robot.h"
 #include "../generated/c/RX90_ddm.h"
 
-void rx90_acceleration(const RX90_ctc_params *p, const RX90_ctc_state *s, const double torque[RX90_CTC_N],
+int rx90_acceleration(const RX90_ctc_params *p, const RX90_ctc_state *s, const double torque[RX90_CTC_N],
                        double qdp[RX90_CTC_N]) {
     struct RX90_ddm_in in;
     struct RX90_ddm_out out;
@@ -95,11 +95,12 @@ void rx90_acceleration(const RX90_ctc_params *p, const RX90_ctc_state *s, const 
     in.GAM2 = torque[1];
     in.GAM1 = torque[0];
     in.G3 = p->G3;
-    RX90_ddm(&in, &out);
+    const int status = RX90_ddm(&in, &out);
     qdp[0] = out.QDP1;
     qdp[1] = out.QDP2;
     qdp[2] = out.QDP3;
     qdp[3] = out.QDP4;
     qdp[4] = out.QDP5;
     qdp[5] = out.QDP6;
+    return status;
 }

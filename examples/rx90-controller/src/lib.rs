@@ -177,12 +177,17 @@ impl Robot {
     }
 
     /// q̈ at `state` under the torques `torque`.
+    ///
+    /// # Panics
+    ///
+    /// If the direct dynamic model reports a singular configuration (an articulated inertia
+    /// zero to working precision): the robot's physical parameters are then not those of a robot.
     pub fn acceleration(&self, state: &State, torque: &[f64; N]) -> [f64; N] {
         let mut x = self.base;
         for (at, v) in self.at.iter().zip([&state.q, &state.qp, torque]) {
             set(&mut x, at, v);
         }
-        ddm::ddm_array(&x)
+        ddm::ddm_array(&x).expect("the RX-90's articulated inertias are not zero")
     }
 }
 
