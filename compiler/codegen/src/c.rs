@@ -30,6 +30,11 @@
 //! being NaN. A solve in the middle ([`robotc_symbolic::LinearSolve::then`]) is followed by
 //! `const double` locals for the entries of X that the rest reads (`const double QDPC1 =
 //! robotc_x[0];`), the intermediates after it, and the outputs.
+//!
+//! A listing that divides by a non-constant expression ([`crate::Listing::has_status`]) also
+//! returns `int`: before the first assignment that divides by d, `if (!(fabs(d) > t*eps*m))
+//! robotc_division = 1;` (the evaluator's rule, `regular_denominator`); at the end the
+//! outputs are NaN when it is set, and the status is 1.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{C_RESERVED, Namer, Names};

@@ -11,7 +11,10 @@
 //! `robotc_lu_solve(n, m, a, b, x, info)` (partial pivoting) or `robotc_cholesky_solve` on
 //! local `real(8)` arrays; the model subroutine then takes a last, optional argument
 //! `integer, intent(out), optional :: info` (0, or 1 when the matrix is singular or not
-//! positive definite, the outputs being NaN).
+//! positive definite, the outputs being NaN). A listing that divides by a non-constant
+//! expression takes `info` too: 1 (the outputs NaN) when a denominator is zero to working
+//! precision (`regular_denominator`, tested before the first assignment that divides
+//! by it into a local `robotc_division`).
 
 use crate::expr::{Lang, Printer};
 use crate::names::{FORTRAN_RESERVED, Namer, Names};

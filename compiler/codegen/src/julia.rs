@@ -9,6 +9,10 @@
 //! :L); check = false)`, the singularity rule of [`robotc_symbolic::solve::SINGULARITY_RULE`] on
 //! the pivots (`error("robotc: … singular")` or `… not positive definite`), then `robotc_x =
 //! robotc_f \ robotc_b`; the file then starts with `import LinearAlgebra`.
+//!
+//! A division by a non-constant expression is tested before the first assignment that divides
+//! by it (`regular_denominator`): `error("robotc: … divides by a denominator that is
+//! zero to working precision")`.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{JULIA_RESERVED, Namer, Names};

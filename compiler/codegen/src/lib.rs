@@ -39,6 +39,18 @@
 //! assignments read to local variables (C `const double`, Rust `let`, …) after the solve, and
 //! prints the rest as it prints a listing without a solve.
 //!
+//! # Division checks
+//!
+//! A listing that divides by a non-constant expression (`ddm`'s `1/Hj`, a symbolic inverse's
+//! `1/det`; `divisions`) is checked as the evaluator checks it
+//! (`robotc_models::listing::singular_denominator`, the 1×1 case of
+//! [`robotc_symbolic::solve::SINGULARITY_RULE`]): before the first assignment that divides by a
+//! denominator d, every emitter but the text listing and JSON tests `|d| > t·ε·Σ|tᵢ|`
+//! (`regular_denominator`), and the functions report a status as with a solve
+//! ([`Listing::has_status`]): C returns 1 (outputs NaN), Rust `Err(SolveError)`, Python raises
+//! `ZeroDivisionError`, MATLAB `robotc:division`, Fortran sets `info`, Julia raises. A listing
+//! that neither solves nor divides keeps its plain signature.
+//!
 //! # Conventions shared by the emitters
 //!
 //! - **Deterministic**: no dates, no hash-map order; the same listing gives the same text.
@@ -232,7 +244,7 @@ impl<'g> Listing<'g> {
 
     /// Whether the generated functions report a status (C `int`, Rust `Result`, Fortran `info`;
     /// Python, MATLAB and Julia raise): the listing has a solve, or divides by a non-constant
-    /// denominator ([`divisions`]), which they check by the evaluator's rule.
+    /// denominator (`divisions`), which they check by the evaluator's rule.
     pub fn has_status(&self) -> bool {
         self.solve.is_some() || !divisions(self).is_empty()
     }
@@ -520,7 +532,7 @@ fn reads_a_symbol(g: &Graph, e: ExprId) -> bool {
     matches!(g.node(e), Node::Sym(_)) || g.children(e).into_iter().any(|c| reads_a_symbol(g, c))
 }
 
-/// How a language writes the test of [`regular_denominator`].
+/// How a language writes the test of `regular_denominator`.
 pub(crate) struct CheckSyntax<'a> {
     /// The absolute value (`fabs`, `abs`, `np.abs`, `robotc_abs`).
     pub abs: &'a str,

@@ -10,6 +10,10 @@
 //! Cholesky `[robotc_r, robotc_p] = chol(robotc_a, 'lower')` and two triangular solves
 //! (`robotc:notpd` when `robotc_p ~= 0` or the rule holds for `diag(robotc_r).^2`). The matrices are built from the entries, so a model with a solve
 //! takes scalar inputs only (no element-wise batch).
+//!
+//! A division by a non-constant expression is tested before the first assignment that divides
+//! by it (`regular_denominator`, element-wise into `robotc_ok`):
+//! `error('robotc:division', …)` when the denominator is zero to working precision.
 
 use crate::expr::{Lang, Printer};
 use crate::names::{MATLAB_RESERVED, Namer, Names};

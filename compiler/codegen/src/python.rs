@@ -19,6 +19,11 @@
 //! equivalent on the condition number, κ∞(A) ≥ 1/(n·ε), and raises `ZeroDivisionError` when
 //! a matrix of the batch is singular so (Cholesky: the rule on the squared diagonal of L, and
 //! numpy's own `LinAlgError` turned into the same `ZeroDivisionError`).
+//!
+//! A division by a non-constant expression ([`crate::Listing::has_status`]) is tested before
+//! the first assignment that divides by it, by the evaluator's rule
+//! (`regular_denominator`): `ZeroDivisionError` naming the assignment when the
+//! denominator is zero to working precision (numpy: for some element of the batch).
 
 use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, PYTHON_RESERVED, sanitize};

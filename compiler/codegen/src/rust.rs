@@ -24,7 +24,9 @@
 //! `robotc_lu_solve` (partial pivoting) or `robotc_cholesky_solve` over fixed-size arrays
 //! (const generics, plain loops, no allocation, also in the `no_std` variant); both entry points
 //! then return `Result<_, SolveError>`, `Err` when the matrix is singular (a zero pivot) or not
-//! positive definite. After a solve in the middle ([`robotc_symbolic::LinearSolve::then`]), the
+//! positive definite. A listing that divides by a non-constant expression does the same
+//! ([`crate::Listing::has_status`]): `Err(SolveError)` when a denominator is zero to working
+//! precision, tested before the first assignment that divides by it. After a solve in the middle ([`robotc_symbolic::LinearSolve::then`]), the
 //! entries of X that the rest reads are `let` bindings (`let QDPC1: f64 = robotc_x[0][0];`).
 //!
 //! The file starts with `#![allow(...)]` for the naming and style lints
