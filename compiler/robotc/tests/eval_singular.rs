@@ -85,9 +85,12 @@ const PLANAR: &str = "robot Planar2 {
 }
 ";
 
+/// Values by input name.
+type Point = Vec<(&'static str, f64)>;
+
 /// The planar arm's values for `ddm`, with ZZ2 = `zz2` (IA2 = 0: ZZ2 = 0 is the singular
 /// inertia).
-fn planar_values(zz2: f64) -> Vec<(&'static str, f64)> {
+fn planar_values(zz2: f64) -> Point {
     let names = ["t1", "t2", "QP1", "QP2", "ZZ1", "MX1", "MY1", "IA1", "FV1", "FS1", "ZZ2"];
     let mut v: Vec<(&str, f64)> =
         names.into_iter().zip([0.1, 0.2, 0.3, -0.2, 0.2, 0.1, 0.0, 0.0, 0.0, 0.0, zz2]).collect();
@@ -121,7 +124,7 @@ fn eval_of_ddm_reports_a_division_by_a_zero_inertia() {
 /// of ZZ2 in [0, 0.05], the status then the outputs `name value`, and the files it needs into
 /// the directory): status 1 at ZZ2 = 0, where `robotc eval` reports the division; status 0 and
 /// the outputs of `robotc eval` at ZZ2 = 0.05.
-fn check_generated_ddm(format: &str, driver: &dyn Fn(&Path, &[Vec<(&'static str, f64)>]) -> String) {
+fn check_generated_ddm(format: &str, driver: &dyn Fn(&Path, &[Point]) -> String) {
     let dir = temp_dir(&format!("ddm_{format}"));
     std::fs::write(dir.join("planar.symo"), PLANAR).unwrap();
     let out = robotc(&dir, &["model", "--model", "ddm", "--format", format, "-o", ".", "planar.symo"]);
