@@ -39,6 +39,18 @@
 //! assignments read to local variables (C `const double`, Rust `let`, …) after the solve, and
 //! prints the rest as it prints a listing without a solve.
 //!
+//! # Division checks
+//!
+//! A listing that divides by a non-constant expression (`ddm`'s `1/Hj`, a symbolic inverse's
+//! `1/det`; `divisions`) is checked as the evaluator checks it
+//! (`robotc_models::listing::singular_denominator`, the 1×1 case of
+//! [`robotc_symbolic::solve::SINGULARITY_RULE`]): before the first assignment that divides by a
+//! denominator d, every emitter but the text listing and JSON tests `|d| > t·ε·Σ|tᵢ|`
+//! (`regular_denominator`), and the functions report a status as with a solve
+//! ([`Listing::has_status`]): C returns 1 (outputs NaN), Rust `Err(SolveError)`, Python raises
+//! `ZeroDivisionError`, MATLAB `robotc:division`, Fortran sets `info`, Julia raises. A listing
+//! that neither solves nor divides keeps its plain signature.
+//!
 //! # Conventions shared by the emitters
 //!
 //! - **Deterministic**: no dates, no hash-map order; the same listing gives the same text.
@@ -79,6 +91,8 @@ pub mod matlab;
 mod names;
 pub mod python;
 pub mod rust;
+
+use std::collections::{HashMap, HashSet};
 
 use robotc_symbolic::{Assignment, ExprId, Graph, LinearSolve, Node, OpCount, Optimized, SymbolId, SymbolKind};
 
@@ -226,6 +240,13 @@ impl<'g> Listing<'g> {
     /// Whether the solve is in the middle of the listing ([`LinearSolve::then`]).
     pub fn solve_continues(&self) -> bool {
         self.solve.as_ref().is_some_and(|s| s.then.is_some())
+    }
+
+    /// Whether the generated functions report a status (C `int`, Rust `Result`, Fortran `info`;
+    /// Python, MATLAB and Julia raise): the listing has a solve, or divides by a non-constant
+    /// denominator (`divisions`), which they check by the evaluator's rule.
+    pub fn has_status(&self) -> bool {
+        self.solve.is_some() || !divisions(self).is_empty()
     }
 
     /// Whether some assignment uses `sign`.
@@ -460,4 +481,105 @@ pub fn files(l: &Listing<'_>, format: Format) -> Vec<(String, String)> {
         }
         Format::PythonController => one(controller::emit_python(l)),
     }
+}
+
+/// A division of an assignment by a non-constant denominator (`1/H2`, `x/det`): the generated
+/// code checks it with the evaluator's rule (`robotc_models::listing::singular_denominator`, the
+/// 1×1 case of [`robotc_symbolic::solve::SINGULARITY_RULE`]) before the assignment.
+pub(crate) struct Division {
+    /// The denominator.
+    pub denominator: ExprId,
+    /// Its number of terms (1 when it is not a sum).
+    pub terms: usize,
+}
+
+/// The divisions of `l`'s assignments by a non-constant denominator, by assignment expression:
+/// each denominator under the first assignment that divides by it (the generated locals are
+/// constant, so one check covers the later ones), in node order.
+pub(crate) fn divisions(l: &Listing<'_>) -> HashMap<ExprId, Vec<Division>> {
+    let g = l.graph;
+    let mut seen = vec![false; g.len()];
+    let mut checked: HashSet<ExprId> = HashSet::new();
+    let mut plan: HashMap<ExprId, Vec<Division>> = HashMap::new();
+    for a in &l.assignments {
+        let mut found: Vec<ExprId> = Vec::new();
+        let mut stack = vec![a.expr];
+        while let Some(e) = stack.pop() {
+            if std::mem::replace(&mut seen[e.index()], true) {
+                continue;
+            }
+            if let Node::Pow(b, k) = g.node(e)
+                && *k < 0
+                && reads_a_symbol(g, *b)
+                && checked.insert(*b)
+            {
+                found.push(*b);
+            }
+            stack.extend(g.children(e));
+        }
+        found.sort();
+        let found = found
+            .into_iter()
+            .map(|d| Division { denominator: d, terms: if let Node::Add(ts) = g.node(d) { ts.len() } else { 1 } });
+        plan.entry(a.expr).or_default().extend(found);
+    }
+    plan.retain(|_, v| !v.is_empty());
+    plan
+}
+
+/// Whether `e` reads a symbol (is not a constant).
+fn reads_a_symbol(g: &Graph, e: ExprId) -> bool {
+    matches!(g.node(e), Node::Sym(_)) || g.children(e).into_iter().any(|c| reads_a_symbol(g, c))
+}
+
+/// How a language writes the test of `regular_denominator`.
+pub(crate) struct CheckSyntax<'a> {
+    /// The absolute value (`fabs`, `abs`, `np.abs`, `robotc_abs`).
+    pub abs: &'a str,
+    /// The product operator (`*`; MATLAB's element-wise ` .* `).
+    pub times: &'a str,
+    /// ε (a literal, or Fortran's `epsilon(1.0d0)`).
+    pub epsilon: &'a str,
+    /// What makes the number of terms a floating-point literal (`.0`, Fortran's `.0d0`).
+    pub float: &'a str,
+}
+
+impl CheckSyntax<'_> {
+    /// C, Rust (`abs` = `robotc_abs`), Python (`abs`, numpy `np.abs`) and Julia: `*` and ε's
+    /// literal ([`epsilon_literal`]).
+    pub(crate) fn plain<'a>(abs: &'a str, epsilon: &'a str) -> CheckSyntax<'a> {
+        CheckSyntax { abs, times: "*", epsilon, float: ".0" }
+    }
+}
+
+/// The test that `d` is regular, `ABS(d) > t*ε*Σ|tᵢ|`, in a language whose expressions
+/// `print` gives, written by `syntax`: the negation of the evaluator's `singular_denominator`
+/// (NaN fails it). The magnitude Σ|tᵢ| is the evaluator's: a sum, the sum of its terms'
+/// magnitudes; a product, their product; a positive power, the power of the base's; anything
+/// else (a symbol, a function, a quotient), its absolute value.
+pub(crate) fn regular_denominator(
+    g: &Graph,
+    d: &Division,
+    print: &dyn Fn(ExprId) -> String,
+    syntax: &CheckSyntax<'_>,
+) -> String {
+    fn magnitude(g: &Graph, e: ExprId, print: &dyn Fn(ExprId) -> String, syntax: &CheckSyntax<'_>) -> String {
+        let join = |fs: Vec<String>, op: &str| format!("({})", fs.join(op));
+        match g.node(e) {
+            Node::Add(ts) => join(ts.iter().map(|&t| magnitude(g, t, print, syntax)).collect(), " + "),
+            Node::Mul(fs) => join(fs.iter().map(|&f| magnitude(g, f, print, syntax)).collect(), syntax.times),
+            Node::Pow(b, k) if *k > 0 => join(vec![magnitude(g, *b, print, syntax); *k as usize], syntax.times),
+            _ => format!("{}({})", syntax.abs, print(e)),
+        }
+    }
+    let times = syntax.times;
+    format!(
+        "{}({}) > {}{}{times}{}{times}{}",
+        syntax.abs,
+        print(d.denominator),
+        d.terms,
+        syntax.float,
+        syntax.epsilon,
+        magnitude(g, d.denominator, print, syntax)
+    )
 }

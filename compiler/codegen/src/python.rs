@@ -19,6 +19,11 @@
 //! equivalent on the condition number, κ∞(A) ≥ 1/(n·ε), and raises `ZeroDivisionError` when
 //! a matrix of the batch is singular so (Cholesky: the rule on the squared diagonal of L, and
 //! numpy's own `LinAlgError` turned into the same `ZeroDivisionError`).
+//!
+//! A division by a non-constant expression ([`crate::Listing::has_status`]) is tested before
+//! the first assignment that divides by it, by the evaluator's rule
+//! (`regular_denominator`): `ZeroDivisionError` naming the assignment when the
+//! denominator is zero to working precision (numpy: for some element of the batch).
 
 use crate::expr::{Lang, Printer};
 use crate::names::{Namer, Names, PYTHON_RESERVED, sanitize};
@@ -171,14 +176,33 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
     {
         s.push_str(&solve_routine(c.method));
     }
+    let plan = crate::divisions(l);
+    // before an assignment: its divisions' checks
+    let checks = |a: &robotc_symbolic::Assignment| -> String {
+        let print = |e| p.print(e);
+        let epsilon = crate::epsilon_literal();
+        let (abs, open, close) =
+            if lang == Lang::Numpy { ("np.abs", "np.any(~(", "))") } else { ("abs", "not (", ")") };
+        plan.get(&a.expr).into_iter().flatten()
+            .map(|d| {
+                format!(
+                    "    if {open}{}{close}:\n        raise ZeroDivisionError(\"{} divides by a denominator that is zero to working precision\")\n",
+                    crate::regular_denominator(l.graph, d, &print, &crate::CheckSyntax::plain(abs, &epsilon)),
+                    a.name.replace(['\\', '"'], "_")
+                )
+            })
+            .collect()
+    };
     let params = defaults::arguments(&l.inputs, &names.inputs);
     s.push_str(&format!("\n\ndef {function}({}):\n", params.join(", ")));
     s.push_str(&format!("    \"\"\"Model {} of robot {}: returns {}.\"\"\"\n", l.model, l.robot, "OUTPUTS"));
     for (i, a) in l.intermediate_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {} = {}\n", names.intermediates[i], p.print(a.expr)));
     }
     let assigned = if solve.is_some() { &names.solve_inputs } else { &names.outputs };
     for (i, a) in l.output_assignments().iter().enumerate() {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {} = {}\n", assigned[i], p.print(a.expr)));
     }
     if let Some(c) = &solve {
@@ -229,6 +253,7 @@ fn module(l: &Listing<'_>, lang: Lang) -> Source {
         }
     }
     for (id, a) in then_assignments(l, &names) {
+        s.push_str(&checks(a));
         s.push_str(&format!("    {id} = {}\n", p.print(a.expr)));
     }
     let mut outs = names.outputs.clone();
