@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 mod base;
 mod build;
 mod check;
+mod draw;
 mod identify;
 mod init;
 mod loads;
@@ -181,6 +182,9 @@ enum Command {
     /// The load decomposition along a trajectory (docs/models/loads.md): total, resultant and
     /// partial torques on the motor shafts, energies, and plots.
     Loads(LoadsArgs),
+    /// Draw a robot at a configuration as SVG (docs/draw.md): frames, links along the common
+    /// normals, joint axes, loop closures.
+    Draw(draw::DrawArgs),
     /// Run the language server on standard input and output.
     Lsp,
     /// Generate every model `robotc.toml` asks for (docs/build.md): deterministic,
@@ -380,6 +384,7 @@ fn main() -> ExitCode {
                 identify::run(ir, &options)
             })
         }
+        Command::Draw(args) => draw::run(&args, &out),
         Command::Lsp => Ok(robotc_lsp::run_stdio()),
         Command::Model { model, format, output } => generate(&model, format, output.as_deref(), &out),
         Command::Eval { model, values } => eval(&model, &values, &out),
