@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# CI for the VS Code extension: install the pinned dev dependencies, run the grammar tests, build
-# the .vsix and check its contents. Run from anywhere: `bash editors/vscode/ci.sh`.
+# CI for the VS Code extension: install the pinned dev dependencies, run the grammar and Show robot
+# tests, build the .vsix and check its contents. Run from anywhere: `bash editors/vscode/ci.sh`.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
 
@@ -8,6 +8,15 @@ echo "== vscode extension: npm ci"
 npm ci --no-audit --no-fund --loglevel=error
 
 if command -v python3 > /dev/null; then python3 syntaxes/generate.py --check; fi
+
+# The "Show robot" tests run the real `robotc draw` (test/show-robot.test.js): build it (the
+# workspace's tests build the same binary later).
+if command -v cargo > /dev/null; then
+    echo "== vscode extension: cargo build -p robotc (for the Show robot tests)"
+    (cd ../.. && cargo build --locked --quiet -p robotc)
+    ROBOTC_BIN="$(cd ../.. && pwd)/target/debug/robotc"
+    export ROBOTC_BIN
+fi
 
 echo "== vscode extension: npm test"
 if ! npm test --silent > test.log 2>&1; then cat test.log; rm -f test.log; exit 1; fi

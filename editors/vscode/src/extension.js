@@ -3,11 +3,13 @@
 // Everything language-aware (diagnostics, hover, code lenses, commands, ...) lives in the server;
 // this client only starts it. Code-lens commands such as "generate" are executed server-side:
 // vscode-languageclient registers the server's executeCommandProvider commands itself and forwards
-// them with workspace/executeCommand.
+// them with workspace/executeCommand. The one client-side command, "robotc: Show robot", runs
+// `robotc draw` (src/showRobot.js).
 'use strict';
 
 const vscode = require('vscode');
 const { LanguageClient, TransportKind } = require('vscode-languageclient/node');
+const showRobot = require('./showRobot');
 
 /** @type {LanguageClient | undefined} */
 let client;
@@ -75,6 +77,8 @@ async function activate(context) {
       }
     })
   );
+
+  showRobot.register(context, vscode);
 
   await startClient();
 }
