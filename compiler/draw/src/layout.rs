@@ -8,7 +8,7 @@ use crate::view::View;
 /// The drawing's size in pixels: the plot, then the legend below it.
 pub const WIDTH: f64 = 800.0;
 pub const PLOT_HEIGHT: f64 = 560.0;
-pub const LEGEND_HEIGHT: f64 = 120.0;
+pub const LEGEND_HEIGHT: f64 = 124.0;
 /// The free border around the fitted points (labels and symbols are drawn in it).
 pub const MARGIN: f64 = 40.0;
 

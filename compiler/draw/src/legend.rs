@@ -8,6 +8,9 @@ use crate::scene::{FIXED_LINK, INK, LINK, LOOP_COLOR, PASSIVE_DASH, X_COLOR, Z_C
 use crate::svg::{Px, Stroke, Svg};
 use crate::view::View;
 
+/// Where the rows of symbols start, below the title, the configuration and a note.
+const ITEMS_TOP: f64 = 72.0;
+
 /// The most characters of the configuration line.
 const MAX_LINE: usize = 120;
 
@@ -65,12 +68,11 @@ pub fn draw(svg: &mut Svg, robot: &Robot, view: View, q: &[(String, f64)], notes
     svg.rect((0.0, top), (WIDTH, 1.0), "#d1d5db", None);
     let title = format!("{} ({}): {}", robot.name, robot.structure.describe(), view.describe());
     svg.text((12.0, top + 14.0), &title, 12.0, INK, "start");
-    let mut line = configuration(q);
+    svg.text((12.0, top + 32.0), &configuration(q), 11.0, INK, "start");
     if let Some(note) = notes.first() {
-        line = format!("{line}; {note}");
+        svg.text((12.0, top + 50.0), note, 11.0, LOOP_COLOR, "start");
     }
-    svg.text((12.0, top + 32.0), &line, 11.0, INK, "start");
-    let (mut x, mut y) = (12.0, top + 54.0);
+    let (mut x, mut y) = (12.0, top + ITEMS_TOP);
     for item in &ITEMS {
         let w = item_width(item.label);
         if x + w > WIDTH {
@@ -108,6 +110,6 @@ mod tests {
             }
             x += w;
         }
-        assert!(54.0 + 20.0 * rows as f64 + 6.0 <= crate::layout::LEGEND_HEIGHT, "{rows} rows");
+        assert!(ITEMS_TOP + 20.0 * rows as f64 + 6.0 <= crate::layout::LEGEND_HEIGHT, "{rows} rows");
     }
 }

@@ -64,11 +64,13 @@ fn joint_values(q: &[String], joints: &[String]) -> Result<HashMap<String, f64>,
 pub fn run(args: &DrawArgs, out: &Reporter) -> Result<ExitCode, String> {
     let (ws, file) = crate::load(&args.file)?;
     let ir = crate::checked_ir(&ws.db, file, &args.file, args.robot.as_deref(), out)?;
-    values::warn_unknown_of(out, ir, args.values.as_deref())?;
-    let mut given: HashMap<String, f64> = match &args.values {
-        Some(path) => crate::model::read_values(path)?.into_iter().collect(),
-        None => HashMap::new(),
-    };
+    let mut given: HashMap<String, f64> = HashMap::new();
+    if let Some(path) = &args.values {
+        // read once: `--values` may be a pipe
+        let read = crate::model::read_values(path)?;
+        values::warn_unknown(out, path, &read, &ir.name, &values::robot_symbols(ir));
+        given.extend(read);
+    }
     let joints: Vec<String> = ir.frames.iter().filter_map(|f| f.joint.as_ref().map(|v| v.q.clone())).collect();
     given.extend(joint_values(&args.q, &joints)?);
     let view = View::from_name(&args.view).expect("clap accepts the views only");
