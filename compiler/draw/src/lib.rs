@@ -15,13 +15,14 @@
 //!
 //! The views ([`View`]) are orthographic projections of frame 0, scaled to fit ([`layout`]).
 //! Every frame origin is a `<circle class="origin" data-frame="j" data-name="…" cx cy>` (with
-//! `data-var`, `data-q` for a joint) whose centre is written exactly, and the root `<svg>`
+//! `data-var`, `data-q` for a joint) whose centre is written to 1e-9 px, and the root `<svg>`
 //! carries `data-view`, `data-scale` and `data-origin-x`/`-y`: a point p of frame 0 with view
 //! coordinates (u, v) is drawn at (origin-x + scale·u, origin-y − scale·v), so a reader can
 //! check the drawing against any other computation of 0Tj.
 //!
 //! Invariants: the drawing is a pure function of the robot, the values and the options (no
-//! dates, no randomness: the same bytes every run); every geometric parameter has a value or
+//! dates, no randomness: the same bytes every run; the numbers a reader parses are rounded,
+//! 1e-9 px, 1e-12 for joint values, so that an ulp of a platform's sine does not change them); every geometric parameter has a value or
 //! [`draw`] refuses with the list of those that have none; nothing panics on a robot the front
 //! end accepted.
 

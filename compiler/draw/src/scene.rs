@@ -7,7 +7,7 @@ use robotc_ir::{FrameRole, Robot, Sigma};
 use crate::layout::{Canvas, LEGEND_HEIGHT, PLOT_HEIGHT, WIDTH};
 use crate::legend;
 use crate::pose::{Poses, Vec3};
-use crate::svg::{Px, Stroke, Svg};
+use crate::svg::{Px, Stroke, Svg, decimal};
 use crate::view::View;
 
 pub const INK: &str = "#1f2937";
@@ -96,9 +96,9 @@ pub fn render(robot: &Robot, poses: &Poses, view: View, q: &[(String, f64)], not
     let root = [
         ("data-robot", robot.name.clone()),
         ("data-view", view.name().to_string()),
-        ("data-scale", canvas.scale.to_string()),
-        ("data-origin-x", canvas.origin.0.to_string()),
-        ("data-origin-y", canvas.origin.1.to_string()),
+        ("data-scale", decimal(canvas.scale, 9)),
+        ("data-origin-x", decimal(canvas.origin.0, 9)),
+        ("data-origin-y", decimal(canvas.origin.1, 9)),
     ];
     let mut svg = Svg::new(WIDTH, PLOT_HEIGHT + LEGEND_HEIGHT, &root);
     svg.title(&format!("{}: {} view", robot.name, view.name()));
@@ -288,7 +288,7 @@ impl Scene<'_> {
                     data.push(("data-name", f.name.clone()));
                     if let Some((name, value)) = f.joint.as_ref().and_then(|v| q.iter().find(|(n, _)| *n == v.q)) {
                         data.push(("data-var", name.clone()));
-                        data.push(("data-q", value.to_string()));
+                        data.push(("data-q", decimal(*value, 12)));
                     }
                 }
             }

@@ -30,6 +30,15 @@ fn c(x: f64) -> String {
     if s == "-0.000" { "0.000".to_string() } else { s }
 }
 
+/// `x` with at most `digits` decimals, trailing zeros left out (`0.5`, `-1.25`, `0`): numbers
+/// that a reader parses back, the same text on every machine unless a value lies within an ulp
+/// of a rounding boundary.
+pub fn decimal(x: f64, digits: usize) -> String {
+    let s = format!("{x:.digits$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
+    if s == "-0" { "0".to_string() } else { s.to_string() }
+}
+
 /// The document being written.
 pub struct Svg {
     w: XmlWriter,
@@ -141,15 +150,14 @@ impl Svg {
         self.w.end_element();
     }
 
-    /// A circle centred exactly at `(x, y)`: the coordinates written with Rust's shortest
-    /// round-trip formatting, so a reader gets the f64 back.
+    /// A circle whose centre a reader reads back: written to 1e-9 px.
     pub fn exact_circle(&mut self, (x, y): Px, r: f64, fill: &str, data: &[(&str, String)]) {
         self.w.start_element("circle");
         for (name, value) in data {
             self.w.write_attribute(name, value);
         }
-        self.w.write_attribute("cx", &x);
-        self.w.write_attribute("cy", &y);
+        self.w.write_attribute("cx", &decimal(x, 9));
+        self.w.write_attribute("cy", &decimal(y, 9));
         self.w.write_attribute("r", &r);
         self.w.write_attribute("fill", fill);
         self.w.end_element();
@@ -175,5 +183,19 @@ impl Svg {
         let mut s = self.w.end_document();
         s.push('\n');
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimal;
+
+    #[test]
+    fn decimals_leave_out_trailing_zeros() {
+        for (x, digits, want) in [(0.5, 9, "0.5"), (-1.25, 9, "-1.25"), (0.0, 9, "0"), (-1e-12, 9, "0"), (2.0, 3, "2")]
+        {
+            assert_eq!(decimal(x, digits), want);
+        }
+        assert_eq!(decimal(1.0 / 3.0, 12), "0.333333333333");
     }
 }

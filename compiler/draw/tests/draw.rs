@@ -148,7 +148,12 @@ fn check(robot: &Robot, values: &HashMap<String, f64>, view: View, close_loops: 
     assert_eq!(read.origins.len(), robot.frames.len() + 1, "{}: one origin a frame", robot.name);
     assert_eq!(read.q.len(), drawing.configuration.len());
     for (name, value) in &drawing.configuration {
-        assert_eq!(read.q[name], *value, "{}: data-q of {name}", robot.name);
+        assert!(
+            (read.q[name] - value).abs() <= 1e-12,
+            "{}: data-q of {name}: {} for {value}",
+            robot.name,
+            read.q[name]
+        );
     }
     let poses = reference_poses(robot, values, &read.q);
     for (j, t) in poses.iter().enumerate() {
