@@ -36,14 +36,14 @@ const SOLID: Stroke = Stroke::solid(INK, 2.0);
 /// The symbols, in the legend's order; each sample is drawn in the 24 × 14 px box left of `at`.
 const ITEMS: [Item; 8] = [
     Item { label: "link, path (1.3)", sample: |svg, (x, y)| svg.line((x, y), (x + 24.0, y), LINK) },
-    Item { label: "revolute", sample: |svg, (x, y)| svg.circle((x + 12.0, y), 6.5, "#ffffff", Some(SOLID), &[]) },
+    Item { label: "revolute", sample: |svg, (x, y)| svg.circle((x + 12.0, y), 6.5, "#ffffff", Some(SOLID)) },
     Item {
         label: "prismatic",
         sample: |svg, (x, y)| svg.rect((x + 6.0, y - 6.0), (12.0, 12.0), "#ffffff", Some(SOLID)),
     },
     Item {
         label: "passive",
-        sample: |svg, (x, y)| svg.circle((x + 12.0, y), 6.5, "#ffffff", Some(SOLID.dashed(PASSIVE_DASH)), &[]),
+        sample: |svg, (x, y)| svg.circle((x + 12.0, y), 6.5, "#ffffff", Some(SOLID.dashed(PASSIVE_DASH))),
     },
     Item { label: "fixed or tool frame", sample: |svg, (x, y)| svg.line((x, y), (x + 24.0, y), FIXED_LINK) },
     Item { label: "x axis", sample: |svg, (x, y)| svg.line((x, y), (x + 24.0, y), Stroke::solid(X_COLOR, 1.8)) },

@@ -58,7 +58,7 @@ pub fn kind(robot: &Robot, j: usize) -> Kind {
 /// The length of a joint frame's axes: 15 % of the largest extent of the robot in frame 0, or
 /// 0.1 when every origin is at one point.
 pub fn axis_length(poses: &Poses) -> f64 {
-    let points = poses.paths.iter().flatten().chain(poses.frames.iter().map(|p| &p.origin));
+    let points = poses.paths.iter().skip(1).flatten().chain(poses.frames.iter().map(|p| &p.origin));
     let mut extent = 0.0_f64;
     for k in 0..3 {
         let (lo, hi) = points.clone().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p[k]), b.max(p[k])));
@@ -172,7 +172,7 @@ impl Scene<'_> {
             let (a, b) = (self.px(self.poses.frames[lp.cut].origin), self.px(self.poses.frames[lp.closure].origin));
             let gap = ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
             if gap < 1.0 {
-                svg.circle(a, 11.0, "none", Some(Stroke::solid(LOOP_COLOR, 2.0)), &[]);
+                svg.circle(a, 11.0, "none", Some(Stroke::solid(LOOP_COLOR, 2.0)));
             } else {
                 svg.line(a, b, Stroke::solid(LOOP_COLOR, 2.0).dashed("6 3"));
             }
@@ -217,9 +217,9 @@ impl Scene<'_> {
         let n = (dx * dx + dy * dy).sqrt();
         if n < END_ON {
             let r = 10.0;
-            svg.circle(a, r, "none", Some(s), &[]);
+            svg.circle(a, r, "none", Some(s));
             if self.canvas.view.depth(dir) > 0.0 {
-                svg.circle(a, 1.5, s.color, None, &[]);
+                svg.circle(a, 1.5, s.color, None);
             } else {
                 let k = r * std::f64::consts::FRAC_1_SQRT_2;
                 svg.line((a.0 - k, a.1 - k), (a.0 + k, a.1 + k), Stroke::solid(s.color, 1.0));
@@ -254,7 +254,7 @@ impl Scene<'_> {
                 if prismatic {
                     svg.rect((at.0 - 6.0, at.1 - 6.0), (12.0, 12.0), "#ffffff", Some(s));
                 } else {
-                    svg.circle(at, 6.5, "#ffffff", Some(s), &[]);
+                    svg.circle(at, 6.5, "#ffffff", Some(s));
                 }
             };
             let solid = Stroke::solid(INK, 2.0);

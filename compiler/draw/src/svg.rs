@@ -134,12 +134,9 @@ impl Svg {
         self.w.end_element();
     }
 
-    /// A circle, its centre to a thousandth of a pixel; `data` are extra attributes.
-    pub fn circle(&mut self, (x, y): Px, r: f64, fill: &str, stroke: Option<Stroke>, data: &[(&str, String)]) {
+    /// A circle, its centre to a thousandth of a pixel.
+    pub fn circle(&mut self, (x, y): Px, r: f64, fill: &str, stroke: Option<Stroke>) {
         self.w.start_element("circle");
-        for (name, value) in data {
-            self.w.write_attribute(name, value);
-        }
         self.w.write_attribute("cx", &c(x));
         self.w.write_attribute("cy", &c(y));
         self.w.write_attribute("r", &r);
