@@ -122,16 +122,18 @@ fn axis(ctx: &mut Ctx, node: Node, kind: Option<JointKind>) -> [f64; 3] {
 /// A `<limit>`: `effort` and `velocity` are required (urdfdom rejects a limit without them);
 /// `lower` and `upper` are optional (urdfdom reads them as 0).
 fn limit(ctx: &mut Ctx, node: Node) -> Option<Limit> {
-    let why = |what: &str| {
-        Some(format!("urdfdom requires `effort` and `velocity` in every `<limit>`: write the joint's maximum {what}"))
-    };
-    let lower = ctx.opt_number(node, "lower");
-    let upper = ctx.opt_number(node, "upper");
-    let effort = ctx.required_number(node, "effort", why("effort (N*m or N)"));
-    let velocity = ctx.required_number(node, "velocity", why("velocity (rad/s or m/s)"));
-    let ok = [("lower", lower), ("upper", upper)]
-        .into_iter()
-        .all(|(name, value)| value.is_some() || attribute(node, name).is_none());
+    let missing: Vec<&str> = ["effort", "velocity"].into_iter().filter(|a| attribute(node, a).is_none()).collect();
+    if !missing.is_empty() {
+        let list = missing.iter().map(|a| format!("`{a}`")).collect::<Vec<_>>().join(" and no ");
+        ctx.error(
+            ctx.node_pos(node),
+            format!("`<limit>` has no {list} attribute: urdfdom requires `effort` and `velocity`"),
+            Some("write the joint's maximum effort (N*m or N) and velocity (rad/s or m/s), e.g. `effort=\"150\" velocity=\"3.15\"`".into()),
+        );
+    }
+    let [lower, upper, effort, velocity] = ["lower", "upper", "effort", "velocity"].map(|a| ctx.opt_number(node, a));
+    let ok =
+        ["lower", "upper"].into_iter().zip([lower, upper]).all(|(a, v)| v.is_some() || attribute(node, a).is_none());
     (ok && effort.is_some() && velocity.is_some()).then_some(Limit {
         pos: ctx.node_pos(node),
         lower,

@@ -1,14 +1,14 @@
 //! "Did you mean …?": the closest of some names to a misspelt one.
 
-/// The candidate nearest to `written` by edit distance, if it is near enough to be a typo
-/// (at most a third of the longer name's characters differ, and not zero: an exact match is
-/// no suggestion).
+/// The candidate nearest to `written` by edit distance, ignoring case, if it is near enough
+/// to be a typo: at most two characters differ, and at most a quarter of the longer name's.
+/// An exact match is no suggestion.
 pub(super) fn closest<'c>(written: &str, candidates: impl IntoIterator<Item = &'c str>) -> Option<&'c str> {
     candidates
         .into_iter()
         .map(|c| (distance(&written.to_lowercase(), &c.to_lowercase()), c))
         .filter(|&(d, c)| d > 0 || written != c)
-        .filter(|&(d, c)| 3 * d <= written.chars().count().max(c.chars().count()))
+        .filter(|&(d, c)| d <= 2 && 4 * d <= written.chars().count().max(c.chars().count()))
         .min_by_key(|&(d, _)| d)
         .map(|(_, c)| c)
 }
@@ -39,6 +39,7 @@ mod tests {
         assert_eq!(closest("panda_lnk1", links), Some("panda_link1"));
         assert_eq!(closest("Revolute", ["revolute", "fixed"]), Some("revolute"));
         assert_eq!(closest("gripper", links), None);
+        assert_eq!(closest("ee_link", ["base_link", "tool0"]), None);
         assert_eq!(closest("panda_hand", links), None);
     }
 }

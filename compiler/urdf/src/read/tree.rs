@@ -41,12 +41,14 @@ pub(super) fn build(
         })
         .collect();
     let resolved: Vec<(usize, usize)> = resolved.into_iter().collect::<Option<_>>()?;
-    let parent_of = parents(ctx, &links, &joints, &resolved);
+    // A link with two parents usually means that one of its joints was meant for another
+    // link, which is then a root: the roots are counted only when every link has one parent.
+    let (parent_of, one_parent_each) = parents(ctx, &links, &joints, &resolved);
     let cyclic = cycles(ctx, &links, &joints, &resolved, &parent_of);
-    let root = root(ctx, &links, &parent_of);
-    if cyclic {
+    if cyclic || !one_parent_each {
         return None;
     }
+    let root = root(ctx, &links, &parent_of);
     let joints = joints
         .into_iter()
         .zip(resolved)
@@ -104,10 +106,17 @@ fn resolve(ctx: &mut Ctx, index: &HashMap<&str, usize>, link: Option<&LinkRef>, 
     None
 }
 
-/// The joint whose child each link is (`None` for roots). A link that is the child of two
-/// joints is an error at the second one.
-fn parents(ctx: &mut Ctx, links: &[UrdfLink], joints: &[RawJoint], resolved: &[(usize, usize)]) -> Vec<Option<usize>> {
+/// The joint whose child each link is (`None` for roots), the first one when there are two,
+/// and whether every link has at most one. A link that is the child of two joints is an
+/// error at the second one.
+fn parents(
+    ctx: &mut Ctx,
+    links: &[UrdfLink],
+    joints: &[RawJoint],
+    resolved: &[(usize, usize)],
+) -> (Vec<Option<usize>>, bool) {
     let mut parent_of = vec![None; links.len()];
+    let mut one_each = true;
     for (j, &(_, child)) in resolved.iter().enumerate() {
         match parent_of[child] {
             None => parent_of[child] = Some(j),
@@ -123,10 +132,11 @@ fn parents(ctx: &mut Ctx, links: &[UrdfLink], joints: &[RawJoint], resolved: &[(
                     ),
                     Some("a URDF is a tree: each link has one parent joint (URDF cannot hold closed loops)".into()),
                 );
+                one_each = false;
             }
         }
     }
-    parent_of
+    (parent_of, one_each)
 }
 
 fn joint_name(joint: &RawJoint) -> &str {
@@ -175,7 +185,7 @@ fn cycles(
             let at = path.iter().position(|&l| l == closed_at).unwrap_or(0);
             // From the top down: each link's parent joint.
             let cycle: Vec<usize> = path[at..].iter().rev().filter_map(|&l| parent_of[l]).collect();
-            report_cycle(ctx, links, joints, &cycle, &path[at..]);
+            report_cycle(ctx, links, joints, &cycle, resolved);
             found = true;
         }
         for l in path {
@@ -185,17 +195,21 @@ fn cycles(
     found
 }
 
-fn report_cycle(ctx: &mut Ctx, links: &[UrdfLink], joints: &[RawJoint], cycle: &[usize], path: &[usize]) {
-    let Some(first) = cycle.iter().copied().min_by_key(|&j| joints[j].pos) else {
+/// Reports a cycle, given its joints from parent to child and their children's links, at its
+/// first joint in the document, naming the joints and links from there.
+fn report_cycle(ctx: &mut Ctx, links: &[UrdfLink], joints: &[RawJoint], cycle: &[usize], resolved: &[(usize, usize)]) {
+    let Some(start) = (0..cycle.len()).min_by_key(|&k| joints[cycle[k]].pos) else {
         return;
     };
-    let message = if cycle.len() == 1 {
-        format!("joint `{}` joins link `{}` to itself", joint_name(&joints[first]), links[path[0]].name)
+    let first = cycle[start];
+    let order: Vec<usize> = cycle[start..].iter().chain(&cycle[..start]).copied().collect();
+    let message = if order.len() == 1 {
+        format!("joint `{}` joins link `{}` to itself", joint_name(&joints[first]), links[resolved[first].0].name)
     } else {
-        let mut names: Vec<&str> = path.iter().rev().map(|&l| links[l].name.as_str()).collect();
-        names.push(names[0]);
-        let joint_names: Vec<String> = cycle.iter().map(|&j| format!("`{}`", joint_name(&joints[j]))).collect();
-        format!("the joints {} form a cycle: {}", joint_names.join(", "), names.join(" → "))
+        let joint_names: Vec<String> = order.iter().map(|&j| format!("`{}`", joint_name(&joints[j]))).collect();
+        let mut chain = vec![links[resolved[first].0].name.as_str()];
+        chain.extend(order.iter().map(|&j| links[resolved[j].1].name.as_str()));
+        format!("the joints {} form a cycle: {}", joint_names.join(", "), chain.join(" → "))
     };
     ctx.error(
         joints[first].pos,

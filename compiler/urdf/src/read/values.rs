@@ -64,13 +64,13 @@ impl<'a, 'input> Ctx<'a, 'input> {
         }
     }
 
-    /// Exactly `N` finite numbers, or an error (`None`).
+    /// Exactly `N` finite numbers, or an error (`None`): the first token that is not a finite
+    /// number, else the count.
     fn parse_numbers<const N: usize>(&mut self, node: Node, attr: &Attribute) -> Option<[f64; N]> {
         let tag = node.tag_name().name();
         let name = attr.name();
         let mut out = [0.0; N];
         let mut count = 0;
-        let mut ok = true;
         for (offset, token) in tokens(attr.value()) {
             match token.parse::<f64>() {
                 Ok(x) if x.is_finite() => {
@@ -81,7 +81,7 @@ impl<'a, 'input> Ctx<'a, 'input> {
                 Ok(_) => {
                     let pos = self.value_pos(attr, offset);
                     self.error(pos, format!("`{name}` of `<{tag}>`: `{token}` is not a finite number"), None);
-                    ok = false;
+                    return None;
                 }
                 Err(_) => {
                     let pos = self.value_pos(attr, offset);
@@ -93,19 +93,19 @@ impl<'a, 'input> Ctx<'a, 'input> {
                         "write a decimal number such as `0.25` or `-1.5e-3` (in SI units: m, rad, kg)".to_string()
                     };
                     self.error(pos, format!("`{name}` of `<{tag}>`: `{token}` is not a number"), Some(hint));
-                    ok = false;
+                    return None;
                 }
             }
             count += 1;
         }
-        if ok && count != N {
+        if count != N {
             let pos = self.value_pos(attr, 0);
             let needs = if N == 1 { "one number".to_string() } else { format!("{N} numbers") };
             let hint = if N == 1 { None } else { Some(format!("write {N} numbers separated by spaces")) };
             self.error(pos, format!("`{name}` of `<{tag}>` needs {needs}, found {count}"), hint);
-            ok = false;
+            return None;
         }
-        ok.then_some(out)
+        Some(out)
     }
 
     /// `N` numbers, or `None` when the attribute is absent or wrong (an error then).

@@ -11,11 +11,10 @@ pub(super) fn xml_error(text: &str, error: &roxmltree::Error) -> UrdfError {
     let pos = Pos { line: at.row, col: at.col };
     let end = end_of(text);
     let (pos, message, hint): (Pos, String, Option<String>) = match error {
-        E::UnknownNamespace(prefix, _) if prefix == "xacro" => (
-            pos,
-            xacro::MESSAGE.into(),
-            Some("the `xacro:` elements are xacro macros, which only xacro expands".into()),
-        ),
+        E::UnknownNamespace(prefix, _) if prefix == "xacro" => {
+            let hint = "the `xacro:` elements are xacro macros, which only xacro expands";
+            return UrdfError { pos, message: xacro::MESSAGE.into(), hint: Some(hint.into()) };
+        }
         E::UnknownNamespace(prefix, _) => (
             pos,
             format!("the namespace prefix `{prefix}` is not declared"),
@@ -30,6 +29,13 @@ pub(super) fn xml_error(text: &str, error: &roxmltree::Error) -> UrdfError {
             end,
             "the file ends before its elements are closed".into(),
             Some("the file looks truncated: every element needs its closing tag, down to `</robot>`".into()),
+        ),
+        E::UnknownEntityReference(name, _) => (
+            pos,
+            format!("unknown entity `&{name};`"),
+            Some(
+                "XML knows only `&lt;`, `&gt;`, `&amp;`, `&quot;`, `&apos;` and character references (`&#160;`)".into(),
+            ),
         ),
         E::NoRootNode => {
             (pos, "the file holds no XML element".into(), Some("a URDF file is a `<robot name=\"…\">` element".into()))
