@@ -19,8 +19,14 @@ impl<'a, 'input> Ctx<'a, 'input> {
         self.doc.input_text()
     }
 
-    /// The line and column of a byte offset of the text.
+    /// The line and column of a byte offset of the text (of the character that holds it, if
+    /// the offset falls inside one, or of the end of the text past it).
     pub fn pos_at(&self, byte: usize) -> Pos {
+        let text = self.text();
+        let mut byte = byte.min(text.len());
+        while !text.is_char_boundary(byte) {
+            byte -= 1;
+        }
         let p = self.doc.text_pos_at(byte);
         Pos { line: p.row, col: p.col }
     }

@@ -15,41 +15,29 @@ fn is_xacro_namespace(uri: &str) -> bool {
     uri.contains("xacro")
 }
 
-/// The xacro error at the first xacro element or substitution, if there is one.
-pub(super) fn detect(ctx: &Ctx, root: Node) -> Option<UrdfError> {
-    for node in root.descendants().filter(|n| n.is_element()) {
-        if node.tag_name().namespace().is_some_and(is_xacro_namespace) {
-            return Some(UrdfError {
-                pos: ctx.node_pos(node),
-                message: MESSAGE.into(),
-                hint: Some(format!(
-                    "`<xacro:{}>` is a xacro element, which only xacro expands",
-                    node.tag_name().name()
-                )),
-            });
-        }
-        if in_link_or_joint(node) {
-            for attr in node.attributes() {
-                if attr.value().contains("${") || attr.value().contains("$(") {
-                    return Some(UrdfError {
-                        pos: ctx.pos_at(attr.range_value().start),
-                        message: MESSAGE.into(),
-                        hint: Some(format!("`{}` is a xacro substitution, which only xacro expands", attr.value())),
-                    });
-                }
-            }
-        }
+/// The xacro error at the first xacro element, else at the first substitution, if there is
+/// one.
+pub(super) fn detect(ctx: &Ctx, robot: Node) -> Option<UrdfError> {
+    if let Some(node) =
+        robot.descendants().find(|n| n.is_element() && n.tag_name().namespace().is_some_and(is_xacro_namespace))
+    {
+        return Some(UrdfError {
+            pos: ctx.node_pos(node),
+            message: MESSAGE.into(),
+            hint: Some(format!("`<xacro:{}>` is a xacro element, which only xacro expands", node.tag_name().name())),
+        });
     }
-    None
-}
-
-/// The robot element itself, or an element inside one of its `<link>`s or `<joint>`s.
-fn in_link_or_joint(node: Node) -> bool {
-    let mut ancestors = node.ancestors().filter(|n| n.is_element()).collect::<Vec<_>>();
-    ancestors.reverse();
-    match ancestors.as_slice() {
-        [_robot] => true,
-        [_robot, top, ..] => matches!(top.tag_name().name(), "link" | "joint"),
-        _ => false,
-    }
+    let links_and_joints = robot
+        .children()
+        .filter(|n| n.is_element() && matches!(n.tag_name().name(), "link" | "joint"))
+        .flat_map(|n| n.descendants());
+    let substitution = std::iter::once(robot)
+        .chain(links_and_joints)
+        .flat_map(|n| n.attributes())
+        .find(|a| a.value().contains("${") || a.value().contains("$("))?;
+    Some(UrdfError {
+        pos: ctx.pos_at(substitution.range_value().start),
+        message: MESSAGE.into(),
+        hint: Some(format!("`{}` is a xacro substitution, which only xacro expands", substitution.value())),
+    })
 }
