@@ -2,7 +2,7 @@
 
 /// The candidate nearest to `written` by edit distance, ignoring case, if it is near enough
 /// to be a typo: at most two characters differ, and at most a quarter of the longer name's.
-/// An exact match is no suggestion.
+/// An exact match is no suggestion; of equally near candidates, the first.
 pub(super) fn closest<'c>(written: &str, candidates: impl IntoIterator<Item = &'c str>) -> Option<&'c str> {
     candidates
         .into_iter()
@@ -40,6 +40,7 @@ mod tests {
         assert_eq!(closest("Revolute", ["revolute", "fixed"]), Some("revolute"));
         assert_eq!(closest("gripper", links), None);
         assert_eq!(closest("ee_link", ["base_link", "tool0"]), None);
+        assert_eq!(closest("panda_link", links), Some("panda_link0"));
         assert_eq!(closest("panda_hand", links), None);
     }
 }

@@ -35,8 +35,8 @@ pub(super) fn build(
     let resolved: Vec<Option<(usize, usize)>> = joints
         .iter()
         .map(|j| {
-            let parent = resolve(ctx, &link_index, j.parent.as_ref(), "parent");
-            let child = resolve(ctx, &link_index, j.child.as_ref(), "child");
+            let parent = resolve(ctx, &links, &link_index, j.parent.as_ref(), "parent");
+            let child = resolve(ctx, &links, &link_index, j.child.as_ref(), "child");
             Some((parent?, child?))
         })
         .collect();
@@ -93,13 +93,20 @@ fn unique_names<'n>(
     ok.then(|| index.into_iter().map(|(name, (i, _))| (name, i)).collect())
 }
 
-/// The index of a joint's parent or child link; an unknown name is an error.
-fn resolve(ctx: &mut Ctx, index: &HashMap<&str, usize>, link: Option<&LinkRef>, role: &str) -> Option<usize> {
+/// The index of a joint's parent or child link; an unknown name is an error (with the nearest
+/// name, the first in the document among equally near ones).
+fn resolve(
+    ctx: &mut Ctx,
+    links: &[UrdfLink],
+    index: &HashMap<&str, usize>,
+    link: Option<&LinkRef>,
+    role: &str,
+) -> Option<usize> {
     let link = link?;
     if let Some(&i) = index.get(link.name.as_str()) {
         return Some(i);
     }
-    let hint = closest(&link.name, index.keys().copied())
+    let hint = closest(&link.name, links.iter().map(|l| l.name.as_str()))
         .map(|near| format!("did you mean `{near}`?"))
         .or_else(|| Some("name a `<link>` of this robot".into()));
     ctx.error(link.pos, format!("the {role} link `{}` does not exist", link.name), hint);

@@ -41,9 +41,9 @@ pub(super) fn xml_error(text: &str, error: &roxmltree::Error) -> UrdfError {
             (pos, "the file holds no XML element".into(), Some("a URDF file is a `<robot name=\"…\">` element".into()))
         }
         E::DtdDetected => (
-            text.find("<!DOCTYPE").map_or(pos, |byte| pos_of(text, byte)),
-            "a DTD (`<!DOCTYPE …>`) is not allowed in a URDF file".into(),
-            Some("remove the `<!DOCTYPE …>` declaration".into()),
+            doctype(text).map_or(pos, |byte| pos_of(text, byte)),
+            "a DTD (`<!DOCTYPE …>`) is not read: its entities could expand without bound".into(),
+            Some("remove the `<!DOCTYPE …>` declaration and write its entities' values in their place".into()),
         ),
         other => (pos, described(other), None),
     };
@@ -57,6 +57,22 @@ fn described(error: &roxmltree::Error) -> String {
     match text.strip_suffix(&suffix) {
         Some(stripped) => stripped.to_string(),
         None => text.replacen(&suffix, "", 1),
+    }
+}
+
+/// Where `<!DOCTYPE` starts: in the prolog, after comments and processing instructions.
+fn doctype(text: &str) -> Option<usize> {
+    let mut rest = text.trim_start_matches('\u{feff}');
+    loop {
+        rest = rest.trim_start();
+        let skip = if rest.starts_with("<!--") {
+            rest.find("-->")? + 3
+        } else if rest.starts_with("<?") {
+            rest.find("?>")? + 2
+        } else {
+            return rest.starts_with("<!DOCTYPE").then(|| text.len() - rest.len());
+        };
+        rest = &rest[skip..];
     }
 }
 
