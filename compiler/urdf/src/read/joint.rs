@@ -88,6 +88,15 @@ fn link_ref(ctx: &mut Ctx, node: Node, tag: &str) -> Option<LinkRef> {
         );
         return None;
     };
+    if attribute(element, "link").is_none() {
+        let written = attribute(element, "name").map_or("…", |a| a.value());
+        ctx.error(
+            ctx.node_pos(element),
+            format!("`<{tag}>` has no `link` attribute"),
+            Some(format!("write `<{tag} link=\"{written}\"/>`")),
+        );
+        return None;
+    }
     let name = ctx.required_str(element, "link")?;
     Some(LinkRef { name: name.to_string(), pos: ctx.attribute_pos(element, "link") })
 }
