@@ -123,13 +123,7 @@ fn geometry(ctx: &mut Ctx, node: Node) -> Option<Geometry> {
         return None;
     };
     match shape.tag_name().name() {
-        "box" => match attribute(shape, "size") {
-            Some(_) => ctx.opt_numbers(shape, "size").map(|size| Geometry::Box { size }),
-            None => {
-                ctx.required_str(shape, "size");
-                None
-            }
-        },
+        "box" => ctx.required_numbers(shape, "size", None).map(|size| Geometry::Box { size }),
         "cylinder" => {
             let radius = ctx.required_number(shape, "radius", None);
             let length = ctx.required_number(shape, "length", None);

@@ -129,13 +129,23 @@ impl<'a, 'input> Ctx<'a, 'input> {
         self.opt_number(node, name).unwrap_or(default)
     }
 
-    /// One required number (an error when it is absent, with `why` as the hint).
-    pub fn required_number(&mut self, node: Node, name: &str, why: Option<String>) -> Option<f64> {
+    /// `N` required numbers (an error when the attribute is absent, with `why` as the hint).
+    pub fn required_numbers<const N: usize>(
+        &mut self,
+        node: Node,
+        name: &str,
+        why: Option<String>,
+    ) -> Option<[f64; N]> {
         if attribute(node, name).is_none() {
             let tag = node.tag_name().name();
             self.error(self.node_pos(node), format!("`<{tag}>` has no `{name}` attribute"), why);
             return None;
         }
-        self.opt_number(node, name)
+        self.opt_numbers(node, name)
+    }
+
+    /// One required number.
+    pub fn required_number(&mut self, node: Node, name: &str, why: Option<String>) -> Option<f64> {
+        self.required_numbers::<1>(node, name, why).map(|[x]| x)
     }
 }
