@@ -65,6 +65,14 @@ const JOINT_EXTRA_FIELDS: [(&str, &str); 5] = [
     ("vars", "[a, b, …]: the variables of a composite joint's elements"),
 ];
 
+/// The limit fields of a revolute or prismatic joint (`robotc_sema::fields::LIMIT_FIELDS`).
+const LIMIT_FIELDS: [(&str, &str); 4] = [
+    ("lower", "the lower position limit of qj (angle, or length for a prismatic joint)"),
+    ("upper", "the upper position limit of qj (angle, or length for a prismatic joint)"),
+    ("velocity", "the velocity limit: the largest |q̇j| (rad/s, or m/s for a prismatic joint)"),
+    ("effort", "the effort limit: the largest |Γj| (N*m, or N for a prismatic joint)"),
+];
+
 /// The link fields (`robotc_sema::fields::LINK_FIELDS` and `MASS_FORM_FIELDS`).
 const LINK_FIELDS: [(&str, &str); 17] = [
     ("XX", "inertia XXj about the origin of frame j, in frame j (kg·m²)"),
@@ -606,12 +614,22 @@ fn complete(db: &dyn Db, file: SourceFile, offset: usize) -> Vec<CompletionItem>
         Level::Block(kind) => {
             if fresh {
                 let fields: Vec<(&str, &str)> = match kind {
-                    BlockKind::Joint => GEOMETRIC_FIELDS.iter().chain(JOINT_EXTRA_FIELDS.iter()).copied().collect(),
+                    BlockKind::Joint => GEOMETRIC_FIELDS
+                        .iter()
+                        .chain(JOINT_EXTRA_FIELDS.iter())
+                        .chain(LIMIT_FIELDS.iter())
+                        .copied()
+                        .collect(),
                     BlockKind::Frame | BlockKind::Element | BlockKind::Closure => {
                         let n = if kind == BlockKind::Closure { 4 } else { 6 };
                         GEOMETRIC_FIELDS[..n].to_vec()
                     }
-                    BlockKind::Cut => GEOMETRIC_FIELDS.iter().chain(JOINT_EXTRA_FIELDS[..3].iter()).copied().collect(),
+                    BlockKind::Cut => GEOMETRIC_FIELDS
+                        .iter()
+                        .chain(JOINT_EXTRA_FIELDS[..3].iter())
+                        .chain(LIMIT_FIELDS.iter())
+                        .copied()
+                        .collect(),
                     BlockKind::Link => LINK_FIELDS.to_vec(),
                     BlockKind::Wrench => WRENCH_FIELDS.to_vec(),
                     BlockKind::Base => BASE_FIELDS.to_vec(),
@@ -870,6 +888,7 @@ mod tests {
     fn completion_lists_are_the_compilers_lists() {
         assert_eq!(names(&GEOMETRIC_FIELDS), fields::GEOMETRIC_FIELDS.to_vec());
         assert_eq!(names(&JOINT_EXTRA_FIELDS), fields::JOINT_EXTRA_FIELDS.to_vec());
+        assert_eq!(names(&LIMIT_FIELDS), fields::LIMIT_FIELDS.to_vec());
         let link: Vec<&str> = fields::LINK_FIELDS.iter().map(|(n, _)| *n).chain(fields::MASS_FORM_FIELDS).collect();
         assert_eq!(names(&LINK_FIELDS), link);
         assert_eq!(names(&WRENCH_FIELDS), fields::WRENCH_FIELDS.iter().map(|(n, _)| *n).collect::<Vec<_>>());

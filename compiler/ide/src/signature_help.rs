@@ -9,7 +9,7 @@ use std::ops::Range;
 use std::path::Path;
 
 use robotc_db::{Db, SourceFile, module_path_of_use, queries};
-use robotc_sema::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS};
+use robotc_sema::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, LIMIT_FIELDS};
 use robotc_syntax::ast::{self, Item, UseImports};
 
 use crate::hover::element_text;
@@ -27,9 +27,9 @@ pub struct SignatureHelp {
 }
 
 /// The other fields of an elementary joint's block: `JOINT_EXTRA_FIELDS` but `vars`, which
-/// only a composite joint accepts.
+/// only a composite joint accepts, and the limits.
 fn elementary_extra_fields() -> impl Iterator<Item = &'static &'static str> {
-    JOINT_EXTRA_FIELDS.iter().filter(|f| **f != "vars")
+    JOINT_EXTRA_FIELDS.iter().filter(|f| **f != "vars").chain(LIMIT_FIELDS.iter())
 }
 
 /// The fields of a closure block.

@@ -5,6 +5,7 @@
 //! the frames of the tree).
 //!
 //! - [`Robot::frames`] is the geometric table (j, a(j), μ, σ, γ, b, α, d, θ, r);
+//!   Each frame carries its joint's [`JointLimits`] (SI, optional);
 //! - [`Robot::links`] is the dynamic table (XX … M, IA, FV, FS) and the external wrenches;
 //! - [`Robot::loops`] lists the cut joints k and closure frames k+B;
 //! - [`Robot::gravity`] and [`Robot::base`] are the additional parameters.
@@ -19,4 +20,4 @@ pub mod table;
 pub use expr::{Expr, Func};
 pub use number::Number;
 pub use params::param_values;
-pub use robot::{Base, Frame, FrameRole, JointVar, Link, Loop, Param, Robot, Sigma, Structure};
+pub use robot::{Base, Frame, FrameRole, JointLimits, JointVar, Link, Loop, Param, Robot, Sigma, Structure};

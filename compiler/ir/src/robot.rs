@@ -89,6 +89,47 @@ pub struct Frame {
     pub stiffness: Option<Expr>,
     /// The joint type and element index when the frame comes from a composite joint.
     pub composite: Option<(String, usize)>,
+    /// The joint's limits (none on fixed frames, `frame`s and closure frames).
+    pub limits: JointLimits,
+}
+
+/// The limits of a joint, each optional, in SI: `lower` and `upper` positions of qj (rad for a
+/// revolute joint, m for a prismatic one), the largest speed |q̇j| (rad/s or m/s) and the
+/// largest effort |Γj| (N·m or N). Not part of the guide's tables: the models do not use them;
+/// `robotc table`, the `.par` writer (a comment), the URDF export and the controllers'
+/// `LIMITS` table show them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct JointLimits {
+    pub lower: Option<Expr>,
+    pub upper: Option<Expr>,
+    pub velocity: Option<Expr>,
+    pub effort: Option<Expr>,
+}
+
+impl JointLimits {
+    /// The field names of the language, in the order of [`JointLimits::values`].
+    pub const NAMES: [&'static str; 4] = ["lower", "upper", "velocity", "effort"];
+
+    /// lower, upper, velocity, effort.
+    pub fn values(&self) -> [Option<&Expr>; 4] {
+        [self.lower.as_ref(), self.upper.as_ref(), self.velocity.as_ref(), self.effort.as_ref()]
+    }
+
+    /// The slot of a limit by its name in [`JointLimits::NAMES`].
+    pub fn slot_mut(&mut self, name: &str) -> Option<&mut Option<Expr>> {
+        match name {
+            "lower" => Some(&mut self.lower),
+            "upper" => Some(&mut self.upper),
+            "velocity" => Some(&mut self.velocity),
+            "effort" => Some(&mut self.effort),
+            _ => None,
+        }
+    }
+
+    /// No limit is given.
+    pub fn is_empty(&self) -> bool {
+        self.values().iter().all(Option::is_none)
+    }
 }
 
 impl Frame {

@@ -609,6 +609,7 @@ mod tests {
             joint: Some(JointVar { q: q.into(), qp: format!("QP{j}"), qdp: format!("QDP{j}") }),
             stiffness: None,
             composite: None,
+            limits: Default::default(),
         }
     }
 

@@ -1,7 +1,7 @@
 //! The fields each block accepts, with their dimensions: the one list the lowering checks
 //! (E0104) and the IDE completes and documents.
 
-use robotc_ir::Sigma;
+use robotc_ir::{JointLimits, Sigma};
 
 use crate::expr::Slot;
 use crate::units::Dim;
@@ -23,6 +23,23 @@ pub fn denavit_hartenberg(name: &str) -> Option<(&'static str, &'static str)> {
 
 /// The fields of a joint block besides the geometric ones.
 pub const JOINT_EXTRA_FIELDS: [&str; 5] = ["var", "qp", "qdp", "k", "vars"];
+
+/// The limit fields of a joint block: the one list of `robotc_ir::JointLimits::NAMES`.
+pub const LIMIT_FIELDS: [&str; 4] = JointLimits::NAMES;
+
+/// The slot of a limit field: `lower` and `upper` are positions of qj (an angle of a revolute
+/// joint, a length of a prismatic one), `velocity` a speed (rad/s or m/s), `effort` the
+/// joint's torque or force (N·m or N).
+pub fn limit_slot(field: &'static str, sigma: Sigma) -> Slot<'static> {
+    let prismatic = sigma == Sigma::Prismatic;
+    let pick = |revolute: Dim, prismatic_dim: Dim| if prismatic { prismatic_dim } else { revolute };
+    let (dim, angle) = match field {
+        "velocity" => (pick(Dim::RATE, Dim::VELOCITY), false),
+        "effort" => (pick(Dim::TORQUE, Dim::FORCE), false),
+        _ => (pick(Dim::NONE, Dim::LENGTH), !prismatic),
+    };
+    Slot { field, dim: Some(dim), angle, default_symbol: None }
+}
 
 /// The slot of a geometric field: an angle (γ, α, θ) or a length.
 pub fn geometric_slot(field: &'static str, sigma: Sigma) -> Slot<'static> {

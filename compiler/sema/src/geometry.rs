@@ -11,8 +11,9 @@ use robotc_syntax::ast::{self, JointKind, Modifier, Stmt};
 use robotc_syntax::{Diagnostic, Span};
 
 use crate::expr::{ExprLowerer, ParamInfo, Scope, Slot};
-use crate::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, denavit_hartenberg, geometric_slot};
+use crate::fields::{GEOMETRIC_FIELDS, JOINT_EXTRA_FIELDS, LIMIT_FIELDS, denavit_hartenberg, geometric_slot};
 use crate::joint_type::{JointTypes, sigma_of};
+use crate::limits::{Carrier, LimitFields};
 use crate::names::did_you_mean;
 use crate::numeric;
 use crate::params::lower_params;
@@ -744,6 +745,14 @@ fn lower_frame(
     let is_closure = matches!(proto.role, FrameRole::Closure { .. });
     let is_cut = matches!(proto.role, FrameRole::Cut { .. });
     let mut stiffness_field: Option<(Expr, Span)> = None;
+    let mut limits = LimitFields::default();
+    let carrier = match (&proto.composite, proto.sigma) {
+        _ if is_closure => Carrier::Closure,
+        (Some((type_name, _, _)), _) => Carrier::Composite(type_name),
+        (None, Sigma::Fixed) if proto.massless_virtual => Carrier::Frame,
+        (None, Sigma::Fixed) => Carrier::Fixed,
+        (None, sigma) => Carrier::Joint(sigma),
+    };
 
     let blocks: Vec<&ast::Block> = proto.block.into_iter().collect();
     for block in &blocks {
@@ -771,6 +780,10 @@ fn lower_frame(
                 let slot: Slot<'_> = geometric_slot(GEOMETRIC_FIELDS[index], proto.sigma);
                 let value = lowerer.slot(e, slot);
                 values[index] = values[index].clone().add(value);
+                continue;
+            }
+            if LIMIT_FIELDS.contains(&name) {
+                limits.lower(field, carrier, lowerer, diagnostics);
                 continue;
             }
             let allowed: &[&str] = if is_closure {
@@ -813,13 +826,15 @@ fn lower_frame(
                 };
                 (format!("`{name}` does not apply here"), why.to_string())
             } else {
-                let candidates = GEOMETRIC_FIELDS.iter().chain(JOINT_EXTRA_FIELDS.iter()).copied();
+                let candidates =
+                    GEOMETRIC_FIELDS.iter().chain(JOINT_EXTRA_FIELDS.iter()).chain(LIMIT_FIELDS.iter()).copied();
                 match denavit_hartenberg(name) {
                     Some((why, hint)) => (format!("unknown field `{name}`: {why}"), hint.to_string()),
                     None => (
                         format!("unknown field `{name}`"),
                         did_you_mean(name, candidates).unwrap_or_else(|| {
-                            "the fields are gamma, b, alpha, d, theta, r, var, qp, qdp, k".to_string()
+                            "the fields are gamma, b, alpha, d, theta, r, var, qp, qdp, k, lower, upper, velocity, effort"
+                                .to_string()
                         }),
                     ),
                 }
@@ -1022,6 +1037,9 @@ fn lower_frame(
             None
         }
     };
+    let scope = lowerer.scope;
+    let limits =
+        limits.finish(&proto.name, proto.sigma, &|s| scope.joint_vars.contains_key(s), &scope.values, diagnostics);
     let [gamma, b, alpha, d, theta, r] = values;
     let frame = Frame {
         j,
@@ -1039,6 +1057,7 @@ fn lower_frame(
         joint: var,
         stiffness,
         composite: proto.composite.as_ref().map(|(t, e, _)| (t.clone(), *e)),
+        limits,
     };
     let antecedent = match &proto.ant {
         AntRef::Name(n) => Some(n.span.clone()),

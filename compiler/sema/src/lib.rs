@@ -14,6 +14,7 @@ mod expr;
 pub mod fields;
 mod geometry;
 mod joint_type;
+mod limits;
 mod names;
 mod numeric;
 mod params;

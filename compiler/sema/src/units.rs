@@ -75,6 +75,7 @@ impl Dim {
             Dim::INERTIA => "kg*m^2",
             Dim::ACCELERATION => "m/s^2",
             Dim::VELOCITY => "m/s",
+            Dim::RATE => "rad/s",
             Dim::FORCE => "N",
             Dim::TORQUE => "N*m",
             _ => "",
