@@ -3,7 +3,7 @@
 
 use serde_json::{Value, json};
 
-use crate::{Expr, Robot};
+use crate::{Expr, Frame, JointLimits, Robot, Sigma};
 
 /// The columns of the geometric table, in the guide's order.
 pub const GEOMETRIC_COLUMNS: [&str; 10] = ["j", "ant", "mu", "sigma", "gamma", "b", "alpha", "d", "theta", "r"];
@@ -49,6 +49,34 @@ fn render_table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
     }
 }
 
+/// The SI units of a joint's lower and upper limits, velocity and effort.
+pub fn limit_units(sigma: Sigma) -> [&'static str; 4] {
+    if sigma == Sigma::Prismatic { ["m", "m", "m/s", "N"] } else { ["rad", "rad", "rad/s", "N*m"] }
+}
+
+/// A row of the joint limits table: j, name, then each limit with its SI unit, `-` when absent.
+fn limit_row(f: &Frame) -> Vec<String> {
+    let cells = f.limits.values().into_iter().zip(limit_units(f.sigma)).map(|(value, unit)| match value {
+        Some(e) => format!("{} {unit}", e.guide()),
+        None => "-".to_string(),
+    });
+    [f.j.to_string(), f.name.clone()].into_iter().chain(cells).collect()
+}
+
+/// The limits of a frame as JSON: each limit a number (SI) when it is constant, else its
+/// expression, `null` when absent.
+fn limits_json(limits: &JointLimits) -> Value {
+    let mut obj = serde_json::Map::new();
+    for (name, value) in JointLimits::NAMES.iter().zip(limits.values()) {
+        let cell = match value {
+            None => Value::Null,
+            Some(e) => e.const_value().map_or_else(|| expr_json(e), |x| json!(x)),
+        };
+        obj.insert((*name).into(), cell);
+    }
+    Value::Object(obj)
+}
+
 fn vector(v: &[Expr]) -> String {
     let cells: Vec<String> = v.iter().map(Expr::guide).collect();
     format!("[{}]", cells.join(", "))
@@ -75,6 +103,14 @@ pub fn render_text(robot: &Robot) -> String {
         .map(|(row, f)| row.into_iter().chain([f.name.clone()]).collect())
         .collect();
     render_table(&mut out, &header, &rows);
+
+    if robot.frames.iter().any(|f| !f.limits.is_empty()) {
+        out.push_str("\nJoint limits (SI)\n");
+        let rows: Vec<Vec<String>> = robot.frames.iter().filter(|f| !f.limits.is_empty()).map(limit_row).collect();
+        let mut header = vec!["j", "name"];
+        header.extend(JointLimits::NAMES);
+        render_table(&mut out, &header, &rows);
+    }
 
     out.push_str("\nJoint variables\n");
     let rows: Vec<Vec<String>> = robot
@@ -198,6 +234,7 @@ pub fn render_json(robot: &Robot) -> Value {
                 "elastic": f.stiffness.is_some(),
                 "stiffness": f.stiffness.as_ref().map(Expr::guide),
                 "composite": f.composite.as_ref().map(|(t, i)| json!({"type": t, "element": i})),
+                "limits": limits_json(&f.limits),
             })
         })
         .collect();
