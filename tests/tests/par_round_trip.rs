@@ -265,3 +265,34 @@ fn symo_to_par_to_symo_keeps_the_parameter_values() {
     assert!(compared >= 20, "only {compared} parameter values compared");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// `.par` has no key for joint limits: `export par` writes them as one comment a joint, in SI and
+/// Mathematica, and `import par` reads the file back (skipping the comments) to the same frames
+/// without limits.
+#[test]
+fn joint_limits_are_a_comment_that_import_skips() {
+    let source = "robot Limited {\n  param VMAX = 2 rad/s\n  param Q\n\
+                  joint j1 revolute on base { lower = -170 deg, upper = 170 deg, velocity = VMAX, effort = 150 N*m }\n\
+                  joint j2 prismatic on j1 { alpha = 90 deg, lower = 10 mm, upper = 0.5 m, effort = 400 N }\n\
+                  joint j3 revolute on j2 { lower = -Q, upper = Q }\n  frame tool on j3 { r = 0.1 m }\n}\n";
+    let robot = lower(source, "limited");
+    let par = write_par(&from_robot(&robot));
+    let comments: Vec<&str> = par.lines().filter(|l| l.starts_with("(* limits ")).collect();
+    assert_eq!(
+        comments,
+        [
+            "(* limits j1: lower = -17*Pi/18, upper = 17*Pi/18, velocity = VMAX, effort = 150 *)",
+            "(* limits j2: lower = 0.01, upper = 0.5, effort = 400 *)",
+            "(* limits j3: lower = -Q, upper = Q *)",
+        ],
+        "{par}"
+    );
+    let read = read_par(par.as_bytes()).unwrap_or_else(|e| panic!("{e:?}\n{par}"));
+    assert!(read.limits.is_empty());
+    let again = lower(&to_symo(&read), "limited");
+    assert_eq!(again.frames.len(), robot.frames.len());
+    for (before, after) in robot.frames.iter().zip(&again.frames) {
+        assert!(after.limits.is_empty(), "{after:?}");
+        assert_eq!(before.params(), after.params(), "frame {}", before.j);
+    }
+}

@@ -49,6 +49,12 @@ pub fn from_robot(robot: &Robot) -> ParRobot {
     par.vp0 = vector(&robot.base.vp);
     par.g = vector(&robot.gravity);
     par.constants = robot.params.iter().filter_map(|p| Some((p.name.clone(), s(p.value.as_ref()?)))).collect();
+    par.limits = robot
+        .frames
+        .iter()
+        .filter(|f| !f.limits.is_empty())
+        .map(|f| (f.name.clone(), f.limits.values().map(|v| v.map(s))))
+        .collect();
     par.z = std::array::from_fn(|i| match i / 4 {
         3 => if i == 15 { "1" } else { "0" }.to_string(),
         row => s(&robot.base.z[row][i % 4]),

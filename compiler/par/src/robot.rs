@@ -100,6 +100,13 @@ pub struct ParRobot {
     /// radians), in order: `D3 = 0.45;` lines, the form SYMORO+'s `.cons` file gives constants
     /// in (guide 5.8.1). Name and value string.
     pub constants: Vec<(String, String)>,
+    /// The joint limits, which `.par` has no key for: per limited joint, its name in the spec
+    /// and its `lower`, `upper`, `velocity`, `effort` as value strings in SI (rad or m, rad/s or
+    /// m/s, N·m or N), `None` where absent. [`crate::write_par`] writes them as a comment
+    /// `(* limits j2: lower = …, upper = … *)`, which [`crate::read_par`] ignores: always empty
+    /// after reading.
+    #[serde(default)]
+    pub limits: Vec<(String, [Option<String>; 4])>,
 }
 
 impl ParRobot {
@@ -151,6 +158,7 @@ impl ParRobot {
             z: identity(),
             g: vector("G"),
             constants: Vec::new(),
+            limits: Vec::new(),
         }
     }
 

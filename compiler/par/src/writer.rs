@@ -84,6 +84,7 @@ pub fn write_par(robot: &ParRobot) -> String {
     out.push_str("\n(* Acceleration of gravity *)\n");
     values(&mut out, "G", &robot.g);
     constants(&mut out, &robot.constants);
+    limits(&mut out, &robot.limits);
     out.push_str("\n(* End of definition *)\n");
     out
 }
@@ -92,8 +93,6 @@ pub fn write_par(robot: &ParRobot) -> String {
 /// (`d`, `M`, `k`) cannot be written so: its value stays in a comment.
 fn constants(out: &mut String, constants: &[(String, String)]) {
     let (as_keys, written): (Vec<_>, Vec<_>) = constants.iter().partition(|(name, _)| Key::lookup(name).is_some());
-    let mathematica =
-        |v: &str| parse_value(v).map_or_else(|_| v.trim().to_string(), |e| e.print(Style::Mathematica, &|_| None));
     if !written.is_empty() {
         out.push_str("\n(* Numerical values of the constants, in SI: m, kg, rad *)\n");
         for (name, value) in written {
@@ -106,12 +105,31 @@ fn constants(out: &mut String, constants: &[(String, String)]) {
     }
 }
 
+/// The joint limits, one comment a joint (`.par` has no key for them; the reader skips
+/// comments): `(* limits j2: lower = -17*Pi/18, upper = 17*Pi/18, velocity = 3.15 *)`.
+fn limits(out: &mut String, limits: &[(String, [Option<String>; 4])]) {
+    if limits.is_empty() {
+        return;
+    }
+    out.push_str("\n(* Joint limits (not read back), in SI: rad or m, rad/s or m/s, N*m or N *)\n");
+    for (joint, values) in limits {
+        let given: Vec<String> = robotc_ir::JointLimits::NAMES
+            .iter()
+            .zip(values)
+            .filter_map(|(name, value)| Some(format!("{name} = {}", mathematica(value.as_deref()?))))
+            .collect();
+        let _ = writeln!(out, "(* limits {joint}: {} *)", given.join(", "));
+    }
+}
+
+/// A value string in Mathematica (`Pi`, `Sin[x]`), or as it is when it does not parse.
+fn mathematica(v: &str) -> String {
+    parse_value(v).map_or_else(|_| v.trim().to_string(), |e| e.print(Style::Mathematica, &|_| None))
+}
+
 /// A list of value strings, in Mathematica.
 fn values(out: &mut String, key: &str, items: &[String]) {
-    let items: Vec<String> = items
-        .iter()
-        .map(|v| parse_value(v).map_or_else(|_| v.trim().to_string(), |e| e.print(Style::Mathematica, &|_| None)))
-        .collect();
+    let items: Vec<String> = items.iter().map(|v| mathematica(v)).collect();
     list(out, key, &items);
 }
 
