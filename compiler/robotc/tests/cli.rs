@@ -67,6 +67,57 @@ fn table_prints_the_frames_and_json_has_every_column() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The joint limits: a table after the geometric one (only when a joint has limits), in SI with
+/// their units; in JSON a `limits` object per frame, numbers in SI for constant limits, the
+/// expression for a symbolic one, `null` where there is none.
+#[test]
+fn table_shows_the_joint_limits_in_si() {
+    let dir = std::env::temp_dir().join(format!("robotc-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("limits.symo");
+    std::fs::write(
+        &file,
+        "robot L {\n  param Q\n  joint j1 revolute on base { lower = -170 deg, upper = 170 deg, velocity = 90 deg/s, \
+         effort = 150 N*m }\n  joint j2 prismatic on j1 { lower = 10 mm, upper = Q, velocity = 1 m/s }\n  \
+         frame tool on j2 { r = 0.1 m }\n}\n",
+    )
+    .unwrap();
+    let text = stdout(&robotc(&["table", file.to_str().unwrap()]));
+    let section: Vec<&str> = text.lines().skip_while(|l| *l != "Joint limits (SI)").take(4).collect();
+    assert_eq!(
+        section,
+        [
+            "Joint limits (SI)",
+            "j  name  lower          upper         velocity    effort",
+            "1  j1    -17*Pi/18 rad  17*Pi/18 rad  Pi/2 rad/s  150 N*m",
+            "2  j2    0.01 m         Q m           1 m/s       -",
+        ],
+        "{text}"
+    );
+    let geometric = text.find("Geometric parameters").unwrap();
+    assert!(geometric < text.find("Joint limits").unwrap(), "{text}");
+
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout(&robotc(&["table", "--format", "json", file.to_str().unwrap()]))).expect("json");
+    let limits = |j: usize, name: &str| json["frames"][j]["limits"][name].clone();
+    let degrees = |x: f64| x.to_radians();
+    assert!((limits(0, "lower").as_f64().unwrap() - degrees(-170.0)).abs() < 1e-15);
+    assert!((limits(0, "upper").as_f64().unwrap() - degrees(170.0)).abs() < 1e-15);
+    assert!((limits(0, "velocity").as_f64().unwrap() - degrees(90.0)).abs() < 1e-15);
+    assert_eq!(limits(0, "effort"), 150.0);
+    assert_eq!(limits(1, "lower"), 0.01);
+    assert_eq!(limits(1, "upper"), "Q");
+    assert_eq!(limits(1, "effort"), serde_json::Value::Null);
+    assert_eq!(
+        json["frames"][2]["limits"],
+        serde_json::json!({"lower": null, "upper": null, "velocity": null, "effort": null})
+    );
+
+    let plain = stdout(&robotc(&["table", "std/robots/sr400.symo"]));
+    assert!(!plain.contains("Joint limits"), "{plain}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn import_then_check_then_export_par() {
     let dir = std::env::temp_dir().join(format!("robotc-cli-{}", std::process::id()));
