@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use robotc_codegen::controller::{Class, Joint, Role, classify, emit_c, emit_python, emit_rust};
+use robotc_codegen::controller::{Class, Joint, Limits, Role, classify, emit_c, emit_python, emit_rust};
 use robotc_codegen::rust::RustMath;
 use robotc_codegen::{Format, Listing, files};
 use robotc_symbolic::optimize::{Options, optimize};
@@ -39,8 +39,12 @@ fn law() -> (Graph, Optimized) {
     (g, opt)
 }
 
+/// The limits of the one joint of [`law`]: finite position limits, a velocity limit given by a
+/// parameter without a value (NaN), no effort limit (+∞).
+const LIMITS_1: Limits = Limits { lower: -2.5, upper: 0.125, velocity: f64::NAN, effort: f64::INFINITY };
+
 fn joints() -> Vec<Joint> {
-    vec![Joint { frame: 1, q: "t1".into(), qp: "QP1".into() }]
+    vec![Joint { frame: 1, q: "t1".into(), qp: "QP1".into(), limits: LIMITS_1 }]
 }
 
 #[test]
@@ -65,9 +69,10 @@ fn the_inputs_are_classified_by_kind_and_name() {
     }
     assert_eq!(layout.reference, [("q".to_string(), 1), ("qp".to_string(), 1), ("qdp".to_string(), 1)]);
     assert_eq!(layout.gains, [("kp".to_string(), 1), ("kd".to_string(), 1)]);
-    // without the robot's joints, those the inputs name
+    // without the robot's joints, those the inputs name, without limits
     let bare = Listing::new("ctc", "ARM", &g, &opt);
-    assert_eq!(classify(&bare).joints, joints());
+    let unlimited: Vec<Joint> = joints().into_iter().map(|j| Joint { limits: Limits::NONE, ..j }).collect();
+    assert_eq!(classify(&bare).joints, unlimited);
 }
 
 #[test]
@@ -138,7 +143,11 @@ fn the_rust_module_compiles_and_computes_the_law() {
         let c = law::Controller::new(params, law::Gains::critically_damped([4.0]));\n    \
         let s = law::State { q: [0.3], qp: [-0.7] };\n    \
         let r = law::Reference { q: [0.5], qp: [0.2], qdp: [1.5] };\n    \
+        let l = law::LIMITS[0];\n    \
+        assert!(law::LIMITS.len() == law::N && l.lower == -2.5 && l.upper == 0.125);\n    \
+        assert!(l.velocity.is_nan() && l.effort == f64::INFINITY);\n    \
         println!(\"{:?}\", c.torque(&s, &r)[0]);\n}\n";
+    assert_eq!((LIMITS_1.lower, LIMITS_1.upper), (-2.5, 0.125));
     let printed = run_rust(&dir, &emit_rust(&l, RustMath::Std).text, main);
     let v: f64 = printed.trim().parse().expect("a number");
     assert!((v - expected()).abs() < 1e-12, "{v} vs {}", expected());
@@ -154,7 +163,9 @@ fn c_program(name: &str) -> (PathBuf, String) {
     let dir = temp(name);
     std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
     std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
-    let main = "#include <stdio.h>\n#include \"ARM_ctc_controller.h\"\nint main(void)\n{\n    \
+    let main = "#include <math.h>\n#include <stdio.h>\n#include \"ARM_ctc_controller.h\"\nint main(void)\n{\n    \
+        const ARM_ctc_limits l = ARM_CTC_LIMITS[0];\n    \
+        if (l.lower != -2.5 || l.upper != 0.125 || !isnan(l.velocity) || !isinf(l.effort) || l.effort < 0) return 4;\n    \
         ARM_ctc_controller c;\n    const double omega[1] = {4.0};\n    ARM_ctc_state s = {{0.3}, {-0.7}};\n    \
         ARM_ctc_reference r = {{0.5}, {0.2}, {1.5}};\n    double tau[1];\n    \
         ARM_ctc_params_default(&c.params);\n    \
@@ -246,6 +257,9 @@ fn the_python_module_computes_the_law() {
         r = law.Reference(q=[0.5], qp=[0.2], qdp=[1.5])\n\
         tau = c.torque(s, r)\n\
         assert isinstance(tau, list) and len(tau) == len(law.TORQUES) == law.N\n\
+        lim = law.LIMITS[0]\n\
+        assert len(law.LIMITS) == law.N and (lim.lower, lim.upper, lim.effort) == (-2.5, 0.125, float('inf'))\n\
+        assert lim.velocity != lim.velocity\n\
         print(repr(tau[0]))\n";
     std::fs::write(dir.join("main.py"), main).unwrap();
     let run = Command::new("python3").arg("main.py").current_dir(&dir).output().unwrap();
@@ -324,7 +338,7 @@ fn solved_expected() -> [f64; 2] {
 }
 
 fn two_joints() -> Vec<Joint> {
-    (1..=2).map(|j| Joint { frame: j, q: format!("t{j}"), qp: format!("QP{j}") }).collect()
+    (1..=2).map(|j| Joint { frame: j, q: format!("t{j}"), qp: format!("QP{j}"), limits: Limits::NONE }).collect()
 }
 
 fn close_to_expected(text: &str) {
@@ -358,7 +372,9 @@ fn a_law_with_a_solve_in_its_middle_compiles_and_computes() {
     assert!(code.header.contains("int ARM_ctc_torque("), "{}", code.header);
     std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
     std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
-    let main = "#include <stdio.h>\n#include \"ARM_ctc_controller.h\"\nint main(void)\n{\n    \
+    let main = "#include <math.h>\n#include <stdio.h>\n#include \"ARM_ctc_controller.h\"\nint main(void)\n{\n    \
+        const ARM_ctc_limits l = ARM_CTC_LIMITS[1];\n    \
+        if (l.lower != -INFINITY || l.upper != INFINITY || l.velocity != INFINITY || l.effort != INFINITY) return 4;\n    \
         ARM_ctc_controller c;\n    const double omega[2] = {4.0, 3.0};\n    \
         ARM_ctc_state s = {{0.3, -0.4}, {-0.7, 0.6}};\n    \
         ARM_ctc_reference r = {{0.5, 0.1}, {0.2, -0.3}, {1.5, -0.8}};\n    double tau[2];\n    \

@@ -3,10 +3,11 @@
 
 use robotc_symbolic::SymbolKind;
 
+use super::Limits;
 use crate::Listing;
 
-/// One joint of the robot: its frame and the names of its variable and velocity.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// One joint of the robot: its frame, the names of its variable and velocity, and its limits.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
     /// The frame j of the joint (the j of `QDj`, `KPj`, `GAMj`).
     pub frame: usize,
@@ -14,6 +15,8 @@ pub struct Joint {
     pub q: String,
     /// Its velocity (`QP3`).
     pub qp: String,
+    /// Its limits, in SI (the `LIMITS` table).
+    pub limits: Limits,
 }
 
 /// Which struct an input of a control law belongs to.
@@ -107,7 +110,7 @@ fn joints_of(l: &Listing<'_>) -> Vec<Joint> {
                 .iter()
                 .find(|i| i.kind == SymbolKind::JOINT_VAR && !is_reference_name(&i.name) && frame(&i.name) == Some(j))
                 .map_or_else(|| format!("t{j}"), |i| i.name.clone());
-            Joint { frame: j, q, qp: format!("QP{j}") }
+            Joint { frame: j, q, qp: format!("QP{j}"), limits: Limits::NONE }
         })
         .collect()
 }

@@ -45,6 +45,7 @@
 //! [`SymbolKind::VELOCITY`]: robotc_symbolic::SymbolKind::VELOCITY
 
 mod layout;
+mod limits;
 
 use std::collections::HashMap;
 
@@ -57,6 +58,7 @@ use crate::rust::RustMath;
 use crate::{Listing, Source, defaults, describe, solve_code};
 use layout::JOINT_REFERENCE;
 pub use layout::{Class, Joint, Layout, Role, classify};
+pub use limits::Limits;
 
 /// The torques: the outputs, after the solve when there is one.
 fn torques<'l>(l: &'l Listing<'_>) -> &'l [robotc_symbolic::Assignment] {
@@ -125,6 +127,8 @@ const RUST_EXTRA: &[&str] = &[
     "Controller",
     "N",
     "TORQUES",
+    "Limits",
+    "LIMITS",
     "torque",
     "sign",
     "libm",
@@ -181,6 +185,7 @@ pub fn emit_rust(l: &Listing<'_>, math: RustMath) -> Source {
         "/// The outputs of [`Controller::torque`], in order.\npub const TORQUES: [&str; {m}] = [{}];\n\n",
         quoted(&outputs)
     ));
+    s.push_str(&limits::rust(&pr.layout.joints));
 
     // Params
     s.push_str("/// The robot's parameters the law uses (geometry, gravity, dynamic table), named as in the spec.\n");
@@ -375,6 +380,7 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
     h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n{CPP_OPEN}"));
     h.push_str(&format!("/* The number of joints: the length of the arrays of {ts}. */\n#define {nn} {}\n", n.max(1)));
     h.push_str(&format!("/* The number of outputs of {base}_torque. */\n#define {upper}_TORQUES {}\n\n", m.max(1)));
+    h.push_str(&limits::c_header(&base, &upper, &nn));
     h.push_str("/* The robot's parameters the law uses, named as in the spec. */\ntypedef struct {\n");
     for (k, id) in pr.param_ids.iter().enumerate() {
         h.push_str(&format!("    double {id}; /* {} */\n", value_note(pr.values[k])));
@@ -439,6 +445,7 @@ pub fn emit_c(l: &Listing<'_>) -> CCode {
         l.model, l.robot
     );
     src.push_str(&format!("#include <math.h>\n#include <string.h>\n#include \"{header_name}\"\n\n"));
+    src.push_str(&limits::c_source(&base, &upper, &nn, &pr.layout.joints));
     if l.uses_sign() {
         src.push_str(SIGN);
     }
@@ -515,6 +522,8 @@ const PYTHON_EXTRA: &[&str] = &[
     "Controller",
     "N",
     "TORQUES",
+    "Limits",
+    "LIMITS",
     "NAMES",
     "get",
     "set",
@@ -562,6 +571,7 @@ pub fn emit_python(l: &Listing<'_>) -> Source {
     s.push_str(&format!("# The number of joints: the length of the joint lists of State.\nN = {n}\n"));
     let outputs: Vec<&str> = l.outputs.iter().map(String::as_str).collect();
     s.push_str(&format!("# The outputs of Controller.torque, in order.\nTORQUES = {}\n", tuple(&outputs)));
+    s.push_str(&limits::python(&pr.layout.joints));
 
     // Params
     let param_names: Vec<&str> = pr.layout.params.iter().map(|&i| l.inputs[i].name.as_str()).collect();
