@@ -312,6 +312,16 @@ fn frame_section(robot: &Robot, f: &Frame, valid: bool, out: &mut String) {
     if let Some(k) = &f.stiffness {
         let _ = writeln!(out, "- elastic: stiffness K = {}", k.guide());
     }
+    if !f.limits.is_empty() {
+        let units = robotc_ir::table::limit_units(f.sigma);
+        let given: Vec<String> = robotc_ir::JointLimits::NAMES
+            .iter()
+            .zip(f.limits.values())
+            .zip(units)
+            .filter_map(|((name, e), unit)| Some(format!("{name} = {} {unit}", e?.guide())))
+            .collect();
+        let _ = writeln!(out, "- limits (SI): {}", given.join(", "));
+    }
     if !valid {
         return;
     }
