@@ -154,4 +154,15 @@ mod tests {
         assert_eq!(u.factor, Expr::Pi(Number::rational(1, 180)));
         assert!(parse_unit("furlong").is_none());
     }
+
+    #[test]
+    fn parses_the_units_of_joint_limits() {
+        assert_eq!(parse_unit("rad/s").unwrap().dim, Dim::RATE);
+        let u = parse_unit("deg/s").unwrap();
+        assert_eq!((u.dim, u.factor), (Dim::RATE, Expr::Pi(Number::rational(1, 180))));
+        assert_eq!(parse_unit("m/s").unwrap().dim, Dim::VELOCITY);
+        assert_eq!(parse_unit("N*m").unwrap().dim, Dim::TORQUE);
+        assert_eq!(parse_unit("N").unwrap().dim, Dim::FORCE);
+        assert_eq!(Dim::RATE.suggested_unit(), "rad/s");
+    }
 }
