@@ -833,8 +833,13 @@ fn lower_frame(
                     None => (
                         format!("unknown field `{name}`"),
                         did_you_mean(name, candidates).unwrap_or_else(|| {
-                            "the fields are gamma, b, alpha, d, theta, r, var, qp, qdp, k, lower, upper, velocity, effort"
-                                .to_string()
+                            let fields: Vec<&str> = GEOMETRIC_FIELDS
+                                .iter()
+                                .chain(&JOINT_EXTRA_FIELDS[..4])
+                                .chain(&LIMIT_FIELDS)
+                                .copied()
+                                .collect();
+                            format!("the fields are {}", fields.join(", "))
                         }),
                     ),
                 }
