@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 mod base;
 mod build;
 mod check;
+mod export_urdf;
 mod identify;
 mod init;
 mod loads;
@@ -311,6 +312,20 @@ enum ExportTo {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// A URDF file: the tree of the robot, with numbers only (docs/urdf.md, "Export").
+    Urdf {
+        /// The robot description (`.symo`).
+        file: PathBuf,
+        /// The robot to write, when the file declares several.
+        #[arg(long)]
+        robot: Option<String>,
+        /// `{"D3": 0.45, "M1": 2.1, …}`: the values of the symbols that have none in the spec.
+        #[arg(long)]
+        values: Option<PathBuf>,
+        /// The `.urdf` file to write (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -390,6 +405,12 @@ fn main() -> ExitCode {
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref(), &out),
         Command::Export { to: ExportTo::Par { file, robot, output } } => {
             export_par(&file, robot.as_deref(), output.as_deref(), &out)
+        }
+        Command::Export { to: ExportTo::Urdf { file, robot, values, output } } => {
+            load(&file).and_then(|(ws, source)| {
+                let ir = checked_ir(&ws.db, source, &file, robot.as_deref(), &out)?;
+                export_urdf::run(ir, &file, values.as_deref(), output.as_deref(), &out)
+            })
         }
     };
     match result {
