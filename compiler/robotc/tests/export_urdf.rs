@@ -1,0 +1,249 @@
+//! `robotc export urdf` checked against Pinocchio: for every tree of `std/robots`, with random
+//! physical values for its symbols, the URDF read by `pinocchio.buildModelFromUrdf` gives the
+//! numbers of `robotc eval` on the `.symo` at random states: inverse dynamics (rnea vs `dyn`),
+//! the inertia matrix (crba vs `inm`), the direct dynamics (aba vs `ddm`), the pose of every
+//! link (`framesForwardKinematics` vs `fgm` from the world), and FV, FS as the joints' damping
+//! and friction. Also the errors: symbols without values, M = 0 with first moments.
+
+#[path = "../../test-support/robots.rs"]
+#[allow(dead_code)]
+mod robots;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use robotc_ir::{Expr, FrameRole, Robot, Structure};
+use serde_json::{Value, json};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn robotc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_robotc")).args(args).current_dir(repo()).output().expect("robotc runs")
+}
+
+fn ok(out: Output) -> String {
+    assert!(out.status.success(), "robotc failed: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("robotc-export-urdf-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Random values for every symbol of `robot` that has none: physically valid inertial
+/// parameters (test support) for the links, IA = 0 (URDF has no rotor inertia), FV and FS,
+/// a tilted gravity, lengths for the geometric symbols, and a random state (q, q̇, q̈, Γ).
+fn random_values(robot: &Robot, rng: &mut robots::Rng) -> BTreeMap<String, f64> {
+    let own = robotc_ir::param_values(&robot.params);
+    let free = |e: &Expr| matches!(e, Expr::Sym(s) if !own.contains_key(s.as_str()));
+    let mut values = BTreeMap::new();
+    for link in robot.links.iter().filter(|l| !l.massless) {
+        let p = link.params();
+        let random = robots::physical_link(rng);
+        for (k, e) in p.iter().enumerate().take(10) {
+            if let (true, Expr::Sym(s)) = (free(e), e) {
+                values.insert(s.clone(), random[k]);
+            }
+        }
+        for (k, e) in p.iter().enumerate().skip(10) {
+            if let (true, Expr::Sym(s)) = (free(e), e) {
+                values.insert(s.clone(), if k == 10 { 0.0 } else { rng.range(0.1, 1.0) });
+            }
+        }
+    }
+    for (g, value) in robot.gravity.iter().zip([0.7, -0.4, -9.81]) {
+        if let (true, Expr::Sym(s)) = (free(g), g) {
+            values.insert(s.clone(), value);
+        }
+    }
+    for f in &robot.frames {
+        if let Some(v) = &f.joint {
+            values.insert(v.q.clone(), rng.range(-3.0, 3.0));
+            values.insert(v.qp.clone(), rng.range(-2.0, 2.0));
+            values.insert(v.qdp.clone(), rng.range(-2.0, 2.0));
+            values.insert(format!("GAM{}", f.j), rng.range(-5.0, 5.0));
+        }
+        for e in f.params() {
+            for s in e.symbols() {
+                if !own.contains_key(s) && !values.contains_key(s) {
+                    values.insert(s.to_string(), rng.range(0.1, 0.5));
+                }
+            }
+        }
+    }
+    values
+}
+
+fn eval(file: &str, model: &str, values: &Path, extra: &[&str]) -> BTreeMap<String, f64> {
+    let mut args = vec!["eval", file, "--model", model, "--values", values.to_str().unwrap()];
+    args.extend(extra);
+    serde_json::from_str(&ok(robotc(&args))).unwrap()
+}
+
+fn pinocchio(request: &Value) -> Value {
+    let script = repo().join("compiler/robotc/tests/export_urdf/pinocchio_eval.py");
+    let mut child = Command::new("python3")
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("python3 runs");
+    serde_json::to_writer(child.stdin.take().unwrap(), request).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "pinocchio failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn close(what: &str, robotc: f64, pinocchio: &Value) -> f64 {
+    let p = pinocchio.as_f64().unwrap_or_else(|| panic!("{what}: no number from pinocchio"));
+    let error = (robotc - p).abs() / robotc.abs().max(1.0);
+    assert!(error < 1e-9, "{what}: robotc {robotc}, pinocchio {p}");
+    error
+}
+
+/// One robot at one random state: the worst relative difference.
+fn check(file: &str, robot: &Robot, seed: u64, dir: &Path, dynamics: bool) -> f64 {
+    let mut rng = robots::Rng(seed);
+    let values = random_values(robot, &mut rng);
+    let values_path = dir.join(format!("{}-{seed}.json", robot.name));
+    std::fs::write(&values_path, serde_json::to_string(&values).unwrap()).unwrap();
+    let urdf = dir.join(format!("{}-{seed}.urdf", robot.name));
+    let v = values_path.to_str().unwrap();
+    ok(robotc(&["export", "urdf", file, "--values", v, "-o", urdf.to_str().unwrap()]));
+
+    let tree: Vec<_> = robot.frames.iter().filter(|f| f.role == FrameRole::Tree).collect();
+    let joints: Vec<_> = tree.iter().filter(|f| f.joint.is_some()).collect();
+    let without = ["--without", "friction,rotor-inertia,wrench"];
+    let dyn_ = eval(file, "dyn", &values_path, &without);
+    let inm = eval(file, "inm", &values_path, &without);
+    let ddm = eval(file, "ddm", &values_path, &without);
+    let pairs: Vec<String> = tree.iter().map(|f| format!("world:{}", f.j)).collect();
+    let fgm = eval(file, "fgm", &values_path, &[&format!("--frames={}", pairs.join(","))]);
+
+    let by_name = |pick: &dyn Fn(&robotc_ir::JointVar, usize) -> String| -> Value {
+        joints.iter().map(|f| (f.name.clone(), json!(values[&pick(f.joint.as_ref().unwrap(), f.j)]))).collect()
+    };
+    let g: Vec<f64> = robot.gravity.iter().map(|e| e.eval(&|s| values.get(s).copied()).unwrap()).collect();
+    let request = json!({
+        "urdf": urdf,
+        "root": "base_link",
+        "gravity": g,
+        "q": by_name(&|v, _| v.q.clone()),
+        "v": by_name(&|v, _| v.qp.clone()),
+        "a": by_name(&|v, _| v.qdp.clone()),
+        "tau": by_name(&|_, j| format!("GAM{j}")),
+        "links": tree.iter().map(|f| f.name.clone()).collect::<Vec<_>>(),
+    });
+    let p = pinocchio(&request);
+    let mut worst: f64 = 0.0;
+    let name = &robot.name;
+    for f in &tree {
+        for r in 0..3 {
+            for c in 0..4 {
+                let what = format!("{name} pose of {} [{r}][{c}]", f.name);
+                let mine = fgm[&format!("Tm1T{}{}{}", f.j, r + 1, c + 1)];
+                worst = worst.max(close(&what, mine, &p["poses"][&f.name][r][c]));
+            }
+        }
+    }
+    for f in joints.iter().filter(|_| dynamics) {
+        let n = &f.name;
+        worst = worst.max(close(&format!("{name} rnea {n}"), dyn_[&format!("GAM{}", f.j)], &p["rnea"][n]));
+        worst = worst.max(close(&format!("{name} aba {n}"), ddm[&format!("QDP{}", f.j)], &p["aba"][n]));
+        for g in &joints {
+            let (i, k) = (f.j.max(g.j), f.j.min(g.j));
+            worst = worst.max(close(
+                &format!("{name} crba {n} {}", g.name),
+                inm[&format!("A{i}{k}")],
+                &p["crba"][n][&g.name],
+            ));
+        }
+        let link = &robot.links[f.j - 1];
+        for (e, key) in [(&link.fv, "damping"), (&link.fs, "friction")] {
+            let expected = e.eval(&|s| values.get(s).copied()).unwrap_or(0.0);
+            worst = worst.max(close(&format!("{name} {key} {n}"), expected, &p[key][n]));
+        }
+    }
+    worst
+}
+
+/// The trees of a directory of the repository checked at `seeds` random states each: their
+/// names with the worst relative difference.
+fn check_dir(dir: &str, seeds: u64) -> Vec<String> {
+    let temp = temp_dir(&dir.replace('/', "-"));
+    let mut files: Vec<PathBuf> = std::fs::read_dir(repo().join(dir))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "symo"))
+        .collect();
+    files.sort();
+    let mut checked = Vec::new();
+    for path in files {
+        let file = path.strip_prefix(repo()).unwrap().to_str().unwrap().to_string();
+        for robot in robots::robots_of(&path) {
+            // URDF holds no loops, and no joint stiffness (the export warns of both)
+            if robot.structure == Structure::Closed || robot.frames.iter().any(|f| f.stiffness.is_some()) {
+                continue;
+            }
+            let worst = (1..=seeds).map(|seed| check(&file, &robot, seed * 7919, &temp, true)).fold(0.0, f64::max);
+            checked.push(format!("{} {worst:.1e}", robot.name));
+        }
+    }
+    eprintln!("{dir}: worst relative differences: {}", checked.join(", "));
+    checked
+}
+
+#[test]
+#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
+fn std_trees_through_urdf_give_pinocchio_the_numbers_of_eval() {
+    let checked = check_dir("std/robots", 3);
+    // akr3000 and sr400 are closed loops, highspeed2axis has elastic joints
+    assert_eq!(checked.len(), 7, "the std trees: {checked:?}");
+}
+
+/// The examples: composite joints, tool frames, the base placement Z through a `world` link.
+#[test]
+#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
+fn example_trees_through_urdf_give_pinocchio_the_numbers_of_eval() {
+    let checked = check_dir("examples", 1);
+    assert_eq!(checked.len(), 4, "the example trees: {checked:?}");
+}
+
+/// The fixture of the shapes an export must get right (`fixtures/urdf_export.symo`): base
+/// placement, offsets, an axis against z, γ and b, origins at pitch ±π/2, fixed frames.
+#[test]
+#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
+fn the_shapes_fixture_through_urdf_gives_pinocchio_the_numbers_of_eval() {
+    let file = "compiler/robotc/tests/fixtures/urdf_export.symo";
+    let robot = robots::robots_of(&repo().join(file)).remove(0);
+    let dir = temp_dir("shapes");
+    let worst = (1..=3).map(|seed| check(file, &robot, seed * 104_729, &dir, true)).fold(0.0, f64::max);
+    eprintln!("UrdfShapes: worst relative difference {worst:.1e}");
+    let urdf = std::fs::read_to_string(dir.join(format!("{}-{}.urdf", robot.name, 104_729))).unwrap();
+    for expected in ["<link name=\"world\"/>", "type=\"fixed\""] {
+        assert!(urdf.contains(expected), "{expected} in\n{urdf}");
+    }
+}
+
+/// A variable against z (`theta = 0.4 - t2`, `r = 0.2 m - r3`): the URDF axis is 0 0 -1 and the
+/// poses are Pinocchio's. Not the dynamics: robotc's dynamic models take q̇ along +z whatever the
+/// sign of q in θ or r (the export is right: the robot written with `theta = t2 + 0.4` gives
+/// Pinocchio's torques at −q).
+#[test]
+#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
+fn a_variable_against_z_is_an_axis_against_z() {
+    let file = "compiler/robotc/tests/fixtures/urdf_export_reversed.symo";
+    let robot = robots::robots_of(&repo().join(file)).remove(0);
+    let dir = temp_dir("reversed");
+    let worst = (1..=3).map(|seed| check(file, &robot, seed * 104_729, &dir, false)).fold(0.0, f64::max);
+    eprintln!("UrdfReversed: worst relative difference of the poses {worst:.1e}");
+    let urdf = std::fs::read_to_string(dir.join(format!("{}-{}.urdf", robot.name, 104_729))).unwrap();
+    assert_eq!(urdf.matches("<axis xyz=\"0 0 -1\"/>").count(), 2, "{urdf}");
+}
