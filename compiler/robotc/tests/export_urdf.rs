@@ -247,3 +247,101 @@ fn a_variable_against_z_is_an_axis_against_z() {
     let urdf = std::fs::read_to_string(dir.join(format!("{}-{}.urdf", robot.name, 104_729))).unwrap();
     assert_eq!(urdf.matches("<axis xyz=\"0 0 -1\"/>").count(), 2, "{urdf}");
 }
+
+/// A run of `robotc export urdf` and what it must say.
+struct Case {
+    file: &'static str,
+    /// Changes to the random values of every symbol (`None`: no `--values` at all).
+    values: Option<&'static [(&'static str, f64)]>,
+    success: bool,
+    /// In the standard error, in order.
+    stderr: &'static [&'static str],
+    /// In the URDF.
+    urdf: &'static [&'static str],
+}
+
+const CASES: &[Case] = &[
+    Case {
+        file: "std/robots/rx90.symo",
+        values: None,
+        success: false,
+        stderr: &["URDF holds numbers only: no value for 78 symbol(s): XX1, XY1,", "FS6", "help: give their values"],
+        urdf: &[],
+    },
+    Case {
+        file: "std/robots/rx90.symo",
+        values: Some(&[("M2", 0.0)]),
+        success: false,
+        stderr: &["link `j2` has M = 0 and first moments", "help: give the link its mass M"],
+        urdf: &[],
+    },
+    Case {
+        file: "std/robots/rx90.symo",
+        values: Some(&[("IA3", 0.5)]),
+        success: true,
+        stderr: &["warning: link `j3` has a rotor inertia IA = 0.5: URDF has no place for it"],
+        urdf: &["<!-- rotor inertia IA = 0.5 kg*m^2: URDF has no place for it -->"],
+    },
+    Case {
+        file: "std/robots/sr400.symo",
+        values: Some(&[]),
+        success: true,
+        stderr: &[
+            "URDF has no closed loops: the cut joints `j9` and the closure frames `parallelogram.closure` of the loops `parallelogram` are left out",
+        ],
+        urdf: &["<link name=\"j8\">"],
+    },
+    Case {
+        file: "std/robots/highspeed2axis.symo",
+        values: Some(&[]),
+        success: true,
+        stderr: &["joint `j1` is elastic (stiffness K1): URDF has no joint stiffness"],
+        urdf: &[],
+    },
+    Case {
+        file: "examples/rx90.symo",
+        values: Some(&[]),
+        success: true,
+        stderr: &["link `j4` has an external wrench: URDF has none"],
+        urdf: &["<link name=\"tool\"/>"],
+    },
+    Case {
+        file: "std/robots/stanford.symo",
+        values: Some(&[]),
+        success: true,
+        stderr: &["URDF requires a <limit> on prismatic joints: `j3` get"],
+        urdf: &["<limit effort=\"0\" velocity=\"0\"/>"],
+    },
+];
+
+/// Every case of [`CASES`]: the exit status, the messages in order, the URDF's lines.
+#[test]
+fn what_urdf_cannot_hold_is_an_error_or_a_warning() {
+    let dir = temp_dir("cases");
+    for (k, case) in CASES.iter().enumerate() {
+        let robot = robots::robots_of(&repo().join(case.file)).remove(0);
+        let urdf = dir.join(format!("{k}.urdf"));
+        let mut args =
+            vec!["export".to_string(), "urdf".into(), case.file.into(), "-o".into(), urdf.display().to_string()];
+        if let Some(changes) = case.values {
+            let mut values = random_values(&robot, &mut robots::Rng(17));
+            values.extend(changes.iter().map(|(k, v)| (k.to_string(), *v)));
+            let path = dir.join(format!("{k}.json"));
+            std::fs::write(&path, serde_json::to_string(&values).unwrap()).unwrap();
+            args.extend(["--values".into(), path.display().to_string()]);
+        }
+        let out = robotc(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.success(), case.success, "case {k} ({}): {stderr}", case.file);
+        let mut rest: &str = &stderr;
+        for expected in case.stderr {
+            let at = rest.find(expected).unwrap_or_else(|| panic!("case {k}: `{expected}` (in order) in\n{stderr}"));
+            rest = &rest[at + expected.len()..];
+        }
+        let text = std::fs::read_to_string(&urdf).unwrap_or_default();
+        assert_eq!(text.is_empty(), !case.success, "case {k}: a URDF only on success");
+        for expected in case.urdf {
+            assert!(text.contains(expected), "case {k}: `{expected}` in\n{text}");
+        }
+    }
+}
