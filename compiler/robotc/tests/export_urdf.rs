@@ -165,6 +165,20 @@ fn check(file: &str, robot: &Robot, seed: u64, dir: &Path, dynamics: bool) -> f6
                 &p["crba"][n][&g.name],
             ));
         }
+        // the limits given (a position limit only when both sides are: URDF has no one-sided one)
+        let own = robotc_ir::param_values(&robot.params);
+        let limit = |e: &Option<Expr>| {
+            e.as_ref().map(|e| e.eval(&|s| values.get(s).or(own.get(s)).copied()).expect("a numeric limit"))
+        };
+        let l = &f.limits;
+        let [lower, upper, velocity, effort] = [&l.lower, &l.upper, &l.velocity, &l.effort].map(limit);
+        let both = lower.is_some() && upper.is_some();
+        for (k, value) in [lower.filter(|_| both), upper.filter(|_| both), velocity, effort].into_iter().enumerate() {
+            if let Some(value) = value {
+                let what = format!("{name} {} limit of {n}", robotc_ir::JointLimits::NAMES[k]);
+                worst = worst.max(close(&what, value, &p["limits"][n][k]));
+            }
+        }
         let link = &robot.links[f.j - 1];
         for (e, key) in [(&link.fv, "damping"), (&link.fs, "friction")] {
             let expected = e.eval(&|s| values.get(s).copied()).unwrap_or(0.0);
@@ -309,8 +323,29 @@ const CASES: &[Case] = &[
         file: "std/robots/stanford.symo",
         values: Some(&[]),
         success: true,
-        stderr: &["URDF requires a <limit> on prismatic joints: `j3` get"],
+        stderr: &[
+            "URDF requires effort and velocity in the <limit> of revolute and prismatic joints: `j3` have none, written as 0",
+        ],
         urdf: &["<limit effort=\"0\" velocity=\"0\"/>"],
+    },
+    Case {
+        file: "compiler/robotc/tests/fixtures/urdf_export.symo",
+        values: Some(&[]),
+        success: true,
+        stderr: &[
+            "joint `j2` has a one-sided position limit",
+            "help: give the joint both `lower` and `upper`",
+            "`j5` have none, written as 0",
+        ],
+        urdf: &[
+            "<joint name=\"j1\" type=\"revolute\">",
+            "<limit lower=\"-2.96705972839036\" upper=\"2.96705972839036\" effort=\"150\" velocity=\"3\"/>",
+            "<joint name=\"j2\" type=\"continuous\">",
+            "<limit lower=\"0\" upper=\"0.3\" effort=\"400\" velocity=\"0.5\"/>",
+            "<joint name=\"j4\" type=\"continuous\">",
+            "<limit effort=\"20\" velocity=\"6\"/>",
+            "<limit lower=\"-1\" upper=\"2.5\" effort=\"0\" velocity=\"0\"/>",
+        ],
     },
 ];
 

@@ -37,6 +37,11 @@ def tangent(values):
     return x
 
 
+def finite(x):
+    """JSON has no infinity: Pinocchio's "no limit" is null."""
+    return x if np.isfinite(x) else None
+
+
 q = configuration(request["q"])
 v, a, tau = (tangent(request[k]) for k in ("v", "a", "tau"))
 pin.framesForwardKinematics(model, data, q)
@@ -58,6 +63,15 @@ json.dump(
         },
         "damping": {n: model.damping[k] for n, k in idx.items()},
         "friction": {n: model.friction[k] for n, k in idx.items()},
+        "limits": {
+            name: [
+                finite(model.lowerPositionLimit[model.joints[i].idx_q]),
+                finite(model.upperPositionLimit[model.joints[i].idx_q]),
+                finite(model.velocityLimit[model.joints[i].idx_v]),
+                finite(model.effortLimit[model.joints[i].idx_v]),
+            ]
+            for i, name in moving
+        },
     },
     sys.stdout,
 )

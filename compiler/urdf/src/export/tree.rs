@@ -20,6 +20,7 @@ pub struct UrdfLink {
 /// A URDF joint type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    Revolute,
     Continuous,
     Prismatic,
     Fixed,
@@ -28,6 +29,7 @@ pub enum Kind {
 impl Kind {
     pub fn name(self) -> &'static str {
         match self {
+            Kind::Revolute => "revolute",
             Kind::Continuous => "continuous",
             Kind::Prismatic => "prismatic",
             Kind::Fixed => "fixed",
@@ -46,8 +48,16 @@ pub struct UrdfJoint {
     pub axis: f64,
     /// `<dynamics damping friction>`: FV, FS.
     pub dynamics: Option<(f64, f64)>,
-    /// Velocity and effort written because URDF requires them (prismatic joints).
-    pub default_limit: bool,
+    pub limit: Option<UrdfLimit>,
+}
+
+/// A URDF `<limit>`: what the joint's limits give; URDF requires effort and velocity, so the
+/// absent ones are written as 0, URDF's customary "not given".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UrdfLimit {
+    pub position: Option<(f64, f64)>,
+    pub velocity: Option<f64>,
+    pub effort: Option<f64>,
 }
 
 /// The robot as URDF: the root link first, then one link per frame of the tree, and the
@@ -100,16 +110,29 @@ pub fn build(robot: &Robot, given: &BTreeMap<String, f64>) -> Result<Tree, Vec<E
             origin,
             axis: 1.0,
             dynamics: None,
-            default_limit: false,
+            limit: None,
         });
     }
+    let mut unstated = Vec::new();
     for frame in &tree {
         let (origin, axis) = placement(frame, &values, &mut errors);
-        let kind = match (frame.joint.is_some(), frame.sigma) {
-            (true, Sigma::Revolute) => Kind::Continuous,
-            (true, Sigma::Prismatic) => Kind::Prismatic,
+        let limit = limits(frame, &values, &mut errors, &mut warnings);
+        let kind = match (frame.joint.is_some(), frame.sigma, limit.and_then(|l| l.position)) {
+            (true, Sigma::Revolute, Some(_)) => Kind::Revolute,
+            (true, Sigma::Revolute, None) => Kind::Continuous,
+            (true, Sigma::Prismatic, _) => Kind::Prismatic,
             _ => Kind::Fixed,
         };
+        // URDF requires a <limit> on revolute and prismatic joints, with effort and velocity
+        let limit = match (kind, limit) {
+            (Kind::Fixed, _) => None,
+            (Kind::Continuous, l) if l.is_none_or(|l| l.velocity.is_none() && l.effort.is_none()) => None,
+            (Kind::Prismatic, None) => Some(UrdfLimit { position: None, velocity: None, effort: None }),
+            (_, limit) => limit,
+        };
+        if limit.is_some_and(|l| l.velocity.is_none() || l.effort.is_none()) {
+            unstated.push(frame.name.clone());
+        }
         if let Some(k) = &frame.stiffness {
             warnings.push(ExportMessage::new(
                 format!(
@@ -131,17 +154,16 @@ pub fn build(robot: &Robot, given: &BTreeMap<String, f64>) -> Result<Tree, Vec<E
             origin,
             axis,
             dynamics: dynamics.filter(|_| kind != Kind::Fixed),
-            default_limit: kind == Kind::Prismatic,
+            limit,
         });
     }
-    let prismatic: Vec<String> = joints.iter().filter(|j| j.default_limit).map(|j| j.name.clone()).collect();
-    if !prismatic.is_empty() {
+    if !unstated.is_empty() {
         warnings.push(ExportMessage::new(
             format!(
-                "URDF requires a <limit> on prismatic joints: {} get <limit effort=\"0\" velocity=\"0\"/> (URDF's \"not given\"; no position limits)",
-                list(&prismatic)
+                "URDF requires effort and velocity in the <limit> of revolute and prismatic joints: {} have none, written as 0 (URDF's customary \"not given\")",
+                list(&unstated)
             ),
-            None,
+            Some("give the joints `velocity` and `effort` limits".to_string()),
         ));
     }
     let gravity = gravity(robot, &values);
@@ -167,6 +189,40 @@ fn left_out(robot: &Robot, warnings: &mut Vec<ExportMessage>) {
             None,
         ));
     }
+}
+
+/// The joint's limits as numbers, `None` when it has none; a one-sided position limit, which
+/// URDF cannot write (an absent `lower` or `upper` is 0 there), is left out with a warning.
+fn limits(
+    frame: &Frame,
+    values: &Values,
+    errors: &mut Vec<ExportMessage>,
+    warnings: &mut Vec<ExportMessage>,
+) -> Option<UrdfLimit> {
+    frame.joint.as_ref()?;
+    let [lower, upper, velocity, effort] = frame.limits.values();
+    if [lower, upper, velocity, effort].iter().all(Option::is_none) {
+        return None;
+    }
+    let mut number = |e: Option<&Expr>, k: usize| {
+        e.map(|e| values.number(e, &format!("{} of `{}`", robotc_ir::JointLimits::NAMES[k], frame.name), errors))
+    };
+    let (lower, upper, velocity, effort) = (number(lower, 0), number(upper, 1), number(velocity, 2), number(effort, 3));
+    let position = match (lower, upper) {
+        (Some(lo), Some(hi)) => Some((lo, hi)),
+        (None, None) => None,
+        _ => {
+            warnings.push(ExportMessage::new(
+                format!(
+                    "joint `{}` has a one-sided position limit: URDF takes an absent lower or upper as 0, the limit is left out",
+                    frame.name
+                ),
+                Some("give the joint both `lower` and `upper`".to_string()),
+            ));
+            None
+        }
+    };
+    Some(UrdfLimit { position, velocity, effort })
 }
 
 /// The URDF origin of a frame of the tree (its placement at q = 0) and the sign of its axis.

@@ -70,10 +70,14 @@ fn joint(w: &mut XmlWriter, j: &UrdfJoint) {
         w.write_attribute("xyz", &triple([0.0, 0.0, j.axis]));
         w.end_element();
     }
-    if j.default_limit {
+    if let Some(limit) = &j.limit {
         w.start_element("limit");
-        w.write_attribute("effort", "0");
-        w.write_attribute("velocity", "0");
+        if let Some((lower, upper)) = limit.position {
+            w.write_attribute("lower", &num(lower));
+            w.write_attribute("upper", &num(upper));
+        }
+        w.write_attribute("effort", &num(limit.effort.unwrap_or(0.0)));
+        w.write_attribute("velocity", &num(limit.velocity.unwrap_or(0.0)));
         w.end_element();
     }
     if let Some((damping, friction)) = j.dynamics {
