@@ -8,8 +8,17 @@
 //!   frame that already satisfies them is kept exactly; the only approximations are the
 //!   snapping of angles within 1e-10 rad of a multiple of π/2 and of lengths within 1e-12 m of
 //!   0; import never panics on a model that the reader accepts.
+//! - [`read()`]: URDF text → [`model::Urdf`] on roxmltree, with urdfdom's required attributes,
+//!   defaults and rejections. Reading never panics; it reports every independent error of the
+//!   file (not only the first), each once, in document order, with its line and column (columns
+//!   count characters) and a fix hint where one exists; an error that follows from another is
+//!   not reported. A xacro file gets one error that says to expand it first. On success the
+//!   links and joints form one tree (unique names, one root, no cycle, each link the child of
+//!   at most one joint), every number is finite, axes are unit vectors.
 
 pub mod import;
 pub mod model;
+mod read;
 
 pub use import::{ImportOptions, Imported, import};
+pub use read::read;
