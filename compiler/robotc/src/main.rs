@@ -8,6 +8,7 @@ mod base;
 mod build;
 mod check;
 mod identify;
+mod import_urdf;
 mod init;
 mod loads;
 mod manifest;
@@ -75,7 +76,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// Translate a SYMORO+ or OpenSYMORO robot file (`.par`) to `.symo`.
+    /// Translate a SYMORO+ or OpenSYMORO robot file (`.par`) or a URDF file to `.symo`.
     Import {
         #[command(subcommand)]
         from: ImportFrom,
@@ -296,6 +297,8 @@ enum ImportFrom {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// A URDF file: every link a frame, KK parameters of every joint (docs/urdf.md).
+    Urdf(import_urdf::Args),
 }
 
 #[derive(Subcommand)]
@@ -388,6 +391,7 @@ fn main() -> ExitCode {
         }
         Command::Init { dir } => init::run(&dir),
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref(), &out),
+        Command::Import { from: ImportFrom::Urdf(args) } => import_urdf::run(&args, &out),
         Command::Export { to: ExportTo::Par { file, robot, output } } => {
             export_par(&file, robot.as_deref(), output.as_deref(), &out)
         }

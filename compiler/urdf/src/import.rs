@@ -183,11 +183,13 @@ pub fn import(urdf: &Urdf, options: &ImportOptions) -> Result<Imported, Vec<Urdf
             .collect();
         let dynamics = body.joint.and_then(|j| urdf.joints[j].dynamics);
         let mut fields = Vec::new();
-        if let Some(m) = inertial::combine(&parts) {
+        let inert = dynamics.is_none_or(|d| d.damping == 0.0 && d.friction == 0.0);
+        let form = inertial::combine(&parts).filter(|m| !(inert && m.mass == 0.0 && m.inertia_com == [0.0; 6]));
+        if let Some(m) = form {
             fields.push(format!("mass = {}", mass(m.mass)));
             fields.push(format!("com = [{}]", m.com.map(symo::length).join(", ")));
             fields.push(format!("inertia_com = [{}]", m.inertia_com.map(inertia).join(", ")));
-        } else if body.kind == BodyKind::Fixed || dynamics.is_none_or(|d| d.damping == 0.0 && d.friction == 0.0) {
+        } else if body.kind == BodyKind::Fixed || inert {
             writeln!(text, "    link {} massless", body_names[index]).unwrap();
             continue;
         } else {

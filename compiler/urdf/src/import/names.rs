@@ -40,7 +40,7 @@ impl Names {
         if !base.starts_with(|c: char| c.is_alphabetic() || c == '_') {
             base.insert(0, '_');
         }
-        let mut reason = (base != name).then(|| "is not a valid .symo name".to_string());
+        let mut reason = (base != name).then(|| format!("`{name}` is not a valid .symo name"));
         if KEYWORDS.contains(&base.as_str()) {
             reason = Some(format!("`{base}` is a keyword of .symo"));
             base = format!("{base}_{}_", kind.word());

@@ -24,10 +24,11 @@ pub fn angle(a: f64) -> String {
     }
 }
 
-/// `var + value` or `var - value` (the value formatted by `f`), or `var` for 0.
+/// `var + value` or `var - value` (the value formatted by `f`); empty for 0, where the field
+/// is left out (θ or r is then the variable, the default).
 pub fn offset(var: &str, value: f64, f: fn(f64) -> String) -> String {
     if value == 0.0 {
-        var.into()
+        String::new()
     } else if value < 0.0 {
         format!("{var} - {}", f(-value))
     } else {
@@ -45,7 +46,7 @@ pub fn geometric_fields(k: &Kk, theta: Option<String>, r: Option<String>) -> Vec
         }
     }
     for (name, value) in [("theta", theta.unwrap_or_else(|| angle(k.theta))), ("r", r.unwrap_or_else(|| length(k.r)))] {
-        if value != "0" {
+        if value != "0" && !value.is_empty() {
             out.push(format!("{name} = {value}"));
         }
     }
