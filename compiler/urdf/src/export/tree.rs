@@ -88,11 +88,18 @@ pub fn build(robot: &Robot, given: &BTreeMap<String, f64>) -> Result<Tree, Vec<E
     let values = Values::new(robot, given);
     let mut errors = Vec::new();
     let mut warnings = Vec::new();
-    let tree: Vec<&Frame> = robot.frames.iter().filter(|f| f.role == FrameRole::Tree).collect();
+    let mut tree: Vec<&Frame> = robot.frames.iter().filter(|f| f.role == FrameRole::Tree).collect();
     let mut taken: HashSet<String> = tree.iter().map(|f| f.name.clone()).collect();
-    let root = unique("base_link", &taken);
+    // a frame that is the base itself (on it, every field 0, no mass: `robotc import urdf`
+    // writes the URDF's root link so) names the root link; else a new name
+    let alias = tree.iter().position(|f| is_base_alias(robot, f));
+    let root = match alias {
+        Some(k) => tree.remove(k).name.clone(),
+        None => unique("base_link", &taken),
+    };
     taken.insert(root.clone());
-    let link_name = |j: usize| if j == 0 { root.clone() } else { robot.frames[j - 1].name.clone() };
+    let alias = alias.map(|_| robot.frame_by_name(&root).expect("the alias").j);
+    let link_name = |j: usize| if j == 0 || Some(j) == alias { root.clone() } else { robot.frames[j - 1].name.clone() };
 
     left_out(robot, &mut warnings);
     let mut links = vec![UrdfLink { name: root.clone(), inertial: None, rotor_inertia: None }];
@@ -166,9 +173,29 @@ pub fn build(robot: &Robot, given: &BTreeMap<String, f64>) -> Result<Tree, Vec<E
             Some("give the joints `velocity` and `effort` limits".to_string()),
         ));
     }
+    let passive: Vec<String> = tree.iter().filter(|f| f.joint.is_some() && !f.mu).map(|f| f.name.clone()).collect();
+    if !passive.is_empty() {
+        warnings.push(ExportMessage::new(
+            format!(
+                "the joints {} are passive (μ = 0): URDF has no passive joints, they are written as any joint",
+                list(&passive)
+            ),
+            None,
+        ));
+    }
     let gravity = gravity(robot, &values);
     errors.extend(values.missing_error());
     if errors.is_empty() { Ok(Tree { root, links, joints, gravity, warnings }) } else { Err(errors) }
+}
+
+/// Whether `frame` is frame 0 under another name: fixed on the base, every field 0, no mass.
+fn is_base_alias(robot: &Robot, frame: &Frame) -> bool {
+    let link = &robot.links[frame.j - 1];
+    frame.ant == 0
+        && frame.joint.is_none()
+        && frame.params().iter().all(|e| e.is_zero())
+        && (link.massless || link.params().iter().all(|e| e.is_zero()))
+        && link.wrench.iter().all(Expr::is_zero)
 }
 
 /// The warning for the frames of closed loops, which URDF cannot hold.

@@ -26,8 +26,12 @@ pub struct Kk {
 
 /// (1.3): the transform that the parameters describe.
 pub fn transform(p: &Kk) -> IsometryMatrix3<f64> {
-    let rz = |a: f64| IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::z_axis(), a));
-    let rx = |a: f64| IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::x_axis(), a));
+    let rz = |a: f64| {
+        IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::z_axis(), a))
+    };
+    let rx = |a: f64| {
+        IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::x_axis(), a))
+    };
     let tz = |l: f64| IsometryMatrix3::from_parts(Translation3::new(0.0, 0.0, l), Rotation3::identity());
     let tx = |l: f64| IsometryMatrix3::from_parts(Translation3::new(l, 0.0, 0.0), Rotation3::identity());
     rz(p.gamma) * tz(p.b) * rx(p.alpha) * tx(p.d) * rz(p.theta) * tz(p.r)
