@@ -11,11 +11,10 @@ pub(super) fn xml_error(text: &str, error: &roxmltree::Error) -> UrdfError {
     let pos = Pos { line: at.row, col: at.col };
     let end = end_of(text);
     let (pos, message, hint): (Pos, String, Option<String>) = match error {
-        E::UnknownNamespace(prefix, _) if prefix == "xacro" => (
-            pos,
-            xacro::MESSAGE.into(),
-            Some("the `xacro:` elements are xacro macros, which only xacro expands".into()),
-        ),
+        E::UnknownNamespace(prefix, _) if prefix == "xacro" => {
+            let hint = "the `xacro:` elements are xacro macros, which only xacro expands";
+            return UrdfError { pos, message: xacro::MESSAGE.into(), hint: Some(hint.into()) };
+        }
         E::UnknownNamespace(prefix, _) => (
             pos,
             format!("the namespace prefix `{prefix}` is not declared"),
@@ -31,13 +30,20 @@ pub(super) fn xml_error(text: &str, error: &roxmltree::Error) -> UrdfError {
             "the file ends before its elements are closed".into(),
             Some("the file looks truncated: every element needs its closing tag, down to `</robot>`".into()),
         ),
+        E::UnknownEntityReference(name, _) => (
+            pos,
+            format!("unknown entity `&{name};`"),
+            Some(
+                "XML knows only `&lt;`, `&gt;`, `&amp;`, `&quot;`, `&apos;` and character references (`&#160;`)".into(),
+            ),
+        ),
         E::NoRootNode => {
             (pos, "the file holds no XML element".into(), Some("a URDF file is a `<robot name=\"…\">` element".into()))
         }
         E::DtdDetected => (
-            text.find("<!DOCTYPE").map_or(pos, |byte| pos_of(text, byte)),
-            "a DTD (`<!DOCTYPE …>`) is not allowed in a URDF file".into(),
-            Some("remove the `<!DOCTYPE …>` declaration".into()),
+            doctype(text).map_or(pos, |byte| pos_of(text, byte)),
+            "a DTD (`<!DOCTYPE …>`) is not read: its entities could expand without bound".into(),
+            Some("remove the `<!DOCTYPE …>` declaration and write its entities' values in their place".into()),
         ),
         other => (pos, described(other), None),
     };
@@ -51,6 +57,22 @@ fn described(error: &roxmltree::Error) -> String {
     match text.strip_suffix(&suffix) {
         Some(stripped) => stripped.to_string(),
         None => text.replacen(&suffix, "", 1),
+    }
+}
+
+/// Where `<!DOCTYPE` starts: in the prolog, after comments and processing instructions.
+fn doctype(text: &str) -> Option<usize> {
+    let mut rest = text.trim_start_matches('\u{feff}');
+    loop {
+        rest = rest.trim_start();
+        let skip = if rest.starts_with("<!--") {
+            rest.find("-->")? + 3
+        } else if rest.starts_with("<?") {
+            rest.find("?>")? + 2
+        } else {
+            return rest.starts_with("<!DOCTYPE").then(|| text.len() - rest.len());
+        };
+        rest = &rest[skip..];
     }
 }
 
