@@ -56,8 +56,8 @@ mod tests {
         ];
         let got = inertial(j, c.map(|x| m * x), m).unwrap();
         assert_eq!(got.mass, m);
-        for k in 0..3 {
-            assert!((got.com[k] - c[k]).abs() < 1e-15);
+        for (got, c) in got.com.iter().zip(c) {
+            assert!((got - c).abs() < 1e-15);
         }
         assert!(got.inertia.iter().all(|x| x.abs() < 1e-15), "{:?}", got.inertia);
     }
