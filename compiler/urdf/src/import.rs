@@ -254,8 +254,10 @@ fn kk_frames(urdf: &Urdf, tree: &Tree) -> Result<Vec<IsometryMatrix3<f64>>, Vec<
                     .bodies
                     .iter()
                     .find(|s| s.ant == Some(index) && !matches!(s.kind, BodyKind::Floating | BodyKind::Planar))
-                    .map(|s| Line { point: s.placement.translation.vector, dir: s.placement.rotation * s.axis });
-                frames::kk_frame(&Line { point: Vector3::zeros(), dir: body.axis }, successor.as_ref())
+                    .map(|s| Line { point: s.placement.translation.vector, dir: s.placement.rotation * s.axis })
+                    // a terminal frame's one successor is the `frame` of its URDF link
+                    .unwrap_or(Line { point: Vector3::zeros(), dir: Vector3::z() });
+                frames::kk_frame(&Line { point: Vector3::zeros(), dir: body.axis }, Some(&successor))
             }
         })
         .collect();

@@ -1,9 +1,11 @@
 //! The Khalil–Kleinfinger frame of a joint (SYMORO+ guide 1.3, 1.4), as a pose in the frame of
 //! the URDF link that the joint moves: zj along the joint axis; xj along the common normal
 //! between zj and the axis of the first successor, the origin where that normal meets zj; for
-//! parallel axes the origin is the point of zj nearest the URDF link origin; for a terminal
-//! frame (or coaxial successor) xj is the URDF link's x (or y) made perpendicular to zj. So a
-//! URDF link frame that already satisfies these rules is kept exactly.
+//! parallel axes the origin is the point of zj nearest the URDF link origin; for a coaxial
+//! successor xj is the URDF link's x (or y) made perpendicular to zj. The caller gives a
+//! terminal frame the z axis of its URDF link frame as successor (the `frame` of the link is
+//! its one successor), so that frame needs no γ, b either. A URDF link frame that already
+//! satisfies these rules is kept exactly.
 
 use nalgebra::{IsometryMatrix3, Matrix3, Point3, Rotation3, Translation3, Vector3};
 
