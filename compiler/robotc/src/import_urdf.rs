@@ -87,7 +87,9 @@ fn report(out: &Reporter, path: &str, text: &str, e: &UrdfError, kind: ReportKin
     let mut builder = Report::build(kind, (path, span.clone()))
         .with_config(Config::new().with_index_type(IndexType::Byte).with_color(out.color))
         .with_message(&e.message)
-        .with_label(Label::new((path, span)).with_message(e.message.split(": ").next().unwrap_or("")).with_color(color));
+        .with_label(
+            Label::new((path, span)).with_message(e.message.split(": ").next().unwrap_or("")).with_color(color),
+        );
     if let Some(hint) = &e.hint {
         builder = builder.with_help(hint);
     }
@@ -101,8 +103,7 @@ fn report(out: &Reporter, path: &str, text: &str, e: &UrdfError, kind: ReportKin
 fn word_at(text: &str, line: u32, col: u32) -> std::ops::Range<usize> {
     let line_start = text.split_inclusive('\n').take(line as usize - 1).map(str::len).sum::<usize>();
     let rest = &text[line_start.min(text.len())..];
-    let start = line_start
-        + rest.char_indices().nth(col.saturating_sub(1) as usize).map_or(rest.len(), |(i, _)| i);
+    let start = line_start + rest.char_indices().nth(col.saturating_sub(1) as usize).map_or(rest.len(), |(i, _)| i);
     let start = start.min(text.len());
     let len = text[start..].find(|c: char| c.is_whitespace() || c == '>' || c == '/').unwrap_or(text.len() - start);
     start..start + len.max(1).min(text.len() - start)

@@ -71,7 +71,9 @@ fn urdf_poses(urdf: &Urdf, q: &HashMap<String, f64>) -> Vec<Matrix4<f64>> {
             let axis = Unit::new_normalize(Vector3::from(joint.axis));
             let angle = q.get(&joint.name).copied().unwrap_or(0.0);
             let motion = match joint.kind {
-                JointKind::Revolute | JointKind::Continuous => Rotation3::from_axis_angle(&axis, angle).to_homogeneous(),
+                JointKind::Revolute | JointKind::Continuous => {
+                    Rotation3::from_axis_angle(&axis, angle).to_homogeneous()
+                }
                 JointKind::Prismatic => Translation3::from(axis.into_inner() * angle).to_homogeneous(),
                 _ => Matrix4::identity(),
             };
@@ -106,7 +108,8 @@ fn about_origin(mass: f64, first: Vector3<f64>, own: Matrix3<f64>, pose: &Matrix
     let r: Matrix3<f64> = pose.fixed_view::<3, 3>(0, 0).into();
     let p: Vector3<f64> = pose.fixed_view::<3, 1>(0, 3).into();
     let m = r * first;
-    let j = r * own * r.transpose() + mass * (Matrix3::identity() * p.norm_squared() - p * p.transpose())
+    let j = r * own * r.transpose()
+        + mass * (Matrix3::identity() * p.norm_squared() - p * p.transpose())
         + Matrix3::identity() * (2.0 * p.dot(&m))
         - p * m.transpose()
         - m * p.transpose();
@@ -137,11 +140,8 @@ fn kept_links(urdf: &Urdf, tips: &[String]) -> HashSet<String> {
     if tips.is_empty() {
         return urdf.links.iter().map(|l| l.name.clone()).collect();
     }
-    let parent: HashMap<&str, &str> = urdf
-        .joints
-        .iter()
-        .map(|j| (urdf.links[j.child].name.as_str(), urdf.links[j.parent].name.as_str()))
-        .collect();
+    let parent: HashMap<&str, &str> =
+        urdf.joints.iter().map(|j| (urdf.links[j.child].name.as_str(), urdf.links[j.parent].name.as_str())).collect();
     let mut kept = HashSet::new();
     for tip in tips {
         let mut link = tip.as_str();
@@ -364,4 +364,43 @@ fn ur5_snapshot() {
     let urdf = robotc_urdf::read(&text).unwrap();
     let options = ImportOptions { source: Some("ur5_robot.urdf".into()), ..ImportOptions::default() };
     insta::assert_snapshot!(robotc_urdf::import(&urdf, &options).unwrap().symo);
+}
+
+/// The command: `-o` writes what the library gives, warnings and errors are reported at the
+/// URDF's line and column, an error exits with 1.
+#[test]
+fn command_line() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/urdf/import");
+    let out = std::env::temp_dir().join(format!("robotc-import-urdf-{}.symo", std::process::id()));
+    let run = |file: &str, extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_robotc"))
+            .args(["--color", "never", "import", "urdf"])
+            .arg(dir.join(file))
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let o = run("names.urdf", &["-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{o:?}");
+    let text = std::fs::read_to_string(dir.join("names.urdf")).unwrap();
+    let urdf = robotc_urdf::read(&text).unwrap();
+    let options = ImportOptions { source: Some("names.urdf".into()), ..ImportOptions::default() };
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), robotc_urdf::import(&urdf, &options).unwrap().symo);
+    std::fs::remove_file(&out).unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let line = text.lines().position(|l| l.contains(r#"<link name="base">"#)).unwrap() + 1;
+    assert!(stderr.contains(&format!("names.urdf:{line}:3")), "{stderr}");
+    assert!(stderr.contains("link `base` is written `base_link_`"), "{stderr}");
+
+    let o = run("floating_not_at_root.urdf", &[]);
+    assert_eq!(o.status.code(), Some(1), "{o:?}");
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let text = std::fs::read_to_string(dir.join("floating_not_at_root.urdf")).unwrap();
+    let line = text.lines().position(|l| l.contains(r#"<joint name="free""#)).unwrap() + 1;
+    assert!(stderr.contains(&format!("floating_not_at_root.urdf:{line}:3")), "{stderr}");
+    assert!(o.stdout.is_empty());
+
+    let o = run("tips.urdf", &["--tip", "nowhere"]);
+    assert_eq!(o.status.code(), Some(1), "{o:?}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("the URDF has no link `nowhere`"));
 }

@@ -156,8 +156,12 @@ pub fn import(urdf: &Urdf, options: &ImportOptions) -> Result<Imported, Vec<Urdf
                 let t = ant_frame(body.ant).inverse() * body.placement * kk_frames[index];
                 let k = kk::snap(&kk::decompose(&t));
                 let (word, theta, r) = match kind {
-                    BodyKind::Revolute => ("revolute", Some(symo::offset(&format!("t{number}"), k.theta, symo::angle)), None),
-                    BodyKind::Prismatic => ("prismatic", None, Some(symo::offset(&format!("r{number}"), k.r, symo::length))),
+                    BodyKind::Revolute => {
+                        ("revolute", Some(symo::offset(&format!("t{number}"), k.theta, symo::angle)), None)
+                    }
+                    BodyKind::Prismatic => {
+                        ("prismatic", None, Some(symo::offset(&format!("r{number}"), k.r, symo::length)))
+                    }
                     _ => ("fixed", None, None),
                 };
                 (word, symo::geometric_fields(&k, theta, r))
@@ -197,7 +201,11 @@ pub fn import(urdf: &Urdf, options: &ImportOptions) -> Result<Imported, Vec<Urdf
         }
         if body.kind != BodyKind::Fixed {
             let (fv, fs) = dynamics.map_or((0.0, 0.0), |d| (d.damping, d.friction));
-            fields.extend(["IA = 0".to_string(), format!("FV = {}", symo::number(fv)), format!("FS = {}", symo::number(fs))]);
+            fields.extend([
+                "IA = 0".to_string(),
+                format!("FV = {}", symo::number(fv)),
+                format!("FS = {}", symo::number(fs)),
+            ]);
         }
         writeln!(text, "    link {}{}", body_names[index], symo::block(&fields)).unwrap();
     }

@@ -51,7 +51,8 @@ pub fn kk_frame(z: &Line, successor: Option<&Line>) -> IsometryMatrix3<f64> {
         }
     };
     let origin = origin.map(|c| if c.abs() <= LENGTH_SNAP { 0.0 } else { c });
-    if (a - Vector3::z()).norm() <= ANGLE_SNAP && (x - Vector3::x()).norm() <= ANGLE_SNAP && origin == Vector3::zeros() {
+    if (a - Vector3::z()).norm() <= ANGLE_SNAP && (x - Vector3::x()).norm() <= ANGLE_SNAP && origin == Vector3::zeros()
+    {
         return IsometryMatrix3::identity();
     }
     let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, a.cross(&x), a]));

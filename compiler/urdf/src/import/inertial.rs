@@ -36,11 +36,8 @@ pub fn combine(parts: &[(Inertial, IsometryMatrix3<f64>)]) -> Option<MassForm> {
         return Some(form(*mass, *com, i));
     }
     let mass: f64 = placed.iter().map(|p| p.0).sum();
-    let com = if mass > 0.0 {
-        placed.iter().map(|(m, c, _)| *m * c).sum::<Vector3<f64>>() / mass
-    } else {
-        Vector3::zeros()
-    };
+    let com =
+        if mass > 0.0 { placed.iter().map(|(m, c, _)| *m * c).sum::<Vector3<f64>>() / mass } else { Vector3::zeros() };
     let inertia = placed.iter().fold(Matrix3::zeros(), |acc, (m, c, i)| {
         let s = c - com;
         acc + i + *m * (Matrix3::identity() * s.norm_squared() - s * s.transpose())

@@ -26,8 +26,12 @@ pub struct Kk {
 
 /// (1.3): the transform that the parameters describe.
 pub fn transform(p: &Kk) -> IsometryMatrix3<f64> {
-    let rz = |a: f64| IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::z_axis(), a));
-    let rx = |a: f64| IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::x_axis(), a));
+    let rz = |a: f64| {
+        IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::z_axis(), a))
+    };
+    let rx = |a: f64| {
+        IsometryMatrix3::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::x_axis(), a))
+    };
     let tz = |l: f64| IsometryMatrix3::from_parts(Translation3::new(0.0, 0.0, l), Rotation3::identity());
     let tx = |l: f64| IsometryMatrix3::from_parts(Translation3::new(l, 0.0, 0.0), Rotation3::identity());
     rz(p.gamma) * tz(p.b) * rx(p.alpha) * tx(p.d) * rz(p.theta) * tz(p.r)
@@ -148,6 +152,8 @@ mod tests {
         assert!((back.theta - 1.1).abs() < 1e-14 && (back.r - 0.2).abs() < 1e-14);
     }
 
+    // the URDFs' approximations of π/2 and π are the point
+    #[allow(clippy::approx_constant)]
     #[test]
     fn snapping() {
         assert_eq!(snap_angle(1.57079632679), std::f64::consts::FRAC_PI_2);

@@ -35,8 +35,7 @@ pub struct Names {
 impl Names {
     /// A valid, unused `.symo` name for `name`; a warning at `pos` when it differs.
     pub fn give(&mut self, name: &str, kind: Kind, pos: Pos, warnings: &mut Vec<UrdfError>) -> String {
-        let mut base: String =
-            name.chars().map(|c| if c.is_alphanumeric() || c == '_' { c } else { '_' }).collect();
+        let mut base: String = name.chars().map(|c| if c.is_alphanumeric() || c == '_' { c } else { '_' }).collect();
         if !base.starts_with(|c: char| c.is_alphabetic() || c == '_') {
             base.insert(0, '_');
         }

@@ -62,7 +62,9 @@ pub fn block(fields: &[String]) -> String {
 pub fn shape_comment(what: &str, shape: &Shape) -> String {
     let geometry = match &shape.geometry {
         Geometry::Box { size } => format!("box size {}", triple(size)),
-        Geometry::Cylinder { radius, length } => format!("cylinder radius {} length {}", number(*radius), number(*length)),
+        Geometry::Cylinder { radius, length } => {
+            format!("cylinder radius {} length {}", number(*radius), number(*length))
+        }
         Geometry::Sphere { radius } => format!("sphere radius {}", number(*radius)),
         Geometry::Mesh { filename, scale } => format!("mesh {filename} scale {}", triple(scale)),
     };
