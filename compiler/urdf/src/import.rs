@@ -24,7 +24,7 @@ use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector3};
 use crate::model::{JointKind, Urdf, UrdfError};
 use frames::Line;
 use names::{Kind, Names};
-use tree::{BodyKind, Tree};
+use tree::{BodyKind, Owner, Tree};
 
 /// The choices of `robotc import urdf`.
 #[derive(Clone, Debug, Default)]
@@ -174,16 +174,17 @@ pub fn import(urdf: &Urdf, options: &ImportOptions) -> Result<Imported, Vec<Urdf
     }
 
     text.push('\n');
+    // the URDF links each body carries, with their poses in its link's frame
+    let mut carried = vec![Vec::new(); tree.bodies.len()];
+    for (link, owner) in tree.owners.iter().enumerate() {
+        if let Some(Owner { body: Some(b), pose }) = owner {
+            carried[*b].push((link, *pose));
+        }
+    }
     for (index, body) in tree.bodies.iter().enumerate() {
-        let parts: Vec<_> = urdf
-            .links
+        let parts: Vec<_> = carried[index]
             .iter()
-            .zip(&tree.owners)
-            .filter_map(|(l, o)| {
-                let o = o.as_ref()?;
-                (o.body == Some(index)).then_some(())?;
-                Some((l.inertial?, kk_frames[index].inverse() * o.pose))
-            })
+            .filter_map(|&(link, pose)| Some((urdf.links[link].inertial?, kk_frames[index].inverse() * pose)))
             .collect();
         let dynamics = body.joint.and_then(|j| urdf.joints[j].dynamics);
         let mut fields = Vec::new();
@@ -233,6 +234,13 @@ pub fn import(urdf: &Urdf, options: &ImportOptions) -> Result<Imported, Vec<Urdf
 /// The KK frame of every body in its URDF link's frame.
 fn kk_frames(urdf: &Urdf, tree: &Tree) -> Result<Vec<IsometryMatrix3<f64>>, Vec<UrdfError>> {
     let mut errors = Vec::new();
+    // the first successor of each body (floating and planar joints are on the base only)
+    let mut first_child: Vec<Option<usize>> = vec![None; tree.bodies.len()];
+    for (index, body) in tree.bodies.iter().enumerate().rev() {
+        if let Some(ant) = body.ant {
+            first_child[ant] = Some(index);
+        }
+    }
     let frames = tree
         .bodies
         .iter()
@@ -258,10 +266,8 @@ fn kk_frames(urdf: &Urdf, tree: &Tree) -> Result<Vec<IsometryMatrix3<f64>>, Vec<
                 body.placement.inverse() * IsometryMatrix3::from_parts(Translation3::identity(), quarter)
             }
             _ => {
-                let successor = tree
-                    .bodies
-                    .iter()
-                    .find(|s| s.ant == Some(index) && !matches!(s.kind, BodyKind::Floating | BodyKind::Planar))
+                let successor = first_child[index]
+                    .map(|s| &tree.bodies[s])
                     .map(|s| Line { point: s.placement.translation.vector, dir: s.placement.rotation * s.axis })
                     // a terminal frame's one successor is the `frame` of its URDF link
                     .unwrap_or(Line { point: Vector3::zeros(), dir: Vector3::z() });
