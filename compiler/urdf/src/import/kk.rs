@@ -152,6 +152,8 @@ mod tests {
         assert!((back.theta - 1.1).abs() < 1e-14 && (back.r - 0.2).abs() < 1e-14);
     }
 
+    // the URDFs' approximations of π/2 and π are the point
+    #[allow(clippy::approx_constant)]
     #[test]
     fn snapping() {
         assert_eq!(snap_angle(1.57079632679), std::f64::consts::FRAC_PI_2);
