@@ -1,4 +1,5 @@
-//! The optional tools the tests run: compilers and interpreters for the emitted code. Included
+//! The optional tools the tests run: compilers and interpreters for the emitted code, and
+//! Pinocchio (the PyPI package `pin`) for the URDF checks. Included
 //! by `#[path]` from the build scripts of `robotc_codegen` and `robotc` (test support, not a
 //! crate), which call [`emit`]: every tool found becomes a cfg `have_NAME` of the package, so a
 //! test that needs a missing tool is ignored with its reason
@@ -23,6 +24,7 @@ const TOOLS: &[(&str, &str)] = &[
     ("gfortran", "gfortran"),
     ("julia", "julia"),
     ("tree_sitter_julia", "py:tree_sitter_julia"),
+    ("pinocchio", "py:pinocchio"),
 ];
 
 /// Whether `tool` works here: a program answers `--version` successfully, a `py:MODULE` is
