@@ -35,12 +35,11 @@ pub struct Names {
 impl Names {
     /// A valid, unused `.symo` name for `name`; a warning at `pos` when it differs.
     pub fn give(&mut self, name: &str, kind: Kind, pos: Pos, warnings: &mut Vec<UrdfError>) -> String {
-        let mut base: String =
-            name.chars().map(|c| if c.is_alphanumeric() || c == '_' { c } else { '_' }).collect();
+        let mut base: String = name.chars().map(|c| if c.is_alphanumeric() || c == '_' { c } else { '_' }).collect();
         if !base.starts_with(|c: char| c.is_alphabetic() || c == '_') {
             base.insert(0, '_');
         }
-        let mut reason = (base != name).then(|| "is not a valid .symo name".to_string());
+        let mut reason = (base != name).then(|| format!("`{name}` is not a valid .symo name"));
         if KEYWORDS.contains(&base.as_str()) {
             reason = Some(format!("`{base}` is a keyword of .symo"));
             base = format!("{base}_{}_", kind.word());
