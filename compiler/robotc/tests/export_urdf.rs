@@ -1,101 +1,129 @@
-//! `robotc export urdf` checked against Pinocchio: for every tree of `std/robots`, with random
-//! physical values for its symbols, the URDF read by `pinocchio.buildModelFromUrdf` gives the
-//! numbers of `robotc eval` on the `.symo` at random states: inverse dynamics (rnea vs `dyn`),
-//! the inertia matrix (crba vs `inm`), the direct dynamics (aba vs `ddm`), the pose of every
-//! link (`framesForwardKinematics` vs `fgm` from the world), and FV, FS as the joints' damping
-//! and friction. Also the errors: symbols without values, M = 0 with first moments.
+//! `robotc export urdf` read back: for every tree of `std/robots` and `examples` and two fixtures
+//! (a base placement, offsets, γ and b, origins at pitch ±π/2, limits, variables against z),
+//! with random physical values for its symbols, the URDF read by `robotc_urdf::read` has a link
+//! and a joint named as every frame, and its own forward kinematics (each joint's origin, then
+//! its motion along its axis, composed from the root link) gives the pose of every link that
+//! `robotc eval --model fgm` gives of the frame, from the world, at random configurations; its
+//! inertials moved back to the frame's origin (Huygens–Steiner) are the link's XX … M, its
+//! `<dynamics>` FV and FS, its `<limit>`s the joint's limits. Also the errors and warnings of what
+//! URDF cannot hold. The dynamics against Pinocchio: `urdf_round_trip.rs`.
 
 #[path = "common/urdf.rs"]
 mod urdf;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use robotc_ir::{Expr, FrameRole, Robot, Structure};
-use serde_json::{Value, json};
-use urdf::{close, eval, ok, pinocchio, random_values, repo, robotc, robots, temp_dir};
+use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
+use robotc_ir::{FrameRole, Robot, Structure};
+use robotc_urdf::model::{JointKind, Pose, Urdf};
+use urdf::{eval, ok, random_values, repo, robotc, robots, same, temp_dir, value};
 
-/// One robot at one random state: the worst relative difference.
-fn check(file: &str, robot: &Robot, seed: u64, dir: &Path, dynamics: bool) -> f64 {
-    let mut rng = robots::Rng(seed);
-    let values = random_values(robot, &mut rng);
+fn pose(p: &Pose) -> Matrix4<f64> {
+    let [roll, pitch, yaw] = p.rpy;
+    // R = Rz(yaw)·Ry(pitch)·Rx(roll), URDF's convention
+    let mut t = Rotation3::from_euler_angles(roll, pitch, yaw).to_homogeneous();
+    t.fixed_view_mut::<3, 1>(0, 3).copy_from(&Vector3::from(p.xyz));
+    t
+}
+
+/// The pose of every link of `urdf` in its root link at the joint positions `q` (by joint name,
+/// 0 when absent): parent pose · origin · the motion along the axis.
+fn link_poses(urdf: &Urdf, q: &BTreeMap<String, f64>) -> BTreeMap<String, Matrix4<f64>> {
+    let mut poses = BTreeMap::from([(urdf.links[urdf.root].name.clone(), Matrix4::identity())]);
+    while poses.len() < urdf.links.len() {
+        for j in &urdf.joints {
+            let (parent, child) = (&urdf.links[j.parent].name, &urdf.links[j.child].name);
+            let Some(base) = poses.get(parent).copied().filter(|_| !poses.contains_key(child)) else { continue };
+            let x = q.get(&j.name).copied().unwrap_or(0.0);
+            let axis = Vector3::from(j.axis);
+            let motion = match j.kind {
+                JointKind::Revolute | JointKind::Continuous => Matrix4::new_rotation(axis * x),
+                JointKind::Prismatic => Matrix4::new_translation(&(axis * x)),
+                _ => Matrix4::identity(),
+            };
+            poses.insert(child.clone(), base * pose(&j.origin) * motion);
+        }
+    }
+    poses
+}
+
+/// One robot at one random state, read back from its URDF.
+fn check(file: &str, robot: &Robot, seed: u64, dir: &Path) -> String {
+    let values = random_values(robot, &mut robots::Rng(seed));
     let values_path = dir.join(format!("{}-{seed}.json", robot.name));
     std::fs::write(&values_path, serde_json::to_string(&values).unwrap()).unwrap();
-    let urdf = dir.join(format!("{}-{seed}.urdf", robot.name));
+    let path = dir.join(format!("{}-{seed}.urdf", robot.name));
     let v = values_path.to_str().unwrap();
-    ok(robotc(&["export", "urdf", file, "--values", v, "-o", urdf.to_str().unwrap()]));
+    ok(robotc(&["export", "urdf", file, "--values", v, "-o", path.to_str().unwrap()]));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let urdf = robotc_urdf::read(&text).unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+    let name = &robot.name;
 
     let tree: Vec<_> = robot.frames.iter().filter(|f| f.role == FrameRole::Tree).collect();
-    let joints: Vec<_> = tree.iter().filter(|f| f.joint.is_some()).collect();
-    let without = ["--without", "friction,rotor-inertia,wrench"];
-    let dyn_ = eval(file, "dyn", &values_path, &without);
-    let inm = eval(file, "inm", &values_path, &without);
-    let ddm = eval(file, "ddm", &values_path, &without);
+    let q: BTreeMap<String, f64> =
+        tree.iter().filter_map(|f| Some((f.name.clone(), values[&f.joint.as_ref()?.q]))).collect();
+    let poses = link_poses(&urdf, &q);
     let pairs: Vec<String> = tree.iter().map(|f| format!("world:{}", f.j)).collect();
     let fgm = eval(file, "fgm", &values_path, &[&format!("--frames={}", pairs.join(","))]);
-
-    let by_name = |pick: &dyn Fn(&robotc_ir::JointVar, usize) -> String| -> Value {
-        joints.iter().map(|f| (f.name.clone(), json!(values[&pick(f.joint.as_ref().unwrap(), f.j)]))).collect()
-    };
-    let g: Vec<f64> = robot.gravity.iter().map(|e| e.eval(&|s| values.get(s).copied()).unwrap()).collect();
-    let request = json!({
-        "urdf": urdf,
-        "root": "base_link",
-        "gravity": g,
-        "q": by_name(&|v, _| v.q.clone()),
-        "v": by_name(&|v, _| v.qp.clone()),
-        "a": by_name(&|v, _| v.qdp.clone()),
-        "tau": by_name(&|_, j| format!("GAM{j}")),
-        "links": tree.iter().map(|f| f.name.clone()).collect::<Vec<_>>(),
-    });
-    let p = pinocchio(&request);
-    let mut worst: f64 = 0.0;
-    let name = &robot.name;
     for f in &tree {
+        // a frame that is the base under another name is the root link, not a joint
+        let joint = urdf.joints.iter().find(|j| j.name == f.name);
+        let link = urdf.links.iter().find(|l| l.name == f.name).unwrap_or_else(|| panic!("{name}: no link {}", f.name));
         for r in 0..3 {
             for c in 0..4 {
                 let what = format!("{name} pose of {} [{r}][{c}]", f.name);
-                let mine = fgm[&format!("Tm1T{}{}{}", f.j, r + 1, c + 1)];
-                worst = worst.max(close(&what, mine, &p["poses"][&f.name][r][c]));
+                same(&what, fgm[&format!("Tm1T{}{}{}", f.j, r + 1, c + 1)], poses[&f.name][(r, c)]);
             }
         }
-    }
-    for f in joints.iter().filter(|_| dynamics) {
-        let n = &f.name;
-        worst = worst.max(close(&format!("{name} rnea {n}"), dyn_[&format!("GAM{}", f.j)], &p["rnea"][n]));
-        worst = worst.max(close(&format!("{name} aba {n}"), ddm[&format!("QDP{}", f.j)], &p["aba"][n]));
-        for g in &joints {
-            let (i, k) = (f.j.max(g.j), f.j.min(g.j));
-            worst = worst.max(close(
-                &format!("{name} crba {n} {}", g.name),
-                inm[&format!("A{i}{k}")],
-                &p["crba"][n][&g.name],
-            ));
-        }
-        // the limits given (a position limit only when both sides are: URDF has no one-sided one)
-        let own = robotc_ir::param_values(&robot.params);
-        let limit = |e: &Option<Expr>| {
-            e.as_ref().map(|e| e.eval(&|s| values.get(s).or(own.get(s)).copied()).expect("a numeric limit"))
+        let Some(joint) = joint else {
+            assert!(f.ant == 0 && f.joint.is_none(), "{name}: no joint {}", f.name);
+            continue;
         };
-        let l = &f.limits;
-        let [lower, upper, velocity, effort] = [&l.lower, &l.upper, &l.velocity, &l.effort].map(limit);
-        let both = lower.is_some() && upper.is_some();
-        for (k, value) in [lower.filter(|_| both), upper.filter(|_| both), velocity, effort].into_iter().enumerate() {
-            if let Some(value) = value {
-                let what = format!("{name} {} limit of {n}", robotc_ir::JointLimits::NAMES[k]);
-                worst = worst.max(close(&what, value, &p["limits"][n][k]));
-            }
+        let parent = if f.ant == 0 { None } else { Some(robot.frames[f.ant - 1].name.as_str()) };
+        if let Some(parent) = parent.filter(|p| urdf.joints.iter().any(|j| j.name == *p)) {
+            assert_eq!(urdf.links[joint.parent].name, parent, "{name} {}: the parent link", f.name);
         }
-        let link = &robot.links[f.j - 1];
-        for (e, key) in [(&link.fv, "damping"), (&link.fs, "friction")] {
-            let expected = e.eval(&|s| values.get(s).copied()).unwrap_or(0.0);
-            worst = worst.max(close(&format!("{name} {key} {n}"), expected, &p[key][n]));
+        let l = &f.limits;
+        let both = l.lower.is_some() && l.upper.is_some();
+        let limit = joint.limit;
+        let expected = [(&l.lower, limit.and_then(|m| m.lower)), (&l.upper, limit.and_then(|m| m.upper))];
+        for (k, (e, got)) in expected.into_iter().enumerate() {
+            let e = e.as_ref().filter(|_| both).map(|e| value(robot, &values, e, 0.0));
+            assert_eq!(e.is_some(), got.is_some(), "{name} {}: position limit {k}", f.name);
+            e.zip(got).map(|(e, g)| same(&format!("{name} {}: position limit {k}", f.name), e, g));
+        }
+        for (e, got) in [(&l.velocity, limit.and_then(|m| m.velocity)), (&l.effort, limit.and_then(|m| m.effort))] {
+            let e = e.as_ref().map_or(0.0, |e| value(robot, &values, e, 0.0));
+            same(&format!("{name} {}: velocity or effort", f.name), e, got.unwrap_or(0.0));
+        }
+        let lk = &robot.links[f.j - 1];
+        let p = lk.params().map(|e| if lk.massless { 0.0 } else { value(robot, &values, e, 0.0) });
+        let dynamics = joint.dynamics.map_or([0.0; 2], |d| [d.damping, d.friction]);
+        if f.joint.is_some() {
+            same(&format!("{name} {}: FV", f.name), p[11], dynamics[0]);
+            same(&format!("{name} {}: FS", f.name), p[12], dynamics[1]);
+        }
+        // J about Oj = the inertia about c + M(|c|²·1 − c·cᵀ) (Huygens–Steiner), MS = M·c
+        let (j, ms, m) = match &link.inertial {
+            Some(i) => {
+                assert_eq!(i.origin.rpy, [0.0; 3], "{name} {}: the inertial's axes are the frame's", f.name);
+                let c = Vector3::from(i.origin.xyz);
+                let [xx, xy, xz, yy, yz, zz] = i.inertia;
+                let central = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+                (central + (Matrix3::identity() * c.dot(&c) - c * c.transpose()) * i.mass, c * i.mass, i.mass)
+            }
+            None => (Matrix3::zeros(), Vector3::zeros(), 0.0),
+        };
+        let got = [j[(0, 0)], j[(0, 1)], j[(0, 2)], j[(1, 1)], j[(1, 2)], j[(2, 2)], ms.x, ms.y, ms.z, m];
+        for (k, (e, g)) in p.iter().zip(got).enumerate() {
+            same(&format!("{name} link {}: {}", f.name, robotc_ir::Link::PARAM_NAMES[k]), *e, g);
         }
     }
-    worst
+    text
 }
 
-/// The trees of a directory of the repository checked at `seeds` random states each: their
-/// names with the worst relative difference.
+/// The trees of a directory of the repository, checked at `seeds` random states each: their names.
 fn check_dir(dir: &str, seeds: u64) -> Vec<String> {
     let temp = temp_dir(&dir.replace('/', "-"));
     let mut files: Vec<PathBuf> = std::fs::read_dir(repo().join(dir))
@@ -107,65 +135,54 @@ fn check_dir(dir: &str, seeds: u64) -> Vec<String> {
     let mut checked = Vec::new();
     for path in files {
         let file = path.strip_prefix(repo()).unwrap().to_str().unwrap().to_string();
-        for robot in robots::robots_of(&path) {
-            // URDF holds no loops, and no joint stiffness (the export warns of both)
-            if robot.structure == Structure::Closed || robot.frames.iter().any(|f| f.stiffness.is_some()) {
-                continue;
+        for robot in robots::robots_of(&path).into_iter().filter(|r| r.structure != Structure::Closed) {
+            for seed in 1..=seeds {
+                check(&file, &robot, seed * 7919, &temp);
             }
-            let worst = (1..=seeds).map(|seed| check(&file, &robot, seed * 7919, &temp, true)).fold(0.0, f64::max);
-            checked.push(format!("{} {worst:.1e}", robot.name));
+            checked.push(robot.name.clone());
         }
     }
-    eprintln!("{dir}: worst relative differences: {}", checked.join(", "));
     checked
 }
 
 #[test]
-#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
-fn std_trees_through_urdf_give_pinocchio_the_numbers_of_eval() {
-    let checked = check_dir("std/robots", 3);
-    // akr3000 and sr400 are closed loops, highspeed2axis has elastic joints
-    assert_eq!(checked.len(), 7, "the std trees: {checked:?}");
+fn std_trees_read_back_from_urdf_are_the_robot() {
+    // akr3000 and sr400 are closed loops
+    assert_eq!(check_dir("std/robots", 3).len(), 8);
 }
 
-/// The examples: composite joints, tool frames, the base placement Z through a `world` link.
+/// The examples: composite joints (`j4.1`), tool frames, a floating base's virtual joints.
 #[test]
-#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
-fn example_trees_through_urdf_give_pinocchio_the_numbers_of_eval() {
-    let checked = check_dir("examples", 1);
-    assert_eq!(checked.len(), 4, "the example trees: {checked:?}");
+fn example_trees_read_back_from_urdf_are_the_robot() {
+    assert_eq!(check_dir("examples", 2).len(), 4);
 }
 
-/// The fixture of the shapes an export must get right (`fixtures/urdf_export.symo`): base
-/// placement, offsets, an axis against z, γ and b, origins at pitch ±π/2, fixed frames.
+/// The fixture of the shapes an export must get right (`fixtures/urdf_export.symo`): a base
+/// placement (a `world` link), offsets, γ and b, origins at pitch ±π/2, a fixed joint with mass,
+/// a tool frame, limits.
 #[test]
-#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
-fn the_shapes_fixture_through_urdf_gives_pinocchio_the_numbers_of_eval() {
+fn the_shapes_fixture_read_back_from_urdf_is_the_robot() {
     let file = "compiler/robotc/tests/fixtures/urdf_export.symo";
     let robot = robots::robots_of(&repo().join(file)).remove(0);
     let dir = temp_dir("shapes");
-    let worst = (1..=3).map(|seed| check(file, &robot, seed * 104_729, &dir, true)).fold(0.0, f64::max);
-    eprintln!("UrdfShapes: worst relative difference {worst:.1e}");
-    let urdf = std::fs::read_to_string(dir.join(format!("{}-{}.urdf", robot.name, 104_729))).unwrap();
-    for expected in ["<link name=\"world\"/>", "type=\"fixed\""] {
-        assert!(urdf.contains(expected), "{expected} in\n{urdf}");
+    for seed in 1..=3 {
+        let text = check(file, &robot, seed * 104_729, &dir);
+        for expected in ["<link name=\"world\"/>", "<joint name=\"flange\" type=\"fixed\">"] {
+            assert!(text.contains(expected), "{expected} in\n{text}");
+        }
     }
 }
 
-/// A variable against z (`theta = 0.4 - t2`, `r = 0.2 m - r3`): the URDF axis is 0 0 -1 and the
-/// poses are Pinocchio's. Not the dynamics: robotc's dynamic models take q̇ along +z whatever the
-/// sign of q in θ or r (the export is right: the robot written with `theta = t2 + 0.4` gives
-/// Pinocchio's torques at −q).
+/// Variables against z (`theta = 0.4 - t2`, `r = 0.2 m - r3`): URDF axes 0 0 -1.
 #[test]
-#[cfg_attr(not(have_python3), ignore = "needs python3 (with pinocchio) on PATH")]
 fn a_variable_against_z_is_an_axis_against_z() {
     let file = "compiler/robotc/tests/fixtures/urdf_export_reversed.symo";
     let robot = robots::robots_of(&repo().join(file)).remove(0);
     let dir = temp_dir("reversed");
-    let worst = (1..=3).map(|seed| check(file, &robot, seed * 104_729, &dir, false)).fold(0.0, f64::max);
-    eprintln!("UrdfReversed: worst relative difference of the poses {worst:.1e}");
-    let urdf = std::fs::read_to_string(dir.join(format!("{}-{}.urdf", robot.name, 104_729))).unwrap();
-    assert_eq!(urdf.matches("<axis xyz=\"0 0 -1\"/>").count(), 2, "{urdf}");
+    for seed in 1..=3 {
+        let text = check(file, &robot, seed * 104_729, &dir);
+        assert_eq!(text.matches("<axis xyz=\"0 0 -1\"/>").count(), 2, "{text}");
+    }
 }
 
 /// A run of `robotc export urdf` and what it must say.
