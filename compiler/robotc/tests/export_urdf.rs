@@ -91,7 +91,9 @@ fn check(file: &str, robot: &Robot, seed: u64, dir: &Path) -> String {
         for (k, (e, got)) in expected.into_iter().enumerate() {
             let e = e.as_ref().filter(|_| both).map(|e| value(robot, &values, e, 0.0));
             assert_eq!(e.is_some(), got.is_some(), "{name} {}: position limit {k}", f.name);
-            e.zip(got).map(|(e, g)| same(&format!("{name} {}: position limit {k}", f.name), e, g));
+            if let Some((e, g)) = e.zip(got) {
+                same(&format!("{name} {}: position limit {k}", f.name), e, g);
+            }
         }
         for (e, got) in [(&l.velocity, limit.and_then(|m| m.velocity)), (&l.effort, limit.and_then(|m| m.effort))] {
             let e = e.as_ref().map_or(0.0, |e| value(robot, &values, e, 0.0));
