@@ -11,7 +11,9 @@
 //! `<!-- import: OPTIONS -->` the command-line options without their dashes, which XML comments
 //! cannot hold (`merge-fixed tip a b floating`),
 //! `<!-- expect-warning: TEXT -->` a warning whose message contains TEXT (every warning must be
-//! expected), `<!-- expect-error: TEXT -->` the import fails with an error containing TEXT.
+//! expected), `<!-- expect-error: TEXT -->` the import fails with an error containing TEXT,
+//! `<!-- expect-check: CODE -->` `robotc check` reports CODE (else it must report nothing),
+//! `<!-- tolerance: X -->` the tolerance of the comparisons (default 1e-12).
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -194,14 +196,15 @@ fn close_m<const R: usize, const C: usize>(
 }
 
 /// Imports one URDF and checks everything the module comment lists.
-fn check(name: &str, text: &str, options: &ImportOptions, tol: f64) -> Result<Imported, String> {
+fn check(name: &str, text: &str, options: &ImportOptions, tol: f64, codes: &[&str]) -> Result<Imported, String> {
     let urdf = robotc_urdf::read(text).map_err(|e| format!("read: {e:?}"))?;
     let imported = robotc_urdf::import(&urdf, options).map_err(|e| format!("import: {e:?}"))?;
     let db = robotc_db::RootDatabase::new();
     let file = robotc_db::SourceFile::new(&db, format!("{name}.symo"), String::new(), imported.symo.clone());
     let diagnostics = robotc_db::queries::file_diagnostics(&db, file);
-    if !diagnostics.is_empty() {
-        return Err(format!("robotc check: {diagnostics:#?}\n{}", imported.symo));
+    let got: HashSet<&str> = diagnostics.iter().map(|d| d.code).collect();
+    if got != codes.iter().copied().collect() {
+        return Err(format!("robotc check, expected {codes:?}: {diagnostics:#?}\n{}", imported.symo));
     }
     let loc = robotc_db::queries::robots(&db, file).into_iter().next().ok_or("no robot")?;
     let robot = robotc_db::queries::robot_ir(&db, loc).clone().ok_or("no IR")?;
@@ -313,7 +316,8 @@ fn import_fixtures() {
             }
             continue;
         }
-        match check(&name, &text, &options, 1e-12) {
+        let tol = header(&text, "tolerance").first().map_or(1e-12, |t| t.parse().unwrap());
+        match check(&name, &text, &options, tol, &header(&text, "expect-check")) {
             Ok(imported) => {
                 let expected = header(&text, "expect-warning");
                 let unexpected: Vec<_> =
@@ -349,7 +353,7 @@ fn real_urdfs() {
     let mut failures = Vec::new();
     for (name, args) in cases {
         let text = std::fs::read_to_string(dir.join(format!("{name}.urdf"))).unwrap();
-        if let Err(e) = check(name, &text, &options(args), 1e-9) {
+        if let Err(e) = check(name, &text, &options(args), 1e-9, &[]) {
             failures.push(format!("{name} {args}: {e}"));
         }
     }

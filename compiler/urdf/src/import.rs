@@ -191,6 +191,22 @@ pub fn import(urdf: &Urdf, options: &ImportOptions) -> Result<Imported, Vec<Urdf
         let inert = dynamics.is_none_or(|d| d.damping == 0.0 && d.friction == 0.0);
         let form = inertial::combine(&parts).filter(|m| !(inert && m.mass == 0.0 && m.inertia_com == [0.0; 6]));
         if let Some(m) = form {
+            if let Some(defect) = robotc_ir::physical::inertia_defect(&m.inertia_com) {
+                let (link, _) = carried[index].iter().find(|(l, _)| urdf.links[*l].inertial.is_some()).expect("a part");
+                let link = &urdf.links[*link];
+                warnings.push(UrdfError {
+                    pos: link.inertial.map_or(link.pos, |i| i.pos),
+                    message: format!(
+                        "the inertia of link `{}` is not that of a rigid body: {}; `robotc check` refuses it (E0506)",
+                        link.name,
+                        defect.describe()
+                    ),
+                    hint: Some(
+                        "correct the <inertia> of the URDF (about the centre of mass, in the axes of <origin rpy>)"
+                            .into(),
+                    ),
+                });
+            }
             fields.push(format!("mass = {}", mass(m.mass)));
             fields.push(format!("com = [{}]", m.com.map(symo::length).join(", ")));
             fields.push(format!("inertia_com = [{}]", m.inertia_com.map(inertia).join(", ")));

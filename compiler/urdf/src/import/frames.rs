@@ -1,7 +1,8 @@
 //! The Khalil–Kleinfinger frame of a joint (SYMORO+ guide 1.3, 1.4), as a pose in the frame of
 //! the URDF link that the joint moves: zj along the joint axis; xj along the common normal
 //! between zj and the axis of the first successor, the origin where that normal meets zj; for
-//! parallel axes the origin is the point of zj nearest the URDF link origin; for a coaxial
+//! parallel axes (and nearly parallel ones, whose normal is far away) the origin is the point of
+//! zj nearest the URDF link origin; for a coaxial
 //! successor xj is the URDF link's x (or y) made perpendicular to zj. The caller gives a
 //! terminal frame the z axis of its URDF link frame as successor (the `frame` of the link is
 //! its one successor), so that frame needs no γ, b either. A URDF link frame that already
@@ -10,6 +11,10 @@
 use nalgebra::{IsometryMatrix3, Matrix3, Point3, Rotation3, Translation3, Vector3};
 
 use super::kk::{ANGLE_SNAP, LENGTH_SNAP};
+
+/// How far (in multiples of the distance from the link origin to the successor's axis, plus
+/// 1 cm) the foot of the common normal may be from the link origin.
+const FAR: f64 = 100.0;
 
 /// A line: a point and a unit direction.
 #[derive(Clone, Copy, Debug)]
@@ -28,14 +33,20 @@ pub fn kk_frame(z: &Line, successor: Option<&Line>) -> IsometryMatrix3<f64> {
         None => (nearest, link_x(&a)),
         Some(s) => {
             let n = a.cross(&s.dir);
-            if n.norm() > ANGLE_SNAP {
-                // the feet of the common normal: z.point + t a and s.point + u s.dir
+            let foot = (n.norm() > ANGLE_SNAP).then(|| {
+                // the foot on z: where z meets the plane of the successor's axis and the
+                // normal (normal to m), a division by ±sin, well conditioned
                 let w = s.point - z.point;
-                let c = a.dot(&s.dir);
-                let den = 1.0 - c * c;
-                let t = (w.dot(&a) - c * w.dot(&s.dir)) / den;
-                let u = (c * w.dot(&a) - w.dot(&s.dir)) / den;
-                let foot = z.point + t * a;
+                let m = s.dir.cross(&n);
+                let m = m / m.norm();
+                z.point + w.dot(&m) / a.dot(&m) * a
+            });
+            // nearly parallel axes meet their common normal far away: the frame would carry
+            // its link's inertia from there, so they are taken as parallel
+            let near = |f: &Vector3<f64>| (f - nearest).norm() <= FAR * ((s.point - nearest).norm() + 0.01);
+            if let Some(foot) = foot.filter(near) {
+                // the foot on the successor's axis
+                let u = (foot - s.point).dot(&s.dir);
                 let across = s.point + u * s.dir - foot;
                 let x = if across.norm() > LENGTH_SNAP { across / across.norm() } else { n / n.norm() };
                 (foot, like_link_x(x))

@@ -51,13 +51,11 @@ pub fn decompose(t: &IsometryMatrix3<f64>) -> Kk {
     let sin = n.norm();
     let (u, b, r) = if sin > PARALLEL {
         let u = toward_x(n / sin);
-        // the feet of the common normal: s on zi, p + t w on zj
-        let c = w.z;
-        let pw = p.dot(&w);
-        let den = 1.0 - c * c;
-        let s = (p.z - c * pw) / den;
-        let t = (c * p.z - pw) / den;
-        (u, s, -t)
+        // p = b zi + d u + r zj: b and r from the components of p normal to (u, zj) and to
+        // (zi, u), divisions by ±sin (not by 1 − cos², which cancels for nearly parallel axes)
+        let b = p.dot(&u.cross(&w)) / ez.dot(&u.cross(&w));
+        let r = p.dot(&ez.cross(&u)) / w.dot(&ez.cross(&u));
+        (u, b, r)
     } else {
         let perp = Vector3::new(p.x, p.y, 0.0);
         let u = if perp.norm() > LENGTH_SNAP { toward_x(perp / perp.norm()) } else { Vector3::x() };
