@@ -257,6 +257,7 @@ fn kk_frames(urdf: &Urdf, tree: &Tree) -> Result<Vec<IsometryMatrix3<f64>>, Vec<
             first_child[ant] = Some(index);
         }
     }
+    let axes = axes(tree);
     let frames = tree
         .bodies
         .iter()
@@ -283,15 +284,42 @@ fn kk_frames(urdf: &Urdf, tree: &Tree) -> Result<Vec<IsometryMatrix3<f64>>, Vec<
             }
             _ => {
                 let successor = first_child[index]
-                    .map(|s| &tree.bodies[s])
-                    .map(|s| Line { point: s.placement.translation.vector, dir: s.placement.rotation * s.axis })
+                    .map(|s| (s, &tree.bodies[s]))
+                    .map(|(i, s)| Line { point: s.placement.translation.vector, dir: s.placement.rotation * axes[i] })
                     // a terminal frame's one successor is the `frame` of its URDF link
                     .unwrap_or(Line { point: Vector3::zeros(), dir: Vector3::z() });
-                frames::kk_frame(&Line { point: Vector3::zeros(), dir: body.axis }, Some(&successor))
+                frames::kk_frame(&Line { point: Vector3::zeros(), dir: axes[index] }, Some(&successor))
             }
         })
         .collect();
     if errors.is_empty() { Ok(frames) } else { Err(errors) }
+}
+
+/// Below this sine (and above [`kk::ANGLE_SNAP`]) between the z of a fixed frame's link and its
+/// antecedent's axis, the fixed frame's z is taken along that axis.
+const NEARLY_PARALLEL: f64 = 1e-3;
+
+/// The z axis of each body's KK frame in its link's frame: the joint axis, or for a fixed joint
+/// its link's z, except when that is nearly but not exactly parallel to the antecedent's axis:
+/// the common normal would be far away (b, r of 1e5 m lose the precision of the poses), and a
+/// fixed frame's z is free, so it is then made parallel to the antecedent's.
+fn axes(tree: &Tree) -> Vec<Vector3<f64>> {
+    let mut axes: Vec<Vector3<f64>> = Vec::with_capacity(tree.bodies.len());
+    for body in &tree.bodies {
+        let ant_axis = match body.ant {
+            None => Some(Vector3::z()),
+            Some(a) if matches!(tree.bodies[a].kind, BodyKind::Floating | BodyKind::Planar) => None,
+            Some(a) => Some(axes[a]),
+        };
+        let axis = ant_axis.filter(|_| body.kind == BodyKind::Fixed).and_then(|ant_axis| {
+            let along = body.placement.rotation.inverse() * ant_axis;
+            let along = if along.dot(&body.axis) < 0.0 { -along } else { along };
+            let sin = along.cross(&body.axis).norm();
+            (sin > kk::ANGLE_SNAP && sin < NEARLY_PARALLEL).then_some(along)
+        });
+        axes.push(axis.unwrap_or(body.axis));
+    }
+    axes
 }
 
 /// The `lower upper velocity effort` fields of a joint's `<limit>`; values that the language

@@ -61,6 +61,10 @@ pub fn kk_frame(z: &Line, successor: Option<&Line>) -> IsometryMatrix3<f64> {
             }
         }
     };
+    // x exactly normal to z, so that the rotation is orthonormal (the feet of a nearly parallel
+    // normal are only known to the precision of the data)
+    let x = x - x.dot(&a) * a;
+    let x = x / x.norm();
     let origin = origin.map(|c| if c.abs() <= LENGTH_SNAP { 0.0 } else { c });
     if (a - Vector3::z()).norm() <= ANGLE_SNAP && (x - Vector3::x()).norm() <= ANGLE_SNAP && origin == Vector3::zeros()
     {
