@@ -63,7 +63,7 @@ def pruned_urdf(path, tips):
             robot.remove(element)
         elif element.tag == "joint" and element.find("child").get("link") not in keep:
             robot.remove(element)
-        elif element.tag == "transmission":
+        elif element.tag == "transmission":  # it names joints that may be gone
             robot.remove(element)
     return ET.tostring(robot, encoding="unicode")
 
@@ -78,10 +78,8 @@ class Robotc:
 
     def __init__(self, binary, symo, workdir):
         self.binary, self.symo, self.workdir = binary, symo, workdir
-        self.calls = 0
 
     def run(self, args):
-        self.calls += 1
         out = subprocess.run([self.binary, "--color", "never", *args, self.symo], capture_output=True, text=True)
         if out.returncode != 0:
             raise Unusable(f"robotc {' '.join(args)} {self.symo} failed ({out.returncode}):\n{out.stderr[:2000]}")
@@ -129,8 +127,8 @@ def candidates(name):
 
 def symo_names(urdf_names, pools):
     """URDF name → `.symo` name, each taken from the first pool (a set of frame names) that has one of its
-    candidates unclaimed; exact names are claimed first. A wrong match cannot pass the check: it compares
-    another frame's pose or another joint's torques."""
+    candidates unclaimed; exact names are claimed first. A wrong match makes the check fail (it compares
+    another joint's torques, another frame's pose) unless the two frames have the same pose."""
     found = {}
     for pool in pools:
         for name in urdf_names:
