@@ -8,7 +8,9 @@ mod base;
 mod build;
 mod check;
 mod draw;
+mod export_urdf;
 mod identify;
+mod import_urdf;
 mod init;
 mod loads;
 mod manifest;
@@ -76,7 +78,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// Translate a SYMORO+ or OpenSYMORO robot file (`.par`) to `.symo`.
+    /// Translate a SYMORO+ or OpenSYMORO robot file (`.par`) or a URDF file to `.symo`.
     Import {
         #[command(subcommand)]
         from: ImportFrom,
@@ -300,6 +302,8 @@ enum ImportFrom {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+    /// A URDF file: every link a frame, KK parameters of every joint (docs/urdf.md).
+    Urdf(import_urdf::Args),
 }
 
 #[derive(Subcommand)]
@@ -312,6 +316,20 @@ enum ExportTo {
         #[arg(long)]
         robot: Option<String>,
         /// The `.par` file to write (default: standard output).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// A URDF file: the tree of the robot, with numbers only (docs/urdf.md, "Export").
+    Urdf {
+        /// The robot description (`.symo`).
+        file: PathBuf,
+        /// The robot to write, when the file declares several.
+        #[arg(long)]
+        robot: Option<String>,
+        /// `{"D3": 0.45, "M1": 2.1, …}`: the values of the symbols that have none in the spec.
+        #[arg(long)]
+        values: Option<PathBuf>,
+        /// The `.urdf` file to write (default: standard output).
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
@@ -393,8 +411,15 @@ fn main() -> ExitCode {
         }
         Command::Init { dir } => init::run(&dir),
         Command::Import { from: ImportFrom::Par { file, output } } => import_par(&file, output.as_deref(), &out),
+        Command::Import { from: ImportFrom::Urdf(args) } => import_urdf::run(&args, &out),
         Command::Export { to: ExportTo::Par { file, robot, output } } => {
             export_par(&file, robot.as_deref(), output.as_deref(), &out)
+        }
+        Command::Export { to: ExportTo::Urdf { file, robot, values, output } } => {
+            load(&file).and_then(|(ws, source)| {
+                let ir = checked_ir(&ws.db, source, &file, robot.as_deref(), &out)?;
+                export_urdf::run(ir, &file, values.as_deref(), output.as_deref(), &out)
+            })
         }
     };
     match result {
