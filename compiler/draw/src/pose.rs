@@ -141,6 +141,7 @@ mod tests {
             joint: Some(JointVar { q: format!("t{j}"), qp: format!("QP{j}"), qdp: format!("QDP{j}") }),
             stiffness: None,
             composite: None,
+            limits: Default::default(),
         };
         let n = |x: i64| Expr::Num(robotc_ir::Number::int(x));
         Robot {

@@ -1,5 +1,5 @@
 //! `robotc export urdf` read back: for every tree of `std/robots` and `examples` and two fixtures
-//! (a base placement, offsets, γ and b, origins at pitch ±π/2, limits, variables against z),
+//! (a base placement, offsets, γ and b, origins at pitch ±π/2, limits),
 //! with random physical values for its symbols, the URDF read by `robotc_urdf::read` has a link
 //! and a joint named as every frame, and its own forward kinematics (each joint's origin, then
 //! its motion along its axis, composed from the root link) gives the pose of every link that
@@ -172,18 +172,6 @@ fn the_shapes_fixture_read_back_from_urdf_is_the_robot() {
         for expected in ["<link name=\"world\"/>", "<joint name=\"flange\" type=\"fixed\">"] {
             assert!(text.contains(expected), "{expected} in\n{text}");
         }
-    }
-}
-
-/// Variables against z (`theta = 0.4 - t2`, `r = 0.2 m - r3`): URDF axes 0 0 -1.
-#[test]
-fn a_variable_against_z_is_an_axis_against_z() {
-    let file = "compiler/robotc/tests/fixtures/urdf_export_reversed.symo";
-    let robot = robots::robots_of(&repo().join(file)).remove(0);
-    let dir = temp_dir("reversed");
-    for seed in 1..=3 {
-        let text = check(file, &robot, seed * 104_729, &dir);
-        assert_eq!(text.matches("<axis xyz=\"0 0 -1\"/>").count(), 2, "{text}");
     }
 }
 

@@ -880,6 +880,23 @@ fn lower_frame(
                     )),
                 );
             }
+            Some(span) if !is_variable_plus_offset(&values[vi], q) => {
+                diagnostics.push(
+                    Diagnostic::error(
+                        "E0309",
+                        span,
+                        format!(
+                            "`{field} = {}` on `{}`: the joint variable `{q}` must enter as `{q} + offset`, since the models move {field} at the rate q̇ (qj = σ̄j θj + σj rj, (1.1))",
+                            values[vi].symo(),
+                            proto.name
+                        ),
+                    )
+                    .with_hint(format!(
+                        "write `{field} = {q} + ...`; a joint counted the other way has its z axis reversed (turn frame {} by 180 deg about x: alpha + 180 deg), not a negated variable",
+                        proto.name
+                    )),
+                );
+            }
             Some(_) => {}
             None => values[vi] = values[vi].clone().add(Expr::sym(q.clone())),
         }
@@ -1094,4 +1111,17 @@ fn loop_root(frames: &[Frame], n_tree: usize, i: usize, j: usize) -> Option<usiz
     };
     let (pi, pj) = (path(i)?, path(j)?);
     pi.into_iter().find(|k| pj.contains(k))
+}
+
+/// Whether `e` is `q + c` or `q - c` with c free of `q` (in any order of the sum): the joint
+/// variable with coefficient 1, as (1.1) requires of θj (revolute) and rj (prismatic).
+fn is_variable_plus_offset(e: &Expr, q: &str) -> bool {
+    match e {
+        Expr::Sym(s) => s == q,
+        Expr::Add(a, b) => {
+            (is_variable_plus_offset(a, q) && !b.uses(q)) || (is_variable_plus_offset(b, q) && !a.uses(q))
+        }
+        Expr::Sub(a, b) => is_variable_plus_offset(a, q) && !b.uses(q),
+        _ => false,
+    }
 }

@@ -44,8 +44,6 @@ pub struct UrdfJoint {
     pub parent: String,
     pub child: String,
     pub origin: Origin,
-    /// +1 or −1: the axis is ±z of the child frame (θ = θ0 ± q, r = r0 ± q).
-    pub axis: f64,
     /// `<dynamics damping friction>`: FV, FS.
     pub dynamics: Option<(f64, f64)>,
     pub limit: Option<UrdfLimit>,
@@ -115,14 +113,13 @@ pub fn build(robot: &Robot, given: &BTreeMap<String, f64>) -> Result<Tree, Vec<E
             parent: world,
             child: root.clone(),
             origin,
-            axis: 1.0,
             dynamics: None,
             limit: None,
         });
     }
     let mut unstated = Vec::new();
     for frame in &tree {
-        let (origin, axis) = placement(frame, &values, &mut errors);
+        let origin = placement(frame, &values, &mut errors);
         let limit = limits(frame, &values, &mut errors, &mut warnings);
         let kind = match (frame.joint.is_some(), frame.sigma, limit.and_then(|l| l.position)) {
             (true, Sigma::Revolute, Some(_)) => Kind::Revolute,
@@ -159,7 +156,6 @@ pub fn build(robot: &Robot, given: &BTreeMap<String, f64>) -> Result<Tree, Vec<E
             parent: link_name(frame.ant),
             child: frame.name.clone(),
             origin,
-            axis,
             dynamics: dynamics.filter(|_| kind != Kind::Fixed),
             limit,
         });
@@ -252,11 +248,11 @@ fn limits(
     Some(UrdfLimit { position, velocity, effort })
 }
 
-/// The URDF origin of a frame of the tree (its placement at q = 0) and the sign of its axis.
-fn placement(frame: &Frame, values: &Values, errors: &mut Vec<ExportMessage>) -> (Origin, f64) {
+/// The URDF origin of a frame of the tree (its placement at q = 0); the axis is z of the child
+/// frame, since the front end admits θ = θ0 + q (r = r0 + q) only (E0309).
+fn placement(frame: &Frame, values: &Values, errors: &mut Vec<ExportMessage>) -> Origin {
     const FIELDS: [&str; 6] = ["gamma", "b", "alpha", "d", "theta", "r"];
     let moving = frame.joint.as_ref().map(|v| (v.q.as_str(), if frame.sigma == Sigma::Prismatic { 5 } else { 4 }));
-    let mut axis = 1.0;
     let cells = frame.params();
     let numbers: [f64; 6] = std::array::from_fn(|k| {
         let what = format!("{} of `{}`", FIELDS[k], frame.name);
@@ -275,19 +271,16 @@ fn placement(frame: &Frame, values: &Values, errors: &mut Vec<ExportMessage>) ->
         if let Some((q, m)) = moving
             && m == k
             && let Some(slope) = slope(cells[k], q, values)
+            && slope != 1.0
         {
-            if slope.abs() == 1.0 {
-                axis = slope;
-            } else {
-                errors.push(ExportMessage::new(
-                    format!("{what} = {}: a URDF joint position is an offset ± `{q}`", cells[k].symo()),
-                    Some(format!("write {} = {q} + offset (a URDF axis is a unit vector)", FIELDS[k])),
-                ));
-            }
+            errors.push(ExportMessage::new(
+                format!("{what} = {}: a URDF joint position is an offset + `{q}`", cells[k].symo()),
+                Some(format!("write {} = {q} + offset", FIELDS[k])),
+            ));
         }
         value
     });
-    (Origin::of(&kk_transform(numbers)), axis)
+    Origin::of(&kk_transform(numbers))
 }
 
 /// The slope of `e` in `q`, if `e` is affine in it (checked at q = −1, 0, 1, 2); `None` when a

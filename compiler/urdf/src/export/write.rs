@@ -67,7 +67,7 @@ fn joint(w: &mut XmlWriter, j: &UrdfJoint) {
     w.end_element();
     if j.kind != Kind::Fixed {
         w.start_element("axis");
-        w.write_attribute("xyz", &triple([0.0, 0.0, j.axis]));
+        w.write_attribute("xyz", &triple([0.0, 0.0, 1.0]));
         w.end_element();
     }
     if let Some(limit) = &j.limit {
