@@ -164,10 +164,11 @@ fn imported_tables_equal_the_par_tables_and_round_trips_are_stable() {
 }
 
 /// The errors a well-formed value can rightly cause in a robot that was valid: the base
-/// transform (E0105), units (E0201: `2 Pi` spliced into a first moment), inertia (E05xx), loop
-/// closure (E06xx). Any other error of an imported `.symo` (syntax, names) is the import's fault.
+/// transform (E0105), units (E0201: `2 Pi` spliced into a first moment), a coefficient on a joint
+/// variable (E0309: `- -0.45` spliced before `q1` in a θ), inertia (E05xx), loop closure (E06xx).
+/// Any other error of an imported `.symo` (syntax, names) is the import's fault.
 fn caused_by_the_value(code: &str) -> bool {
-    matches!(code, "E0105" | "E0201") || code.starts_with("E05") || code.starts_with("E06")
+    matches!(code, "E0105" | "E0201" | "E0309") || code.starts_with("E05") || code.starts_with("E06")
 }
 
 /// Each malformed shape spliced into each fixture (at a site that varies with both): the import
