@@ -256,6 +256,7 @@ def main(argv):
     parser.add_argument("--states", type=int, default=5)
     parser.add_argument("--tip", action="append", default=[], help="a link the import kept the path to (repeatable)")
     parser.add_argument("--merge-fixed", action="store_true", help="the import merged fixed joints (no change here)")
+    parser.add_argument("--exact", action="store_true", help="the import did not snap angles (no change here)")
     parser.add_argument("--tol", type=float, default=1e-9)
     args = parser.parse_args(argv)
     try:

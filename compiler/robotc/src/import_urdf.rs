@@ -26,6 +26,9 @@ pub struct Args {
     /// Merge the links of fixed joints into their parents' links (inertias combined).
     #[arg(long)]
     merge_fixed: bool,
+    /// Write the frames' angles as computed, without snapping those within 1e-10 rad of a multiple of π/2 to it.
+    #[arg(long)]
+    exact: bool,
 }
 
 pub fn run(args: &Args, out: &Reporter) -> Result<ExitCode, String> {
@@ -37,6 +40,7 @@ pub fn run(args: &Args, out: &Reporter) -> Result<ExitCode, String> {
         floating: args.floating,
         tips: args.tips.clone(),
         merge_fixed: args.merge_fixed,
+        exact: args.exact,
     };
     match robotc_urdf::read(&text).and_then(|urdf| robotc_urdf::import(&urdf, &options)) {
         Ok(imported) => {

@@ -47,6 +47,7 @@ fn options(args: &str) -> ImportOptions {
         match word {
             "--floating" | "floating" => o.floating = true,
             "--merge-fixed" | "merge-fixed" => o.merge_fixed = true,
+            "--exact" | "exact" => o.exact = true,
             "--tip" | "tip" => tips = true,
             tip if tips => o.tips.push(tip.to_string()),
             other => panic!("unknown option {other}"),

@@ -150,7 +150,7 @@ fn example_robot_data() -> Option<PathBuf> {
 }
 
 /// A row of `tests/fixtures/urdf/sweep.txt`: a URDF path relative to the package's `robots/`
-/// directory, then the options of `robotc import urdf` (`--tip LINK`, `--merge-fixed`).
+/// directory, then the options of `robotc import urdf` (`--tip LINK`, `--merge-fixed`, `--exact`).
 fn sweep_rows() -> Vec<(String, Vec<String>)> {
     let list = std::fs::read_to_string(repo().join("tests/fixtures/urdf/sweep.txt")).expect("sweep.txt");
     list.lines()

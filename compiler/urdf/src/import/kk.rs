@@ -74,24 +74,29 @@ fn toward_x(u: Vector3<f64>) -> Vector3<f64> {
     if u.x < -LENGTH_SNAP || (u.x.abs() <= LENGTH_SNAP && u.y < 0.0) { -u } else { u }
 }
 
-/// Angles within [`ANGLE_SNAP`] of a multiple of π/2 made that multiple, lengths within
-/// [`LENGTH_SNAP`] of 0 made 0.
-pub fn snap(p: &Kk) -> Kk {
+/// Angles within `angle_tolerance` of a multiple of π/2 made that multiple ([`ANGLE_SNAP`], or 0
+/// for `--exact`), lengths within [`LENGTH_SNAP`] of 0 made 0.
+pub fn snap(p: &Kk, angle_tolerance: f64) -> Kk {
     Kk {
-        gamma: snap_angle(p.gamma),
+        gamma: snap_angle_within(p.gamma, angle_tolerance),
         b: snap_length(p.b),
-        alpha: snap_angle(p.alpha),
+        alpha: snap_angle_within(p.alpha, angle_tolerance),
         d: snap_length(p.d),
-        theta: snap_angle(p.theta),
+        theta: snap_angle_within(p.theta, angle_tolerance),
         r: snap_length(p.r),
     }
 }
 
-/// The angle in (−π, π], a multiple of π/2 when within [`ANGLE_SNAP`] of one.
+/// The angle, a multiple of π/2 when within [`ANGLE_SNAP`] of one.
 pub fn snap_angle(a: f64) -> f64 {
+    snap_angle_within(a, ANGLE_SNAP)
+}
+
+/// The angle, a multiple of π/2 when within `tolerance` of one.
+fn snap_angle_within(a: f64, tolerance: f64) -> f64 {
     let quarters = a / std::f64::consts::FRAC_PI_2;
     let k = quarters.round();
-    if (a - k * std::f64::consts::FRAC_PI_2).abs() <= ANGLE_SNAP { k * std::f64::consts::FRAC_PI_2 } else { a }
+    if (a - k * std::f64::consts::FRAC_PI_2).abs() <= tolerance { k * std::f64::consts::FRAC_PI_2 } else { a }
 }
 
 /// The number of quarter turns of an angle that is an exact multiple of π/2 (after
@@ -144,7 +149,7 @@ mod tests {
     #[test]
     fn four_parameters_when_x_is_the_normal() {
         let k = Kk { gamma: 0.0, b: 0.0, alpha: 0.7, d: -0.3, theta: 1.1, r: 0.2 };
-        let back = snap(&decompose(&transform(&k)));
+        let back = snap(&decompose(&transform(&k)), ANGLE_SNAP);
         assert_eq!((back.gamma, back.b), (0.0, 0.0));
         assert!((back.alpha - 0.7).abs() < 1e-14 && (back.d + 0.3).abs() < 1e-14);
         assert!((back.theta - 1.1).abs() < 1e-14 && (back.r - 0.2).abs() < 1e-14);
@@ -159,5 +164,8 @@ mod tests {
         assert_eq!(snap_angle(1.5708), 1.5708);
         assert_eq!(quarter_turns(snap_angle(-1.57079632679)), Some(-1));
         assert_eq!(snap_length(1e-13), 0.0);
+        let k = Kk { gamma: 0.0, b: 0.0, alpha: 1.57079632679, d: 0.0, theta: 0.0, r: 0.0 };
+        assert_eq!(snap(&k, ANGLE_SNAP).alpha, std::f64::consts::FRAC_PI_2);
+        assert_eq!(snap(&k, 0.0).alpha, 1.57079632679, "--exact keeps the angle");
     }
 }
