@@ -5,6 +5,9 @@
 //!   elementary transforms (1.1)–(1.4), iTj between any two frames (1.9), the transformation
 //!   matrix in expanded form (`trm`), the fast geometric model with intermediate matrices
 //!   (`fgm`) and the U matrices of Paul's method (`mpi`).
+//! - [`inverse_geometric`]: the inverse geometric models (guide 2.3, Appendix 1, 5.5.3, 5.5.4,
+//!   5.5.6): Paul's method (`pau`), Pieper's (`pie`), the general method of Raghavan and Roth
+//!   (`rag`, numeric `ragn`) and the automatic choice (`igm`), every solution of a pose.
 //! - [`control`]: the generated controllers of 3.6.4: computed torque (3.121)–(3.124), the
 //!   predictive law (3.125), gravity compensation and feed-forward torque, by the Newton–Euler
 //!   algorithm with its inputs substituted, on the active joints of closed-loop robots; and
@@ -24,6 +27,7 @@ pub mod control;
 pub mod dynamic;
 pub mod geometric;
 pub mod identification;
+pub mod inverse_geometric;
 pub mod kinematic;
 mod listing;
 pub mod loops;
