@@ -8,6 +8,9 @@ pub fn applies(problem: &Problem) -> Result<(), Refusal> {
     if problem.unknowns.len() == 6 {
         Ok(())
     } else {
-        Err(Refusal { obstacle: format!("{} unknowns, the general method takes 6", problem.unknowns.len()), hint: None })
+        Err(Refusal {
+            obstacle: format!("{} unknowns, the general method takes 6", problem.unknowns.len()),
+            hint: None,
+        })
     }
 }

@@ -75,7 +75,8 @@ impl Elements {
 
 impl std::fmt::Display for Elements {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let names: Vec<&str> = ["s", "n", "a", "P"].into_iter().enumerate().filter(|(k, _)| self.column(*k)).map(|(_, n)| n).collect();
+        let names: Vec<&str> =
+            ["s", "n", "a", "P"].into_iter().enumerate().filter(|(k, _)| self.column(*k)).map(|(_, n)| n).collect();
         f.write_str(&names.join(", "))
     }
 }
@@ -133,7 +134,8 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
     let mut path: Vec<FrameId> = path_to_world(robot, terminal).into_iter().filter(|&x| x > 0).collect();
     path.reverse();
     for k in &request.known {
-        let on_path = path.iter().any(|&j| robot.frame(j as usize).and_then(|f| f.joint.as_ref()).is_some_and(|v| &v.q == k));
+        let on_path =
+            path.iter().any(|&j| robot.frame(j as usize).and_then(|f| f.joint.as_ref()).is_some_and(|v| &v.q == k));
         if !on_path {
             return Err(Refusal {
                 obstacle: format!("`{k}` is not a joint variable of the chain from the base to frame {terminal}"),
