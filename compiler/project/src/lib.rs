@@ -33,6 +33,9 @@ pub const MODELS: &[&str] = &[
     "fgm",
     "mpi",
     "mpi-backward",
+    "pau",
+    "pie",
+    "igm",
     "jac",
     "det",
     "inv",
@@ -222,6 +225,11 @@ pub mod raw {
         #[serde(default)]
         pub base: bool,
         pub angle_sums: Option<Spanned<String>>,
+        /// The inverse geometric models' joints held known (`--known`).
+        #[serde(default)]
+        pub known: Vec<String>,
+        /// The inverse geometric models' vectors of U0 to satisfy (`--satisfy a,P`).
+        pub satisfy: Option<String>,
         pub languages: Option<Vec<Spanned<String>>>,
         pub dir: Option<Spanned<String>>,
     }
@@ -271,6 +279,10 @@ pub struct Target {
     pub base: bool,
     /// One of [`ANGLE_SUMS`], none for the default.
     pub angle_sums: Option<String>,
+    /// The inverse geometric models: joints held known (`--known`).
+    pub known: Vec<String>,
+    /// The inverse geometric models: `s,n,a,P` to satisfy (`--satisfy`).
+    pub satisfy: Option<String>,
     pub language: String,
     /// The directory template inside the output directory (`{language}`, `{robot}`, `{model}`).
     pub dir: String,
@@ -293,6 +305,8 @@ impl Target {
             without: Vec::new(),
             base: false,
             angle_sums: None,
+            known: Vec::new(),
+            satisfy: None,
             language: language.to_string(),
             dir: dir.to_string(),
             span: span.clone(),
@@ -615,6 +629,8 @@ pub fn check(path: &Path, text: &str, version: &str) -> Result<Project, Manifest
                     without: without.clone(),
                     base: m.base,
                     angle_sums: angle_sums.clone(),
+                    known: m.known.clone(),
+                    satisfy: m.satisfy.clone(),
                     ..Target::plain(&model, language, &model_dir, &span)
                 });
             }

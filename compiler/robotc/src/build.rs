@@ -256,20 +256,31 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                     continue;
                 }
                 let started = Instant::now();
-                let request = model::Request {
-                    frames: target.frames.as_deref(),
-                    outputs: target.outputs.as_deref(),
-                    link: target.link.clone(),
-                    projection: target.projection.clone(),
-                    via: target.via.clone(),
-                    remove_rows: target.remove_rows.clone(),
-                    remove_cols: target.remove_cols.clone(),
-                    terms: model::terms_without(&target.without),
-                    base: target.base,
+                let generated = if crate::igm::is_inverse_geometric(target.model) {
+                    let options = crate::igm::Options {
+                        link: target.link.clone(),
+                        known: target.known.clone(),
+                        satisfy: target.satisfy.clone(),
+                    };
+                    crate::igm::generate(ir, target.model, &options, target.language).map(|g| (g.files, g.ops))
+                } else {
+                    let request = model::Request {
+                        frames: target.frames.as_deref(),
+                        outputs: target.outputs.as_deref(),
+                        link: target.link.clone(),
+                        projection: target.projection.clone(),
+                        via: target.via.clone(),
+                        remove_rows: target.remove_rows.clone(),
+                        remove_cols: target.remove_cols.clone(),
+                        terms: model::terms_without(&target.without),
+                        base: target.base,
+                    };
+                    let model_options = robotc_models::ModelOptions { angle_sums: target.angle_sums.into() };
+                    model::build(ir, target.model, &request, &model_options)
+                        .map(|listing| (model::emit(ir, target.model, &listing, target.language), listing.after))
                 };
-                let model_options = robotc_models::ModelOptions { angle_sums: target.angle_sums.into() };
-                let listing = match model::build(ir, target.model, &request, &model_options) {
-                    Ok(l) => l,
+                let (files, ops) = match generated {
+                    Ok(g) => g,
                     Err(e) => {
                         report(&ManifestError {
                             span: target.span.clone(),
@@ -286,7 +297,6 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                         continue;
                     }
                 };
-                let files = model::emit(ir, target.model, &listing, target.language);
                 let elapsed = started.elapsed();
                 built += 1;
                 let lines = vec![
@@ -301,7 +311,7 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                     "Do not edit: `robotc build` rewrites this file while this header is here.".to_string(),
                     fresh::content_line(),
                 ];
-                let mut entry = IndexEntry { hash: hash.clone(), ops: ops_text(&listing.after), files: Vec::new() };
+                let mut entry = IndexEntry { hash: hash.clone(), ops: ops_text(&ops), files: Vec::new() };
                 let mut status = "fresh";
                 let mut failed = false;
                 for (name, body) in &files {

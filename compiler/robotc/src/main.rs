@@ -10,11 +10,13 @@ mod check;
 mod draw;
 mod export_urdf;
 mod identify;
+mod igm;
 mod import_urdf;
 mod init;
 mod loads;
 mod manifest;
 mod model;
+mod pose;
 mod report;
 mod values;
 
@@ -262,9 +264,19 @@ struct ModelArgs {
     #[arg(long)]
     outputs: Option<String>,
     /// Jacobian models: the link r whose Jacobian is taken, a number or a name (default: the last
-    /// frame of the tree).
+    /// frame of the tree). Inverse geometric models: the terminal frame of the chain (default:
+    /// the last frame of the tree; on a closed-loop robot the last link outside the loops).
     #[arg(long)]
     link: Option<model::FrameRef>,
+    /// Inverse geometric models: joint variables of the chain held known, inputs of the model
+    /// (`t3,t7`; a chain of more than six joints, 2.3.4).
+    #[arg(long, value_delimiter = ',')]
+    known: Vec<String>,
+    /// Inverse geometric models: the vectors of the pose U0 = [s n a P] to satisfy (`a,P`; a
+    /// chain of fewer than six joints, 2.3.5; default: all for six joints, a and P for five, P
+    /// for fewer).
+    #[arg(long)]
+    satisfy: Option<String>,
     /// Jacobian models: the frame i the Jacobian is projected in, a number or a name (default 0).
     #[arg(long)]
     projection: Option<model::FrameRef>,
@@ -569,12 +581,37 @@ fn with_model<T>(
     then(ir, &listing)
 }
 
+/// The robot of `args`, loaded and checked, handed to `then`.
+fn with_robot<T>(
+    args: &ModelArgs,
+    out: &Reporter,
+    then: impl FnOnce(&Robot) -> Result<T, String>,
+) -> Result<T, String> {
+    let (ws, file) = load(&args.file)?;
+    then(checked_ir(&ws.db, file, &args.file, args.robot.as_deref(), out)?)
+}
+
+/// The inverse geometric models' options of `args`.
+fn igm_options(args: &ModelArgs) -> igm::Options {
+    igm::Options { link: args.link.clone(), known: args.known.clone(), satisfy: args.satisfy.clone() }
+}
+
 fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
     model::check_format(args.model, format)?;
-    let files = with_model(args, out, |ir, listing| {
-        model::refuse_non_finite(listing)?;
-        Ok(model::emit(ir, args.model, listing, format))
-    })?;
+    let files = if igm::is_inverse_geometric(args.model) {
+        with_robot(args, out, |ir| {
+            let generated = igm::generate(ir, args.model, &igm_options(args), format)?;
+            if let Some(note) = &generated.note {
+                out.note(note);
+            }
+            Ok(generated.files)
+        })?
+    } else {
+        with_model(args, out, |ir, listing| {
+            model::refuse_non_finite(listing)?;
+            Ok(model::emit(ir, args.model, listing, format))
+        })?
+    };
     match output {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -612,6 +649,11 @@ fn loads_command(args: &LoadsArgs, out: &Reporter) -> Result<ExitCode, String> {
 }
 
 fn eval(args: &ModelArgs, path: &Path, out: &Reporter) -> Result<ExitCode, String> {
+    if igm::is_inverse_geometric(args.model) {
+        let text = with_robot(args, out, |ir| igm::eval(ir, args.model, &igm_options(args), path, out))?;
+        println!("{text}");
+        return Ok(ExitCode::SUCCESS);
+    }
     let result = with_model(args, out, |ir, listing| {
         let values = model::read_values(path)?;
         values::warn_unknown(out, path, &values, &ir.name, &values::model_symbols(ir, listing));

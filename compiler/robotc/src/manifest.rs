@@ -30,6 +30,10 @@ pub struct Target {
     /// The base inertial parameters (`--base`).
     pub base: bool,
     pub angle_sums: AngleSumsArg,
+    /// The inverse geometric models: joints held known (`--known`).
+    pub known: Vec<String>,
+    /// The inverse geometric models: `s,n,a,P` to satisfy (`--satisfy`).
+    pub satisfy: Option<String>,
     pub language: Emit,
     /// The directory template inside the output directory (`{language}`, `{robot}`, `{model}`).
     pub dir: String,
@@ -40,8 +44,15 @@ pub struct Target {
 impl Target {
     /// The options, as a stable text for the content hash and the index key.
     pub fn options_key(&self) -> String {
-        // `base` only when set: the keys (and hashes) of the other targets stay as they were
-        let base = if self.base { ";base=true" } else { "" };
+        // `base`, `known`, `satisfy` only when set: the keys (and hashes) of the other targets
+        // stay as they were
+        let mut base = if self.base { ";base=true".to_string() } else { String::new() };
+        if !self.known.is_empty() {
+            base.push_str(&format!(";known={:?}", self.known));
+        }
+        if let Some(satisfy) = &self.satisfy {
+            base.push_str(&format!(";satisfy={satisfy:?}"));
+        }
         format!(
             "frames={:?};outputs={:?};link={};projection={};via={};remove-rows={:?};remove-cols={:?};\
              without={:?};angle-sums={:?}{base}",
@@ -123,6 +134,8 @@ fn target(t: robotc_project::Target) -> Result<Target, ManifestError> {
         via: t.via.map(frame_ref),
         remove_rows: t.remove_rows,
         remove_cols: t.remove_cols,
+        known: t.known,
+        satisfy: t.satisfy,
         dir: t.dir,
         span: t.span,
     })

@@ -23,6 +23,16 @@ pub enum Model {
     Mpi,
     /// The same in the backward direction, Uk = T[0, n−k] (outputs `UBkrs`).
     MpiBackward,
+    /// The inverse geometric model by Paul's method (2.3.3, 5.5.6): every solution in closed
+    /// form, of the chain to `--link`, with `--known` and `--satisfy` (docs/models/
+    /// inverse-geometric.md).
+    Pau,
+    /// The inverse geometric model by Pieper's method (2.3.6, 5.5.3): three intersecting
+    /// revolute axes or three prismatic joints.
+    Pie,
+    /// The inverse geometric model by the method that applies: Pieper's, else Paul's, else the
+    /// general one; the output says which and why.
+    Igm,
     /// The Jacobian iJr of link r (`--link`) projected in frame i (`--projection`) via frame j
     /// (`--via`), as the product L·J (5.6.1).
     Jac,
@@ -111,6 +121,9 @@ impl Model {
             Model::Trm => "trm",
             Model::Fgm => "fgm",
             Model::Mpi | Model::MpiBackward => "mpi",
+            Model::Pau => "pau",
+            Model::Pie => "pie",
+            Model::Igm => "igm",
             Model::Jac => "jac",
             Model::Det => "det",
             Model::Inv => "inv",
@@ -571,6 +584,12 @@ pub fn build(
                 options,
             )
             .map_err(|e| format!("{}: {e}", robot.name))?
+        }
+        Model::Pau | Model::Pie | Model::Igm => {
+            return Err(format!(
+                "`{}` is not a listing of expressions: `robotc model` and `robotc eval` build it (crate::igm)",
+                model.extension()
+            ));
         }
         Model::Mpi | Model::MpiBackward => {
             // The chain from the base to the terminal frame of the (single) pair 0:n.

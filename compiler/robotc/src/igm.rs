@@ -1,0 +1,333 @@
+//! The inverse geometric models on the command line (guide 2.3, 5.5.3, 5.5.4, 5.5.6):
+//! `robotc model --model pau|pie|igm|rag` and `robotc eval --model pau|pie|igm|ragn`.
+//!
+//! - The problem: the chain from the base to `--link` (default [`end_effector`]), the joints
+//!   held known (`--known t3`, 2.3.4), the vectors of U0 to satisfy (`--satisfy a,P`, 2.3.5).
+//! - The methods: Paul (`pau`), Pieper (`pie`), the automatic choice (`igm`: Pieper, else Paul,
+//!   else the general method, and why); on a closed-loop robot the active joints off the direct
+//!   path follow from the loops ([`inverse_geometric::loops`], 2.3.8).
+//! - `eval`: every solution at the poses of `--values` ([`crate::pose`]), as JSON: the joint
+//!   variables named as in the spec, `"free"` on a one-parameter family, `"reason"` when a pose
+//!   has none.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use robotc_ir::Robot;
+use robotc_models::geometric::FrameId;
+use robotc_models::inverse_geometric::{
+    self, ClosedForm, Elements, Method, Problem, Refusal, Request, Solutions, loops as igm_loops,
+};
+use serde::Serialize;
+use serde::ser::SerializeMap;
+
+use crate::model::{FrameRef, Model};
+use crate::pose;
+use crate::report::Reporter;
+
+/// The choices of the inverse geometric models: `--link`, `--known`, `--satisfy`.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// The terminal frame (default [`end_effector`]).
+    pub link: Option<FrameRef>,
+    /// Joint variables held known (inputs of the model).
+    pub known: Vec<String>,
+    /// `s,n,a,P`: the vectors of U0 to satisfy.
+    pub satisfy: Option<String>,
+}
+
+/// Whether `model` is one of the inverse geometric models, which this module builds.
+pub fn is_inverse_geometric(model: Model) -> bool {
+    matches!(model, Model::Pau | Model::Pie | Model::Igm)
+}
+
+/// The terminal frame when `--link` is not given: the last frame of the tree, or, on a robot
+/// with loops, the last link that no loop passes through (the end effector: 6 on the SR400,
+/// whose links 7 and 8 close the parallelogram; 10 on the AKR-3000).
+pub fn end_effector(robot: &Robot) -> FrameId {
+    let last = robot.n_links() as FrameId;
+    if robot.loops.is_empty() {
+        return last;
+    }
+    let in_loop = |j: FrameId| {
+        robot.loops.iter().any(|lp| {
+            robotc_models::geometric::chain(robot, lp.closure as FrameId, lp.cut as FrameId)
+                .iter()
+                .any(|f| f.frame == j)
+        })
+    };
+    (1..=last).rev().find(|&j| !in_loop(j)).unwrap_or(last)
+}
+
+/// The problem of `options` on `robot`.
+pub fn problem(robot: &Robot, options: &Options) -> Result<Problem, String> {
+    let terminal = match &options.link {
+        Some(f) => f.resolve(robot)?,
+        None => end_effector(robot),
+    };
+    let satisfy = options.satisfy.as_deref().map(Elements::parse).transpose()?;
+    let request = Request { terminal: Some(terminal), known: options.known.clone(), satisfy };
+    inverse_geometric::problem(robot, &request).map_err(|r| refused(robot, None, terminal, &r))
+}
+
+/// A refusal as an error message: the method that refused (none: the problem itself), the
+/// obstacle, the hint.
+fn refused(robot: &Robot, method: Option<Method>, terminal: FrameId, r: &Refusal) -> String {
+    let name = &robot.name;
+    let mut text = match method {
+        Some(m) => format!("{} cannot solve {name} (the chain to frame {terminal}): {}", method_title(m), r.obstacle),
+        None => format!("no inverse geometric model of {name} (the chain to frame {terminal}): {}", r.obstacle),
+    };
+    if let Some(h) = &r.hint {
+        text.push_str(&format!("; {h}"));
+    }
+    text
+}
+
+/// What a model is built as: a closed form (Paul, Pieper), or the general method.
+pub enum Built {
+    /// Paul's or Pieper's method, the loop joints appended; the reason of the automatic choice
+    /// in its first note.
+    ClosedForm(ClosedForm),
+    /// The general method (chosen by `igm`), with the reason.
+    General(String),
+}
+
+/// The method's name in messages: `Paul's method`.
+fn method_title(m: Method) -> &'static str {
+    match m {
+        Method::Paul => "Paul's method",
+        Method::Pieper => "Pieper's method",
+        Method::General => "the general method",
+    }
+}
+
+/// Builds `model` (pau, pie, igm) of `problem`.
+pub fn build(robot: &Robot, model: Model, problem: &Problem) -> Result<Built, String> {
+    let method = match model {
+        Model::Pau => Some(Method::Paul),
+        Model::Pie => Some(Method::Pieper),
+        _ => None,
+    };
+    let closed = match method {
+        Some(m) => {
+            let solved = match m {
+                Method::Paul => inverse_geometric::paul::paul(problem),
+                _ => inverse_geometric::pieper::pieper(problem),
+            };
+            solved.map_err(|r| {
+                let hint = r.hint.clone().unwrap_or_else(|| {
+                    let other = if m == Method::Paul { "pie" } else { "pau" };
+                    format!("try --model rag (the general method), --model {other}, or --model igm")
+                });
+                let r = Refusal { obstacle: r.obstacle, hint: Some(hint) };
+                refused(robot, Some(m), problem.terminal, &r)
+            })?
+        }
+        None => match inverse_geometric::automatic(problem) {
+            Ok(inverse_geometric::Choice::ClosedForm(m)) => m,
+            Ok(inverse_geometric::Choice::General(why)) => return Ok(Built::General(why)),
+            Err(r) => return Err(refused(robot, None, problem.terminal, &r)),
+        },
+    };
+    let with_loops =
+        igm_loops::with_loop_joints(robot, problem, closed).map_err(|r| refused(robot, None, problem.terminal, &r))?;
+    Ok(Built::ClosedForm(with_loops))
+}
+
+/// The inputs of `--values`: the symbol values (parameters, known joints) and the poses.
+struct Inputs {
+    /// The poses were given as a list (`"poses"`): one answer each.
+    listed: bool,
+    /// Every pose with the symbol values it is solved at (the file's, then the pose's own).
+    poses: Vec<BTreeMap<String, f64>>,
+}
+
+/// Reads `--values`: a JSON object of symbol values (the parameters without a value, the known
+/// joints) and either one pose ([`pose`]'s keys) or `"poses": [{…}, …]`, each pose an object of
+/// pose keys (and values of its own for other symbols).
+fn read_inputs(path: &Path) -> Result<Inputs, String> {
+    let at = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{at}: {e}"))?;
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{at}: not JSON: {e}"))?;
+    let object = json.as_object().ok_or_else(|| format!("{at}: expected an object {{\"PX\": 0.5, …}}"))?;
+    let numbers = |object: &serde_json::Map<String, serde_json::Value>, at: &str| {
+        object
+            .iter()
+            .filter(|(k, _)| k.as_str() != "poses")
+            .map(|(k, v)| {
+                v.as_f64()
+                    .filter(|x| x.is_finite())
+                    .map(|x| (k.clone(), x))
+                    .ok_or_else(|| format!("{at}: `{k}` is not a finite number"))
+            })
+            .collect::<Result<BTreeMap<String, f64>, String>>()
+    };
+    let common = numbers(object, &at)?;
+    let Some(list) = object.get("poses") else {
+        return Ok(Inputs { listed: false, poses: vec![common] });
+    };
+    if let Some(k) = common.keys().find(|k| pose::is_pose_key(k)) {
+        return Err(format!("{at}: `{k}` is outside `poses`: give every pose in the list"));
+    }
+    let list = list.as_array().ok_or_else(|| format!("{at}: `poses` is a list of poses [{{\"PX\": …}}, …]"))?;
+    if list.is_empty() {
+        return Err(format!("{at}: `poses` is empty"));
+    }
+    let poses = list
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let at = format!("{at}: poses[{k}]");
+            let object = p.as_object().ok_or_else(|| format!("{at}: a pose is an object {{\"PX\": …}}"))?;
+            let mut values = common.clone();
+            values.extend(numbers(object, &at)?);
+            Ok(values)
+        })
+        .collect::<Result<_, String>>()?;
+    Ok(Inputs { listed: true, poses })
+}
+
+/// One solution as JSON: the joint variables in order, then `"free"` if it is a family.
+struct SolutionJson<'a> {
+    values: Vec<(&'a str, f64)>,
+    free: Vec<&'a str>,
+}
+
+impl Serialize for SolutionJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.values.len() + usize::from(!self.free.is_empty())))?;
+        for (name, v) in &self.values {
+            map.serialize_entry(name, v)?;
+        }
+        if !self.free.is_empty() {
+            map.serialize_entry("free", &self.free)?;
+        }
+        map.end()
+    }
+}
+
+/// The answer for one pose.
+#[derive(Serialize)]
+struct PoseJson<'a> {
+    solutions: Vec<SolutionJson<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<String>,
+}
+
+/// What `robotc eval` prints: the method, why it was chosen (`igm`), and the answer for one
+/// pose or for each of `poses`.
+#[derive(Serialize)]
+struct AnswerJson<'a> {
+    method: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    why: Option<String>,
+    #[serde(flatten)]
+    answer: Answers<'a>,
+}
+
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Answers<'a> {
+    One(PoseJson<'a>),
+    Each { poses: Vec<PoseJson<'a>> },
+}
+
+/// The names of the unknowns' solutions as JSON.
+fn pose_json<'a>(names: &'a [String], answer: &Solutions) -> PoseJson<'a> {
+    let solutions = answer
+        .solutions
+        .iter()
+        .map(|s| SolutionJson {
+            values: names.iter().map(String::as_str).zip(s.values.iter().copied()).collect(),
+            free: s.free.iter().map(|&k| names[k].as_str()).collect(),
+        })
+        .collect();
+    PoseJson { solutions, reason: answer.reason() }
+}
+
+/// The symbols `--values` may name for a model of `robot`: the robot's and the pose keys.
+fn input_symbols(robot: &Robot) -> Vec<String> {
+    let mut names = crate::values::robot_symbols(robot);
+    names.extend(pose::ELEMENTS.iter().flatten().chain(&pose::EULER).map(|s| s.to_string()));
+    names
+}
+
+/// `robotc eval --model pau|pie|igm`: every solution at each pose of `path`.
+pub fn eval(robot: &Robot, model: Model, options: &Options, path: &Path, out: &Reporter) -> Result<String, String> {
+    let inputs = read_inputs(path)?;
+    let known = input_symbols(robot);
+    for values in &inputs.poses {
+        crate::values::warn_unknown(out, path, values, &robot.name, &known);
+    }
+    let problem = problem(robot, options)?;
+    let closed = match build(robot, model, &problem)? {
+        Built::ClosedForm(m) => m,
+        Built::General(why) => {
+            return Err(format!("{why}: its numeric evaluation is `--model ragn`"));
+        }
+    };
+    let names: Vec<String> = closed.unknowns.iter().map(|u| u.name.clone()).collect();
+    let mut answers = Vec::new();
+    for (k, values) in inputs.poses.iter().enumerate() {
+        let at = if inputs.listed { format!("{}: poses[{k}]", path.display()) } else { path.display().to_string() };
+        let answer = solve(&closed, values, &at)?;
+        answers.push(pose_json(&names, &answer));
+    }
+    let why = if model == Model::Igm { closed.notes.first().cloned() } else { None };
+    let answer = if inputs.listed { Answers::Each { poses: answers } } else { Answers::One(answers.remove(0)) };
+    let json = AnswerJson { method: closed.method.name(), why, answer };
+    Ok(serde_json::to_string_pretty(&json).expect("serializable"))
+}
+
+/// Every solution of `model` at the pose and symbol values of `values` (read from `at`); the
+/// symbols the model reads that have no value are named at once.
+fn solve(model: &ClosedForm, values: &BTreeMap<String, f64>, at: &str) -> Result<Solutions, String> {
+    let pose = pose::read(values, at)?;
+    let mut all = values.clone();
+    all.extend(pose::values(&pose).map(|(k, v)| (k.to_string(), v)));
+    let g = &model.graph;
+    let missing = std::cell::RefCell::new(std::collections::BTreeSet::new());
+    let answer = model.solve(&|s| {
+        let info = g.symbol_info(s);
+        all.get(&info.name).copied().or_else(|| {
+            // a stand-in, so that the run goes on and meets every missing symbol
+            info.value.is_none().then(|| {
+                missing.borrow_mut().insert(info.name.clone());
+                1.0
+            })
+        })
+    });
+    let missing = missing.into_inner();
+    if let Some(first) = missing.first() {
+        let names: Vec<&str> = missing.iter().map(String::as_str).collect();
+        return Err(format!(
+            "no value for {} symbol(s): {}; give them in {at} (`{{\"{first}\": 0.1, …}}`)",
+            names.len(),
+            names.join(", ")
+        ));
+    }
+    answer.map_err(|e| format!("{at}: {e}"))
+}
+
+/// What `robotc model` / `robotc build` write for an inverse geometric model.
+pub struct Generated {
+    /// `(file name, text)` pairs.
+    pub files: Vec<(String, String)>,
+    /// The operation count of the model.
+    pub ops: robotc_symbolic::OpCount,
+    /// Which method and why (`igm`), for standard error.
+    pub note: Option<String>,
+}
+
+/// `robotc model --model pau|pie|igm --format F`.
+pub fn generate(
+    robot: &Robot,
+    model: Model,
+    options: &Options,
+    format: crate::model::Emit,
+) -> Result<Generated, String> {
+    let problem = problem(robot, options)?;
+    let _ = (build(robot, model, &problem)?, format);
+    Err("TODO".into())
+}
