@@ -11,7 +11,9 @@
 //!   spatial (6-D) vectors;
 //! - [`Model::forward_dynamics`]: the direct dynamics by the articulated-body algorithm with
 //!   spatial vectors (it never forms nor inverts A);
-//! - [`Model::kinetic_energy`], [`Model::potential_energy`] and [`Model::transform`].
+//! - [`Model::kinetic_energy`], [`Model::potential_energy`] and [`Model::transform`];
+//! - [`Model::igm_search`] ([`igm`]): a dense numeric search of the inverse geometric model
+//!   (random Levenberg–Marquardt starts on [`Model::transform`]).
 //!
 //! Conventions (SYMORO+): the bodies are the frames of the equivalent tree
 //! ([`FrameRole::Tree`]); cut and closure frames of closed loops are ignored. The transform of
@@ -27,6 +29,8 @@
 //! Γj = (σj fj + σ̄j nj)ᵀ zj + FSj sign(q̇j) + FVj q̇j + IAj q̈j, sign(0) = 0 (3.55).
 //!
 //! [`FrameRole::Tree`]: robotc_ir::FrameRole::Tree
+
+pub mod igm;
 
 use nalgebra::{DMatrix, Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 use robotc_ir::{Expr, FrameRole, Robot};
