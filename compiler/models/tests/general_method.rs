@@ -41,14 +41,20 @@ fn case(robot: Robot, rng: &mut Rng) -> Case {
 }
 
 fn distance(a: &[f64], b: &[f64], prismatic: &[bool]) -> f64 {
-    a.iter().zip(b).zip(prismatic).map(|((x, y), &p)| if p { (x - y).abs() } else { wrap(x - y).abs() }).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .zip(prismatic)
+        .map(|((x, y), &p)| if p { (x - y).abs() } else { wrap(x - y).abs() })
+        .fold(0.0, f64::max)
 }
 
 /// Checks `poses` random reachable poses; returns the solution counts.
 fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize) -> Vec<usize> {
     let values = |s: &str| c.values.get(s).copied();
     let prismatic: Vec<bool> = c.problem.unknowns.iter().map(|u| u.prismatic).collect();
-    let qs: Vec<Vec<f64>> = (0..poses).map(|_| prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.1, 3.1) }).collect()).collect();
+    let qs: Vec<Vec<f64>> = (0..poses)
+        .map(|_| prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.1, 3.1) }).collect())
+        .collect();
     let targets: Vec<[[f64; 4]; 3]> = qs.iter().map(|q| c.problem.u0_at(q, &values).unwrap()).collect();
     let answers = general::solve_numeric(&c.problem, &targets, &values).unwrap();
     let model = Model::from_robot(&c.robot, &|s| values(s).or(Some(1.0))).unwrap();
@@ -58,7 +64,10 @@ fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize) -> Vec<usize> {
         let sols: Vec<&Vec<f64>> = answer.solutions.iter().map(|s| &s.values).collect();
         for s in &sols {
             let u0 = c.problem.u0_at(s, &values).unwrap();
-            let err = (0..3).flat_map(|r| (0..4).map(move |k| (r, k))).map(|(r, k)| (u0[r][k] - target[r][k]).abs()).fold(0.0, f64::max);
+            let err = (0..3)
+                .flat_map(|r| (0..4).map(move |k| (r, k)))
+                .map(|(r, k)| (u0[r][k] - target[r][k]).abs())
+                .fold(0.0, f64::max);
             assert!(err <= REPRODUCED, "{name}: solution {s:?} misses the pose by {err:e}");
         }
         assert!(sols.iter().any(|s| distance(s, q, &prismatic) <= 1e-7), "{name}: q = {q:?} not among {sols:?}");
@@ -68,7 +77,11 @@ fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize) -> Vec<usize> {
                 t[(r, k)] = target[r][k];
             }
         }
-        let dense = model.igm_search(c.problem.terminal as usize, &t, &Search { starts, seed: 0x5EED ^ counts.len() as u64, reach: 2.0 });
+        let dense = model.igm_search(
+            c.problem.terminal as usize,
+            &t,
+            &Search { starts, seed: 0x5EED ^ counts.len() as u64, reach: 2.0 },
+        );
         for d in &dense {
             assert!(
                 sols.iter().any(|s| distance(s, d, &prismatic) <= 1e-6),

@@ -35,6 +35,7 @@ pub const MODELS: &[&str] = &[
     "mpi-backward",
     "pau",
     "pie",
+    "ragn",
     "igm",
     "jac",
     "det",

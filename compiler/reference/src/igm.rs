@@ -74,7 +74,10 @@ impl Model {
             let Some(q) = self.levenberg_marquardt(start, j, target) else { continue };
             let q: Vec<f64> = q.iter().zip(&prismatic).map(|(&v, &p)| if p { v } else { wrap(v) }).collect();
             let same = |a: &[f64]| {
-                a.iter().zip(&q).zip(&prismatic).all(|((x, y), &p)| (if p { x - y } else { wrap(x - y) }).abs() <= DISTINCT)
+                a.iter()
+                    .zip(&q)
+                    .zip(&prismatic)
+                    .all(|((x, y), &p)| (if p { x - y } else { wrap(x - y) }).abs() <= DISTINCT)
             };
             if !found.iter().any(|f| same(f)) {
                 found.push(q);

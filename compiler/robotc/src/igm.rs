@@ -38,7 +38,7 @@ pub struct Options {
 
 /// Whether `model` is one of the inverse geometric models, which this module builds.
 pub fn is_inverse_geometric(model: Model) -> bool {
-    matches!(model, Model::Pau | Model::Pie | Model::Igm)
+    matches!(model, Model::Pau | Model::Pie | Model::Igm | Model::Ragn)
 }
 
 /// The terminal frame when `--link` is not given: the last frame of the tree, or, on a robot
@@ -233,7 +233,7 @@ enum Answers<'a> {
     Each { poses: Vec<PoseJson<'a>> },
 }
 
-/// The names of the unknowns' solutions as JSON.
+/// The solutions of one pose as JSON, the joint variables named `names`.
 fn pose_json<'a>(names: &'a [String], answer: &Solutions) -> PoseJson<'a> {
     let solutions = answer
         .solutions
@@ -253,7 +253,7 @@ fn input_symbols(robot: &Robot) -> Vec<String> {
     names
 }
 
-/// `robotc eval --model pau|pie|igm`: every solution at each pose of `path`.
+/// `robotc eval --model pau|pie|igm|ragn`: every solution at each pose of `path`.
 pub fn eval(robot: &Robot, model: Model, options: &Options, path: &Path, out: &Reporter) -> Result<String, String> {
     let inputs = read_inputs(path)?;
     let known = input_symbols(robot);
@@ -261,31 +261,42 @@ pub fn eval(robot: &Robot, model: Model, options: &Options, path: &Path, out: &R
         crate::values::warn_unknown(out, path, values, &robot.name, &known);
     }
     let problem = problem(robot, options)?;
-    let closed = match build(robot, model, &problem)? {
-        Built::ClosedForm(m) => m,
-        Built::General(why) => {
-            return Err(format!("{why}: its numeric evaluation is `--model ragn`"));
-        }
+    let at = |k: usize| {
+        if inputs.listed { format!("{}: poses[{k}]", path.display()) } else { path.display().to_string() }
     };
-    let names: Vec<String> = closed.unknowns.iter().map(|u| u.name.clone()).collect();
-    let mut answers = Vec::new();
-    for (k, values) in inputs.poses.iter().enumerate() {
-        let at = if inputs.listed { format!("{}: poses[{k}]", path.display()) } else { path.display().to_string() };
-        let answer = solve(&closed, values, &at)?;
-        answers.push(pose_json(&names, &answer));
-    }
-    let why = if model == Model::Igm { closed.notes.first().cloned() } else { None };
-    let answer = if inputs.listed { Answers::Each { poses: answers } } else { Answers::One(answers.remove(0)) };
-    let json = AnswerJson { method: closed.method.name(), why, answer };
+    let (method, why, answers) = match model {
+        Model::Ragn => (Method::General, None, general(robot, &problem, &inputs, &at)?),
+        _ => match build(robot, model, &problem)? {
+            Built::General(why) => (Method::General, Some(why), general(robot, &problem, &inputs, &at)?),
+            Built::ClosedForm(closed) => {
+                let names: Vec<String> = closed.unknowns.iter().map(|u| u.name.clone()).collect();
+                let mut answers = Vec::new();
+                for (k, values) in inputs.poses.iter().enumerate() {
+                    answers.push((names.clone(), solve(&closed, values, &at(k))?));
+                }
+                let why = if model == Model::Igm { closed.notes.first().cloned() } else { None };
+                (closed.method, why, answers)
+            }
+        },
+    };
+    let mut poses: Vec<PoseJson> = answers.iter().map(|(names, answer)| pose_json(names, answer)).collect();
+    let answer = if inputs.listed { Answers::Each { poses } } else { Answers::One(poses.remove(0)) };
+    let json = AnswerJson { method: method.name(), why, answer };
     Ok(serde_json::to_string_pretty(&json).expect("serializable"))
+}
+
+/// The values of a pose's symbols: the file's and the pose's own, and `SX … PZ`.
+fn with_pose(values: &BTreeMap<String, f64>, at: &str) -> Result<BTreeMap<String, f64>, String> {
+    let pose = pose::read(values, at)?;
+    let mut all = values.clone();
+    all.extend(pose::values(&pose).map(|(k, v)| (k.to_string(), v)));
+    Ok(all)
 }
 
 /// Every solution of `model` at the pose and symbol values of `values` (read from `at`); the
 /// symbols the model reads that have no value are named at once.
 fn solve(model: &ClosedForm, values: &BTreeMap<String, f64>, at: &str) -> Result<Solutions, String> {
-    let pose = pose::read(values, at)?;
-    let mut all = values.clone();
-    all.extend(pose::values(&pose).map(|(k, v)| (k.to_string(), v)));
+    let all = with_pose(values, at)?;
     let g = &model.graph;
     let missing = std::cell::RefCell::new(std::collections::BTreeSet::new());
     let answer = model.solve(&|s| {
@@ -308,6 +319,63 @@ fn solve(model: &ClosedForm, values: &BTreeMap<String, f64>, at: &str) -> Result
         ));
     }
     answer.map_err(|e| format!("{at}: {e}"))
+}
+
+/// The numeric general method (`ragn`, 5.5.4) at every pose of `inputs`, the active joints off
+/// the direct path of a closed-loop robot appended ([`igm_loops::loop_relations`]).
+fn general(
+    robot: &Robot,
+    problem: &Problem,
+    inputs: &Inputs,
+    at: &dyn Fn(usize) -> String,
+) -> Result<Vec<(Vec<String>, Solutions)>, String> {
+    let relations =
+        igm_loops::loop_relations(robot, problem).map_err(|r| refused(robot, None, problem.terminal, &r))?;
+    let parameters = robotc_ir::param_values(&robot.params);
+    let mut names: Vec<String> = problem.unknowns.iter().map(|u| u.name.clone()).collect();
+    names.extend(relations.iter().map(|r| r.q.clone()));
+    let mut out = Vec::new();
+    // one pose at a time: each may give its own values to the other symbols
+    for (k, values) in inputs.poses.iter().enumerate() {
+        let all = with_pose(values, &at(k))?;
+        let lookup = |name: &str| all.get(name).copied();
+        let u0 = desired(problem, &all).map_err(|e| format!("{}: {e}", at(k)))?;
+        let mut answer = inverse_geometric::general::solve_numeric(problem, &[u0], &lookup)
+            .map_err(|r| refused(robot, Some(Method::General), problem.terminal, &r))?
+            .remove(0);
+        for solution in &mut answer.solutions {
+            for r in &relations {
+                let value = |s: &str| {
+                    let joint = problem.unknowns.iter().position(|u| u.name == s).map(|j| solution.values[j]);
+                    joint.or_else(|| all.get(s).copied()).or_else(|| parameters.get(s).copied())
+                };
+                let v = r
+                    .expr
+                    .eval(&value)
+                    .ok_or_else(|| format!("{}: {} = {} is not numeric", at(k), r.q, r.expr.guide()))?;
+                solution.values.push(if r.prismatic { v } else { inverse_geometric::solve::wrap(v) });
+            }
+        }
+        out.push((names.clone(), answer));
+    }
+    Ok(out)
+}
+
+/// U0 = Z⁻¹ fTEd E⁻¹ (2.7) of `problem` at the pose `SX … PZ` and the symbol values of `values`:
+/// the pose itself when Z and E are the identity, else the problem's preamble evaluated.
+fn desired(problem: &Problem, values: &BTreeMap<String, f64>) -> Result<[[f64; 4]; 3], String> {
+    use robotc_models::inverse_geometric::problem::POSE_INPUTS;
+    let g = &problem.graph;
+    let lookup = |s: robotc_symbolic::SymbolId| {
+        let info = g.symbol_info(s);
+        values.get(&info.name).copied().or(info.value)
+    };
+    if problem.preamble.is_empty() {
+        return Ok(POSE_INPUTS.map(|row| row.map(|name| values[name])));
+    }
+    let roots: Vec<_> = problem.preamble.iter().map(|n| n.expr).collect();
+    let v = robotc_symbolic::evaluate(g, &roots, &lookup).map_err(|e| e.to_string())?;
+    Ok(std::array::from_fn(|r| std::array::from_fn(|s| v[r * 4 + s])))
 }
 
 /// What `robotc model` / `robotc build` write for an inverse geometric model.

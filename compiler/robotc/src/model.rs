@@ -30,6 +30,9 @@ pub enum Model {
     /// The inverse geometric model by Pieper's method (2.3.6, 5.5.3): three intersecting
     /// revolute axes or three prismatic joints.
     Pie,
+    /// The numeric general method (Raghavan and Roth, Appendix 1, 5.5.4): every real solution
+    /// of a six-joint chain with numeric geometry, for up to ten poses; `robotc eval` only.
+    Ragn,
     /// The inverse geometric model by the method that applies: Pieper's, else Paul's, else the
     /// general one; the output says which and why.
     Igm,
@@ -123,6 +126,7 @@ impl Model {
             Model::Mpi | Model::MpiBackward => "mpi",
             Model::Pau => "pau",
             Model::Pie => "pie",
+            Model::Ragn => "ragn",
             Model::Igm => "igm",
             Model::Jac => "jac",
             Model::Det => "det",
@@ -585,7 +589,7 @@ pub fn build(
             )
             .map_err(|e| format!("{}: {e}", robot.name))?
         }
-        Model::Pau | Model::Pie | Model::Igm => {
+        Model::Pau | Model::Pie | Model::Ragn | Model::Igm => {
             return Err(format!(
                 "`{}` is not a listing of expressions: `robotc model` and `robotc eval` build it (crate::igm)",
                 model.extension()
