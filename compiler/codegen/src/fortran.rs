@@ -141,7 +141,7 @@ const CHOLESKY_SOLVE: &str = "
 const WIDTH: usize = 100;
 
 /// Splits a statement into free-form lines of at most [`WIDTH`] characters (plus `&`).
-fn continued(indent: &str, stmt: &str) -> String {
+pub(crate) fn continued(indent: &str, stmt: &str) -> String {
     let mut out = String::new();
     let mut rest: &str = stmt;
     let mut first = true;

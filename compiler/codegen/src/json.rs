@@ -25,12 +25,12 @@
 //! "sign", "args": [x]}`, `{"op": "atan2", "args": [y, x]}`. Shared subexpressions inside one
 //! assignment are repeated (the intermediates are what is shared).
 
-use robotc_symbolic::{ExprId, Node, Number, OpCount, SymbolId};
+use robotc_symbolic::{ExprId, Graph, Node, Number, OpCount, SymbolId};
 use serde_json::{Value, json};
 
 use crate::{Listing, kind_name};
 
-fn ops(c: &OpCount) -> Value {
+pub(crate) fn ops(c: &OpCount) -> Value {
     json!({"add": c.add, "mul": c.mul, "sin": c.sin, "cos": c.cos, "sqrt": c.sqrt, "atan2": c.atan2, "sign": c.sign})
 }
 
@@ -46,25 +46,28 @@ fn float(x: f64) -> Value {
 
 fn tree(l: &Listing<'_>, own: &[SymbolId], e: ExprId) -> Value {
     let g = l.graph;
-    let args = |xs: &[ExprId]| Value::Array(xs.iter().map(|&x| tree(l, own, x)).collect());
+    expr_tree(g, e, &|s| {
+        if own.contains(&s) {
+            "intermediate"
+        } else if l.solve_continues() && l.solve.as_ref().is_some_and(|x| x.results().contains(&g.symbol_info(s).name))
+        {
+            "solve"
+        } else {
+            "input"
+        }
+    })
+}
+
+/// The tree of `e` (the nodes of the module docs), a symbol's `"ref"` given by `kind`.
+pub(crate) fn expr_tree(g: &Graph, e: ExprId, kind: &dyn Fn(SymbolId) -> &'static str) -> Value {
+    let args = |xs: &[ExprId]| Value::Array(xs.iter().map(|&x| expr_tree(g, x, kind)).collect());
     match g.node(e) {
         Node::Num(n) => match n {
             Number::Rat(p, q) => json!({"op": "num", "value": float(n.to_f64()), "rat": [p, q]}),
             Number::Float(x) => json!({"op": "num", "value": float(*x)}),
         },
         Node::Pi => json!({"op": "pi"}),
-        Node::Sym(s) => {
-            let r = if own.contains(s) {
-                "intermediate"
-            } else if l.solve_continues()
-                && l.solve.as_ref().is_some_and(|x| x.results().contains(&g.symbol_info(*s).name))
-            {
-                "solve"
-            } else {
-                "input"
-            };
-            json!({"op": "sym", "name": g.symbol_info(*s).name, "ref": r})
-        }
+        Node::Sym(s) => json!({"op": "sym", "name": g.symbol_info(*s).name, "ref": kind(*s)}),
         Node::Add(ts) => json!({"op": "add", "args": args(ts)}),
         Node::Mul(fs) => json!({"op": "mul", "args": args(fs)}),
         Node::Pow(b, k) => json!({"op": "pow", "args": args(&[*b]), "exp": k}),

@@ -84,6 +84,7 @@ mod defaults;
 mod expr;
 pub mod fortran;
 pub mod header;
+pub mod igm;
 pub mod json;
 pub mod julia;
 pub mod listing;
