@@ -21,7 +21,10 @@ use robotc_models::inverse_geometric::{
 use serde::Serialize;
 use serde::ser::SerializeMap;
 
-use crate::model::{FrameRef, Model};
+use robotc_codegen::igm as igm_code;
+use robotc_models::inverse_geometric::{EquationType, StepSolve};
+
+use crate::model::{Emit, FrameRef, Model};
 use crate::pose;
 use crate::report::Reporter;
 
@@ -329,6 +332,13 @@ fn general(
     inputs: &Inputs,
     at: &dyn Fn(usize) -> String,
 ) -> Result<Vec<(Vec<String>, Solutions)>, String> {
+    let most = inverse_geometric::general::MAX_POSES;
+    if inputs.poses.len() > most {
+        return Err(format!(
+            "{} poses: the numeric general method takes at most {most} (5.5.4); split them into several runs",
+            inputs.poses.len()
+        ));
+    }
     let relations =
         igm_loops::loop_relations(robot, problem).map_err(|r| refused(robot, None, problem.terminal, &r))?;
     let parameters = robotc_ir::param_values(&robot.params);
@@ -388,14 +398,101 @@ pub struct Generated {
     pub note: Option<String>,
 }
 
-/// `robotc model --model pau|pie|igm --format F`.
-pub fn generate(
-    robot: &Robot,
-    model: Model,
-    options: &Options,
-    format: crate::model::Emit,
-) -> Result<Generated, String> {
+/// `robotc model --model pau|pie|igm --format F`: the closed form through the emitters of
+/// `robotc_codegen::igm`.
+pub fn generate(robot: &Robot, model: Model, options: &Options, format: Emit) -> Result<Generated, String> {
+    if model == Model::Ragn {
+        return Err("`ragn` is numeric: `robotc eval --model ragn --values V.json` gives the solutions at given \
+                    poses (the symbolic general method is `--model rag`)"
+            .to_string());
+    }
     let problem = problem(robot, options)?;
-    let _ = (build(robot, model, &problem)?, format);
-    Err("TODO".into())
+    let closed = match build(robot, model, &problem)? {
+        Built::ClosedForm(m) => m,
+        Built::General(why) => {
+            return Err(format!("{why}: it has no closed form to emit; `robotc eval --model ragn` solves given poses"));
+        }
+    };
+    let note = (model == Model::Igm).then(|| closed.notes.first().cloned()).flatten();
+    let program = program(&closed);
+    let format = code_format(format)?;
+    let ops = robotc_symbolic::count_ops_tree(&closed.graph, &program.expressions());
+    Ok(Generated { files: igm_code::files(&program, format), ops, note })
+}
+
+/// The emitter format of `--format`.
+fn code_format(format: Emit) -> Result<igm_code::Format, String> {
+    use igm_code::Format as F;
+    Ok(match format {
+        Emit::Listing => F::Listing,
+        Emit::C => F::C,
+        Emit::Rust => F::Rust,
+        Emit::RustNoStd => F::RustNoStd,
+        Emit::Python => F::Python,
+        Emit::Matlab => F::Matlab,
+        Emit::Fortran => F::Fortran,
+        Emit::Julia => F::Julia,
+        Emit::Json => F::Json,
+        Emit::Numpy => {
+            return Err("--format numpy evaluates arrays of inputs; an inverse geometric model branches per \
+                        pose: use --format python"
+                .to_string());
+        }
+        Emit::RustController | Emit::RustControllerNoStd | Emit::CController | Emit::PythonController => {
+            return Err("the controller formats are for the control laws".to_string());
+        }
+    })
+}
+
+/// The closed form as the emitters' [`igm_code::Program`], field by field.
+pub fn program(cf: &ClosedForm) -> igm_code::Program<'_> {
+    let named = |n: &inverse_geometric::Named| igm_code::Named { name: n.name.clone(), symbol: n.symbol, expr: n.expr };
+    let step = |s: &inverse_geometric::Step| igm_code::Step {
+        solves: s.solves.clone(),
+        equation: match s.equation {
+            EquationType::Paul(k) => igm_code::Equation::Paul(k),
+            EquationType::Pieper(k) => igm_code::Equation::Pieper(k),
+            EquationType::Loop => igm_code::Equation::Loop,
+        },
+        source: s.source.clone(),
+        equations: s.equations.clone(),
+        intermediates: s.intermediates.iter().map(named).collect(),
+        guards: s.guards.iter().map(|g| igm_code::Guard { symbol: g.symbol, text: g.text.clone() }).collect(),
+        free: s.free.as_ref().map(|f| igm_code::Free {
+            zero: f.zero.clone(),
+            unknown: f.unknown,
+            text: f.text.clone(),
+        }),
+        solve: match &s.solve {
+            StepSolve::Branches(bs) => igm_code::Solve::Branches(
+                bs.iter()
+                    .map(|b| igm_code::Branch {
+                        label: b.label.clone(),
+                        nonzero: b.nonzero.clone(),
+                        values: b.values.clone(),
+                    })
+                    .collect(),
+            ),
+            StepSolve::Roots(r) => igm_code::Solve::Roots(igm_code::Roots {
+                coefficients: r.coefficients.clone(),
+                root: r.root,
+                half_angle: r.half_angle,
+                values: r.values.clone(),
+                nonzero: r.nonzero.clone(),
+            }),
+        },
+    };
+    igm_code::Program {
+        model: cf.method.id().to_string(),
+        robot: cf.robot.clone(),
+        graph: &cf.graph,
+        unknowns: cf
+            .unknowns
+            .iter()
+            .map(|u| igm_code::Unknown { name: u.name.clone(), symbol: u.symbol, prismatic: u.prismatic })
+            .collect(),
+        preamble: cf.preamble.iter().map(named).collect(),
+        steps: cf.steps.iter().map(step).collect(),
+        notes: cf.notes.clone(),
+    }
 }

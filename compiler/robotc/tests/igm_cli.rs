@@ -1,0 +1,398 @@
+//! The inverse geometric models end to end (`robotc eval --model pau|pie|igm|ragn`, `robotc
+//! model --model pau|igm`, `robotc build`): poses made by `robotc eval --model fgm` at known
+//! configurations, solved, and every solution put back through `fgm`.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::{Value, json};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn robotc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_robotc")).args(args).current_dir(repo()).output().expect("robotc runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A scratch directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("robotc-igm-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// `robotc eval FILE --values` (the values written to `dir/name.json`) with `args`: the JSON
+/// printed, or the exit code and standard error.
+fn eval(dir: &Path, name: &str, file: &str, args: &[&str], values: &Value) -> Result<Value, (Option<i32>, String)> {
+    let path = dir.join(format!("{name}.json"));
+    std::fs::write(&path, values.to_string()).unwrap();
+    let mut all = vec!["eval", file];
+    all.extend(args);
+    all.extend(["--values", path.to_str().unwrap()]);
+    let out = robotc(&all);
+    if out.status.code() == Some(0) {
+        Ok(serde_json::from_str(&stdout(&out)).unwrap_or_else(|e| panic!("{e}: {}", stdout(&out))))
+    } else {
+        Err((out.status.code(), stderr(&out)))
+    }
+}
+
+/// The pose `SX … PZ` of frame `frame` at `q` (and parameter values) by `robotc eval --model fgm`.
+fn fgm_pose(dir: &Path, file: &str, frame: usize, q: &Value) -> BTreeMap<String, f64> {
+    let frames = format!("0:{frame}");
+    let t = eval(dir, "fgm", file, &["--model", "fgm", "--frames", &frames], q).expect("fgm");
+    let mut pose = BTreeMap::new();
+    for (c, col) in ["S", "N", "A", "P"].iter().enumerate() {
+        for (r, axis) in ["X", "Y", "Z"].iter().enumerate() {
+            pose.insert(format!("{col}{axis}"), t[format!("T0T{frame}{}{}", r + 1, c + 1)].as_f64().unwrap());
+        }
+    }
+    pose
+}
+
+fn to_json(map: &BTreeMap<String, f64>) -> Value {
+    Value::Object(map.iter().map(|(k, v)| (k.clone(), json!(v))).collect())
+}
+
+fn wrap(x: f64) -> f64 {
+    let y = (x + PI).rem_euclid(2.0 * PI) - PI;
+    if y <= -PI { y + 2.0 * PI } else { y }
+}
+
+/// Whether `solution` has the joint values `q` (angles modulo 2π).
+fn is(solution: &Value, q: &[(&str, f64)]) -> bool {
+    q.iter().all(|(n, v)| solution[*n].as_f64().is_some_and(|x| wrap(x - v).abs() < 1e-8))
+}
+
+fn solutions(answer: &Value) -> &Vec<Value> {
+    answer["solutions"].as_array().unwrap_or_else(|| panic!("no solutions list: {answer}"))
+}
+
+const RX90: &str = "std/robots/rx90.symo";
+
+/// Configurations of the RX-90 in general position.
+fn rx90_configurations() -> Vec<Vec<(&'static str, f64)>> {
+    let names = ["t1", "t2", "t3", "t4", "t5", "t6"];
+    [[0.3, -0.4, 0.9, 0.5, 0.7, -1.2], [-2.1, 1.3, -0.6, 2.4, -1.1, 0.35]]
+        .iter()
+        .map(|q| names.iter().copied().zip(q.iter().copied()).collect())
+        .collect()
+}
+
+fn q_json(q: &[(&str, f64)]) -> Value {
+    Value::Object(q.iter().map(|(n, v)| (n.to_string(), json!(v))).collect())
+}
+
+/// Paul's method, the automatic choice and the numeric general method on the RX-90: the eight
+/// solutions of a pose in general position, the original configuration among them, each
+/// putting the end effector back at the pose (through `fgm`).
+#[test]
+fn rx90_solutions_contain_the_original_and_reproduce_the_pose() {
+    let dir = scratch("rx90");
+    for q in rx90_configurations() {
+        let pose = fgm_pose(&dir, RX90, 6, &q_json(&q));
+        for (model, method) in [("pau", None), ("igm", None), ("ragn", Some("general"))] {
+            let answer = eval(&dir, "pose", RX90, &["--model", model], &to_json(&pose)).expect(model);
+            if let Some(m) = method {
+                assert_eq!(answer["method"], m);
+            }
+            if model == "igm" {
+                assert!(answer["why"].as_str().is_some_and(|w| !w.is_empty()), "igm says why: {answer}");
+            }
+            let sols = solutions(&answer);
+            assert_eq!(sols.len(), 8, "{model}: {answer}");
+            assert!(sols.iter().any(|s| is(s, &q)), "{model}: {q:?} not among {answer}");
+            for s in sols {
+                assert!(s.get("free").is_none(), "{model}: {s}");
+                let back = fgm_pose(&dir, RX90, 6, s);
+                for (k, v) in &pose {
+                    assert!((back[k] - v).abs() < 1e-9, "{model}: {k} {} vs {v} at {s}", back[k]);
+                }
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Out of reach: an empty list and the condition that failed.
+#[test]
+fn a_pose_out_of_reach_is_an_empty_list_with_a_reason() {
+    let dir = scratch("reach");
+    let mut pose = fgm_pose(&dir, RX90, 6, &q_json(&rx90_configurations()[0]));
+    pose.insert("PX".into(), 2.0);
+    for model in ["pau", "ragn"] {
+        let answer = eval(&dir, "far", RX90, &["--model", model], &to_json(&pose)).expect(model);
+        assert_eq!(solutions(&answer).len(), 0, "{model}: {answer}");
+        assert!(answer["reason"].as_str().is_some_and(|r| !r.is_empty()), "{model}: {answer}");
+    }
+    // a reachable pose has no reason
+    let near = fgm_pose(&dir, RX90, 6, &q_json(&rx90_configurations()[0]));
+    let answer = eval(&dir, "near", RX90, &["--model", "pau"], &to_json(&near)).unwrap();
+    assert!(answer.get("reason").is_none(), "{answer}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// rot(z,φ) rot(x,θ) rot(z,ψ) as rows, by matrix products (5.5.4).
+fn euler_rows(phi: f64, theta: f64, psi: f64) -> [[f64; 3]; 3] {
+    let rz = |t: f64| [[t.cos(), -t.sin(), 0.0], [t.sin(), t.cos(), 0.0], [0.0, 0.0, 1.0]];
+    let rx = |t: f64| [[1.0, 0.0, 0.0], [0.0, t.cos(), -t.sin()], [0.0, t.sin(), t.cos()]];
+    let mul = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| {
+        let mut m = [[0.0; 3]; 3];
+        for (r, row) in m.iter_mut().enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = (0..3).map(|k| a[r][k] * b[k][c]).sum();
+            }
+        }
+        m
+    };
+    mul(mul(rz(phi), rx(theta)), rz(psi))
+}
+
+/// The three ways of giving the orientation (5.5.4) give the same solutions: the twelve
+/// elements, n and a (s = n × a), the Euler angles φ, θ, ψ.
+#[test]
+fn euler_angles_and_n_a_give_the_solutions_of_the_matrix() {
+    let dir = scratch("forms");
+    let (phi, theta, psi) = (0.4, 1.1, -0.7);
+    let m = euler_rows(phi, theta, psi);
+    let p = [("PX", 0.35), ("PY", -0.2), ("PZ", 0.3)];
+    let mut matrix: BTreeMap<String, f64> = p.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    let mut n_a = matrix.clone();
+    for (c, col) in ["S", "N", "A"].iter().enumerate() {
+        for (r, axis) in ["X", "Y", "Z"].iter().enumerate() {
+            matrix.insert(format!("{col}{axis}"), m[r][c]);
+            if c > 0 {
+                n_a.insert(format!("{col}{axis}"), m[r][c]);
+            }
+        }
+    }
+    let mut euler: BTreeMap<String, f64> = p.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    euler.extend([("PHI".to_string(), phi), ("THETA".to_string(), theta), ("PSI".to_string(), psi)]);
+    let by = |name: &str, v: &BTreeMap<String, f64>| eval(&dir, name, RX90, &["--model", "pau"], &to_json(v)).unwrap();
+    let reference = by("matrix", &matrix);
+    assert!(!solutions(&reference).is_empty(), "a reachable pose: {reference}");
+    for (name, v) in [("n_a", &n_a), ("euler", &euler)] {
+        let answer = by(name, v);
+        let (a, b) = (solutions(&answer), solutions(&reference));
+        assert_eq!(a.len(), b.len(), "{name}");
+        for (x, y) in a.iter().zip(b) {
+            for q in ["t1", "t2", "t3", "t4", "t5", "t6"] {
+                assert!((x[q].as_f64().unwrap() - y[q].as_f64().unwrap()).abs() < 1e-12, "{name}: {x} vs {y}");
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `ragn` takes a list of poses and answers each, in order.
+#[test]
+fn ragn_answers_each_of_three_poses() {
+    let dir = scratch("ragn");
+    let configurations =
+        [rx90_configurations()[0].clone(), rx90_configurations()[1].clone(), rx90_configurations()[0].clone()];
+    let mut poses: Vec<Value> = Vec::new();
+    for (k, q) in configurations.iter().enumerate() {
+        let mut pose = fgm_pose(&dir, RX90, 6, &q_json(q));
+        if k == 2 {
+            pose.insert("PZ".into(), 3.0); // out of reach
+        }
+        poses.push(to_json(&pose));
+    }
+    let answer = eval(&dir, "poses", RX90, &["--model", "ragn"], &json!({ "poses": poses })).unwrap();
+    assert_eq!(answer["method"], "general");
+    let answers = answer["poses"].as_array().expect("one answer per pose");
+    assert_eq!(answers.len(), 3);
+    for (k, q) in configurations.iter().enumerate().take(2) {
+        let sols = solutions(&answers[k]);
+        assert_eq!(sols.len(), 8, "pose {k}");
+        assert!(sols.iter().any(|s| is(s, q)), "pose {k}");
+    }
+    assert!(solutions(&answers[2]).is_empty() && answers[2]["reason"].is_string(), "{}", answers[2]);
+    // at most ten poses (5.5.4)
+    let eleven: Vec<Value> = (0..11).map(|_| poses[0].clone()).collect();
+    let (code, err) = eval(&dir, "eleven", RX90, &["--model", "ragn"], &json!({ "poses": eleven })).unwrap_err();
+    assert_eq!(code, Some(2));
+    assert!(err.contains("at most 10"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A singular wrist (θ5 = 0): θ4 and θ6 are no longer separate, the solution is a family in
+/// θ4 (reported at 0), and still reproduces the pose.
+#[test]
+fn a_singular_wrist_is_a_family_with_its_free_joint() {
+    let dir = scratch("wrist");
+    let q = [("t1", 0.3), ("t2", -0.4), ("t3", 0.9), ("t4", 0.5), ("t5", 0.0), ("t6", -1.2)];
+    let pose = fgm_pose(&dir, RX90, 6, &q_json(&q));
+    let answer = eval(&dir, "wrist", RX90, &["--model", "pau"], &to_json(&pose)).unwrap();
+    let families: Vec<&Value> = solutions(&answer).iter().filter(|s| s.get("free").is_some()).collect();
+    assert!(!families.is_empty(), "{answer}");
+    for s in families {
+        assert_eq!(s["free"], json!(["t4"]), "{s}");
+        let mut q = s.clone();
+        q.as_object_mut().unwrap().remove("free");
+        let back = fgm_pose(&dir, RX90, 6, &q);
+        for (k, v) in &pose {
+            assert!((back[k] - v).abs() < 1e-9, "{k} at {s}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The SR400 (a parallelogram loop, 2.3.8): the chain to the end effector 6 is solved, θ7
+/// follows from the loop; the original configuration (θ3 from the loop's own explicit
+/// solution, `loop-solution`) is among the solutions.
+#[test]
+fn sr400_solutions_give_the_loop_joint_too() {
+    let dir = scratch("sr400");
+    let file = "std/robots/sr400.symo";
+    let lengths = json!({"d2": 0.3, "d3": 0.7, "d4": 0.25, "RL4": 0.8, "d8": 0.35});
+    let mut q = lengths.clone();
+    for (n, v) in [("t1", 0.3), ("t2", -0.4), ("t4", 0.5), ("t5", 0.7), ("t6", -1.2), ("t7", 0.6)] {
+        q[n] = json!(v);
+    }
+    let loops = eval(&dir, "loops", file, &["--model", "loop-solution"], &q).unwrap();
+    q["t3"] = loops["Q3"].clone();
+    let mut pose = fgm_pose(&dir, file, 6, &q);
+    for (k, v) in lengths.as_object().unwrap() {
+        pose.insert(k.clone(), v.as_f64().unwrap());
+    }
+    let original: Vec<(&str, f64)> =
+        ["t1", "t2", "t3", "t4", "t5", "t6", "t7"].iter().map(|n| (*n, q[*n].as_f64().unwrap())).collect();
+    for model in ["igm", "ragn"] {
+        let answer = eval(&dir, "pose", file, &["--model", model], &to_json(&pose)).expect(model);
+        let sols = solutions(&answer);
+        assert!(sols.iter().any(|s| is(s, &original)), "{model}: {original:?} not among {answer}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Errors name what is wrong and what to do: a chain Paul's method cannot solve, a pose that
+/// is not a rotation, a pose that is incomplete, a model that has no code, seven unknowns.
+#[test]
+fn refusals_and_bad_poses_are_clear_errors() {
+    let dir = scratch("refusals");
+    let pose = fgm_pose(&dir, RX90, 6, &q_json(&rx90_configurations()[0]));
+    let general = "tests/fixtures/igm/robots.symo";
+    let (code, err) =
+        eval(&dir, "g", general, &["--robot", "General6R", "--model", "pau"], &to_json(&pose)).unwrap_err();
+    assert_eq!(code, Some(2));
+    assert!(err.contains("Paul's method cannot solve General6R") && err.contains("--model rag"), "{err}");
+
+    let mut skew = pose.clone();
+    skew.remove("SX");
+    skew.remove("SY");
+    skew.remove("SZ");
+    skew.insert("NX".into(), pose["NX"] + 0.01);
+    let (code, err) = eval(&dir, "skew", RX90, &["--model", "pau"], &to_json(&skew)).unwrap_err();
+    assert_eq!(code, Some(2));
+    assert!(err.contains("n is not a unit vector"), "{err}");
+
+    let mut partial = pose.clone();
+    partial.remove("PZ");
+    let (_, err) = eval(&dir, "partial", RX90, &["--model", "pau"], &to_json(&partial)).unwrap_err();
+    assert!(err.contains("PZ"), "{err}");
+
+    let out = robotc(&["model", RX90, "--model", "ragn"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("robotc eval --model ragn"), "{}", stderr(&out));
+
+    let iiwa = "std/robots/kuka_iiwa7.symo";
+    let (_, err) = eval(&dir, "iiwa", iiwa, &["--model", "pau"], &to_json(&pose)).unwrap_err();
+    assert!(err.contains("--known"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The C and Python that `robotc model --model pau` writes give the solutions of `robotc eval`
+/// at a pose, in the same order (C compiled with -Wall -Wextra -Werror).
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn emitted_c_and_python_agree_with_eval() {
+    let dir = scratch("code");
+    let pose = fgm_pose(&dir, RX90, 6, &q_json(&rx90_configurations()[1]));
+    let answer = eval(&dir, "pose", RX90, &["--model", "pau"], &to_json(&pose)).unwrap();
+    let expected: Vec<Vec<f64>> = solutions(&answer)
+        .iter()
+        .map(|s| ["t1", "t2", "t3", "t4", "t5", "t6"].iter().map(|q| s[*q].as_f64().unwrap()).collect())
+        .collect();
+    let names = ["SX", "SY", "SZ", "NX", "NY", "NZ", "AX", "AY", "AZ", "PX", "PY", "PZ"];
+    let args: Vec<String> = names.iter().map(|n| format!("{:?}", pose[*n])).collect();
+    let compare = |label: &str, printed: &str| {
+        let got: Vec<Vec<f64>> =
+            printed.lines().map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect()).collect();
+        assert_eq!(got.len(), expected.len(), "{label}: {printed}");
+        for (g, e) in got.iter().zip(&expected) {
+            for (x, y) in g.iter().zip(e) {
+                assert!((x - y).abs() < 1e-9, "{label}: {g:?} vs {e:?}");
+            }
+        }
+    };
+    let out = robotc(&["model", RX90, "--model", "pau", "--format", "c", "-o", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let driver = format!(
+        "#include <stdio.h>\n#include \"RX90_pau.h\"\nint main(void) {{\n    double in[RX90_pau_INPUTS];\n    \
+         RX90_pau_defaults(in);\n    const double pose[12] = {{{}}};\n    for (int i = 0; i < 12; i++) in[i] = pose[i];\n    \
+         double q[RX90_pau_MAX][RX90_pau_N];\n    unsigned free_mask[RX90_pau_MAX];\n    int n = RX90_pau(in, q, free_mask);\n    \
+         for (int k = 0; k < n; k++) {{\n        for (int j = 0; j < RX90_pau_N; j++) printf(\"%.17g \", q[k][j]);\n        \
+         printf(\"\\n\");\n    }}\n    return 0;\n}}\n",
+        args.join(", ")
+    );
+    std::fs::write(dir.join("main.c"), driver).unwrap();
+    let cc = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o", "igm", "main.c", "RX90_pau.c", "-lm"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(cc.status.success(), "{}", stderr(&cc));
+    compare("c", &stdout(&Command::new(dir.join("igm")).output().unwrap()));
+
+    let python = robotc(&["model", RX90, "--model", "pau", "--format", "python"]);
+    std::fs::write(dir.join("rx90_pau.py"), stdout(&python)).unwrap();
+    let script = format!(
+        "import rx90_pau\nfor q, free in rx90_pau.pau({}):\n    print(' '.join(repr(x) for x in q))\n",
+        args.join(", ")
+    );
+    let run = Command::new("python3").arg("-c").arg(&script).current_dir(&dir).output().unwrap();
+    assert!(run.status.success(), "{}", stderr(&run));
+    compare("python", &stdout(&run));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `robotc build` builds the inverse geometric models a manifest names, with their options.
+#[test]
+fn build_accepts_the_inverse_geometric_models() {
+    let dir = scratch("build");
+    std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
+    std::fs::write(
+        dir.join("robotc.toml"),
+        "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\"]\nlanguages = [\"listing\", \"c\"]\n\n\
+         [[robot.model]]\nmodel = \"igm\"\nlanguages = [\"c\"]\ndir = \"auto\"\n\n\
+         [[robot.model]]\nmodel = \"pau\"\nknown = [\"t1\"]\nsatisfy = \"s,n,a,P\"\nlanguages = [\"listing\"]\ndir = \"known\"\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let listing = std::fs::read_to_string(dir.join("generated/listing/rx90_pau.pau")).unwrap();
+    assert!(listing.contains("Paul's method") && listing.contains("Number of operations"), "{listing}");
+    assert!(dir.join("generated/c/RX90_pau.c").exists());
+    // the automatic choice writes the files of the method it chose (RX90_pie.c or RX90_pau.c)
+    let auto: Vec<String> = std::fs::read_dir(dir.join("generated/auto"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(auto.iter().any(|f| f.ends_with(".c")) && auto.iter().any(|f| f.ends_with(".h")), "{auto:?}");
+    // t1 held known: an input of the model, not an unknown
+    let known = std::fs::read_to_string(dir.join("generated/known/rx90_pau.pau")).unwrap();
+    assert!(known.contains("Unknowns (5)") && known.contains("] t1:"), "{known}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
