@@ -105,8 +105,15 @@ pub fn controller_languages() -> Vec<&'static str> {
 }
 
 /// An error unless `model` can be emitted in `language`: the controller formats take the
-/// control laws only.
+/// control laws only, and a model of [`EVALUATION_ONLY`] is emitted in none.
 pub fn check_model_language(model: &str, language: &str, span: &Range<usize>) -> Result<(), ManifestError> {
+    if EVALUATION_ONLY.contains(&model) {
+        return Err(ManifestError {
+            span: span.clone(),
+            message: format!("`{model}` is numeric: it solves given poses, there is no code to build"),
+            help: Some(format!("run `robotc eval --model {model} --values V.json`; the symbolic models build")),
+        });
+    }
     if controller_format(language) == Some(language) && !CONTROL_LAWS.contains(&model) {
         return Err(ManifestError {
             span: span.clone(),
@@ -119,6 +126,9 @@ pub fn check_model_language(model: &str, language: &str, span: &Range<usize>) ->
     }
     Ok(())
 }
+/// The models `robotc eval` evaluates but nothing generates (the numeric general method of the
+/// inverse geometric model, 5.5.4).
+pub const EVALUATION_ONLY: &[&str] = &["ragn"];
 /// The `--without` names: the terms a dynamic model can leave out.
 pub const TERMS: &[&str] = &["friction", "rotor-inertia", "wrench"];
 /// The `--angle-sums` names.

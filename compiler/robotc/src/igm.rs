@@ -91,7 +91,7 @@ fn refused(robot: &Robot, method: Option<Method>, terminal: FrameId, r: &Refusal
 pub enum Built {
     /// Paul's or Pieper's method, the loop joints appended; the reason of the automatic choice
     /// in its first note.
-    ClosedForm(ClosedForm),
+    ClosedForm(Box<ClosedForm>),
     /// The general method (chosen by `igm`), with the reason.
     General(String),
 }
@@ -135,7 +135,7 @@ pub fn build(robot: &Robot, model: Model, problem: &Problem) -> Result<Built, St
     };
     let with_loops =
         igm_loops::with_loop_joints(robot, problem, closed).map_err(|r| refused(robot, None, problem.terminal, &r))?;
-    Ok(Built::ClosedForm(with_loops))
+    Ok(Built::ClosedForm(Box::new(with_loops)))
 }
 
 /// The inputs of `--values`: the symbol values (parameters, known joints) and the poses.

@@ -208,6 +208,10 @@ mod tests {
         for m in robotc_project::DEFAULT_MODELS {
             assert!(Model::from_str(m, false).is_ok(), "{m}");
         }
+        // the models only `robotc eval` takes: the ones `crate::igm::generate` refuses
+        for m in robotc_project::EVALUATION_ONLY {
+            assert_eq!(Model::from_str(m, false), Ok(Model::Ragn), "{m}");
+        }
         for (kind, model) in robotc_project::CONTROLLER_KINDS {
             let model = Model::from_str(model, false).unwrap_or_else(|e| panic!("{kind}: {e}"));
             assert!(model.is_control_law(), "{kind}");

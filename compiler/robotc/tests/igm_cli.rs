@@ -394,5 +394,10 @@ fn build_accepts_the_inverse_geometric_models() {
     // t1 held known: an input of the model, not an unknown
     let known = std::fs::read_to_string(dir.join("generated/known/rx90_pau.pau")).unwrap();
     assert!(known.contains("Unknowns (5)") && known.contains("] t1:"), "{known}");
+    // the numeric general method has nothing to build
+    std::fs::write(dir.join("robotc.toml"), "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"ragn\"]\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
+    assert_ne!(out.status.code(), Some(0));
+    assert!(stderr(&out).contains("robotc eval --model ragn"), "{}", stderr(&out));
     let _ = std::fs::remove_dir_all(&dir);
 }
