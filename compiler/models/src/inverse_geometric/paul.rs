@@ -488,49 +488,80 @@ fn linear(g: &mut Graph, p: &Poly) -> Option<Linear> {
     (!is_zero(g, l.sin) || !is_zero(g, l.cos)).then_some(l)
 }
 
-/// The element equations of (2.11).
+/// The element equations of (2.11): for 0 ≤ i < k ≤ m,
+/// Fi⁻¹ … F1⁻¹ U0 Fm⁻¹ … F(k+1)⁻¹ = F(i+1) … Fk (k = m: forward `Ui`; i = 0: backward
+/// `UB(m−k)`; both: mixed `Ui,B(m−k)`; only k = m when a vector of U0 is not satisfied); and,
+/// when P is satisfied and joint i+1 is revolute, the squared distance from the origin of
+/// frame i+1 (the translation of F(i+1) does not depend on its angle):
+/// ‖P(left) − P(F(i+1))‖² = ‖P(F(i+2) … Fk)‖², written `‖Ui,B(m−k)(·,4)‖²`.
 fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
     let f = &problem.factors;
     let m = f.len();
+    let all = problem.satisfy == Elements::ALL;
     let inv: Vec<Mat4> = f.iter().map(|x| x.rigid_inverse(g)).collect();
     let one = Mat4::identity(g);
-    // right[i] = F(i+1) … Fm (0-based factors i … m−1)
-    let mut right = vec![one; m + 1];
-    for i in (0..m).rev() {
-        right[i] = f[i].mul(g, &right[i + 1]);
+    // (name, left, right, i, F(i+2) … Fk)
+    let mut pairs: Vec<(String, Mat4, Mat4, usize, Mat4)> = Vec::new();
+    // u0b[k] = U0 Fm⁻¹ … F(k+1)⁻¹
+    let mut u0b = vec![problem.desired; m + 1];
+    for k in (0..m).rev() {
+        u0b[k] = u0b[k + 1].mul(g, &inv[k]);
     }
-    let mut pairs: Vec<(String, Mat4, Mat4)> = Vec::new();
-    let mut left = problem.desired;
-    for (i, r) in right.iter().enumerate().take(m) {
+    let mut pre = one; // Fi⁻¹ … F1⁻¹
+    for i in 0..m {
         if i > 0 {
-            left = inv[i - 1].mul(g, &left);
+            pre = inv[i - 1].mul(g, &pre);
         }
-        pairs.push((format!("U{i}"), left, *r));
-    }
-    if problem.satisfy == Elements::ALL {
-        let mut left = problem.desired;
-        let mut prefix = vec![one; m + 1]; // prefix[k] = F1 … Fk
-        for k in 0..m {
-            prefix[k + 1] = prefix[k].mul(g, &f[k]);
-        }
-        for j in 1..m {
-            left = left.mul(g, &inv[m - j]);
-            pairs.push((format!("UB{j}"), left, prefix[m - j]));
+        let mut right = one;
+        let mut tail = one; // F(i+2) … Fk
+        for k in i + 1..=m {
+            right = right.mul(g, &f[k - 1]);
+            if k > i + 1 {
+                tail = tail.mul(g, &f[k - 1]);
+            }
+            if !all && k < m {
+                continue;
+            }
+            let left = pre.mul(g, &u0b[k]);
+            let name = match (i, m - k) {
+                (i, 0) => format!("U{i}"),
+                (0, j) => format!("UB{j}"),
+                (i, j) => format!("U{i},B{j}"),
+            };
+            pairs.push((name, left, right, i, tail));
         }
     }
     let symbols: Vec<SymbolId> = problem.unknowns.iter().map(|u| u.symbol).collect();
     let mut out = Vec::new();
-    for (name, l, r) in pairs {
+    let mut push = |g: &mut Graph, left: ExprId, right: ExprId, source: String| {
+        let expr = g.sub(left, right);
+        if matches!(g.node(expr), Node::Num(_)) {
+            return;
+        }
+        let mask = symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, expr, &[s]) { m | 1 << k } else { m });
+        out.push(Equation { left, right, expr, reads: mask, source });
+    };
+    for (name, l, r, i, tail) in pairs {
         for row in 0..3 {
             for col in (0..4).filter(|&s| problem.satisfy.column(s)) {
-                let (left, right) = (l.get(row, col), r.get(row, col));
-                let expr = g.sub(left, right);
-                if matches!(g.node(expr), Node::Num(_)) {
-                    continue;
-                }
-                let mask = symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, expr, &[s]) { m | 1 << k } else { m });
-                out.push(Equation { left, right, expr, reads: mask, source: format!("{name}({},{})", row + 1, col + 1) });
+                push(g, l.get(row, col), r.get(row, col), format!("{name}({},{})", row + 1, col + 1));
             }
+        }
+        if problem.satisfy.p && !problem.unknowns[i].prismatic {
+            let origin: Vec<ExprId> = (0..3).map(|row| f[i].get(row, 3)).collect();
+            if origin.iter().any(|&o| symbols.iter().any(|&s| reads(g, o, &[s]))) {
+                continue;
+            }
+            let mut ls = Vec::new();
+            let mut rs = Vec::new();
+            for row in 0..3 {
+                let d = g.sub(l.get(row, 3), origin[row]);
+                ls.push(g.pow(d, 2));
+                let t = tail.get(row, 3);
+                rs.push(g.pow(t, 2));
+            }
+            let (ls, rs) = (g.add(&ls), g.add(&rs));
+            push(g, ls, rs, format!("‖{name}(·,4)‖²"));
         }
     }
     out
