@@ -89,9 +89,12 @@ impl Model {
         let mut r = self.pose_residual(&q, j, target);
         let mut cost = r.norm_squared();
         let mut lambda = 1e-3;
-        for _ in 0..200 {
+        for iteration in 0..200 {
             if r.amax() <= CONVERGED {
                 return Some(q);
+            }
+            if iteration == 60 && r.amax() > 1e-4 {
+                return None;
             }
             let h = 1e-6;
             let mut jac = DMatrix::zeros(12, n);

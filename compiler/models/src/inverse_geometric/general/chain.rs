@@ -118,15 +118,6 @@ impl Chain {
         Ok(chain)
     }
 
-    /// G1 J1 … G6 J6 at `q`.
-    pub fn forward(&self, q: &[f64]) -> Matrix4<f64> {
-        let mut t = Matrix4::<f64>::identity();
-        for (k, g) in self.g.iter().enumerate() {
-            t = t * g * joint(self.prismatic[k], q[k]);
-        }
-        t
-    }
-
     /// The 12 residuals of the pose (rows 1–3 of forward(q) − target) and their Jacobian.
     fn residual(&self, q: &[f64], target: &Matrix4<f64>) -> (DVector<f64>, DMatrix<f64>) {
         let n = self.g.len();
@@ -155,13 +146,13 @@ impl Chain {
     pub fn polish(&self, q: &[f64], target: &Matrix4<f64>) -> (Vec<f64>, f64) {
         let mut q = q.to_vec();
         let mut best = f64::INFINITY;
-        for _ in 0..30 {
+        for k in 0..30 {
             let (r, jac) = self.residual(&q, target);
             let err = r.amax();
             if !err.is_finite() {
                 return (q, f64::INFINITY);
             }
-            if err >= best && err < 1e-13 {
+            if err < 1e-15 || (err >= best && err < 1e-13) || (k >= 10 && err > 1e-3) {
                 break;
             }
             best = best.min(err);

@@ -16,7 +16,7 @@ pub mod numeric;
 pub mod pep;
 pub mod symbolic;
 
-pub use numeric::{MAX_POSES, REPRODUCED, solve_numeric};
+pub use numeric::{MAX_POSES, Matrices, REPRODUCED, matrices, solve_numeric};
 pub use symbolic::{Stop, general_listing};
 
 use super::{Problem, Refusal};
@@ -37,4 +37,11 @@ pub fn applies(problem: &Problem) -> Result<(), Refusal> {
         });
     }
     Ok(())
+}
+
+/// The starting equation used (A1-16): the index of the first variable, 0 for (A1-16d), else
+/// the first whose fourth joint is revolute (a prismatic fourth joint moves a and P of (A1-1)).
+pub(crate) fn starting_equation(problem: &Problem) -> Option<usize> {
+    let n = problem.unknowns.len();
+    (0..n).find(|&k| !problem.unknowns[(k + 3) % n].prismatic)
 }

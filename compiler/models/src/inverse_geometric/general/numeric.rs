@@ -98,6 +98,37 @@ fn solve_pose(
     out
 }
 
+/// The numbers of the starting equation the symbolic method uses ([`super::general_listing`])
+/// at a pose: A(q1) and B of (A1-4), and D(q1) = N A(q1) of (A1-7) (N: the left null space of
+/// B), X1 in the loop's order.
+#[derive(Clone, Debug)]
+pub struct Matrices {
+    /// A(q1), 14×9.
+    pub a: DMatrix<f64>,
+    /// B, 14×8.
+    pub b: DMatrix<f64>,
+    /// D(q1), (14 − rank B)×9.
+    pub d: DMatrix<f64>,
+}
+
+/// [`Matrices`] of `problem` at `pose` and the first variable's value `q1`.
+pub fn matrices(
+    problem: &Problem,
+    pose: &[[f64; 4]; 3],
+    values: &dyn Fn(&str) -> Option<f64>,
+    q1: f64,
+) -> Result<Matrices, Refusal> {
+    super::applies(problem)?;
+    let chain = Chain::of(problem, values)?;
+    let first = super::starting_equation(problem)
+        .ok_or_else(|| Refusal { obstacle: "no starting equation has a revolute fourth joint".to_string(), hint: None })?;
+    let l = Loop::start(&chain, &pose_matrix(pose), first);
+    let s = system(&l).map_err(|obstacle| Refusal { obstacle, hint: None })?;
+    let a = s.a_at(q1, l.prismatic[0]);
+    let d = left_null_space(&s.b) * &a;
+    Ok(Matrices { a, b: s.b, d })
+}
+
 /// A deterministic stream of numbers in (−1, 1) for the random projections.
 struct Stream(u64);
 
@@ -173,7 +204,7 @@ pub(crate) fn half_angle(prismatic: bool, i: usize) -> [f64; 3] {
 
 /// X1 = T X2 (A1-9) up to the factor (1 + x2²)(1 + x3²): T is 9×9, X2 = (x2²x3², x2²x3, x2²,
 /// x2x3², x2x3, x2, x3², x3, 1).
-pub(crate) fn x1_of_x2(prismatic: (bool, bool)) -> DMatrix<f64> {
+pub fn x1_of_x2(prismatic: (bool, bool)) -> DMatrix<f64> {
     DMatrix::from_fn(9, 9, |row, col| {
         let (i, j) = X1[row];
         half_angle(prismatic.0, i)[col / 3] * half_angle(prismatic.1, j)[col % 3]
@@ -260,11 +291,15 @@ fn loop_candidates(l: &Loop, s: &System) -> (Vec<Vec<f64>>, bool) {
             let q3 = if p[2] { z[1] / z[0] } else { (z[2] * z[0].signum()).atan2(z[1] * z[0].signum()) };
             let x1 = DVector::from_vec(monomials(&X1, (p[1], p[2]), (q2, q3)));
             let rhs = s.a_at(q1, p[0]) * x1;
-            let Ok(y) = pinv_b.solve(&rhs, 1e-12) else { continue };
-            let q5 = if p[4] { y[5] } else { y[4].atan2(y[5]) };
-            let q6 = if p[5] { y[7] } else { y[6].atan2(y[7]) };
-            let q4 = fourth(l, [q1, q2, q3], q5, q6);
-            out.push(vec![q1, q2, q3, q4, q5, q6]);
+            if let Ok(y) = pinv_b.solve(&rhs, 1e-12) {
+                let q5 = if p[4] { y[5] } else { y[4].atan2(y[5]) };
+                let q6 = if p[5] { y[7] } else { y[6].atan2(y[7]) };
+                let q4 = fourth(l, [q1, q2, q3], q5, q6);
+                out.push(vec![q1, q2, q3, q4, q5, q6]);
+            }
+            for [q4, q5, q6] in last_three(l, [q1, q2, q3]) {
+                out.push(vec![q1, q2, q3, q4, q5, q6]);
+            }
         }
     }
     (out, regular)
@@ -279,4 +314,43 @@ fn fourth(l: &Loop, q: [f64; 3], q5: f64, q6: f64) -> f64 {
     let back = l.h[4] * joint(l.prismatic[4], q5) * l.h[5] * joint(l.prismatic[5], q6);
     let j4 = rigid_inverse(&l.h[3]) * rigid_inverse(&front) * l.t * rigid_inverse(&back);
     if l.prismatic[3] { j4[(2, 3)] } else { j4[(1, 0)].atan2(j4[(0, 0)]) }
+}
+
+/// θ4, θ5, θ6 of three revolute joints once q1, q2, q3 are known, when Y is not unique (B with
+/// dependent columns, a spherical wrist): h4 Rz(θ4) Q(θ5) Rz(θ6) = W with Q = h5 Rz(θ5) h6. The
+/// third row of the rotation, z·Q(θ5) z = z·W' z (W' = h4⁻¹ W), is linear in C5 and S5: its two
+/// roots; then θ4 from Rz(θ4) Q z = W' z and θ6 from the rest. Empty for prismatic joints, or
+/// when the equation for θ5 vanishes (the solutions then come from Y).
+fn last_three(l: &Loop, q: [f64; 3]) -> Vec<[f64; 3]> {
+    if l.prismatic[3..].iter().any(|&p| p) {
+        return Vec::new();
+    }
+    let mut front = Matrix4::<f64>::identity();
+    for (k, &qk) in q.iter().enumerate() {
+        front = front * l.h[k] * joint(l.prismatic[k], qk);
+    }
+    let w = rigid_inverse(&l.h[3]) * rigid_inverse(&front) * l.t;
+    let zq = |t5: f64| l.h[4] * joint(false, t5) * l.h[5];
+    // z·Q(θ5) z = a + b C5 + c S5
+    let f = [zq(0.0)[(2, 2)], zq(std::f64::consts::FRAC_PI_2)[(2, 2)], zq(std::f64::consts::PI)[(2, 2)]];
+    let (a, b, c) = ((f[0] + f[2]) / 2.0, (f[0] - f[2]) / 2.0, f[1] - (f[0] + f[2]) / 2.0);
+    let rhs = w[(2, 2)] - a;
+    let radius = b.hypot(c);
+    if radius < 1e-12 {
+        return Vec::new();
+    }
+    let ratio = (rhs / radius).clamp(-1.0, 1.0);
+    let phase = c.atan2(b);
+    let mut out = Vec::new();
+    for t5 in [phase + ratio.acos(), phase - ratio.acos()] {
+        let m = zq(t5);
+        let (ux, uy) = (m[(0, 2)], m[(1, 2)]);
+        if ux.hypot(uy) < 1e-12 {
+            continue;
+        }
+        let t4 = w[(1, 2)].atan2(w[(0, 2)]) - uy.atan2(ux);
+        let j6 = rigid_inverse(&(joint(false, t4) * m)) * w;
+        out.push([t4, t5, j6[(1, 0)].atan2(j6[(0, 0)])]);
+    }
+    out
 }
