@@ -1,6 +1,7 @@
 //! Code lenses: over each robot's name, one lens per model of [`crate::models::MODEL_KINDS`]
 //! marked `lens`, with its operation count and a command that generates it (the files
-//! `robotc model` writes for the listing format and for C).
+//! `robotc model` writes for the listing format and for C); then the inverse geometric
+//! model's lens ([`crate::models::IGM`]): the method and its number of solutions.
 //!
 //! A robot that the project manifest (`robotc.toml`) lists gets one lens instead, `build: N
 //! targets (models → languages)`, whose command is `robotc build` of that manifest: the
@@ -17,9 +18,10 @@ use robotc_models::ModelListing;
 use robotc_syntax::ast::Item;
 
 use crate::hover::{robot_ir, robot_loc};
-use crate::live::{LensCount, TOO_LARGE, catch_generator, lens_counts};
-use crate::models::model_kind;
+use crate::live::{IgmLive, LensCount, TOO_LARGE, catch_generator, igm_live, lens_counts};
+use crate::models::{IGM, IgmSummary, method_title, model_kind};
 use crate::{Analysis, Cancellable};
+use robotc_models::inverse_geometric::Method;
 
 /// The command of a code lens: generate a model of a robot.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -137,6 +139,10 @@ impl Analysis {
                 };
                 lenses.push(CodeLens { range: range.clone(), title, command });
             }
+            let igm = self.with_db(|db| robot_loc(db, file, &name).and_then(|loc| igm_live(db, loc, limit).clone()))?;
+            if let Some(lens) = igm_lens(range, igm) {
+                lenses.push(lens);
+            }
         }
         Ok(lenses)
     }
@@ -165,6 +171,21 @@ impl Analysis {
         };
         Ok(Ok(emit(&robot, kind.id, &listing)))
     }
+}
+
+/// The inverse geometric model's lens: the method and the number of solutions in general, and
+/// the command line that generates it; none for a robot no method solves (its hover says why).
+fn igm_lens(range: Range<usize>, igm: Option<IgmLive>) -> Option<CodeLens> {
+    let what = match igm? {
+        IgmLive::Summary(IgmSummary::ClosedForm { method, solutions }) => {
+            let s = if solutions == 1 { "" } else { "s" };
+            format!("{}, {solutions} solution{s}", method_title(method))
+        }
+        IgmLive::Summary(IgmSummary::General) => method_title(Method::General).to_string(),
+        IgmLive::Summary(IgmSummary::Refused(_)) | IgmLive::Failed => return None,
+        IgmLive::TooLarge => TOO_LARGE.to_string(),
+    };
+    Some(CodeLens { range, title: format!("{}: {what} (`robotc model --model {}`)", IGM.title, IGM.id), command: None })
 }
 
 /// The listing and C files of a model, as `robotc model` writes them.

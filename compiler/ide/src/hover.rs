@@ -2,8 +2,9 @@
 //!
 //! - joints, frames and cut joints: their frame numbers, σ, μ, the six parameters with units,
 //!   the joint variable and the transform a(j)Tj by (1.3) (every frame of a composite joint);
-//! - robots: structure, numbers of links, joints, loops, DOF, and the operation count of every
-//!   model of [`crate::models::MODEL_KINDS`];
+//! - robots: structure, numbers of links, joints, loops, DOF, the operation count of every
+//!   model of [`crate::models::MODEL_KINDS`], and the inverse geometric model's method and
+//!   number of solutions ([`crate::models::IGM`]);
 //! - links: the inertial parameters of the dynamic table;
 //! - params: the value as declared and in SI, and where it is used;
 //! - loops: the cut joint, the passive joints and the constraint equations;
@@ -24,8 +25,10 @@ use robotc_symbolic::{Graph, budget};
 use robotc_syntax::ast::{self, Item, LinkBody, Stmt, Value};
 
 use crate::index::{DefKind, Definition, index, module_file};
-use crate::live::{Built, LIVE_MODEL_BUDGET, MODEL_FRAME_CAP, TOO_LARGE, build_model, catch_generator};
-use crate::models::MODEL_KINDS;
+use crate::live::{
+    Built, IgmLive, LIVE_MODEL_BUDGET, MODEL_FRAME_CAP, TOO_LARGE, build_model, catch_generator, igm_live,
+};
+use crate::models::{IGM, MODEL_KINDS};
 use crate::{Analysis, Cancellable};
 
 /// A hover: markdown for the item under the cursor and the range it covers.
@@ -148,6 +151,17 @@ fn base_parameters_line(robot: &Robot, limit: u64) -> Option<String> {
         ),
         None => format!("- base inertial parameters (`robotc base`): {count}"),
     })
+}
+
+/// The inverse geometric model's line: the method chosen and the number of solutions in
+/// general (guide 2.3), or why there is none.
+fn igm_line(db: &dyn Db, file: SourceFile, name: &str, limit: u64) -> Option<String> {
+    let text = match igm_live(db, robot_loc(db, file, name)?, limit).as_ref()? {
+        IgmLive::Summary(s) => s.text(),
+        IgmLive::TooLarge => format!("{TOO_LARGE} (use `robotc model --model {}`)", IGM.id),
+        IgmLive::Failed => format!("not built live (use `robotc model --model {}`)", IGM.id),
+    };
+    Some(format!("- {} (`{}`): {text}", IGM.title, IGM.id))
 }
 
 /// `Number of operations : A '+' or '-', M '*' or '/'`, as SYMORO+ prints it (then, for a
@@ -403,6 +417,9 @@ fn robot_markdown(db: &dyn Db, file: SourceFile, name: &str, limit: u64) -> Opti
             }
             Built::NotApplicable => {}
         }
+    }
+    if let Some(line) = igm_line(db, file, name, limit) {
+        let _ = writeln!(models, "{line}");
     }
     if let Some(line) = base_parameters_line(&robot, limit) {
         let _ = writeln!(models, "{line}");

@@ -9,14 +9,15 @@
 //! command line builds it in full.
 //!
 //! The code lenses' counts are a tracked query per robot ([`lens_counts`]): an edit of one
-//! robot of a file rebuilds the models of that robot only.
+//! robot of a file rebuilds the models of that robot only. So is the inverse geometric model's
+//! summary ([`igm_live`]), which hover and the code lens share.
 
 use robotc_db::{Db, RobotLoc, queries};
 use robotc_ir::Robot;
 use robotc_models::ModelListing;
 use robotc_symbolic::budget;
 
-use crate::models::{MODEL_KINDS, ModelKind};
+use crate::models::{IgmSummary, MODEL_KINDS, ModelKind, igm_summary};
 
 /// The most symbolic operations (node constructions, new or shared, and steps of parameter
 /// evaluation) one model built live may take. The models of the std robots take 400–1,300
@@ -91,6 +92,31 @@ pub(crate) fn lens_counts<'db>(db: &'db dyn Db, loc: RobotLoc<'db>, limit: u64) 
         }
     }
     out
+}
+
+/// The inverse geometric model of a robot as built live.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum IgmLive {
+    Summary(IgmSummary),
+    /// Over the budget.
+    TooLarge,
+    /// The methods failed on this robot (a generator's panic, caught).
+    Failed,
+}
+
+/// The summary of a robot's inverse geometric model built under `limit` operations; `None`
+/// for a robot whose frames have errors or that is over [`MODEL_FRAME_CAP`].
+#[salsa::tracked(returns(ref))]
+pub(crate) fn igm_live<'db>(db: &'db dyn Db, loc: RobotLoc<'db>, limit: u64) -> Option<IgmLive> {
+    if !queries::robot_geometry(db, loc).as_ref().is_some_and(|g| g.tree_valid) {
+        return None;
+    }
+    let robot = queries::robot_ir(db, loc).as_ref().filter(|r| r.n_frames() <= MODEL_FRAME_CAP)?;
+    Some(match catch_generator(|| budget::limited(limit, || igm_summary(robot))) {
+        Some(Ok(summary)) => IgmLive::Summary(summary),
+        Some(Err(budget::OverBudget { .. })) => IgmLive::TooLarge,
+        None => IgmLive::Failed,
+    })
 }
 
 #[cfg(test)]

@@ -1,8 +1,13 @@
 //! The table of model kinds that hover and code lenses show. A model joins the IDE by adding
 //! a row here: the server needs no change.
+//!
+//! The inverse geometric model (guide 2.3) is not a [`ModelListing`] (a closed form is a
+//! sequence of steps with branches; the general method is numeric), so it has its own small
+//! entry, [`IGM`]: the robot's hover and its code lens say what [`igm_summary`] finds.
 
 use robotc_ir::Robot;
 use robotc_models::dynamic::{Terms, direct, inertia_matrix, lagrange, newton_euler};
+use robotc_models::inverse_geometric::{self as igm, Choice, Method, Refusal, Request};
 use robotc_models::{ModelListing, ModelOptions, geometric, kinematic};
 
 /// A model the IDE can show: its operation count on a robot's hover and a code lens that
@@ -104,4 +109,78 @@ pub const MODEL_KINDS: &[ModelKind] = &[
 /// The model kind named `id`.
 pub fn model_kind(id: &str) -> Option<&'static ModelKind> {
     MODEL_KINDS.iter().find(|k| k.id == id)
+}
+
+/// The inverse geometric model's entry: shown on a robot's hover and as a code lens.
+pub struct IgmKind {
+    /// The `--model` name of `robotc model` (`igm`: the automatic choice of the method).
+    pub id: &'static str,
+    /// The guide's name for it.
+    pub title: &'static str,
+}
+
+/// The inverse geometric model (guide 2.3): the method [`igm::automatic`] chooses for the
+/// chain from the base to the last frame, and its number of solutions in general position.
+pub const IGM: IgmKind = IgmKind { id: "igm", title: "inverse geometric model" };
+
+/// What the IDE says of a robot's inverse geometric model.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum IgmSummary {
+    /// A closed form (Pieper's or Paul's method) and its number of solutions in general
+    /// position ([`igm::ClosedForm::generic_count`]).
+    ClosedForm { method: Method, solutions: usize },
+    /// No closed form: the general method (Appendix 1), numeric.
+    General,
+    /// No method gives the chain: why, in short.
+    Refused(String),
+}
+
+/// The longest refusal shown (characters); the command line gives the whole text.
+const REASON_CHARS: usize = 140;
+
+impl IgmSummary {
+    /// `Pieper's method (`pie`), 8 solutions in general`.
+    pub fn text(&self) -> String {
+        match self {
+            IgmSummary::ClosedForm { method, solutions } => {
+                let s = if *solutions == 1 { "" } else { "s" };
+                format!("{} (`{}`), {solutions} solution{s} in general", method_title(*method), method.id())
+            }
+            IgmSummary::General => "no closed form: the general method (`rag`, numeric `ragn`)".to_string(),
+            IgmSummary::Refused(reason) => format!("none: {reason}"),
+        }
+    }
+}
+
+/// `Pieper's method`, `Paul's method`, `the general method`.
+pub fn method_title(method: Method) -> &'static str {
+    match method {
+        Method::Paul => "Paul's method",
+        Method::Pieper => "Pieper's method",
+        Method::General => "the general method",
+    }
+}
+
+/// The refusal, its obstacle then its hint, cut to [`REASON_CHARS`].
+fn short_reason(r: &Refusal) -> String {
+    let text = r.to_string();
+    if text.chars().count() <= REASON_CHARS {
+        return text;
+    }
+    let cut: String = text.chars().take(REASON_CHARS).collect();
+    format!("{}… (`robotc model --model igm` says more)", cut.trim_end())
+}
+
+/// The inverse geometric model of the chain from the base to the last frame, with every joint
+/// unknown and the default elements of U0 (2.3.5), by the automatic choice of the method.
+pub fn igm_summary(robot: &Robot) -> IgmSummary {
+    let p = match igm::problem(robot, &Request::default()) {
+        Ok(p) => p,
+        Err(r) => return IgmSummary::Refused(short_reason(&r)),
+    };
+    match igm::automatic(&p) {
+        Ok(Choice::ClosedForm(m)) => IgmSummary::ClosedForm { method: m.method, solutions: m.generic_count() },
+        Ok(Choice::General(_)) => IgmSummary::General,
+        Err(r) => IgmSummary::Refused(short_reason(&r)),
+    }
 }

@@ -2,14 +2,15 @@
 //! `fixtures/features/*.symo` names its request on a `// request:` line, marks the cursor with
 //! `$0` when the request needs one, and the rendered answer is compared with its snapshot.
 //! Then checks that are not snapshots: the robot hover's operation counts are the model
-//! table's, and `generate` writes what `robotc model` writes.
+//! table's, its inverse geometric model line and lens are what `igm_summary` finds, and
+//! `generate` writes what `robotc model` writes.
 
 mod common;
 
 use std::fmt::Write as _;
 
 use common::{Fixture, fixtures, request};
-use robotc_ide::models::MODEL_KINDS;
+use robotc_ide::models::{IGM, IgmSummary, MODEL_KINDS, igm_summary, method_title};
 use robotc_ide::{Analysis, GenerateCommand, LensCommand};
 
 fn run(text: &str) -> String {
@@ -125,11 +126,16 @@ fn rx90() -> (Fixture, Analysis) {
 
 /// The robot's IR, lowered the way the IDE does (through the sema functions directly).
 fn rx90_ir() -> robotc_ir::Robot {
-    let (tree, diagnostics) = robotc_syntax::parse(RX90);
-    assert!(diagnostics.is_empty(), "{diagnostics:?}");
-    let robotc_syntax::ast::Item::Robot(r) = &tree.items[0] else { panic!("a robot") };
-    let types: std::collections::HashMap<String, robotc_sema::JointTypeDef> = Default::default();
-    robotc_sema::analyze_robot(r, &types).robot
+    robot_ir(RX90, "RX90")
+}
+
+/// A robot of a text, lowered through the database as the IDE does (joint types of `use`d
+/// modules included).
+fn robot_ir(text: &str, name: &str) -> robotc_ir::Robot {
+    let db = robotc_db::RootDatabase::new();
+    let file = robotc_db::SourceFile::new(&db, "/main.symo".to_string(), String::new(), text.to_string());
+    let loc = robotc_db::queries::robots(&db, file).into_iter().find(|l| l.name(&db) == name).expect("the robot");
+    robotc_db::queries::robot_ir(&db, loc).clone().expect("lowered")
 }
 
 #[test]
@@ -143,6 +149,60 @@ fn robot_hover_shows_the_model_table_op_counts() {
         let line = format!("Number of operations : {} '+' or '-', {} '*' or '/'", listing.after.add, listing.after.mul);
         assert!(hover.markdown.contains(&line), "{} missing `{line}` in\n{}", kind.id, hover.markdown);
     }
+    let line = format!("- {} (`{}`): {}", IGM.title, IGM.id, igm_summary(&robot).text());
+    assert!(hover.markdown.contains(&line), "missing `{line}` in\n{}", hover.markdown);
+}
+
+/// The files of `std/robots` and `examples`: every robot's hover has the inverse geometric
+/// model's line, as `igm_summary` gives it (a method and a count, or a short reason), and a
+/// lens exactly where a method applies.
+#[test]
+fn igm_hover_and_lens_of_every_robot() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut files: Vec<_> = ["std/robots", "examples"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root.join(d)).unwrap().map(|e| e.unwrap().path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "symo"))
+        .collect();
+    files.sort();
+    let mut seen = 0;
+    for file in files {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let f = Fixture::new(&text);
+        let a = f.analysis();
+        let lenses = a.code_lenses(&f.main()).unwrap();
+        let (tree, _) = robotc_syntax::parse(&text);
+        for item in &tree.items {
+            let robotc_syntax::ast::Item::Robot(r) = item else { continue };
+            let hover = a.hover(&f.main(), r.name.span.start).unwrap().expect("a hover on the robot").markdown;
+            let Some(line) = hover.lines().find(|l| l.starts_with(&format!("- {} (`{}`): ", IGM.title, IGM.id))) else {
+                panic!("{}: no inverse geometric model line in\n{hover}", file.display());
+            };
+            let robot = robot_ir(&text, &r.name.text);
+            let summary = igm_summary(&robot);
+            assert!(line.ends_with(&summary.text()), "{}: `{line}` is not `{}`", file.display(), summary.text());
+            assert!(line.chars().count() < 260, "{}: a long line `{line}`", file.display());
+            let lens = lenses.iter().find(|l| l.range == r.name.span && l.title.starts_with(IGM.title));
+            let want = match &summary {
+                IgmSummary::ClosedForm { method, solutions } => {
+                    Some(format!("{}, {solutions} solution", method_title(*method)))
+                }
+                IgmSummary::General => {
+                    Some(method_title(robotc_models::inverse_geometric::Method::General).to_string())
+                }
+                IgmSummary::Refused(_) => None,
+            };
+            match (lens, want) {
+                (Some(l), Some(w)) => {
+                    assert!(l.title.contains(&w), "{}: lens `{}` lacks `{w}`", file.display(), l.title)
+                }
+                (None, None) => {}
+                (l, w) => panic!("{}: lens {l:?}, expected {w:?}", file.display()),
+            }
+            seen += 1;
+        }
+    }
+    assert!(seen >= 10, "{seen} robots");
 }
 
 #[test]
@@ -151,7 +211,8 @@ fn code_lens_counts_and_generate() {
     let lenses = a.code_lenses(&f.main()).unwrap();
     let robot = rx90_ir();
     let lens_kinds: Vec<_> = MODEL_KINDS.iter().filter(|k| k.lens).collect();
-    assert_eq!(lenses.len(), lens_kinds.len());
+    // the lens models, then the inverse geometric model's
+    assert_eq!(lenses.len(), lens_kinds.len() + usize::from(!matches!(igm_summary(&robot), IgmSummary::Refused(_))));
     for (lens, kind) in lenses.iter().zip(&lens_kinds) {
         let listing = (kind.build)(&robot).unwrap();
         assert_eq!(

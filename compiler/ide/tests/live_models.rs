@@ -5,7 +5,7 @@ mod common;
 
 use common::Fixture;
 use robotc_ide::TOO_LARGE;
-use robotc_ide::models::MODEL_KINDS;
+use robotc_ide::models::{IGM, MODEL_KINDS};
 
 fn many_robots(n: usize) -> String {
     (0..n)
@@ -26,7 +26,8 @@ fn a_model_over_the_live_budget_gets_a_lens_without_a_command() {
     f.host.set_live_model_budget(100);
     let a = f.analysis();
     let lenses = a.code_lenses(&f.main()).unwrap();
-    assert_eq!(lenses.len(), MODEL_KINDS.iter().filter(|k| k.lens).count(), "{lenses:?}");
+    // the lens models, then the inverse geometric model's
+    assert_eq!(lenses.len(), MODEL_KINDS.iter().filter(|k| k.lens).count() + 1, "{lenses:?}");
     for l in &lenses {
         assert!(l.title.contains(TOO_LARGE) && l.command.is_none(), "{l:?}");
     }
@@ -38,7 +39,8 @@ fn a_model_over_the_live_budget_gets_a_lens_without_a_command() {
     drop(a);
     f.host.set_live_model_budget(robotc_ide::LIVE_MODEL_BUDGET);
     let lenses = f.analysis().code_lenses(&f.main()).unwrap();
-    assert!(lenses.iter().all(|l| !l.title.contains(TOO_LARGE) && l.command.is_some()), "{lenses:?}");
+    assert!(lenses.iter().all(|l| !l.title.contains(TOO_LARGE)), "{lenses:?}");
+    assert!(lenses.iter().filter(|l| !l.title.starts_with(IGM.title)).all(|l| l.command.is_some()), "{lenses:?}");
 }
 
 #[test]
@@ -47,8 +49,13 @@ fn an_edit_of_one_robot_rebuilds_the_lens_models_of_that_robot_only() {
     let text = many_robots(N);
     let mut f = Fixture::new(&text);
     let path = f.main();
-    let per_robot = MODEL_KINDS.iter().filter(|k| k.lens).count();
-    assert_eq!(f.analysis().code_lenses(&path).unwrap().len(), N * per_robot);
+    let lenses = f.analysis().code_lenses(&path).unwrap();
+    // the lens models of each robot, and its inverse geometric model's lens where a method applies
+    let models = MODEL_KINDS.iter().filter(|k| k.lens).count();
+    let igm = lenses.iter().filter(|l| l.title.starts_with(IGM.title)).count();
+    assert!(igm == 0 || igm == N, "{igm} IGM lenses for {N} robots of the same structure");
+    let per_robot = models + igm / N;
+    assert_eq!(lenses.len(), N * per_robot);
     f.host.db().start_logging();
     let edited = text.replacen("d = 30 mm", "d = 31 mm", 1);
     assert_ne!(edited, text);
@@ -59,6 +66,7 @@ fn an_edit_of_one_robot_rebuilds_the_lens_models_of_that_robot_only() {
     let log = f.host.db().take_log();
     let count = |q: &str| log.iter().filter(|e| e.starts_with(&format!("{q}("))).count();
     assert_eq!(count("lens_counts"), 1, "{log:#?}");
+    assert_eq!(count("igm_live"), 1, "{log:#?}");
     assert_eq!(count("robot_geometry"), 1, "{log:#?}");
     // the file is parsed and indexed once
     assert_eq!(count("parse_file"), 1, "{log:#?}");
