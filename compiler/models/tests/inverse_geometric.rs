@@ -22,6 +22,10 @@
 //! has its smallest singular value ≥ 1e-3 times its largest. Rejected samples are counted; more
 //! rejections than accepted samples fail the case.
 //!
+//! The checker's own check (`the_checker_fails_wrong_models`): a model of a planar arm written
+//! here by hand passes, and each way of breaking it (a branch missing, a value off by 1e-6, a
+//! step reading an unknown before it is solved, a count that is not the model's) fails.
+//!
 //! `pending` marks a case whose method is not built yet: it is run, and reported as skipped
 //! while it fails; a pending case that passes FAILS, so that the mark is removed when the
 //! method lands.
@@ -32,6 +36,7 @@ use std::collections::HashMap;
 
 use common::{Rng, robots_of, symbol_values, workspace};
 use nalgebra::DMatrix;
+use robotc_ir::Robot;
 use robotc_models::ModelOptions;
 use robotc_models::geometric::{FrameId, WORLD, fast_geometric_model, matrix_name};
 use robotc_models::inverse_geometric::solve::wrap;
@@ -269,6 +274,17 @@ fn check(case: &Case) -> Result<String, Vec<String>> {
     {
         return Err(vec![format!("the automatic choice is {}, not {want}: {:?}", cf.method.name(), cf.notes.first())]);
     }
+    check_closed_form(case, robot, &p, &cf, count)
+}
+
+/// The numeric checks of a closed form (module docs).
+fn check_closed_form(
+    case: &Case,
+    robot: &Robot,
+    p: &Problem,
+    cf: &ClosedForm,
+    count: usize,
+) -> Result<String, Vec<String>> {
     let mut rng = Rng(0x5eed_0000 + case.line as u64);
     let mut values = symbol_values(robot, &mut rng);
     for u in &p.unknowns {
@@ -276,12 +292,12 @@ fn check(case: &Case) -> Result<String, Vec<String>> {
     }
     let fgm_name = matrix_name(WORLD, p.terminal);
     let fgm = fast_geometric_model(robot, &[(WORLD, p.terminal)], &["*"], &ModelOptions::default());
-    let num = Numeric { problem: &p, fgm, fgm_name, values };
+    let num = Numeric { problem: p, fgm, fgm_name, values };
     let mut failures = Vec::new();
     if cf.generic_count() < count {
         failures.push(format!("generic_count() = {} < count {count}", cf.generic_count()));
     }
-    let (accepted, rejected) = poses(case, &num, &cf, count, &mut rng, &mut failures);
+    let (accepted, rejected) = poses(case, &num, cf, count, &mut rng, &mut failures);
     if rejected > accepted {
         failures.push(format!("{rejected} samples rejected as not in general position for {accepted} accepted"));
     }
@@ -466,4 +482,118 @@ fn pieper_cases() {
 #[test]
 fn automatic_cases() {
     run_file("igm.txt");
+}
+
+// ---- the checker's own check: a model written here by hand, right and then wrong ----
+
+/// Planar2R of `robots.symo`, P satisfied: t2 by the law of cosines (both signs), then t1.
+/// `wrong` breaks it one way.
+fn planar_by_hand(p: &Problem, wrong: &str) -> ClosedForm {
+    use robotc_models::inverse_geometric::{Branch, EquationType, Guard, Named, Step, StepSolve};
+    use robotc_symbolic::SymbolKind;
+    let mut g = p.graph.clone();
+    let [px, py] = [p.desired.m[0][3], p.desired.m[1][3]];
+    let [l1, l2] = ["L1", "L2"].map(|n| {
+        let s = g.symbol_by_name(n).expect("a parameter");
+        g.sym(s)
+    });
+    let [t1, t2] = [0, 1].map(|k| g.sym(p.unknowns[k].symbol));
+    // C = (PX² + PY² − L1² − L2²) / (2 L1 L2), D = 1 − C²
+    let sq = |g: &mut robotc_symbolic::Graph, x| g.pow(x, 2);
+    let (px2, py2, l12, l22) = (sq(&mut g, px), sq(&mut g, py), sq(&mut g, l1), sq(&mut g, l2));
+    let num = g.add(&[px2, py2]);
+    let lens = g.add(&[l12, l22]);
+    let num = g.sub(num, lens);
+    let two = g.int(2);
+    let den = g.mul(&[two, l1, l2]);
+    let c_expr = g.div(num, den);
+    let c_sym = g.symbol("C", SymbolKind::GENERIC);
+    let c = g.sym(c_sym);
+    let one = g.int(1);
+    let c2 = sq(&mut g, c);
+    let d_expr = g.sub(one, c2);
+    let d_sym = g.symbol("D", SymbolKind::GENERIC);
+    let d = g.sym(d_sym);
+    let root = g.sqrt(d);
+    let minus_root = g.neg(root);
+    let mut branches: Vec<Branch> = [("+", root), ("-", minus_root)]
+        .into_iter()
+        .map(|(label, s)| {
+            let value = if wrong == "reads t1 early" { g.atan2(s, t1) } else { g.atan2(s, c) };
+            Branch { label: label.into(), nonzero: Vec::new(), values: vec![value] }
+        })
+        .collect();
+    if wrong == "one branch" {
+        branches.pop();
+    }
+    // t1 = atan2(PY, PX) − atan2(L2 S2, L1 + L2 C2)
+    let (s2, c2) = (g.sin(t2), g.cos(t2));
+    let y = g.mul(&[l2, s2]);
+    let l2c2 = g.mul(&[l2, c2]);
+    let x = g.add(&[l1, l2c2]);
+    let a = g.atan2(py, px);
+    let b = g.atan2(y, x);
+    let mut t1_value = g.sub(a, b);
+    if wrong == "t1 off" {
+        let off = g.float(1e-6);
+        t1_value = g.add(&[t1_value, off]);
+    }
+    let step = |solves: usize, intermediates: Vec<Named>, guards: Vec<Guard>, values: Vec<Branch>| Step {
+        solves: vec![solves],
+        equation: EquationType::Paul(8),
+        source: "by hand".into(),
+        equations: Vec::new(),
+        intermediates,
+        guards,
+        free: None,
+        solve: StepSolve::Branches(values),
+    };
+    let steps = vec![
+        step(
+            1,
+            vec![
+                Named { name: "C".into(), symbol: c_sym, expr: c_expr },
+                Named { name: "D".into(), symbol: d_sym, expr: d_expr },
+            ],
+            vec![Guard { symbol: d_sym, text: "C² ≤ 1".into() }],
+            branches,
+        ),
+        step(
+            0,
+            Vec::new(),
+            Vec::new(),
+            vec![Branch { label: String::new(), nonzero: Vec::new(), values: vec![t1_value] }],
+        ),
+    ];
+    ClosedForm {
+        robot: p.robot.clone(),
+        method: robotc_models::inverse_geometric::Method::Paul,
+        graph: g,
+        unknowns: p.unknowns.clone(),
+        preamble: p.preamble.clone(),
+        steps,
+        notes: Vec::new(),
+    }
+}
+
+/// The checker passes the right model and fails each wrong one, saying why.
+#[test]
+fn the_checker_fails_wrong_models() {
+    let line = "tests/fixtures/igm/robots.symo Planar2R method=pau count=2 satisfy=P poses=6";
+    let case = parse_case(1, line).unwrap();
+    let robot = robots_of(&workspace().join(&case.file)).into_iter().find(|r| r.name == "Planar2R").unwrap();
+    let p = problem(&robot, &case.request).unwrap();
+    assert!(p.preamble.is_empty(), "E stays in the last factor when only P is satisfied (2.3.5)");
+    let right = check_closed_form(&case, &robot, &p, &planar_by_hand(&p, ""), 2);
+    assert!(right.is_ok(), "{right:?}");
+    for (wrong, count, says) in [
+        ("", 3, "distinct solutions, expected 3"),
+        ("one branch", 2, "is not among the solutions"),
+        ("t1 off", 2, "misses the pose"),
+        ("reads t1 early", 2, "solve:"),
+    ] {
+        let out = check_closed_form(&case, &robot, &p, &planar_by_hand(&p, wrong), count);
+        let failures = out.expect_err(wrong);
+        assert!(failures.iter().any(|f| f.contains(says)), "{wrong}: {failures:?}");
+    }
 }

@@ -7,7 +7,9 @@
 //! (2.3.4). Fixed frames and known joints are constant factors: the ones before the first
 //! unknown join Z, the ones after the last join E, the others the next unknown's factor. So
 //! 0Tn = F1 … Fm with one unknown in each Fk, and U0 = Z⁻¹ fTEd E⁻¹ (2.7): the symbols `SX … PZ`
-//! themselves when Z = E = I, else the preamble's `U011 … U034`.
+//! themselves when Z = E = I, else the preamble's `U011 … U034`. When only some vectors of U0
+//! are satisfied (2.3.5), E stays in the last unknown's factor instead (U0 = Z⁻¹ fTEd, (2.6)):
+//! E⁻¹ would make each column of U0 read every column of fTEd.
 //!
 //! The chain is written from a(j)Tj by (1.3), so the variable change of 2.3.8's remark
 //! (ri' = ri + bj, θi' = θi + γj for b, γ ≠ 0 on the path) is implicit in the factors.
@@ -190,7 +192,15 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
         });
     }
     let head = head.expect("an unknown was found");
-    let tail = pending;
+    let satisfy = request.satisfy.unwrap_or_else(|| Elements::default_for(unknowns.len()));
+    let mut tail = pending;
+    if satisfy != Elements::ALL {
+        // (2.6), not (2.7), when only some vectors are satisfied (2.3.5): E⁻¹ would mix the
+        // columns of fTEd, so E stays in the last unknown's factor
+        let last = factors.last_mut().expect("an unknown was found");
+        *last = last.mul(&mut g, &tail);
+        tail = Mat4::identity(&mut g);
+    }
     let mut preamble = Vec::new();
     let desired = if is_identity(&g, &head) && is_identity(&g, &tail) {
         inputs
@@ -220,7 +230,6 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
             .map(|f| f.j as FrameId)
             .collect()
     };
-    let satisfy = request.satisfy.unwrap_or_else(|| Elements::default_for(unknowns.len()));
     Ok(Problem {
         robot: robot.name.clone(),
         graph: g,
