@@ -301,9 +301,13 @@ fn check_closed_form(
     if rejected > accepted {
         failures.push(format!("{rejected} samples rejected as not in general position for {accepted} accepted"));
     }
+    let each = match case.singular {
+        Some(_) => "a family with a free joint among the solutions of each".to_string(),
+        None => format!("{count} solutions each"),
+    };
     if failures.is_empty() {
         Ok(format!(
-            "{}: {accepted} poses ({rejected} rejected), {count} solutions each, generic count {}",
+            "{}: {accepted} poses ({rejected} rejected), {each}, generic count {}",
             cf.method.name(),
             cf.generic_count()
         ))
