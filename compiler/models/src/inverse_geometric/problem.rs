@@ -7,7 +7,9 @@
 //! (2.3.4). Fixed frames and known joints are constant factors: the ones before the first
 //! unknown join Z, the ones after the last join E, the others the next unknown's factor. So
 //! 0Tn = F1 … Fm with one unknown in each Fk, and U0 = Z⁻¹ fTEd E⁻¹ (2.7): the symbols `SX … PZ`
-//! themselves when Z = E = I, else the preamble's `U011 … U034`.
+//! themselves when Z = E = I, else the preamble's `U011 … U034`. When only some vectors of U0
+//! are satisfied (2.3.5), E stays in the last unknown's factor instead (U0 = Z⁻¹ fTEd, (2.6)):
+//! E⁻¹ would make each column of U0 read every column of fTEd.
 //!
 //! The chain is written from a(j)Tj by (1.3), so the variable change of 2.3.8's remark
 //! (ri' = ri + bj, θi' = θi + γj for b, γ ≠ 0 on the path) is implicit in the factors.
@@ -75,7 +77,8 @@ impl Elements {
 
 impl std::fmt::Display for Elements {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let names: Vec<&str> = ["s", "n", "a", "P"].into_iter().enumerate().filter(|(k, _)| self.column(*k)).map(|(_, n)| n).collect();
+        let names: Vec<&str> =
+            ["s", "n", "a", "P"].into_iter().enumerate().filter(|(k, _)| self.column(*k)).map(|(_, n)| n).collect();
         f.write_str(&names.join(", "))
     }
 }
@@ -83,7 +86,7 @@ impl std::fmt::Display for Elements {
 /// The user's choices.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Request {
-    /// The terminal frame (`--link`): default, the last frame of the tree.
+    /// The terminal frame (`--link`): default [`end_effector`].
     pub terminal: Option<FrameId>,
     /// Joint variables of the chain held known (`--known t3`, 2.3.4): inputs, not unknowns.
     pub known: Vec<String>,
@@ -119,9 +122,24 @@ pub struct Problem {
     pub loop_joints: Vec<FrameId>,
 }
 
+/// The default terminal frame: the last link of the tree, or, on a robot with closed loops, the
+/// last link that no loop passes through (the end effector: link 6 of the SR400, whose links
+/// 7 and 8 close the parallelogram).
+pub fn end_effector(robot: &Robot) -> FrameId {
+    let last = robot.n_links();
+    let in_loop = |j: usize| {
+        robot.loops.iter().any(|l| {
+            [l.i, l.j]
+                .into_iter()
+                .any(|end| robot.path_to_base(end).into_iter().take_while(|&x| x != l.root).any(|x| x == j))
+        })
+    };
+    (1..=last).rev().find(|&j| !in_loop(j)).unwrap_or(last) as FrameId
+}
+
 /// The problem of `request` on `robot`.
 pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
-    let terminal = request.terminal.unwrap_or(robot.n_links() as FrameId);
+    let terminal = request.terminal.unwrap_or_else(|| end_effector(robot));
     if terminal < 1 || terminal as usize > robot.n_frames() {
         return Err(Refusal {
             obstacle: format!("frame {terminal} is not a frame of {} (1 … {})", robot.name, robot.n_frames()),
@@ -133,7 +151,8 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
     let mut path: Vec<FrameId> = path_to_world(robot, terminal).into_iter().filter(|&x| x > 0).collect();
     path.reverse();
     for k in &request.known {
-        let on_path = path.iter().any(|&j| robot.frame(j as usize).and_then(|f| f.joint.as_ref()).is_some_and(|v| &v.q == k));
+        let on_path =
+            path.iter().any(|&j| robot.frame(j as usize).and_then(|f| f.joint.as_ref()).is_some_and(|v| &v.q == k));
         if !on_path {
             return Err(Refusal {
                 obstacle: format!("`{k}` is not a joint variable of the chain from the base to frame {terminal}"),
@@ -190,7 +209,15 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
         });
     }
     let head = head.expect("an unknown was found");
-    let tail = pending;
+    let satisfy = request.satisfy.unwrap_or_else(|| Elements::default_for(unknowns.len()));
+    let mut tail = pending;
+    if satisfy != Elements::ALL {
+        // (2.6), not (2.7), when only some vectors are satisfied (2.3.5): E⁻¹ would mix the
+        // columns of fTEd, so E stays in the last unknown's factor
+        let last = factors.last_mut().expect("an unknown was found");
+        *last = last.mul(&mut g, &tail);
+        tail = Mat4::identity(&mut g);
+    }
     let mut preamble = Vec::new();
     let desired = if is_identity(&g, &head) && is_identity(&g, &tail) {
         inputs
@@ -220,7 +247,6 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
             .map(|f| f.j as FrameId)
             .collect()
     };
-    let satisfy = request.satisfy.unwrap_or_else(|| Elements::default_for(unknowns.len()));
     Ok(Problem {
         robot: robot.name.clone(),
         graph: g,
