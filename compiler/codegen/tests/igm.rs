@@ -461,7 +461,7 @@ fn cases() -> Vec<Case> {
     let pts = {
         let p = program(&m);
         let mut v = Vec::new();
-        for k in 0..40 {
+        for k in 0..120 {
             // (x − r1)(x − r2)(x² + b x + c) scaled, b² − 4c of either sign; a few with a vanishing
             // leading coefficient (a cubic), a double root, four real roots
             let (r1, r2) = (rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
@@ -702,4 +702,198 @@ fn python_runs_and_matches_the_model() {
     std::fs::write(dir.join("driver.py"), drv).unwrap();
     check("Python", &run(&dir, "python3", &["driver.py"]), &cases);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn rust_no_std_compiles_and_matches_the_model() {
+    let cases = cases();
+    let dir = temp_dir("rust_no_std");
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    let lock = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../Cargo.lock")).unwrap();
+    let version = lock
+        .split("[[package]]")
+        .find(|p| p.contains("name = \"libm\""))
+        .and_then(|p| p.split("version = \"").nth(1))
+        .and_then(|v| v.split('"').next())
+        .expect("libm in Cargo.lock");
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"robotc_igm_no_std\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+             [dependencies]\nlibm = \"={version}\"\n\n[workspace]\n"
+        ),
+    )
+    .unwrap();
+    let mut lib = String::from("#![no_std]\n#![deny(warnings)]\n");
+    let mut body = String::new();
+    for (i, case) in cases.iter().enumerate() {
+        let p = program(&case.model);
+        let src = igm::rust::emit(&p, robotc_codegen::rust::RustMath::Libm);
+        assert!(!src.text.contains("std::") && !src.text.contains("f64::sin"), "{}", src.text);
+        std::fs::write(dir.join("src").join(format!("m{i}.rs")), &src.text).unwrap();
+        lib.push_str(&format!("#[path = \"m{i}.rs\"]\npub mod m{i};\n"));
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            body.push_str(&format!(
+                "    let s = robotc_igm_no_std::m{i}::{}(&[{}]);\n    println!(\"{{}}\", s.count);\n    for k in 0..s.count {{\n        print!(\"{{}}\", s.free[k]);\n        for v in s.q[k] {{\n            print!(\" {{v:e}}\");\n        }}\n        println!();\n    }}\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    std::fs::write(dir.join("src/lib.rs"), lib).unwrap();
+    std::fs::write(dir.join("src/main.rs"), format!("fn main() {{\n{body}}}\n")).unwrap();
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let out = Command::new(cargo)
+        .args(["build", "--offline", "--quiet", "--manifest-path"])
+        .arg(dir.join("Cargo.toml"))
+        .env("CARGO_TARGET_DIR", dir.join("target"))
+        .env("RUSTFLAGS", "-D warnings")
+        .current_dir(&dir)
+        .output()
+        .expect("cargo runs");
+    assert!(out.status.success(), "cargo build of the no_std crate failed:\n{}", String::from_utf8_lossy(&out.stderr));
+    check("Rust no_std", &run(&dir, &dir.join("target/debug/robotc_igm_no_std").to_string_lossy(), &[]), &cases);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_octave), ignore = "octave is not on PATH (CI installs it)")]
+fn octave_runs_and_matches_the_model() {
+    let cases = cases();
+    let dir = temp_dir("octave");
+    let mut drv = String::new();
+    for case in &cases {
+        let p = program(&case.model);
+        let src = igm::matlab::emit(&p);
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            drv.push_str(&format!(
+                "[q, c, f] = {}({});\nprintf(\"%d\\n\", c);\nfor k = 1:c\n  printf(\"%d\", f(k));\n  printf(\" %.17g\", q(k, :));\n  printf(\"\\n\");\nend\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    std::fs::write(dir.join("driver.m"), drv).unwrap();
+    check("Octave", &run(&dir, "octave", &["--no-gui", "--quiet", "--no-init-file", "driver.m"]), &cases);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_gfortran), ignore = "gfortran is not on PATH (CI installs it)")]
+fn fortran_compiles_and_matches_the_model() {
+    let cases = cases();
+    let dir = temp_dir("fortran");
+    let (mut uses, mut body, mut files) = (String::new(), String::new(), Vec::new());
+    for case in &cases {
+        let p = program(&case.model);
+        let src = igm::fortran::emit(&p);
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        files.push(src.file_name.clone());
+        uses.push_str(&format!("  use {}_mod\n", src.function));
+        let (n, max) = (p.unknowns.len(), p.max_solutions());
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v).replace('e', "d")).collect();
+            let vals = if vals.is_empty() { "0.0d0".to_string() } else { vals.join(", &\n      ") };
+            body.push_str(&format!(
+                "  block\n    real(8) :: q({max}, {n})\n    integer :: f({max})\n    call {}([ &\n      {vals}], q, c, f)\n    write(*, '(i0)') c\n    do k = 1, c\n      write(*, '(i0, *(1x, es25.17))') f(k), q(k, :)\n    end do\n  end block\n",
+                src.function
+            ));
+        }
+    }
+    let prog = format!("program driver\n{uses}  implicit none\n  integer :: c, k\n{body}end program driver\n");
+    std::fs::write(dir.join("driver.f90"), prog).unwrap();
+    let mut args = vec!["-std=f2008", "-Wall", "-Werror", "-ffree-line-length-132", "-o", "driver"];
+    args.extend(files.iter().map(String::as_str));
+    args.push("driver.f90");
+    run(&dir, "gfortran", &args);
+    check("Fortran", &run(&dir, "./driver", &[]), &cases);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_julia), ignore = "julia is not on PATH")]
+fn julia_runs_and_matches_the_model() {
+    let cases = cases();
+    let dir = temp_dir("julia");
+    let mut drv = String::new();
+    for case in &cases {
+        let p = program(&case.model);
+        let src = igm::julia::emit(&p);
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        drv.push_str(&format!("include(\"{}\")\n", src.file_name));
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            drv.push_str(&format!(
+                "r = {}({})\nprintln(r.count)\nfor k in 1:r.count\n    println(join([string(Int(r.free[k])); [repr(v) for v in r.q[k, :]]], \" \"))\nend\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    std::fs::write(dir.join("driver.jl"), drv).unwrap();
+    check("Julia", &run(&dir, "julia", &["--startup-file=no", "driver.jl"]), &cases);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---- the listing and JSON ------------------------------------------------------------------
+
+#[test]
+fn the_listing_states_every_step_branch_condition_and_the_operation_count() {
+    for case in cases() {
+        let p = program(&case.model);
+        let text = igm::listing::emit(&p);
+        for (k, st) in p.steps.iter().enumerate() {
+            let head = format!("(* Step {}: ", k + 1);
+            let line = text.lines().find(|l| l.starts_with(&head)).unwrap_or_else(|| panic!("no {head}\n{text}"));
+            assert!(line.contains(&st.equation.name()), "{line}");
+            assert!(text.contains(&format!("(* from {} *)", st.source)), "{text}");
+            for g in &st.guards {
+                assert!(text.contains(&g.text), "{text}");
+            }
+            if let Some(f) = &st.free {
+                assert!(text.contains(&f.text), "{text}");
+            }
+            match &st.solve {
+                igm::Solve::Branches(bs) => {
+                    for b in bs {
+                        assert!(text.contains(&format!("(* branch {}", b.label)), "{text}");
+                        for (&u, &v) in st.solves.iter().zip(&b.values) {
+                            assert!(text.contains(&format!("{}={}", p.unknowns[u].name, p.graph.display(v))), "{text}");
+                        }
+                    }
+                }
+                igm::Solve::Roots(r) => assert!(text.contains(&format!("{} = each real root of", p.graph.symbol_info(r.root).name))),
+            }
+        }
+        let count = robotc_symbolic::count_ops_tree(p.graph, &p.expressions());
+        assert!(text.contains(&count.to_string()), "{text}");
+        assert!(text.contains("Number of operations : "), "{text}");
+    }
+}
+
+#[test]
+fn json_holds_the_structure() {
+    for case in cases() {
+        let p = program(&case.model);
+        let v: serde_json::Value = serde_json::from_str(&igm::json::emit(&p)).expect("valid JSON");
+        assert_eq!(v["model"], p.model.as_str());
+        assert_eq!(v["max_solutions"], p.max_solutions());
+        let names: Vec<&str> = v["inputs"].as_array().unwrap().iter().map(|i| i["name"].as_str().unwrap()).collect();
+        let expected: Vec<String> = p.inputs().iter().map(|i| i.name.clone()).collect();
+        assert_eq!(names, expected);
+        assert_eq!(&names[..12], igm::POSE.as_slice(), "the pose comes first");
+        let steps = v["steps"].as_array().unwrap();
+        assert_eq!(steps.len(), p.steps.len());
+        for (js, st) in steps.iter().zip(&p.steps) {
+            assert_eq!(js["guards"].as_array().unwrap().len(), st.guards.len());
+            assert_eq!(js["free"].is_null(), st.free.is_none());
+            match &st.solve {
+                igm::Solve::Branches(bs) => assert_eq!(js["branches"].as_array().unwrap().len(), bs.len()),
+                igm::Solve::Roots(r) => assert_eq!(js["roots"]["half_angle"], r.half_angle),
+            }
+        }
+    }
 }

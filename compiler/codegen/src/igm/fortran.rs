@@ -344,7 +344,9 @@ pub fn emit(prog: &Program<'_>) -> Source {
     }
     block(&mut s, &plan.body, 2, &cx);
     s.push_str(&format!("  end subroutine {function}\n"));
-    s.push_str(WRAP);
+    if plan.prismatic.iter().any(|&p| !p) {
+        s.push_str(WRAP);
+    }
     if plan.has_roots {
         s.push_str(ROOTS);
     }
