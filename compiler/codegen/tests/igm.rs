@@ -865,7 +865,9 @@ fn the_listing_states_every_step_branch_condition_and_the_operation_count() {
                         }
                     }
                 }
-                igm::Solve::Roots(r) => assert!(text.contains(&format!("{} = each real root of", p.graph.symbol_info(r.root).name))),
+                igm::Solve::Roots(r) => {
+                    assert!(text.contains(&format!("{} = each real root of", p.graph.symbol_info(r.root).name)))
+                }
             }
         }
         let count = robotc_symbolic::count_ops_tree(p.graph, &p.expressions());
