@@ -35,6 +35,7 @@ pub const MODELS: &[&str] = &[
     "mpi-backward",
     "pau",
     "pie",
+    "rag",
     "ragn",
     "igm",
     "jac",
@@ -241,6 +242,8 @@ pub mod raw {
         pub known: Vec<String>,
         /// The inverse geometric models' vectors of U0 to satisfy (`--satisfy a,P`).
         pub satisfy: Option<String>,
+        /// The symbolic general method's stop point (`--stop 13`).
+        pub stop: Option<String>,
         pub languages: Option<Vec<Spanned<String>>>,
         pub dir: Option<Spanned<String>>,
     }
@@ -294,6 +297,8 @@ pub struct Target {
     pub known: Vec<String>,
     /// The inverse geometric models: `s,n,a,P` to satisfy (`--satisfy`).
     pub satisfy: Option<String>,
+    /// The symbolic general method: where it stops (`--stop`).
+    pub stop: Option<String>,
     pub language: String,
     /// The directory template inside the output directory (`{language}`, `{robot}`, `{model}`).
     pub dir: String,
@@ -318,6 +323,7 @@ impl Target {
             angle_sums: None,
             known: Vec::new(),
             satisfy: None,
+            stop: None,
             language: language.to_string(),
             dir: dir.to_string(),
             span: span.clone(),
@@ -642,6 +648,7 @@ pub fn check(path: &Path, text: &str, version: &str) -> Result<Project, Manifest
                     angle_sums: angle_sums.clone(),
                     known: m.known.clone(),
                     satisfy: m.satisfy.clone(),
+                    stop: m.stop.clone(),
                     ..Target::plain(&model, language, &model_dir, &span)
                 });
             }

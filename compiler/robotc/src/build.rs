@@ -261,6 +261,7 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                         link: target.link.clone(),
                         known: target.known.clone(),
                         satisfy: target.satisfy.clone(),
+                        stop: target.stop.clone(),
                     };
                     crate::igm::generate(ir, target.model, &options, target.language).map(|g| (g.files, g.ops))
                 } else {

@@ -1,7 +1,7 @@
 //! The inverse geometric models on the command line (guide 2.3, 5.5.3, 5.5.4, 5.5.6):
 //! `robotc model --model pau|pie|igm|rag` and `robotc eval --model pau|pie|igm|ragn`.
 //!
-//! - The problem: the chain from the base to `--link` (default [`end_effector`]), the joints
+//! - The problem: the chain from the base to `--link` (default `problem::end_effector`: the last link no loop passes through), the joints
 //!   held known (`--known t3`, 2.3.4), the vectors of U0 to satisfy (`--satisfy a,P`, 2.3.5).
 //! - The methods: Paul (`pau`), Pieper (`pie`), the automatic choice (`igm`: Pieper, else Paul,
 //!   else the general method, and why); on a closed-loop robot the active joints off the direct
@@ -23,6 +23,7 @@ use serde::ser::SerializeMap;
 
 use robotc_codegen::igm as igm_code;
 use robotc_models::inverse_geometric::{EquationType, StepSolve};
+use robotc_models::{ModelListing, ModelOptions};
 
 use crate::model::{Emit, FrameRef, Model};
 use crate::pose;
@@ -31,42 +32,26 @@ use crate::report::Reporter;
 /// The choices of the inverse geometric models: `--link`, `--known`, `--satisfy`.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
-    /// The terminal frame (default [`end_effector`]).
+    /// The terminal frame (default `problem::end_effector`: the last link no loop passes through).
     pub link: Option<FrameRef>,
     /// Joint variables held known (inputs of the model).
     pub known: Vec<String>,
     /// `s,n,a,P`: the vectors of U0 to satisfy.
     pub satisfy: Option<String>,
+    /// `rag`: the stop point of the symbolic general method (`4`, `8`, `13`).
+    pub stop: Option<String>,
 }
 
 /// Whether `model` is one of the inverse geometric models, which this module builds.
 pub fn is_inverse_geometric(model: Model) -> bool {
-    matches!(model, Model::Pau | Model::Pie | Model::Igm | Model::Ragn)
-}
-
-/// The terminal frame when `--link` is not given: the last frame of the tree, or, on a robot
-/// with loops, the last link that no loop passes through (the end effector: 6 on the SR400,
-/// whose links 7 and 8 close the parallelogram; 10 on the AKR-3000).
-pub fn end_effector(robot: &Robot) -> FrameId {
-    let last = robot.n_links() as FrameId;
-    if robot.loops.is_empty() {
-        return last;
-    }
-    let in_loop = |j: FrameId| {
-        robot.loops.iter().any(|lp| {
-            robotc_models::geometric::chain(robot, lp.closure as FrameId, lp.cut as FrameId)
-                .iter()
-                .any(|f| f.frame == j)
-        })
-    };
-    (1..=last).rev().find(|&j| !in_loop(j)).unwrap_or(last)
+    matches!(model, Model::Pau | Model::Pie | Model::Igm | Model::Rag | Model::Ragn)
 }
 
 /// The problem of `options` on `robot`.
 pub fn problem(robot: &Robot, options: &Options) -> Result<Problem, String> {
     let terminal = match &options.link {
         Some(f) => f.resolve(robot)?,
-        None => end_effector(robot),
+        None => inverse_geometric::problem::end_effector(robot),
     };
     let satisfy = options.satisfy.as_deref().map(Elements::parse).transpose()?;
     let request = Request { terminal: Some(terminal), known: options.known.clone(), satisfy };
@@ -407,17 +392,45 @@ pub fn generate(robot: &Robot, model: Model, options: &Options, format: Emit) ->
             .to_string());
     }
     let problem = problem(robot, options)?;
+    let general = |note: Option<String>| -> Result<Generated, String> {
+        let listing = general_listing(robot, &problem, options)?;
+        crate::model::refuse_non_finite(&listing)?;
+        Ok(Generated { files: crate::model::emit(robot, Model::Rag, &listing, format), ops: listing.after, note })
+    };
+    if model == Model::Rag {
+        return general(None);
+    }
     let closed = match build(robot, model, &problem)? {
         Built::ClosedForm(m) => m,
-        Built::General(why) => {
-            return Err(format!("{why}: it has no closed form to emit; `robotc eval --model ragn` solves given poses"));
-        }
+        Built::General(why) => return general(Some(format!("{why}: the symbolic general method (`rag`)"))),
     };
     let note = (model == Model::Igm).then(|| closed.notes.first().cloned()).flatten();
     let program = program(&closed);
     let format = code_format(format)?;
     let ops = robotc_symbolic::count_ops_tree(&closed.graph, &program.expressions());
     Ok(Generated { files: igm_code::files(&program, format), ops, note })
+}
+
+/// The symbolic general method (`rag`) of `problem` up to `options.stop` (default (A1-13)).
+fn general_listing(robot: &Robot, problem: &Problem, options: &Options) -> Result<ModelListing, String> {
+    use inverse_geometric::general::Stop;
+    let stop = options.stop.as_deref().map(Stop::parse).transpose()?.unwrap_or(Stop::A13);
+    inverse_geometric::general::general_listing(problem, stop, &ModelOptions::default())
+        .map_err(|r| refused(robot, Some(Method::General), problem.terminal, &r))
+}
+
+/// `robotc eval --model rag`: the outputs of the symbolic general method at `--values` (the
+/// pose given as for the other models, [`pose`]), as `robotc eval` prints any listing.
+pub fn eval_listing(robot: &Robot, options: &Options, path: &Path, out: &Reporter) -> Result<String, String> {
+    let inputs = read_inputs(path)?;
+    if inputs.listed {
+        return Err(format!("{}: `rag` is evaluated at one pose (`poses` is for `ragn`)", path.display()));
+    }
+    let values = with_pose(&inputs.poses[0], &path.display().to_string())?;
+    let listing = general_listing(robot, &problem(robot, options)?, options)?;
+    crate::values::warn_unknown(out, path, &inputs.poses[0], &robot.name, &input_symbols(robot));
+    let (outputs, _) = crate::model::evaluate(&listing, &values, path)?;
+    Ok(serde_json::to_string_pretty(&outputs).expect("serializable"))
 }
 
 /// The emitter format of `--format`.

@@ -277,6 +277,10 @@ struct ModelArgs {
     /// for fewer).
     #[arg(long)]
     satisfy: Option<String>,
+    /// `rag` (and `igm` when it chooses the general method): where the symbolic general method
+    /// stops, an equation of Appendix 1: 4 (X, Y, A, B), 8 (E), 13 (Σ, the default).
+    #[arg(long)]
+    stop: Option<String>,
     /// Jacobian models: the frame i the Jacobian is projected in, a number or a name (default 0).
     #[arg(long)]
     projection: Option<model::FrameRef>,
@@ -593,7 +597,12 @@ fn with_robot<T>(
 
 /// The inverse geometric models' options of `args`.
 fn igm_options(args: &ModelArgs) -> igm::Options {
-    igm::Options { link: args.link.clone(), known: args.known.clone(), satisfy: args.satisfy.clone() }
+    igm::Options {
+        link: args.link.clone(),
+        known: args.known.clone(),
+        satisfy: args.satisfy.clone(),
+        stop: args.stop.clone(),
+    }
 }
 
 fn generate(args: &ModelArgs, format: model::Emit, output: Option<&Path>, out: &Reporter) -> Result<ExitCode, String> {
@@ -650,7 +659,10 @@ fn loads_command(args: &LoadsArgs, out: &Reporter) -> Result<ExitCode, String> {
 
 fn eval(args: &ModelArgs, path: &Path, out: &Reporter) -> Result<ExitCode, String> {
     if igm::is_inverse_geometric(args.model) {
-        let text = with_robot(args, out, |ir| igm::eval(ir, args.model, &igm_options(args), path, out))?;
+        let text = with_robot(args, out, |ir| match args.model {
+            model::Model::Rag => igm::eval_listing(ir, &igm_options(args), path, out),
+            _ => igm::eval(ir, args.model, &igm_options(args), path, out),
+        })?;
         println!("{text}");
         return Ok(ExitCode::SUCCESS);
     }

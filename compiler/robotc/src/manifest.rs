@@ -34,6 +34,8 @@ pub struct Target {
     pub known: Vec<String>,
     /// The inverse geometric models: `s,n,a,P` to satisfy (`--satisfy`).
     pub satisfy: Option<String>,
+    /// The symbolic general method: where it stops (`--stop`).
+    pub stop: Option<String>,
     pub language: Emit,
     /// The directory template inside the output directory (`{language}`, `{robot}`, `{model}`).
     pub dir: String,
@@ -44,7 +46,7 @@ pub struct Target {
 impl Target {
     /// The options, as a stable text for the content hash and the index key.
     pub fn options_key(&self) -> String {
-        // `base`, `known`, `satisfy` only when set: the keys (and hashes) of the other targets
+        // `base`, `known`, `satisfy`, `stop` only when set: the keys (and hashes) of the other targets
         // stay as they were
         let mut base = if self.base { ";base=true".to_string() } else { String::new() };
         if !self.known.is_empty() {
@@ -52,6 +54,9 @@ impl Target {
         }
         if let Some(satisfy) = &self.satisfy {
             base.push_str(&format!(";satisfy={satisfy:?}"));
+        }
+        if let Some(stop) = &self.stop {
+            base.push_str(&format!(";stop={stop:?}"));
         }
         format!(
             "frames={:?};outputs={:?};link={};projection={};via={};remove-rows={:?};remove-cols={:?};\
@@ -136,6 +141,7 @@ fn target(t: robotc_project::Target) -> Result<Target, ManifestError> {
         remove_cols: t.remove_cols,
         known: t.known,
         satisfy: t.satisfy,
+        stop: t.stop,
         dir: t.dir,
         span: t.span,
     })

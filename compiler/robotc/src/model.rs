@@ -30,6 +30,9 @@ pub enum Model {
     /// The inverse geometric model by Pieper's method (2.3.6, 5.5.3): three intersecting
     /// revolute axes or three prismatic joints.
     Pie,
+    /// The general method symbolically (Raghavan and Roth, Appendix 1, 5.5.4): X, Y, A, B of
+    /// (A1-4), the reduction (A1-17), E (A1-8) and Σ (A1-13), up to `--stop`.
+    Rag,
     /// The numeric general method (Raghavan and Roth, Appendix 1, 5.5.4): every real solution
     /// of a six-joint chain with numeric geometry, for up to ten poses; `robotc eval` only.
     Ragn,
@@ -126,6 +129,7 @@ impl Model {
             Model::Mpi | Model::MpiBackward => "mpi",
             Model::Pau => "pau",
             Model::Pie => "pie",
+            Model::Rag => "rag",
             Model::Ragn => "ragn",
             Model::Igm => "igm",
             Model::Jac => "jac",
@@ -589,7 +593,7 @@ pub fn build(
             )
             .map_err(|e| format!("{}: {e}", robot.name))?
         }
-        Model::Pau | Model::Pie | Model::Ragn | Model::Igm => {
+        Model::Pau | Model::Pie | Model::Rag | Model::Ragn | Model::Igm => {
             return Err(format!(
                 "`{}` is not a listing of expressions: `robotc model` and `robotc eval` build it (crate::igm)",
                 model.extension()

@@ -100,23 +100,27 @@ fn q_json(q: &[(&str, f64)]) -> Value {
 #[test]
 fn rx90_solutions_contain_the_original_and_reproduce_the_pose() {
     let dir = scratch("rx90");
-    for q in rx90_configurations() {
-        let pose = fgm_pose(&dir, RX90, 6, &q_json(&q));
-        for (model, method) in [("pau", None), ("igm", None), ("ragn", Some("general"))] {
-            let answer = eval(&dir, "pose", RX90, &["--model", model], &to_json(&pose)).expect(model);
-            if let Some(m) = method {
-                assert_eq!(answer["method"], m);
-            }
-            if model == "igm" {
-                assert!(answer["why"].as_str().is_some_and(|w| !w.is_empty()), "igm says why: {answer}");
-            }
-            let sols = solutions(&answer);
+    let configurations = rx90_configurations();
+    let poses: Vec<BTreeMap<String, f64>> =
+        configurations.iter().map(|q| fgm_pose(&dir, RX90, 6, &q_json(q))).collect();
+    let list = json!({ "poses": poses.iter().map(to_json).collect::<Vec<_>>() });
+    for (model, method) in [("pau", Some("paul")), ("igm", None), ("ragn", Some("general"))] {
+        let answer = eval(&dir, "poses", RX90, &["--model", model], &list).expect(model);
+        if let Some(m) = method {
+            assert_eq!(answer["method"], m);
+        }
+        if model == "igm" {
+            assert!(answer["why"].as_str().is_some_and(|w| !w.is_empty()), "igm says why: {answer}");
+        }
+        let answers = answer["poses"].as_array().expect("one answer per pose");
+        for ((q, pose), answer) in configurations.iter().zip(&poses).zip(answers) {
+            let sols = solutions(answer);
             assert_eq!(sols.len(), 8, "{model}: {answer}");
-            assert!(sols.iter().any(|s| is(s, &q)), "{model}: {q:?} not among {answer}");
+            assert!(sols.iter().any(|s| is(s, q)), "{model}: {q:?} not among {answer}");
             for s in sols {
                 assert!(s.get("free").is_none(), "{model}: {s}");
                 let back = fgm_pose(&dir, RX90, 6, s);
-                for (k, v) in &pose {
+                for (k, v) in pose {
                     assert!((back[k] - v).abs() < 1e-9, "{model}: {k} {} vs {v} at {s}", back[k]);
                 }
             }
@@ -129,17 +133,18 @@ fn rx90_solutions_contain_the_original_and_reproduce_the_pose() {
 #[test]
 fn a_pose_out_of_reach_is_an_empty_list_with_a_reason() {
     let dir = scratch("reach");
-    let mut pose = fgm_pose(&dir, RX90, 6, &q_json(&rx90_configurations()[0]));
-    pose.insert("PX".into(), 2.0);
-    for model in ["pau", "ragn"] {
-        let answer = eval(&dir, "far", RX90, &["--model", model], &to_json(&pose)).expect(model);
-        assert_eq!(solutions(&answer).len(), 0, "{model}: {answer}");
-        assert!(answer["reason"].as_str().is_some_and(|r| !r.is_empty()), "{model}: {answer}");
-    }
-    // a reachable pose has no reason
     let near = fgm_pose(&dir, RX90, 6, &q_json(&rx90_configurations()[0]));
-    let answer = eval(&dir, "near", RX90, &["--model", "pau"], &to_json(&near)).unwrap();
-    assert!(answer.get("reason").is_none(), "{answer}");
+    let mut far = near.clone();
+    far.insert("PX".into(), 2.0);
+    let list = json!({ "poses": [to_json(&far), to_json(&near)] });
+    for model in ["pau", "ragn"] {
+        let answer = eval(&dir, "far", RX90, &["--model", model], &list).expect(model);
+        let (far, near) = (&answer["poses"][0], &answer["poses"][1]);
+        assert_eq!(solutions(far).len(), 0, "{model}: {answer}");
+        assert!(far["reason"].as_str().is_some_and(|r| !r.is_empty()), "{model}: {answer}");
+        // a reachable pose has no reason
+        assert!(!solutions(near).is_empty() && near.get("reason").is_none(), "{model}: {answer}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -179,12 +184,12 @@ fn euler_angles_and_n_a_give_the_solutions_of_the_matrix() {
     }
     let mut euler: BTreeMap<String, f64> = p.iter().map(|(k, v)| (k.to_string(), *v)).collect();
     euler.extend([("PHI".to_string(), phi), ("THETA".to_string(), theta), ("PSI".to_string(), psi)]);
-    let by = |name: &str, v: &BTreeMap<String, f64>| eval(&dir, name, RX90, &["--model", "pau"], &to_json(v)).unwrap();
-    let reference = by("matrix", &matrix);
-    assert!(!solutions(&reference).is_empty(), "a reachable pose: {reference}");
-    for (name, v) in [("n_a", &n_a), ("euler", &euler)] {
-        let answer = by(name, v);
-        let (a, b) = (solutions(&answer), solutions(&reference));
+    let list = json!({ "poses": [to_json(&matrix), to_json(&n_a), to_json(&euler)] });
+    let answer = eval(&dir, "forms", RX90, &["--model", "pau"], &list).unwrap();
+    let reference = &answer["poses"][0];
+    assert!(!solutions(reference).is_empty(), "a reachable pose: {reference}");
+    for (k, name) in [(1, "n_a"), (2, "euler")] {
+        let (a, b) = (solutions(&answer["poses"][k]), solutions(reference));
         assert_eq!(a.len(), b.len(), "{name}");
         for (x, y) in a.iter().zip(b) {
             for q in ["t1", "t2", "t3", "t4", "t5", "t6"] {
@@ -274,6 +279,36 @@ fn sr400_solutions_give_the_loop_joint_too() {
         let sols = solutions(&answer);
         assert!(sols.iter().any(|s| is(s, &original)), "{model}: {original:?} not among {answer}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A general 6R (no closed form): `igm` says why it takes the general method, its numeric
+/// solutions hold the original configuration; as a model it is the symbolic `rag` listing.
+#[test]
+fn the_automatic_choice_falls_back_to_the_general_method() {
+    let dir = scratch("general");
+    let file = "tests/fixtures/igm/robots.symo";
+    let q = [("t1", 0.4), ("t2", -0.9), ("t3", 1.3), ("t4", 0.2), ("t5", -0.5), ("t6", 2.1)];
+    let t = eval(&dir, "fgm", file, &["--robot", "General6R", "--model", "fgm"], &q_json(&q)).unwrap();
+    let pose: BTreeMap<String, f64> = ["S", "N", "A", "P"]
+        .iter()
+        .enumerate()
+        .flat_map(|(c, col)| {
+            let t = &t;
+            ["X", "Y", "Z"]
+                .iter()
+                .enumerate()
+                .map(move |(r, axis)| (format!("{col}{axis}"), t[format!("T0T6{}{}", r + 1, c + 1)].as_f64().unwrap()))
+        })
+        .collect();
+    let answer = eval(&dir, "pose", file, &["--robot", "General6R", "--model", "igm"], &to_json(&pose)).unwrap();
+    assert_eq!(answer["method"], "general");
+    assert!(answer["why"].as_str().is_some_and(|w| w.contains("Paul")), "{answer}");
+    assert!(solutions(&answer).iter().any(|s| is(s, &q)), "{answer}");
+    let out = robotc(&["model", file, "--robot", "General6R", "--model", "igm", "--stop", "4"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(stderr(&out).contains("the general method"), "{}", stderr(&out));
+    assert!(stdout(&out).contains("B11="), "the matrices of (A1-4): {}", stdout(&out));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -375,15 +410,14 @@ fn build_accepts_the_inverse_geometric_models() {
     std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
     std::fs::write(
         dir.join("robotc.toml"),
-        "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\"]\nlanguages = [\"listing\", \"c\"]\n\n\
+        "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\"]\nlanguages = [\"c\"]\n\n\
          [[robot.model]]\nmodel = \"igm\"\nlanguages = [\"c\"]\ndir = \"auto\"\n\n\
-         [[robot.model]]\nmodel = \"pau\"\nknown = [\"t1\"]\nsatisfy = \"s,n,a,P\"\nlanguages = [\"listing\"]\ndir = \"known\"\n",
+         [[robot.model]]\nmodel = \"pau\"\nknown = [\"t1\"]\nsatisfy = \"s,n,a,P\"\nlanguages = [\"listing\"]\ndir = \"known\"\n\n\
+         [[robot.model]]\nmodel = \"rag\"\nstop = \"4\"\nlanguages = [\"c\"]\ndir = \"rag\"\n",
     )
     .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    let listing = std::fs::read_to_string(dir.join("generated/listing/rx90_pau.pau")).unwrap();
-    assert!(listing.contains("Paul's method") && listing.contains("Number of operations"), "{listing}");
     assert!(dir.join("generated/c/RX90_pau.c").exists());
     // the automatic choice writes the files of the method it chose (RX90_pie.c or RX90_pau.c)
     let auto: Vec<String> = std::fs::read_dir(dir.join("generated/auto"))
@@ -393,7 +427,11 @@ fn build_accepts_the_inverse_geometric_models() {
     assert!(auto.iter().any(|f| f.ends_with(".c")) && auto.iter().any(|f| f.ends_with(".h")), "{auto:?}");
     // t1 held known: an input of the model, not an unknown
     let known = std::fs::read_to_string(dir.join("generated/known/rx90_pau.pau")).unwrap();
+    assert!(known.contains("Paul's method") && known.contains("Number of operations"), "{known}");
     assert!(known.contains("Unknowns (5)") && known.contains("] t1:"), "{known}");
+    // the symbolic general method through the listing emitters
+    let rag = std::fs::read_to_string(dir.join("generated/rag/RX90_rag.h")).unwrap();
+    assert!(rag.contains("B11"), "{rag}");
     // the numeric general method has nothing to build
     std::fs::write(dir.join("robotc.toml"), "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"ragn\"]\n").unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
