@@ -36,7 +36,7 @@ use std::collections::HashMap;
 
 use robotc_symbolic::{ExprId, Graph, Node, SymbolId, contract_trig};
 
-use super::equations::collect::{Monomial, Poly, Probes, Var, collect, reads};
+use super::equations::collect::{Monomial, Poly, Probes, Var, collect, collect_expanded, expanded, reads};
 use super::equations::{Context, Form, Linear};
 use super::solve::wrap;
 use super::{ClosedForm, Elements, Method, Problem, Refusal, Step, Unknown};
@@ -47,6 +47,15 @@ const LEAVES: usize = 40;
 
 /// The candidates tried at each stage.
 const WIDTH: usize = 4;
+
+/// The simplest equations in two unknowns combined into pairs.
+const PAIRED_TWO: usize = 8;
+
+/// The simplest equations read for each set of unknowns left.
+const PER_SET: usize = 48;
+
+/// The simplest equations of each unknown (or pair of unknowns) combined into pairs.
+const PAIRED: usize = 12;
 
 /// One element equation of (2.11): left = right.
 #[derive(Clone, Debug)]
@@ -59,6 +68,13 @@ struct Equation {
     reads: u32,
     /// `U1(2,4)` or `UB1(2,4)`.
     source: String,
+    /// The unknowns each side reads.
+    left_reads: u32,
+    right_reads: u32,
+    /// The operations of `expr`: its simplicity.
+    size: usize,
+    /// `expr` expanded, once needed.
+    expanded: Option<ExprId>,
 }
 
 /// A candidate step.
@@ -79,6 +95,8 @@ struct Search<'a> {
     vars: Vec<Var>,
     equations: Vec<Equation>,
     polys: HashMap<(usize, Vec<usize>), Option<Poly>>,
+    /// The eliminations tried: (equations, unknown kept, unknown eliminated).
+    eliminations: HashMap<(usize, usize, usize, usize), Option<Candidate>>,
     leaves: usize,
     /// The deepest stage with no candidate: the unknowns solved there.
     stuck: Option<u32>,
@@ -105,7 +123,7 @@ impl<'a> Search<'a> {
         let mut g = problem.graph.clone();
         let vars = problem.unknowns.iter().map(|u| Var { symbol: u.symbol, prismatic: u.prismatic }).collect();
         let equations = equations(problem, &mut g);
-        Search { problem, g, probes, vars, equations, polys: HashMap::new(), leaves: 0, stuck: None, failed: None }
+        Search { problem, g, probes, vars, equations, polys: HashMap::new(), eliminations: HashMap::new(), leaves: 0, stuck: None, failed: None }
     }
 
     fn all(&self) -> u32 {
@@ -146,7 +164,15 @@ impl<'a> Search<'a> {
             return p.clone();
         }
         let vars: Vec<Var> = over.iter().map(|&k| self.vars[k]).collect();
-        let p = collect(&mut self.g, self.equations[e].expr, &vars).map(|mut p| {
+        let x = match self.equations[e].expanded {
+            Some(x) => x,
+            None => {
+                let x = expanded(&mut self.g, self.equations[e].expr);
+                self.equations[e].expanded = Some(x);
+                x
+            }
+        };
+        let p = collect_expanded(&mut self.g, x, &vars).map(|mut p| {
             let g = &self.g;
             p.terms.retain(|_, c| !self.probes.is_zero(g, *c));
             p
@@ -159,12 +185,33 @@ impl<'a> Search<'a> {
         let n = self.problem.unknowns.len();
         let mut single: Vec<Vec<(usize, Linear)>> = vec![Vec::new(); n];
         let mut double: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
-        for e in 0..self.equations.len() {
+        // the simplest equations of each set of unknowns left
+        let mut groups: HashMap<u32, Vec<usize>> = HashMap::new();
+        for (e, eq) in self.equations.iter().enumerate() {
+            let open = eq.reads & !solved;
+            if open != 0 && open.count_ones() <= 2 {
+                groups.entry(open).or_default().push(e);
+            }
+        }
+        let mut eligible: Vec<usize> = Vec::new();
+        for (_, mut es) in groups {
+            es.sort_by_key(|&e| (self.equations[e].size, e));
+            // the simplest, and every one whose sides separate the unknowns solved from the
+            // others (the equations of (2.11) as SYMORO+ reads them)
+            let separated = |eq: &Equation| {
+                (eq.left_reads & !solved == 0 && eq.right_reads & solved == 0)
+                    || (eq.right_reads & !solved == 0 && eq.left_reads & solved == 0)
+            };
+            for (k, e) in es.into_iter().enumerate() {
+                if k < PER_SET || separated(&self.equations[e]) {
+                    eligible.push(e);
+                }
+            }
+        }
+        eligible.sort_unstable();
+        for e in eligible {
             let open = self.equations[e].reads & !solved;
             let over: Vec<usize> = (0..n).filter(|&k| open & 1 << k != 0).collect();
-            if over.is_empty() || over.len() > 2 {
-                continue;
-            }
             let Some(p) = self.poly(e, &over) else { continue };
             // the unknowns that really occur
             let occurs: Vec<usize> =
@@ -181,6 +228,24 @@ impl<'a> Search<'a> {
             }
         }
         let mut out = Vec::new();
+        for eqs in &mut single {
+            // the simplest, and every one with numeric coefficients of S and C (a pair of them
+            // has a constant determinant: no singular case)
+            let mut sized: Vec<(bool, usize, usize, Linear)> = eqs
+                .iter()
+                .map(|&(e, l)| {
+                    let numeric = self.g.as_num(l.sin).is_some() && self.g.as_num(l.cos).is_some();
+                    (!numeric, self.size(&[l.sin, l.cos, l.rhs]), e, l)
+                })
+                .collect();
+            sized.sort_by_key(|&(_, size, e, _)| (size, e));
+            sized.dedup_by_key(|x| x.3);
+            let mut kept: Vec<(usize, Linear)> = sized.iter().take(PAIRED).map(|x| (x.2, x.3)).collect();
+            for x in sized.iter().skip(PAIRED).filter(|x| !x.0) {
+                kept.push((x.2, x.3));
+            }
+            *eqs = kept;
+        }
         for (k, eqs) in single.iter().enumerate() {
             let prismatic = self.vars[k].prismatic;
             for (i, &(e, l)) in eqs.iter().enumerate() {
@@ -215,18 +280,31 @@ impl<'a> Search<'a> {
                 }
             }
         }
+        out.sort_by_key(|c| c.score);
+        if out.len() >= WIDTH {
+            return out;
+        }
         let mut pairs: Vec<((usize, usize), Vec<usize>)> = double.into_iter().collect();
         pairs.sort();
-        for ((a, b), eqs) in pairs {
+        for ((a, b), mut eqs) in pairs {
+            eqs.sort_by_key(|&e| self.equations[e].size);
+            eqs.truncate(PAIRED_TWO);
             for i in 0..eqs.len() {
                 for &f in &eqs[i + 1..] {
                     let e = eqs[i];
                     match (self.vars[a].prismatic, self.vars[b].prismatic) {
                         (false, false) => {
                             for (u, v) in [(a, b), (b, a)] {
-                                if let Some(c) = self.eliminate(e, f, u, v) {
-                                    out.push(c);
-                                }
+                                let key = (e, f, u, v);
+                                let c = match self.eliminations.get(&key) {
+                                    Some(c) => c.clone(),
+                                    None => {
+                                        let c = self.eliminate(e, f, u, v);
+                                        self.eliminations.insert(key, c.clone());
+                                        c
+                                    }
+                                };
+                                out.extend(c);
                             }
                         }
                         (false, true) => out.extend(self.prismatic_pair(e, f, a, b)),
@@ -492,16 +570,21 @@ fn linear(g: &mut Graph, p: &Poly) -> Option<Linear> {
 /// Fi⁻¹ … F1⁻¹ U0 Fm⁻¹ … F(k+1)⁻¹ = F(i+1) … Fk (k = m: forward `Ui`; i = 0: backward
 /// `UB(m−k)`; both: mixed `Ui,B(m−k)`; only k = m when a vector of U0 is not satisfied); and,
 /// when P is satisfied and joint i+1 is revolute, the squared distance from the origin of
-/// frame i+1 (the translation of F(i+1) does not depend on its angle):
-/// ‖P(left) − P(F(i+1))‖² = ‖P(F(i+2) … Fk)‖², written `‖Ui,B(m−k)(·,4)‖²`.
+/// frame i+1 (the translation of F(i+1) does not depend on its angle) to the origin of frame k,
+/// measured in frame 0 (rotations keep it):
+/// ‖P(U0 Fm⁻¹ … F(k+1)⁻¹) − P(F1 … F(i+1))‖² = ‖P(F(i+2) … Fk)‖², written `‖Ui,B(m−k)(·,4)‖²`.
 fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
     let f = &problem.factors;
     let m = f.len();
     let all = problem.satisfy == Elements::ALL;
     let inv: Vec<Mat4> = f.iter().map(|x| x.rigid_inverse(g)).collect();
     let one = Mat4::identity(g);
-    // (name, left, right, i, F(i+2) … Fk)
-    let mut pairs: Vec<(String, Mat4, Mat4, usize, Mat4)> = Vec::new();
+    // (name, left, right, i, k, F(i+2) … Fk)
+    let mut pairs: Vec<(String, Mat4, Mat4, usize, usize, Mat4)> = Vec::new();
+    let mut prefix = vec![one; m + 1]; // prefix[k] = F1 … Fk
+    for k in 0..m {
+        prefix[k + 1] = prefix[k].mul(g, &f[k]);
+    }
     // u0b[k] = U0 Fm⁻¹ … F(k+1)⁻¹
     let mut u0b = vec![problem.desired; m + 1];
     for k in (0..m).rev() {
@@ -528,7 +611,7 @@ fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
                 (0, j) => format!("UB{j}"),
                 (i, j) => format!("U{i},B{j}"),
             };
-            pairs.push((name, left, right, i, tail));
+            pairs.push((name, left, right, i, k, tail));
         }
     }
     let symbols: Vec<SymbolId> = problem.unknowns.iter().map(|u| u.symbol).collect();
@@ -538,24 +621,32 @@ fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
         if matches!(g.node(expr), Node::Num(_)) {
             return;
         }
-        let mask = symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, expr, &[s]) { m | 1 << k } else { m });
-        out.push(Equation { left, right, expr, reads: mask, source });
+        let ops = |g: &Graph, e: ExprId| {
+            let c = robotc_symbolic::count_ops(g, &[e]);
+            (c.add + c.mul) as usize
+        };
+        let size = ops(g, expr);
+        let mask_of = |g: &Graph, e: ExprId| {
+            symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, e, &[s]) { m | 1 << k } else { m })
+        };
+        let (left_reads, right_reads) = (mask_of(g, left), mask_of(g, right));
+        out.push(Equation { left, right, expr, reads: left_reads | right_reads, left_reads, right_reads, source, size, expanded: None });
     };
-    for (name, l, r, i, tail) in pairs {
+    for (name, l, r, i, k, tail) in pairs {
         for row in 0..3 {
             for col in (0..4).filter(|&s| problem.satisfy.column(s)) {
                 push(g, l.get(row, col), r.get(row, col), format!("{name}({},{})", row + 1, col + 1));
             }
         }
         if problem.satisfy.p && !problem.unknowns[i].prismatic {
-            let origin: Vec<ExprId> = (0..3).map(|row| f[i].get(row, 3)).collect();
-            if origin.iter().any(|&o| symbols.iter().any(|&s| reads(g, o, &[s]))) {
+            let origin: Vec<ExprId> = (0..3).map(|row| prefix[i + 1].get(row, 3)).collect();
+            if origin.iter().any(|&o| reads(g, o, &[symbols[i]])) {
                 continue;
             }
             let mut ls = Vec::new();
             let mut rs = Vec::new();
             for row in 0..3 {
-                let d = g.sub(l.get(row, 3), origin[row]);
+                let d = g.sub(u0b[k].get(row, 3), origin[row]);
                 ls.push(g.pow(d, 2));
                 let t = tail.get(row, 3);
                 rs.push(g.pow(t, 2));

@@ -7,7 +7,10 @@
 //! (2.3.4). Fixed frames and known joints are constant factors: the ones before the first
 //! unknown join Z, the ones after the last join E, the others the next unknown's factor. So
 //! 0Tn = F1 … Fm with one unknown in each Fk, and U0 = Z⁻¹ fTEd E⁻¹ (2.7): the symbols `SX … PZ`
-//! themselves when Z = E = I, else the preamble's `U011 … U034`.
+//! themselves when Z = E = I, else the preamble's `U011 … U034`. When only some vectors of the
+//! pose are satisfied (2.3.5) and a satisfied column of fTEd E⁻¹ would read one that is not
+//! (E⁻¹ mixes the columns), E stays in the last factor (Fm E) and U0 = Z⁻¹ fTEd (the guide:
+//! use (2.6), not (2.7)).
 //!
 //! The chain is written from a(j)Tj by (1.3), so the variable change of 2.3.8's remark
 //! (ri' = ri + bj, θi' = θi + γj for b, γ ≠ 0 on the path) is implicit in the factors.
@@ -190,7 +193,15 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
         });
     }
     let head = head.expect("an unknown was found");
-    let tail = pending;
+    let satisfy = request.satisfy.unwrap_or_else(|| Elements::default_for(unknowns.len()));
+    let mut tail = pending;
+    if mixes(&mut g, &tail, satisfy) {
+        // (2.3.5): only some vectors of fTEd are given, and fTEd E⁻¹ would read the others:
+        // E stays in the last factor (the guide: use (2.6), not (2.7))
+        let last = factors.last_mut().expect("an unknown was found");
+        *last = last.mul(&mut g, &tail);
+        tail = Mat4::identity(&mut g);
+    }
     let mut preamble = Vec::new();
     let desired = if is_identity(&g, &head) && is_identity(&g, &tail) {
         inputs
@@ -220,7 +231,6 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
             .map(|f| f.j as FrameId)
             .collect()
     };
-    let satisfy = request.satisfy.unwrap_or_else(|| Elements::default_for(unknowns.len()));
     Ok(Problem {
         robot: robot.name.clone(),
         graph: g,
@@ -233,6 +243,16 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
         satisfy,
         known: request.known.clone(),
         loop_joints,
+    })
+}
+
+/// Whether a satisfied column of fTEd E⁻¹ reads a column of fTEd that is not satisfied: column
+/// j of the product reads column i < 3 of fTEd where E⁻¹(i, j) ≠ 0 (and P always).
+fn mixes(g: &mut Graph, tail: &Mat4, satisfy: Elements) -> bool {
+    let inverse = tail.rigid_inverse(g);
+    let zero = |e: ExprId| g.as_num(e).is_some_and(|n| n.is_zero());
+    (0..4).filter(|&j| satisfy.column(j)).any(|j| {
+        (0..3).any(|i| !satisfy.column(i) && !zero(inverse.m[i][j]))
     })
 }
 

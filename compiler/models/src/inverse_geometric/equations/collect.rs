@@ -81,11 +81,21 @@ fn atom(g: &Graph, e: ExprId, vars: &[Var]) -> Option<(usize, usize)> {
     }
 }
 
+/// `e` with sines and cosines of sums expanded, then products distributed over sums.
+pub fn expanded(g: &mut Graph, e: ExprId) -> ExprId {
+    let e = expand_trig(g, e);
+    expand(g, e)
+}
+
 /// `e` as a polynomial in `vars`; `None` when a variable occurs otherwise than through its atoms
 /// (a negative power, inside a square root …).
 pub fn collect(g: &mut Graph, e: ExprId, vars: &[Var]) -> Option<Poly> {
-    let e = expand_trig(g, e);
-    let e = expand(g, e);
+    let e = expanded(g, e);
+    collect_expanded(g, e, vars)
+}
+
+/// [`collect`] of an expression already [`expanded`].
+pub fn collect_expanded(g: &mut Graph, e: ExprId, vars: &[Var]) -> Option<Poly> {
     let symbols: Vec<SymbolId> = vars.iter().map(|v| v.symbol).collect();
     let terms: Vec<ExprId> = match g.node(e) {
         Node::Add(ts) => ts.to_vec(),
