@@ -404,3 +404,140 @@ fn type5(n: &mut Namer, a: [ExprId; 3], b: [ExprId; 3], cx: &Context, guards: &m
     }
     branches
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::inverse_geometric::{ClosedForm, Method, Solutions, Step, Unknown};
+
+    /// The solutions of `form` (over coefficient symbols `c0 …` set to `coefficients`) for
+    /// the unknowns `names` (a name starting with `r` is a length).
+    fn run(names: &[&str], coefficients: &[f64], form: impl Fn(&mut Graph, &[ExprId]) -> Form) -> Solutions {
+        let mut g = Graph::new();
+        let unknowns: Vec<Unknown> = names
+            .iter()
+            .enumerate()
+            .map(|(k, n)| Unknown {
+                name: n.to_string(),
+                symbol: g.symbol(n, SymbolKind::JOINT_VAR),
+                frame: k as i64 + 1,
+                prismatic: n.starts_with('r'),
+            })
+            .collect();
+        let cs: Vec<ExprId> = (0..coefficients.len()).map(|k| g.var(&format!("c{k}"), SymbolKind::CONSTANT)).collect();
+        let f = form(&mut g, &cs);
+        let owned: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+        let parts = f.solve(&mut g, &Context { step: 1, names: &owned, free_index: 0, source: "test" });
+        let symbols: Vec<_> = (0..coefficients.len()).map(|k| g.symbol_by_name(&format!("c{k}")).unwrap()).collect();
+        let step = Step {
+            solves: (0..names.len()).collect(),
+            equation: parts.equation,
+            source: "test".into(),
+            equations: Vec::new(),
+            intermediates: parts.intermediates,
+            guards: parts.guards,
+            free: parts.free,
+            solve: parts.solve,
+        };
+        let model = ClosedForm {
+            robot: "test".into(),
+            method: Method::Paul,
+            graph: g,
+            unknowns,
+            preamble: Vec::new(),
+            steps: vec![step],
+            notes: Vec::new(),
+        };
+        model.solve(&|s| symbols.iter().position(|&x| x == s).map(|k| coefficients[k])).unwrap()
+    }
+
+    fn lin(sin: ExprId, cos: ExprId, rhs: ExprId) -> Linear {
+        Linear { sin, cos, rhs }
+    }
+
+    /// Every solution satisfies `residual` and `truth` is among them.
+    fn check(found: &Solutions, truth: &[f64], residual: impl Fn(&[f64]) -> Vec<f64>) {
+        assert!(!found.solutions.is_empty(), "no solution: {:?}", found.failed);
+        for s in &found.solutions {
+            for r in residual(&s.values) {
+                assert!(r.abs() < 1e-12, "residual {r} at {:?}", s.values);
+            }
+        }
+        let hit = found.solutions.iter().any(|s| s.values.iter().zip(truth).all(|(a, b)| (a - b).abs() < 1e-12));
+        assert!(hit, "{truth:?} not among {:?}", found.solutions);
+    }
+
+    #[test]
+    fn every_type_gives_the_configuration_and_only_solutions() {
+        let (t, r) = (0.9f64, 0.7f64);
+        let (s, c) = (t.sin(), t.cos());
+        // type 1: X r = Y
+        let f = run(&["r1"], &[2.0, 2.0 * r], |g, k| {
+            let z = g.int(0);
+            Form::Length(lin(k[0], z, k[1]))
+        });
+        check(&f, &[r], |v| vec![2.0 * v[0] - 2.0 * r]);
+        // type 2: X S + Y C = Z, and Z = 0
+        let (x, y) = (0.3, -1.2);
+        for z in [x * s + y * c, 0.0] {
+            let t = if z == 0.0 { (-y).atan2(x) } else { t };
+            let f = run(&["t1"], &[x, y, z], |g, k| {
+                let rhs = if z == 0.0 { g.int(0) } else { k[2] };
+                Form::Angle(lin(k[0], k[1], rhs))
+            });
+            assert_eq!(f.solutions.len(), 2);
+            check(&f, &[t], |v| vec![x * v[0].sin() + y * v[0].cos() - z]);
+        }
+        // type 9: Y C = Z; type 10: X S = Z
+        let f = run(&["t1"], &[-1.5, -1.5 * c], |g, k| {
+            let zero = g.int(0);
+            Form::Angle(lin(zero, k[0], k[1]))
+        });
+        check(&f, &[t], |v| vec![-1.5 * v[0].cos() + 1.5 * c]);
+        let f = run(&["t1"], &[0.4, 0.4 * s], |g, k| {
+            let zero = g.int(0);
+            Form::Angle(lin(k[0], zero, k[1]))
+        });
+        check(&f, &[t], |v| vec![0.4 * v[0].sin() - 0.4 * s]);
+        // type 3, diagonal and general
+        let f = run(&["t1"], &[2.0, 2.0 * s, -3.0, -3.0 * c], |g, k| {
+            let zero = g.int(0);
+            Form::Pair(lin(k[0], zero, k[1]), lin(zero, k[2], k[3]))
+        });
+        assert_eq!(f.solutions.len(), 1);
+        check(&f, &[t], |v| vec![2.0 * v[0].sin() - 2.0 * s]);
+        let (a1, b1, a2, b2) = (0.5, 1.1, -0.7, 0.2);
+        let f = run(&["t1"], &[a1, b1, a1 * s + b1 * c, a2, b2, a2 * s + b2 * c], |_, k| {
+            Form::Pair(lin(k[0], k[1], k[2]), lin(k[3], k[4], k[5]))
+        });
+        check(&f, &[t], |v| vec![a2 * v[0].sin() + b2 * v[0].cos() - a2 * s - b2 * c]);
+        // type 4: X1 r S = Y1, X2 r C = Y2
+        let (x1, x2) = (0.5, -1.5);
+        let f = run(&["t1", "r2"], &[x1, x1 * r * s, x2, x2 * r * c], |g, k| {
+            let zero = g.int(0);
+            Form::Type4(lin(k[0], zero, k[1]), lin(zero, k[2], k[3]))
+        });
+        assert_eq!(f.solutions.len(), 2);
+        check(&f, &[t, r], |v| vec![x1 * v[1] * v[0].sin() - x1 * r * s, x2 * v[1] * v[0].cos() - x2 * r * c]);
+        // type 5: X1 S = Y1 + Z1 r, X2 C = Y2 + Z2 r
+        let (z1, z2) = (0.3, -0.8);
+        let (y1, y2) = (x1 * s - z1 * r, x2 * c - z2 * r);
+        let f = run(&["t1", "r2"], &[x1, y1, z1, x2, y2, z2], |_, k| Form::Type5([k[0], k[1], k[2]], [k[3], k[4], k[5]]));
+        check(&f, &[t, r], |v| vec![x1 * v[0].sin() - y1 - z1 * v[1], x2 * v[0].cos() - y2 - z2 * v[1]]);
+    }
+
+    #[test]
+    fn a_vanishing_equation_frees_its_joint_and_an_impossible_one_says_why() {
+        let f = run(&["t1"], &[0.0, 0.0, 0.0], |_, k| Form::Angle(lin(k[0], k[1], k[2])));
+        assert_eq!(f.solutions.len(), 1);
+        assert_eq!(f.solutions[0].free, vec![0]);
+        let f = run(&["t1"], &[0.3, 0.4, 0.6], |_, k| Form::Angle(lin(k[0], k[1], k[2])));
+        assert!(f.solutions.is_empty());
+        assert!(f.reason().unwrap().contains("X² + Y² ≥ Z²"), "{:?}", f.reason());
+        let f = run(&["t1"], &[0.5, 0.7], |g, k| {
+            let zero = g.int(0);
+            Form::Angle(lin(zero, k[0], k[1]))
+        });
+        assert!(f.solutions.is_empty() && f.reason().unwrap().contains("|C| ≤ 1"));
+    }
+}
