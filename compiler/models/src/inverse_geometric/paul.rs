@@ -123,7 +123,18 @@ impl<'a> Search<'a> {
         let mut g = problem.graph.clone();
         let vars = problem.unknowns.iter().map(|u| Var { symbol: u.symbol, prismatic: u.prismatic }).collect();
         let equations = equations(problem, &mut g);
-        Search { problem, g, probes, vars, equations, polys: HashMap::new(), eliminations: HashMap::new(), leaves: 0, stuck: None, failed: None }
+        Search {
+            problem,
+            g,
+            probes,
+            vars,
+            equations,
+            polys: HashMap::new(),
+            eliminations: HashMap::new(),
+            leaves: 0,
+            stuck: None,
+            failed: None,
+        }
     }
 
     fn all(&self) -> u32 {
@@ -218,7 +229,8 @@ impl<'a> Search<'a> {
                 (0..over.len()).filter(|&i| p.terms.keys().any(|m| m[i] != (0, 0))).map(|i| over[i]).collect();
             match occurs.as_slice() {
                 [k] => {
-                    let p = if over.len() == 1 { p } else { self.poly(e, &[*k]).expect("a polynomial in fewer unknowns") };
+                    let p =
+                        if over.len() == 1 { p } else { self.poly(e, &[*k]).expect("a polynomial in fewer unknowns") };
                     if let Some(l) = linear(&mut self.g, &p) {
                         single[*k].push((e, l));
                     }
@@ -251,7 +263,12 @@ impl<'a> Search<'a> {
             for (i, &(e, l)) in eqs.iter().enumerate() {
                 if prismatic {
                     let size = self.size(&[l.sin, l.rhs]);
-                    out.push(Candidate { form: Form::Length(l), solves: vec![k], equations: vec![e], score: (1, 0, size) });
+                    out.push(Candidate {
+                        form: Form::Length(l),
+                        solves: vec![k],
+                        equations: vec![e],
+                        score: (1, 0, size),
+                    });
                     continue;
                 }
                 let form = Form::Angle(l);
@@ -630,7 +647,17 @@ fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
             symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, e, &[s]) { m | 1 << k } else { m })
         };
         let (left_reads, right_reads) = (mask_of(g, left), mask_of(g, right));
-        out.push(Equation { left, right, expr, reads: left_reads | right_reads, left_reads, right_reads, source, size, expanded: None });
+        out.push(Equation {
+            left,
+            right,
+            expr,
+            reads: left_reads | right_reads,
+            left_reads,
+            right_reads,
+            source,
+            size,
+            expanded: None,
+        });
     };
     for (name, l, r, i, k, tail) in pairs {
         for row in 0..3 {
@@ -645,8 +672,8 @@ fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
             }
             let mut ls = Vec::new();
             let mut rs = Vec::new();
-            for row in 0..3 {
-                let d = g.sub(u0b[k].get(row, 3), origin[row]);
+            for (row, &o) in origin.iter().enumerate() {
+                let d = g.sub(u0b[k].get(row, 3), o);
                 ls.push(g.pow(d, 2));
                 let t = tail.get(row, 3);
                 rs.push(g.pow(t, 2));

@@ -251,9 +251,7 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
 fn mixes(g: &mut Graph, tail: &Mat4, satisfy: Elements) -> bool {
     let inverse = tail.rigid_inverse(g);
     let zero = |e: ExprId| g.as_num(e).is_some_and(|n| n.is_zero());
-    (0..4).filter(|&j| satisfy.column(j)).any(|j| {
-        (0..3).any(|i| !satisfy.column(i) && !zero(inverse.m[i][j]))
-    })
+    (0..4).filter(|&j| satisfy.column(j)).any(|j| (0..3).any(|i| !satisfy.column(i) && !zero(inverse.m[i][j])))
 }
 
 /// Whether every element of `m` is exactly the identity's.

@@ -281,7 +281,11 @@ fn angle(n: &mut Namer, l: Linear, cx: &Context, guards: &mut Vec<Guard>) -> (Op
                 let other = n.g.div(er, c);
                 let v = if kind == 9 { n.g.atan2(other, known) } else { n.g.atan2(known, other) };
                 let which = if kind == 9 { "Y ≠ 0" } else { "X ≠ 0" };
-                branches.push(Branch { label: label.into(), nonzero: nonzero(n.g, &[(c, at(which))]), values: vec![v] });
+                branches.push(Branch {
+                    label: label.into(),
+                    nonzero: nonzero(n.g, &[(c, at(which))]),
+                    values: vec![v],
+                });
             }
         }
     }
@@ -522,7 +526,8 @@ mod tests {
         // type 5: X1 S = Y1 + Z1 r, X2 C = Y2 + Z2 r
         let (z1, z2) = (0.3, -0.8);
         let (y1, y2) = (x1 * s - z1 * r, x2 * c - z2 * r);
-        let f = run(&["t1", "r2"], &[x1, y1, z1, x2, y2, z2], |_, k| Form::Type5([k[0], k[1], k[2]], [k[3], k[4], k[5]]));
+        let f =
+            run(&["t1", "r2"], &[x1, y1, z1, x2, y2, z2], |_, k| Form::Type5([k[0], k[1], k[2]], [k[3], k[4], k[5]]));
         check(&f, &[t, r], |v| vec![x1 * v[0].sin() - y1 - z1 * v[1], x2 * v[0].cos() - y2 - z2 * v[1]]);
     }
 
