@@ -718,3 +718,82 @@ fn verify(problem: &Problem, probes: &Probes, model: &ClosedForm) -> Result<(), 
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::inverse_geometric::{Request, problem};
+    use robotc_ir::{Expr, Frame, FrameRole, JointVar, Robot, Sigma, Structure};
+
+    /// A planar 2R arm and its tip frame (d = L2): frames j1, j2 revolute, j3 fixed.
+    fn planar() -> Robot {
+        let frame = |j: usize, d: &str, sigma: Sigma| Frame {
+            j,
+            name: format!("j{j}"),
+            ant: j - 1,
+            sigma,
+            mu: sigma != Sigma::Fixed,
+            role: FrameRole::Tree,
+            gamma: Expr::zero(),
+            b: Expr::zero(),
+            alpha: Expr::zero(),
+            d: if d.is_empty() { Expr::zero() } else { Expr::sym(d) },
+            theta: if sigma == Sigma::Fixed { Expr::zero() } else { Expr::sym(format!("t{j}")) },
+            r: Expr::zero(),
+            joint: (sigma != Sigma::Fixed).then(|| JointVar {
+                q: format!("t{j}"),
+                qp: format!("QP{j}"),
+                qdp: format!("QDP{j}"),
+            }),
+            stiffness: None,
+            composite: None,
+            limits: Default::default(),
+        };
+        Robot {
+            name: "Planar".into(),
+            structure: Structure::Tree,
+            frames: vec![frame(1, "", Sigma::Revolute), frame(2, "L1", Sigma::Revolute), frame(3, "L2", Sigma::Fixed)],
+            links: vec![],
+            loops: vec![],
+            params: vec![],
+            gravity: Default::default(),
+            base: Default::default(),
+        }
+    }
+
+    /// The equation of type 2 that an elimination leaves holds at every probe.
+    fn holds(s: &Search, c: &Candidate) {
+        let Form::Eliminated(_, l) = c.form else { panic!("not an elimination: {:?}", c.form) };
+        let u = s.problem.unknowns[c.solves[0]].symbol;
+        let x = s.g.clone();
+        for (k, p) in s.probes.points.iter().enumerate() {
+            let v = |e: ExprId| robotc_symbolic::evaluate(&x, &[e], &|y| p.values.get(&y).copied()).unwrap()[0];
+            let q = p.values[&u];
+            let r = v(l.sin) * q.sin() + v(l.cos) * q.cos() - v(l.rhs);
+            assert!(r.abs() < 1e-9, "probe {k}: residual {r}");
+        }
+    }
+
+    #[test]
+    fn two_equations_in_two_angles_eliminate_to_one_of_type_2() {
+        let robot = planar();
+        let request = Request { terminal: Some(3), satisfy: Some(Elements::parse("P").unwrap()), ..Default::default() };
+        let p = problem(&robot, &request).unwrap();
+        let probes = Probes::new(&p, 3, 5).unwrap();
+        let mut s = Search::new(&p, probes);
+        let find = |s: &Search, source: &str| s.equations.iter().position(|e| e.source == source).unwrap();
+        // L1 C1 + L2 C12 = PX, L1 S1 + L2 S12 = PY: t1 eliminated, type 8 in t2
+        let (e, f) = (find(&s, "U0(1,4)"), find(&s, "U0(2,4)"));
+        let c = s.eliminate(e, f, 1, 0).expect("type 8");
+        assert!(matches!(c.form, Form::Eliminated(8, _)), "{:?}", c.form);
+        holds(&s, &c);
+        // C1 PX + S1 PY − L1 = L2 C2, −S1 PX + C1 PY = L2 S2: t2 eliminated, type 6 in t1
+        let (e, f) = (find(&s, "U1(1,4)"), find(&s, "U1(2,4)"));
+        let c = s.eliminate(e, f, 0, 1).expect("type 6");
+        assert!(matches!(c.form, Form::Eliminated(6, _)), "{:?}", c.form);
+        holds(&s, &c);
+        // the whole model: two solutions (elbow up, elbow down), checked at the probes
+        let model = paul(&p).unwrap();
+        assert_eq!(model.generic_count(), 2);
+    }
+}
