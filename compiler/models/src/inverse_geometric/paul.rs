@@ -3,34 +3,45 @@
 //!
 //! With U0 = F1 … Fm ([`Problem::factors`], one unknown in each Fk), the equations are
 //! - forward (2.11): Uj = Fj⁻¹ … F1⁻¹ U0 = F(j+1) … Fm, j = 0 … m−1 (elements `Uj(r,s)`);
-//! - backward: U0 Fm⁻¹ … F(m−j+1)⁻¹ = F1 … F(m−j), j = 1 … m−1 (elements `UBj(r,s)`), only
-//!   when every vector of U0 is satisfied (a postmultiplication mixes the columns, 5.5.6
-//!   remark 1);
+//! - backward: U0 Fm⁻¹ … F(m−j+1)⁻¹ = F1 … F(m−j), j = 1 … m−1 (elements `UBj(r,s)`);
+//! - mixed, as SYMORO+ mixes the two directions: Fi⁻¹ … F1⁻¹ U0 Fm⁻¹ … F(m−j+1)⁻¹ =
+//!   F(i+1) … F(m−j) (elements `Ui,Bj(r,s)`);
+//! - the squared distance between the origins of frames i+1 and k, when joint i+1 is revolute
+//!   (its translation does not depend on its angle), measured in frame 0:
+//!   ‖P(U0 Fm⁻¹ … F(k+1)⁻¹) − P(F1 … F(i+1))‖² = ‖P(F(i+2) … Fk)‖² (`‖Ui,Bj(·,4)‖²`): the sum
+//!   of the squares of the three position equations, which gives the elbow of an arm in one
+//!   equation of type 2, 9 or 10 (as types 6 and 8 do for two equations);
 //!
-//! rows 1 to 3, the columns of the vectors [`Problem::satisfy`] asks for. At each stage, every
-//! element is written as a polynomial in the sines and cosines of the joints not yet solved
-//! (and in the unknown lengths), with coefficients over U0, the parameters and the joints
-//! already solved; a coefficient is zero when it vanishes at random configurations of the chain
-//! (so the forward and backward equations are freely mixed, as SYMORO+ does). An element in
-//! one unknown, or two elements in the same two unknowns, of a type of table 2.1 is a
-//! candidate step. The candidates are tried in this order:
-//! 1. a unique value: type 1 (X r = Y), type 3 (two independent equations linear in Sθ, Cθ;
-//!    a constant determinant first);
-//! 2. two values from one equation: type 2 with Z = 0, then types 9 and 10, then type 2;
-//! 3. two values from two equations in two unknowns: type 4, type 5, then the elimination of
-//!    types 6, 7 and 8 (the sum of the squares of two equations whose matrix in (Sθj, Cθj) has
-//!    orthogonal rows of equal norm);
+//! rows 1 to 3, the columns of the vectors [`Problem::satisfy`] asks for; backward and mixed
+//! equations only when every vector is satisfied (a postmultiplication mixes the columns, 5.5.6
+//! remark 1). At each stage every equation in at most two joints not yet solved is written as a
+//! polynomial in their sines and cosines (and unknown lengths), its coefficients over U0, the
+//! parameters and the joints already solved; a coefficient is zero when it vanishes at random
+//! configurations of the chain (U0 made by the chain itself, so identities of rotations count).
+//! Recognised, in this order of preference:
+//! 1. a unique value: type 1 (X r = Y); type 3 (two independent equations linear in Sθ, Cθ:
+//!    X1 Sθ = Y1 and X2 Cθ = Y2, or any pair with a nonzero determinant), a pair with numeric
+//!    coefficients of Sθ and Cθ (a constant determinant: no singular case) first;
+//! 2. two values from one equation: type 2 with Z = 0 (θ and θ + π, the joint free when
+//!    X = Y = 0: a singular wrist), then types 9 (X Cθ = Y) and 10 (X Sθ = Y), then type 2;
+//! 3. two values from two equations in two unknowns: type 4 (X1 r Sθ = Y1, X2 r Cθ = Y2),
+//!    type 5 (X1 Sθ = Y1 + Z1 r, X2 Cθ = Y2 + Z2 r), then types 6, 7 and 8: two equations
+//!    linear in (Sθj, Cθj) whose matrix has orthogonal rows of equal norm; the sum of their
+//!    squares eliminates θj and leaves type 2 in θi;
 //!
-//! and among equals the one with the smallest coefficients. The first complete sequence is
-//! checked numerically at random configurations: every solution must reproduce U0 (the
-//! vectors satisfied) and the configuration must be among them; a sequence that gives a
+//! and among equals the one with the smallest coefficients. Sums of angles (C23 across
+//! parallel axes) need no special case: sines and cosines of sums are expanded before the
+//! coefficients are read, and contracted again in the intermediates. The first complete
+//! sequence is checked numerically at random configurations: every solution must reproduce U0
+//! (the vectors satisfied) and the configuration must be among them; a sequence that gives a
 //! spurious solution (a two-valued equation whose other value another equation excludes) is
-//! dropped and the next candidates are tried (a bounded search).
+//! dropped and the next candidates are tried (a bounded search: at most 4 candidates
+//! per stage, 40 complete sequences).
 //!
-//! Refused: a stage where no element of any type of table 2.1 isolates a joint (a general 6R,
-//! or a chain with too few vectors satisfied to fix every joint), naming the joints left and the
-//! equations tried, with the hint `--model rag`; and a chain whose sequences all fail the
-//! numeric check.
+//! Refused, with the hint `--model rag`: a stage where no equation of these types isolates a
+//! joint (a general 6R; a chain with too few vectors satisfied to fix every joint), naming the
+//! joints left, the joints solved and the equations tried; and a chain whose sequences all
+//! fail the numeric check.
 
 use std::collections::HashMap;
 
