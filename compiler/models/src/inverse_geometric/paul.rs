@@ -3,40 +3,51 @@
 //!
 //! With U0 = F1 … Fm ([`Problem::factors`], one unknown in each Fk), the equations are
 //! - forward (2.11): Uj = Fj⁻¹ … F1⁻¹ U0 = F(j+1) … Fm, j = 0 … m−1 (elements `Uj(r,s)`);
-//! - backward: U0 Fm⁻¹ … F(m−j+1)⁻¹ = F1 … F(m−j), j = 1 … m−1 (elements `UBj(r,s)`), only
-//!   when every vector of U0 is satisfied (a postmultiplication mixes the columns, 5.5.6
-//!   remark 1);
+//! - backward: U0 Fm⁻¹ … F(m−j+1)⁻¹ = F1 … F(m−j), j = 1 … m−1 (elements `UBj(r,s)`);
+//! - mixed, as SYMORO+ mixes the two directions: Fi⁻¹ … F1⁻¹ U0 Fm⁻¹ … F(m−j+1)⁻¹ =
+//!   F(i+1) … F(m−j) (elements `Ui,Bj(r,s)`);
+//! - the squared distance between the origins of frames i+1 and k, when joint i+1 is revolute
+//!   (its translation does not depend on its angle), measured in frame 0:
+//!   ‖P(U0 Fm⁻¹ … F(k+1)⁻¹) − P(F1 … F(i+1))‖² = ‖P(F(i+2) … Fk)‖² (`‖Ui,Bj(·,4)‖²`): the sum
+//!   of the squares of the three position equations, which gives the elbow of an arm in one
+//!   equation of type 2, 9 or 10 (as types 6 and 8 do for two equations);
 //!
-//! rows 1 to 3, the columns of the vectors [`Problem::satisfy`] asks for. At each stage, every
-//! element is written as a polynomial in the sines and cosines of the joints not yet solved
-//! (and in the unknown lengths), with coefficients over U0, the parameters and the joints
-//! already solved; a coefficient is zero when it vanishes at random configurations of the chain
-//! (so the forward and backward equations are freely mixed, as SYMORO+ does). An element in
-//! one unknown, or two elements in the same two unknowns, of a type of table 2.1 is a
-//! candidate step. The candidates are tried in this order:
-//! 1. a unique value: type 1 (X r = Y), type 3 (two independent equations linear in Sθ, Cθ;
-//!    a constant determinant first);
-//! 2. two values from one equation: type 2 with Z = 0, then types 9 and 10, then type 2;
-//! 3. two values from two equations in two unknowns: type 4, type 5, then the elimination of
-//!    types 6, 7 and 8 (the sum of the squares of two equations whose matrix in (Sθj, Cθj) has
-//!    orthogonal rows of equal norm);
+//! rows 1 to 3, the columns of the vectors [`Problem::satisfy`] asks for; backward and mixed
+//! equations only when every vector is satisfied (a postmultiplication mixes the columns, 5.5.6
+//! remark 1). At each stage every equation in at most two joints not yet solved is written as a
+//! polynomial in their sines and cosines (and unknown lengths), its coefficients over U0, the
+//! parameters and the joints already solved; a coefficient is zero when it vanishes at random
+//! configurations of the chain (U0 made by the chain itself, so identities of rotations count).
+//! Recognised, in this order of preference:
+//! 1. a unique value: type 1 (X r = Y); type 3 (two independent equations linear in Sθ, Cθ:
+//!    X1 Sθ = Y1 and X2 Cθ = Y2, or any pair with a nonzero determinant), a pair with numeric
+//!    coefficients of Sθ and Cθ (a constant determinant: no singular case) first;
+//! 2. two values from one equation: type 2 with Z = 0 (θ and θ + π, the joint free when
+//!    X = Y = 0: a singular wrist), then types 9 (X Cθ = Y) and 10 (X Sθ = Y), then type 2;
+//! 3. two values from two equations in two unknowns: type 4 (X1 r Sθ = Y1, X2 r Cθ = Y2),
+//!    type 5 (X1 Sθ = Y1 + Z1 r, X2 Cθ = Y2 + Z2 r), then types 6, 7 and 8: two equations
+//!    linear in (Sθj, Cθj) whose matrix has orthogonal rows of equal norm; the sum of their
+//!    squares eliminates θj and leaves type 2 in θi;
 //!
-//! and among equals the one with the smallest coefficients. The first complete sequence is
-//! checked numerically at random configurations: every solution must reproduce U0 (the
-//! vectors satisfied) and the configuration must be among them; a sequence that gives a
+//! and among equals the one with the smallest coefficients. Sums of angles (C23 across
+//! parallel axes) need no special case: sines and cosines of sums are expanded before the
+//! coefficients are read, and contracted again in the intermediates. The first complete
+//! sequence is checked numerically at random configurations: every solution must reproduce U0
+//! (the vectors satisfied) and the configuration must be among them; a sequence that gives a
 //! spurious solution (a two-valued equation whose other value another equation excludes) is
-//! dropped and the next candidates are tried (a bounded search).
+//! dropped and the next candidates are tried (a bounded search: at most 4 candidates
+//! per stage, 40 complete sequences).
 //!
-//! Refused: a stage where no element of any type of table 2.1 isolates a joint (a general 6R,
-//! or a chain with too few vectors satisfied to fix every joint), naming the joints left and the
-//! equations tried, with the hint `--model rag`; and a chain whose sequences all fail the
-//! numeric check.
+//! Refused, with the hint `--model rag`: a stage where no equation of these types isolates a
+//! joint (a general 6R; a chain with too few vectors satisfied to fix every joint), naming the
+//! joints left, the joints solved and the equations tried; and a chain whose sequences all
+//! fail the numeric check.
 
 use std::collections::HashMap;
 
 use robotc_symbolic::{ExprId, Graph, Node, SymbolId, contract_trig};
 
-use super::equations::collect::{Monomial, Poly, Probes, Var, collect, reads};
+use super::equations::collect::{Monomial, Poly, Probes, Var, collect, collect_expanded, expanded, reads};
 use super::equations::{Context, Form, Linear};
 use super::solve::wrap;
 use super::{ClosedForm, Elements, Method, Problem, Refusal, Step, Unknown};
@@ -47,6 +58,15 @@ const LEAVES: usize = 40;
 
 /// The candidates tried at each stage.
 const WIDTH: usize = 4;
+
+/// The simplest equations in two unknowns combined into pairs.
+const PAIRED_TWO: usize = 8;
+
+/// The simplest equations read for each set of unknowns left.
+const PER_SET: usize = 48;
+
+/// The simplest equations of each unknown (or pair of unknowns) combined into pairs.
+const PAIRED: usize = 12;
 
 /// One element equation of (2.11): left = right.
 #[derive(Clone, Debug)]
@@ -59,6 +79,13 @@ struct Equation {
     reads: u32,
     /// `U1(2,4)` or `UB1(2,4)`.
     source: String,
+    /// The unknowns each side reads.
+    left_reads: u32,
+    right_reads: u32,
+    /// The operations of `expr`: its simplicity.
+    size: usize,
+    /// `expr` expanded, once needed.
+    expanded: Option<ExprId>,
 }
 
 /// A candidate step.
@@ -79,6 +106,8 @@ struct Search<'a> {
     vars: Vec<Var>,
     equations: Vec<Equation>,
     polys: HashMap<(usize, Vec<usize>), Option<Poly>>,
+    /// The eliminations tried: (equations, unknown kept, unknown eliminated).
+    eliminations: HashMap<(usize, usize, usize, usize), Option<Candidate>>,
     leaves: usize,
     /// The deepest stage with no candidate: the unknowns solved there.
     stuck: Option<u32>,
@@ -105,7 +134,18 @@ impl<'a> Search<'a> {
         let mut g = problem.graph.clone();
         let vars = problem.unknowns.iter().map(|u| Var { symbol: u.symbol, prismatic: u.prismatic }).collect();
         let equations = equations(problem, &mut g);
-        Search { problem, g, probes, vars, equations, polys: HashMap::new(), leaves: 0, stuck: None, failed: None }
+        Search {
+            problem,
+            g,
+            probes,
+            vars,
+            equations,
+            polys: HashMap::new(),
+            eliminations: HashMap::new(),
+            leaves: 0,
+            stuck: None,
+            failed: None,
+        }
     }
 
     fn all(&self) -> u32 {
@@ -146,7 +186,15 @@ impl<'a> Search<'a> {
             return p.clone();
         }
         let vars: Vec<Var> = over.iter().map(|&k| self.vars[k]).collect();
-        let p = collect(&mut self.g, self.equations[e].expr, &vars).map(|mut p| {
+        let x = match self.equations[e].expanded {
+            Some(x) => x,
+            None => {
+                let x = expanded(&mut self.g, self.equations[e].expr);
+                self.equations[e].expanded = Some(x);
+                x
+            }
+        };
+        let p = collect_expanded(&mut self.g, x, &vars).map(|mut p| {
             let g = &self.g;
             p.terms.retain(|_, c| !self.probes.is_zero(g, *c));
             p
@@ -159,19 +207,41 @@ impl<'a> Search<'a> {
         let n = self.problem.unknowns.len();
         let mut single: Vec<Vec<(usize, Linear)>> = vec![Vec::new(); n];
         let mut double: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
-        for e in 0..self.equations.len() {
+        // the simplest equations of each set of unknowns left
+        let mut groups: HashMap<u32, Vec<usize>> = HashMap::new();
+        for (e, eq) in self.equations.iter().enumerate() {
+            let open = eq.reads & !solved;
+            if open != 0 && open.count_ones() <= 2 {
+                groups.entry(open).or_default().push(e);
+            }
+        }
+        let mut eligible: Vec<usize> = Vec::new();
+        for (_, mut es) in groups {
+            es.sort_by_key(|&e| (self.equations[e].size, e));
+            // the simplest, and every one whose sides separate the unknowns solved from the
+            // others (the equations of (2.11) as SYMORO+ reads them)
+            let separated = |eq: &Equation| {
+                (eq.left_reads & !solved == 0 && eq.right_reads & solved == 0)
+                    || (eq.right_reads & !solved == 0 && eq.left_reads & solved == 0)
+            };
+            for (k, e) in es.into_iter().enumerate() {
+                if k < PER_SET || separated(&self.equations[e]) {
+                    eligible.push(e);
+                }
+            }
+        }
+        eligible.sort_unstable();
+        for e in eligible {
             let open = self.equations[e].reads & !solved;
             let over: Vec<usize> = (0..n).filter(|&k| open & 1 << k != 0).collect();
-            if over.is_empty() || over.len() > 2 {
-                continue;
-            }
             let Some(p) = self.poly(e, &over) else { continue };
             // the unknowns that really occur
             let occurs: Vec<usize> =
                 (0..over.len()).filter(|&i| p.terms.keys().any(|m| m[i] != (0, 0))).map(|i| over[i]).collect();
             match occurs.as_slice() {
                 [k] => {
-                    let p = if over.len() == 1 { p } else { self.poly(e, &[*k]).expect("a polynomial in fewer unknowns") };
+                    let p =
+                        if over.len() == 1 { p } else { self.poly(e, &[*k]).expect("a polynomial in fewer unknowns") };
                     if let Some(l) = linear(&mut self.g, &p) {
                         single[*k].push((e, l));
                     }
@@ -181,12 +251,35 @@ impl<'a> Search<'a> {
             }
         }
         let mut out = Vec::new();
+        for eqs in &mut single {
+            // the simplest, and every one with numeric coefficients of S and C (a pair of them
+            // has a constant determinant: no singular case)
+            let mut sized: Vec<(bool, usize, usize, Linear)> = eqs
+                .iter()
+                .map(|&(e, l)| {
+                    let numeric = self.g.as_num(l.sin).is_some() && self.g.as_num(l.cos).is_some();
+                    (!numeric, self.size(&[l.sin, l.cos, l.rhs]), e, l)
+                })
+                .collect();
+            sized.sort_by_key(|&(_, size, e, _)| (size, e));
+            sized.dedup_by_key(|x| x.3);
+            let mut kept: Vec<(usize, Linear)> = sized.iter().take(PAIRED).map(|x| (x.2, x.3)).collect();
+            for x in sized.iter().skip(PAIRED).filter(|x| !x.0) {
+                kept.push((x.2, x.3));
+            }
+            *eqs = kept;
+        }
         for (k, eqs) in single.iter().enumerate() {
             let prismatic = self.vars[k].prismatic;
             for (i, &(e, l)) in eqs.iter().enumerate() {
                 if prismatic {
                     let size = self.size(&[l.sin, l.rhs]);
-                    out.push(Candidate { form: Form::Length(l), solves: vec![k], equations: vec![e], score: (1, 0, size) });
+                    out.push(Candidate {
+                        form: Form::Length(l),
+                        solves: vec![k],
+                        equations: vec![e],
+                        score: (1, 0, size),
+                    });
                     continue;
                 }
                 let form = Form::Angle(l);
@@ -215,18 +308,31 @@ impl<'a> Search<'a> {
                 }
             }
         }
+        out.sort_by_key(|c| c.score);
+        if out.len() >= WIDTH {
+            return out;
+        }
         let mut pairs: Vec<((usize, usize), Vec<usize>)> = double.into_iter().collect();
         pairs.sort();
-        for ((a, b), eqs) in pairs {
+        for ((a, b), mut eqs) in pairs {
+            eqs.sort_by_key(|&e| self.equations[e].size);
+            eqs.truncate(PAIRED_TWO);
             for i in 0..eqs.len() {
                 for &f in &eqs[i + 1..] {
                     let e = eqs[i];
                     match (self.vars[a].prismatic, self.vars[b].prismatic) {
                         (false, false) => {
                             for (u, v) in [(a, b), (b, a)] {
-                                if let Some(c) = self.eliminate(e, f, u, v) {
-                                    out.push(c);
-                                }
+                                let key = (e, f, u, v);
+                                let c = match self.eliminations.get(&key) {
+                                    Some(c) => c.clone(),
+                                    None => {
+                                        let c = self.eliminate(e, f, u, v);
+                                        self.eliminations.insert(key, c.clone());
+                                        c
+                                    }
+                                };
+                                out.extend(c);
                             }
                         }
                         (false, true) => out.extend(self.prismatic_pair(e, f, a, b)),
@@ -492,16 +598,21 @@ fn linear(g: &mut Graph, p: &Poly) -> Option<Linear> {
 /// Fi⁻¹ … F1⁻¹ U0 Fm⁻¹ … F(k+1)⁻¹ = F(i+1) … Fk (k = m: forward `Ui`; i = 0: backward
 /// `UB(m−k)`; both: mixed `Ui,B(m−k)`; only k = m when a vector of U0 is not satisfied); and,
 /// when P is satisfied and joint i+1 is revolute, the squared distance from the origin of
-/// frame i+1 (the translation of F(i+1) does not depend on its angle):
-/// ‖P(left) − P(F(i+1))‖² = ‖P(F(i+2) … Fk)‖², written `‖Ui,B(m−k)(·,4)‖²`.
+/// frame i+1 (the translation of F(i+1) does not depend on its angle) to the origin of frame k,
+/// measured in frame 0 (rotations keep it):
+/// ‖P(U0 Fm⁻¹ … F(k+1)⁻¹) − P(F1 … F(i+1))‖² = ‖P(F(i+2) … Fk)‖², written `‖Ui,B(m−k)(·,4)‖²`.
 fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
     let f = &problem.factors;
     let m = f.len();
     let all = problem.satisfy == Elements::ALL;
     let inv: Vec<Mat4> = f.iter().map(|x| x.rigid_inverse(g)).collect();
     let one = Mat4::identity(g);
-    // (name, left, right, i, F(i+2) … Fk)
-    let mut pairs: Vec<(String, Mat4, Mat4, usize, Mat4)> = Vec::new();
+    // (name, left, right, i, k, F(i+2) … Fk)
+    let mut pairs: Vec<(String, Mat4, Mat4, usize, usize, Mat4)> = Vec::new();
+    let mut prefix = vec![one; m + 1]; // prefix[k] = F1 … Fk
+    for k in 0..m {
+        prefix[k + 1] = prefix[k].mul(g, &f[k]);
+    }
     // u0b[k] = U0 Fm⁻¹ … F(k+1)⁻¹
     let mut u0b = vec![problem.desired; m + 1];
     for k in (0..m).rev() {
@@ -528,7 +639,7 @@ fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
                 (0, j) => format!("UB{j}"),
                 (i, j) => format!("U{i},B{j}"),
             };
-            pairs.push((name, left, right, i, tail));
+            pairs.push((name, left, right, i, k, tail));
         }
     }
     let symbols: Vec<SymbolId> = problem.unknowns.iter().map(|u| u.symbol).collect();
@@ -538,24 +649,42 @@ fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
         if matches!(g.node(expr), Node::Num(_)) {
             return;
         }
-        let mask = symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, expr, &[s]) { m | 1 << k } else { m });
-        out.push(Equation { left, right, expr, reads: mask, source });
+        let ops = |g: &Graph, e: ExprId| {
+            let c = robotc_symbolic::count_ops(g, &[e]);
+            (c.add + c.mul) as usize
+        };
+        let size = ops(g, expr);
+        let mask_of = |g: &Graph, e: ExprId| {
+            symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, e, &[s]) { m | 1 << k } else { m })
+        };
+        let (left_reads, right_reads) = (mask_of(g, left), mask_of(g, right));
+        out.push(Equation {
+            left,
+            right,
+            expr,
+            reads: left_reads | right_reads,
+            left_reads,
+            right_reads,
+            source,
+            size,
+            expanded: None,
+        });
     };
-    for (name, l, r, i, tail) in pairs {
+    for (name, l, r, i, k, tail) in pairs {
         for row in 0..3 {
             for col in (0..4).filter(|&s| problem.satisfy.column(s)) {
                 push(g, l.get(row, col), r.get(row, col), format!("{name}({},{})", row + 1, col + 1));
             }
         }
         if problem.satisfy.p && !problem.unknowns[i].prismatic {
-            let origin: Vec<ExprId> = (0..3).map(|row| f[i].get(row, 3)).collect();
-            if origin.iter().any(|&o| symbols.iter().any(|&s| reads(g, o, &[s]))) {
+            let origin: Vec<ExprId> = (0..3).map(|row| prefix[i + 1].get(row, 3)).collect();
+            if origin.iter().any(|&o| reads(g, o, &[symbols[i]])) {
                 continue;
             }
             let mut ls = Vec::new();
             let mut rs = Vec::new();
-            for row in 0..3 {
-                let d = g.sub(l.get(row, 3), origin[row]);
+            for (row, &o) in origin.iter().enumerate() {
+                let d = g.sub(u0b[k].get(row, 3), o);
                 ls.push(g.pow(d, 2));
                 let t = tail.get(row, 3);
                 rs.push(g.pow(t, 2));
@@ -599,4 +728,83 @@ fn verify(problem: &Problem, probes: &Probes, model: &ClosedForm) -> Result<(), 
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::inverse_geometric::{Request, problem};
+    use robotc_ir::{Expr, Frame, FrameRole, JointVar, Robot, Sigma, Structure};
+
+    /// A planar 2R arm and its tip frame (d = L2): frames j1, j2 revolute, j3 fixed.
+    fn planar() -> Robot {
+        let frame = |j: usize, d: &str, sigma: Sigma| Frame {
+            j,
+            name: format!("j{j}"),
+            ant: j - 1,
+            sigma,
+            mu: sigma != Sigma::Fixed,
+            role: FrameRole::Tree,
+            gamma: Expr::zero(),
+            b: Expr::zero(),
+            alpha: Expr::zero(),
+            d: if d.is_empty() { Expr::zero() } else { Expr::sym(d) },
+            theta: if sigma == Sigma::Fixed { Expr::zero() } else { Expr::sym(format!("t{j}")) },
+            r: Expr::zero(),
+            joint: (sigma != Sigma::Fixed).then(|| JointVar {
+                q: format!("t{j}"),
+                qp: format!("QP{j}"),
+                qdp: format!("QDP{j}"),
+            }),
+            stiffness: None,
+            composite: None,
+            limits: Default::default(),
+        };
+        Robot {
+            name: "Planar".into(),
+            structure: Structure::Tree,
+            frames: vec![frame(1, "", Sigma::Revolute), frame(2, "L1", Sigma::Revolute), frame(3, "L2", Sigma::Fixed)],
+            links: vec![],
+            loops: vec![],
+            params: vec![],
+            gravity: Default::default(),
+            base: Default::default(),
+        }
+    }
+
+    /// The equation of type 2 that an elimination leaves holds at every probe.
+    fn holds(s: &Search, c: &Candidate) {
+        let Form::Eliminated(_, l) = c.form else { panic!("not an elimination: {:?}", c.form) };
+        let u = s.problem.unknowns[c.solves[0]].symbol;
+        let x = s.g.clone();
+        for (k, p) in s.probes.points.iter().enumerate() {
+            let v = |e: ExprId| robotc_symbolic::evaluate(&x, &[e], &|y| p.values.get(&y).copied()).unwrap()[0];
+            let q = p.values[&u];
+            let r = v(l.sin) * q.sin() + v(l.cos) * q.cos() - v(l.rhs);
+            assert!(r.abs() < 1e-9, "probe {k}: residual {r}");
+        }
+    }
+
+    #[test]
+    fn two_equations_in_two_angles_eliminate_to_one_of_type_2() {
+        let robot = planar();
+        let request = Request { terminal: Some(3), satisfy: Some(Elements::parse("P").unwrap()), ..Default::default() };
+        let p = problem(&robot, &request).unwrap();
+        let probes = Probes::new(&p, 3, 5).unwrap();
+        let mut s = Search::new(&p, probes);
+        let find = |s: &Search, source: &str| s.equations.iter().position(|e| e.source == source).unwrap();
+        // L1 C1 + L2 C12 = PX, L1 S1 + L2 S12 = PY: t1 eliminated, type 8 in t2
+        let (e, f) = (find(&s, "U0(1,4)"), find(&s, "U0(2,4)"));
+        let c = s.eliminate(e, f, 1, 0).expect("type 8");
+        assert!(matches!(c.form, Form::Eliminated(8, _)), "{:?}", c.form);
+        holds(&s, &c);
+        // C1 PX + S1 PY − L1 = L2 C2, −S1 PX + C1 PY = L2 S2: t2 eliminated, type 6 in t1
+        let (e, f) = (find(&s, "U1(1,4)"), find(&s, "U1(2,4)"));
+        let c = s.eliminate(e, f, 0, 1).expect("type 6");
+        assert!(matches!(c.form, Form::Eliminated(6, _)), "{:?}", c.form);
+        holds(&s, &c);
+        // the whole model: two solutions (elbow up, elbow down), checked at the probes
+        let model = paul(&p).unwrap();
+        assert_eq!(model.generic_count(), 2);
+    }
 }
