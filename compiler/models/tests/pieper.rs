@@ -1,0 +1,308 @@
+//! Pieper's method (2.3.6) checked numerically: for random configurations q of each robot, the
+//! pose 0Tn(q) by the independent product of elementary matrices; every solution of the model
+//! reproduces it to 1e-9, q is among them, and the solutions are the ones a dense numeric
+//! search (Gauss–Newton from many random starts) finds, or the known count.
+
+mod common;
+
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+use common::{Rng, elementary, plain_0tj, robot, robots_of_text, symbol_values};
+use nalgebra::{DMatrix, DVector, Matrix4};
+use robotc_ir::{Robot, Sigma};
+use robotc_models::inverse_geometric::solve::wrap;
+use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, pieper::pieper, problem};
+
+const INPUTS: [[&str; 4]; 3] = [["SX", "NX", "AX", "PX"], ["SY", "NY", "AY", "PY"], ["SZ", "NZ", "AZ", "PZ"]];
+
+struct Case {
+    robot: Robot,
+    problem: Problem,
+    model: ClosedForm,
+    params: HashMap<String, f64>,
+    /// The path's elementary matrices at q = 0 and the index of their unknown.
+    factors: Vec<(Matrix4<f64>, Option<usize>)>,
+}
+
+fn case(robot: Robot, rng: &mut Rng) -> Case {
+    let problem = problem(&robot, &Request::default()).expect("a problem");
+    let model = pieper(&problem).unwrap_or_else(|r| panic!("{}: {r}", robot.name));
+    let params = symbol_values(&robot, rng);
+    let mut at_zero = params.clone();
+    for u in &problem.unknowns {
+        at_zero.insert(u.name.clone(), 0.0);
+    }
+    let factors = robot
+        .path_to_base(problem.terminal as usize)
+        .iter()
+        .rev()
+        .skip(1)
+        .map(|&j| {
+            let f = robot.frame(j).unwrap();
+            let index = f.joint.as_ref().and_then(|v| problem.unknowns.iter().position(|u| u.name == v.q));
+            (elementary(&robot, j, &at_zero), index)
+        })
+        .collect();
+    Case { robot, problem, model, params, factors }
+}
+
+impl Case {
+    fn values(&self, q: &[f64]) -> HashMap<String, f64> {
+        let mut v = self.params.clone();
+        for (u, &x) in self.problem.unknowns.iter().zip(q) {
+            v.insert(u.name.clone(), x);
+        }
+        v
+    }
+
+    /// 0Tn(q) by the plain product of elementary matrices.
+    fn pose(&self, q: &[f64]) -> Matrix4<f64> {
+        plain_0tj(&self.robot, self.problem.terminal as usize, &self.values(q))
+    }
+
+    /// 0Tn(q) for the numeric search: the elementary matrices at q = 0, times Rot(z, qj) or
+    /// Trans(z, qj) (the joint variable enters θ or r as q + offset).
+    fn fast_pose(&self, q: &[f64]) -> Matrix4<f64> {
+        let mut t = Matrix4::identity();
+        for (k, index) in &self.factors {
+            t *= k;
+            if let Some(i) = *index {
+                let x = q[i];
+                t *= if self.problem.unknowns[i].prismatic {
+                    Matrix4::new(1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., x, 0., 0., 0., 1.)
+                } else {
+                    let (s, c) = x.sin_cos();
+                    Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
+                };
+            }
+        }
+        t
+    }
+
+    fn solve(&self, pose: &Matrix4<f64>) -> Solutions {
+        let g = &self.model.graph;
+        let by_name: HashMap<&str, f64> =
+            (0..3).flat_map(|r| (0..4).map(move |s| (r, s))).map(|(r, s)| (INPUTS[r][s], pose[(r, s)])).collect();
+        self.model
+            .solve(&|s| {
+                let name = g.symbol_info(s).name.as_str();
+                by_name.get(name).copied().or_else(|| self.params.get(name).copied())
+            })
+            .expect("evaluation")
+    }
+
+    fn same(&self, a: &[f64], b: &[f64], tol: f64) -> bool {
+        a.iter().zip(b).zip(&self.problem.unknowns).all(|((x, y), u)| {
+            let d = if u.prismatic { x - y } else { wrap(x - y) };
+            d.abs() <= tol
+        })
+    }
+
+    fn random_q(&self, rng: &mut Rng) -> Vec<f64> {
+        self.problem.unknowns.iter().map(|u| if u.prismatic { rng.range(-1.0, 1.0) } else { rng.range(-PI, PI) }).collect()
+    }
+
+    /// Checks `poses` random poses; returns the solution counts.
+    fn check(&self, rng: &mut Rng, poses: usize, dense: bool) -> Vec<usize> {
+        let mut counts = Vec::new();
+        for _ in 0..poses {
+            let q = self.random_q(rng);
+            let pose = self.pose(&q);
+            let out = self.solve(&pose);
+            for s in &out.solutions {
+                let p = self.pose(&s.values);
+                let err = (p - pose).abs().max();
+                assert!(err < 1e-9, "{}: solution {:?} misses the pose of {q:?} by {err:e}", self.robot.name, s.values);
+                assert!(s.free.is_empty(), "{}: a family at a generic pose", self.robot.name);
+            }
+            assert!(
+                out.solutions.iter().any(|s| self.same(&s.values, &q, 1e-7)),
+                "{}: q = {q:?} is not among {:?}",
+                self.robot.name,
+                out.solutions
+            );
+            if dense {
+                for found in dense_search(self, &pose, rng) {
+                    assert!(
+                        out.solutions.iter().any(|s| self.same(&s.values, &found, 1e-6)),
+                        "{}: the numeric search finds {found:?}, the model gives {:?}",
+                        self.robot.name,
+                        out.solutions
+                    );
+                }
+            }
+            counts.push(out.solutions.len());
+        }
+        counts
+    }
+}
+
+/// Every configuration Gauss–Newton converges to from 200 random starts.
+fn dense_search(c: &Case, pose: &Matrix4<f64>, rng: &mut Rng) -> Vec<Vec<f64>> {
+    let n = c.problem.unknowns.len();
+    let residual = |q: &[f64]| {
+        let p = c.fast_pose(q);
+        DVector::from_iterator(12, (0..3).flat_map(|r| (0..4).map(move |s| (r, s))).map(|(r, s)| p[(r, s)] - pose[(r, s)]))
+    };
+    let mut found: Vec<Vec<f64>> = Vec::new();
+    for _ in 0..200 {
+        let mut q = c.random_q(rng);
+        for u in q.iter_mut().zip(&c.problem.unknowns).filter(|(_, u)| u.prismatic) {
+            *u.0 *= 3.0;
+        }
+        let mut ok = false;
+        for _ in 0..40 {
+            let r = residual(&q);
+            if r.norm() < 1e-13 {
+                ok = true;
+                break;
+            }
+            let mut j = DMatrix::zeros(12, n);
+            for k in 0..n {
+                let mut qp = q.clone();
+                qp[k] += 1e-7;
+                let rp = residual(&qp);
+                j.set_column(k, &((rp - &r) / 1e-7));
+            }
+            let step = j.svd(true, true).solve(&r, 1e-12).expect("svd");
+            for k in 0..n {
+                q[k] -= step[k].clamp(-0.5, 0.5);
+            }
+        }
+        if ok && !found.iter().any(|f| c.same(f, &q, 1e-6)) {
+            found.push(q);
+        }
+    }
+    found
+}
+
+fn file(path: &str) -> Robot {
+    robot(path)
+}
+
+#[test]
+fn industrial_arms_with_a_spherical_wrist_have_eight_solutions() {
+    let mut rng = Rng(11);
+    for path in ["std/robots/rx90.symo", "std/robots/puma560.symo", "examples/rx90.symo"] {
+        let c = case(file(path), &mut rng);
+        assert_eq!(c.model.generic_count(), 8, "{path}");
+        let counts = c.check(&mut rng, 20, false);
+        assert!(counts.iter().all(|&n| n == 8), "{path}: {counts:?}");
+    }
+}
+
+#[test]
+fn stanford_matches_the_numeric_search() {
+    let mut rng = Rng(12);
+    let c = case(file("std/robots/stanford.symo"), &mut rng);
+    let counts = c.check(&mut rng, 4, true);
+    assert!(counts.iter().all(|&n| n == 8), "{counts:?}");
+}
+
+/// The Fanuc's shoulder offset d2 makes the reach behind the first axis differ from the reach
+/// in front: 4 or 8 real solutions, as the numeric search finds.
+#[test]
+fn fanuc_matches_the_numeric_search() {
+    let mut rng = Rng(17);
+    let c = case(file("std/robots/fanuc_am100ib.symo"), &mut rng);
+    assert_eq!(c.model.generic_count(), 8);
+    c.check(&mut rng, 4, true);
+}
+
+/// A 6R with random α, d, r and a spherical joint at `first`, `first` + 1, `first` + 2: the
+/// axes meet when d(first+1) = r(first+1) = d(first+2) = 0.
+fn spherical_arm(rng: &mut Rng, first: usize) -> Robot {
+    let mut text = format!("robot Gen{first} {{\n");
+    for j in 1..=6 {
+        let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };
+        let alpha = if j == 1 { 0.0 } else { rng.range(0.3, 2.8) };
+        let mut d = if j == 1 { 0.0 } else { rng.range(-0.8, 0.8) };
+        let mut r = rng.range(-0.8, 0.8);
+        if j == first + 1 {
+            (d, r) = (0.0, 0.0);
+        }
+        if j == first + 2 {
+            d = 0.0;
+        }
+        text.push_str(&format!("    joint j{j} revolute on {on} {{ alpha = {alpha}, d = {d}, r = {r} }}\n"));
+    }
+    text.push('}');
+    robots_of_text("gen.symo", text).remove(0)
+}
+
+#[test]
+fn general_arms_with_a_spherical_joint_anywhere_match_the_numeric_search() {
+    let mut rng = Rng(13);
+    for first in [4, 1, 2, 3] {
+        for _ in 0..2 {
+            let robot = spherical_arm(&mut rng, first);
+            let c = case(robot, &mut rng);
+            assert_eq!(c.model.generic_count(), 8, "spherical joint at {first}");
+            c.check(&mut rng, 2, true);
+        }
+    }
+}
+
+#[test]
+fn three_prismatic_joints() {
+    let mut rng = Rng(14);
+    let mut text = "robot PRPRPR {\n".to_string();
+    for j in 1..=6 {
+        let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };
+        let kind = if j % 2 == 1 { "prismatic" } else { "revolute" };
+        let (alpha, d, r) = (rng.range(0.3, 2.8), rng.range(-0.8, 0.8), rng.range(-0.8, 0.8));
+        let fixed = if kind == "prismatic" { format!("theta = {r}") } else { format!("r = {r}") };
+        text.push_str(&format!("    joint j{j} {kind} on {on} {{ alpha = {alpha}, d = {d}, {fixed} }}\n"));
+    }
+    text.push('}');
+    let robot = robots_of_text("pr.symo", text).remove(0);
+    assert_eq!(robot.frames.iter().filter(|f| f.sigma == Sigma::Prismatic).count(), 3);
+    let c = case(robot, &mut rng);
+    assert_eq!(c.model.generic_count(), 2);
+    c.check(&mut rng, 3, true);
+}
+
+#[test]
+fn a_singular_wrist_is_a_family() {
+    let mut rng = Rng(15);
+    let c = case(file("std/robots/rx90.symo"), &mut rng);
+    for _ in 0..5 {
+        let mut q = c.random_q(&mut rng);
+        q[4] = 0.0;
+        let pose = c.pose(&q);
+        let out = c.solve(&pose);
+        assert!(!out.solutions.is_empty());
+        for s in &out.solutions {
+            assert_eq!(s.free, vec![3], "{:?}", out.solutions);
+            let err = (c.pose(&s.values) - pose).abs().max();
+            assert!(err < 1e-9, "{err:e}");
+        }
+    }
+}
+
+#[test]
+fn a_pose_out_of_reach_has_no_solution_and_a_reason() {
+    let mut rng = Rng(16);
+    let c = case(file("std/robots/rx90.symo"), &mut rng);
+    let mut pose = c.pose(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
+    pose[(0, 3)] += 5.0;
+    let out = c.solve(&pose);
+    assert!(out.solutions.is_empty());
+    assert!(out.reason().is_some_and(|r| r.contains("type 3")), "{:?}", out.reason());
+}
+
+#[test]
+fn robots_without_the_structure_are_refused_with_a_hint() {
+    for path in ["std/robots/ur5.symo", "std/robots/kuka_iiwa7.symo"] {
+        let robot = file(path);
+        let request = if robot.name.contains("iiwa") || robot.name.contains("IIWA") {
+            Request { known: vec!["t3".to_string()], ..Request::default() }
+        } else {
+            Request::default()
+        };
+        let Ok(p) = problem(&robot, &request) else { continue };
+        let r = pieper(&p).expect_err(path);
+        assert!(r.hint.as_deref().is_some_and(|h| h.contains("rag")), "{path}: {r}");
+    }
+}
