@@ -273,11 +273,16 @@ fn a_singular_wrist_is_a_family() {
         let pose = c.pose(&q);
         let out = c.solve(&pose);
         assert!(!out.solutions.is_empty());
+        // the position solutions whose wrist is singular are families in t4
+        let families: Vec<_> = out.solutions.iter().filter(|s| s.values[4].abs() < 1e-9).collect();
+        assert!(!families.is_empty(), "{:?}", out.solutions);
         for s in &out.solutions {
-            assert_eq!(s.free, vec![3], "{:?}", out.solutions);
+            let singular = s.values[4].abs() < 1e-9;
+            assert_eq!(s.free, if singular { vec![3] } else { vec![] }, "{:?}", out.solutions);
             let err = (c.pose(&s.values) - pose).abs().max();
             assert!(err < 1e-9, "{err:e}");
         }
+        assert!(families.iter().any(|s| c.same(&s.values[..3], &q[..3], 1e-7)));
     }
 }
 
@@ -292,17 +297,16 @@ fn a_pose_out_of_reach_has_no_solution_and_a_reason() {
     assert!(out.reason().is_some_and(|r| r.contains("type 3")), "{:?}", out.reason());
 }
 
+/// The UR5 (three parallel axes, no point where three meet) and a general 6R: refused, with
+/// the general method as the hint.
 #[test]
 fn robots_without_the_structure_are_refused_with_a_hint() {
-    for path in ["std/robots/ur5.symo", "std/robots/kuka_iiwa7.symo"] {
-        let robot = file(path);
-        let request = if robot.name.contains("iiwa") || robot.name.contains("IIWA") {
-            Request { known: vec!["t3".to_string()], ..Request::default() }
-        } else {
-            Request::default()
-        };
-        let Ok(p) = problem(&robot, &request) else { continue };
-        let r = pieper(&p).expect_err(path);
-        assert!(r.hint.as_deref().is_some_and(|h| h.contains("rag")), "{path}: {r}");
+    let mut rng = Rng(18);
+    let general = spherical_arm(&mut rng, 0);
+    for robot in [file("std/robots/ur5.symo"), general] {
+        let p = problem(&robot, &Request::default()).expect("a problem");
+        let r = pieper(&p).expect_err(&robot.name);
+        assert!(r.obstacle.contains("no three intersecting revolute axes"), "{}: {r}", robot.name);
+        assert!(r.hint.as_deref().is_some_and(|h| h.contains("--model rag")), "{}: {r}", robot.name);
     }
 }

@@ -71,14 +71,27 @@ impl Builder {
     }
 
     /// Type 3: a·Cφ + b·Sφ + c = 0 (`pre`: intermediates computed first).
-    pub fn type3(&mut self, mut pre: Vec<Named>, joint: Joint, [a, b, c]: [ExprId; 3], source: String) {
+    pub fn type3(&mut self, pre: Vec<Named>, joint: Joint, abc: [ExprId; 3], source: String) {
+        self.type3_with(pre, joint, abc, None, source);
+    }
+
+    /// Type 3 with the discriminant a² + b² − c² written by the caller, over the step's X, Y,
+    /// Z (`disc(builder, X, Y, Z)`), in a form that does not cancel near a double root.
+    pub fn type3_with(
+        &mut self,
+        mut pre: Vec<Named>,
+        joint: Joint,
+        [a, b, c]: [ExprId; 3],
+        disc: Option<ExprId>,
+        source: String,
+    ) {
         let k = self.next_number();
         let x = self.name(&mut pre, &format!("X{k}"), a);
         let y = self.name(&mut pre, &format!("Y{k}"), b);
         let z = self.name(&mut pre, &format!("Z{k}"), c);
         let (x2, y2, z2) = (self.g.pow(x, 2), self.g.pow(y, 2), self.g.pow(z, 2));
         let r2 = self.g.add2(x2, y2);
-        let disc = self.g.sub(r2, z2);
+        let disc = disc.unwrap_or_else(|| self.g.sub(r2, z2));
         let dsym = self.fresh(&format!("D{k}"));
         pre.push(Named { name: self.g.symbol_info(dsym).name.clone(), symbol: dsym, expr: disc });
         let d = self.g.sym(dsym);

@@ -214,7 +214,7 @@ fn spherical_model(
     let pre = product(&mut b.g, &before);
     let post = product(&mut b.g, &problem.factors[last + 1..]);
     let m = orientation_target(&mut b.g, &pre, &problem.desired, &post);
-    orientation::solve(&mut b, m, &a[mid], &a[last], group.map(|k| joints[k]), &format!("orientation of {group_names}"));
+    orientation::solve(&mut b, probe, m, &a[mid], &a[last], group.map(|k| joints[k]), &format!("orientation of {group_names}"));
     let notes = vec![
         format!("the axes of {group_names} meet in one point (a spherical joint, 2.3.6)"),
         format!(
@@ -269,7 +269,7 @@ fn three_prismatic(problem: &Problem, g: Graph, probe: &Probe, a: &[Mat4], joint
     }
     let m = orientation_target(&mut b.g, &pre, &problem.desired, &post);
     let rev_names = rev.iter().map(|&k| names[k].as_str()).collect::<Vec<_>>().join(", ");
-    orientation::solve(&mut b, m, &rb, &rc, [joints[rev[0]], joints[rev[1]], joints[rev[2]]], &format!("orientation of {rev_names}"));
+    orientation::solve(&mut b, probe, m, &rb, &rc, [joints[rev[0]], joints[rev[1]], joints[rev[2]]], &format!("orientation of {rev_names}"));
     // P(U0) = Σ r_k·(R(F1 … F(k−1)·A_k)·z) + P at r = 0
     let mut t = Mat4::identity(&mut b.g);
     let mut columns: Vec<Vec3> = Vec::new();

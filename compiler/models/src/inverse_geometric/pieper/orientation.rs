@@ -12,7 +12,7 @@
 
 use robotc_symbolic::ExprId;
 
-use super::algebra::{Joint, Ring, Solved};
+use super::algebra::{Joint, Probe, Ring, Solved};
 use super::forms::Builder;
 use crate::geometric::Mat4;
 
@@ -41,8 +41,46 @@ fn transpose(m: &[[ExprId; 3]; 3]) -> [[ExprId; 3]; 3] {
     std::array::from_fn(|r| std::array::from_fn(|s| m[s][r]))
 }
 
+/// The discriminant s² − (M33 − w)² of the middle angle (s² = a² + b², w = bz·cz) when the
+/// wrist can be singular (an extreme w ± s of M33 is ±1): near the singularity 1 ∓ M33 is
+/// small and cancels; 1 − M33² = M13² + M23² does not. So, with |m|² = M13² + M23²:
+/// w = 0, s = 1 (orthogonal axes, every industrial wrist): |m|²; w + s = 1:
+/// |m|²·(M33 − w + s)/(1 + M33); w − s = −1: |m|²·(w + s − M33)/(1 − M33). `None` otherwise
+/// (the singular wrist cannot occur).
+fn stable_discriminant(b: &mut Builder, probe: &Probe, [a, bb]: [ExprId; 2], w: ExprId, m: [[ExprId; 3]; 3]) -> Option<ExprId> {
+    let (a2, b2) = (b.g.pow(a, 2), b.g.pow(bb, 2));
+    let s2 = b.g.add2(a2, b2);
+    let s = b.g.sqrt(s2);
+    let one = b.g.int(1);
+    let (m13, m23) = (b.g.pow(m[0][2], 2), b.g.pow(m[1][2], 2));
+    let mm = b.g.add2(m13, m23);
+    let s2m1 = b.g.sub(s2, one);
+    if probe.zero(&b.g, w) && probe.zero(&b.g, s2m1) {
+        return Some(mm);
+    }
+    let m33 = m[2][2];
+    let top = b.g.add2(w, s);
+    let top1 = b.g.sub(top, one);
+    let bottom = b.g.sub(w, s);
+    let bottom1 = b.g.add2(bottom, one);
+    if probe.zero(&b.g, top1) {
+        // (w + s − M33)(M33 − w + s), w + s − M33 = 1 − M33 = |m|²/(1 + M33)
+        let f = b.g.sub(m33, bottom);
+        let den = b.g.add2(one, m33);
+        let num = b.g.mul2(mm, f);
+        return Some(b.g.div(num, den));
+    }
+    if probe.zero(&b.g, bottom1) {
+        let f = b.g.sub(top, m33);
+        let den = b.g.sub(one, m33);
+        let num = b.g.mul2(mm, f);
+        return Some(b.g.div(num, den));
+    }
+    None
+}
+
 /// The three steps of the orientation problem; `what`: the problem in words.
-pub fn solve(b: &mut Builder, m: [[ExprId; 3]; 3], rb: &Mat4, rc: &Mat4, joints: [Joint; 3], what: &str) {
+pub fn solve(b: &mut Builder, probe: &Probe, m: [[ExprId; 3]; 3], rb: &Mat4, rc: &Mat4, joints: [Joint; 3], what: &str) {
     let [ja, jb, jc] = joints;
     let k = b.next_number();
     let mut pre = Vec::new();
@@ -64,7 +102,8 @@ pub fn solve(b: &mut Builder, m: [[ExprId; 3]; 3], rb: &Mat4, rc: &Mat4, joints:
     let t = b.g.mul2(bv[2], cv[2]);
     let c = b.g.sub(t, ms[2][2]);
     let qb = b.names[jb.unknown].clone();
-    b.type3(pre, jb, [a, bb, c], format!("{what}: the (3,3) element (2.13), in {qb}"));
+    let disc = stable_discriminant(b, probe, [a, bb], t, ms);
+    b.type3_with(pre, jb, [a, bb, c], disc, format!("{what}: the (3,3) element (2.13), in {qb}"));
     // φa
     let rzb = rot_z(b, jb);
     let kb = mul3(b, &rb, &rzb);
@@ -79,7 +118,7 @@ pub fn solve(b: &mut Builder, m: [[ExprId; 3]; 3], rb: &Mat4, rc: &Mat4, joints:
     let y = b.g.sub(t1, t2);
     let (qa, qc) = (b.names[ja.unknown].clone(), b.names[jc.unknown].clone());
     let why = format!("the axes of {qa} and {qc} are aligned (a singular wrist): {qa} is free, {qa} ± {qc} is determined");
-    b.type4(Vec::new(), ja, [x, y], kv.to_vec(), why, format!("{what}: the third column (2.13), {qa}"), vec![]);
+    b.type4(Vec::new(), ja, [x, y], mv.to_vec(), why, format!("{what}: the third column (2.13), {qa}"), vec![]);
     // φc
     let rza = rot_z(b, ja);
     let lhs = mul3(b, &transpose(&kk), &transpose(&rza));
