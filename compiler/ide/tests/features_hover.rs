@@ -154,8 +154,9 @@ fn robot_hover_shows_the_model_table_op_counts() {
 }
 
 /// The files of `std/robots` and `examples`: every robot's hover has the inverse geometric
-/// model's line, as `igm_summary` gives it (a method and a count, or a short reason), and a
-/// lens exactly where a method applies.
+/// model's line (a method and its number of solutions, or a short reason), and its lens says
+/// the same, exactly where a method applies. (That the line is `igm_summary`'s is checked on
+/// the RX-90 above.)
 #[test]
 fn igm_hover_and_lens_of_every_robot() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -165,6 +166,7 @@ fn igm_hover_and_lens_of_every_robot() {
         .filter(|p| p.extension().is_some_and(|e| e == "symo"))
         .collect();
     files.sort();
+    let prefix = format!("- {} (`{}`): ", IGM.title, IGM.id);
     let mut seen = 0;
     for file in files {
         let text = std::fs::read_to_string(&file).unwrap();
@@ -175,29 +177,26 @@ fn igm_hover_and_lens_of_every_robot() {
         for item in &tree.items {
             let robotc_syntax::ast::Item::Robot(r) = item else { continue };
             let hover = a.hover(&f.main(), r.name.span.start).unwrap().expect("a hover on the robot").markdown;
-            let Some(line) = hover.lines().find(|l| l.starts_with(&format!("- {} (`{}`): ", IGM.title, IGM.id))) else {
+            let Some(line) = hover.lines().find_map(|l| l.strip_prefix(&prefix)) else {
                 panic!("{}: no inverse geometric model line in\n{hover}", file.display());
             };
-            let robot = robot_ir(&text, &r.name.text);
-            let summary = igm_summary(&robot);
-            assert!(line.ends_with(&summary.text()), "{}: `{line}` is not `{}`", file.display(), summary.text());
-            assert!(line.chars().count() < 260, "{}: a long line `{line}`", file.display());
+            assert!(line.chars().count() < 240, "{}: a long line `{line}`", file.display());
             let lens = lenses.iter().find(|l| l.range == r.name.span && l.title.starts_with(IGM.title));
-            let want = match &summary {
-                IgmSummary::ClosedForm { method, solutions } => {
-                    Some(format!("{}, {solutions} solution", method_title(*method)))
+            // `Paul's method (`pau`), 8 solutions in general` → the lens `Paul's method, 8 solutions`
+            let want = match line.split_once(" (`") {
+                _ if line.starts_with("none: ") => None,
+                Some((method, rest)) if rest.contains(" solution") => {
+                    let count = rest.split(", ").nth(1).and_then(|c| c.split(" in general").next()).unwrap_or(rest);
+                    Some(format!("{method}, {count}"))
                 }
-                IgmSummary::General => {
-                    Some(method_title(robotc_models::inverse_geometric::Method::General).to_string())
-                }
-                IgmSummary::Refused(_) => None,
+                _ => Some(method_title(robotc_models::inverse_geometric::Method::General).to_string()),
             };
             match (lens, want) {
                 (Some(l), Some(w)) => {
                     assert!(l.title.contains(&w), "{}: lens `{}` lacks `{w}`", file.display(), l.title)
                 }
                 (None, None) => {}
-                (l, w) => panic!("{}: lens {l:?}, expected {w:?}", file.display()),
+                (l, w) => panic!("{}: lens {l:?}, expected {w:?} (hover `{line}`)", file.display()),
             }
             seen += 1;
         }
