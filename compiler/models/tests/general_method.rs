@@ -41,14 +41,20 @@ fn case(robot: Robot, rng: &mut Rng) -> Case {
 }
 
 fn distance(a: &[f64], b: &[f64], prismatic: &[bool]) -> f64 {
-    a.iter().zip(b).zip(prismatic).map(|((x, y), &p)| if p { (x - y).abs() } else { wrap(x - y).abs() }).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .zip(prismatic)
+        .map(|((x, y), &p)| if p { (x - y).abs() } else { wrap(x - y).abs() })
+        .fold(0.0, f64::max)
 }
 
 /// Checks `poses` random reachable poses; returns the solution counts.
 fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize) -> Vec<usize> {
     let values = |s: &str| c.values.get(s).copied();
     let prismatic: Vec<bool> = c.problem.unknowns.iter().map(|u| u.prismatic).collect();
-    let qs: Vec<Vec<f64>> = (0..poses).map(|_| prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.1, 3.1) }).collect()).collect();
+    let qs: Vec<Vec<f64>> = (0..poses)
+        .map(|_| prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.1, 3.1) }).collect())
+        .collect();
     let targets: Vec<[[f64; 4]; 3]> = qs.iter().map(|q| c.problem.u0_at(q, &values).unwrap()).collect();
     let t = std::time::Instant::now();
     let answers = general::solve_numeric(&c.problem, &targets, &values).unwrap();
@@ -60,7 +66,10 @@ fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize) -> Vec<usize> {
         let sols: Vec<&Vec<f64>> = answer.solutions.iter().map(|s| &s.values).collect();
         for s in &sols {
             let u0 = c.problem.u0_at(s, &values).unwrap();
-            let err = (0..3).flat_map(|r| (0..4).map(move |k| (r, k))).map(|(r, k)| (u0[r][k] - target[r][k]).abs()).fold(0.0, f64::max);
+            let err = (0..3)
+                .flat_map(|r| (0..4).map(move |k| (r, k)))
+                .map(|(r, k)| (u0[r][k] - target[r][k]).abs())
+                .fold(0.0, f64::max);
             assert!(err <= REPRODUCED, "{name}: solution {s:?} misses the pose by {err:e}");
         }
         assert!(sols.iter().any(|s| distance(s, q, &prismatic) <= 1e-7), "{name}: q = {q:?} not among {sols:?}");
@@ -70,7 +79,11 @@ fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize) -> Vec<usize> {
                 t[(r, k)] = target[r][k];
             }
         }
-        let dense = model.igm_search(c.problem.terminal as usize, &t, &Search { starts, seed: 0x5EED ^ counts.len() as u64, reach: 2.0 });
+        let dense = model.igm_search(
+            c.problem.terminal as usize,
+            &t,
+            &Search { starts, seed: 0x5EED ^ counts.len() as u64, reach: 2.0 },
+        );
         for d in &dense {
             assert!(
                 sols.iter().any(|s| distance(s, d, &prismatic) <= 1e-6),
@@ -97,7 +110,12 @@ fn general_6r_robots_give_every_solution_of_a_dense_search() {
 #[test]
 fn std_robots_give_their_known_counts() {
     let mut rng = Rng(0xBB67_AE85_84CA_A73B);
-    for (file, want) in [("std/robots/rx90.symo", 8), ("std/robots/puma560.symo", 8), ("std/robots/ur5.symo", 8), ("std/robots/stanford.symo", 0)] {
+    for (file, want) in [
+        ("std/robots/rx90.symo", 8),
+        ("std/robots/puma560.symo", 8),
+        ("std/robots/ur5.symo", 8),
+        ("std/robots/stanford.symo", 0),
+    ] {
         let c = case(robot(file), &mut rng);
         let t = std::time::Instant::now();
         let counts = check(&c, 3, &mut rng, 300);
@@ -118,7 +136,8 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         let c = case(r, &mut rng);
         let values = |s: &str| c.values.get(s).copied();
         let prismatic: Vec<bool> = c.problem.unknowns.iter().map(|u| u.prismatic).collect();
-        let q: Vec<f64> = prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect();
+        let q: Vec<f64> =
+            prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect();
         let u0 = c.problem.u0_at(&q, &values).unwrap();
         let mut named: std::collections::HashMap<String, f64> = c.values.clone();
         for (k, u) in c.problem.unknowns.iter().enumerate() {
@@ -143,11 +162,23 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         for i in 0..14 {
             for j in 0..9 {
                 let s = out[&format!("A{}{}", i + 1, j + 1)];
-                assert!((s - num.a[(i, j)]).abs() <= 1e-10 * scale, "{name}: A{}{} = {s} vs {}", i + 1, j + 1, num.a[(i, j)]);
+                assert!(
+                    (s - num.a[(i, j)]).abs() <= 1e-10 * scale,
+                    "{name}: A{}{} = {s} vs {}",
+                    i + 1,
+                    j + 1,
+                    num.a[(i, j)]
+                );
             }
             for j in 0..8 {
                 let s = out[&format!("B{}{}", i + 1, j + 1)];
-                assert!((s - num.b[(i, j)]).abs() <= 1e-10 * scale, "{name}: B{}{} = {s} vs {}", i + 1, j + 1, num.b[(i, j)]);
+                assert!(
+                    (s - num.b[(i, j)]).abs() <= 1e-10 * scale,
+                    "{name}: B{}{} = {s} vs {}",
+                    i + 1,
+                    j + 1,
+                    num.b[(i, j)]
+                );
             }
         }
         // E(x1) X2 = 0 at the configuration; its rows span those of D T
@@ -161,7 +192,8 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         let residual = (&e * &x2v).amax();
         assert!(residual <= 1e-8 * (1.0 + e.amax()) * (1.0 + x2v.amax()), "{name}: E X2 = {residual:e}");
         assert!(e.amax() > 1e-6, "{name}: E vanishes");
-        let t = robotc_models::inverse_geometric::general::numeric::x1_of_x2((prismatic[order[1]], prismatic[order[2]]));
+        let t =
+            robotc_models::inverse_geometric::general::numeric::x1_of_x2((prismatic[order[1]], prismatic[order[2]]));
         let dt = &num.d * t;
         let rank = |m: &nalgebra::DMatrix<f64>| {
             let s = m.singular_values();

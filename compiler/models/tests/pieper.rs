@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use common::{Rng, elementary, plain_0tj, robot, robots_of_text, symbol_values};
-use nalgebra::{DMatrix, DVector, Matrix4};
+use nalgebra::{Matrix4, SMatrix, SVector};
 use robotc_ir::{Robot, Sigma};
 use robotc_models::inverse_geometric::solve::wrap;
 use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, pieper::pieper, problem};
@@ -61,20 +61,31 @@ impl Case {
         plain_0tj(&self.robot, self.problem.terminal as usize, &self.values(q))
     }
 
-    /// 0Tn(q) for the numeric search: the elementary matrices at q = 0, times Rot(z, qj) or
-    /// Trans(z, qj) (the joint variable enters θ or r as q + offset).
-    fn fast_pose(&self, q: &[f64]) -> Matrix4<f64> {
-        let mut t = Matrix4::identity();
+    /// 0Tn(q) for the numeric search, in plain arrays: the elementary matrices at q = 0,
+    /// times Rot(z, qj) or Trans(z, qj) (the joint variable enters θ or r as q + offset).
+    fn fast_pose(&self, q: &[f64]) -> [[f64; 4]; 3] {
+        let mut t = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
         for (k, index) in &self.factors {
-            t *= k;
+            // t ← t·k
+            let mut n = [[0.0; 4]; 3];
+            for r in 0..3 {
+                for s in 0..4 {
+                    n[r][s] = (0..3).map(|i| t[r][i] * k[(i, s)]).sum::<f64>() + if s == 3 { t[r][3] } else { 0.0 };
+                }
+            }
+            t = n;
             if let Some(i) = *index {
                 let x = q[i];
-                t *= if self.problem.unknowns[i].prismatic {
-                    Matrix4::new(1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., x, 0., 0., 0., 1.)
-                } else {
-                    let (s, c) = x.sin_cos();
-                    Matrix4::new(c, -s, 0., 0., s, c, 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.)
-                };
+                for row in &mut t {
+                    if self.problem.unknowns[i].prismatic {
+                        row[3] += row[2] * x;
+                    } else {
+                        let (sn, cs) = x.sin_cos();
+                        let (a, b) = (row[0], row[1]);
+                        row[0] = a * cs + b * sn;
+                        row[1] = -a * sn + b * cs;
+                    }
+                }
             }
         }
         t
@@ -100,7 +111,11 @@ impl Case {
     }
 
     fn random_q(&self, rng: &mut Rng) -> Vec<f64> {
-        self.problem.unknowns.iter().map(|u| if u.prismatic { rng.range(-1.0, 1.0) } else { rng.range(-PI, PI) }).collect()
+        self.problem
+            .unknowns
+            .iter()
+            .map(|u| if u.prismatic { rng.range(-1.0, 1.0) } else { rng.range(-PI, PI) })
+            .collect()
     }
 
     /// Checks `poses` random poses; returns the solution counts.
@@ -138,35 +153,43 @@ impl Case {
     }
 }
 
-/// Every configuration Gauss–Newton converges to from 200 random starts.
+/// Every configuration Gauss–Newton (damped normal equations) converges to from 300 random
+/// starts.
 fn dense_search(c: &Case, pose: &Matrix4<f64>, rng: &mut Rng) -> Vec<Vec<f64>> {
-    let n = c.problem.unknowns.len();
+    assert_eq!(c.problem.unknowns.len(), 6);
     let residual = |q: &[f64]| {
         let p = c.fast_pose(q);
-        DVector::from_iterator(12, (0..3).flat_map(|r| (0..4).map(move |s| (r, s))).map(|(r, s)| p[(r, s)] - pose[(r, s)]))
+        SVector::<f64, 12>::from_iterator(
+            (0..3).flat_map(|r| (0..4).map(move |s| (r, s))).map(|(r, s)| p[r][s] - pose[(r, s)]),
+        )
     };
     let mut found: Vec<Vec<f64>> = Vec::new();
-    for _ in 0..200 {
+    for _ in 0..300 {
         let mut q = c.random_q(rng);
-        for u in q.iter_mut().zip(&c.problem.unknowns).filter(|(_, u)| u.prismatic) {
-            *u.0 *= 3.0;
+        for (x, u) in q.iter_mut().zip(&c.problem.unknowns) {
+            if u.prismatic {
+                *x *= 3.0;
+            }
         }
         let mut ok = false;
-        for _ in 0..40 {
+        for it in 0..40 {
             let r = residual(&q);
             if r.norm() < 1e-13 {
                 ok = true;
                 break;
             }
-            let mut j = DMatrix::zeros(12, n);
-            for k in 0..n {
+            if it >= 20 && r.norm() > 1e-2 {
+                break;
+            }
+            let mut j = SMatrix::<f64, 12, 6>::zeros();
+            for k in 0..6 {
                 let mut qp = q.clone();
                 qp[k] += 1e-7;
-                let rp = residual(&qp);
-                j.set_column(k, &((rp - &r) / 1e-7));
+                j.set_column(k, &((residual(&qp) - r) / 1e-7));
             }
-            let step = j.svd(true, true).solve(&r, 1e-12).expect("svd");
-            for k in 0..n {
+            let n = j.transpose() * j + SMatrix::<f64, 6, 6>::identity() * 1e-12;
+            let Some(step) = n.lu().solve(&(j.transpose() * r)) else { break };
+            for k in 0..6 {
                 q[k] -= step[k].clamp(-0.5, 0.5);
             }
         }

@@ -178,8 +178,7 @@ pub(crate) fn system(l: &Loop) -> Result<System, String> {
             (0..3).for_each(|i| r[i][j][e] = f[i]);
         }
     }
-    let a: [DMatrix<f64>; 3] =
-        std::array::from_fn(|i| DMatrix::from_fn(14, 9, |e, col| c[i][X1[col].0][X1[col].1][e]));
+    let a: [DMatrix<f64>; 3] = std::array::from_fn(|i| DMatrix::from_fn(14, 9, |e, col| c[i][X1[col].0][X1[col].1][e]));
     let mut a = a;
     for e in 0..14 {
         a[0][(e, 8)] -= r[0][0][e];

@@ -35,11 +35,8 @@ pub(crate) fn real_eigenvalues(p: &[DMatrix<f64>]) -> Vec<Root> {
     let d = p.len() - 1;
     let n = p[0].nrows();
     let at = |t: f64| p.iter().rev().fold(DMatrix::<f64>::zeros(n, n), |acc, m| acc * t + m);
-    let (t0, lead) = SHIFTS
-        .iter()
-        .map(|&t| (t, at(t)))
-        .max_by(|a, b| rcond(&a.1).total_cmp(&rcond(&b.1)))
-        .expect("shifts");
+    let (t0, lead) =
+        SHIFTS.iter().map(|&t| (t, at(t))).max_by(|a, b| rcond(&a.1).total_cmp(&rcond(&b.1))).expect("shifts");
     if rcond(&lead) < 1e-14 {
         return Vec::new();
     }
@@ -88,7 +85,8 @@ mod tests {
         let p1 = diag(&[-3.0, 2.5, 1.0]);
         let p2 = diag(&[1.0, 1.0, 0.0]);
         let roots = real_eigenvalues(&[p0, p1, p2]);
-        let mut finite: Vec<f64> = roots.iter().filter_map(|r| if let Root::Finite(x) = r { Some(*x) } else { None }).collect();
+        let mut finite: Vec<f64> =
+            roots.iter().filter_map(|r| if let Root::Finite(x) = r { Some(*x) } else { None }).collect();
         finite.sort_by(f64::total_cmp);
         let want = [-3.0, 0.5, 1.0, 2.0, 4.0];
         assert_eq!(finite.len(), want.len(), "{roots:?}");

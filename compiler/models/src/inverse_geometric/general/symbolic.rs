@@ -210,7 +210,8 @@ pub fn general_listing(problem: &Problem, stop: Stop, options: &ModelOptions) ->
         x: z.clone(),
         then: None,
     };
-    let zs: Vec<Vec<ExprId>> = z.iter().map(|row| row.iter().map(|name| g.var(name, SymbolKind::GENERIC)).collect()).collect();
+    let zs: Vec<Vec<ExprId>> =
+        z.iter().map(|row| row.iter().map(|name| g.var(name, SymbolKind::GENERIC)).collect()).collect();
     // D_i = A_i(rest) − B(rest, C) Z_i
     let d: [Vec<Vec<ExprId>>; 3] = std::array::from_fn(|i| {
         rest.iter()
@@ -433,7 +434,8 @@ impl Sampler {
     fn matrix(&self, g: &Graph, m: &[Vec<ExprId>], k: usize) -> DMatrix<f64> {
         let ids: Vec<ExprId> = m.iter().flatten().copied().collect();
         let point = &self.points[k];
-        let v = evaluate(g, &ids, &|s| point.get(&s).copied().or(g.symbol_info(s).value)).unwrap_or_else(|_| vec![f64::NAN; ids.len()]);
+        let v = evaluate(g, &ids, &|s| point.get(&s).copied().or(g.symbol_info(s).value))
+            .unwrap_or_else(|_| vec![f64::NAN; ids.len()]);
         DMatrix::from_row_slice(m.len(), m[0].len(), &v)
     }
 

@@ -23,7 +23,6 @@ pub fn point(g: &mut Graph, m: &Mat4, v: Vec3) -> Vec3 {
     })
 }
 
-
 /// `Rᵀ · v`, R the rotation of `m`.
 pub fn rotate_back(g: &mut Graph, m: &Mat4, v: Vec3) -> Vec3 {
     std::array::from_fn(|r| {

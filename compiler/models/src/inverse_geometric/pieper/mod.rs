@@ -111,7 +111,13 @@ use crate::geometric::Mat4;
 
 /// The centre C of the spherical joint `group`: its coordinates on the axis of the first
 /// joint in the frame after A(first), and in the frame after the last joint.
-fn spherical(g: &mut Graph, probe: &Probe, a: &[Mat4], joints: &[Joint], group: [usize; 3]) -> Result<(Vec3, Vec3), String> {
+fn spherical(
+    g: &mut Graph,
+    probe: &Probe,
+    a: &[Mat4],
+    joints: &[Joint],
+    group: [usize; 3],
+) -> Result<(Vec3, Vec3), String> {
     if group.iter().any(|&k| joints[k].prismatic) {
         return Err("not three revolute joints".to_string());
     }
@@ -162,7 +168,14 @@ fn product(g: &mut Graph, ms: &[Mat4]) -> Mat4 {
 }
 
 /// The position chain of a spherical joint at `group`: post·U0⁻¹·pre·p = C(tip side).
-fn spherical_chain(g: &mut Graph, problem: &Problem, a: &[Mat4], joints: &[Joint], group: [usize; 3], centre: (Vec3, Vec3)) -> Chain3 {
+fn spherical_chain(
+    g: &mut Graph,
+    problem: &Problem,
+    a: &[Mat4],
+    joints: &[Joint],
+    group: [usize; 3],
+    centre: (Vec3, Vec3),
+) -> Chain3 {
     let [first, _, last] = group;
     let u0i = problem.desired.rigid_inverse(g);
     // the point on the side of the base, in the frame after J(first − 1)
@@ -214,7 +227,15 @@ fn spherical_model(
     let pre = product(&mut b.g, &before);
     let post = product(&mut b.g, &problem.factors[last + 1..]);
     let m = orientation_target(&mut b.g, &pre, &problem.desired, &post);
-    orientation::solve(&mut b, probe, m, &a[mid], &a[last], group.map(|k| joints[k]), &format!("orientation of {group_names}"));
+    orientation::solve(
+        &mut b,
+        probe,
+        m,
+        &a[mid],
+        &a[last],
+        group.map(|k| joints[k]),
+        &format!("orientation of {group_names}"),
+    );
     let notes = vec![
         format!("the axes of {group_names} meet in one point (a spherical joint, 2.3.6)"),
         format!(
@@ -249,7 +270,13 @@ fn finish(problem: &Problem, b: Builder, notes: Vec<String>) -> ClosedForm {
 
 /// Three prismatic joints: the orientation from the three revolute ones, then the position,
 /// linear in the prismatic variables.
-fn three_prismatic(problem: &Problem, g: Graph, probe: &Probe, a: &[Mat4], joints: &[Joint]) -> Result<ClosedForm, String> {
+fn three_prismatic(
+    problem: &Problem,
+    g: Graph,
+    probe: &Probe,
+    a: &[Mat4],
+    joints: &[Joint],
+) -> Result<ClosedForm, String> {
     let names: Vec<String> = problem.unknowns.iter().map(|u| u.name.clone()).collect();
     let mut b = Builder { g, steps: Vec::new(), names: names.clone() };
     let rev: Vec<usize> = joints.iter().filter(|j| !j.prismatic).map(|j| j.unknown).collect();
@@ -269,7 +296,15 @@ fn three_prismatic(problem: &Problem, g: Graph, probe: &Probe, a: &[Mat4], joint
     }
     let m = orientation_target(&mut b.g, &pre, &problem.desired, &post);
     let rev_names = rev.iter().map(|&k| names[k].as_str()).collect::<Vec<_>>().join(", ");
-    orientation::solve(&mut b, probe, m, &rb, &rc, [joints[rev[0]], joints[rev[1]], joints[rev[2]]], &format!("orientation of {rev_names}"));
+    orientation::solve(
+        &mut b,
+        probe,
+        m,
+        &rb,
+        &rc,
+        [joints[rev[0]], joints[rev[1]], joints[rev[2]]],
+        &format!("orientation of {rev_names}"),
+    );
     // P(U0) = Σ r_k·(R(F1 … F(k−1)·A_k)·z) + P at r = 0
     let mut t = Mat4::identity(&mut b.g);
     let mut columns: Vec<Vec3> = Vec::new();
@@ -319,7 +354,11 @@ fn three_prismatic(problem: &Problem, g: Graph, probe: &Probe, a: &[Mat4], joint
         c[i] = rn;
         let di = det3(&mut b.g, c);
         let ndi = b.g.neg(di);
-        let source = format!("the position (2.12), linear in {}: Cramer's rule for {}", pri.iter().map(|&k| names[k].as_str()).collect::<Vec<_>>().join(", "), names[p]);
+        let source = format!(
+            "the position (2.12), linear in {}: Cramer's rule for {}",
+            pri.iter().map(|&k| names[k].as_str()).collect::<Vec<_>>().join(", "),
+            names[p]
+        );
         b.type1(first.take().unwrap_or_default(), joints[p], [dn, ndi], source);
     }
     let notes = vec![format!(

@@ -47,7 +47,13 @@ fn transpose(m: &[[ExprId; 3]; 3]) -> [[ExprId; 3]; 3] {
 /// w = 0, s = 1 (orthogonal axes, every industrial wrist): |m|²; w + s = 1:
 /// |m|²·(M33 − w + s)/(1 + M33); w − s = −1: |m|²·(w + s − M33)/(1 − M33). `None` otherwise
 /// (the singular wrist cannot occur).
-fn stable_discriminant(b: &mut Builder, probe: &Probe, [a, bb]: [ExprId; 2], w: ExprId, m: [[ExprId; 3]; 3]) -> Option<ExprId> {
+fn stable_discriminant(
+    b: &mut Builder,
+    probe: &Probe,
+    [a, bb]: [ExprId; 2],
+    w: ExprId,
+    m: [[ExprId; 3]; 3],
+) -> Option<ExprId> {
     let (a2, b2) = (b.g.pow(a, 2), b.g.pow(bb, 2));
     let s2 = b.g.add2(a2, b2);
     let s = b.g.sqrt(s2);
@@ -80,7 +86,15 @@ fn stable_discriminant(b: &mut Builder, probe: &Probe, [a, bb]: [ExprId; 2], w: 
 }
 
 /// The three steps of the orientation problem; `what`: the problem in words.
-pub fn solve(b: &mut Builder, probe: &Probe, m: [[ExprId; 3]; 3], rb: &Mat4, rc: &Mat4, joints: [Joint; 3], what: &str) {
+pub fn solve(
+    b: &mut Builder,
+    probe: &Probe,
+    m: [[ExprId; 3]; 3],
+    rb: &Mat4,
+    rc: &Mat4,
+    joints: [Joint; 3],
+    what: &str,
+) {
     let [ja, jb, jc] = joints;
     let k = b.next_number();
     let mut pre = Vec::new();
@@ -117,11 +131,20 @@ pub fn solve(b: &mut Builder, probe: &Probe, m: [[ExprId; 3]; 3], rb: &Mat4, rc:
     let t2 = b.g.mul2(kv[1], mv[0]);
     let y = b.g.sub(t1, t2);
     let (qa, qc) = (b.names[ja.unknown].clone(), b.names[jc.unknown].clone());
-    let why = format!("the axes of {qa} and {qc} are aligned (a singular wrist): {qa} is free, {qa} ± {qc} is determined");
+    let why =
+        format!("the axes of {qa} and {qc} are aligned (a singular wrist): {qa} is free, {qa} ± {qc} is determined");
     b.type4(Vec::new(), ja, [x, y], mv.to_vec(), why, format!("{what}: the third column (2.13), {qa}"), vec![]);
     // φc
     let rza = rot_z(b, ja);
     let lhs = mul3(b, &transpose(&kk), &transpose(&rza));
     let q = mul3(b, &lhs, &ms);
-    b.type4(Vec::new(), jc, [q[0][0], q[1][0]], vec![], String::new(), format!("{what}: the first column (2.13), {qc}"), vec![]);
+    b.type4(
+        Vec::new(),
+        jc,
+        [q[0][0], q[1][0]],
+        vec![],
+        String::new(),
+        format!("{what}: the first column (2.13), {qc}"),
+        vec![],
+    );
 }

@@ -285,7 +285,15 @@ pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
             let cy = b.g.sub(a1, a2);
             let (cx, cy) = (b.g.mul2(d, cx), b.g.mul2(d, cy));
             let why = format!("h_x = h_y = 0 (the centre on the axis of {qb}): {qb} is free");
-            b.type4(Vec::new(), jb, [cx, cy], vec![hx, hy], why, format!("{what}: E1, E2 solved for C, S of {qb}"), vec![]);
+            b.type4(
+                Vec::new(),
+                jb,
+                [cx, cy],
+                vec![hx, hy],
+                why,
+                format!("{what}: E1, E2 solved for C, S of {qb}"),
+                vec![],
+            );
         }
     }
     // φa: Rot(z, φa)·g = y (type 4)
@@ -312,7 +320,15 @@ pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
     let a2 = b.g.mul2(gv[1], ys[0]);
     let cy = b.g.sub(a1, a2);
     let why = format!("the centre on the axis of {qa}: {qa} is free");
-    b.type4(Vec::new(), ja, [cx, cy], vec![gv[0], gv[1]], why, format!("{what}: the x, y components of g (2.12)"), vec![]);
+    b.type4(
+        Vec::new(),
+        ja,
+        [cx, cy],
+        vec![gv[0], gv[1]],
+        why,
+        format!("{what}: the x, y components of g (2.12)"),
+        vec![],
+    );
 }
 
 /// w' = adj(N)·(−γ1, −γ2) = det(N)·w.
