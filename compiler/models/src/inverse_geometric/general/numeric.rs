@@ -123,8 +123,10 @@ pub fn matrices(
 ) -> Result<Matrices, Refusal> {
     super::applies(problem)?;
     let chain = Chain::of(problem, values)?;
-    let first = super::starting_equation(problem)
-        .ok_or_else(|| Refusal { obstacle: "no starting equation has a revolute fourth joint".to_string(), hint: None })?;
+    let first = super::starting_equation(problem).ok_or_else(|| Refusal {
+        obstacle: "no starting equation has a revolute fourth joint".to_string(),
+        hint: None,
+    })?;
     let l = Loop::start(&chain, &pose_matrix(pose), first);
     let s = system(&l).map_err(|obstacle| Refusal { obstacle, hint: None })?;
     let a = s.a_at(q1, l.prismatic[0]);
