@@ -8,11 +8,12 @@ mod common;
 
 use common::*;
 
-use nalgebra::Matrix4;
+use std::collections::HashMap;
+
 use robotc_ir::Robot;
 use robotc_models::inverse_geometric::general::{self, REPRODUCED};
 use robotc_models::inverse_geometric::solve::wrap;
-use robotc_models::inverse_geometric::{Problem, Request, problem};
+use robotc_models::inverse_geometric::{Problem, Refusal, Request, problem};
 use robotc_reference::Model;
 use robotc_reference::igm::Search;
 
@@ -31,79 +32,150 @@ fn general_6r(rng: &mut Rng, name: &str) -> Robot {
 struct Case {
     robot: Robot,
     problem: Problem,
-    values: std::collections::HashMap<String, f64>,
+    values: HashMap<String, f64>,
 }
 
-fn case(robot: Robot, rng: &mut Rng) -> Case {
-    let problem = problem(&robot, &Request::default()).unwrap();
+fn case(robot: Robot, rng: &mut Rng) -> Result<Case, Refusal> {
+    let problem = problem(&robot, &Request::default())?;
     let values = symbol_values(&robot, rng);
-    Case { robot, problem, values }
+    Ok(Case { robot, problem, values })
 }
 
 fn distance(a: &[f64], b: &[f64], prismatic: &[bool]) -> f64 {
-    a.iter().zip(b).zip(prismatic).map(|((x, y), &p)| if p { (x - y).abs() } else { wrap(x - y).abs() }).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .zip(prismatic)
+        .map(|((x, y), &p)| if p { (x - y).abs() } else { wrap(x - y).abs() })
+        .fold(0.0, f64::max)
 }
 
-/// Checks `poses` random reachable poses; returns the solution counts.
-fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize) -> Vec<usize> {
+/// The failures of `poses` random reachable poses (and their counts, with the dense search's).
+fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize, failures: &mut Vec<String>) -> Vec<(usize, usize)> {
     let values = |s: &str| c.values.get(s).copied();
+    let name = &c.robot.name;
     let prismatic: Vec<bool> = c.problem.unknowns.iter().map(|u| u.prismatic).collect();
-    let qs: Vec<Vec<f64>> = (0..poses).map(|_| prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.1, 3.1) }).collect()).collect();
-    let targets: Vec<[[f64; 4]; 3]> = qs.iter().map(|q| c.problem.u0_at(q, &values).unwrap()).collect();
-    let t = std::time::Instant::now();
-    let answers = general::solve_numeric(&c.problem, &targets, &values).unwrap();
-    eprintln!("{}: solve_numeric {:?}", c.robot.name, t.elapsed());
+    let qs: Vec<Vec<f64>> = (0..poses)
+        .map(|_| prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.1, 3.1) }).collect())
+        .collect();
+    let mut targets: Vec<[[f64; 4]; 3]> = qs.iter().map(|q| c.problem.u0_at(q, &values).unwrap()).collect();
+    let bounded = prismatic.iter().all(|p| !p);
+    if bounded {
+        let mut far = targets[0];
+        far[0][3] += 1000.0;
+        targets.push(far);
+    }
+    let clock = std::time::Instant::now();
+    let answers = match general::solve_numeric(&c.problem, &targets, &values) {
+        Ok(a) => a,
+        Err(r) => {
+            failures.push(format!("{name}: refused: {r}"));
+            return Vec::new();
+        }
+    };
+    if bounded {
+        let far = answers.last().unwrap();
+        if !far.solutions.is_empty() || far.reason().is_none() {
+            failures.push(format!("{name}: a pose out of reach gives {:?}", far.solutions));
+        }
+    }
+    eprintln!("{name}: solve_numeric {:?}", clock.elapsed());
+    let clock = std::time::Instant::now();
     let model = Model::from_robot(&c.robot, &|s| values(s).or(Some(1.0))).unwrap();
     let mut counts = Vec::new();
-    for ((q, target), answer) in qs.iter().zip(&targets).zip(&answers) {
-        let name = &c.robot.name;
-        let sols: Vec<&Vec<f64>> = answer.solutions.iter().map(|s| &s.values).collect();
+    for (k, (q, target)) in qs.iter().zip(&targets).enumerate() {
+        let sols: Vec<&Vec<f64>> = answers[k].solutions.iter().map(|s| &s.values).collect();
         for s in &sols {
             let u0 = c.problem.u0_at(s, &values).unwrap();
-            let err = (0..3).flat_map(|r| (0..4).map(move |k| (r, k))).map(|(r, k)| (u0[r][k] - target[r][k]).abs()).fold(0.0, f64::max);
-            assert!(err <= REPRODUCED, "{name}: solution {s:?} misses the pose by {err:e}");
-        }
-        assert!(sols.iter().any(|s| distance(s, q, &prismatic) <= 1e-7), "{name}: q = {q:?} not among {sols:?}");
-        let mut t = Matrix4::identity();
-        for r in 0..3 {
-            for k in 0..4 {
-                t[(r, k)] = target[r][k];
+            let err = (0..12).map(|i| (u0[i / 4][i % 4] - target[i / 4][i % 4]).abs()).fold(0.0, f64::max);
+            if err > REPRODUCED || !s.iter().all(|v| v.is_finite()) {
+                failures.push(format!("{name}: solution {s:?} misses the pose by {err:e}"));
             }
         }
-        let dense = model.igm_search(c.problem.terminal as usize, &t, &Search { starts, seed: 0x5EED ^ counts.len() as u64, reach: 2.0 });
-        for d in &dense {
-            assert!(
-                sols.iter().any(|s| distance(s, d, &prismatic) <= 1e-6),
-                "{name}: the dense search finds {d:?}, the general method only {sols:?}"
-            );
+        if !sols.iter().any(|s| distance(s, q, &prismatic) <= 1e-7) {
+            failures.push(format!("{name}: q = {q:?} is not among {sols:?}"));
         }
-        eprintln!("{name}: {} solutions, dense search {}", sols.len(), dense.len());
-        counts.push(sols.len());
+        // the same pose as 0Tn of the plain model (U0 differs from it by the constant Z and E)
+        let t = model.transform(q, c.problem.terminal as usize);
+        let search = Search { starts, seed: 0x5EED + k as u64, reach: 2.0 };
+        let dense = model.igm_search(c.problem.terminal as usize, &t, &search);
+        for d in &dense {
+            if !sols.iter().any(|s| distance(s, d, &prismatic) <= 1e-6) {
+                failures.push(format!("{name}: the dense search finds {d:?}, the general method only {sols:?}"));
+            }
+        }
+        counts.push((sols.len(), dense.len()));
     }
+    eprintln!("{name}: dense {:?}", clock.elapsed());
     counts
 }
 
+/// The cases of `tests/fixtures/igm/rag.txt` (its header gives the format).
 #[test]
-fn general_6r_robots_give_every_solution_of_a_dense_search() {
-    let mut rng = Rng(0x6A09_E667_F3BC_C908);
-    for k in 0..4 {
-        let robot = general_6r(&mut rng, &format!("G6R{k}"));
-        let c = case(robot, &mut rng);
-        let counts = check(&c, 2, &mut rng, 300);
-        assert!(counts.iter().all(|&n| n <= 16 && n % 2 == 0), "{counts:?}");
+fn the_general_method_cases() {
+    let text = std::fs::read_to_string(workspace().join("tests/fixtures/igm/rag.txt")).unwrap();
+    let mut failures: Vec<String> = Vec::new();
+    let mut cases = 0;
+    for (line, raw) in text.lines().enumerate() {
+        let content = raw.split('#').next().unwrap().trim();
+        if content.is_empty() {
+            continue;
+        }
+        cases += 1;
+        let words: Vec<&str> = content.split_whitespace().collect();
+        let option = |key: &str| words.iter().find_map(|w| w.strip_prefix(&format!("{key}=")));
+        let mut rng = Rng(0x6A09_E667_F3BC_C908 ^ (line as u64 + 1));
+        let robot = if words[0] == "random6r" {
+            general_6r(&mut Rng(words[1].parse::<u64>().unwrap() * 0x9E37_79B9 + 7), &format!("Random6R{}", words[1]))
+        } else {
+            robots_of(&workspace().join(words[0])).into_iter().find(|r| r.name == words[1]).unwrap_or_else(|| panic!("line {}: no robot {}", line + 1, words[1]))
+        };
+        let poses: usize = option("poses").map_or(3, |v| v.parse().unwrap());
+        let starts: usize = option("starts").map_or(300, |v| v.parse().unwrap());
+        let mut c = match case(robot, &mut rng) {
+            Ok(c) => c,
+            Err(r) => {
+                match option("refused") {
+                    Some(want) if r.to_string().contains(&want.replace('_', " ")) => {}
+                    _ => failures.push(format!("line {}: the problem is refused: {r}", line + 1)),
+                }
+                continue;
+            }
+        };
+        if let Some(p) = option("unset") {
+            c.values.remove(p);
+        }
+        if let Some(want) = option("refused") {
+            let values = |s: &str| c.values.get(s).copied();
+            let pose = [[1.0, 0.0, 0.0, 0.5], [0.0, 1.0, 0.0, 0.1], [0.0, 0.0, 1.0, 0.2]];
+            match general::solve_numeric(&c.problem, &[pose], &values) {
+                Err(r) if r.to_string().contains(&want.replace('_', " ")) => {}
+                other => failures.push(format!("line {}: expected a refusal with `{want}`, got {other:?}", line + 1)),
+            }
+            continue;
+        }
+        let before = failures.len();
+        let counts = check(&c, poses, &mut rng, starts, &mut failures);
+        let ours: Vec<usize> = counts.iter().map(|c| c.0).collect();
+        if let Some(n) = option("count") {
+            let n: usize = n.parse().unwrap();
+            if ours.iter().any(|&k| k != n) {
+                failures.push(format!("line {}: {} solutions per pose, expected {n}", line + 1, format!("{ours:?}")));
+            }
+        }
+        if let Some(n) = option("max") {
+            let n: usize = n.parse().unwrap();
+            let most = counts.iter().map(|c| c.1).max().unwrap_or(0);
+            if ours.iter().any(|&k| k > n || k % 2 == 1) || ours.iter().max() < Some(&most) {
+                failures.push(format!("line {}: counts {counts:?} (ours, dense search), at most {n}", line + 1));
+            }
+        }
+        if failures.len() > before {
+            failures.insert(before, format!("line {}: {content}", line + 1));
+        }
+        eprintln!("line {}: {} counts (ours, dense) {counts:?}", line + 1, c.robot.name);
     }
-}
-
-#[test]
-fn std_robots_give_their_known_counts() {
-    let mut rng = Rng(0xBB67_AE85_84CA_A73B);
-    for (file, want) in [("std/robots/rx90.symo", 8), ("std/robots/puma560.symo", 8), ("std/robots/ur5.symo", 8), ("std/robots/stanford.symo", 0)] {
-        let c = case(robot(file), &mut rng);
-        let t = std::time::Instant::now();
-        let counts = check(&c, 3, &mut rng, 300);
-        eprintln!("{file}: {counts:?} in {:?}", t.elapsed());
-        let _ = want;
-    }
+    assert!(cases >= 10, "{cases} cases");
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }
 
 /// The symbolic listing (`rag`, stop (A1-13)) evaluated at a random configuration against the
@@ -113,14 +185,14 @@ fn std_robots_give_their_known_counts() {
 fn the_symbolic_listing_agrees_with_the_numeric_method() {
     use robotc_models::inverse_geometric::general::{Stop, general_listing, matrices};
     let mut rng = Rng(0x3C6E_F372_FE94_F82B);
-    let robots = vec![robot("std/robots/rx90.symo"), robot("std/robots/stanford.symo"), general_6r(&mut rng, "G6RS")];
+    let robots = vec![robot("std/robots/rx90.symo"), robot("std/robots/stanford.symo"), robot("std/robots/ur5.symo")];
     for r in robots {
-        let c = case(r, &mut rng);
+        let c = case(r, &mut rng).unwrap();
         let values = |s: &str| c.values.get(s).copied();
         let prismatic: Vec<bool> = c.problem.unknowns.iter().map(|u| u.prismatic).collect();
         let q: Vec<f64> = prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect();
         let u0 = c.problem.u0_at(&q, &values).unwrap();
-        let mut named: std::collections::HashMap<String, f64> = c.values.clone();
+        let mut named: HashMap<String, f64> = c.values.clone();
         for (k, u) in c.problem.unknowns.iter().enumerate() {
             named.insert(u.name.clone(), q[k]);
         }
@@ -129,7 +201,7 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
                 named.insert(name.to_string(), u0[r][s]);
             }
         }
-        let run = |stop| -> std::collections::HashMap<String, f64> {
+        let run = |stop| -> HashMap<String, f64> {
             let listing = general_listing(&c.problem, stop, &Default::default()).unwrap();
             listing.run(&|s| named.get(&listing.graph.symbol_info(s).name).copied()).unwrap().into_iter().collect()
         };
