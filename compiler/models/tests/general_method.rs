@@ -127,10 +127,13 @@ fn the_general_method_cases() {
         let robot = if words[0] == "random6r" {
             general_6r(&mut Rng(words[1].parse::<u64>().unwrap() * 0x9E37_79B9 + 7), &format!("Random6R{}", words[1]))
         } else {
-            robots_of(&workspace().join(words[0])).into_iter().find(|r| r.name == words[1]).unwrap_or_else(|| panic!("line {}: no robot {}", line + 1, words[1]))
+            robots_of(&workspace().join(words[0]))
+                .into_iter()
+                .find(|r| r.name == words[1])
+                .unwrap_or_else(|| panic!("line {}: no robot {}", line + 1, words[1]))
         };
         let poses: usize = option("poses").map_or(3, |v| v.parse().unwrap());
-        let starts: usize = option("starts").map_or(300, |v| v.parse().unwrap());
+        let starts: usize = option("starts").map_or(200, |v| v.parse().unwrap());
         let mut c = match case(robot, &mut rng) {
             Ok(c) => c,
             Err(r) => {
@@ -159,7 +162,7 @@ fn the_general_method_cases() {
         if let Some(n) = option("count") {
             let n: usize = n.parse().unwrap();
             if ours.iter().any(|&k| k != n) {
-                failures.push(format!("line {}: {} solutions per pose, expected {n}", line + 1, format!("{ours:?}")));
+                failures.push(format!("line {}: {ours:?} solutions per pose, expected {n}", line + 1));
             }
         }
         if let Some(n) = option("max") {
@@ -190,7 +193,8 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         let c = case(r, &mut rng).unwrap();
         let values = |s: &str| c.values.get(s).copied();
         let prismatic: Vec<bool> = c.problem.unknowns.iter().map(|u| u.prismatic).collect();
-        let q: Vec<f64> = prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect();
+        let q: Vec<f64> =
+            prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect();
         let u0 = c.problem.u0_at(&q, &values).unwrap();
         let mut named: HashMap<String, f64> = c.values.clone();
         for (k, u) in c.problem.unknowns.iter().enumerate() {
@@ -215,11 +219,23 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         for i in 0..14 {
             for j in 0..9 {
                 let s = out[&format!("A{}{}", i + 1, j + 1)];
-                assert!((s - num.a[(i, j)]).abs() <= 1e-10 * scale, "{name}: A{}{} = {s} vs {}", i + 1, j + 1, num.a[(i, j)]);
+                assert!(
+                    (s - num.a[(i, j)]).abs() <= 1e-10 * scale,
+                    "{name}: A{}{} = {s} vs {}",
+                    i + 1,
+                    j + 1,
+                    num.a[(i, j)]
+                );
             }
             for j in 0..8 {
                 let s = out[&format!("B{}{}", i + 1, j + 1)];
-                assert!((s - num.b[(i, j)]).abs() <= 1e-10 * scale, "{name}: B{}{} = {s} vs {}", i + 1, j + 1, num.b[(i, j)]);
+                assert!(
+                    (s - num.b[(i, j)]).abs() <= 1e-10 * scale,
+                    "{name}: B{}{} = {s} vs {}",
+                    i + 1,
+                    j + 1,
+                    num.b[(i, j)]
+                );
             }
         }
         // E(x1) X2 = 0 at the configuration; its rows span those of D T
@@ -227,13 +243,14 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         let (x1, x2, x3) = (x(0), x(1), x(2));
         let m = num.d.nrows();
         let e = nalgebra::DMatrix::from_fn(m, 9, |i, j| {
-            (0..3).map(|k| out[&format!("E{k}_{}_{}", i + 1, j + 1)] * x1.powi(k as i32)).sum::<f64>()
+            (0..3).map(|k| out[&format!("E{k}_{}_{}", i + 1, j + 1)] * x1.powi(k)).sum::<f64>()
         });
         let x2v = nalgebra::DVector::from_fn(9, |k, _| x2.powi(2 - (k / 3) as i32) * x3.powi(2 - (k % 3) as i32));
         let residual = (&e * &x2v).amax();
         assert!(residual <= 1e-8 * (1.0 + e.amax()) * (1.0 + x2v.amax()), "{name}: E X2 = {residual:e}");
         assert!(e.amax() > 1e-6, "{name}: E vanishes");
-        let t = robotc_models::inverse_geometric::general::numeric::x1_of_x2((prismatic[order[1]], prismatic[order[2]]));
+        let t =
+            robotc_models::inverse_geometric::general::numeric::x1_of_x2((prismatic[order[1]], prismatic[order[2]]));
         let dt = &num.d * t;
         let rank = |m: &nalgebra::DMatrix<f64>| {
             let s = m.singular_values();

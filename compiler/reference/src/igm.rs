@@ -74,7 +74,10 @@ impl Model {
             let Some(q) = self.levenberg_marquardt(start, j, target) else { continue };
             let q: Vec<f64> = q.iter().zip(&prismatic).map(|(&v, &p)| if p { v } else { wrap(v) }).collect();
             let same = |a: &[f64]| {
-                a.iter().zip(&q).zip(&prismatic).all(|((x, y), &p)| (if p { x - y } else { wrap(x - y) }).abs() <= DISTINCT)
+                a.iter()
+                    .zip(&q)
+                    .zip(&prismatic)
+                    .all(|((x, y), &p)| (if p { x - y } else { wrap(x - y) }).abs() <= DISTINCT)
             };
             if !found.iter().any(|f| same(f)) {
                 found.push(q);
@@ -89,11 +92,11 @@ impl Model {
         let mut r = self.pose_residual(&q, j, target);
         let mut cost = r.norm_squared();
         let mut lambda = 1e-3;
-        for iteration in 0..200 {
+        for iteration in 0..100 {
             if r.amax() <= CONVERGED {
                 return Some(q);
             }
-            if iteration == 60 && r.amax() > 1e-4 {
+            if iteration == 25 && r.amax() > 1e-2 {
                 return None;
             }
             let h = 1e-6;

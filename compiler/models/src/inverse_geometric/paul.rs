@@ -171,7 +171,8 @@ impl<'a> Search<'a> {
                 (0..over.len()).filter(|&i| p.terms.keys().any(|m| m[i] != (0, 0))).map(|i| over[i]).collect();
             match occurs.as_slice() {
                 [k] => {
-                    let p = if over.len() == 1 { p } else { self.poly(e, &[*k]).expect("a polynomial in fewer unknowns") };
+                    let p =
+                        if over.len() == 1 { p } else { self.poly(e, &[*k]).expect("a polynomial in fewer unknowns") };
                     if let Some(l) = linear(&mut self.g, &p) {
                         single[*k].push((e, l));
                     }
@@ -186,7 +187,12 @@ impl<'a> Search<'a> {
             for (i, &(e, l)) in eqs.iter().enumerate() {
                 if prismatic {
                     let size = self.size(&[l.sin, l.rhs]);
-                    out.push(Candidate { form: Form::Length(l), solves: vec![k], equations: vec![e], score: (1, 0, size) });
+                    out.push(Candidate {
+                        form: Form::Length(l),
+                        solves: vec![k],
+                        equations: vec![e],
+                        score: (1, 0, size),
+                    });
                     continue;
                 }
                 let form = Form::Angle(l);
@@ -528,8 +534,17 @@ fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
                 if matches!(g.node(expr), Node::Num(_)) {
                     continue;
                 }
-                let mask = symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, expr, &[s]) { m | 1 << k } else { m });
-                out.push(Equation { left, right, expr, reads: mask, source: format!("{name}({},{})", row + 1, col + 1) });
+                let mask = symbols
+                    .iter()
+                    .enumerate()
+                    .fold(0u32, |m, (k, &s)| if reads(g, expr, &[s]) { m | 1 << k } else { m });
+                out.push(Equation {
+                    left,
+                    right,
+                    expr,
+                    reads: mask,
+                    source: format!("{name}({},{})", row + 1, col + 1),
+                });
             }
         }
     }

@@ -73,7 +73,8 @@ struct Run<'a> {
 impl Run<'_> {
     fn eval(&self, e: ExprId) -> Result<f64, EvalError> {
         let g = &self.model.graph;
-        let v = evaluate(g, &[e], &|s| self.env.get(&s).copied().or_else(|| (self.values)(s)).or(g.symbol_info(s).value))?;
+        let v =
+            evaluate(g, &[e], &|s| self.env.get(&s).copied().or_else(|| (self.values)(s)).or(g.symbol_info(s).value))?;
         Ok(v[0])
     }
 

@@ -281,7 +281,11 @@ fn angle(n: &mut Namer, l: Linear, cx: &Context, guards: &mut Vec<Guard>) -> (Op
                 let other = n.g.div(er, c);
                 let v = if kind == 9 { n.g.atan2(other, known) } else { n.g.atan2(known, other) };
                 let which = if kind == 9 { "Y ≠ 0" } else { "X ≠ 0" };
-                branches.push(Branch { label: label.into(), nonzero: nonzero(n.g, &[(c, at(which))]), values: vec![v] });
+                branches.push(Branch {
+                    label: label.into(),
+                    nonzero: nonzero(n.g, &[(c, at(which))]),
+                    values: vec![v],
+                });
             }
         }
     }

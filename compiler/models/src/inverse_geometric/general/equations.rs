@@ -46,8 +46,8 @@ impl Loop {
     /// h1 J1 h2 J2 h3 J3 h4 at q1, q2, q3: its columns a and P are the left side of (A1-1).
     pub fn left(&self, q: [f64; 3]) -> Matrix4<f64> {
         let mut m = Matrix4::<f64>::identity();
-        for k in 0..3 {
-            m = m * self.h[k] * joint(self.prismatic[k], q[k]);
+        for (k, &qk) in q.iter().enumerate() {
+            m = m * self.h[k] * joint(self.prismatic[k], qk);
         }
         m * self.h[3]
     }
@@ -133,61 +133,45 @@ pub(crate) fn system(l: &Loop) -> Result<System, String> {
         return Err("its fourth joint is prismatic: a and P of (A1-1) depend on it".to_string());
     }
     let p = &l.prismatic;
-    let (n1, n2, n3) = (nodes(p[0]), nodes(p[1]), nodes(p[2]));
-    // left[i][j][k]: the 14 values at the nodes; then interpolated along each axis
-    let mut c = [[[[0.0; 14]; 3]; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            for k in 0..3 {
-                c[i][j][k] = fourteen(&l.left([n1[i], n2[j], n3[k]]));
-            }
-        }
+    let c = coefficients(&|q| fourteen(&l.left([q[0], q[1], q[2]])), &p[0..3]);
+    let r = coefficients(&|q| fourteen(&l.right(q[0], q[1])), &p[4..6]);
+    let mut a: [DMatrix<f64>; 3] =
+        std::array::from_fn(|i| DMatrix::from_fn(14, 9, |e, col| c[(i * 3 + X1[col].0) * 3 + X1[col].1][e]));
+    for (e, v) in r[0].iter().enumerate() {
+        a[0][(e, 8)] -= v;
     }
-    for e in 0..14 {
-        for i in 0..3 {
-            for j in 0..3 {
-                let f = interpolate(p[2], [c[i][j][0][e], c[i][j][1][e], c[i][j][2][e]]);
-                (0..3).for_each(|k| c[i][j][k][e] = f[k]);
-            }
-            for k in 0..3 {
-                let f = interpolate(p[1], [c[i][0][k][e], c[i][1][k][e], c[i][2][k][e]]);
-                (0..3).for_each(|j| c[i][j][k][e] = f[j]);
-            }
-        }
-        for j in 0..3 {
-            for k in 0..3 {
-                let f = interpolate(p[0], [c[0][j][k][e], c[1][j][k][e], c[2][j][k][e]]);
-                (0..3).for_each(|i| c[i][j][k][e] = f[i]);
-            }
-        }
-    }
-    let (n5, n6) = (nodes(p[4]), nodes(p[5]));
-    let mut r = [[[0.0; 14]; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            r[i][j] = fourteen(&l.right(n5[i], n6[j]));
-        }
-    }
-    for e in 0..14 {
-        for i in 0..3 {
-            let f = interpolate(p[5], [r[i][0][e], r[i][1][e], r[i][2][e]]);
-            (0..3).for_each(|j| r[i][j][e] = f[j]);
-        }
-        for j in 0..3 {
-            let f = interpolate(p[4], [r[0][j][e], r[1][j][e], r[2][j][e]]);
-            (0..3).for_each(|i| r[i][j][e] = f[i]);
-        }
-    }
-    let a: [DMatrix<f64>; 3] =
-        std::array::from_fn(|i| DMatrix::from_fn(14, 9, |e, col| c[i][X1[col].0][X1[col].1][e]));
-    let mut a = a;
-    for e in 0..14 {
-        a[0][(e, 8)] -= r[0][0][e];
-    }
-    let b = DMatrix::from_fn(14, 8, |e, col| r[Y[col].0][Y[col].1][e]);
-    let system = System { a, b, constant: r[0][0] };
+    let b = DMatrix::from_fn(14, 8, |e, col| r[Y[col].0 * 3 + Y[col].1][e]);
+    let system = System { a, b, constant: r[0] };
     check(l, &system)?;
     Ok(system)
+}
+
+/// The coefficients of f on the products of the bases of its variables (σ in `prismatic`):
+/// entry `Σ_v i_v 3^(n−1−v)` for basis i_v of variable v (0: 1, 1: C, 2: S), from f at every
+/// node of the 3^n grid, interpolated along each axis in turn.
+#[allow(clippy::needless_range_loop)] // the 14 equations by index, as (A1-3) numbers them
+fn coefficients(f: &dyn Fn(&[f64]) -> [f64; 14], prismatic: &[bool]) -> Vec<[f64; 14]> {
+    let n = prismatic.len();
+    let count = 3usize.pow(n as u32);
+    let stride = |v: usize| 3usize.pow((n - 1 - v) as u32);
+    let mut grid: Vec<[f64; 14]> = (0..count)
+        .map(|idx| {
+            let q: Vec<f64> = (0..n).map(|v| nodes(prismatic[v])[(idx / stride(v)) % 3]).collect();
+            f(&q)
+        })
+        .collect();
+    for (v, &p) in prismatic.iter().enumerate() {
+        let st = stride(v);
+        for idx in (0..count).filter(|idx| (idx / st).is_multiple_of(3)) {
+            for e in 0..14 {
+                let c = interpolate(p, [grid[idx][e], grid[idx + st][e], grid[idx + 2 * st][e]]);
+                for (k, ck) in c.into_iter().enumerate() {
+                    grid[idx + k * st][e] = ck;
+                }
+            }
+        }
+    }
+    grid
 }
 
 /// A(q1) X1(q2, q3) − B Y(q5, q6) against the 14 equations at random points: the form of

@@ -90,10 +90,13 @@ fn solve_pose(
             found.push(q);
         }
     }
-    found.sort_by(|a, b| a.iter().zip(b).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal));
+    found.sort_by(|a, b| {
+        a.iter().zip(b).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+    });
     out.solutions = found.into_iter().map(|values| Solution { values, free: Vec::new() }).collect();
     if out.solutions.is_empty() {
-        out.failed.push("det Σ(x1) = 0 (A1-15) has no real root that reproduces the pose: it is out of reach".to_string());
+        out.failed
+            .push("det Σ(x1) = 0 (A1-15) has no real root that reproduces the pose: it is out of reach".to_string());
     }
     out
 }
@@ -120,8 +123,10 @@ pub fn matrices(
 ) -> Result<Matrices, Refusal> {
     super::applies(problem)?;
     let chain = Chain::of(problem, values)?;
-    let first = super::starting_equation(problem)
-        .ok_or_else(|| Refusal { obstacle: "no starting equation has a revolute fourth joint".to_string(), hint: None })?;
+    let first = super::starting_equation(problem).ok_or_else(|| Refusal {
+        obstacle: "no starting equation has a revolute fourth joint".to_string(),
+        hint: None,
+    })?;
     let l = Loop::start(&chain, &pose_matrix(pose), first);
     let s = system(&l).map_err(|obstacle| Refusal { obstacle, hint: None })?;
     let a = s.a_at(q1, l.prismatic[0]);
@@ -283,7 +288,8 @@ fn loop_candidates(l: &Loop, s: &System) -> (Vec<Vec<f64>>, bool) {
             }
             let svd = k.svd(false, true);
             let vt = svd.v_t.expect("V");
-            let smallest = (0..3).min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b])).expect("3");
+            let smallest =
+                (0..3).min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b])).expect("3");
             let z = vt.row(smallest);
             if z[0].abs() < 1e-12 {
                 continue;

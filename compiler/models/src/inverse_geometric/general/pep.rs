@@ -19,7 +19,7 @@ pub(crate) enum Root {
 }
 
 /// The shifts tried for t0.
-const SHIFTS: [f64; 8] = [0.3819, -1.2917, 2.7183, -0.6180, 1.0731, -2.3026, 0.1577, -0.0913];
+const SHIFTS: [f64; 8] = [0.3819, -1.2917, 2.6931, -0.6180, 1.0731, -2.2114, 0.1577, -0.0913];
 
 /// σmin / σmax of `m`.
 pub(crate) fn rcond(m: &DMatrix<f64>) -> f64 {
@@ -35,11 +35,8 @@ pub(crate) fn real_eigenvalues(p: &[DMatrix<f64>]) -> Vec<Root> {
     let d = p.len() - 1;
     let n = p[0].nrows();
     let at = |t: f64| p.iter().rev().fold(DMatrix::<f64>::zeros(n, n), |acc, m| acc * t + m);
-    let (t0, lead) = SHIFTS
-        .iter()
-        .map(|&t| (t, at(t)))
-        .max_by(|a, b| rcond(&a.1).total_cmp(&rcond(&b.1)))
-        .expect("shifts");
+    let (t0, lead) =
+        SHIFTS.iter().map(|&t| (t, at(t))).max_by(|a, b| rcond(&a.1).total_cmp(&rcond(&b.1))).expect("shifts");
     if rcond(&lead) < 1e-14 {
         return Vec::new();
     }
@@ -54,8 +51,8 @@ pub(crate) fn real_eigenvalues(p: &[DMatrix<f64>]) -> Vec<Root> {
     }
     let lu = lead.lu();
     let mut c = DMatrix::<f64>::zeros(n * d, n * d);
-    for m in 0..d {
-        let a = lu.solve(&q[m]).unwrap_or_else(|| DMatrix::zeros(n, n));
+    for (m, qm) in q.iter().enumerate().take(d) {
+        let a = lu.solve(qm).unwrap_or_else(|| DMatrix::zeros(n, n));
         // the first block row holds −A_{d−1} … −A_0
         c.view_mut((0, (d - 1 - m) * n), (n, n)).copy_from(&(-a));
     }
@@ -88,7 +85,8 @@ mod tests {
         let p1 = diag(&[-3.0, 2.5, 1.0]);
         let p2 = diag(&[1.0, 1.0, 0.0]);
         let roots = real_eigenvalues(&[p0, p1, p2]);
-        let mut finite: Vec<f64> = roots.iter().filter_map(|r| if let Root::Finite(x) = r { Some(*x) } else { None }).collect();
+        let mut finite: Vec<f64> =
+            roots.iter().filter_map(|r| if let Root::Finite(x) = r { Some(*x) } else { None }).collect();
         finite.sort_by(f64::total_cmp);
         let want = [-3.0, 0.5, 1.0, 2.0, 4.0];
         assert_eq!(finite.len(), want.len(), "{roots:?}");

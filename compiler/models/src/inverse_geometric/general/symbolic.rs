@@ -63,6 +63,7 @@ impl Stop {
 }
 
 /// The symbolic general method of `problem` up to `stop` (module docs).
+#[allow(clippy::needless_range_loop)] // the matrices of (A1-4)–(A1-13) by their indices
 pub fn general_listing(problem: &Problem, stop: Stop, options: &ModelOptions) -> Result<ModelListing, Refusal> {
     super::applies(problem)?;
     if stop == Stop::A15 {
@@ -210,7 +211,8 @@ pub fn general_listing(problem: &Problem, stop: Stop, options: &ModelOptions) ->
         x: z.clone(),
         then: None,
     };
-    let zs: Vec<Vec<ExprId>> = z.iter().map(|row| row.iter().map(|name| g.var(name, SymbolKind::GENERIC)).collect()).collect();
+    let zs: Vec<Vec<ExprId>> =
+        z.iter().map(|row| row.iter().map(|name| g.var(name, SymbolKind::GENERIC)).collect()).collect();
     // D_i = A_i(rest) − B(rest, C) Z_i
     let d: [Vec<Vec<ExprId>>; 3] = std::array::from_fn(|i| {
         rest.iter()
@@ -331,6 +333,7 @@ fn node_values(g: &mut Graph, prismatic: bool) -> [ExprId; 3] {
 /// The coefficients on the products of the variables' bases (1, C, S) (or (1, r, r²)) of each
 /// of `exprs`: entry `((i·3 + j)·3 + k)` (for three variables; `i·3 + j` for two) holds the 14
 /// coefficients of basis i of the first variable, j of the second, k of the third.
+#[allow(clippy::needless_range_loop)] // the grid of nodes by its strides
 fn coefficients(g: &mut Graph, exprs: &[ExprId], vars: &[(SymbolId, bool)]) -> Vec<Vec<ExprId>> {
     let nv = vars.len();
     let count = 3usize.pow(nv as u32);
@@ -347,7 +350,7 @@ fn coefficients(g: &mut Graph, exprs: &[ExprId], vars: &[(SymbolId, bool)]) -> V
     for v in 0..nv {
         let stride = 3usize.pow((nv - 1 - v) as u32);
         for idx in 0..count {
-            if (idx / stride) % 3 != 0 {
+            if !(idx / stride).is_multiple_of(3) {
                 continue;
             }
             for e in 0..exprs.len() {
@@ -433,7 +436,8 @@ impl Sampler {
     fn matrix(&self, g: &Graph, m: &[Vec<ExprId>], k: usize) -> DMatrix<f64> {
         let ids: Vec<ExprId> = m.iter().flatten().copied().collect();
         let point = &self.points[k];
-        let v = evaluate(g, &ids, &|s| point.get(&s).copied().or(g.symbol_info(s).value)).unwrap_or_else(|_| vec![f64::NAN; ids.len()]);
+        let v = evaluate(g, &ids, &|s| point.get(&s).copied().or(g.symbol_info(s).value))
+            .unwrap_or_else(|_| vec![f64::NAN; ids.len()]);
         DMatrix::from_row_slice(m.len(), m[0].len(), &v)
     }
 
