@@ -64,7 +64,6 @@ fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize, failures: &mut Ve
         far[0][3] += 1000.0;
         targets.push(far);
     }
-    let clock = std::time::Instant::now();
     let answers = match general::solve_numeric(&c.problem, &targets, &values) {
         Ok(a) => a,
         Err(r) => {
@@ -78,8 +77,6 @@ fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize, failures: &mut Ve
             failures.push(format!("{name}: a pose out of reach gives {:?}", far.solutions));
         }
     }
-    eprintln!("{name}: solve_numeric {:?}", clock.elapsed());
-    let clock = std::time::Instant::now();
     let model = Model::from_robot(&c.robot, &|s| values(s).or(Some(1.0))).unwrap();
     let mut counts = Vec::new();
     for (k, (q, target)) in qs.iter().zip(&targets).enumerate() {
@@ -105,7 +102,6 @@ fn check(c: &Case, poses: usize, rng: &mut Rng, starts: usize, failures: &mut Ve
         }
         counts.push((sols.len(), dense.len()));
     }
-    eprintln!("{name}: dense {:?}", clock.elapsed());
     counts
 }
 
