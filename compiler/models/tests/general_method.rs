@@ -184,7 +184,12 @@ fn the_general_method_cases() {
 fn the_symbolic_listing_agrees_with_the_numeric_method() {
     use robotc_models::inverse_geometric::general::{Stop, general_listing, matrices};
     let mut rng = Rng(0x3C6E_F372_FE94_F82B);
-    let robots = vec![robot("std/robots/rx90.symo"), robot("std/robots/stanford.symo"), robot("std/robots/ur5.symo")];
+    let robots = vec![
+        robot("std/robots/rx90.symo"),
+        robot("std/robots/stanford.symo"),
+        robot("std/robots/ur5.symo"),
+        general_6r(&mut rng, "G6RS"),
+    ];
     for r in robots {
         let c = case(r, &mut rng).unwrap();
         let values = |s: &str| c.values.get(s).copied();

@@ -34,7 +34,7 @@ use super::equations::{X1, Y};
 use super::numeric::{half_angle, rank};
 use crate::geometric::{Mat4, sin_cos_name};
 use crate::listing::{ModelListing, expand, optimized_listing, substitute};
-use crate::options::{AngleSums, ModelOptions};
+use crate::options::ModelOptions;
 
 /// Where the symbolic computation stops (Appendix 1, "Symbolic versus numerical calculations").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -64,7 +64,7 @@ impl Stop {
 
 /// The symbolic general method of `problem` up to `stop` (module docs).
 #[allow(clippy::needless_range_loop)] // the matrices of (A1-4)–(A1-13) by their indices
-pub fn general_listing(problem: &Problem, stop: Stop, options: &ModelOptions) -> Result<ModelListing, Refusal> {
+pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -> Result<ModelListing, Refusal> {
     super::applies(problem)?;
     if stop == Stop::A15 {
         return Err(Refusal {
@@ -96,28 +96,28 @@ pub fn general_listing(problem: &Problem, stop: Stop, options: &ModelOptions) ->
     };
     let sym: Vec<SymbolId> = order.iter().map(|&k| problem.unknowns[k].symbol).collect();
     let prismatic: Vec<bool> = order.iter().map(|&k| problem.unknowns[k].prismatic).collect();
-    let contract = |g: &mut Graph, m: Mat4| match options.angle_sums {
-        AngleSums::Contracted => m.contracted(g),
-        AngleSums::Expanded => m,
-    };
-    // (A1-1): F1 F2 F3 F4 = t F6⁻¹ F5⁻¹, columns a and P (q4 = 0: they do not read it)
-    let mut left = factors[0];
-    for f in &factors[1..4] {
-        left = left.mul(&mut g, f);
-    }
-    let left = contract(&mut g, left);
+    // (A1-1): F1 F2 F3 F4 = t F6⁻¹ F5⁻¹, columns a and P (q4 = 0: they do not read it); each
+    // side at the nodes of its variables, the factors substituted before they are multiplied
     let zero = g.int(0);
-    let left = at(&mut g, &left.m.iter().flatten().copied().collect::<Vec<_>>(), &[(sym[3], zero)]);
-    let i6 = factors[5].rigid_inverse(&mut g);
-    let i5 = factors[4].rigid_inverse(&mut g);
-    let right = t.mul(&mut g, &i6).mul(&mut g, &i5);
-    let right = contract(&mut g, right);
-    let right: Vec<ExprId> = right.m.iter().flatten().copied().collect();
-    let lhs = fourteen(&mut g, &left);
-    let rhs = fourteen(&mut g, &right);
+    let left = |g: &mut Graph, subs: &[(SymbolId, ExprId)]| {
+        let mut subs = subs.to_vec();
+        subs.push((sym[3], zero));
+        let mut m = substituted(g, &factors[0], &subs);
+        for f in &factors[1..4] {
+            let f = substituted(g, f, &subs);
+            m = m.mul(g, &f);
+        }
+        fourteen(g, &m.m.iter().flatten().copied().collect::<Vec<_>>())
+    };
+    let right = |g: &mut Graph, subs: &[(SymbolId, ExprId)]| {
+        let i6 = substituted(g, &factors[5], subs).rigid_inverse(g);
+        let i5 = substituted(g, &factors[4], subs).rigid_inverse(g);
+        let m = t.mul(g, &i6).mul(g, &i5);
+        fourteen(g, &m.m.iter().flatten().copied().collect::<Vec<_>>())
+    };
     // the coefficients on (1, C, S)^3 of the left side, (1, C, S)^2 of the right side
-    let cl = coefficients(&mut g, &lhs, &[(sym[0], prismatic[0]), (sym[1], prismatic[1]), (sym[2], prismatic[2])]);
-    let cr = coefficients(&mut g, &rhs, &[(sym[4], prismatic[4]), (sym[5], prismatic[5])]);
+    let cl = coefficients(&mut g, &left, &[(sym[0], prismatic[0]), (sym[1], prismatic[1]), (sym[2], prismatic[2])]);
+    let cr = coefficients(&mut g, &right, &[(sym[4], prismatic[4]), (sym[5], prismatic[5])]);
     let basis_of = |g: &mut Graph, k: usize| -> [ExprId; 3] {
         let q = g.sym(sym[k]);
         if prismatic[k] { [g.int(1), q, g.pow(q, 2)] } else { [g.int(1), g.cos(q), g.sin(q)] }
@@ -296,6 +296,12 @@ fn at(g: &mut Graph, exprs: &[ExprId], subs: &[(SymbolId, ExprId)]) -> Vec<ExprI
     })
 }
 
+/// `m` with each symbol of `subs` replaced by its value.
+fn substituted(g: &mut Graph, m: &Mat4, subs: &[(SymbolId, ExprId)]) -> Mat4 {
+    let v = at(g, &m.m.iter().flatten().copied().collect::<Vec<_>>(), subs);
+    Mat4 { m: std::array::from_fn(|r| std::array::from_fn(|s| v[r * 4 + s])) }
+}
+
 /// The 14 quantities of (A1-3) of a side (its 12 elements, row by row).
 fn fourteen(g: &mut Graph, m: &[ExprId]) -> Vec<ExprId> {
     let a = [m[2], m[6], m[10]];
@@ -334,7 +340,11 @@ fn node_values(g: &mut Graph, prismatic: bool) -> [ExprId; 3] {
 /// of `exprs`: entry `((i·3 + j)·3 + k)` (for three variables; `i·3 + j` for two) holds the 14
 /// coefficients of basis i of the first variable, j of the second, k of the third.
 #[allow(clippy::needless_range_loop)] // the grid of nodes by its strides
-fn coefficients(g: &mut Graph, exprs: &[ExprId], vars: &[(SymbolId, bool)]) -> Vec<Vec<ExprId>> {
+fn coefficients(
+    g: &mut Graph,
+    side: &dyn Fn(&mut Graph, &[(SymbolId, ExprId)]) -> Vec<ExprId>,
+    vars: &[(SymbolId, bool)],
+) -> Vec<Vec<ExprId>> {
     let nv = vars.len();
     let count = 3usize.pow(nv as u32);
     let nodes: Vec<[ExprId; 3]> = vars.iter().map(|&(_, p)| node_values(g, p)).collect();
@@ -343,9 +353,10 @@ fn coefficients(g: &mut Graph, exprs: &[ExprId], vars: &[(SymbolId, bool)]) -> V
         .map(|idx| {
             let subs: Vec<(SymbolId, ExprId)> =
                 (0..nv).map(|v| (vars[v].0, nodes[v][(idx / 3usize.pow((nv - 1 - v) as u32)) % 3])).collect();
-            at(g, exprs, &subs)
+            side(g, &subs).into_iter().map(|e| expand(g, e)).collect()
         })
         .collect();
+    let width = grid[0].len();
     // interpolate along each axis
     for v in 0..nv {
         let stride = 3usize.pow((nv - 1 - v) as u32);
@@ -353,7 +364,7 @@ fn coefficients(g: &mut Graph, exprs: &[ExprId], vars: &[(SymbolId, bool)]) -> V
             if !(idx / stride).is_multiple_of(3) {
                 continue;
             }
-            for e in 0..exprs.len() {
+            for e in 0..width {
                 let f = [grid[idx][e], grid[idx + stride][e], grid[idx + 2 * stride][e]];
                 let c = interpolate(g, vars[v].1, f);
                 for (k, ck) in c.into_iter().enumerate() {
