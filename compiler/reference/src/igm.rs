@@ -92,11 +92,11 @@ impl Model {
         let mut r = self.pose_residual(&q, j, target);
         let mut cost = r.norm_squared();
         let mut lambda = 1e-3;
-        for iteration in 0..200 {
+        for iteration in 0..100 {
             if r.amax() <= CONVERGED {
                 return Some(q);
             }
-            if iteration == 60 && r.amax() > 1e-4 {
+            if iteration == 25 && r.amax() > 1e-2 {
                 return None;
             }
             let h = 1e-6;

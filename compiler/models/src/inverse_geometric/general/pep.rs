@@ -19,7 +19,7 @@ pub(crate) enum Root {
 }
 
 /// The shifts tried for t0.
-const SHIFTS: [f64; 8] = [0.3819, -1.2917, 2.7183, -0.6180, 1.0731, -2.3026, 0.1577, -0.0913];
+const SHIFTS: [f64; 8] = [0.3819, -1.2917, 2.6931, -0.6180, 1.0731, -2.2114, 0.1577, -0.0913];
 
 /// σmin / σmax of `m`.
 pub(crate) fn rcond(m: &DMatrix<f64>) -> f64 {
@@ -51,8 +51,8 @@ pub(crate) fn real_eigenvalues(p: &[DMatrix<f64>]) -> Vec<Root> {
     }
     let lu = lead.lu();
     let mut c = DMatrix::<f64>::zeros(n * d, n * d);
-    for m in 0..d {
-        let a = lu.solve(&q[m]).unwrap_or_else(|| DMatrix::zeros(n, n));
+    for (m, qm) in q.iter().enumerate().take(d) {
+        let a = lu.solve(qm).unwrap_or_else(|| DMatrix::zeros(n, n));
         // the first block row holds −A_{d−1} … −A_0
         c.view_mut((0, (d - 1 - m) * n), (n, n)).copy_from(&(-a));
     }
