@@ -78,7 +78,8 @@ impl Elements {
 
 impl std::fmt::Display for Elements {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let names: Vec<&str> = ["s", "n", "a", "P"].into_iter().enumerate().filter(|(k, _)| self.column(*k)).map(|(_, n)| n).collect();
+        let names: Vec<&str> =
+            ["s", "n", "a", "P"].into_iter().enumerate().filter(|(k, _)| self.column(*k)).map(|(_, n)| n).collect();
         f.write_str(&names.join(", "))
     }
 }
@@ -86,7 +87,7 @@ impl std::fmt::Display for Elements {
 /// The user's choices.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Request {
-    /// The terminal frame (`--link`): default, the last frame of the tree.
+    /// The terminal frame (`--link`): default [`end_effector`].
     pub terminal: Option<FrameId>,
     /// Joint variables of the chain held known (`--known t3`, 2.3.4): inputs, not unknowns.
     pub known: Vec<String>,
@@ -122,9 +123,24 @@ pub struct Problem {
     pub loop_joints: Vec<FrameId>,
 }
 
+/// The default terminal frame: the last link of the tree, or, on a robot with closed loops, the
+/// last link that no loop passes through (the end effector: link 6 of the SR400, whose links
+/// 7 and 8 close the parallelogram).
+pub fn end_effector(robot: &Robot) -> FrameId {
+    let last = robot.n_links();
+    let in_loop = |j: usize| {
+        robot.loops.iter().any(|l| {
+            [l.i, l.j]
+                .into_iter()
+                .any(|end| robot.path_to_base(end).into_iter().take_while(|&x| x != l.root).any(|x| x == j))
+        })
+    };
+    (1..=last).rev().find(|&j| !in_loop(j)).unwrap_or(last) as FrameId
+}
+
 /// The problem of `request` on `robot`.
 pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
-    let terminal = request.terminal.unwrap_or(robot.n_links() as FrameId);
+    let terminal = request.terminal.unwrap_or_else(|| end_effector(robot));
     if terminal < 1 || terminal as usize > robot.n_frames() {
         return Err(Refusal {
             obstacle: format!("frame {terminal} is not a frame of {} (1 … {})", robot.name, robot.n_frames()),
@@ -136,7 +152,8 @@ pub fn problem(robot: &Robot, request: &Request) -> Result<Problem, Refusal> {
     let mut path: Vec<FrameId> = path_to_world(robot, terminal).into_iter().filter(|&x| x > 0).collect();
     path.reverse();
     for k in &request.known {
-        let on_path = path.iter().any(|&j| robot.frame(j as usize).and_then(|f| f.joint.as_ref()).is_some_and(|v| &v.q == k));
+        let on_path =
+            path.iter().any(|&j| robot.frame(j as usize).and_then(|f| f.joint.as_ref()).is_some_and(|v| &v.q == k));
         if !on_path {
             return Err(Refusal {
                 obstacle: format!("`{k}` is not a joint variable of the chain from the base to frame {terminal}"),
