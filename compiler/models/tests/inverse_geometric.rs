@@ -10,7 +10,8 @@
 //! - [`ClosedForm::solve`] at that pose: every solution is finite, reproduces the pose (the
 //!   satisfied columns of U0 by `u0_at`, and of the world pose by `fgm` where they are the same
 //!   elements) to 1e-9, q itself is among the solutions, their number (distinct at 1e-6)
-//!   equals `count`, and `generic_count()` ≥ `count`;
+//!   equals `count`, and `generic_count()` ≥ `count` (with `max=N`: at most N, and every
+//!   solution of the dense numeric search of `robotc_reference` at 0Tn(q) is among them);
 //! - a pose out of reach (P moved 1000 units out, the orientation kept) where the workspace is
 //!   bounded (every unknown revolute, P satisfied): no solution and a reason;
 //! - with `singular=t5:0`: configurations with that joint at that value: solutions that
@@ -41,7 +42,7 @@ use robotc_models::ModelOptions;
 use robotc_models::geometric::{FrameId, WORLD, fast_geometric_model, matrix_name};
 use robotc_models::inverse_geometric::solve::wrap;
 use robotc_models::inverse_geometric::{
-    Choice, ClosedForm, Elements, Problem, Refusal, Request, automatic, paul, pieper, problem,
+    Choice, ClosedForm, Elements, Problem, Refusal, Request, Unknown, automatic, paul, pieper, problem,
 };
 
 /// Reproduction of the pose.
@@ -62,6 +63,9 @@ enum MethodArg {
 enum Expect {
     /// A closed form with this many solutions in general position.
     Count(usize),
+    /// A closed form with at most this many solutions at a pose (some branches out of reach at
+    /// many poses), and every solution a dense numeric search finds among them.
+    AtMost(usize),
     /// A refusal, its obstacle or hint containing this text (may be empty).
     Refused(String),
     /// `chosen=general` without a count: the automatic choice is the general method.
@@ -102,6 +106,7 @@ fn parse_case(line: usize, text: &str) -> Result<Case, String> {
                 })
             }
             "count" => expect = Some(Expect::Count(value.parse().map_err(|e| format!("count: {e}"))?)),
+            "max" => expect = Some(Expect::AtMost(value.parse().map_err(|e| format!("max: {e}"))?)),
             "refused" => expect = Some(Expect::Refused(value.replace('_', " "))),
             "chosen" => chosen = Some(value.to_string()),
             "link" => request.terminal = Some(value.parse::<FrameId>().map_err(|e| format!("link: {e}"))?),
@@ -161,6 +166,7 @@ fn model(case: &Case, p: &Problem) -> Result<Choice, Refusal> {
 
 /// The numeric evaluation of one case's robot: the world pose by `fgm`, U0 by the problem.
 struct Numeric<'a> {
+    robot: &'a Robot,
     problem: &'a Problem,
     fgm: robotc_models::ModelListing,
     fgm_name: String,
@@ -216,6 +222,30 @@ impl Numeric<'_> {
         if max == 0.0 { 0.0 } else { sv.min() / max }
     }
 
+    /// Every configuration (in `problem.unknowns` order) that the dense numeric search of
+    /// `robotc_reference` finds at the pose 0Tn(q) of its own forward model. It moves every
+    /// joint of the tree: those that are not unknowns must be off the chain (no known joint).
+    fn dense_search(&self, q: &[f64], seed: u64) -> Vec<Vec<f64>> {
+        let p = self.problem;
+        assert!(p.known.is_empty(), "max= with known joints: the dense search would move them");
+        let values = |n: &str| self.values.get(n).copied().or(Some(1.0));
+        let model = robotc_reference::Model::from_robot(self.robot, &values).expect("the reference model");
+        let names = model.joint_names();
+        let at: Vec<usize> = p
+            .unknowns
+            .iter()
+            .map(|u| names.iter().position(|n| *n == u.name).expect("an unknown of the reference model"))
+            .collect();
+        let mut full = vec![0.0; names.len()];
+        for (&k, &x) in at.iter().zip(q) {
+            full[k] = x;
+        }
+        let j = p.terminal as usize;
+        let search = robotc_reference::igm::Search { starts: 100, seed, reach: 2.0 };
+        let found = model.igm_search(j, &model.transform(&full, j), &search);
+        found.into_iter().map(|d| at.iter().map(|&k| d[k]).collect()).collect()
+    }
+
     fn random_q(&self, rng: &mut Rng) -> Vec<f64> {
         self.problem
             .unknowns
@@ -233,10 +263,10 @@ fn pose_error(a: &Pose, b: &Pose, satisfy: Elements) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn distance(cf: &ClosedForm, a: &[f64], b: &[f64]) -> f64 {
+fn distance(unknowns: &[Unknown], a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
-        .zip(&cf.unknowns)
+        .zip(unknowns)
         .map(|((x, y), u)| if u.prismatic { (x - y).abs() } else { wrap(x - y).abs() })
         .fold(0.0, f64::max)
 }
@@ -267,7 +297,7 @@ fn check(case: &Case) -> Result<String, Vec<String>> {
         (Ok((_, Choice::ClosedForm(cf))), Expect::General) => {
             return Err(vec![format!("the automatic choice is {}, not the general method", cf.method.name())]);
         }
-        (Ok((p, Choice::ClosedForm(cf))), Expect::Count(n)) => (p, cf, *n),
+        (Ok((p, Choice::ClosedForm(cf))), Expect::Count(n) | Expect::AtMost(n)) => (p, cf, *n),
     };
     if let Some(want) = &case.chosen
         && want != cf.method.name()
@@ -292,7 +322,7 @@ fn check_closed_form(
     }
     let fgm_name = matrix_name(WORLD, p.terminal);
     let fgm = fast_geometric_model(robot, &[(WORLD, p.terminal)], &["*"], &ModelOptions::default());
-    let num = Numeric { problem: p, fgm, fgm_name, values };
+    let num = Numeric { robot, problem: p, fgm, fgm_name, values };
     let mut failures = Vec::new();
     if cf.generic_count() < count {
         failures.push(format!("generic_count() = {} < count {count}", cf.generic_count()));
@@ -301,9 +331,10 @@ fn check_closed_form(
     if rejected > accepted {
         failures.push(format!("{rejected} samples rejected as not in general position for {accepted} accepted"));
     }
-    let each = match case.singular {
-        Some(_) => "a family with a free joint among the solutions of each".to_string(),
-        None => format!("{count} solutions each"),
+    let each = match (&case.singular, &case.expect) {
+        (Some(_), _) => "a family with a free joint among the solutions of each".to_string(),
+        (None, Expect::AtMost(_)) => format!("at most {count} solutions each, the dense search's among them"),
+        (None, _) => format!("{count} solutions each"),
     };
     if failures.is_empty() {
         Ok(format!(
@@ -373,15 +404,39 @@ fn poses(
         let orig = in_cf_order(p, cf, &q);
         match singular {
             None => {
-                if !sols.iter().any(|s| distance(cf, &s.values, &orig) <= SAME_Q) {
+                // in the problem's unknowns: the loop joints appended (2.3.8) are checked by
+                // tests/igm_loops.rs against the numeric closure
+                let among = |want: &[f64]| {
+                    sols.iter().any(|s| {
+                        in_problem_order(p, cf, &s.values).is_some_and(|v| distance(&p.unknowns, &v, want) <= SAME_Q)
+                    })
+                };
+                if !among(&q) {
                     failures.push(format!("q = {q:?} is not among the solutions {:?}", values_of(&answer)));
                 }
                 let distinct = distinct(cf, &answer);
-                if distinct != count {
-                    failures.push(format!(
+                match &case.expect {
+                    Expect::AtMost(_) => {
+                        if distinct > count {
+                            failures.push(format!(
+                                "q = {q:?}: {distinct} distinct solutions, at most {count}: {:?}",
+                                values_of(&answer)
+                            ));
+                        }
+                        for d in num.dense_search(&q, rng.0) {
+                            if !among(&d) {
+                                failures.push(format!(
+                                    "q = {q:?}: the dense search finds {d:?}, not among {:?}",
+                                    values_of(&answer)
+                                ));
+                            }
+                        }
+                    }
+                    _ if distinct != count => failures.push(format!(
                         "q = {q:?}: {distinct} distinct solutions, expected {count}: {:?}",
                         values_of(&answer)
-                    ));
+                    )),
+                    _ => {}
                 }
             }
             Some(_) => {
@@ -392,7 +447,7 @@ fn poses(
                 }
                 let before = |s: &&robotc_models::inverse_geometric::Solution| {
                     let first = s.free[0];
-                    distance(cf, &s.values[..first], &orig[..first]) <= SAME_Q
+                    distance(&cf.unknowns, &s.values[..first], &orig[..first]) <= SAME_Q
                 };
                 if !free.is_empty() && !free.iter().any(before) {
                     failures.push(format!(
@@ -450,7 +505,7 @@ fn values_of(a: &robotc_models::inverse_geometric::Solutions) -> Vec<&Vec<f64>> 
 fn distinct(cf: &ClosedForm, a: &robotc_models::inverse_geometric::Solutions) -> usize {
     let mut kept: Vec<&[f64]> = Vec::new();
     for s in &a.solutions {
-        if !kept.iter().any(|k| distance(cf, k, &s.values) <= SAME_Q) {
+        if !kept.iter().any(|k| distance(&cf.unknowns, k, &s.values) <= SAME_Q) {
             kept.push(&s.values);
         }
     }
