@@ -38,10 +38,10 @@
 //! dropped and the next candidates are tried (a bounded search: at most 4 candidates
 //! per stage, 40 complete sequences).
 //!
-//! Refused, with the hint `--model rag`: a stage where no equation of these types isolates a
-//! joint (a general 6R; a chain with too few vectors satisfied to fix every joint), naming the
-//! joints left, the joints solved and the equations tried; and a chain whose sequences all
-//! fail the numeric check.
+//! Refused: a stage where no equation of these types isolates a joint, naming the joints left,
+//! the joints solved and the equations tried: a general 6R (hint `--model rag`), or a chain of
+//! fewer than six joints whose satisfied vectors do not fix them all (hint `--satisfy`); and a
+//! chain whose sequences all fail the numeric check.
 
 use std::collections::HashMap;
 
@@ -545,7 +545,15 @@ impl<'a> Search<'a> {
             if self.problem.satisfy == Elements::ALL { "forward and backward" } else { "forward" },
             self.problem.satisfy
         );
-        let hint = Some("the general method solves any 6-DOF chain: `--model rag`".to_string());
+        let hint = Some(if self.problem.unknowns.len() == 6 {
+            "the general method solves any 6-DOF chain: `--model rag`".to_string()
+        } else {
+            format!(
+                "{} joints place fewer than the six elements of a pose: satisfy the vectors of U0 they can \
+                 place (`--satisfy`, 2.3.5)",
+                self.problem.unknowns.len()
+            )
+        });
         match (self.stuck, &self.failed) {
             (_, Some(why)) if self.stuck.is_none() => Refusal {
                 obstacle: format!("no sequence of equations of table 2.1 passes the numeric check ({why})"),
