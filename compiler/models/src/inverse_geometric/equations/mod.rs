@@ -152,15 +152,6 @@ pub struct Context<'a> {
 }
 
 impl Form {
-    /// The number of values the form gives in general.
-    pub fn branches(&self, g: &Graph) -> usize {
-        match self {
-            Form::Length(_) | Form::Pair(..) => 1,
-            Form::Angle(l) | Form::Eliminated(_, l) if is_zero(g, l.sin) && is_zero(g, l.cos) => 0,
-            _ => 2,
-        }
-    }
-
     /// The type of table 2.1.
     pub fn kind(&self, g: &Graph) -> u8 {
         match self {
