@@ -43,15 +43,18 @@
 //! fewer than six joints whose satisfied vectors do not fix them all (hint `--satisfy`); and a
 //! chain whose sequences all fail the numeric check.
 
+mod check;
+mod system;
+
 use std::collections::HashMap;
 
-use robotc_symbolic::{ExprId, Graph, Node, SymbolId, contract_trig};
+use robotc_symbolic::{ExprId, Graph, SymbolId, contract_trig};
 
 use super::equations::collect::{Monomial, Poly, Probes, Var, collect, collect_expanded, expanded, reads};
 use super::equations::{Context, Form, Linear};
-use super::solve::wrap;
-use super::{ClosedForm, Elements, Method, Problem, Refusal, Step, Unknown};
-use crate::geometric::Mat4;
+use super::{ClosedForm, Elements, Method, Problem, Refusal, Step};
+use check::verify;
+use system::{Equation, equations};
 
 /// The most complete sequences checked before giving up.
 const LEAVES: usize = 40;
@@ -67,26 +70,6 @@ const PER_SET: usize = 48;
 
 /// The simplest equations of each unknown (or pair of unknowns) combined into pairs.
 const PAIRED: usize = 12;
-
-/// One element equation of (2.11): left = right.
-#[derive(Clone, Debug)]
-struct Equation {
-    left: ExprId,
-    right: ExprId,
-    /// left − right.
-    expr: ExprId,
-    /// The unknowns it reads (bit k: `unknowns[k]`).
-    reads: u32,
-    /// `U1(2,4)` or `UB1(2,4)`.
-    source: String,
-    /// The unknowns each side reads.
-    left_reads: u32,
-    right_reads: u32,
-    /// The operations of `expr`: its simplicity.
-    size: usize,
-    /// `expr` expanded, once needed.
-    expanded: Option<ExprId>,
-}
 
 /// A candidate step.
 #[derive(Clone, Debug)]
@@ -600,142 +583,6 @@ fn linear(g: &mut Graph, p: &Poly) -> Option<Linear> {
         }
     }
     (!is_zero(g, l.sin) || !is_zero(g, l.cos)).then_some(l)
-}
-
-/// The element equations of (2.11): for 0 ≤ i < k ≤ m,
-/// Fi⁻¹ … F1⁻¹ U0 Fm⁻¹ … F(k+1)⁻¹ = F(i+1) … Fk (k = m: forward `Ui`; i = 0: backward
-/// `UB(m−k)`; both: mixed `Ui,B(m−k)`; only k = m when a vector of U0 is not satisfied); and,
-/// when P is satisfied and joint i+1 is revolute, the squared distance from the origin of
-/// frame i+1 (the translation of F(i+1) does not depend on its angle) to the origin of frame k,
-/// measured in frame 0 (rotations keep it):
-/// ‖P(U0 Fm⁻¹ … F(k+1)⁻¹) − P(F1 … F(i+1))‖² = ‖P(F(i+2) … Fk)‖², written `‖Ui,B(m−k)(·,4)‖²`.
-fn equations(problem: &Problem, g: &mut Graph) -> Vec<Equation> {
-    let f = &problem.factors;
-    let m = f.len();
-    let all = problem.satisfy == Elements::ALL;
-    let inv: Vec<Mat4> = f.iter().map(|x| x.rigid_inverse(g)).collect();
-    let one = Mat4::identity(g);
-    // (name, left, right, i, k, F(i+2) … Fk)
-    let mut pairs: Vec<(String, Mat4, Mat4, usize, usize, Mat4)> = Vec::new();
-    let mut prefix = vec![one; m + 1]; // prefix[k] = F1 … Fk
-    for k in 0..m {
-        prefix[k + 1] = prefix[k].mul(g, &f[k]);
-    }
-    // u0b[k] = U0 Fm⁻¹ … F(k+1)⁻¹
-    let mut u0b = vec![problem.desired; m + 1];
-    for k in (0..m).rev() {
-        u0b[k] = u0b[k + 1].mul(g, &inv[k]);
-    }
-    let mut pre = one; // Fi⁻¹ … F1⁻¹
-    for i in 0..m {
-        if i > 0 {
-            pre = inv[i - 1].mul(g, &pre);
-        }
-        let mut right = one;
-        let mut tail = one; // F(i+2) … Fk
-        for k in i + 1..=m {
-            right = right.mul(g, &f[k - 1]);
-            if k > i + 1 {
-                tail = tail.mul(g, &f[k - 1]);
-            }
-            if !all && k < m {
-                continue;
-            }
-            let left = pre.mul(g, &u0b[k]);
-            let name = match (i, m - k) {
-                (i, 0) => format!("U{i}"),
-                (0, j) => format!("UB{j}"),
-                (i, j) => format!("U{i},B{j}"),
-            };
-            pairs.push((name, left, right, i, k, tail));
-        }
-    }
-    let symbols: Vec<SymbolId> = problem.unknowns.iter().map(|u| u.symbol).collect();
-    let mut out = Vec::new();
-    let mut push = |g: &mut Graph, left: ExprId, right: ExprId, source: String| {
-        let expr = g.sub(left, right);
-        if matches!(g.node(expr), Node::Num(_)) {
-            return;
-        }
-        let ops = |g: &Graph, e: ExprId| {
-            let c = robotc_symbolic::count_ops(g, &[e]);
-            (c.add + c.mul) as usize
-        };
-        let size = ops(g, expr);
-        let mask_of = |g: &Graph, e: ExprId| {
-            symbols.iter().enumerate().fold(0u32, |m, (k, &s)| if reads(g, e, &[s]) { m | 1 << k } else { m })
-        };
-        let (left_reads, right_reads) = (mask_of(g, left), mask_of(g, right));
-        out.push(Equation {
-            left,
-            right,
-            expr,
-            reads: left_reads | right_reads,
-            left_reads,
-            right_reads,
-            source,
-            size,
-            expanded: None,
-        });
-    };
-    for (name, l, r, i, k, tail) in pairs {
-        for row in 0..3 {
-            for col in (0..4).filter(|&s| problem.satisfy.column(s)) {
-                push(g, l.get(row, col), r.get(row, col), format!("{name}({},{})", row + 1, col + 1));
-            }
-        }
-        if problem.satisfy.p && !problem.unknowns[i].prismatic {
-            let origin: Vec<ExprId> = (0..3).map(|row| prefix[i + 1].get(row, 3)).collect();
-            if origin.iter().any(|&o| reads(g, o, &[symbols[i]])) {
-                continue;
-            }
-            let mut ls = Vec::new();
-            let mut rs = Vec::new();
-            for (row, &o) in origin.iter().enumerate() {
-                let d = g.sub(u0b[k].get(row, 3), o);
-                ls.push(g.pow(d, 2));
-                let t = tail.get(row, 3);
-                rs.push(g.pow(t, 2));
-            }
-            let (ls, rs) = (g.add(&ls), g.add(&rs));
-            push(g, ls, rs, format!("‖{name}(·,4)‖²"));
-        }
-    }
-    out
-}
-
-/// Every solution at each probe reproduces its U0 (the vectors satisfied) and the probe's
-/// configuration is among them.
-fn verify(problem: &Problem, probes: &Probes, model: &ClosedForm) -> Result<(), String> {
-    let mut m = model.clone();
-    m.preamble.clear(); // the probes give U0 itself
-    let unknowns: Vec<SymbolId> = problem.unknowns.iter().map(|u| u.symbol).collect();
-    for p in &probes.points {
-        let values = |s: SymbolId| if unknowns.contains(&s) { None } else { p.values.get(&s).copied() };
-        let found = m.solve(&values).map_err(|e| format!("evaluation: {e}"))?;
-        let by_name: HashMap<String, f64> =
-            p.values.iter().map(|(&s, &v)| (problem.graph.symbol_info(s).name.clone(), v)).collect();
-        for s in &found.solutions {
-            let u0 = problem.u0_at(&s.values, &|n| by_name.get(n).copied()).map_err(|e| format!("evaluation: {e}"))?;
-            for (r, row) in u0.iter().enumerate() {
-                for (c, &x) in row.iter().enumerate() {
-                    if problem.satisfy.column(c) && (x - p.u0[r][c]).abs() > 1e-7 {
-                        return Err(format!("a solution {:?} does not reproduce U0({},{})", s.values, r + 1, c + 1));
-                    }
-                }
-            }
-        }
-        let hit = found.solutions.iter().any(|s| {
-            s.values.iter().zip(&p.q).zip(&problem.unknowns).all(|((a, b), u): ((&f64, &f64), &Unknown)| {
-                let d = if u.prismatic { a - b } else { wrap(a - b) };
-                d.abs() <= 1e-6
-            })
-        });
-        if !hit {
-            return Err(format!("the configuration {:?} is not among the {} solutions", p.q, found.solutions.len()));
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]
