@@ -333,3 +333,24 @@ fn robots_without_the_structure_are_refused_with_a_hint() {
         assert!(r.hint.as_deref().is_some_and(|h| h.contains("--model rag")), "{}: {r}", robot.name);
     }
 }
+
+/// The centre of the RX-90's wrist on the first axis (P = (0, 0, z), the wrist centre is the
+/// origin of frame 6): t1 is free, every solution of the family reproduces the pose.
+#[test]
+fn the_centre_on_the_first_axis_is_a_family_in_t1() {
+    let mut rng = Rng(19);
+    let c = case(file("std/robots/rx90.symo"), &mut rng);
+    for _ in 0..5 {
+        let mut pose = c.pose(&c.random_q(&mut rng));
+        pose[(0, 3)] = 0.0;
+        pose[(1, 3)] = 0.0;
+        pose[(2, 3)] = rng.range(-0.6, 0.6);
+        let out = c.solve(&pose);
+        assert!(!out.solutions.is_empty(), "{:?}", out.reason());
+        for s in &out.solutions {
+            assert_eq!(s.free.first(), Some(&0), "{:?}", out.solutions);
+            let err = (c.pose(&s.values) - pose).abs().max();
+            assert!(err < 1e-9, "{err:e}");
+        }
+    }
+}

@@ -133,8 +133,8 @@ impl Builder {
     }
 
     /// Type 4: Cφ ∝ `x`, Sφ ∝ `y` (the pair of equations solved for Cφ and Sφ): φ = atan2(y, x),
-    /// free when every expression of `free` vanishes (`why`: the case in words).
-    #[allow(clippy::too_many_arguments)]
+    /// free when every expression of `free` vanishes (`why`: the case in words). The equation
+    /// listed is X·Sφ − Y·Cφ = 0.
     pub fn type4(
         &mut self,
         mut pre: Vec<Named>,
@@ -143,11 +143,16 @@ impl Builder {
         free: Vec<ExprId>,
         why: String,
         source: String,
-        equations: Vec<(ExprId, ExprId)>,
     ) {
         let k = self.next_number();
         let xs = self.name(&mut pre, &format!("X{k}"), x);
         let ys = self.name(&mut pre, &format!("Y{k}"), y);
+        let (cp, sp) = self.variable(joint);
+        let xsp = self.g.mul2(xs, sp);
+        let ycp = self.g.mul2(ys, cp);
+        let eq = self.g.sub(xsp, ycp);
+        let zero = self.g.int(0);
+        let equations = vec![(eq, zero)];
         let phi = self.g.atan2(ys, xs);
         let v = self.value(joint, phi);
         let free = if free.is_empty() {

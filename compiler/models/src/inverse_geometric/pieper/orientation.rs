@@ -133,7 +133,7 @@ pub fn solve(
     let (qa, qc) = (b.names[ja.unknown].clone(), b.names[jc.unknown].clone());
     let why =
         format!("the axes of {qa} and {qc} are aligned (a singular wrist): {qa} is free, {qa} ± {qc} is determined");
-    b.type4(Vec::new(), ja, [x, y], mv.to_vec(), why, format!("{what}: the third column (2.13), {qa}"), vec![]);
+    b.type4(Vec::new(), ja, [x, y], mv.to_vec(), why, format!("{what}: the third column (2.13), {qa}"));
     // φc
     let rza = rot_z(b, ja);
     let lhs = mul3(b, &transpose(&kk), &transpose(&rza));
@@ -145,6 +145,5 @@ pub fn solve(
         vec![],
         String::new(),
         format!("{what}: the first column (2.13), {qc}"),
-        vec![],
     );
 }

@@ -197,7 +197,7 @@ fn det(g: &mut Graph, u: Vec3, up: Vec3) -> ExprId {
 }
 
 /// The steps of the position problem of `chain` in `form`; `what`: the problem in words.
-pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
+pub fn solve(b: &mut Builder, probe: &Probe, chain: &Chain3, form: Form, what: &str) {
     let [ja, jb, jc] = chain.joints;
     let k = b.next_number();
     // the known points, named once
@@ -239,7 +239,7 @@ pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
             // φb from the other equation, type 3
             let solved = Solved(jc);
             let e = equations(&solved, &mut b.g, &named, jc.prismatic);
-            let [hx, hy, _] = e.h;
+            let [hx, hy, hz] = e.h;
             let (coef, rest, which) = if form == Form::NoB1 {
                 (up, e.g2, "g_z = y_z")
             } else {
@@ -252,7 +252,8 @@ pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
             let t1 = b.g.mul2(coef[1], hx);
             let t2 = b.g.mul2(coef[0], hy);
             let beta = b.g.sub(t1, t2);
-            b.type3(Vec::new(), jb, [alpha, beta, rest], format!("{what}: {which} (2.12), in {qb}"));
+            let disc = (form == Form::NoB1).then(|| shoulder_discriminant(b, probe, chain, ys, hz)).flatten();
+            b.type3_with(Vec::new(), jb, [alpha, beta, rest], disc, format!("{what}: {which} (2.12), in {qb}"));
         }
         Form::Quartic => {
             let r = Unsolved { revolute: !jc.prismatic };
@@ -285,15 +286,7 @@ pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
             let cy = b.g.sub(a1, a2);
             let (cx, cy) = (b.g.mul2(d, cx), b.g.mul2(d, cy));
             let why = format!("h_x = h_y = 0 (the centre on the axis of {qb}): {qb} is free");
-            b.type4(
-                Vec::new(),
-                jb,
-                [cx, cy],
-                vec![hx, hy],
-                why,
-                format!("{what}: E1, E2 solved for C, S of {qb}"),
-                vec![],
-            );
+            b.type4(Vec::new(), jb, [cx, cy], vec![hx, hy], why, format!("{what}: E1, E2 solved for C, S of {qb}"));
         }
     }
     // φa: Rot(z, φa)·g = y (type 4)
@@ -320,15 +313,23 @@ pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
     let a2 = b.g.mul2(gv[1], ys[0]);
     let cy = b.g.sub(a1, a2);
     let why = format!("the centre on the axis of {qa}: {qa} is free");
-    b.type4(
-        Vec::new(),
-        ja,
-        [cx, cy],
-        vec![gv[0], gv[1]],
-        why,
-        format!("{what}: the x, y components of g (2.12)"),
-        vec![],
-    );
+    b.type4(Vec::new(), ja, [cx, cy], vec![gv[0], gv[1]], why, format!("{what}: the x, y components of g (2.12)"));
+}
+
+/// The discriminant of φb's type 3 (E2) when the first two axes meet at right angles
+/// (t1 = 0, u'_z = 0: RX-90, PUMA 560, Stanford): a² + b² − c² = h_x² + h_y² − y_z², and
+/// E1 (|h| = |y|) makes it y_x² + y_y² − h_z², which does not cancel when the centre nears
+/// the first axis (the shoulder singularity, y_x = y_y = 0, a double root).
+fn shoulder_discriminant(b: &mut Builder, probe: &Probe, chain: &Chain3, y: Vec3, hz: ExprId) -> Option<ExprId> {
+    let t1 = translation(&chain.between[0]);
+    let (_, up) = u_vectors(&mut b.g, &chain.between[0]);
+    if !(probe.all_zero(&b.g, &t1) && probe.zero(&b.g, up[2])) {
+        return None;
+    }
+    let terms = [b.g.pow(y[0], 2), b.g.pow(y[1], 2)];
+    let yy = b.g.add(&terms);
+    let hz2 = b.g.pow(hz, 2);
+    Some(b.g.sub(yy, hz2))
 }
 
 /// w' = adj(N)·(−γ1, −γ2) = det(N)·w.
