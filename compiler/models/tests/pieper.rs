@@ -267,6 +267,31 @@ fn general_arms_with_a_spherical_joint_anywhere_match_the_numeric_search() {
     }
 }
 
+/// Arms of random α, d, r whose first three joints are `kinds` (R or P), with a spherical
+/// wrist: the prismatic joint in the middle (RPR, RPP: a cylindrical arm) or first (PRR, solved
+/// by the reversed chain).
+#[test]
+fn arms_with_prismatic_joints_and_a_spherical_wrist_match_the_numeric_search() {
+    let mut rng = Rng(20);
+    for kinds in ["RPR", "RPP", "PRR", "RRP"] {
+        let mut text = format!("robot Arm{kinds} {{\n");
+        for j in 1..=6 {
+            let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };
+            let prismatic = j <= 3 && kinds.as_bytes()[j - 1] == b'P';
+            let alpha = if j == 1 { 0.0 } else { rng.range(0.3, 2.8) };
+            let d = if j == 1 || j >= 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            let r = if j == 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            let (kind, fixed) =
+                if prismatic { ("prismatic", format!("theta = {r}")) } else { ("revolute", format!("r = {r}")) };
+            text.push_str(&format!("    joint j{j} {kind} on {on} {{ alpha = {alpha}, d = {d}, {fixed} }}\n"));
+        }
+        text.push('}');
+        let c = case(robots_of_text("arm.symo", text).remove(0), &mut rng);
+        assert!(c.model.generic_count() >= 4, "{kinds}: {}", c.model.generic_count());
+        c.check(&mut rng, 2, true);
+    }
+}
+
 #[test]
 fn three_prismatic_joints() {
     let mut rng = Rng(14);

@@ -18,8 +18,13 @@
 //!   (type 5), every real root; φb = atan2(h × w, h · w) (type 4, one value: no root of the
 //!   quartic is spurious, w satisfies E1 and E2 exactly).
 //!
+//! A prismatic Jb = Trans(z, ρb) (RPR, RPP: a cylindrical arm): E2 is linear in ρb when
+//! u'_z ≠ 0 (the slide not perpendicular to the first axis), so ρb = −γ2'/u'_z (type 1) and E1
+//! becomes one equation in φc: a quartic in tan(φc/2) (type 6) or a quadratic in ρc.
+//!
 //! Finally φa = atan2(g × y, g · y) (type 4). A prismatic Ja is handled by the reversed chain
-//! Jc⁻¹·B2⁻¹·Jb⁻¹·B1⁻¹·Ja⁻¹·y = x (so a prismatic joint is Jc); a prismatic Jb is refused.
+//! Jc⁻¹·B2⁻¹·Jb⁻¹·B1⁻¹·Ja⁻¹·y = x (PRR is RRP reversed); prismatic Ja and Jc both (PRP), or a
+//! slide perpendicular to the first axis, are refused.
 
 use robotc_symbolic::{ExprId, Graph};
 
@@ -63,20 +68,27 @@ pub enum Form {
     NoB2,
     /// The quartic.
     Quartic,
+    /// The middle joint prismatic: ρb from E2, then E1 in φc, a quartic in tan(φc/2) (type 6)
+    /// or a quadratic in a prismatic φc (type 2 as a polynomial, [`super::forms`] roots).
+    Slide {
+        /// φc is revolute.
+        revolute: bool,
+    },
 }
 
 impl Form {
     /// The degree of the equation in φc (its number of solutions in general).
     pub fn degree(self) -> usize {
         match self {
-            Form::NoB1 | Form::NoB2 => 2,
-            Form::Quartic => 4,
+            Form::NoB1 | Form::NoB2 | Form::Slide { revolute: false } => 2,
+            Form::Quartic | Form::Slide { revolute: true } => 4,
         }
     }
 }
 
 struct Eqs<T> {
     h: [T; 3],
+    h2: T,
     g1: T,
     g2: T,
 }
@@ -139,22 +151,63 @@ fn equations<R: Ring>(r: &R, g: &mut Graph, chain: &Chain3, prismatic: bool) -> 
     let uz2 = g.mul2(two, u[2]);
     let hz = combine(r, g, &[(uz2, &h[2])]);
     let kc1 = k(r, g, c1);
-    let g1 = r.add(g, &kc1, &h2);
+    let g1 = r.add(g, &kc1, &h2.clone());
     let g1 = r.add(g, &g1, &hz);
     let c2 = g.sub(t1[2], y[2]);
     let kc2 = k(r, g, c2);
     let hz2 = combine(r, g, &[(up[2], &h[2])]);
     let g2 = r.add(g, &kc2, &hz2);
-    Eqs { h, g1, g2 }
+    Eqs { h, h2, g1, g2 }
+}
+
+/// A prismatic Jb = Trans(z, ρb): E2 is u'_z·ρb + γ2' = 0, γ2' = t1_z + u'·h − y_z, and E1 times
+/// u'_z² is N² + 2u'_z·N·(h_z + u_z) + u'_z²·(|h|² + 2u·h + |t1|² − |y|²) = 0 with
+/// N = u'_z·ρb = −γ2'. Returns (γ2', that equation).
+fn slide<R: Ring>(r: &R, g: &mut Graph, chain: &Chain3, e: &Eqs<R::T>) -> (R::T, R::T) {
+    let b1 = chain.between[0];
+    let (u, up) = u_vectors(g, &b1);
+    let t1 = translation(&b1);
+    let y = chain.y;
+    let c2 = g.sub(t1[2], y[2]);
+    let kc2 = r.konst(g, c2);
+    let uph = combine(r, g, &[(up[0], &e.h[0]), (up[1], &e.h[1]), (up[2], &e.h[2])]);
+    let gamma = r.add(g, &kc2, &uph);
+    let m1 = g.int(-1);
+    let n = r.scale(g, &gamma, m1);
+    let nn = r.mul(g, &n, &n);
+    let two = g.int(2);
+    let k = g.mul2(two, up[2]);
+    let uz = r.konst(g, u[2]);
+    let hzu = r.add(g, &e.h[2], &uz);
+    let mid = r.mul(g, &n, &hzu);
+    let mid = r.scale(g, &mid, k);
+    let (u2, t1t1, yy) = (g.mul2(two, u[0]), dot(g, t1, t1), dot(g, y, y));
+    let (u2y, u2z) = (g.mul2(two, u[1]), g.mul2(two, u[2]));
+    let uh = combine(r, g, &[(u2, &e.h[0]), (u2y, &e.h[1]), (u2z, &e.h[2])]);
+    let c1 = g.sub(t1t1, yy);
+    let kc1 = r.konst(g, c1);
+    let rest = r.add(g, &e.h2, &uh);
+    let rest = r.add(g, &rest, &kc1);
+    let upz2 = g.pow(up[2], 2);
+    let rest = r.scale(g, &rest, upz2);
+    let f = r.add(g, &nn, &mid);
+    (gamma, r.add(g, &f, &rest))
 }
 
 /// The form of the equations of `chain`, or why they are not solved here.
 pub fn classify(g: &mut Graph, probe: &Probe, chain: &Chain3) -> Result<Form, String> {
     let [a, b, c] = chain.joints;
-    if a.prismatic || b.prismatic {
-        return Err("a prismatic joint is not the innermost of the three".to_string());
+    if a.prismatic {
+        return Err("the outermost of the three joints is prismatic both ways".to_string());
     }
     let (u, up) = u_vectors(g, &chain.between[0]);
+    if b.prismatic {
+        return if probe.zero(g, up[2]) {
+            Err("the middle joint is prismatic and perpendicular to the first axis".to_string())
+        } else {
+            Ok(Form::Slide { revolute: !c.prismatic })
+        };
+    }
     let no_b1 = probe.all_zero(g, &u[..2]);
     let no_b2 = probe.all_zero(g, &up[..2]);
     let depends = |g: &mut Graph, e: fn(&Eqs<super::algebra::Poly>) -> &super::algebra::Poly| {
@@ -255,6 +308,16 @@ pub fn solve(b: &mut Builder, probe: &Probe, chain: &Chain3, form: Form, what: &
             let disc = (form == Form::NoB1).then(|| shoulder_discriminant(b, probe, chain, ys, hz)).flatten();
             b.type3_with(Vec::new(), jb, [alpha, beta, rest], disc, format!("{what}: {which} (2.12), in {qb}"));
         }
+        Form::Slide { .. } => {
+            let (_, f) = slide(&r, &mut b.g, &named, &eqs);
+            let f = if jc.prismatic { trim(&mut b.g, f) } else { pad(&mut b.g, f, 5) };
+            let source = format!("{what}: |g|² = |y|² with {qb} from g_z = y_z (2.12)");
+            b.roots(pre, jc, &f, vec![], source);
+            let solved = Solved(jc);
+            let e = equations(&solved, &mut b.g, &named, jc.prismatic);
+            let (gamma, _) = slide(&solved, &mut b.g, &named, &e);
+            b.type1(Vec::new(), jb, [up[2], gamma], format!("{what}: g_z = y_z (2.12), in {qb}"));
+        }
         Form::Quartic => {
             let r = Unsolved { revolute: !jc.prismatic };
             let wp = wprime(&r, &mut b.g, u, up, &eqs.g1, &eqs.g2);
@@ -295,17 +358,22 @@ pub fn solve(b: &mut Builder, probe: &Probe, chain: &Chain3, form: Form, what: &
     let e = equations(&sc, &mut b.g, &named, jc.prismatic);
     let (c, s) = sb.trig(&mut b.g);
     let [hx, hy, hz] = e.h;
-    let w0 = {
-        let a = b.g.mul2(c, hx);
-        let m = b.g.mul2(s, hy);
-        b.g.sub(a, m)
+    let jbh = if jb.prismatic {
+        [hx, hy, b.g.add2(hz, c)]
+    } else {
+        let w0 = {
+            let a = b.g.mul2(c, hx);
+            let m = b.g.mul2(s, hy);
+            b.g.sub(a, m)
+        };
+        let w1 = {
+            let a = b.g.mul2(s, hx);
+            let m = b.g.mul2(c, hy);
+            b.g.add2(a, m)
+        };
+        [w0, w1, hz]
     };
-    let w1 = {
-        let a = b.g.mul2(s, hx);
-        let m = b.g.mul2(c, hy);
-        b.g.add2(a, m)
-    };
-    let gv = point(&mut b.g, &chain.between[0], [w0, w1, hz]);
+    let gv = point(&mut b.g, &chain.between[0], jbh);
     let a1 = b.g.mul2(gv[0], ys[0]);
     let a2 = b.g.mul2(gv[1], ys[1]);
     let cx = b.g.add2(a1, a2);
