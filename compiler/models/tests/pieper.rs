@@ -233,6 +233,18 @@ fn fanuc_matches_the_numeric_search() {
     c.check(&mut rng, 4, true);
 }
 
+/// Closed-loop robots: the IGM of the direct path (2.3.8), its passive joints unknowns like
+/// the others; the loop solution is appended elsewhere.
+#[test]
+fn the_direct_path_of_closed_loop_robots_matches_the_numeric_search() {
+    let mut rng = Rng(21);
+    for path in ["std/robots/sr400.symo", "std/robots/akr3000.symo"] {
+        let c = case(file(path), &mut rng);
+        assert_eq!(c.model.generic_count(), 8, "{path}");
+        c.check(&mut rng, 2, true);
+    }
+}
+
 /// A 6R with random α, d, r and a spherical joint at `first`, `first` + 1, `first` + 2: the
 /// axes meet when d(first+1) = r(first+1) = d(first+2) = 0.
 fn spherical_arm(rng: &mut Rng, first: usize) -> Robot {
