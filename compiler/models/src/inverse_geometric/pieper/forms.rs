@@ -10,7 +10,7 @@
 //!   a4·Sθ² + a3·CSθ + a2·Cθ + a1·Sθ + a0 = 0 is a quartic in t): every real root
 //!   ([`StepSolve::Roots`]; θ = π when the degree drops).
 
-use robotc_symbolic::{ExprId, Graph, SymbolId, SymbolKind};
+use robotc_symbolic::{ExprId, Graph, Node, SymbolId, SymbolKind};
 
 use super::super::{Branch, EquationType, Free, Guard, Named, Roots, Step, StepSolve};
 use super::algebra::{Joint, Poly};
@@ -37,10 +37,10 @@ impl Builder {
         self.g.symbol(&name, SymbolKind::INTERMEDIATE)
     }
 
-    /// `name = e` as an intermediate of `into`; the expression that reads it. A constant is
-    /// not named.
+    /// `name = e` as an intermediate of `into`; the expression that reads it. A constant or
+    /// a symbol is not named.
     pub fn name(&mut self, into: &mut Vec<Named>, base: &str, e: ExprId) -> ExprId {
-        if self.g.as_num(e).is_some() {
+        if self.g.as_num(e).is_some() || matches!(self.g.node(e), Node::Sym(_)) {
             return e;
         }
         let symbol = self.fresh(base);

@@ -170,7 +170,8 @@ fn product(g: &mut Graph, ms: &[Mat4]) -> Mat4 {
     t
 }
 
-/// The position chain of a spherical joint at `group`: post·U0⁻¹·pre·p = C(tip side).
+/// The position chain of a spherical joint at `group`: post·U0⁻¹·pre·p = C(tip side), each
+/// factor with its inverse (U0⁻¹·A1 ↔ A1⁻¹·U0).
 fn spherical_chain(
     g: &mut Graph,
     problem: &Problem,
@@ -180,21 +181,36 @@ fn spherical_chain(
     centre: (Vec3, Vec3),
 ) -> Chain3 {
     let [first, _, last] = group;
-    let u0i = problem.desired.rigid_inverse(g);
+    let u0 = problem.desired;
+    let u0i = u0.rigid_inverse(g);
     // the point on the side of the base, in the frame after J(first − 1)
     let p = point(g, &a[first], centre.0);
-    let mut seq: Vec<(Mat4, Joint)> = ((last + 1)..6).map(|k| (a[k], joints[k])).collect();
+    let mut seq: Vec<(Mat4, Mat4, Joint)> = Vec::new();
+    for k in (last + 1)..6 {
+        let inv = a[k].rigid_inverse(g);
+        seq.push((a[k], inv, joints[k]));
+    }
     let x = if first == 0 {
         point(g, &u0i, p)
     } else {
         let b = u0i.mul(g, &a[0]);
-        seq.push((b, joints[0]));
-        seq.extend((1..first).map(|k| (a[k], joints[k])));
+        let a0i = a[0].rigid_inverse(g);
+        let bi = a0i.mul(g, &u0);
+        seq.push((b, bi, joints[0]));
+        for k in 1..first {
+            let inv = a[k].rigid_inverse(g);
+            seq.push((a[k], inv, joints[k]));
+        }
         p
     };
-    let inv = seq[0].0.rigid_inverse(g);
-    let y = point(g, &inv, centre.1);
-    Chain3 { joints: [seq[0].1, seq[1].1, seq[2].1], between: [seq[1].0, seq[2].0], x, y }
+    let y = point(g, &seq[0].1, centre.1);
+    Chain3 {
+        joints: [seq[0].2, seq[1].2, seq[2].2],
+        between: [seq[1].0, seq[2].0],
+        inverses: [seq[1].1, seq[2].1],
+        x,
+        y,
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -210,7 +226,7 @@ fn spherical_model(
     let names: Vec<String> = problem.unknowns.iter().map(|u| u.name.clone()).collect();
     let mut b = Builder { g, steps: Vec::new(), names: names.clone() };
     let chain = spherical_chain(&mut b.g, problem, a, joints, group, centre);
-    let reversed = chain.reversed(&mut b.g);
+    let reversed = chain.reversed();
     let forward = position::classify(&mut b.g, probe, &chain);
     let backward = position::classify(&mut b.g, probe, &reversed);
     let (chain, form) = match (forward, backward) {

@@ -39,6 +39,8 @@ pub struct Chain3 {
     pub joints: [Joint; 3],
     /// B1, B2.
     pub between: [Mat4; 2],
+    /// B1⁻¹, B2⁻¹ (written by the caller: U0⁻¹·A1 inverts to A1⁻¹·U0 without Rᵀ·R products).
+    pub inverses: [Mat4; 2],
     /// The point moved.
     pub x: Vec3,
     /// Where it must be.
@@ -47,12 +49,13 @@ pub struct Chain3 {
 
 impl Chain3 {
     /// Jc⁻¹·B2⁻¹·Jb⁻¹·B1⁻¹·Ja⁻¹·y = x.
-    pub fn reversed(&self, g: &mut Graph) -> Chain3 {
+    pub fn reversed(&self) -> Chain3 {
         let flip = |j: Joint| Joint { sign: -j.sign, ..j };
         let [a, b, c] = self.joints;
         Chain3 {
             joints: [flip(c), flip(b), flip(a)],
-            between: [self.between[1].rigid_inverse(g), self.between[0].rigid_inverse(g)],
+            between: [self.inverses[1], self.inverses[0]],
+            inverses: [self.between[1], self.between[0]],
             x: self.y,
             y: self.x,
         }
