@@ -233,6 +233,18 @@ fn fanuc_matches_the_numeric_search() {
     c.check(&mut rng, 4, true);
 }
 
+/// Closed-loop robots: the IGM of the direct path (2.3.8), its passive joints unknowns like
+/// the others; the loop solution is appended elsewhere.
+#[test]
+fn the_direct_path_of_closed_loop_robots_matches_the_numeric_search() {
+    let mut rng = Rng(21);
+    for path in ["std/robots/sr400.symo", "std/robots/akr3000.symo"] {
+        let c = case(file(path), &mut rng);
+        assert_eq!(c.model.generic_count(), 8, "{path}");
+        c.check(&mut rng, 2, true);
+    }
+}
+
 /// A 6R with random α, d, r and a spherical joint at `first`, `first` + 1, `first` + 2: the
 /// axes meet when d(first+1) = r(first+1) = d(first+2) = 0.
 fn spherical_arm(rng: &mut Rng, first: usize) -> Robot {
@@ -264,6 +276,31 @@ fn general_arms_with_a_spherical_joint_anywhere_match_the_numeric_search() {
             assert_eq!(c.model.generic_count(), 8, "spherical joint at {first}");
             c.check(&mut rng, 2, true);
         }
+    }
+}
+
+/// Arms of random α, d, r whose first three joints are `kinds` (R or P), with a spherical
+/// wrist: the prismatic joint in the middle (RPR, RPP: a cylindrical arm) or first (PRR, solved
+/// by the reversed chain).
+#[test]
+fn arms_with_prismatic_joints_and_a_spherical_wrist_match_the_numeric_search() {
+    let mut rng = Rng(20);
+    for kinds in ["RPR", "RPP", "PRR", "RRP"] {
+        let mut text = format!("robot Arm{kinds} {{\n");
+        for j in 1..=6 {
+            let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };
+            let prismatic = j <= 3 && kinds.as_bytes()[j - 1] == b'P';
+            let alpha = if j == 1 { 0.0 } else { rng.range(0.3, 2.8) };
+            let d = if j == 1 || j >= 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            let r = if j == 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            let (kind, fixed) =
+                if prismatic { ("prismatic", format!("theta = {r}")) } else { ("revolute", format!("r = {r}")) };
+            text.push_str(&format!("    joint j{j} {kind} on {on} {{ alpha = {alpha}, d = {d}, {fixed} }}\n"));
+        }
+        text.push('}');
+        let c = case(robots_of_text("arm.symo", text).remove(0), &mut rng);
+        assert!(c.model.generic_count() >= 4, "{kinds}: {}", c.model.generic_count());
+        c.check(&mut rng, 2, true);
     }
 }
 
@@ -331,5 +368,26 @@ fn robots_without_the_structure_are_refused_with_a_hint() {
         let r = pieper(&p).expect_err(&robot.name);
         assert!(r.obstacle.contains("no three intersecting revolute axes"), "{}: {r}", robot.name);
         assert!(r.hint.as_deref().is_some_and(|h| h.contains("--model rag")), "{}: {r}", robot.name);
+    }
+}
+
+/// The centre of the RX-90's wrist on the first axis (P = (0, 0, z), the wrist centre is the
+/// origin of frame 6): t1 is free, every solution of the family reproduces the pose.
+#[test]
+fn the_centre_on_the_first_axis_is_a_family_in_t1() {
+    let mut rng = Rng(19);
+    let c = case(file("std/robots/rx90.symo"), &mut rng);
+    for _ in 0..5 {
+        let mut pose = c.pose(&c.random_q(&mut rng));
+        pose[(0, 3)] = 0.0;
+        pose[(1, 3)] = 0.0;
+        pose[(2, 3)] = rng.range(-0.6, 0.6);
+        let out = c.solve(&pose);
+        assert!(!out.solutions.is_empty(), "{:?}", out.reason());
+        for s in &out.solutions {
+            assert_eq!(s.free.first(), Some(&0), "{:?}", out.solutions);
+            let err = (c.pose(&s.values) - pose).abs().max();
+            assert!(err < 1e-9, "{err:e}");
+        }
     }
 }

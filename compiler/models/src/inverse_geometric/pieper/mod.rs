@@ -24,8 +24,10 @@
 //! # Equation types (table 2.2, [`forms`])
 //!
 //! Position: type 3 (or 2 for a prismatic joint) when the first two axes of the three meet or
-//! are parallel (RX-90, PUMA 560, Stanford: two solutions, then two), else the quartic, type 6
-//! in tan(θ/2) (type 5 in r), every real root; the next joint by type 4, the first by type 4.
+//! are parallel (RX-90, PUMA 560, Stanford: two solutions, then two; the chain is taken in the
+//! direction that gives this form when one does), else the quartic, type 6 in tan(θ/2) (type 5
+//! in r), every real root; the next joint by type 4, the first by type 4. A prismatic middle
+//! joint: type 1 for it, after the quartic (or quadratic) in the innermost one.
 //! Orientation: type 3 for the middle angle, type 4 for the outer two. A general arm with a
 //! spherical wrist has up to 4 × 2 = 8 solutions.
 //!
@@ -37,9 +39,10 @@
 //!
 //! A chain with other than 6 unknowns or fewer than all of s, n, a, P to satisfy; a chain
 //! with no three consecutive revolute joints with concurrent axes and not three prismatic
-//! joints; a position problem whose middle joint is prismatic or whose first two axes
-//! coincide; three prismatic joints with dependent axes. The hint is Paul's method or the
-//! general one.
+//! joints; a position problem with prismatic joints at both ends (PRP), a prismatic middle
+//! joint perpendicular to the first axis, or first two axes that coincide; three prismatic
+//! joints with dependent axes, or revolute ones of which two consecutive are parallel. The hint
+//! is Paul's method or the general one.
 
 mod algebra;
 mod forms;
@@ -167,7 +170,8 @@ fn product(g: &mut Graph, ms: &[Mat4]) -> Mat4 {
     t
 }
 
-/// The position chain of a spherical joint at `group`: post·U0⁻¹·pre·p = C(tip side).
+/// The position chain of a spherical joint at `group`: post·U0⁻¹·pre·p = C(tip side), each
+/// factor with its inverse (U0⁻¹·A1 ↔ A1⁻¹·U0).
 fn spherical_chain(
     g: &mut Graph,
     problem: &Problem,
@@ -177,21 +181,36 @@ fn spherical_chain(
     centre: (Vec3, Vec3),
 ) -> Chain3 {
     let [first, _, last] = group;
-    let u0i = problem.desired.rigid_inverse(g);
+    let u0 = problem.desired;
+    let u0i = u0.rigid_inverse(g);
     // the point on the side of the base, in the frame after J(first − 1)
     let p = point(g, &a[first], centre.0);
-    let mut seq: Vec<(Mat4, Joint)> = ((last + 1)..6).map(|k| (a[k], joints[k])).collect();
+    let mut seq: Vec<(Mat4, Mat4, Joint)> = Vec::new();
+    for k in (last + 1)..6 {
+        let inv = a[k].rigid_inverse(g);
+        seq.push((a[k], inv, joints[k]));
+    }
     let x = if first == 0 {
         point(g, &u0i, p)
     } else {
         let b = u0i.mul(g, &a[0]);
-        seq.push((b, joints[0]));
-        seq.extend((1..first).map(|k| (a[k], joints[k])));
+        let a0i = a[0].rigid_inverse(g);
+        let bi = a0i.mul(g, &u0);
+        seq.push((b, bi, joints[0]));
+        for k in 1..first {
+            let inv = a[k].rigid_inverse(g);
+            seq.push((a[k], inv, joints[k]));
+        }
         p
     };
-    let inv = seq[0].0.rigid_inverse(g);
-    let y = point(g, &inv, centre.1);
-    Chain3 { joints: [seq[0].1, seq[1].1, seq[2].1], between: [seq[1].0, seq[2].0], x, y }
+    let y = point(g, &seq[0].1, centre.1);
+    Chain3 {
+        joints: [seq[0].2, seq[1].2, seq[2].2],
+        between: [seq[1].0, seq[2].0],
+        inverses: [seq[1].1, seq[2].1],
+        x,
+        y,
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -207,7 +226,7 @@ fn spherical_model(
     let names: Vec<String> = problem.unknowns.iter().map(|u| u.name.clone()).collect();
     let mut b = Builder { g, steps: Vec::new(), names: names.clone() };
     let chain = spherical_chain(&mut b.g, problem, a, joints, group, centre);
-    let reversed = chain.reversed(&mut b.g);
+    let reversed = chain.reversed();
     let forward = position::classify(&mut b.g, probe, &chain);
     let backward = position::classify(&mut b.g, probe, &reversed);
     let (chain, form) = match (forward, backward) {
@@ -219,7 +238,7 @@ fn spherical_model(
     let group_names = group.map(|k| names[k].as_str()).join(", ");
     let others: Vec<&str> = chain.joints.iter().map(|j| names[j.unknown].as_str()).collect();
     let what = format!("position of the centre of {group_names}");
-    position::solve(&mut b, &chain, form, &what);
+    position::solve(&mut b, probe, &chain, form, &what);
     // orientation (2.13): M = [R(F1 … F(k−1))·R(A(k))]ᵀ·R(U0)·R(F(k+3) … F6)ᵀ
     let [first, mid, last] = group;
     let mut before: Vec<Mat4> = problem.factors[..first].to_vec();
