@@ -1,8 +1,13 @@
-//! The numeric general method (Raghavan–Roth, `ragn`) against an independent dense numeric
-//! search (`robotc_reference::Model::igm_search`): for random general 6R robots and for the 6-DOF
-//! robots of `std/robots`, at random reachable poses (U0 of a random q), every solution the
-//! search finds is found, every solution found reproduces the pose to 1e-9, the original q is
-//! among them, and the count is the robot's.
+//! The general method (Raghavan–Roth).
+//!
+//! - `the_general_method_cases`: the cases of `tests/fixtures/igm/rag.txt` (format in its
+//!   header): the numeric method (`ragn`) against an independent dense numeric search
+//!   (`robotc_reference::Model::igm_search`) for random general 6R robots and the 6-DOF robots
+//!   of `std/robots` and `examples`, at random reachable poses (U0 of a random q): every solution
+//!   reproduces the pose to 1e-9, q is among them, every solution of the dense search is among
+//!   them, the count is the robot's; a pose out of reach has none and a reason; the refusals.
+//! - `the_symbolic_listing_agrees_with_the_numeric_method`: the symbolic listing (`rag`)
+//!   evaluated against the numeric method's matrices.
 
 mod common;
 
@@ -190,6 +195,7 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         robot("std/robots/ur5.symo"),
         general_6r(&mut rng, "G6RS"),
     ];
+    let mut reductions = 0;
     for r in robots {
         let c = case(r, &mut rng).unwrap();
         let values = |s: &str| c.values.get(s).copied();
@@ -239,6 +245,17 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
                 );
             }
         }
+        // (A1-17): A X1 = AR X1R where A has dependent columns (UR5)
+        let reduced = (1..=9).take_while(|k| out.contains_key(&format!("X1R_{k}"))).count();
+        for i in 1..=14 {
+            let full: f64 = (1..=9).map(|j| out[&format!("A{i}{j}")] * out[&format!("X1_{j}")]).sum();
+            let grouped: f64 = (1..=reduced).map(|k| out[&format!("AR{i}{k}")] * out[&format!("X1R_{k}")]).sum();
+            assert!(
+                reduced == 0 || (full - grouped).abs() <= 1e-10 * scale,
+                "{name}: row {i} of A X1 = {full}, AR X1R = {grouped}"
+            );
+        }
+        reductions += usize::from(reduced > 0);
         // E(x1) X2 = 0 at the configuration; its rows span those of D T
         let x = |k: usize| if prismatic[order[k]] { q[order[k]] } else { (q[order[k]] / 2.0).tan() };
         let (x1, x2, x3) = (x(0), x(1), x(2));
@@ -263,4 +280,5 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
             assert!(out.keys().any(|n| n.starts_with(&format!("SIG{k}_"))), "{name}: Σ{k} is missing");
         }
     }
+    assert_eq!(reductions, 1, "the UR5's A has dependent columns (A1-17)");
 }

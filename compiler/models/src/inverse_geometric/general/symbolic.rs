@@ -62,7 +62,8 @@ impl Stop {
     }
 }
 
-/// The symbolic general method of `problem` up to `stop` (module docs).
+/// The symbolic general method of `problem` up to `stop` (module docs). The options' angle
+/// sums do not apply: A reads θ1 alone, and X1, Y are the products of (A1-5), (A1-6).
 #[allow(clippy::needless_range_loop)] // the matrices of (A1-4)–(A1-13) by their indices
 pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -> Result<ModelListing, Refusal> {
     super::applies(problem)?;
