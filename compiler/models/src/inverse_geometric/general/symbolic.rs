@@ -332,6 +332,9 @@ fn fourteen(g: &mut Graph, m: &[ExprId]) -> Vec<ExprId> {
     a.into_iter().chain(p).chain([ap, pp]).chain(cross).chain(f).collect()
 }
 
+/// A side of (A1-1) as its 14 quantities (A1-3), at values of its variables.
+type Side<'a> = dyn Fn(&mut Graph, &[(SymbolId, ExprId)]) -> Vec<ExprId> + 'a;
+
 /// The value expressions of a joint's interpolation nodes: θ = 0, π/2, π; r = 0, 1, −1.
 fn node_values(g: &mut Graph, prismatic: bool) -> [ExprId; 3] {
     if prismatic { [g.int(0), g.int(1), g.int(-1)] } else { [g.int(0), g.pi_times(1, 2), g.pi()] }
@@ -343,7 +346,7 @@ fn node_values(g: &mut Graph, prismatic: bool) -> [ExprId; 3] {
 #[allow(clippy::needless_range_loop)] // the grid of nodes by its strides
 fn coefficients(
     g: &mut Graph,
-    side: &dyn Fn(&mut Graph, &[(SymbolId, ExprId)]) -> Vec<ExprId>,
+    side: &Side,
     vars: &[(SymbolId, bool)],
 ) -> Vec<Vec<ExprId>> {
     let nv = vars.len();
