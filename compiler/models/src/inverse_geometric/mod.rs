@@ -298,6 +298,7 @@ pub fn automatic(problem: &Problem) -> Result<Choice, Refusal> {
 
 /// What [`automatic`] chose.
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // one value per model build: boxing would buy nothing
 pub enum Choice {
     /// A closed form (Pieper or Paul), its reason in its first note.
     ClosedForm(ClosedForm),
