@@ -17,9 +17,9 @@ use robotc_models::inverse_geometric::{
 };
 use robotc_symbolic::{ExprId, Graph, SymbolId, SymbolKind};
 
-#[path = "../../test-support/igm_program.rs"]
-mod igm_program;
-use igm_program::program;
+#[path = "../../test-support/igm.rs"]
+mod support;
+use support::{Case, check, lit, program, run, run_c, run_python, run_rust, temp_dir};
 
 // ---- hand-built models ---------------------------------------------------------------------
 
@@ -340,12 +340,6 @@ impl Rng {
     }
 }
 
-/// A model with its input points (in `Program::inputs` order).
-struct Case {
-    model: ClosedForm,
-    points: Vec<Vec<f64>>,
-}
-
 /// The inputs of `p` named `name` → value, the others random.
 fn point(p: &Program<'_>, rng: &mut Rng, set: &[(&str, f64)]) -> Vec<f64> {
     p.inputs()
@@ -462,196 +456,27 @@ fn cases() -> Vec<Case> {
     out
 }
 
-/// What `ClosedForm::solve` gives at `pt`: per point `count`, then per solution `mask` and
-/// the unknowns.
-fn expected(case: &Case) -> Vec<Vec<f64>> {
-    let p = program(&case.model);
-    let inputs = p.inputs();
-    case.points
-        .iter()
-        .map(|pt| {
-            let value = |s: SymbolId| inputs.iter().position(|i| i.symbol == s).map(|k| pt[k]);
-            let sols = case.model.solve(&value).expect("the model evaluates");
-            let mut v = vec![sols.solutions.len() as f64];
-            for s in &sols.solutions {
-                v.push(s.free.iter().map(|&k| (1u32 << k) as f64).sum());
-                v.extend(&s.values);
-            }
-            v
-        })
-        .collect()
-}
-
-fn wrap(x: f64) -> f64 {
-    let y = (x + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
-    if y <= -std::f64::consts::PI { y + 2.0 * std::f64::consts::PI } else { y }
-}
-
-/// Compares a driver's numbers (per point: count, then per solution mask and unknowns) with the
-/// reference to 1e-9 (revolute unknowns modulo 2π).
-fn check(lang: &str, text: &str, cases: &[Case]) {
-    let got: Vec<f64> = text
-        .split_whitespace()
-        .map(|t| t.parse::<f64>().unwrap_or_else(|_| panic!("{lang}: not a number: {t:?}\n{text}")))
-        .collect();
-    let mut i = 0;
-    for case in cases {
-        let revolute: Vec<bool> = case.model.unknowns.iter().map(|u| !u.prismatic).collect();
-        let n = revolute.len();
-        for (k, exp) in expected(case).iter().enumerate() {
-            let at = |i: usize| *got.get(i).unwrap_or_else(|| panic!("{lang}: output too short"));
-            let count = at(i);
-            assert_eq!(
-                count, exp[0],
-                "{lang}: {} point {k}: {count} solutions, expected {}: {exp:?}",
-                case.model.robot, exp[0]
-            );
-            for j in 1..exp.len() {
-                let (g, e) = (at(i + j), exp[j]);
-                let slot = (j - 1) % (n + 1);
-                let d = if slot > 0 && revolute[slot - 1] { wrap(g - e) } else { g - e };
-                assert!(
-                    d.abs() <= 1e-9 * e.abs().max(1.0),
-                    "{lang}: {} point {k}: number {j} is {g}, expected {e} (expected {exp:?})",
-                    case.model.robot
-                );
-            }
-            i += exp.len();
-        }
-    }
-    assert_eq!(i, got.len(), "{lang}: extra numbers");
-}
-
-// ---- tools ---------------------------------------------------------------------------------
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("robotc_igm_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(dir: &Path, program: &str, args: &[&str]) -> String {
-    let out = Command::new(program).args(args).current_dir(dir).output().unwrap_or_else(|e| panic!("{program}: {e}"));
-    assert!(
-        out.status.success(),
-        "{program} {args:?} failed in {}:\n{}\n{}",
-        dir.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn lit(x: f64) -> String {
-    format!("{x:e}")
-}
-
 // ---- compiled and run ----------------------------------------------------------------------
 
 #[test]
 #[cfg_attr(not(have_gcc), ignore = "gcc is not on PATH")]
 fn c_compiles_warning_free_and_matches_the_model() {
     let cases = cases();
-    let dir = temp_dir("c");
-    let mut driver = String::from("#include <stdio.h>\n");
-    let mut body = String::new();
-    let mut files = Vec::new();
-    for case in &cases {
-        let p = program(&case.model);
-        let code = igm::c::emit(&p);
-        std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
-        std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
-        files.push(code.source_name.clone());
-        driver.push_str(&format!("#include \"{}\"\n", code.header_name));
-        let (f, n, max) = (&code.function, p.unknowns.len(), p.max_solutions());
-        for pt in &case.points {
-            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
-            body.push_str(&format!(
-                "    {{\n        const double in[] = {{{}}};\n        double q[{max}][{n}];\n        unsigned m[{max}];\n        int k, j, c = {f}(in, q, m);\n        printf(\"%d\\n\", c);\n        for (k = 0; k < c; k++) {{\n            printf(\"%u\", m[k]);\n            for (j = 0; j < {n}; j++) printf(\" %.17g\", q[k][j]);\n            printf(\"\\n\");\n        }}\n    }}\n",
-                vals.join(", ")
-            ));
-        }
-    }
-    driver.push_str(&format!("\nint main(void)\n{{\n{body}    return 0;\n}}\n"));
-    std::fs::write(dir.join("driver.c"), driver).unwrap();
-    let mut args = vec!["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-o", "driver", "driver.c"];
-    args.extend(files.iter().map(String::as_str));
-    args.push("-lm");
-    run(&dir, "gcc", &args);
-    check("C", &run(&dir, "./driver", &[]), &cases);
-    let _ = std::fs::remove_dir_all(&dir);
+    check("C", &run_c(&cases), &cases);
 }
 
 #[test]
 #[cfg_attr(not(have_rustc), ignore = "rustc is not on PATH")]
 fn rust_compiles_warning_free_and_matches_the_model() {
     let cases = cases();
-    let dir = temp_dir("rust");
-    let mut main = String::new();
-    let mut body = String::new();
-    for (i, case) in cases.iter().enumerate() {
-        let p = program(&case.model);
-        let src = igm::rust::emit(&p, robotc_codegen::rust::RustMath::Std);
-        let file = format!("m{i}.rs");
-        std::fs::write(dir.join(&file), &src.text).unwrap();
-        run(
-            &dir,
-            "rustc",
-            &[
-                "--edition",
-                "2021",
-                "--crate-type",
-                "lib",
-                "-D",
-                "warnings",
-                "--emit",
-                "metadata",
-                "-o",
-                &format!("lib{i}.rmeta"),
-                &file,
-            ],
-        );
-        main.push_str(&format!("#[path = \"{file}\"]\nmod m{i};\n"));
-        for pt in &case.points {
-            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
-            body.push_str(&format!(
-                "    let s = m{i}::{}(&[{}]);\n    println!(\"{{}}\", s.count);\n    for k in 0..s.count {{\n        print!(\"{{}}\", s.free[k]);\n        for v in s.q[k] {{\n            print!(\" {{v:e}}\");\n        }}\n        println!();\n    }}\n",
-                src.function,
-                vals.join(", ")
-            ));
-        }
-    }
-    main.push_str(&format!("\nfn main() {{\n{body}}}\n"));
-    std::fs::write(dir.join("main.rs"), main).unwrap();
-    run(&dir, "rustc", &["--edition", "2021", "-D", "warnings", "-O", "-o", "main", "main.rs"]);
-    check("Rust", &run(&dir, "./main", &[]), &cases);
-    let _ = std::fs::remove_dir_all(&dir);
+    check("Rust", &run_rust(&cases), &cases);
 }
 
 #[test]
 #[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
 fn python_runs_and_matches_the_model() {
     let cases = cases();
-    let dir = temp_dir("python");
-    let mut drv = String::from("import sys\nsys.path.insert(0, '.')\n");
-    for (i, case) in cases.iter().enumerate() {
-        let p = program(&case.model);
-        let src = igm::python::emit(&p);
-        std::fs::write(dir.join(format!("m{i}.py")), &src.text).unwrap();
-        drv.push_str(&format!("import m{i}\n"));
-        for pt in &case.points {
-            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
-            drv.push_str(&format!(
-                "s = m{i}.{}({})\nprint(len(s))\nfor q, f in s:\n    print(f, *[repr(v) for v in q])\n",
-                src.function,
-                vals.join(", ")
-            ));
-        }
-    }
-    std::fs::write(dir.join("driver.py"), drv).unwrap();
-    check("Python", &run(&dir, "python3", &["driver.py"]), &cases);
-    let _ = std::fs::remove_dir_all(&dir);
+    check("Python", &run_python(&cases), &cases);
 }
 
 #[test]

@@ -16,7 +16,7 @@ use std::process::Command;
 
 use robotc_models::inverse_geometric::{Choice, Request, automatic, problem};
 
-#[path = "../../test-support/igm_program.rs"]
+#[path = "../../test-support/igm.rs"]
 mod igm_program;
 
 const ROBOTC: &str = env!("CARGO_BIN_EXE_robotc");
@@ -139,6 +139,9 @@ fn main() {
         program.max_solutions(),
         robotc_codegen::igm::listing::emit(&program).lines().find(|l| l.starts_with("Number of operations")).unwrap_or("")
     );
+    if std::env::var_os("ROBOTC_BENCH_DUMP").is_some() {
+        println!("{}", robotc_codegen::igm::listing::emit(&program));
+    }
     let dir = std::env::temp_dir().join(format!("robotc-bench-igm-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let code = robotc_codegen::igm::c::emit(&program);

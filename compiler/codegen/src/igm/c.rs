@@ -269,7 +269,7 @@ pub fn emit(p: &Program<'_>) -> CCode {
     let plan = plan(p, &mut namer);
     let inputs = p.inputs();
     let names = plan.names(&inputs, &|k, _| format!("in[{k}]"));
-    let cx = Ctx { p: Printer { lang: Lang::C, graph: p.graph, names: &names }, plan: &plan };
+    let cx = Ctx { p: Printer { lang: Lang::C, graph: &plan.graph, names: &names }, plan: &plan };
     let (nin, n, max) = (inputs.len().max(1), p.unknowns.len().max(1), plan.max);
     let upper = function.to_ascii_uppercase();
 

@@ -300,10 +300,10 @@ pub fn emit(prog: &Program<'_>) -> Source {
     let inputs = prog.inputs();
     let names = plan.names(&inputs, &|k, _| format!("inp({})", k + 1));
     let cx = Ctx {
-        p: Printer { lang: Lang::Fortran, graph: prog.graph, names: &names },
+        p: Printer { lang: Lang::Fortran, graph: &plan.graph, names: &names },
         plan: &plan,
-        tol: Printer { lang: Lang::Fortran, graph: prog.graph, names: &names }.float(TOLERANCE),
-        same: Printer { lang: Lang::Fortran, graph: prog.graph, names: &names }.float(SAME),
+        tol: Printer { lang: Lang::Fortran, graph: &plan.graph, names: &names }.float(TOLERANCE),
+        same: Printer { lang: Lang::Fortran, graph: &plan.graph, names: &names }.float(SAME),
     };
     let (nin, n, max) = (inputs.len().max(1), prog.unknowns.len().max(1), plan.max);
     let mut s = String::new();

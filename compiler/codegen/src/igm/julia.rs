@@ -246,7 +246,7 @@ pub fn emit(prog: &Program<'_>) -> Source {
     let plan = plan(prog, &mut namer);
     let inputs = prog.inputs();
     let names = plan.names(&inputs, &|_, id| id.to_string());
-    let p = Printer { lang: Lang::Julia, graph: prog.graph, names: &names };
+    let p = Printer { lang: Lang::Julia, graph: &plan.graph, names: &names };
     let (n, max) = (prog.unknowns.len(), plan.max);
     let mut s = String::from("\"\"\"\n");
     for line in prog.describe(&|i| plan.inputs[i].clone()) {

@@ -262,7 +262,7 @@ pub fn emit(prog: &Program<'_>) -> Source {
     let plan = plan(prog, &mut namer);
     let inputs = prog.inputs();
     let names = plan.names(&inputs, &|_, id| id.to_string());
-    let p = Printer { lang: Lang::Matlab, graph: prog.graph, names: &names };
+    let p = Printer { lang: Lang::Matlab, graph: &plan.graph, names: &names };
     let (n, max) = (prog.unknowns.len(), plan.max);
     let mut s = format!("function [q, count, free] = {function}({})\n", plan.inputs.join(", "));
     s.push_str(&format!("%{}  Model {} of robot {}.\n", function.to_ascii_uppercase(), prog.model, prog.robot));

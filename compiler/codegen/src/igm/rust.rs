@@ -254,7 +254,7 @@ pub fn emit(prog: &Program<'_>, math: RustMath) -> Source {
     let inputs = prog.inputs();
     let names = plan.names(&inputs, &|k, _| format!("inp[{k}]"));
     let lang = if math == RustMath::Libm { Lang::RustLibm } else { Lang::Rust };
-    let p = Printer { lang, graph: prog.graph, names: &names };
+    let p = Printer { lang, graph: &plan.graph, names: &names };
     let (nin, n, max) = (inputs.len(), prog.unknowns.len(), plan.max);
 
     let mut s = String::new();
