@@ -67,13 +67,11 @@ pub fn program(cf: &ClosedForm) -> Program<'_> {
     }
 }
 
-
 /// A model with its input points (in `Program::inputs` order).
 pub struct Case {
     pub model: ClosedForm,
     pub points: Vec<Vec<f64>>,
 }
-
 
 /// What `ClosedForm::solve` gives at `pt`: per point `count`, then per solution `mask` and
 /// the unknowns.

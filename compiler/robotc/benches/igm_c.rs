@@ -137,11 +137,11 @@ fn main() {
         "RX-90 IGM by {} ({} solutions in general position): {}",
         program.method(),
         program.max_solutions(),
-        robotc_codegen::igm::listing::emit(&program).lines().find(|l| l.starts_with("Number of operations")).unwrap_or("")
+        robotc_codegen::igm::listing::emit(&program)
+            .lines()
+            .find(|l| l.starts_with("Number of operations"))
+            .unwrap_or("")
     );
-    if std::env::var_os("ROBOTC_BENCH_DUMP").is_some() {
-        println!("{}", robotc_codegen::igm::listing::emit(&program));
-    }
     let dir = std::env::temp_dir().join(format!("robotc-bench-igm-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let code = robotc_codegen::igm::c::emit(&program);

@@ -125,7 +125,9 @@ static int robotc_real_roots(int m, const double *c, double *roots, int *infinit
 const WRAP: &str = "/* x in (-pi, pi]. */
 static double robotc_wrap(double x)
 {
-    double y = fmod(x + PI, 2.0 * PI);
+    double y;
+    if (x > -PI && x <= PI) return x;
+    y = fmod(x + PI, 2.0 * PI);
     if (y < 0.0) y += 2.0 * PI;
     y -= PI;
     return y <= -PI ? y + 2.0 * PI : y;

@@ -16,6 +16,10 @@ const WRAP: &str = "
   pure function robotc_wrap(x) result(y)
     real(8), intent(in) :: x
     real(8) :: y
+    if (x > -robotc_pi .and. x <= robotc_pi) then
+      y = x
+      return
+    end if
     y = mod(x + robotc_pi, 2.0d0 * robotc_pi)
     if (y < 0.0d0) y = y + 2.0d0 * robotc_pi
     y = y - robotc_pi

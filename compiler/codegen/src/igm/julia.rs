@@ -13,6 +13,7 @@ use crate::names::{JULIA_RESERVED, Namer};
 const WRAP: &str = "
 \"x in (-π, π].\"
 function PREFIX_wrap(x)
+    -pi < x <= pi && return x
     y = rem(x + pi, 2.0 * pi)
     if y < 0.0
         y += 2.0 * pi

@@ -12,6 +12,10 @@ use crate::names::{MATLAB_RESERVED, Namer};
 const HELPERS: &str = "
 function y = robotc_wrap(x)
   % x in (-pi, pi].
+  if x > -pi && x <= pi
+    y = x;
+    return;
+  end
   y = rem(x + pi, 2 * pi);
   if y < 0
     y = y + 2 * pi;

@@ -40,7 +40,8 @@
 //!   branches not used); else each branch whose nonzero denominators are above
 //!   [`TOLERANCE`] in magnitude, or each real root of the polynomial (degree ≤ 4; leading
 //!   coefficients within `TOLERANCE·max|aᵢ|` of 0 lower the degree, and for a half-angle
-//!   tangent the root at infinity is θ = π). Revolute values are wrapped to (−π, π]. A path
+//!   tangent the root at infinity is θ = π). Revolute values are wrapped to (−π, π] (a value
+//!   already there is kept as it is, where the models' `wrap` may move it by an ulp). A path
 //!   whose unknowns are all finite is a solution unless an earlier one equals it within
 //!   [`SAME`] (angles modulo 2π). So no NaN is ever a solution, and no language raises on a
 //!   guarded square root (Python evaluates an expression that could raise — a power, a square

@@ -31,6 +31,8 @@ def robotc_wrap(x):
     \"\"\"x in (-pi, pi] (NaN when x is not finite).\"\"\"
     if not math.isfinite(x):
         return math.nan
+    if -math.pi < x <= math.pi:
+        return x
     y = math.fmod(x + math.pi, 2.0 * math.pi)
     if y < 0.0:
         y += 2.0 * math.pi

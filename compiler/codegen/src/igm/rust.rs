@@ -292,7 +292,7 @@ pub fn emit(prog: &Program<'_>, math: RustMath) -> Source {
     s.push_str("fn robotc_abs(x: f64) -> f64 {\n    if x < 0.0 { -x } else { x }\n}\n\n");
     let fmod = if math == RustMath::Libm { "libm::fmod(x + PI, 2.0 * PI)" } else { "(x + PI) % (2.0 * PI)" };
     s.push_str(&format!(
-        "/// x in (−π, π].\nfn robotc_wrap(x: f64) -> f64 {{\n    let mut y = {fmod};\n    if y < 0.0 {{\n        y += 2.0 * PI;\n    }}\n    y -= PI;\n    if y <= -PI {{ y + 2.0 * PI }} else {{ y }}\n}}\n\n"
+        "/// x in (−π, π].\nfn robotc_wrap(x: f64) -> f64 {{\n    if x > -PI && x <= PI {{\n        return x;\n    }}\n    let mut y = {fmod};\n    if y < 0.0 {{\n        y += 2.0 * PI;\n    }}\n    y -= PI;\n    if y <= -PI {{ y + 2.0 * PI }} else {{ y }}\n}}\n\n"
     ));
     if plan.has_roots {
         s.push_str(ROOTS);
