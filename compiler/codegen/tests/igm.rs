@@ -8,14 +8,14 @@
 //! coupled form as one step, a wrist with a degenerate case, quartics and a half-angle
 //! polynomial), converted to a [`robotc_codegen::igm::Program`] field by field.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use robotc_codegen::igm::{self, Program};
 use robotc_models::inverse_geometric::{
     Branch, ClosedForm, EquationType, Free, Guard, Method, Named, Roots, Step, StepSolve, Unknown,
 };
-use robotc_symbolic::{ExprId, Graph, SymbolId, SymbolKind};
+use robotc_symbolic::{ExprId, Graph, SymbolKind};
 
 #[path = "../../test-support/igm.rs"]
 mod support;
