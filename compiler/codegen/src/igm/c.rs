@@ -125,7 +125,9 @@ static int robotc_real_roots(int m, const double *c, double *roots, int *infinit
 const WRAP: &str = "/* x in (-pi, pi]. */
 static double robotc_wrap(double x)
 {
-    double y = fmod(x + PI, 2.0 * PI);
+    double y;
+    if (x > -PI && x <= PI) return x;
+    y = fmod(x + PI, 2.0 * PI);
     if (y < 0.0) y += 2.0 * PI;
     y -= PI;
     return y <= -PI ? y + 2.0 * PI : y;
@@ -269,7 +271,7 @@ pub fn emit(p: &Program<'_>) -> CCode {
     let plan = plan(p, &mut namer);
     let inputs = p.inputs();
     let names = plan.names(&inputs, &|k, _| format!("in[{k}]"));
-    let cx = Ctx { p: Printer { lang: Lang::C, graph: p.graph, names: &names }, plan: &plan };
+    let cx = Ctx { p: Printer { lang: Lang::C, graph: &plan.graph, names: &names }, plan: &plan };
     let (nin, n, max) = (inputs.len().max(1), p.unknowns.len().max(1), plan.max);
     let upper = function.to_ascii_uppercase();
 

@@ -16,6 +16,10 @@ const WRAP: &str = "
   pure function robotc_wrap(x) result(y)
     real(8), intent(in) :: x
     real(8) :: y
+    if (x > -robotc_pi .and. x <= robotc_pi) then
+      y = x
+      return
+    end if
     y = mod(x + robotc_pi, 2.0d0 * robotc_pi)
     if (y < 0.0d0) y = y + 2.0d0 * robotc_pi
     y = y - robotc_pi
@@ -300,10 +304,10 @@ pub fn emit(prog: &Program<'_>) -> Source {
     let inputs = prog.inputs();
     let names = plan.names(&inputs, &|k, _| format!("inp({})", k + 1));
     let cx = Ctx {
-        p: Printer { lang: Lang::Fortran, graph: prog.graph, names: &names },
+        p: Printer { lang: Lang::Fortran, graph: &plan.graph, names: &names },
         plan: &plan,
-        tol: Printer { lang: Lang::Fortran, graph: prog.graph, names: &names }.float(TOLERANCE),
-        same: Printer { lang: Lang::Fortran, graph: prog.graph, names: &names }.float(SAME),
+        tol: Printer { lang: Lang::Fortran, graph: &plan.graph, names: &names }.float(TOLERANCE),
+        same: Printer { lang: Lang::Fortran, graph: &plan.graph, names: &names }.float(SAME),
     };
     let (nin, n, max) = (inputs.len().max(1), prog.unknowns.len().max(1), plan.max);
     let mut s = String::new();

@@ -31,6 +31,8 @@ def robotc_wrap(x):
     \"\"\"x in (-pi, pi] (NaN when x is not finite).\"\"\"
     if not math.isfinite(x):
         return math.nan
+    if -math.pi < x <= math.pi:
+        return x
     y = math.fmod(x + math.pi, 2.0 * math.pi)
     if y < 0.0:
         y += 2.0 * math.pi
@@ -239,7 +241,7 @@ pub fn emit(prog: &Program<'_>) -> Source {
     let plan = plan(prog, &mut namer);
     let inputs = prog.inputs();
     let names = plan.names(&inputs, &|_, id| id.to_string());
-    let p = Printer { lang: Lang::Python, graph: prog.graph, names: &names };
+    let p = Printer { lang: Lang::Python, graph: &plan.graph, names: &names };
 
     let mut s = String::from("\"\"\"\n");
     for line in prog.describe(&|i| plan.inputs[i].clone()) {
