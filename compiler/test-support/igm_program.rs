@@ -58,4 +58,3 @@ pub fn program(cf: &ClosedForm) -> Program<'_> {
         notes: cf.notes.clone(),
     }
 }
-

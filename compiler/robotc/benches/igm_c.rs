@@ -137,7 +137,10 @@ fn main() {
         "RX-90 IGM by {} ({} solutions in general position): {}",
         program.method(),
         program.max_solutions(),
-        robotc_codegen::igm::listing::emit(&program).lines().find(|l| l.starts_with("Number of operations")).unwrap_or("")
+        robotc_codegen::igm::listing::emit(&program)
+            .lines()
+            .find(|l| l.starts_with("Number of operations"))
+            .unwrap_or("")
     );
     let dir = std::env::temp_dir().join(format!("robotc-bench-igm-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
