@@ -342,6 +342,11 @@ fn refusals_and_bad_poses_are_clear_errors() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("robotc eval --model ragn"), "{}", stderr(&out));
 
+    // a loop joint without an explicit form (2.3.8): the refusal names the loop
+    let out = robotc(&["model", "std/robots/akr3000.symo", "--model", "igm"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("loop `loop1`") && stderr(&out).contains("r5"), "{}", stderr(&out));
+
     let iiwa = "std/robots/kuka_iiwa7.symo";
     let (_, err) = eval(&dir, "iiwa", iiwa, &["--model", "pau"], &to_json(&pose)).unwrap_err();
     assert!(err.contains("--known"), "{err}");

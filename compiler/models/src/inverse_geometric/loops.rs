@@ -67,8 +67,8 @@ pub fn loop_relations(robot: &Robot, problem: &Problem) -> Result<Vec<LoopRelati
                     path_names.join(", ")
                 ),
                 hint: Some(format!(
-                    "the loop's equations are `--model cgel`; the inverse model of the direct path alone is \
-                     `--link {}` on a robot without the loop",
+                    "the loop's constraint equations are `--model cgel`; without loop `{loop_name}` in the \
+                     description, the direct path alone is solved (`--link {}`)",
                     problem.terminal
                 )),
             });
