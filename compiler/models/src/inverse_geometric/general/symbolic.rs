@@ -344,11 +344,7 @@ fn node_values(g: &mut Graph, prismatic: bool) -> [ExprId; 3] {
 /// of `exprs`: entry `((i·3 + j)·3 + k)` (for three variables; `i·3 + j` for two) holds the 14
 /// coefficients of basis i of the first variable, j of the second, k of the third.
 #[allow(clippy::needless_range_loop)] // the grid of nodes by its strides
-fn coefficients(
-    g: &mut Graph,
-    side: &Side,
-    vars: &[(SymbolId, bool)],
-) -> Vec<Vec<ExprId>> {
+fn coefficients(g: &mut Graph, side: &Side, vars: &[(SymbolId, bool)]) -> Vec<Vec<ExprId>> {
     let nv = vars.len();
     let count = 3usize.pow(nv as u32);
     let nodes: Vec<[ExprId; 3]> = vars.iter().map(|&(_, p)| node_values(g, p)).collect();
