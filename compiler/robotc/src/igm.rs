@@ -310,7 +310,7 @@ fn solve(model: &ClosedForm, values: &BTreeMap<String, f64>, at: &str) -> Result
 }
 
 /// The numeric general method (`ragn`, 5.5.4) at every pose of `inputs`, the active joints off
-/// the direct path of a closed-loop robot appended ([`igm_loops::loop_relations`]).
+/// the direct path of a closed-loop robot appended ([`igm_loops::extend_solutions`]).
 fn general(
     robot: &Robot,
     problem: &Problem,
@@ -324,11 +324,12 @@ fn general(
             inputs.poses.len()
         ));
     }
-    let relations =
-        igm_loops::loop_relations(robot, problem).map_err(|r| refused(robot, None, problem.terminal, &r))?;
-    let parameters = robotc_ir::param_values(&robot.params);
+    let loops = igm_loops::loop_model(robot, problem, &problem.graph)
+        .map_err(|r| refused(robot, None, problem.terminal, &r))?;
     let mut names: Vec<String> = problem.unknowns.iter().map(|u| u.name.clone()).collect();
-    names.extend(relations.iter().map(|r| r.q.clone()));
+    if let Some(lm) = &loops {
+        names.extend(lm.unknowns.iter().map(|u| u.name.clone()));
+    }
     let mut out = Vec::new();
     // one pose at a time: each may give its own values to the other symbols
     for (k, values) in inputs.poses.iter().enumerate() {
@@ -338,18 +339,13 @@ fn general(
         let mut answer = inverse_geometric::general::solve_numeric(problem, &[u0], &lookup)
             .map_err(|r| refused(robot, Some(Method::General), problem.terminal, &r))?
             .remove(0);
-        for solution in &mut answer.solutions {
-            for r in &relations {
-                let value = |s: &str| {
-                    let joint = problem.unknowns.iter().position(|u| u.name == s).map(|j| solution.values[j]);
-                    joint.or_else(|| all.get(s).copied()).or_else(|| parameters.get(s).copied())
-                };
-                let v = r
-                    .expr
-                    .eval(&value)
-                    .ok_or_else(|| format!("{}: {} = {} is not numeric", at(k), r.q, r.expr.guide()))?;
-                solution.values.push(if r.prismatic { v } else { inverse_geometric::solve::wrap(v) });
-            }
+        if let Some(lm) = &loops {
+            let symbol = |s: robotc_symbolic::SymbolId| {
+                let info = lm.graph.symbol_info(s);
+                all.get(&info.name).copied().or(info.value)
+            };
+            answer = igm_loops::extend_solutions(lm, &problem.unknowns, answer, &symbol)
+                .map_err(|e| format!("{}: the loops: {e}", at(k)))?;
         }
         out.push((names.clone(), answer));
     }

@@ -1,122 +1,274 @@
 //! Closed loops (2.3.8, 2.3.9, 5.5.7): after the inverse geometric model of the direct path
 //! from the base to the terminal frame, the active joints off that path
-//! ([`Problem::loop_joints`]) as functions of the path's joint variables.
+//! ([`Problem::loop_joints`]) from the geometric constraint equations of the loops (2.4).
 //!
-//! They come from the geometric constraint equations of the loops, solved explicitly as
-//! [`crate::loops::explicit_solution`] solves them (affine relations such as the SR400's
-//! parallelogram, the angle sum of a planar loop), with the roles swapped as 2.3.9's remark
-//! says ("the parameters μ can be changed manually … and then recalculate the geometric
-//! constraint equations"): every joint of the direct path is taken as known (μ = 1), every
-//! joint off it as unknown (μ = 0). For the SR400 this gives θ7 = θ2 + θ3 − π/2.
+//! With every joint of the direct path known (2.3.9's remark: μ = 1 on the path, μ = 0 off
+//! it), each loop is itself a small inverse geometric problem. The product around loop l,
+//! k+BTj … iTk = I4 (the factors of [`crate::geometric::chain`] from the closure frame k+B to
+//! the cut frame k), is F0 A1(q1) F1 … Am(qm) Fm = I4, where A1 … Am carry the loop's joints off
+//! the path (passive, active and cut: its unknowns) and F0 … Fm are products of constant
+//! factors and of the path's joints. Folding F1 … F(m−1) into the next unknown's factor (as
+//! [`super::problem`] folds the joints held known), the chain of the unknowns must reach
+//! U0 = F0⁻¹ Fm⁻¹, known from the path side; its twelve elements are named `LTlrs` (l the loop,
+//! r the row, s the column). Paul's method ([`super::paul`]) solves that chain by the equation
+//! types of table 2.1, with its guards and every branch: for the AKR-3000's planar four-bars
+//! the prismatic joint is a distance (type 3 gives the angle of the passive joint, then type 1
+//! the length), for the SR400's parallelogram the two assembly modes (the parallelogram itself
+//! and the crossed one, the antiparallelogram; type 2 in the angle of joint 8) are two branches.
 //!
-//! A loop joint whose loop has no explicit form (the four-bar of the AKR-3000, whose prismatic
-//! joint is a distance) is refused, naming the loop.
+//! The loops are taken in the order of the spec; a loop is solved when it holds an active joint
+//! off the path not solved yet, and the joints it solves are known to the loops after it. A
+//! loop whose chain has more unknowns than its constraint equations fix (four passive joints in
+//! a planar loop, seven in a spatial one), or whose equations are of no type of table 2.1, is
+//! refused, naming the loop, its unknowns and Paul's obstacle.
+//!
+//! The solutions then hold the loop's unknowns after the path's joints: the configuration of
+//! the whole mechanism, each assembly mode of each loop once.
 
-use robotc_ir::{Expr, Robot, Sigma};
+use std::collections::HashSet;
 
-use super::{Branch, ClosedForm, EquationType, Problem, Refusal, Step, StepSolve, Unknown};
-use crate::geometric::{FrameId, chain, path_to_world};
-use crate::lower::{SymbolMap, lower_expr};
+use robotc_ir::{Robot, Sigma};
+use robotc_symbolic::{EvalError, Graph, SymbolId, SymbolKind};
 
-/// An active joint off the direct path as a function of the path's joint variables.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LoopRelation {
-    /// The frame whose joint it is.
-    pub frame: FrameId,
-    /// Its joint variable (`t7`).
-    pub q: String,
-    /// σ = 1.
-    pub prismatic: bool,
-    /// The loop whose constraint equations give it.
-    pub loop_name: String,
-    /// Its value, over the path's joint variables and the parameters.
-    pub expr: Expr,
+use super::{ClosedForm, Elements, Method, Named, Problem, Refusal, Solution, Solutions, Unknown, paul};
+use crate::geometric::{FrameId, Mat4, chain, inverse_transform, path_to_world, transform};
+
+/// The loop solution of `problem`'s robot: a closed form whose unknowns are the joints off the
+/// direct path that the loops determine (see the module docs), whose inputs are the path's
+/// joint variables (read by name, as the poses are); `None` for a chain without loop joints.
+/// Its graph extends `graph` (the model of the direct path, or the problem's), so every id of
+/// `graph` stays valid in it.
+pub fn loop_model(robot: &Robot, problem: &Problem, graph: &Graph) -> Result<Option<ClosedForm>, Refusal> {
+    if problem.loop_joints.is_empty() {
+        return Ok(None);
+    }
+    let path: HashSet<FrameId> = path_to_world(robot, problem.terminal).into_iter().filter(|&x| x > 0).collect();
+    let mut model = ClosedForm {
+        robot: robot.name.clone(),
+        method: Method::Paul,
+        graph: graph.clone(),
+        unknowns: Vec::new(),
+        preamble: Vec::new(),
+        steps: Vec::new(),
+        notes: Vec::new(),
+    };
+    for (index, lp) in robot.loops.iter().enumerate() {
+        let solved: Vec<FrameId> = model.unknowns.iter().map(|u| u.frame).collect();
+        let unknown = |x: FrameId| variable(robot, x).is_some() && !path.contains(&x) && !solved.contains(&x);
+        let factors = chain(robot, lp.closure as FrameId, lp.cut as FrameId);
+        let needed = factors.iter().any(|f| unknown(f.frame) && problem.loop_joints.contains(&f.frame));
+        if !needed {
+            continue;
+        }
+        let sub = loop_problem(robot, problem, &model.graph, index, &unknown)?;
+        let solved = paul::paul(&sub).map_err(|r| loop_refusal(robot, problem, &sub, &lp.name, &r))?;
+        append(&mut model, solved, &sub, &lp.name);
+    }
+    if let Some(&j) = problem.loop_joints.iter().find(|&&j| !model.unknowns.iter().any(|u| u.frame == j)) {
+        let q = variable(robot, j).map(|(q, _)| q).unwrap_or_default();
+        return Err(Refusal {
+            obstacle: format!("the active joint {q} (frame {j}, off the direct path) is in no loop of the robot"),
+            hint: None,
+        });
+    }
+    Ok(Some(model))
 }
 
-/// The relations of every joint of `problem.loop_joints`, in frame order; a Refusal naming
-/// the loop of the first joint without an explicit form.
-pub fn loop_relations(robot: &Robot, problem: &Problem) -> Result<Vec<LoopRelation>, Refusal> {
-    if problem.loop_joints.is_empty() {
-        return Ok(Vec::new());
-    }
-    let path: Vec<FrameId> = path_to_world(robot, problem.terminal).into_iter().filter(|&x| x > 0).collect();
-    // 2.3.9's remark: μ = 1 on the direct path, μ = 0 off it
-    let mut swapped = robot.clone();
-    for f in &mut swapped.frames {
-        if f.joint.is_some() && f.sigma != Sigma::Fixed {
-            f.mu = path.contains(&(f.j as FrameId));
+/// `model` (the inverse geometric model of the direct path of `problem`) with the steps of
+/// [`loop_model`] appended: its unknowns after the path's, its notes after the path's. A robot
+/// without loops gets `model` unchanged.
+pub fn with_loop_joints(robot: &Robot, problem: &Problem, mut model: ClosedForm) -> Result<ClosedForm, Refusal> {
+    let Some(lm) = loop_model(robot, problem, &model.graph)? else { return Ok(model) };
+    let offset = model.unknowns.len();
+    model.graph = lm.graph;
+    model.unknowns.extend(lm.unknowns);
+    for mut step in lm.steps {
+        for u in &mut step.solves {
+            *u += offset;
         }
+        if let Some(free) = &mut step.free {
+            free.unknown += offset;
+        }
+        model.steps.push(step);
     }
-    let explicit = crate::loops::explicit_solution(&swapped);
-    let mut out = Vec::new();
-    for &j in &problem.loop_joints {
-        let frame = robot.frame(j as usize).expect("a loop joint is a frame of the robot");
-        let q = frame.joint.as_ref().expect("a loop joint has a joint variable").q.clone();
-        let loop_name = loop_of(robot, j);
-        let Some((_, expr)) = explicit.iter().find(|(name, _)| *name == q) else {
-            let path_names: Vec<&str> = path
-                .iter()
-                .rev()
-                .filter_map(|&x| robot.frame(x as usize).and_then(|f| f.joint.as_ref()).map(|v| v.q.as_str()))
-                .collect();
-            return Err(Refusal {
-                obstacle: format!(
-                    "loop `{loop_name}`: its constraint equations give the active joint {q} (off the direct path) \
-                     in no explicit form over the path's joints {} (2.3.8: an affine relation or the angle sum \
-                     of a planar loop)",
-                    path_names.join(", ")
-                ),
-                hint: Some(format!(
-                    "the loop's constraint equations are `--model cgel`; without loop `{loop_name}` in the \
-                     description, the direct path alone is solved (`--link {}`)",
-                    problem.terminal
-                )),
-            });
+    model.notes.extend(lm.notes);
+    Ok(model)
+}
+
+/// The answers of `path` (the solutions of the direct path, whose unknowns are
+/// `path_unknowns`) extended by the loop solution `lm` ([`loop_model`]): each path solution once
+/// per assembly mode of the loops, its loop unknowns appended; a path solution whose loops do
+/// not close is dropped, and the failed conditions join `failed`. `values` gives the other
+/// symbols (parameters).
+pub fn extend_solutions(
+    lm: &ClosedForm,
+    path_unknowns: &[Unknown],
+    path: Solutions,
+    values: &dyn Fn(SymbolId) -> Option<f64>,
+) -> Result<Solutions, EvalError> {
+    let mut out = Solutions { solutions: Vec::new(), failed: path.failed };
+    for s in path.solutions {
+        let at = |id: SymbolId| {
+            let name = &lm.graph.symbol_info(id).name;
+            path_unknowns.iter().position(|u| &u.name == name).map(|k| s.values[k]).or_else(|| values(id))
         };
-        out.push(LoopRelation {
-            frame: j,
-            q,
-            prismatic: frame.sigma == Sigma::Prismatic,
-            loop_name,
-            expr: expr.clone(),
-        });
+        let modes = lm.solve(&at)?;
+        for t in &modes.failed {
+            if !out.failed.contains(t) {
+                out.failed.push(t.clone());
+            }
+        }
+        for m in modes.solutions {
+            let mut free = s.free.clone();
+            free.extend(m.free.iter().map(|k| k + path_unknowns.len()));
+            out.solutions.push(Solution { values: s.values.iter().chain(&m.values).copied().collect(), free });
+        }
     }
     Ok(out)
 }
 
-/// The name of the first loop whose chain k+BTk passes through frame `j`.
-fn loop_of(robot: &Robot, j: FrameId) -> String {
-    robot
-        .loops
-        .iter()
-        .find(|lp| chain(robot, lp.closure as FrameId, lp.cut as FrameId).iter().any(|f| f.frame == j))
-        .map(|lp| lp.name.clone())
-        .unwrap_or_default()
+/// The joint variable of frame `x` and whether it is a length, when `x` has a joint that moves.
+fn variable(robot: &Robot, x: FrameId) -> Option<(String, bool)> {
+    let f = robot.frame(usize::try_from(x).ok()?)?;
+    match (&f.joint, f.sigma) {
+        (Some(v), Sigma::Revolute | Sigma::Prismatic) => Some((v.q.clone(), f.sigma == Sigma::Prismatic)),
+        _ => None,
+    }
 }
 
-/// `model` (the inverse geometric model of the direct path of `problem`) with one step
-/// ([`EquationType::Loop`]) per active joint off the path, in frame order, appended to its
-/// unknowns and steps. A robot without loops gets `model` unchanged.
-pub fn with_loop_joints(robot: &Robot, problem: &Problem, mut model: ClosedForm) -> Result<ClosedForm, Refusal> {
-    let relations = loop_relations(robot, problem)?;
-    let symbols = SymbolMap::new(robot);
-    for r in relations {
-        let expr = lower_expr(&mut model.graph, &r.expr, &symbols);
-        let symbol = model.graph.symbol_by_name(&r.q).expect("the robot's joint variables are declared");
-        let unknown = model.unknowns.len();
-        model.unknowns.push(Unknown { name: r.q.clone(), symbol, frame: r.frame, prismatic: r.prismatic });
-        let left = model.graph.sym(symbol);
-        model.steps.push(Step {
-            solves: vec![unknown],
-            equation: EquationType::Loop,
-            source: format!("loop {}: its constraint equations, μ swapped (2.3.8, 2.3.9)", r.loop_name),
-            equations: vec![(left, expr)],
-            intermediates: Vec::new(),
-            guards: Vec::new(),
-            free: None,
-            solve: StepSolve::Branches(vec![Branch { label: String::new(), nonzero: Vec::new(), values: vec![expr] }]),
-        });
-        model.notes.push(format!("{} = {} (loop {}, 2.3.8)", r.q, r.expr.guide(), r.loop_name));
+/// The inverse geometric problem of loop `index`: its unknowns (the frames for which `unknown`
+/// holds, in the order of the product around the loop), one factor each, U0 = F0⁻¹ Fm⁻¹ named
+/// `LTlrs` in the preamble (module docs). In a graph extending `graph`.
+fn loop_problem(
+    robot: &Robot,
+    problem: &Problem,
+    graph: &Graph,
+    index: usize,
+    unknown: &dyn Fn(FrameId) -> bool,
+) -> Result<Problem, Refusal> {
+    let lp = &robot.loops[index];
+    let mut g = graph.clone();
+    let mut unknowns = Vec::new();
+    let mut factors = Vec::new();
+    let mut pending = Mat4::identity(&mut g); // the known factors since the last unknown
+    let mut head: Option<Mat4> = None; // F0
+    for f in chain(robot, lp.closure as FrameId, lp.cut as FrameId) {
+        let t = if f.inverse { inverse_transform(robot, &mut g, f.frame) } else { transform(robot, &mut g, f.frame) };
+        if !unknown(f.frame) {
+            pending = pending.mul(&mut g, &t);
+            continue;
+        }
+        let (q, prismatic) = variable(robot, f.frame).expect("an unknown of the loop has a joint variable");
+        if head.is_none() {
+            head = Some(pending);
+            factors.push(t);
+        } else {
+            factors.push(pending.mul(&mut g, &t));
+        }
+        pending = Mat4::identity(&mut g);
+        let symbol = g.symbol_by_name(&q).expect("the robot's joint variables are declared");
+        unknowns.push(Unknown { name: q, symbol, frame: f.frame, prismatic });
     }
-    Ok(model)
+    let head = head.expect("the loop has an unknown");
+    if unknowns.len() > 6 {
+        let names: Vec<&str> = unknowns.iter().map(|u| u.name.as_str()).collect();
+        return Err(Refusal {
+            obstacle: format!(
+                "loop `{}`: its {} joints off the direct path ({}) are more than its six constraint equations fix",
+                lp.name,
+                unknowns.len(),
+                names.join(", ")
+            ),
+            hint: Some("the numeric loop closure solves it at one configuration: `--model cgel`".to_string()),
+        });
+    }
+    // the chain of the unknowns reaches U0 = F0⁻¹ Fm⁻¹
+    let hi = head.rigid_inverse(&mut g);
+    let ti = pending.rigid_inverse(&mut g);
+    let mut m = hi.mul(&mut g, &ti).m;
+    let mut preamble = Vec::new();
+    for (r, row) in m.iter_mut().enumerate() {
+        for (s, cell) in row.iter_mut().enumerate() {
+            if g.as_num(*cell).is_some() {
+                continue;
+            }
+            let mut name = format!("LT{}{}{}", index + 1, r + 1, s + 1);
+            while g.symbol_by_name(&name).is_some() {
+                name.push('_');
+            }
+            let symbol = g.symbol(&name, SymbolKind::GENERIC);
+            preamble.push(Named { name, symbol, expr: *cell });
+            *cell = g.sym(symbol);
+        }
+    }
+    Ok(Problem {
+        robot: robot.name.clone(),
+        graph: g,
+        symbols: problem.symbols.clone(),
+        terminal: lp.cut as FrameId,
+        unknowns,
+        factors,
+        desired: Mat4 { m },
+        preamble,
+        satisfy: Elements::ALL,
+        known: Vec::new(),
+        loop_joints: Vec::new(),
+    })
+}
+
+/// Appends the model of one loop (`solved`, of the problem `sub`) to `model`: its unknowns,
+/// its preamble as the first step's intermediates (they read the path's joints, known by then),
+/// its steps with their sources prefixed by the loop.
+fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str) {
+    let offset = model.unknowns.len();
+    model.graph = solved.graph;
+    model.unknowns.extend(solved.unknowns);
+    let mut preamble = solved.preamble;
+    for (k, mut step) in solved.steps.into_iter().enumerate() {
+        for u in &mut step.solves {
+            *u += offset;
+        }
+        if let Some(free) = &mut step.free {
+            free.unknown += offset;
+        }
+        if k == 0 {
+            preamble.append(&mut step.intermediates);
+            step.intermediates = std::mem::take(&mut preamble);
+        }
+        step.source = format!("loop {name}: {} (2.3.8)", step.source);
+        model.steps.push(step);
+    }
+    let names: Vec<&str> = sub.unknowns.iter().map(|u| u.name.as_str()).collect();
+    model.notes.push(format!(
+        "loop {name} (2.3.8): its joints off the direct path {} by Paul's method on the loop's constraint \
+         equations (2.4), the path's joints known",
+        names.join(", ")
+    ));
+}
+
+/// The refusal of a loop whose chain Paul's method does not solve.
+fn loop_refusal(robot: &Robot, problem: &Problem, sub: &Problem, name: &str, r: &Refusal) -> Refusal {
+    let names: Vec<&str> = sub.unknowns.iter().map(|u| u.name.as_str()).collect();
+    let active: Vec<&str> = sub
+        .unknowns
+        .iter()
+        .filter(|u| problem.loop_joints.contains(&u.frame))
+        .map(|u| u.name.as_str())
+        .collect();
+    Refusal {
+        obstacle: format!(
+            "loop `{name}`: its constraint equations (2.4) give the active joint{} {} (off the direct path) in no \
+             closed form: with the path's joints known, its {} joints {} must reach a known transform, and {}",
+            if active.len() == 1 { "" } else { "s" },
+            active.join(", "),
+            names.len(),
+            names.join(", "),
+            r.obstacle
+        ),
+        hint: Some(format!(
+            "the loop's constraint equations are `--model cgel`, closed numerically at one configuration of {}; \
+             without loop `{name}` in the description, the direct path alone is solved (`--link {}`)",
+            robot.name, problem.terminal
+        )),
+    }
 }
