@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::{closed_configurations, robot, wrap};
+use common::{closed_configurations, robot, robots_of, workspace, wrap};
 
 use std::collections::HashMap;
 
@@ -21,9 +21,10 @@ use robotc_models::inverse_geometric::problem::POSE_INPUTS;
 use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, general, paul, problem};
 use robotc_models::loops::{self, LoopSystem, Rng};
 
-/// The closed form of `file`'s first robot under Paul's method (the path), the loops appended.
-fn model(r: &Robot) -> (Problem, ClosedForm) {
-    let p = problem(r, &Request::default()).expect("the direct path");
+/// The closed form of `r` to its end effector (or frame `terminal`) under Paul's method (the
+/// path), the loops appended.
+fn model(r: &Robot, terminal: Option<i64>) -> (Problem, ClosedForm) {
+    let p = problem(r, &Request { terminal, ..Request::default() }).expect("the direct path");
     let path = paul::paul(&p).unwrap_or_else(|e| panic!("{}: the direct path: {e}", r.name));
     let m = with_loop_joints(r, &p, path).unwrap_or_else(|e| panic!("{}: the loops: {e}", r.name));
     (p, m)
@@ -62,8 +63,9 @@ fn check(r: &Robot, p: &Problem, names: &[String], answer: &dyn Fn(&[[f64; 4]; 3
         for s in &found.solutions {
             let u = p.u0_at(&s.values[..p.unknowns.len()], &value).expect("numeric");
             for (row, want) in u.iter().zip(&u0) {
-                for (x, y) in row.iter().zip(want) {
-                    assert!((x - y).abs() < 1e-9, "{}: the pose {u:?} of {:?}, not {u0:?}", r.name, s.values);
+                for (c, (x, y)) in row.iter().zip(want).enumerate() {
+                    let satisfied = p.satisfy.column(c);
+                    assert!(!satisfied || (x - y).abs() < 1e-9, "{}: the pose {u:?} of {:?}, not {u0:?}", r.name, s.values);
                 }
             }
             let of = |v: &str| names.iter().position(|n| n == v).map(|k| s.values[k]);
@@ -83,8 +85,8 @@ fn check(r: &Robot, p: &Problem, names: &[String], answer: &dyn Fn(&[[f64; 4]; 3
 }
 
 /// `check` on the closed form of `r` (Paul on the path, the loops appended).
-fn check_closed_form(r: &Robot, count: usize) -> usize {
-    let (p, m) = model(r);
+fn check_closed_form(r: &Robot, terminal: Option<i64>, count: usize) -> usize {
+    let (p, m) = model(r, terminal);
     let names: Vec<String> = m.unknowns.iter().map(|u| u.name.clone()).collect();
     let solve = |u0: &[[f64; 4]; 3]| {
         let inputs = pose_inputs(u0);
@@ -104,11 +106,11 @@ fn check_closed_form(r: &Robot, count: usize) -> usize {
 #[test]
 fn sr400_every_solution_closes_its_loop_and_reproduces_the_pose() {
     let r = robot("std/robots/sr400.symo");
-    let (_, m) = model(&r);
+    let (_, m) = model(&r, None);
     let names: Vec<&str> = m.unknowns.iter().map(|u| u.name.as_str()).collect();
     assert_eq!(names, ["t1", "t2", "t3", "t4", "t5", "t6", "t7", "t8", "t9"]);
     assert_eq!(m.generic_count(), 16);
-    assert_eq!(check_closed_form(&r, 10), 16);
+    assert_eq!(check_closed_form(&r, None, 10), 16);
 }
 
 /// The AKR-3000: its prismatic joints r5, r6 are distances across its planar four-bars; each
@@ -117,11 +119,11 @@ fn sr400_every_solution_closes_its_loop_and_reproduces_the_pose() {
 #[test]
 fn akr3000_every_solution_closes_its_loops_and_reproduces_the_pose() {
     let r = robot("std/robots/akr3000.symo");
-    let (p, m) = model(&r);
+    let (p, m) = model(&r, None);
     assert_eq!(p.loop_joints, vec![5, 6]);
     let names: Vec<&str> = m.unknowns.iter().map(|u| u.name.as_str()).collect();
     assert_eq!(&names[6..], ["t3", "r5", "t11", "t4", "r6", "t12"]);
-    check_closed_form(&r, 10);
+    check_closed_form(&r, None, 10);
 }
 
 /// The numeric general method on the direct path, then the loop solution on each of its
@@ -150,4 +152,36 @@ fn an_open_chain_has_no_loop_model() {
     let p = problem(&r, &Request::default()).expect("6R");
     assert!(p.loop_joints.is_empty());
     assert!(loop_model(&r, &p, &p.graph).expect("nothing to refuse").is_none());
+}
+
+/// The robots of `fixtures/igm_loops/four_unknowns.symo`.
+fn four_unknowns() -> Vec<Robot> {
+    robots_of(&workspace().join("compiler/models/tests/fixtures/igm_loops/four_unknowns.symo"))
+}
+
+/// A loop with four joints off the path (t4, t5, r6, t7) that has a closed form: r6 from the
+/// height, the two elbows of t4, t5, t7 from the angle sum; two assemblies per path solution.
+#[test]
+fn a_loop_with_four_unknowns_and_a_closed_form_is_solved() {
+    let r = four_unknowns().remove(0);
+    assert_eq!(r.name, "DrivenScara");
+    let (_, m) = model(&r, Some(3));
+    let names: Vec<&str> = m.unknowns.iter().map(|u| u.name.as_str()).collect();
+    assert_eq!(names, ["t1", "t2", "r3", "t4", "t5", "r6", "t7"]);
+    assert_eq!(check_closed_form(&r, Some(3), 10), 4);
+}
+
+/// A planar loop with four angles off the path: its equations fix three, and the refusal says
+/// so, naming the loop and its joints.
+#[test]
+fn a_planar_loop_with_four_unknowns_is_refused_naming_the_obstacle() {
+    let r = four_unknowns().remove(1);
+    assert_eq!(r.name, "PlanarFourUnknowns");
+    let p = problem(&r, &Request { terminal: Some(3), ..Request::default() }).expect("the direct path");
+    let path = paul::paul(&p).expect("the SCARA arm");
+    let refusal = with_loop_joints(&r, &p, path).expect_err("a family of assemblies");
+    let text = refusal.to_string();
+    for part in ["loop `drive`", "t4, t5, t6, t7", "fix only 3 of them", "--model cgel"] {
+        assert!(text.contains(part), "{part:?} not in {text}");
+    }
 }

@@ -25,12 +25,15 @@
 //! The solutions then hold the loop's unknowns after the path's joints: the configuration of
 //! the whole mechanism, each assembly mode of each loop once.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
+
+use nalgebra::DMatrix;
 
 use robotc_ir::{Robot, Sigma};
-use robotc_symbolic::{EvalError, Graph, SymbolId, SymbolKind};
+use robotc_symbolic::{EvalError, ExprId, Graph, Node, SymbolId, SymbolKind};
 
-use super::{ClosedForm, Elements, Method, Named, Problem, Refusal, Solution, Solutions, Unknown, paul};
+use super::{ClosedForm, Elements, Method, Named, Problem, Refusal, Solution, Solutions, StepSolve, Unknown, paul};
+use super::equations::collect::Probes;
 use crate::geometric::{FrameId, Mat4, chain, inverse_transform, path_to_world, transform};
 
 /// The loop solution of `problem`'s robot: a closed form whose unknowns are the joints off the
@@ -221,9 +224,25 @@ fn loop_problem(
 /// its steps with their sources prefixed by the loop.
 fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str) {
     let offset = model.unknowns.len();
+    // the elements of U0 that a step reads
+    let mut roots: Vec<ExprId> = Vec::new();
+    for step in &solved.steps {
+        roots.extend(step.equations.iter().flat_map(|&(l, r)| [l, r]));
+        roots.extend(step.intermediates.iter().map(|n| n.expr));
+        roots.extend(step.free.iter().flat_map(|f| f.zero.iter().copied()));
+        match &step.solve {
+            StepSolve::Branches(bs) => {
+                roots.extend(bs.iter().flat_map(|b| b.values.iter().copied().chain(b.nonzero.iter().map(|n| n.0))))
+            }
+            StepSolve::Roots(r) => roots.extend(
+                r.coefficients.iter().chain(&r.values).copied().chain(r.nonzero.iter().map(|n| n.0)),
+            ),
+        }
+    }
+    let read = reads(&solved.graph, &roots);
+    let mut preamble: Vec<Named> = solved.preamble.into_iter().filter(|n| read.contains(&n.symbol)).collect();
     model.graph = solved.graph;
     model.unknowns.extend(solved.unknowns);
-    let mut preamble = solved.preamble;
     for (k, mut step) in solved.steps.into_iter().enumerate() {
         for u in &mut step.solves {
             *u += offset;
@@ -246,6 +265,51 @@ fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str)
     ));
 }
 
+/// The symbols read by `roots`.
+fn reads(g: &Graph, roots: &[ExprId]) -> HashSet<SymbolId> {
+    let mut seen = HashSet::new();
+    let mut out = HashSet::new();
+    let mut stack = roots.to_vec();
+    while let Some(e) = stack.pop() {
+        if !seen.insert(e) {
+            continue;
+        }
+        if let Node::Sym(s) = g.node(e) {
+            out.insert(*s);
+        }
+        stack.extend(g.children(e));
+    }
+    out
+}
+
+/// The rank of the loop's constraint equations in its unknowns: the largest rank, over a few
+/// random configurations of the chain, of the derivatives of the twelve elements of
+/// U0 = F1 … Fm by the m unknowns (central differences). Below m, the equations leave a family
+/// of assemblies at every pose.
+fn rank(sub: &Problem) -> Option<usize> {
+    let probes = Probes::new(sub, 3, 23)?;
+    let mut best = 0;
+    for p in &probes.points {
+        let by_name: HashMap<String, f64> =
+            p.values.iter().map(|(&s, &v)| (sub.graph.symbol_info(s).name.clone(), v)).collect();
+        let at = |q: &[f64]| sub.u0_at(q, &|n| by_name.get(n).copied()).ok();
+        let h = 1e-6;
+        let mut jacobian = DMatrix::<f64>::zeros(12, p.q.len());
+        for k in 0..p.q.len() {
+            let (mut plus, mut minus) = (p.q.clone(), p.q.clone());
+            plus[k] += h;
+            minus[k] -= h;
+            let (a, b) = (at(&plus)?, at(&minus)?);
+            for e in 0..12 {
+                jacobian[(e, k)] = (a[e / 4][e % 4] - b[e / 4][e % 4]) / (2.0 * h);
+            }
+        }
+        let sv = jacobian.svd(false, false).singular_values;
+        best = best.max(sv.iter().filter(|&&x| x > 1e-6 * sv.max().max(1.0)).count());
+    }
+    Some(best)
+}
+
 /// The refusal of a loop whose chain Paul's method does not solve.
 fn loop_refusal(robot: &Robot, problem: &Problem, sub: &Problem, name: &str, r: &Refusal) -> Refusal {
     let names: Vec<&str> = sub.unknowns.iter().map(|u| u.name.as_str()).collect();
@@ -255,15 +319,21 @@ fn loop_refusal(robot: &Robot, problem: &Problem, sub: &Problem, name: &str, r: 
         .filter(|u| problem.loop_joints.contains(&u.frame))
         .map(|u| u.name.as_str())
         .collect();
+    let why = match rank(sub) {
+        Some(k) if k < names.len() => format!(
+            "its constraint equations fix only {k} of them (the rank of their derivatives at random \
+             configurations): a family of assemblies at every pose, the robot is redundant for this pose"
+        ),
+        _ => r.obstacle.clone(),
+    };
     Refusal {
         obstacle: format!(
             "loop `{name}`: its constraint equations (2.4) give the active joint{} {} (off the direct path) in no \
-             closed form: with the path's joints known, its {} joints {} must reach a known transform, and {}",
+             closed form: with the path's joints known, its {} joints {} must reach a known transform, and {why}",
             if active.len() == 1 { "" } else { "s" },
             active.join(", "),
             names.len(),
             names.join(", "),
-            r.obstacle
         ),
         hint: Some(format!(
             "the loop's constraint equations are `--model cgel`, closed numerically at one configuration of {}; \
