@@ -18,15 +18,32 @@ use std::collections::HashMap;
 use robotc_ir::Robot;
 use robotc_models::inverse_geometric::loops::{extend_solutions, loop_model, with_loop_joints};
 use robotc_models::inverse_geometric::problem::POSE_INPUTS;
-use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, general, paul, problem};
+use robotc_models::inverse_geometric::{
+    self, Choice, ClosedForm, Problem, Request, Solutions, general, paul, problem,
+};
 use robotc_models::loops::{self, LoopSystem, Rng};
 
-/// The closed form of `r` to its end effector (or frame `terminal`) under Paul's method (the
-/// path), the loops appended.
-fn model(r: &Robot, terminal: Option<i64>) -> (Problem, ClosedForm) {
+/// The closed form of `r` to its end effector (or frame `terminal`) under Paul's method, or the
+/// automatic choice when `automatic` (Pieper's where it applies), on the path, the loops
+/// appended; and the number of solutions of the path alone in general.
+fn model_by(r: &Robot, terminal: Option<i64>, automatic: bool) -> (Problem, ClosedForm, usize) {
     let p = problem(r, &Request { terminal, ..Request::default() }).expect("the direct path");
-    let path = paul::paul(&p).unwrap_or_else(|e| panic!("{}: the direct path: {e}", r.name));
+    let path = if automatic {
+        match inverse_geometric::automatic(&p) {
+            Ok(Choice::ClosedForm(m)) => m,
+            other => panic!("{}: no closed form of the direct path: {other:?}", r.name),
+        }
+    } else {
+        paul::paul(&p).unwrap_or_else(|e| panic!("{}: the direct path: {e}", r.name))
+    };
+    let count = path.generic_count();
     let m = with_loop_joints(r, &p, path).unwrap_or_else(|e| panic!("{}: the loops: {e}", r.name));
+    (p, m, count)
+}
+
+/// [`model_by`] under Paul's method.
+fn model(r: &Robot, terminal: Option<i64>) -> (Problem, ClosedForm) {
+    let (p, m, _) = model_by(r, terminal, false);
     (p, m)
 }
 
@@ -87,6 +104,11 @@ fn check(r: &Robot, p: &Problem, names: &[String], answer: &dyn Fn(&[[f64; 4]; 3
 /// `check` on the closed form of `r` (Paul on the path, the loops appended).
 fn check_closed_form(r: &Robot, terminal: Option<i64>, count: usize) -> usize {
     let (p, m) = model(r, terminal);
+    check_model(r, &p, &m, count)
+}
+
+/// `check` on the model `m` of the problem `p`.
+fn check_model(r: &Robot, p: &Problem, m: &ClosedForm, count: usize) -> usize {
     let names: Vec<String> = m.unknowns.iter().map(|u| u.name.clone()).collect();
     let solve = |u0: &[[f64; 4]; 3]| {
         let inputs = pose_inputs(u0);
@@ -97,7 +119,7 @@ fn check_closed_form(r: &Robot, terminal: Option<i64>, count: usize) -> usize {
         })
         .expect("numeric")
     };
-    check(r, &p, &names, &solve, count)
+    check(r, p, &names, &solve, count)
 }
 
 /// The SR400 (a parallelogram, 2.3.8): θ7, θ8, θ9 from the loop after the path 1 … 6; each
@@ -111,6 +133,9 @@ fn sr400_every_solution_closes_its_loop_and_reproduces_the_pose() {
     assert_eq!(names, ["t1", "t2", "t3", "t4", "t5", "t6", "t7", "t8", "t9"]);
     assert_eq!(m.generic_count(), 16);
     assert_eq!(check_closed_form(&r, None, 10), 16);
+    let (p, m, path) = model_by(&r, None, true);
+    assert_eq!(m.generic_count(), 2 * path, "two assemblies of the parallelogram");
+    check_model(&r, &p, &m, 10);
 }
 
 /// The AKR-3000: its prismatic joints r5, r6 are distances across its planar four-bars; each
@@ -124,6 +149,10 @@ fn akr3000_every_solution_closes_its_loops_and_reproduces_the_pose() {
     let names: Vec<&str> = m.unknowns.iter().map(|u| u.name.as_str()).collect();
     assert_eq!(&names[6..], ["t3", "r5", "t11", "t4", "r6", "t12"]);
     check_closed_form(&r, None, 10);
+    // Pieper's method on the path (the automatic choice), the same loops after it
+    let (p, m, path) = model_by(&r, None, true);
+    assert_eq!(m.generic_count(), 4 * path, "two values of t3, two of t4");
+    check_model(&r, &p, &m, 10);
 }
 
 /// The numeric general method on the direct path, then the loop solution on each of its

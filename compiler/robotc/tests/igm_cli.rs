@@ -342,10 +342,13 @@ fn refusals_and_bad_poses_are_clear_errors() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("robotc eval --model ragn"), "{}", stderr(&out));
 
-    // a loop joint without an explicit form (2.3.8): the refusal names the loop
-    let out = robotc(&["model", "std/robots/akr3000.symo", "--model", "igm"]);
+    // a loop whose joints off the direct path have no closed form (2.3.8): the refusal names
+    // the loop, its joints and the obstacle
+    let loops = "compiler/models/tests/fixtures/igm_loops/four_unknowns.symo";
+    let out = robotc(&["model", loops, "--robot", "PlanarFourUnknowns", "--model", "igm", "--link", "3"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("loop `loop1`") && stderr(&out).contains("r5"), "{}", stderr(&out));
+    let text = stderr(&out);
+    assert!(text.contains("loop `drive`") && text.contains("t4, t5, t6, t7") && text.contains("fix only 3"), "{text}");
 
     let iiwa = "std/robots/kuka_iiwa7.symo";
     let (_, err) = eval(&dir, "iiwa", iiwa, &["--model", "pau"], &to_json(&pose)).unwrap_err();
