@@ -18,9 +18,7 @@ use std::collections::HashMap;
 use robotc_ir::Robot;
 use robotc_models::inverse_geometric::loops::{extend_solutions, loop_model, with_loop_joints};
 use robotc_models::inverse_geometric::problem::POSE_INPUTS;
-use robotc_models::inverse_geometric::{
-    self, Choice, ClosedForm, Problem, Request, Solutions, general, paul, problem,
-};
+use robotc_models::inverse_geometric::{self, Choice, ClosedForm, Problem, Request, Solutions, general, paul, problem};
 use robotc_models::loops::{self, LoopSystem, Rng};
 
 /// The closed form of `r` to its end effector (or frame `terminal`) under Paul's method, or the
@@ -56,12 +54,22 @@ fn lookup<'a>(r: &'a Robot, q: &'a HashMap<String, f64>) -> impl Fn(&str) -> Opt
 
 /// The pose inputs `SX … PZ` of U0.
 fn pose_inputs(u0: &[[f64; 4]; 3]) -> HashMap<&'static str, f64> {
-    POSE_INPUTS.iter().enumerate().flat_map(|(r, row)| row.iter().enumerate().map(move |(s, n)| (*n, u0[r][s]))).collect()
+    POSE_INPUTS
+        .iter()
+        .enumerate()
+        .flat_map(|(r, row)| row.iter().enumerate().map(move |(s, n)| (*n, u0[r][s])))
+        .collect()
 }
 
 /// The checker of the module docs, at `count` closed configurations; returns the largest
 /// number of solutions met.
-fn check(r: &Robot, p: &Problem, names: &[String], answer: &dyn Fn(&[[f64; 4]; 3]) -> Solutions, count: usize) -> usize {
+fn check(
+    r: &Robot,
+    p: &Problem,
+    names: &[String],
+    answer: &dyn Fn(&[[f64; 4]; 3]) -> Solutions,
+    count: usize,
+) -> usize {
     let sys = LoopSystem::new(r, &HashMap::new());
     let mut rng = Rng::new(2308);
     let mut most = 0;
@@ -82,7 +90,12 @@ fn check(r: &Robot, p: &Problem, names: &[String], answer: &dyn Fn(&[[f64; 4]; 3
             for (row, want) in u.iter().zip(&u0) {
                 for (c, (x, y)) in row.iter().zip(want).enumerate() {
                     let satisfied = p.satisfy.column(c);
-                    assert!(!satisfied || (x - y).abs() < 1e-9, "{}: the pose {u:?} of {:?}, not {u0:?}", r.name, s.values);
+                    assert!(
+                        !satisfied || (x - y).abs() < 1e-9,
+                        "{}: the pose {u:?} of {:?}, not {u0:?}",
+                        r.name,
+                        s.values
+                    );
                 }
             }
             let of = |v: &str| names.iter().position(|n| n == v).map(|k| s.values[k]);

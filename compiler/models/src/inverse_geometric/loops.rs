@@ -32,8 +32,8 @@ use nalgebra::DMatrix;
 use robotc_ir::{Robot, Sigma};
 use robotc_symbolic::{EvalError, ExprId, Graph, Node, SymbolId, SymbolKind};
 
-use super::{ClosedForm, Elements, Method, Named, Problem, Refusal, Solution, Solutions, StepSolve, Unknown, paul};
 use super::equations::collect::Probes;
+use super::{ClosedForm, Elements, Method, Named, Problem, Refusal, Solution, Solutions, StepSolve, Unknown, paul};
 use crate::geometric::{FrameId, Mat4, chain, inverse_transform, path_to_world, transform};
 
 /// The loop solution of `problem`'s robot: a closed form whose unknowns are the joints off the
@@ -234,9 +234,9 @@ fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str)
             StepSolve::Branches(bs) => {
                 roots.extend(bs.iter().flat_map(|b| b.values.iter().copied().chain(b.nonzero.iter().map(|n| n.0))))
             }
-            StepSolve::Roots(r) => roots.extend(
-                r.coefficients.iter().chain(&r.values).copied().chain(r.nonzero.iter().map(|n| n.0)),
-            ),
+            StepSolve::Roots(r) => {
+                roots.extend(r.coefficients.iter().chain(&r.values).copied().chain(r.nonzero.iter().map(|n| n.0)))
+            }
         }
     }
     let read = reads(&solved.graph, &roots);
@@ -313,12 +313,8 @@ fn rank(sub: &Problem) -> Option<usize> {
 /// The refusal of a loop whose chain Paul's method does not solve.
 fn loop_refusal(robot: &Robot, problem: &Problem, sub: &Problem, name: &str, r: &Refusal) -> Refusal {
     let names: Vec<&str> = sub.unknowns.iter().map(|u| u.name.as_str()).collect();
-    let active: Vec<&str> = sub
-        .unknowns
-        .iter()
-        .filter(|u| problem.loop_joints.contains(&u.frame))
-        .map(|u| u.name.as_str())
-        .collect();
+    let active: Vec<&str> =
+        sub.unknowns.iter().filter(|u| problem.loop_joints.contains(&u.frame)).map(|u| u.name.as_str()).collect();
     let why = match rank(sub) {
         Some(k) if k < names.len() => format!(
             "its constraint equations fix only {k} of them (the rank of their derivatives at random \

@@ -11,8 +11,8 @@
 //!   prismatic joints; the position then the orientation problem, table 2.2.
 //! - [`general`]: the general method of Raghavan and Roth (2.3.7, Appendix 1, 5.5.4),
 //!   symbolically (the matrices of (A1-4) … (A1-15)) and numerically (every real solution).
-//! - [`loops`]: closed loops (2.3.8): the active joints off the direct path from the loops'
-//!   constraint equations, appended as steps ([`EquationType::Loop`]).
+//! - [`loops`]: closed loops (2.3.8): the joints off the direct path from the loops'
+//!   constraint equations, each loop's chain solved by Paul's equation types, appended as steps.
 //! - [`solve`]: the numeric evaluation of a closed-form solution ([`ClosedForm::solve`]): the
 //!   semantics every emitter of generated code follows.
 //!
