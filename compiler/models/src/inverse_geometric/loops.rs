@@ -5,12 +5,12 @@
 //! With every joint of the direct path known (2.3.9's remark: μ = 1 on the path, μ = 0 off
 //! it), each loop is itself a small inverse geometric problem. The product around loop l,
 //! k+BTj … iTk = I4 (the factors of [`crate::geometric::chain`] from the closure frame k+B to
-//! the cut frame k), is F0 A1(q1) F1 … Am(qm) Fm = I4, where A1 … Am carry the loop's joints off
-//! the path (passive, active and cut: its unknowns) and F0 … Fm are products of constant
-//! factors and of the path's joints. Folding F1 … F(m−1) into the next unknown's factor (as
-//! [`super::problem`] folds the joints held known), the chain of the unknowns must reach
-//! U0 = F0⁻¹ Fm⁻¹, known from the path side; its twelve elements are named `LTlrs` (l the loop,
-//! r the row, s the column). Paul's method ([`super::paul`]) solves that chain by the equation
+//! the cut frame k), is F0 A1(q1) F1 … F(m−1) Am(qm) = I4, where A1 … Am carry the loop's joints
+//! off the path (passive, active and cut: its unknowns; the last is the cut joint k) and
+//! F0 … F(m−1) are products of constant factors and of the path's joints. Folding F1 … F(m−1)
+//! into the next unknown's factor (as [`super::problem`] folds the joints held known), the chain
+//! of the unknowns must reach U0 = F0⁻¹, known from the path side; its elements that are not
+//! constants are named `LTlrs` (l the loop, r the row, s the column). Paul's method ([`super::paul`]) solves that chain by the equation
 //! types of table 2.1, with its guards and every branch: for the AKR-3000's planar four-bars
 //! the prismatic joint is a distance (type 3 gives the angle of the passive joint, then type 1
 //! the length), for the SR400's parallelogram the two assembly modes (the parallelogram itself
@@ -140,7 +140,7 @@ fn variable(robot: &Robot, x: FrameId) -> Option<(String, bool)> {
 }
 
 /// The inverse geometric problem of loop `index`: its unknowns (the frames for which `unknown`
-/// holds, in the order of the product around the loop), one factor each, U0 = F0⁻¹ Fm⁻¹ named
+/// holds, in the order of the product around the loop), one factor each, U0 = F0⁻¹ named
 /// `LTlrs` in the preamble (module docs). In a graph extending `graph`.
 fn loop_problem(
     robot: &Robot,
@@ -185,10 +185,9 @@ fn loop_problem(
             hint: Some("the numeric loop closure solves it at one configuration: `--model cgel`".to_string()),
         });
     }
-    // the chain of the unknowns reaches U0 = F0⁻¹ Fm⁻¹
-    let hi = head.rigid_inverse(&mut g);
-    let ti = pending.rigid_inverse(&mut g);
-    let mut m = hi.mul(&mut g, &ti).m;
+    // the chain of the unknowns reaches U0 = F0⁻¹ (the product ends with the cut frame's
+    // factor, an unknown: nothing follows it)
+    let mut m = head.rigid_inverse(&mut g).m;
     let mut preamble = Vec::new();
     for (r, row) in m.iter_mut().enumerate() {
         for (s, cell) in row.iter_mut().enumerate() {
