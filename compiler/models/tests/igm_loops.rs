@@ -227,3 +227,18 @@ fn a_planar_loop_with_four_unknowns_is_refused_naming_the_obstacle() {
         assert!(text.contains(part), "{part:?} not in {text}");
     }
 }
+
+/// A pose the direct path reaches but the loop cannot close (DrivenScara's arm stretched away
+/// from the second arm's pivot): no solution, and the reason names the loop's condition.
+#[test]
+fn a_loop_that_cannot_close_gives_no_solution_and_names_the_loop() {
+    let r = four_unknowns().remove(0);
+    let (p, m) = model(&r, Some(3));
+    let q = [std::f64::consts::PI, 0.1, 0.2];
+    let u0 = p.u0_at(&q, &|_| None).expect("numeric");
+    let inputs = pose_inputs(&u0);
+    let answer = m.solve(&|s| inputs.get(m.graph.symbol_info(s).name.as_str()).copied()).expect("numeric");
+    assert!(answer.solutions.is_empty(), "{:?}", answer.solutions);
+    let reason = answer.reason().expect("a reason");
+    assert!(reason.contains("loop drive:"), "{reason}");
+}

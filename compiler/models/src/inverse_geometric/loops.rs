@@ -220,7 +220,7 @@ fn loop_problem(
 
 /// Appends the model of one loop (`solved`, of the problem `sub`) to `model`: its unknowns,
 /// its preamble as the first step's intermediates (they read the path's joints, known by then),
-/// its steps with their sources prefixed by the loop.
+/// its steps with their sources and conditions prefixed by the loop.
 fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str) {
     let offset = model.unknowns.len();
     // the elements of U0 that a step reads
@@ -254,6 +254,14 @@ fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str)
             step.intermediates = std::mem::take(&mut preamble);
         }
         step.source = format!("loop {name}: {} (2.3.8)", step.source);
+        // the conditions say which loop they are of (the reason of an empty answer)
+        let of_loop = |text: &mut String| *text = format!("loop {name}: {text}");
+        step.guards.iter_mut().for_each(|g| of_loop(&mut g.text));
+        step.free.iter_mut().for_each(|f| of_loop(&mut f.text));
+        match &mut step.solve {
+            StepSolve::Branches(bs) => bs.iter_mut().flat_map(|b| &mut b.nonzero).for_each(|n| of_loop(&mut n.1)),
+            StepSolve::Roots(r) => r.nonzero.iter_mut().for_each(|n| of_loop(&mut n.1)),
+        }
         model.steps.push(step);
     }
     let names: Vec<&str> = sub.unknowns.iter().map(|u| u.name.as_str()).collect();
