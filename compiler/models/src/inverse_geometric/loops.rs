@@ -33,7 +33,9 @@ use robotc_ir::{Robot, Sigma};
 use robotc_symbolic::{EvalError, ExprId, Graph, Node, SymbolId, SymbolKind};
 
 use super::equations::collect::Probes;
-use super::{ClosedForm, Elements, Method, Named, Problem, Refusal, Solution, Solutions, StepSolve, Unknown, paul};
+use super::{
+    ClosedForm, Elements, Method, Named, Problem, Refusal, Solution, Solutions, Step, StepSolve, Unknown, paul,
+};
 use crate::geometric::{FrameId, Mat4, chain, inverse_transform, path_to_world, transform};
 
 /// The loop solution of `problem`'s robot: a closed form whose unknowns are the joints off the
@@ -85,15 +87,7 @@ pub fn with_loop_joints(robot: &Robot, problem: &Problem, mut model: ClosedForm)
     let offset = model.unknowns.len();
     model.graph = lm.graph;
     model.unknowns.extend(lm.unknowns);
-    for mut step in lm.steps {
-        for u in &mut step.solves {
-            *u += offset;
-        }
-        if let Some(free) = &mut step.free {
-            free.unknown += offset;
-        }
-        model.steps.push(step);
-    }
+    model.steps.extend(lm.steps.into_iter().map(|step| shifted(step, offset)));
     model.notes.extend(lm.notes);
     Ok(model)
 }
@@ -242,13 +236,8 @@ fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str)
     let mut preamble: Vec<Named> = solved.preamble.into_iter().filter(|n| read.contains(&n.symbol)).collect();
     model.graph = solved.graph;
     model.unknowns.extend(solved.unknowns);
-    for (k, mut step) in solved.steps.into_iter().enumerate() {
-        for u in &mut step.solves {
-            *u += offset;
-        }
-        if let Some(free) = &mut step.free {
-            free.unknown += offset;
-        }
+    for (k, step) in solved.steps.into_iter().enumerate() {
+        let mut step = shifted(step, offset);
         if k == 0 {
             preamble.append(&mut step.intermediates);
             step.intermediates = std::mem::take(&mut preamble);
@@ -270,6 +259,17 @@ fn append(model: &mut ClosedForm, solved: ClosedForm, sub: &Problem, name: &str)
          equations (2.4), the path's joints known",
         names.join(", ")
     ));
+}
+
+/// `step` with its unknowns' indices moved by `offset` (appended after `offset` unknowns).
+fn shifted(mut step: Step, offset: usize) -> Step {
+    for u in &mut step.solves {
+        *u += offset;
+    }
+    if let Some(free) = &mut step.free {
+        free.unknown += offset;
+    }
+    step
 }
 
 /// The symbols read by `roots`.
