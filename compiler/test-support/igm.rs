@@ -1,7 +1,7 @@
 //! Test support for the generated inverse geometric models (included by `#[path]` from the
 //! tests of `robotc_codegen` and `robotc` and the benchmark of `robotc`): the conversion of a
-//! `robotc_models` closed form into the emitters' [`robotc_codegen::igm::Program`] field by field
-//! (the CLI has its own), the reference answers of `ClosedForm::solve`, and the drivers that
+//! `robotc_models` closed form into the emitters' [`robotc_codegen::igm::Program`] named after its
+//! method, the reference answers of `ClosedForm::solve`, and the drivers that
 //! compile and run the generated C, Rust and Python at input points and print, per point, the
 //! count, then per solution its free mask and unknowns.
 
@@ -11,60 +11,13 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use robotc_codegen::igm::{self, Program};
-use robotc_models::inverse_geometric::{ClosedForm, EquationType, Named, StepSolve};
+use robotc_models::inverse_geometric::ClosedForm;
 use robotc_symbolic::SymbolId;
 
-/// The program of `cf`, borrowing its graph.
+/// The program of `cf` named after its method, borrowing its graph (the one conversion,
+/// [`robotc_generate::igm::program`]).
 pub fn program(cf: &ClosedForm) -> Program<'_> {
-    let named = |n: &Named| igm::Named { name: n.name.clone(), symbol: n.symbol, expr: n.expr };
-    let steps = cf
-        .steps
-        .iter()
-        .map(|s| igm::Step {
-            solves: s.solves.clone(),
-            equation: match s.equation {
-                EquationType::Paul(k) => igm::Equation::Paul(k),
-                EquationType::Pieper(k) => igm::Equation::Pieper(k),
-                EquationType::Loop => igm::Equation::Loop,
-            },
-            source: s.source.clone(),
-            equations: s.equations.clone(),
-            intermediates: s.intermediates.iter().map(named).collect(),
-            guards: s.guards.iter().map(|g| igm::Guard { symbol: g.symbol, text: g.text.clone() }).collect(),
-            free: s.free.as_ref().map(|f| igm::Free { zero: f.zero.clone(), unknown: f.unknown, text: f.text.clone() }),
-            solve: match &s.solve {
-                StepSolve::Branches(bs) => igm::Solve::Branches(
-                    bs.iter()
-                        .map(|b| igm::Branch {
-                            label: b.label.clone(),
-                            nonzero: b.nonzero.clone(),
-                            values: b.values.clone(),
-                        })
-                        .collect(),
-                ),
-                StepSolve::Roots(r) => igm::Solve::Roots(igm::Roots {
-                    coefficients: r.coefficients.clone(),
-                    root: r.root,
-                    half_angle: r.half_angle,
-                    values: r.values.clone(),
-                    nonzero: r.nonzero.clone(),
-                }),
-            },
-        })
-        .collect();
-    Program {
-        model: cf.method.id().to_string(),
-        robot: cf.robot.clone(),
-        graph: &cf.graph,
-        unknowns: cf
-            .unknowns
-            .iter()
-            .map(|u| igm::Unknown { name: u.name.clone(), symbol: u.symbol, prismatic: u.prismatic })
-            .collect(),
-        preamble: cf.preamble.iter().map(named).collect(),
-        steps,
-        notes: cf.notes.clone(),
-    }
+    robotc_generate::igm::program(cf, cf.method.id())
 }
 
 /// A model with its input points (in `Program::inputs` order).

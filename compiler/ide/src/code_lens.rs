@@ -1,7 +1,8 @@
 //! Code lenses: over each robot's name, one lens per model of [`crate::models::MODEL_KINDS`]
 //! marked `lens`, with its operation count and a command that generates it (the files
 //! `robotc model` writes for the listing format and for C); then the inverse geometric
-//! model's lens ([`crate::models::IGM`]): the method and its number of solutions.
+//! model's lens ([`crate::models::IGM`]): the method and its number of solutions, and the
+//! command that generates it as `robotc model --model igm` does.
 //!
 //! A robot that the project manifest (`robotc.toml`) lists gets one lens instead, `build: N
 //! targets (models → languages)`, whose command is `robotc build` of that manifest: the
@@ -11,15 +12,13 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use robotc_codegen::{Format, Listing};
+use robotc_codegen::Format;
 use robotc_db::queries;
-use robotc_ir::Robot;
-use robotc_models::ModelListing;
 use robotc_syntax::ast::Item;
 
 use crate::hover::{robot_ir, robot_loc};
 use crate::live::{IgmLive, LensCount, TOO_LARGE, catch_generator, igm_live, lens_counts};
-use crate::models::{IGM, IgmSummary, method_title, model_kind};
+use crate::models::{IGM, IgmSummary, igm_files, method_title, model_kind};
 use crate::{Analysis, Cancellable};
 use robotc_models::inverse_geometric::Method;
 
@@ -140,7 +139,8 @@ impl Analysis {
                 lenses.push(CodeLens { range: range.clone(), title, command });
             }
             let igm = self.with_db(|db| robot_loc(db, file, &name).and_then(|loc| igm_live(db, loc, limit).clone()))?;
-            if let Some(lens) = igm_lens(range, igm) {
+            let command = GenerateCommand { file: file_path.clone(), robot: name.clone(), model: IGM.id.to_string() };
+            if let Some(lens) = igm_lens(range, igm, command) {
                 lenses.push(lens);
             }
         }
@@ -150,9 +150,11 @@ impl Analysis {
     /// Runs a code lens command: the generated files `(file name, text)`, for the client to
     /// write into its output directory.
     pub fn generate(&self, command: &GenerateCommand) -> Cancellable<Result<Vec<(String, String)>, String>> {
-        let Some(kind) = model_kind(&command.model) else {
+        let igm = command.model == IGM.id;
+        let kind = model_kind(&command.model);
+        if kind.is_none() && !igm {
             return Ok(Err(format!("unknown model `{}`", command.model)));
-        };
+        }
         let Some(file) = self.file(&command.file) else {
             return Ok(Err(format!("{}: unknown file", command.file.display())));
         };
@@ -165,17 +167,23 @@ impl Analysis {
             return Ok(Err(format!("robot `{}` does not lower: fix its frame errors first", command.robot)));
         }
         // the command builds in full, as `robotc model` does
+        let Some(kind) = kind else {
+            let built = self.with_db(|_| catch_generator(|| igm_files(&robot)))?;
+            return Ok(built.unwrap_or_else(|| Err(format!("the {} failed on robot `{}`", IGM.title, command.robot))));
+        };
         let built = self.with_db(|_| catch_generator(|| (kind.build)(&robot)))?;
         let Some(Some(listing)) = built else {
             return Ok(Err(format!("the {} does not apply to robot `{}`", kind.title, command.robot)));
         };
-        Ok(Ok(emit(&robot, kind.id, &listing)))
+        let formats = [Format::Listing, Format::C];
+        Ok(Ok(robotc_generate::listing::files(&robot, kind.id, &listing, &formats)))
     }
 }
 
 /// The inverse geometric model's lens: the method and the number of solutions in general, and
-/// the command line that generates it; none for a robot no method solves (its hover says why).
-fn igm_lens(range: Range<usize>, igm: Option<IgmLive>) -> Option<CodeLens> {
+/// the command that generates it ([`crate::models::igm_files`]); none for a robot no method
+/// solves (its hover says why).
+fn igm_lens(range: Range<usize>, igm: Option<IgmLive>, command: GenerateCommand) -> Option<CodeLens> {
     let what = match igm? {
         IgmLive::Summary(IgmSummary::ClosedForm { method, solutions }) => {
             let s = if solutions == 1 { "" } else { "s" };
@@ -183,16 +191,12 @@ fn igm_lens(range: Range<usize>, igm: Option<IgmLive>) -> Option<CodeLens> {
         }
         IgmLive::Summary(IgmSummary::General) => method_title(Method::General).to_string(),
         IgmLive::Summary(IgmSummary::Refused(_)) | IgmLive::Failed => return None,
-        IgmLive::TooLarge => TOO_LARGE.to_string(),
+        // the command line builds it: no command that would build it here
+        IgmLive::TooLarge => {
+            let title = format!("{}: {TOO_LARGE} (use `robotc model --model {}`)", IGM.title, IGM.id);
+            return Some(CodeLens { range, title, command: None });
+        }
     };
-    Some(CodeLens { range, title: format!("{}: {what} (`robotc model --model {}`)", IGM.title, IGM.id), command: None })
-}
-
-/// The listing and C files of a model, as `robotc model` writes them.
-fn emit(robot: &Robot, model: &str, listing: &ModelListing) -> Vec<(String, String)> {
-    let optimized = listing.optimized();
-    let l = Listing::new(model, &robot.name, &listing.graph, &optimized).with_solve(listing.solve.clone());
-    let mut files = robotc_codegen::files(&l, Format::Listing);
-    files.extend(robotc_codegen::files(&l, Format::C));
-    files
+    let title = format!("{}: {what} · generate", IGM.title);
+    Some(CodeLens { range, title, command: Some(LensCommand::Generate(command)) })
 }

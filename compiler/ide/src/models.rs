@@ -10,6 +10,8 @@ use robotc_models::dynamic::{Terms, direct, inertia_matrix, lagrange, newton_eul
 use robotc_models::inverse_geometric::{self as igm, Choice, Method, Refusal, Request};
 use robotc_models::{ModelListing, ModelOptions, geometric, kinematic};
 
+pub use robotc_generate::igm::method_title;
+
 /// A model the IDE can show: its operation count on a robot's hover and a code lens that
 /// generates it.
 pub struct ModelKind {
@@ -120,7 +122,8 @@ pub struct IgmKind {
 }
 
 /// The inverse geometric model (guide 2.3): the method [`igm::automatic`] chooses for the
-/// chain from the base to the last frame, and its number of solutions in general position.
+/// chain from the base to the last frame, and its number of solutions in general position; its
+/// lens generates it as `robotc model --model igm` does ([`igm_files`]).
 pub const IGM: IgmKind = IgmKind { id: "igm", title: "inverse geometric model" };
 
 /// What the IDE says of a robot's inverse geometric model.
@@ -152,15 +155,6 @@ impl IgmSummary {
     }
 }
 
-/// `Pieper's method`, `Paul's method`, `the general method`.
-pub fn method_title(method: Method) -> &'static str {
-    match method {
-        Method::Paul => "Paul's method",
-        Method::Pieper => "Pieper's method",
-        Method::General => "the general method",
-    }
-}
-
 /// The refusal, its obstacle then its hint, cut to [`REASON_CHARS`].
 fn short_reason(r: &Refusal) -> String {
     let text = r.to_string();
@@ -182,5 +176,26 @@ pub fn igm_summary(robot: &Robot) -> IgmSummary {
         Ok(Choice::ClosedForm(m)) => IgmSummary::ClosedForm { method: m.method, solutions: m.generic_count() },
         Ok(Choice::General(_)) => IgmSummary::General,
         Err(r) => IgmSummary::Refused(short_reason(&r)),
+    }
+}
+
+/// The inverse geometric model of the chain from the base to the last frame by the automatic
+/// choice, as `robotc model --model igm` writes it with the default options: the listing and
+/// the C files, named after [`IGM`]'s id (the method is in their headers).
+pub fn igm_files(robot: &Robot) -> Result<Vec<(String, String)>, String> {
+    use robotc_generate::igm::{Built, build, emit, refused};
+    let problem = igm::problem(robot, &Request::default())
+        .map_err(|r| refused(robot, None, igm::problem::end_effector(robot), &r))?;
+    match build(robot, None, &problem)? {
+        Built::ClosedForm(m) => {
+            use robotc_codegen::igm::Format;
+            Ok(emit(&m, IGM.id, &[Format::Listing, Format::C]).files)
+        }
+        Built::General(_) => {
+            use robotc_codegen::Format;
+            let listing = igm::general::general_listing(&problem, igm::general::Stop::A13, &ModelOptions::default())
+                .map_err(|r| refused(robot, Some(Method::General), problem.terminal, &r))?;
+            Ok(robotc_generate::listing::files(robot, IGM.id, &listing, &[Format::Listing, Format::C]))
+        }
     }
 }

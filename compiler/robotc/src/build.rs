@@ -135,7 +135,31 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
     );
 
     let mut rows: Vec<Row> = Vec::new();
-    let mut claimed: BTreeMap<PathBuf, String> = BTreeMap::new();
+    // every file written, by the target that writes it: its key and manifest line (two targets
+    // that would write one file are an error, not a silent overwrite)
+    let mut claimed: BTreeMap<PathBuf, (String, usize)> = BTreeMap::new();
+    let line_of = |span: &std::ops::Range<usize>| text[..span.start.min(text.len())].lines().count().max(1);
+    let clash = |relative: &str, other: &(String, usize), key: &str, span: &std::ops::Range<usize>| ManifestError {
+        span: span.clone(),
+        message: format!(
+            "`{relative}` is written by two targets: {} (line {}) and {key} (line {})",
+            other.0,
+            other.1,
+            line_of(span)
+        ),
+        help: Some("give one of them another `dir`".into()),
+    };
+    // claims `path` for the target `key`; the target that claimed it first, if another did
+    let claim = |claimed: &mut BTreeMap<PathBuf, (String, usize)>,
+                 path: PathBuf,
+                 key: &str,
+                 span: &std::ops::Range<usize>| match claimed.entry(path) {
+        std::collections::btree_map::Entry::Occupied(first) => Some(first.get().clone()),
+        std::collections::btree_map::Entry::Vacant(slot) => {
+            slot.insert((key.to_string(), line_of(span)));
+            None
+        }
+    };
     let mut errors = 0usize;
     // the lines of `--check`: `stale: FILE (why)`, `missing: FILE`
     let mut out_of_date: Vec<String> = Vec::new();
@@ -227,13 +251,9 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                 {
                     let mut collision = false;
                     for f in &entry.files {
-                        if let Some(other) = claimed.insert(plan.output.join(f), key.clone()) {
+                        if let Some(other) = claim(&mut claimed, plan.output.join(f), &key, &target.span) {
                             collision = true;
-                            report(&ManifestError {
-                                span: target.span.clone(),
-                                message: format!("`{f}` is written by two targets ({other}, {key})"),
-                                help: Some("give one of them another `dir`".into()),
-                            });
+                            report(&clash(f, &other, &key, &target.span));
                         }
                     }
                     errors += collision as usize;
@@ -249,7 +269,7 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                             .map(|f| relative_to_root(&plan.output.join(f)))
                             .collect::<Vec<_>>()
                             .join(", "),
-                        status: "fresh",
+                        status: if collision { "error" } else { "fresh" },
                     });
                     new_index.insert(key, entry.clone());
                     bar.inc(1);
@@ -322,13 +342,11 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
                         format!("{}/{name}", dir_relative.trim_end_matches('/'))
                     };
                     let target_path = dir.join(name);
-                    if let Some(other) = claimed.insert(target_path.clone(), key.clone()) {
-                        report(&ManifestError {
-                            span: target.span.clone(),
-                            message: format!("`{relative}` is written by two targets ({other}, {key})"),
-                            help: Some("give one of them another `dir`".into()),
-                        });
+                    // the first target's file stays: this one is not written
+                    if let Some(other) = claim(&mut claimed, target_path.clone(), &key, &target.span) {
+                        report(&clash(&relative, &other, &key, &target.span));
                         errors += 1;
+                        status = "error";
                         failed = true;
                         continue;
                     }

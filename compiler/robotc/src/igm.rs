@@ -13,17 +13,15 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use robotc_codegen::igm as igm_code;
+use robotc_generate::igm::{Built, refused};
 use robotc_ir::Robot;
-use robotc_models::geometric::FrameId;
 use robotc_models::inverse_geometric::{
-    self, ClosedForm, Elements, Method, Problem, Refusal, Request, Solutions, loops as igm_loops,
+    self, ClosedForm, Elements, Method, Problem, Request, Solutions, loops as igm_loops,
 };
+use robotc_models::{ModelListing, ModelOptions};
 use serde::Serialize;
 use serde::ser::SerializeMap;
-
-use robotc_codegen::igm as igm_code;
-use robotc_models::inverse_geometric::{EquationType, StepSolve};
-use robotc_models::{ModelListing, ModelOptions};
 
 use crate::model::{Emit, FrameRef, Model};
 use crate::pose;
@@ -58,69 +56,14 @@ pub fn problem(robot: &Robot, options: &Options) -> Result<Problem, String> {
     inverse_geometric::problem(robot, &request).map_err(|r| refused(robot, None, terminal, &r))
 }
 
-/// A refusal as an error message: the method that refused (none: the problem itself), the
-/// obstacle, the hint.
-fn refused(robot: &Robot, method: Option<Method>, terminal: FrameId, r: &Refusal) -> String {
-    let name = &robot.name;
-    let mut text = match method {
-        Some(m) => format!("{} cannot solve {name} (the chain to frame {terminal}): {}", method_title(m), r.obstacle),
-        None => format!("no inverse geometric model of {name} (the chain to frame {terminal}): {}", r.obstacle),
-    };
-    if let Some(h) = &r.hint {
-        text.push_str(&format!("; {h}"));
-    }
-    text
-}
-
-/// What a model is built as: a closed form (Paul, Pieper), or the general method.
-pub enum Built {
-    /// Paul's or Pieper's method, the loop joints appended; the reason of the automatic choice
-    /// in its first note.
-    ClosedForm(Box<ClosedForm>),
-    /// The general method (chosen by `igm`), with the reason.
-    General(String),
-}
-
-/// The method's name in messages: `Paul's method`.
-fn method_title(m: Method) -> &'static str {
-    match m {
-        Method::Paul => "Paul's method",
-        Method::Pieper => "Pieper's method",
-        Method::General => "the general method",
-    }
-}
-
-/// Builds `model` (pau, pie, igm) of `problem`.
+/// Builds `model` (pau, pie, igm) of `problem` ([`robotc_generate::igm::build`]).
 pub fn build(robot: &Robot, model: Model, problem: &Problem) -> Result<Built, String> {
     let method = match model {
         Model::Pau => Some(Method::Paul),
         Model::Pie => Some(Method::Pieper),
         _ => None,
     };
-    let closed = match method {
-        Some(m) => {
-            let solved = match m {
-                Method::Paul => inverse_geometric::paul::paul(problem),
-                _ => inverse_geometric::pieper::pieper(problem),
-            };
-            solved.map_err(|r| {
-                let hint = r.hint.clone().unwrap_or_else(|| {
-                    let other = if m == Method::Paul { "pie" } else { "pau" };
-                    format!("try --model rag (the general method), --model {other}, or --model igm")
-                });
-                let r = Refusal { obstacle: r.obstacle, hint: Some(hint) };
-                refused(robot, Some(m), problem.terminal, &r)
-            })?
-        }
-        None => match inverse_geometric::automatic(problem) {
-            Ok(inverse_geometric::Choice::ClosedForm(m)) => m,
-            Ok(inverse_geometric::Choice::General(why)) => return Ok(Built::General(why)),
-            Err(r) => return Err(refused(robot, None, problem.terminal, &r)),
-        },
-    };
-    let with_loops =
-        igm_loops::with_loop_joints(robot, problem, closed).map_err(|r| refused(robot, None, problem.terminal, &r))?;
-    Ok(Built::ClosedForm(Box::new(with_loops)))
+    robotc_generate::igm::build(robot, method, problem)
 }
 
 /// The inputs of `--values`: the symbol values (parameters, known joints) and the poses.
@@ -392,10 +335,11 @@ pub fn generate(robot: &Robot, model: Model, options: &Options, format: Emit) ->
             .to_string());
     }
     let problem = problem(robot, options)?;
+    // the files are named after the model asked for (`RX90_igm.c`): the method is in their header
     let general = |note: Option<String>| -> Result<Generated, String> {
         let listing = general_listing(robot, &problem, options)?;
         crate::model::refuse_non_finite(&listing)?;
-        Ok(Generated { files: crate::model::emit(robot, Model::Rag, &listing, format), ops: listing.after, note })
+        Ok(Generated { files: crate::model::emit(robot, model, &listing, format), ops: listing.after, note })
     };
     if model == Model::Rag {
         return general(None);
@@ -405,10 +349,8 @@ pub fn generate(robot: &Robot, model: Model, options: &Options, format: Emit) ->
         Built::General(why) => return general(Some(format!("{why}: the symbolic general method (`rag`)"))),
     };
     let note = (model == Model::Igm).then(|| closed.notes.first().cloned()).flatten();
-    let program = program(&closed);
-    let format = code_format(format)?;
-    let ops = robotc_symbolic::count_ops_tree(&closed.graph, &program.expressions());
-    Ok(Generated { files: igm_code::files(&program, format), ops, note })
+    let emitted = robotc_generate::igm::emit(&closed, model.extension(), &[code_format(format)?]);
+    Ok(Generated { files: emitted.files, ops: emitted.ops, note })
 }
 
 /// The symbolic general method (`rag`) of `problem` up to `options.stop` (default (A1-13)).
@@ -455,57 +397,4 @@ fn code_format(format: Emit) -> Result<igm_code::Format, String> {
             return Err("the controller formats are for the control laws".to_string());
         }
     })
-}
-
-/// The closed form as the emitters' [`igm_code::Program`], field by field.
-pub fn program(cf: &ClosedForm) -> igm_code::Program<'_> {
-    let named = |n: &inverse_geometric::Named| igm_code::Named { name: n.name.clone(), symbol: n.symbol, expr: n.expr };
-    let step = |s: &inverse_geometric::Step| igm_code::Step {
-        solves: s.solves.clone(),
-        equation: match s.equation {
-            EquationType::Paul(k) => igm_code::Equation::Paul(k),
-            EquationType::Pieper(k) => igm_code::Equation::Pieper(k),
-            EquationType::Loop => igm_code::Equation::Loop,
-        },
-        source: s.source.clone(),
-        equations: s.equations.clone(),
-        intermediates: s.intermediates.iter().map(named).collect(),
-        guards: s.guards.iter().map(|g| igm_code::Guard { symbol: g.symbol, text: g.text.clone() }).collect(),
-        free: s.free.as_ref().map(|f| igm_code::Free {
-            zero: f.zero.clone(),
-            unknown: f.unknown,
-            text: f.text.clone(),
-        }),
-        solve: match &s.solve {
-            StepSolve::Branches(bs) => igm_code::Solve::Branches(
-                bs.iter()
-                    .map(|b| igm_code::Branch {
-                        label: b.label.clone(),
-                        nonzero: b.nonzero.clone(),
-                        values: b.values.clone(),
-                    })
-                    .collect(),
-            ),
-            StepSolve::Roots(r) => igm_code::Solve::Roots(igm_code::Roots {
-                coefficients: r.coefficients.clone(),
-                root: r.root,
-                half_angle: r.half_angle,
-                values: r.values.clone(),
-                nonzero: r.nonzero.clone(),
-            }),
-        },
-    };
-    igm_code::Program {
-        model: cf.method.id().to_string(),
-        robot: cf.robot.clone(),
-        graph: &cf.graph,
-        unknowns: cf
-            .unknowns
-            .iter()
-            .map(|u| igm_code::Unknown { name: u.name.clone(), symbol: u.symbol, prismatic: u.prismatic })
-            .collect(),
-        preamble: cf.preamble.iter().map(named).collect(),
-        steps: cf.steps.iter().map(step).collect(),
-        notes: cf.notes.clone(),
-    }
 }

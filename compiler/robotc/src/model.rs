@@ -5,7 +5,6 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use clap::ValueEnum;
-use robotc_codegen::Listing;
 use robotc_ir::Robot;
 use robotc_models::dynamic::{self, Terms};
 use robotc_models::geometric::{self, FrameId};
@@ -625,40 +624,7 @@ pub fn build(
 /// The model as text in the chosen format: `(file name, text)` pairs. A controller format
 /// takes a control law ([`check_format`]).
 pub fn emit(robot: &Robot, model: Model, listing: &ModelListing, format: Emit) -> Vec<(String, String)> {
-    let optimized = listing.optimized();
-    let values = robotc_ir::param_values(&robot.params);
-    let joints = robot
-        .frames
-        .iter()
-        .filter_map(|f| {
-            let v = f.joint.as_ref()?;
-            let limits = controller_limits(&f.limits, &values);
-            Some(robotc_codegen::controller::Joint { frame: f.j, q: v.q.clone(), qp: v.qp.clone(), limits })
-        })
-        .collect();
-    let l = Listing::new(model.extension(), &robot.name, &listing.graph, &optimized)
-        .with_solve(listing.solve.clone())
-        .with_joints(joints);
-    robotc_codegen::files(&l, format.into())
-}
-
-/// A joint's limits for the controllers' `LIMITS` table: each given limit evaluated with the
-/// parameters' values (NaN when one has none), the absent ones `Limits::NONE`'s infinities.
-fn controller_limits(
-    limits: &robotc_ir::JointLimits,
-    values: &std::collections::HashMap<&str, f64>,
-) -> robotc_codegen::controller::Limits {
-    let none = robotc_codegen::controller::Limits::NONE;
-    let value = |e: Option<&robotc_ir::Expr>, absent: f64| {
-        e.map_or(absent, |e| e.eval(&|s| values.get(s).copied()).unwrap_or(f64::NAN))
-    };
-    let [lower, upper, velocity, effort] = limits.values();
-    robotc_codegen::controller::Limits {
-        lower: value(lower, none.lower),
-        upper: value(upper, none.upper),
-        velocity: value(velocity, none.velocity),
-        effort: value(effort, none.effort),
-    }
+    robotc_generate::listing::files(robot, model.extension(), listing, &[format.into()])
 }
 
 /// An error unless `model` can be emitted in `format`: the controller formats take the

@@ -424,12 +424,10 @@ fn build_accepts_the_inverse_geometric_models() {
     let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(dir.join("generated/c/RX90_pau.c").exists());
-    // the automatic choice writes the files of the method it chose (RX90_pie.c or RX90_pau.c)
-    let auto: Vec<String> = std::fs::read_dir(dir.join("generated/auto"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    assert!(auto.iter().any(|f| f.ends_with(".c")) && auto.iter().any(|f| f.ends_with(".h")), "{auto:?}");
+    // the automatic choice is named after the model asked for; the method it chose is in the header
+    let auto = std::fs::read_to_string(dir.join("generated/auto/RX90_igm.h")).unwrap();
+    assert!(auto.contains("Model igm of robot RX90: the inverse geometric model by Pieper's method"), "{auto}");
+    assert!(dir.join("generated/auto/RX90_igm.c").exists());
     // t1 held known: an input of the model, not an unknown
     let known = std::fs::read_to_string(dir.join("generated/known/rx90_pau.pau")).unwrap();
     assert!(known.contains("Paul's method") && known.contains("Number of operations"), "{known}");
@@ -442,5 +440,121 @@ fn build_accepts_the_inverse_geometric_models() {
     let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
     assert_ne!(out.status.code(), Some(0));
     assert!(stderr(&out).contains("robotc eval --model ragn"), "{}", stderr(&out));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `pau`, `pie` and `igm` targets share a directory: each writes the files of its own name, and
+/// the generated C of all three compiles and links together.
+#[test]
+fn build_names_the_inverse_geometric_files_after_the_model_asked_for() {
+    let dir = scratch("build-names");
+    std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
+    std::fs::write(
+        dir.join("robotc.toml"),
+        "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\", \"pie\", \"igm\"]\nlanguages = [\"c\", \"listing\"]\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    for (model, method) in [("pau", "Paul's method"), ("pie", "Pieper's method"), ("igm", "Pieper's method")] {
+        let h = std::fs::read_to_string(dir.join(format!("generated/c/RX90_{model}.h"))).unwrap();
+        assert!(h.contains(&format!("Model {model} of robot RX90: the inverse geometric model by {method}")), "{h}");
+        let listing = std::fs::read_to_string(dir.join(format!("generated/listing/rx90_{model}.{model}"))).unwrap();
+        assert!(listing.contains(method), "{listing}");
+    }
+    let main = "#include \"RX90_pau.h\"\n#include \"RX90_pie.h\"\n#include \"RX90_igm.h\"\n\
+                int main(void) { return RX90_pau_MAX + RX90_pie_MAX != 2 * RX90_igm_MAX; }\n";
+    std::fs::write(dir.join("generated/c/main.c"), main).unwrap();
+    let cc = Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o", "all", "main.c", "RX90_pau.c", "RX90_pie.c"])
+        .args(["RX90_igm.c", "-lm"])
+        .current_dir(dir.join("generated/c"))
+        .output()
+        .unwrap();
+    assert!(cc.status.success(), "{}", stderr(&cc));
+    let run = Command::new(dir.join("generated/c/all")).output().unwrap();
+    assert_eq!(run.status.code(), Some(0), "8 solutions each");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Two targets that would write one file: a diagnostic on the second (naming both), its files
+/// not written, the first target's left as they are, and the build fails, again on a rebuild.
+#[test]
+fn build_reports_two_targets_that_write_one_file() {
+    let dir = scratch("build-clash");
+    std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
+    std::fs::write(
+        dir.join("robotc.toml"),
+        "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\"]\nlanguages = [\"c\"]\n\n\
+         [[robot.model]]\nmodel = \"pau\"\nknown = [\"t1\"]\nsatisfy = \"s,n,a,P\"\nlanguages = [\"c\"]\n",
+    )
+    .unwrap();
+    for run in ["first", "again"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build"]).current_dir(&dir).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{run}: {}", stderr(&out));
+        let err = stderr(&out);
+        assert!(err.contains("`c/RX90_pau.h` is written by two targets") && err.contains("(line 3) and"), "{err}");
+        assert!(err.contains("another `dir`"), "{err}");
+        let h = std::fs::read_to_string(dir.join("generated/c/RX90_pau.h")).unwrap();
+        assert!(h.contains("Unknowns (6)"), "{run}: the first target's file: {h}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The editor's code lens generates the inverse geometric model as `robotc model --model igm`
+/// writes it, byte for byte (the listing and the C files), whichever method the automatic
+/// choice takes: Pieper (RX-90; the SR400 with its loop joints), Paul (UR5), the general
+/// method (a general 6R).
+#[test]
+fn the_code_lens_generates_what_robotc_model_writes() {
+    use robotc_ide::{AnalysisHost, GenerateCommand, LensCommand};
+    let dir = scratch("lens");
+    let fixture = "tests/fixtures/igm/robots.symo";
+    let cases = [
+        (RX90, "RX90", "Pieper's method"),
+        ("std/robots/ur5.symo", "UR5", "Paul's method"),
+        ("std/robots/sr400.symo", "SR400", "Pieper's method"),
+        (fixture, "General6R", ""),
+    ];
+    for (file, robot, method) in cases {
+        let out_dir = dir.join(robot);
+        for format in ["listing", "c"] {
+            let o = out_dir.to_str().unwrap();
+            let out = robotc(&["model", file, "--robot", robot, "--model", "igm", "--format", format, "-o", o]);
+            assert_eq!(out.status.code(), Some(0), "{robot} {format}: {}", stderr(&out));
+        }
+        let mut written: Vec<(String, String)> = std::fs::read_dir(&out_dir)
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                (e.file_name().to_string_lossy().into_owned(), std::fs::read_to_string(e.path()).unwrap())
+            })
+            .collect();
+        written.sort();
+
+        let path = repo().join(file).canonicalize().unwrap();
+        let mut host = AnalysisHost::new(&repo().canonicalize().unwrap());
+        host.set_file_text(&path, std::fs::read_to_string(&path).unwrap());
+        let analysis = host.analysis();
+        let lens = analysis.code_lenses(&path).unwrap().into_iter().find_map(|l| match l.command {
+            Some(LensCommand::Generate(c)) if c.robot == robot && c.model == "igm" => Some((l.title, c)),
+            _ => None,
+        });
+        let (title, command) = lens.unwrap_or_else(|| panic!("{robot}: no inverse geometric model lens"));
+        assert!(title.contains(if method.is_empty() { "the general method" } else { method }), "{title}");
+        assert_eq!(command, GenerateCommand { file: path.clone(), robot: robot.to_string(), model: "igm".into() });
+        let mut generated = analysis.generate(&command).unwrap().unwrap_or_else(|e| panic!("{robot}: {e}"));
+        generated.sort();
+        let names = |v: &[(String, String)]| v.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>();
+        assert_eq!(names(&generated), names(&written), "{robot}");
+        assert!(names(&written).iter().all(|n| n.contains("_igm.")), "named after the model: {:?}", names(&written));
+        for ((name, got), (_, want)) in generated.iter().zip(&written) {
+            assert!(got == want, "{robot}: {name} differs from `robotc model`'s:\n{got}\n----\n{want}");
+        }
+        if !method.is_empty() {
+            let listing = &written.iter().find(|(n, _)| n.ends_with(".igm")).unwrap().1;
+            assert!(listing.contains(method), "{listing}");
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -238,8 +238,11 @@ impl Step {
 /// A closed-form inverse geometric model ready to be emitted.
 #[derive(Clone, Debug)]
 pub struct Program<'g> {
-    /// The model: `pau` (Paul) or `pie` (Pieper).
+    /// The model asked for, which names the files and functions: `pau`, `pie`, or `igm` (the
+    /// automatic choice).
     pub model: String,
+    /// The method that solved it: `pau` (Paul) or `pie` (Pieper).
+    pub method: String,
     /// The robot.
     pub robot: String,
     /// Every id below lives here.
@@ -257,7 +260,7 @@ pub struct Program<'g> {
 impl Program<'_> {
     /// The method's name: `Paul's method`, `Pieper's method`.
     pub fn method(&self) -> String {
-        match self.model.as_str() {
+        match self.method.as_str() {
             "pau" => "Paul's method".to_string(),
             "pie" => "Pieper's method".to_string(),
             m => format!("the {m} method"),
