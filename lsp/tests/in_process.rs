@@ -226,6 +226,57 @@ async fn execute_command_generates_into_the_output_directory() {
     assert!(r.is_err());
 }
 
+/// The inverse geometric model's lens runs like the others: the listing and the C files of
+/// the automatic choice, named `igm`, the method in their headers, and the C compiles.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_inverse_geometric_lens_command_writes_the_model() {
+    let dir = temp_dir("gen-igm");
+    let (mut c, _) = Client::start(&dir, &["utf-16"], json!({"outputDirectory": "out"})).await;
+    let rx90 = include_str!("../../std/robots/rx90.symo");
+    let path = dir.join("rx90.symo");
+    std::fs::write(&path, rx90).unwrap();
+    let uri = file_uri(&path);
+    c.notify(
+        "textDocument/didOpen",
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": rx90}}),
+    )
+    .await;
+    let lenses = c.request("textDocument/codeLens", json!({"textDocument": {"uri": uri}})).await.unwrap();
+    let lens = lenses
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["command"]["arguments"][2] == "igm")
+        .unwrap_or_else(|| panic!("no inverse geometric model lens with a command: {lenses}"))
+        .clone();
+    assert_eq!(lens["command"]["command"], "robotc.generate", "{lens}");
+    assert!(lens["command"]["title"].as_str().unwrap().contains("Pieper's method, 8 solutions"), "{lens}");
+    let v = c
+        .request(
+            "workspace/executeCommand",
+            json!({"command": "robotc.generate", "arguments": lens["command"]["arguments"]}),
+        )
+        .await
+        .expect("generate");
+    let mut names: Vec<String> = v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| std::path::Path::new(f.as_str().unwrap()).file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["RX90_igm.c", "RX90_igm.h", "rx90_igm.igm"], "{v}");
+    let out = dir.join("out");
+    let header = std::fs::read_to_string(out.join("RX90_igm.h")).unwrap();
+    assert!(header.contains("the inverse geometric model by Pieper's method"), "{header}");
+    let cc = std::process::Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-c", "RX90_igm.c", "-o", "RX90_igm.o"])
+        .current_dir(&out)
+        .output()
+        .expect("gcc runs");
+    assert!(cc.status.success(), "{}", String::from_utf8_lossy(&cc.stderr));
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn go_to_definition_into_std_opens_a_real_file() {
     let dir = temp_dir("std");

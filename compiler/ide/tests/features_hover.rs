@@ -3,7 +3,8 @@
 //! `$0` when the request needs one, and the rendered answer is compared with its snapshot.
 //! Then checks that are not snapshots: the robot hover's operation counts are the model
 //! table's, its inverse geometric model line and lens are what `igm_summary` finds, and
-//! `generate` writes what `robotc model` writes.
+//! `generate` writes what `robotc model` writes (for the inverse geometric model, byte for byte:
+//! `compiler/robotc/tests/igm_cli.rs`).
 
 mod common;
 
@@ -71,6 +72,26 @@ fn run(text: &str) -> String {
                     l.title,
                     command.unwrap_or_else(|| "no command".into())
                 );
+            }
+        }
+        // `// request: generate ROBOT MODEL`: the lens command's files, each by its name and first
+        // lines (the model, the robot, the method), or its error
+        "generate" => {
+            let (_, args) = request(text);
+            let [robot, model] = &args[..] else { panic!("generate ROBOT MODEL") };
+            let command = GenerateCommand { file: f.main(), robot: robot.clone(), model: model.clone() };
+            match a.generate(&command).unwrap() {
+                Ok(files) => {
+                    for (name, text) in files {
+                        let _ = writeln!(out, "{name}:");
+                        for line in text.lines().take(2) {
+                            let _ = writeln!(out, "    {line}");
+                        }
+                    }
+                }
+                Err(e) => {
+                    let _ = writeln!(out, "error: {e}");
+                }
             }
         }
         "signature_help" => {
