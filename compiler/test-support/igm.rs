@@ -7,8 +7,10 @@
 
 #![allow(dead_code)]
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+#[path = "compile.rs"]
+mod compile;
+
+pub use compile::{lit, run};
 
 use robotc_codegen::igm::{self, Program};
 use robotc_models::inverse_geometric::ClosedForm;
@@ -86,30 +88,12 @@ pub fn check(lang: &str, text: &str, cases: &[Case]) {
     assert_eq!(i, got.len(), "{lang}: extra numbers");
 }
 
-// ---- tools ---------------------------------------------------------------------------------
-
-pub fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("robotc_igm_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A scratch directory of the inverse geometric models' tests.
+pub fn temp_dir(name: &str) -> std::path::PathBuf {
+    compile::temp_dir(&format!("igm_{name}"))
 }
 
-pub fn run(dir: &Path, program: &str, args: &[&str]) -> String {
-    let out = Command::new(program).args(args).current_dir(dir).output().unwrap_or_else(|e| panic!("{program}: {e}"));
-    assert!(
-        out.status.success(),
-        "{program} {args:?} failed in {}:\n{}\n{}",
-        dir.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-pub fn lit(x: f64) -> String {
-    format!("{x:e}")
-}
+// ---- drivers -------------------------------------------------------------------------------
 
 pub fn run_c(cases: &[Case]) -> String {
     let dir = temp_dir("c");
@@ -134,11 +118,7 @@ pub fn run_c(cases: &[Case]) -> String {
     }
     driver.push_str(&format!("\nint main(void)\n{{\n{body}    return 0;\n}}\n"));
     std::fs::write(dir.join("driver.c"), driver).unwrap();
-    let mut args = vec!["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-o", "driver", "driver.c"];
-    args.extend(files.iter().map(String::as_str));
-    args.push("-lm");
-    run(&dir, "gcc", &args);
-    let out = run(&dir, "./driver", &[]);
+    let out = compile::gcc_driver(&dir, "-O2", &files);
     let _ = std::fs::remove_dir_all(&dir);
     out
 }
@@ -152,23 +132,7 @@ pub fn run_rust(cases: &[Case]) -> String {
         let src = igm::rust::emit(&p, robotc_codegen::rust::RustMath::Std);
         let file = format!("m{i}.rs");
         std::fs::write(dir.join(&file), &src.text).unwrap();
-        run(
-            &dir,
-            "rustc",
-            &[
-                "--edition",
-                "2021",
-                "--crate-type",
-                "lib",
-                "-D",
-                "warnings",
-                "--emit",
-                "metadata",
-                "-o",
-                &format!("lib{i}.rmeta"),
-                &file,
-            ],
-        );
+        compile::rustc_check_lib(&dir, &file, i);
         main.push_str(&format!("#[path = \"{file}\"]\nmod m{i};\n"));
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();

@@ -570,27 +570,13 @@ fn check_output(lang: &str, text: &str, cases: &[Case], data: &[Data]) {
 
 // ---- tools ---------------------------------------------------------------------------------
 
+#[path = "../../test-support/compile.rs"]
+mod compile;
+
+use compile::{lit, run};
+
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("robotc_codegen_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(dir: &Path, program: &str, args: &[&str]) -> String {
-    let out = Command::new(program).args(args).current_dir(dir).output().unwrap_or_else(|e| panic!("{program}: {e}"));
-    assert!(
-        out.status.success(),
-        "{program} {args:?} failed in {}:\n{}\n{}",
-        dir.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-fn lit(x: f64) -> String {
-    format!("{x:e}")
+    compile::temp_dir(&format!("codegen_{name}"))
 }
 
 fn all() -> (Vec<Case>, Vec<Data>) {
@@ -628,11 +614,7 @@ fn c_compiles_warning_free_and_matches() {
     }
     driver.push_str(&format!("\nint main(void)\n{{\n{body}    return 0;\n}}\n"));
     std::fs::write(dir.join("driver.c"), driver).unwrap();
-    let mut args = vec!["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1", "-o", "driver", "driver.c"];
-    args.extend(files.iter().map(String::as_str));
-    args.push("-lm");
-    run(&dir, "gcc", &args);
-    let out = run(&dir, "./driver", &[]);
+    let out = compile::gcc_driver(&dir, "-O1", &files);
     check_output("C", &out, &cases, &data);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -649,23 +631,7 @@ fn rust_compiles_warning_free_and_matches() {
         let src = rust::emit(&l);
         std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
         // each module alone as a library crate, warnings denied
-        run(
-            &dir,
-            "rustc",
-            &[
-                "--edition",
-                "2021",
-                "--crate-type",
-                "lib",
-                "-D",
-                "warnings",
-                "--emit",
-                "metadata",
-                "-o",
-                &format!("lib{i}.rmeta"),
-                &src.file_name,
-            ],
-        );
+        compile::rustc_check_lib(&dir, &src.file_name, i);
         main.push_str(&format!("#[path = \"{}\"]\nmod m{i};\n", src.file_name));
         for pt in &d.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
