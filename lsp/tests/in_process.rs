@@ -176,35 +176,38 @@ async fn closing_clears_diagnostics() {
     }
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn execute_command_generates_into_the_output_directory() {
-    let dir = temp_dir("gen");
-    let (mut c, _) = Client::start(&dir, &["utf-16"], json!({"outputDirectory": "out"})).await;
+/// Opens `text` as `dir/rx90.symo` in a server that generates into `dir/out`: the client, the
+/// file's URI and the first code lens `pick` accepts.
+async fn open_with_lens(dir: &std::path::Path, text: &str, pick: impl Fn(&Value) -> bool) -> (Client, String, Value) {
+    let (mut c, _) = Client::start(dir, &["utf-16"], json!({"outputDirectory": "out"})).await;
     let path = dir.join("rx90.symo");
-    std::fs::write(&path, RX90).unwrap();
+    std::fs::write(&path, text).unwrap();
     let uri = file_uri(&path);
     c.notify(
         "textDocument/didOpen",
-        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": RX90}}),
+        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": text}}),
     )
     .await;
-    // the code lens carries the command's arguments
     let lenses = c.request("textDocument/codeLens", json!({"textDocument": {"uri": uri}})).await.unwrap();
-    let lens = lenses
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|l| l["command"]["command"] == "robotc.generate")
-        .unwrap_or_else(|| panic!("no generate lens: {lenses}"))
-        .clone();
+    let lens = lenses.as_array().unwrap().iter().find(|l| pick(l)).unwrap_or_else(|| panic!("no such lens: {lenses}"));
+    let lens = lens.clone();
+    (c, uri, lens)
+}
+
+/// Runs a lens's command: its answer.
+async fn run_lens(c: &mut Client, lens: &Value) -> Result<Value, Value> {
+    let command = json!({"command": lens["command"]["command"], "arguments": lens["command"]["arguments"]});
+    c.request("workspace/executeCommand", command).await
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn execute_command_generates_into_the_output_directory() {
+    let dir = temp_dir("gen");
+    // the code lens carries the command's arguments
+    let (mut c, uri, lens) = open_with_lens(&dir, RX90, |l| l["command"]["command"] == "robotc.generate").await;
     assert_eq!(lens["command"]["arguments"][0], json!(uri), "{lens}");
     assert_eq!(lens["command"]["arguments"][1], "RX90", "{lens}");
-    let r = c
-        .request(
-            "workspace/executeCommand",
-            json!({"command": "robotc.generate", "arguments": lens["command"]["arguments"]}),
-        )
-        .await;
+    let r = run_lens(&mut c, &lens).await;
     let v = r.expect("generate");
     let files = v["files"].as_array().unwrap();
     assert!(!files.is_empty(), "{v}");
@@ -231,33 +234,11 @@ async fn execute_command_generates_into_the_output_directory() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_inverse_geometric_lens_command_writes_the_model() {
     let dir = temp_dir("gen-igm");
-    let (mut c, _) = Client::start(&dir, &["utf-16"], json!({"outputDirectory": "out"})).await;
     let rx90 = include_str!("../../std/robots/rx90.symo");
-    let path = dir.join("rx90.symo");
-    std::fs::write(&path, rx90).unwrap();
-    let uri = file_uri(&path);
-    c.notify(
-        "textDocument/didOpen",
-        json!({"textDocument": {"uri": uri, "languageId": "symo", "version": 1, "text": rx90}}),
-    )
-    .await;
-    let lenses = c.request("textDocument/codeLens", json!({"textDocument": {"uri": uri}})).await.unwrap();
-    let lens = lenses
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|l| l["command"]["arguments"][2] == "igm")
-        .unwrap_or_else(|| panic!("no inverse geometric model lens with a command: {lenses}"))
-        .clone();
+    let (mut c, _, lens) = open_with_lens(&dir, rx90, |l| l["command"]["arguments"][2] == "igm").await;
     assert_eq!(lens["command"]["command"], "robotc.generate", "{lens}");
     assert!(lens["command"]["title"].as_str().unwrap().contains("Pieper's method, 8 solutions"), "{lens}");
-    let v = c
-        .request(
-            "workspace/executeCommand",
-            json!({"command": "robotc.generate", "arguments": lens["command"]["arguments"]}),
-        )
-        .await
-        .expect("generate");
+    let v = run_lens(&mut c, &lens).await.expect("generate");
     let mut names: Vec<String> = v["files"]
         .as_array()
         .unwrap()

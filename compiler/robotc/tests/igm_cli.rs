@@ -408,20 +408,30 @@ fn emitted_c_and_python_agree_with_eval() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A project in a scratch directory: the RX-90 and the manifest `manifest`.
+fn rx90_project(name: &str, manifest: &str) -> PathBuf {
+    let dir = scratch(name);
+    std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
+    std::fs::write(dir.join("robotc.toml"), manifest).unwrap();
+    dir
+}
+
+/// `robotc build ARGS` in `dir`.
+fn build(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_robotc")).arg("build").args(args).current_dir(dir).output().unwrap()
+}
+
 /// `robotc build` builds the inverse geometric models a manifest names, with their options.
 #[test]
 fn build_accepts_the_inverse_geometric_models() {
-    let dir = scratch("build");
-    std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
-    std::fs::write(
-        dir.join("robotc.toml"),
+    let dir = rx90_project(
+        "build",
         "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\"]\nlanguages = [\"c\"]\n\n\
          [[robot.model]]\nmodel = \"igm\"\nlanguages = [\"c\"]\ndir = \"auto\"\n\n\
          [[robot.model]]\nmodel = \"pau\"\nknown = [\"t1\"]\nsatisfy = \"s,n,a,P\"\nlanguages = [\"listing\"]\ndir = \"known\"\n\n\
          [[robot.model]]\nmodel = \"rag\"\nstop = \"4\"\nlanguages = [\"c\"]\ndir = \"rag\"\n",
-    )
-    .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
+    );
+    let out = build(&dir, &["--quiet"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(dir.join("generated/c/RX90_pau.c").exists());
     // the automatic choice is named after the model asked for; the method it chose is in the header
@@ -437,7 +447,7 @@ fn build_accepts_the_inverse_geometric_models() {
     assert!(rag.contains("B11"), "{rag}");
     // the numeric general method has nothing to build
     std::fs::write(dir.join("robotc.toml"), "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"ragn\"]\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
+    let out = build(&dir, &["--quiet"]);
     assert_ne!(out.status.code(), Some(0));
     assert!(stderr(&out).contains("robotc eval --model ragn"), "{}", stderr(&out));
     let _ = std::fs::remove_dir_all(&dir);
@@ -447,14 +457,11 @@ fn build_accepts_the_inverse_geometric_models() {
 /// the generated C of all three compiles and links together.
 #[test]
 fn build_names_the_inverse_geometric_files_after_the_model_asked_for() {
-    let dir = scratch("build-names");
-    std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
-    std::fs::write(
-        dir.join("robotc.toml"),
+    let dir = rx90_project(
+        "build-names",
         "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\", \"pie\", \"igm\"]\nlanguages = [\"c\", \"listing\"]\n",
-    )
-    .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build", "--quiet"]).current_dir(&dir).output().unwrap();
+    );
+    let out = build(&dir, &["--quiet"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     for (model, method) in [("pau", "Paul's method"), ("pie", "Pieper's method"), ("igm", "Pieper's method")] {
         let h = std::fs::read_to_string(dir.join(format!("generated/c/RX90_{model}.h"))).unwrap();
@@ -481,16 +488,13 @@ fn build_names_the_inverse_geometric_files_after_the_model_asked_for() {
 /// not written, the first target's left as they are, and the build fails, again on a rebuild.
 #[test]
 fn build_reports_two_targets_that_write_one_file() {
-    let dir = scratch("build-clash");
-    std::fs::copy(repo().join(RX90), dir.join("rx90.symo")).unwrap();
-    std::fs::write(
-        dir.join("robotc.toml"),
+    let dir = rx90_project(
+        "build-clash",
         "[[robot]]\nfile = \"rx90.symo\"\nmodels = [\"pau\"]\nlanguages = [\"c\"]\n\n\
          [[robot.model]]\nmodel = \"pau\"\nknown = [\"t1\"]\nsatisfy = \"s,n,a,P\"\nlanguages = [\"c\"]\n",
-    )
-    .unwrap();
+    );
     for run in ["first", "again"] {
-        let out = Command::new(env!("CARGO_BIN_EXE_robotc")).args(["build"]).current_dir(&dir).output().unwrap();
+        let out = build(&dir, &[]);
         assert_eq!(out.status.code(), Some(2), "{run}: {}", stderr(&out));
         let err = stderr(&out);
         assert!(err.contains("`c/RX90_pau.h` is written by two targets") && err.contains("(line 3) and"), "{err}");
