@@ -1,7 +1,8 @@
 //! Latency of the server on rx90, sr400 and a generated 200-link tree:
 //!
 //! - the IDE work (no debounce): an edit applied through the session then the diagnostics of
-//!   every open document in LSP terms, and a hover (criterion);
+//!   every open document in LSP terms, and a hover (criterion); an edit then the robot's hover,
+//!   whose models and inverse geometric model summary are rebuilt (median of 11);
 //! - the whole path as a client sees it: a `didChange` sent to the in-process server until its
 //!   `publishDiagnostics` for that version arrives (debounce included), median of 31 edits.
 //!
@@ -35,6 +36,9 @@ struct Case {
     /// Where the edit goes: a digit toggled between 4 and 5 (a value change, same length).
     edit_at: usize,
     hover_at: Position,
+    /// On the robot's name: its hover builds the models and the inverse geometric model's
+    /// summary (tracked queries, rebuilt after an edit).
+    robot_at: Position,
 }
 
 impl Case {
@@ -48,7 +52,8 @@ impl Case {
         assert_eq!(&text[edit_at..edit_at + 1], "4", "{name}: the edit toggles a 4");
         let t = Text::new(text.clone());
         let hover_at = t.position(session.encoding, text.find(hover_on).expect("hover site") + 3);
-        Case { name, session, path, version: 1, edit_at, hover_at }
+        let robot_at = t.position(session.encoding, text.find("robot ").expect("a robot") + "robot ".len() + 1);
+        Case { name, session, path, version: 1, edit_at, hover_at, robot_at }
     }
 
     /// didChange + the diagnostics publication's work.
@@ -67,8 +72,18 @@ impl Case {
     }
 
     fn hover(&self) -> bool {
+        self.hover_at(self.hover_at)
+    }
+
+    fn hover_at(&self, at: Position) -> bool {
         let snap = self.session.snapshot();
-        robotc_lsp::features::hover(&snap, &self.path, self.hover_at).expect("not cancelled").is_some()
+        robotc_lsp::features::hover(&snap, &self.path, at).expect("not cancelled").is_some()
+    }
+
+    /// An edit, then the robot's hover: its models and inverse geometric model rebuilt.
+    fn edit_to_robot_hover(&mut self) -> bool {
+        self.edit_to_diagnostics();
+        self.hover_at(self.robot_at)
     }
 }
 
@@ -154,12 +169,15 @@ fn main() {
     for case in &mut cases {
         let edit = median(|| _ = case.edit_to_diagnostics(), 31);
         let hover = median(|| _ = case.hover(), 31);
+        let robot = median(|| _ = case.edit_to_robot_hover(), 11);
         println!(
-            "median {:8}: edit→diagnostics {:7.3} ms, hover {:7.3} ms (hover content: {})",
+            "median {:8}: edit→diagnostics {:7.3} ms, hover {:7.3} ms (hover content: {}), \
+             edit→robot hover (models and IGM rebuilt) {:8.3} ms",
             case.name,
             edit.as_secs_f64() * 1e3,
             hover.as_secs_f64() * 1e3,
-            case.hover()
+            case.hover(),
+            robot.as_secs_f64() * 1e3
         );
     }
     println!("debounce: {} ms", robotc_lsp::diagnostics::DEBOUNCE.as_millis());

@@ -166,14 +166,20 @@ fn short_reason(r: &Refusal) -> String {
 }
 
 /// The inverse geometric model of the chain from the base to the last frame, with every joint
-/// unknown and the default elements of U0 (2.3.5), by the automatic choice of the method.
+/// unknown and the default elements of U0 (2.3.5), by the automatic choice of the method, the
+/// active joints off the direct path of a closed-loop robot appended (2.3.8): what the lens's
+/// command ([`igm_files`]) generates.
 pub fn igm_summary(robot: &Robot) -> IgmSummary {
     let p = match igm::problem(robot, &Request::default()) {
         Ok(p) => p,
         Err(r) => return IgmSummary::Refused(short_reason(&r)),
     };
     match igm::automatic(&p) {
-        Ok(Choice::ClosedForm(m)) => IgmSummary::ClosedForm { method: m.method, solutions: m.generic_count() },
+        // with the active joints off the direct path (2.3.8), as `robotc model --model igm` builds it
+        Ok(Choice::ClosedForm(m)) => match igm::loops::with_loop_joints(robot, &p, m) {
+            Ok(m) => IgmSummary::ClosedForm { method: m.method, solutions: m.generic_count() },
+            Err(r) => IgmSummary::Refused(short_reason(&r)),
+        },
         Ok(Choice::General(_)) => IgmSummary::General,
         Err(r) => IgmSummary::Refused(short_reason(&r)),
     }

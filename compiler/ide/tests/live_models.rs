@@ -40,7 +40,9 @@ fn a_model_over_the_live_budget_gets_a_lens_without_a_command() {
     f.host.set_live_model_budget(robotc_ide::LIVE_MODEL_BUDGET);
     let lenses = f.analysis().code_lenses(&f.main()).unwrap();
     assert!(lenses.iter().all(|l| !l.title.contains(TOO_LARGE)), "{lenses:?}");
-    assert!(lenses.iter().filter(|l| !l.title.starts_with(IGM.title)).all(|l| l.command.is_some()), "{lenses:?}");
+    // each with its command, the inverse geometric model's too
+    assert!(lenses.iter().any(|l| l.title.starts_with(IGM.title)), "{lenses:?}");
+    assert!(lenses.iter().all(|l| l.command.is_some()), "{lenses:?}");
 }
 
 #[test]
