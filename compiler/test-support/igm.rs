@@ -1,70 +1,25 @@
 //! Test support for the generated inverse geometric models (included by `#[path]` from the
 //! tests of `robotc_codegen` and `robotc` and the benchmark of `robotc`): the conversion of a
-//! `robotc_models` closed form into the emitters' [`robotc_codegen::igm::Program`] field by field
-//! (the CLI has its own), the reference answers of `ClosedForm::solve`, and the drivers that
+//! `robotc_models` closed form into the emitters' [`robotc_codegen::igm::Program`] named after its
+//! method, the reference answers of `ClosedForm::solve`, and the drivers that
 //! compile and run the generated C, Rust and Python at input points and print, per point, the
 //! count, then per solution its free mask and unknowns.
 
 #![allow(dead_code)]
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+#[path = "compile.rs"]
+mod compile;
+
+pub use compile::{lit, run};
 
 use robotc_codegen::igm::{self, Program};
-use robotc_models::inverse_geometric::{ClosedForm, EquationType, Named, StepSolve};
+use robotc_models::inverse_geometric::ClosedForm;
 use robotc_symbolic::SymbolId;
 
-/// The program of `cf`, borrowing its graph.
+/// The program of `cf` named after its method, borrowing its graph (the one conversion,
+/// [`robotc_generate::igm::program`]).
 pub fn program(cf: &ClosedForm) -> Program<'_> {
-    let named = |n: &Named| igm::Named { name: n.name.clone(), symbol: n.symbol, expr: n.expr };
-    let steps = cf
-        .steps
-        .iter()
-        .map(|s| igm::Step {
-            solves: s.solves.clone(),
-            equation: match s.equation {
-                EquationType::Paul(k) => igm::Equation::Paul(k),
-                EquationType::Pieper(k) => igm::Equation::Pieper(k),
-                EquationType::Loop => igm::Equation::Loop,
-            },
-            source: s.source.clone(),
-            equations: s.equations.clone(),
-            intermediates: s.intermediates.iter().map(named).collect(),
-            guards: s.guards.iter().map(|g| igm::Guard { symbol: g.symbol, text: g.text.clone() }).collect(),
-            free: s.free.as_ref().map(|f| igm::Free { zero: f.zero.clone(), unknown: f.unknown, text: f.text.clone() }),
-            solve: match &s.solve {
-                StepSolve::Branches(bs) => igm::Solve::Branches(
-                    bs.iter()
-                        .map(|b| igm::Branch {
-                            label: b.label.clone(),
-                            nonzero: b.nonzero.clone(),
-                            values: b.values.clone(),
-                        })
-                        .collect(),
-                ),
-                StepSolve::Roots(r) => igm::Solve::Roots(igm::Roots {
-                    coefficients: r.coefficients.clone(),
-                    root: r.root,
-                    half_angle: r.half_angle,
-                    values: r.values.clone(),
-                    nonzero: r.nonzero.clone(),
-                }),
-            },
-        })
-        .collect();
-    Program {
-        model: cf.method.id().to_string(),
-        robot: cf.robot.clone(),
-        graph: &cf.graph,
-        unknowns: cf
-            .unknowns
-            .iter()
-            .map(|u| igm::Unknown { name: u.name.clone(), symbol: u.symbol, prismatic: u.prismatic })
-            .collect(),
-        preamble: cf.preamble.iter().map(named).collect(),
-        steps,
-        notes: cf.notes.clone(),
-    }
+    robotc_generate::igm::program(cf, cf.method.id())
 }
 
 /// A model with its input points (in `Program::inputs` order).
@@ -133,30 +88,12 @@ pub fn check(lang: &str, text: &str, cases: &[Case]) {
     assert_eq!(i, got.len(), "{lang}: extra numbers");
 }
 
-// ---- tools ---------------------------------------------------------------------------------
-
-pub fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("robotc_igm_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A scratch directory of the inverse geometric models' tests.
+pub fn temp_dir(name: &str) -> std::path::PathBuf {
+    compile::temp_dir(&format!("igm_{name}"))
 }
 
-pub fn run(dir: &Path, program: &str, args: &[&str]) -> String {
-    let out = Command::new(program).args(args).current_dir(dir).output().unwrap_or_else(|e| panic!("{program}: {e}"));
-    assert!(
-        out.status.success(),
-        "{program} {args:?} failed in {}:\n{}\n{}",
-        dir.display(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-pub fn lit(x: f64) -> String {
-    format!("{x:e}")
-}
+// ---- drivers -------------------------------------------------------------------------------
 
 pub fn run_c(cases: &[Case]) -> String {
     let dir = temp_dir("c");
@@ -181,11 +118,7 @@ pub fn run_c(cases: &[Case]) -> String {
     }
     driver.push_str(&format!("\nint main(void)\n{{\n{body}    return 0;\n}}\n"));
     std::fs::write(dir.join("driver.c"), driver).unwrap();
-    let mut args = vec!["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-o", "driver", "driver.c"];
-    args.extend(files.iter().map(String::as_str));
-    args.push("-lm");
-    run(&dir, "gcc", &args);
-    let out = run(&dir, "./driver", &[]);
+    let out = compile::gcc_driver(&dir, "-O2", &files);
     let _ = std::fs::remove_dir_all(&dir);
     out
 }
@@ -199,23 +132,7 @@ pub fn run_rust(cases: &[Case]) -> String {
         let src = igm::rust::emit(&p, robotc_codegen::rust::RustMath::Std);
         let file = format!("m{i}.rs");
         std::fs::write(dir.join(&file), &src.text).unwrap();
-        run(
-            &dir,
-            "rustc",
-            &[
-                "--edition",
-                "2021",
-                "--crate-type",
-                "lib",
-                "-D",
-                "warnings",
-                "--emit",
-                "metadata",
-                "-o",
-                &format!("lib{i}.rmeta"),
-                &file,
-            ],
-        );
+        compile::rustc_check_lib(&dir, &file, i);
         main.push_str(&format!("#[path = \"{file}\"]\nmod m{i};\n"));
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
