@@ -391,3 +391,84 @@ fn the_centre_on_the_first_axis_is_a_family_in_t1() {
         }
     }
 }
+
+/// An arm whose first two axes meet at a random angle α2 (d2 = 0, not 90°), a random third
+/// joint and a spherical wrist of orthogonal axes (every orientation reachable, so the first
+/// joint is free when the centre is on its axis): with the wrist centre on the first axis (q2, q3 found by Newton
+/// on the centre's x, y in frame 0) the solutions are families in t1 that reproduce the pose
+/// to 1e-9, the original q2, q3 among them.
+#[test]
+fn the_shoulder_singularity_of_oblique_first_axes_is_a_family() {
+    let mut rng = Rng(22);
+    let mut arms = 0;
+    for arm in 0..6 {
+        let mut text = format!("robot Oblique{arm} {{\n");
+        for j in 1..=6 {
+            let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };
+            let alpha = match j {
+                1 => 0.0,
+                5 | 6 => std::f64::consts::FRAC_PI_2,
+                _ => rng.range(0.3, 2.8),
+            };
+            let d = if j <= 2 || j >= 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            let r = if j == 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            text.push_str(&format!("    joint j{j} revolute on {on} {{ alpha = {alpha}, d = {d}, r = {r} }}\n"));
+        }
+        text.push('}');
+        let c = case(robots_of_text("oblique.symo", text).remove(0), &mut rng);
+        let mut checked = 0;
+        for _ in 0..20 {
+            let mut q = c.random_q(&mut rng);
+            if !centre_on_the_first_axis(&c, &mut q) {
+                continue;
+            }
+            let pose = c.pose(&q);
+            let out = c.solve(&pose);
+            assert!(!out.solutions.is_empty(), "arm {arm}: {:?}", out.reason());
+            for s in &out.solutions {
+                assert_eq!(s.free.first(), Some(&0), "arm {arm}: {:?}", out.solutions);
+                let err = (c.pose(&s.values) - pose).abs().max();
+                assert!(err < 1e-9, "arm {arm}: {:?} misses the pose by {err:e}", s.values);
+            }
+            assert!(
+                out.solutions.iter().any(|s| c.same(&s.values[1..3], &q[1..3], 1e-7)),
+                "arm {arm}: {q:?} not among {:?}",
+                out.solutions
+            );
+            checked += 1;
+        }
+        // some arms cannot bring the centre onto the first axis (an offset too long)
+        arms += usize::from(checked >= 3);
+    }
+    assert!(arms >= 3, "only {arms} arms reach the shoulder singularity");
+}
+
+/// Moves q2, q3 so that the wrist centre (the origin of frame 4) is on the first axis; false
+/// when Newton does not get there.
+fn centre_on_the_first_axis(c: &Case, q: &mut [f64]) -> bool {
+    let xy = |q: &[f64]| {
+        let t = plain_0tj(&c.robot, 4, &c.values(q));
+        [t[(0, 3)], t[(1, 3)]]
+    };
+    for _ in 0..60 {
+        let f = xy(q);
+        if f[0].hypot(f[1]) < 1e-14 {
+            return true;
+        }
+        let mut j = [[0.0; 2]; 2];
+        for k in 0..2 {
+            let mut qp = q.to_vec();
+            qp[k + 1] += 1e-7;
+            let fp = xy(&qp);
+            j[0][k] = (fp[0] - f[0]) / 1e-7;
+            j[1][k] = (fp[1] - f[1]) / 1e-7;
+        }
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if det.abs() < 1e-12 {
+            return false;
+        }
+        q[1] -= ((j[1][1] * f[0] - j[0][1] * f[1]) / det).clamp(-0.3, 0.3);
+        q[2] -= ((j[0][0] * f[1] - j[1][0] * f[0]) / det).clamp(-0.3, 0.3);
+    }
+    xy(q)[0].hypot(xy(q)[1]) < 1e-14
+}

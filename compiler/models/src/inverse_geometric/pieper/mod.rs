@@ -238,7 +238,7 @@ fn spherical_model(
     let group_names = group.map(|k| names[k].as_str()).join(", ");
     let others: Vec<&str> = chain.joints.iter().map(|j| names[j.unknown].as_str()).collect();
     let what = format!("position of the centre of {group_names}");
-    position::solve(&mut b, probe, &chain, form, &what);
+    position::solve(&mut b, &chain, form, &what);
     // orientation (2.13): M = [R(F1 … F(k−1))·R(A(k))]ᵀ·R(U0)·R(F(k+3) … F6)ᵀ
     let [first, mid, last] = group;
     let mut before: Vec<Mat4> = problem.factors[..first].to_vec();

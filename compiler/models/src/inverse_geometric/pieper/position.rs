@@ -253,7 +253,7 @@ fn det(g: &mut Graph, u: Vec3, up: Vec3) -> ExprId {
 }
 
 /// The steps of the position problem of `chain` in `form`; `what`: the problem in words.
-pub fn solve(b: &mut Builder, probe: &Probe, chain: &Chain3, form: Form, what: &str) {
+pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
     let [ja, jb, jc] = chain.joints;
     let k = b.next_number();
     // the known points, named once
@@ -308,7 +308,7 @@ pub fn solve(b: &mut Builder, probe: &Probe, chain: &Chain3, form: Form, what: &
             let t1 = b.g.mul2(coef[1], hx);
             let t2 = b.g.mul2(coef[0], hy);
             let beta = b.g.sub(t1, t2);
-            let disc = (form == Form::NoB1).then(|| shoulder_discriminant(b, probe, chain, ys, hz)).flatten();
+            let disc = (form == Form::NoB1).then(|| shoulder_discriminant(b, chain, ys, hz));
             b.type3_with(Vec::new(), jb, [alpha, beta, rest], disc, format!("{what}: {which} (2.12), in {qb}"));
         }
         Form::Slide { .. } => {
@@ -387,20 +387,25 @@ pub fn solve(b: &mut Builder, probe: &Probe, chain: &Chain3, form: Form, what: &
     b.type4(Vec::new(), ja, [cx, cy], vec![gv[0], gv[1]], why, format!("{what}: the x, y components of g (2.12)"));
 }
 
-/// The discriminant of φb's type 3 (E2) when the first two axes meet at right angles
-/// (t1 = 0, u'_z = 0: RX-90, PUMA 560, Stanford): a² + b² − c² = h_x² + h_y² − y_z², and
-/// E1 (|h| = |y|) makes it y_x² + y_y² − h_z², which does not cancel when the centre nears
-/// the first axis (the shoulder singularity, y_x = y_y = 0, a double root).
-fn shoulder_discriminant(b: &mut Builder, probe: &Probe, chain: &Chain3, y: Vec3, hz: ExprId) -> Option<ExprId> {
-    let t1 = translation(&chain.between[0]);
-    let (_, up) = u_vectors(&mut b.g, &chain.between[0]);
-    if !(probe.all_zero(&b.g, &t1) && probe.zero(&b.g, up[2])) {
-        return None;
-    }
+/// The discriminant of φb's type 3 (E2) when the first two axes meet (u_x = u_y = 0, so
+/// t1 = u_z·e2, e2 = R1·z the second axis, at the angle κ = u'_z = cos from the first):
+/// a² + b² − c² = s²·(h_x² + h_y²) − (κ·H − y_z)² with s² = u'_x² + u'_y² and H = h_z + u_z
+/// the height of g along e2; E1 (|g|² = H² + h_x² + h_y² = |y|²) makes it
+/// s²·(y_x² + y_y²) − (H − κ·y_z)², which does not cancel when the centre nears the first
+/// axis (the shoulder singularity, y_x = y_y = 0: a double root, and the first joint free). At
+/// right angles (κ = 0, t1 = 0: RX-90, PUMA 560, Stanford) it is y_x² + y_y² − h_z².
+fn shoulder_discriminant(b: &mut Builder, chain: &Chain3, y: Vec3, hz: ExprId) -> ExprId {
+    let (u, up) = u_vectors(&mut b.g, &chain.between[0]);
+    let terms = [b.g.pow(up[0], 2), b.g.pow(up[1], 2)];
+    let s2 = b.g.add(&terms);
     let terms = [b.g.pow(y[0], 2), b.g.pow(y[1], 2)];
     let yy = b.g.add(&terms);
-    let hz2 = b.g.pow(hz, 2);
-    Some(b.g.sub(yy, hz2))
+    let radial = b.g.mul2(s2, yy);
+    let height = b.g.add2(hz, u[2]);
+    let ky = b.g.mul2(up[2], y[2]);
+    let off = b.g.sub(height, ky);
+    let off2 = b.g.pow(off, 2);
+    b.g.sub(radial, off2)
 }
 
 /// w' = adj(N)·(−γ1, −γ2) = det(N)·w.
