@@ -12,7 +12,7 @@ use common::{Rng, elementary, plain_0tj, robot, robots_of_text, symbol_values};
 use nalgebra::{Matrix4, SMatrix, SVector};
 use robotc_ir::{Robot, Sigma};
 use robotc_models::inverse_geometric::solve::wrap;
-use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, pieper::pieper, problem};
+use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, StepSolve, pieper::pieper, problem};
 
 const INPUTS: [[&str; 4]; 3] = [["SX", "NX", "AX", "PX"], ["SY", "NY", "AY", "PY"], ["SZ", "NZ", "AZ", "PZ"]];
 
@@ -471,4 +471,80 @@ fn centre_on_the_first_axis(c: &Case, q: &mut [f64]) -> bool {
         q[2] -= ((j[0][0] * f[1] - j[1][0] * f[0]) / det).clamp(-0.3, 0.3);
     }
     xy(q)[0].hypot(xy(q)[1]) < 1e-14
+}
+
+/// A general arm with a spherical wrist (the quartic of table 2.2, type 6) at a pose where two
+/// position solutions merge (q3 moved by Newton until the Jacobian of the wrist centre in
+/// q1, q2, q3 is singular): the quartic has a double root there, which is one solution, not two
+/// a few 1e-9 apart; every solution reproduces the pose.
+#[test]
+fn a_double_root_of_the_quartic_is_one_solution() {
+    let mut rng = Rng(23);
+    let mut checked = 0;
+    for _ in 0..4 {
+        let c = case(spherical_arm(&mut rng, 4), &mut rng);
+        assert!(c.model.steps.iter().any(|s| matches!(s.solve, StepSolve::Roots(_))), "{}", c.robot.name);
+        for _ in 0..5 {
+            let mut q = c.random_q(&mut rng);
+            if !singular_position(&c, &mut q) {
+                continue;
+            }
+            let pose = c.pose(&q);
+            let out = c.solve(&pose);
+            for s in &out.solutions {
+                let err = (c.pose(&s.values) - pose).abs().max();
+                assert!(err < 1e-9, "{:?} misses the pose by {err:e}", s.values);
+            }
+            let near = out.solutions.iter().filter(|s| c.same(&s.values, &q, 1e-6)).count();
+            assert_eq!(near, 1, "q = {q:?}: {:?}", out.solutions);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "only {checked} singular poses");
+}
+
+/// The wrist centre (the origin of frame 4) in frame 0.
+fn centre(c: &Case, q: &[f64]) -> [f64; 3] {
+    let t = plain_0tj(&c.robot, 4, &c.values(q));
+    [t[(0, 3)], t[(1, 3)], t[(2, 3)]]
+}
+
+/// det ∂centre/∂(q1, q2, q3): the columns zk × (centre − ok), zk and ok the axis and origin
+/// of frame k.
+fn position_jacobian_det(c: &Case, q: &[f64]) -> f64 {
+    let p = nalgebra::Vector3::from(centre(c, q));
+    let columns: Vec<nalgebra::Vector3<f64>> = (1..=3)
+        .map(|k| {
+            let t = plain_0tj(&c.robot, k, &c.values(q));
+            let z = nalgebra::Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
+            let o = nalgebra::Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]);
+            z.cross(&(p - o))
+        })
+        .collect();
+    nalgebra::Matrix3::from_columns(&columns).determinant()
+}
+
+/// Moves q3 (secant steps) until the position Jacobian is singular; false when it does not
+/// converge.
+fn singular_position(c: &Case, q: &mut [f64]) -> bool {
+    let (mut a, mut b) = (q[2], q[2] + 0.1);
+    let f = |x: f64| {
+        let mut p = q.to_vec();
+        p[2] = x;
+        position_jacobian_det(c, &p)
+    };
+    let (mut fa, mut fb) = (f(a), f(b));
+    for _ in 0..60 {
+        if fb.abs() < 1e-15 {
+            q[2] = b;
+            return true;
+        }
+        if fb == fa {
+            return false;
+        }
+        let next = b - fb * (b - a) / (fb - fa);
+        (a, fa, b) = (b, fb, next.clamp(b - 0.5, b + 0.5));
+        fb = f(b);
+    }
+    false
 }

@@ -210,10 +210,24 @@ impl Run<'_> {
     }
 }
 
-/// The real roots of a_d x^d + … + a_0 (coefficients highest degree first), by the eigenvalues
-/// of the companion matrix (nalgebra), each polished by two Newton steps; and whether the
-/// polynomial has a root at infinity (its leading coefficient vanishes relative to the others).
-/// Leading coefficients within [`TOLERANCE`]·max|aᵢ| of 0 lower the degree.
+/// How far a double root may split: a complex pair of imaginary part ≤ DOUBLE·(1 + |x|), or
+/// two real roots within 2·DOUBLE·(1 + |x|) of each other, is one double root (rounding splits
+/// an exact double root by about √ε ≈ 1.5e-8).
+pub const DOUBLE: f64 = 1e-7;
+
+/// The real roots of a_d x^d + … + a_0 (coefficients highest degree first), ascending, and
+/// whether the polynomial has a root at infinity (its leading coefficient vanishes relative to
+/// the others). Leading coefficients within [`TOLERANCE`]·max|aᵢ| of 0 lower the degree.
+///
+/// The rule, which every emitter's root routine follows:
+/// - the candidates are the eigenvalues of the companion matrix (nalgebra) of imaginary part
+///   ≤ [`DOUBLE`]·(1 + |x|);
+/// - a double root: at an extremum x* of p (p'(x*) = 0, found by Newton on p' from the mean of
+///   the candidates within 2·DOUBLE·(1 + |x|) of each other) where |2 p(x*)/p''(x*)| ≤
+///   (DOUBLE·(1 + |x*|))², the roots nearby (a complex pair of imaginary part, or two real
+///   roots at half-distance, at most that reach) are the one root x*;
+/// - every other candidate is polished by Newton steps on p (while they decrease |p|);
+/// - roots within [`SAME`]·(1 + |x|) of each other are one.
 pub fn real_roots(coefficients: &[f64]) -> (Vec<f64>, bool) {
     let scale = coefficients.iter().fold(0.0f64, |m, a| m.max(a.abs()));
     if scale == 0.0 {
@@ -233,25 +247,73 @@ pub fn real_roots(coefficients: &[f64]) -> (Vec<f64>, bool) {
             m[(k + 1, k)] = 1.0;
         }
     }
-    let horner = |x: f64| c.iter().fold((0.0, 0.0), |(p, dp), &a| (p * x + a, dp * x + p));
+    let mut candidates: Vec<f64> = m
+        .complex_eigenvalues()
+        .iter()
+        .filter(|z| z.im.abs() <= DOUBLE * (1.0 + z.re.abs()))
+        .map(|z| z.re)
+        .collect();
+    candidates.sort_by(f64::total_cmp);
     let mut roots: Vec<f64> = Vec::new();
-    for z in m.complex_eigenvalues().iter() {
-        if z.im.abs() > 1e-7 * (1.0 + z.re.abs()) {
-            continue;
+    let mut i = 0;
+    while i < candidates.len() {
+        // the candidates close to candidates[i]
+        let mut j = i + 1;
+        while j < candidates.len() && candidates[j] - candidates[j - 1] <= 2.0 * DOUBLE * (1.0 + candidates[j].abs()) {
+            j += 1;
         }
-        let mut x = z.re;
-        for _ in 0..2 {
-            let (p, dp) = horner(x);
-            if dp != 0.0 {
-                x -= p / dp;
-            }
+        let group = &candidates[i..j];
+        match (group.len() > 1).then(|| double_root(c, group)).flatten() {
+            Some(x) => push_root(&mut roots, x),
+            None => group.iter().for_each(|&x| push_root(&mut roots, newton(c, x))),
         }
-        if !roots.iter().any(|r| (r - x).abs() <= SAME * (1.0 + x.abs())) {
-            roots.push(x);
-        }
+        i = j;
     }
     roots.sort_by(f64::total_cmp);
     (roots, at_infinity)
+}
+
+/// p, p', p'' at x (Horner).
+fn horner(c: &[f64], x: f64) -> (f64, f64, f64) {
+    c.iter().fold((0.0, 0.0, 0.0), |(p, dp, ddp), &a| (p * x + a, dp * x + p, ddp * x + 2.0 * dp))
+}
+
+/// `x` polished by Newton's method on p: at most eight steps, each kept while it lowers |p|.
+fn newton(c: &[f64], mut x: f64) -> f64 {
+    for _ in 0..8 {
+        let (p, dp, _) = horner(c, x);
+        if p == 0.0 || dp == 0.0 {
+            break;
+        }
+        let next = x - p / dp;
+        if horner(c, next).0.abs() >= p.abs() {
+            break;
+        }
+        x = next;
+    }
+    x
+}
+
+/// The double root the close candidates `group` come from, if they do (the rule of
+/// [`real_roots`]): the extremum x* of p near their mean, where |2 p/p''| ≤ (DOUBLE (1 + |x*|))².
+fn double_root(c: &[f64], group: &[f64]) -> Option<f64> {
+    let mut x = group.iter().sum::<f64>() / group.len() as f64;
+    for _ in 0..8 {
+        let (_, dp, ddp) = horner(c, x);
+        if ddp == 0.0 {
+            break;
+        }
+        x -= dp / ddp;
+    }
+    let (p, _, ddp) = horner(c, x);
+    let reach = DOUBLE * (1.0 + x.abs());
+    (ddp != 0.0 && (2.0 * p / ddp).abs() <= reach * reach).then_some(x)
+}
+
+fn push_root(roots: &mut Vec<f64>, x: f64) {
+    if x.is_finite() && !roots.iter().any(|r| (r - x).abs() <= SAME * (1.0 + x.abs())) {
+        roots.push(x);
+    }
 }
 
 #[cfg(test)]
@@ -272,6 +334,21 @@ mod tests {
         let (r, inf) = real_roots(&[0.0, 2.0, -4.0]);
         assert!(inf);
         assert_eq!(r, vec![2.0]);
+    }
+
+    /// (x − 0.3)²(x + 1)(x − 2) with its coefficients rounded, a tiny perturbation either way
+    /// (two real roots 2e-8 apart, or a complex pair): one root at 0.3, as the emitters give.
+    #[test]
+    fn a_double_root_is_one_root() {
+        // (x² − 0.6x + 0.09)(x² − x − 2) = x⁴ − 1.6x³ − 1.31x² + 1.11x − 0.18
+        for e in [0.0, 4e-16, -4e-16, 1e-16] {
+            let (r, _) = real_roots(&[1.0, -1.6, -1.31, 1.11, -0.18 + e]);
+            assert_eq!(r.len(), 3, "{e}: {r:?}");
+            assert!((r[0] + 1.0).abs() < 1e-12 && (r[1] - 0.3).abs() < 1e-8 && (r[2] - 2.0).abs() < 1e-12, "{r:?}");
+        }
+        // two distinct real roots 1e-3 apart stay two
+        let (r, _) = real_roots(&[1.0, -0.601, 0.0903]);
+        assert_eq!(r.len(), 2, "{r:?}");
     }
 
     #[test]
