@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 use nalgebra::DMatrix;
 use robotc_symbolic::{EvalError, ExprId, SymbolId, evaluate};
 
+use super::general::pep::eigenvalues;
 use super::{ClosedForm, Named, SAME, Step, StepSolve, TOLERANCE};
 
 /// One configuration that reaches the pose.
@@ -220,7 +221,7 @@ pub const DOUBLE: f64 = 1e-7;
 /// the others). Leading coefficients within [`TOLERANCE`]·max|aᵢ| of 0 lower the degree.
 ///
 /// The rule, which every emitter's root routine follows:
-/// - the candidates are the eigenvalues of the companion matrix (nalgebra) of imaginary part
+/// - the candidates are the eigenvalues of the companion matrix (nalgebra, [`eigenvalues`]) of imaginary part
 ///   ≤ [`DOUBLE`]·(1 + |x|);
 /// - a double root: at an extremum x* of p (p'(x*) = 0, found by Newton on p' from the mean of
 ///   the candidates within 2·DOUBLE·(1 + |x|) of each other) where |2 p(x*)/p''(x*)| ≤
@@ -230,7 +231,7 @@ pub const DOUBLE: f64 = 1e-7;
 /// - roots within [`SAME`]·(1 + |x|) of each other are one.
 pub fn real_roots(coefficients: &[f64]) -> (Vec<f64>, bool) {
     let scale = coefficients.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-    if scale == 0.0 {
+    if scale == 0.0 || coefficients.iter().any(|a| !a.is_finite()) {
         return (Vec::new(), false);
     }
     let start = coefficients.iter().position(|a| a.abs() > TOLERANCE * scale).unwrap_or(coefficients.len());
@@ -247,8 +248,8 @@ pub fn real_roots(coefficients: &[f64]) -> (Vec<f64>, bool) {
             m[(k + 1, k)] = 1.0;
         }
     }
-    let mut candidates: Vec<f64> = m
-        .complex_eigenvalues()
+    let mut candidates: Vec<f64> = eigenvalues(m)
+        .unwrap_or_default()
         .iter()
         .filter(|z| z.im.abs() <= DOUBLE * (1.0 + z.re.abs()))
         .map(|z| z.re)

@@ -119,7 +119,7 @@ impl Chain {
     }
 
     /// The 12 residuals of the pose (rows 1–3 of forward(q) − target) and their Jacobian.
-    fn residual(&self, q: &[f64], target: &Matrix4<f64>) -> (DVector<f64>, DMatrix<f64>) {
+    pub(crate) fn residual(&self, q: &[f64], target: &Matrix4<f64>) -> (DVector<f64>, DMatrix<f64>) {
         let n = self.g.len();
         let mut prefix = vec![Matrix4::<f64>::identity(); n + 1];
         for k in 0..n {

@@ -73,11 +73,13 @@
 //! - [`chain`]: the chain in numbers and the Gauss–Newton polish.
 //! - [`equations`]: the 14 equations (A1-3) and A X1 = B Y (A1-4) of a starting equation.
 //! - [`pep`]: the real eigenvalues of a matrix polynomial.
+//! - [`family`]: one-parameter families and double roots among the solutions of `ragn`.
 //! - [`numeric`], `ragn`.
 //! - [`symbolic`], `rag`.
 
 pub mod chain;
 pub mod equations;
+pub mod family;
 pub mod numeric;
 pub mod pep;
 pub mod symbolic;

@@ -21,9 +21,10 @@
 use nalgebra::{DMatrix, DVector, Matrix4};
 
 use super::super::solve::wrap;
-use super::super::{Problem, Refusal, SAME, Solution, Solutions};
+use super::super::{Problem, Refusal, SAME, Solutions};
 use super::chain::{Chain, joint, pose_matrix, rigid_inverse};
 use super::equations::{Loop, System, X1, basis, monomials, system};
+use super::family;
 use super::pep::{Root, real_eigenvalues};
 
 /// The most poses one call takes (5.5.4: at most 10 points).
@@ -90,10 +91,11 @@ fn solve_pose(
             found.push(q);
         }
     }
-    found.sort_by(|a, b| {
-        a.iter().zip(b).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+    out.solutions = family::classify(chain, &target, found);
+    out.solutions.sort_by(|a, b| {
+        let values = a.values.iter().zip(&b.values).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne());
+        values.unwrap_or(std::cmp::Ordering::Equal)
     });
-    out.solutions = found.into_iter().map(|values| Solution { values, free: Vec::new() }).collect();
     if out.solutions.is_empty() {
         out.failed
             .push("det Σ(x1) = 0 (A1-15) has no real root that reproduces the pose: it is out of reach".to_string());

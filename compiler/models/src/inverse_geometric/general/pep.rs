@@ -7,7 +7,7 @@
 //! x = t0 + 1/y, with t0 chosen where P(t0) is best conditioned: Q(y) = y^d P(t0 + 1/y) has the
 //! leading matrix P(t0), invertible, and x = ∞ becomes y = 0.
 
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix, Schur};
 
 /// A real eigenvalue.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,6 +20,18 @@ pub(crate) enum Root {
 
 /// The shifts tried for t0.
 const SHIFTS: [f64; 8] = [0.3819, -1.2917, 2.6931, -0.6180, 1.0731, -2.2114, 0.1577, -0.0913];
+
+/// The eigenvalues of `m` (nalgebra's real Schur form), or `None` when `m` is not finite or the
+/// QR iteration does not converge within 100 sweeps per row (nalgebra's `complex_eigenvalues`
+/// iterates without bound, and never returns on some degenerate matrices).
+pub(crate) fn eigenvalues(m: DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    if m.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let n = m.nrows();
+    let schur = Schur::try_new(m, f64::EPSILON, 100 * n.max(1))?;
+    Some(schur.complex_eigenvalues().iter().copied().collect())
+}
 
 /// σmin / σmax of `m`.
 pub(crate) fn rcond(m: &DMatrix<f64>) -> f64 {
@@ -60,7 +72,7 @@ pub(crate) fn real_eigenvalues(p: &[DMatrix<f64>]) -> Vec<Root> {
         c.view_mut(((k + 1) * n, k * n), (n, n)).fill_with_identity();
     }
     let mut roots = Vec::new();
-    for y in c.complex_eigenvalues().iter() {
+    for y in eigenvalues(c).unwrap_or_default() {
         if !y.re.is_finite() || y.im.abs() > 1e-6 * (1.0 + y.re.abs()) {
             continue;
         }
