@@ -280,12 +280,12 @@ fn general_arms_with_a_spherical_joint_anywhere_match_the_numeric_search() {
 }
 
 /// Arms of random α, d, r whose first three joints are `kinds` (R or P), with a spherical
-/// wrist: the prismatic joint in the middle (RPR, RPP: a cylindrical arm) or first (PRR, solved
-/// by the reversed chain).
+/// wrist: the prismatic joint in the middle (RPR, RPP: a cylindrical arm), first (PRR, solved
+/// by the reversed chain), or first and third (PRP: the quartic in r3, type 5 of table 2.2).
 #[test]
 fn arms_with_prismatic_joints_and_a_spherical_wrist_match_the_numeric_search() {
     let mut rng = Rng(20);
-    for kinds in ["RPR", "RPP", "PRR", "RRP"] {
+    for kinds in ["RPR", "RPP", "PRR", "RRP", "PRP"] {
         let mut text = format!("robot Arm{kinds} {{\n");
         for j in 1..=6 {
             let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };

@@ -52,7 +52,11 @@ pub(crate) fn classify(chain: &Chain, target: &Matrix4<f64>, found: Vec<Vec<f64>
 }
 
 fn distance(chain: &Chain, a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).zip(&chain.prismatic).map(|((x, y), &p)| (if p { x - y } else { wrap(x - y) }).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .zip(&chain.prismatic)
+        .map(|((x, y), &p)| (if p { x - y } else { wrap(x - y) }).abs())
+        .fold(0.0, f64::max)
 }
 
 /// The unit null vector of the Jacobian at `q` when its rank is below 6.

@@ -27,7 +27,9 @@
 //! are parallel (RX-90, PUMA 560, Stanford: two solutions, then two; the chain is taken in the
 //! direction that gives this form when one does), else the quartic, type 6 in tan(θ/2) (type 5
 //! in r), every real root; the next joint by type 4, the first by type 4. A prismatic middle
-//! joint: type 1 for it, after the quartic (or quadratic) in the innermost one.
+//! joint: type 1 for it, after the quartic (or quadratic) in the innermost one. Prismatic outer
+//! joints around a revolute one (PRP): the quartic in the innermost slide (type 5), the middle
+//! angle by type 4, the outer slide by type 1.
 //! Orientation: type 3 for the middle angle, type 4 for the outer two. A general arm with a
 //! spherical wrist has up to 4 × 2 = 8 solutions.
 //!
@@ -39,8 +41,8 @@
 //!
 //! A chain with other than 6 unknowns or fewer than all of s, n, a, P to satisfy; a chain
 //! with no three consecutive revolute joints with concurrent axes and not three prismatic
-//! joints; a position problem with prismatic joints at both ends (PRP), a prismatic middle
-//! joint perpendicular to the first axis, or first two axes that coincide; three prismatic
+//! joints; a position problem with a prismatic middle joint perpendicular to the first axis,
+//! prismatic joints at both ends whose equations are dependent, or first two axes that coincide; three prismatic
 //! joints with dependent axes, or revolute ones of which two consecutive are parallel. The hint
 //! is Paul's method or the general one.
 

@@ -23,11 +23,16 @@
 //! becomes one equation in φc: a quartic in tan(φc/2) (type 6) or a quadratic in ρc.
 //!
 //! Finally φa = atan2(g × y, g · y) (type 4). A prismatic Ja is handled by the reversed chain
-//! Jc⁻¹·B2⁻¹·Jb⁻¹·B1⁻¹·Ja⁻¹·y = x (PRR is RRP reversed); prismatic Ja and Jc both (PRP), or a
-//! slide perpendicular to the first axis, are refused.
+//! Jc⁻¹·B2⁻¹·Jb⁻¹·B1⁻¹·Ja⁻¹·y = x (PRR is RRP reversed). Prismatic Ja and Jc both (PRP):
+//! Trans(z, ρa)·g = y, so the x, y components of g = B1·Jb·h do not read ρa: a pair
+//! a_r·Cφb + b_r·Sφb + c_r = 0 with coefficients affine in ρc, whose resultant is a quartic in
+//! ρc (type 5), then φb (type 4) and ρa = y_z − g_z (type 1) ([`Form::Prp`]). A slide
+//! perpendicular to the first axis, and a PRP chain whose resultant vanishes identically, are
+//! refused.
 
 use robotc_symbolic::{ExprId, Graph};
 
+use super::super::{Named, StepSolve};
 use super::algebra::{Joint, Probe, Ring, Solved, Unsolved, Vec3, combine, dot, point, rotate_back, translation};
 use super::forms::Builder;
 use crate::geometric::Mat4;
@@ -77,6 +82,11 @@ pub enum Form {
         /// φc is revolute.
         revolute: bool,
     },
+    /// The outer joints prismatic, the middle one revolute (PRP): ρa eliminated by the x, y
+    /// components of g, a pair a_r·Cφb + b_r·Sφb + c_r = 0 (r = x, y) whose coefficients are
+    /// affine in ρc; their resultant (b_x c_y − b_y c_x)² + (c_x a_y − c_y a_x)² = (a_x b_y −
+    /// a_y b_x)² is a quartic in ρc (type 5), φb by type 4, ρa by type 1 from g_z = y_z − ρa.
+    Prp,
 }
 
 impl Form {
@@ -84,7 +94,7 @@ impl Form {
     pub fn degree(self) -> usize {
         match self {
             Form::NoB1 | Form::NoB2 | Form::Slide { revolute: false } => 2,
-            Form::Quartic | Form::Slide { revolute: true } => 4,
+            Form::Quartic | Form::Slide { revolute: true } | Form::Prp => 4,
         }
     }
 }
@@ -197,9 +207,110 @@ fn slide<R: Ring>(r: &R, g: &mut Graph, chain: &Chain3, e: &Eqs<R::T>) -> (R::T,
     (gamma, r.add(g, &f, &rest))
 }
 
+/// The pair of a PRP chain: for r = x, y, g_r − y_r = a_r·Cφb + b_r·Sφb + c_r with
+/// a_r = R1[r][0]·h_x + R1[r][1]·h_y, b_r = R1[r][1]·h_x − R1[r][0]·h_y,
+/// c_r = R1[r][2]·h_z + t1_r − y_r (g = R1·Rot(z, φb)·h + t1).
+fn prp_pair<R: Ring>(r: &R, g: &mut Graph, chain: &Chain3, e: &Eqs<R::T>) -> [[R::T; 3]; 2] {
+    let b1 = chain.between[0];
+    let t1 = translation(&b1);
+    let m1 = g.int(-1);
+    std::array::from_fn(|row| {
+        let (r0, r1) = (b1.m[row][0], b1.m[row][1]);
+        let nr0 = g.mul2(m1, r0);
+        let a = combine(r, g, &[(r0, &e.h[0]), (r1, &e.h[1])]);
+        let bb = combine(r, g, &[(r1, &e.h[0]), (nr0, &e.h[1])]);
+        let k = g.sub(t1[row], chain.y[row]);
+        let k = r.konst(g, k);
+        let hz = combine(r, g, &[(b1.m[row][2], &e.h[2])]);
+        [a, bb, r.add(g, &hz, &k)]
+    })
+}
+
+/// The 2×2 minors of the PRP pair: (b_x c_y − b_y c_x, c_x a_y − c_y a_x, a_x b_y − a_y b_x),
+/// so that Cφb = first / third, Sφb = second / third.
+fn prp_minors<R: Ring>(r: &R, g: &mut Graph, pair: &[[R::T; 3]; 2]) -> [R::T; 3] {
+    let m1 = g.int(-1);
+    let minor = |g: &mut Graph, i: usize, j: usize| {
+        let p = r.mul(g, &pair[0][i], &pair[1][j]);
+        let q = r.mul(g, &pair[1][i], &pair[0][j]);
+        let q = r.scale(g, &q, m1);
+        r.add(g, &p, &q)
+    };
+    [minor(g, 1, 2), minor(g, 2, 0), minor(g, 0, 1)]
+}
+
+/// The resultant of the PRP pair in ρc: x² + y² − d² of [`prp_minors`] (a quartic, type 5).
+fn prp_resultant<R: Ring>(r: &R, g: &mut Graph, chain: &Chain3, e: &Eqs<R::T>) -> R::T {
+    let pair = prp_pair(r, g, chain, e);
+    let [x, y, d] = prp_minors(r, g, &pair);
+    let (xx, yy, dd) = (r.mul(g, &x, &x), r.mul(g, &y, &y), r.mul(g, &d, &d));
+    let m1 = g.int(-1);
+    let dd = r.scale(g, &dd, m1);
+    let s = r.add(g, &xx, &yy);
+    r.add(g, &s, &dd)
+}
+
+/// The steps of a PRP chain ([`Form::Prp`]): ρc (type 5), φb (type 4), ρa (type 1).
+fn prp(b: &mut Builder, chain: &Chain3, pre: Vec<Named>, what: &str) {
+    let [ja, jb, jc] = chain.joints;
+    let qb = b.names[jb.unknown].clone();
+    let r = Unsolved { revolute: false };
+    let eqs = equations(&r, &mut b.g, chain, true);
+    let poly = prp_resultant(&r, &mut b.g, chain, &eqs);
+    let poly = trim(&mut b.g, poly);
+    let source = format!("{what}: the x, y components of g (2.12), {qb} eliminated");
+    b.roots(pre, jc, &poly, vec![], source);
+    // φb: Cφb ∝ x, Sφb ∝ y, the common factor d ≠ 0 (type 4 on x·d, y·d)
+    let solved = Solved(jc);
+    let e = equations(&solved, &mut b.g, chain, true);
+    let pair = prp_pair(&solved, &mut b.g, chain, &e);
+    let [x, y, d] = prp_minors(&solved, &mut b.g, &pair);
+    let (xd, yd) = (b.g.mul2(x, d), b.g.mul2(y, d));
+    b.type4(
+        Vec::new(),
+        jb,
+        [xd, yd],
+        vec![],
+        String::new(),
+        format!("{what}: the x, y components of g (2.12), in {qb}"),
+    );
+    let k = b.steps.len();
+    if let Some(StepSolve::Branches(branches)) = b.steps.last_mut().map(|s| &mut s.solve) {
+        let text = format!("the x, y equations of {qb} are independent (type 4, step {k})");
+        branches[0].nonzero.push((d, text));
+    }
+    // ρa: Trans(z, ρa)·g = y, so ρa = y_z − g_z (type 1)
+    let (c, s) = Solved(jb).trig(&mut b.g);
+    let [hx, hy, hz] = e.h;
+    let w0 = {
+        let p = b.g.mul2(c, hx);
+        let m = b.g.mul2(s, hy);
+        b.g.sub(p, m)
+    };
+    let w1 = {
+        let p = b.g.mul2(s, hx);
+        let m = b.g.mul2(c, hy);
+        b.g.add2(p, m)
+    };
+    let gv = point(&mut b.g, &chain.between[0], [w0, w1, hz]);
+    let one = b.g.int(1);
+    let rest = b.g.sub(gv[2], chain.y[2]);
+    b.type1(Vec::new(), ja, [one, rest], format!("{what}: g_z = y_z (2.12), in {}", b.names[ja.unknown]));
+}
+
 /// The form of the equations of `chain`, or why they are not solved here.
 pub fn classify(g: &mut Graph, probe: &Probe, chain: &Chain3) -> Result<Form, String> {
     let [a, b, c] = chain.joints;
+    if a.prismatic && c.prismatic && !b.prismatic {
+        let r = Unsolved { revolute: false };
+        let eqs = equations(&r, g, chain, true);
+        let poly = prp_resultant(&r, g, chain, &eqs);
+        return if probe.all_zero(g, &poly.c) {
+            Err("the equations of the outer prismatic joints are dependent (PRP)".to_string())
+        } else {
+            Ok(Form::Prp)
+        };
+    }
     if a.prismatic {
         return Err("the outermost of the three joints is prismatic both ways".to_string());
     }
@@ -310,6 +421,10 @@ pub fn solve(b: &mut Builder, chain: &Chain3, form: Form, what: &str) {
             let beta = b.g.sub(t1, t2);
             let disc = (form == Form::NoB1).then(|| shoulder_discriminant(b, chain, ys, hz));
             b.type3_with(Vec::new(), jb, [alpha, beta, rest], disc, format!("{what}: {which} (2.12), in {qb}"));
+        }
+        Form::Prp => {
+            prp(b, &named, pre, what);
+            return;
         }
         Form::Slide { .. } => {
             let (_, f) = slide(&r, &mut b.g, &named, &eqs);
