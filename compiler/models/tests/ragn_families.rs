@@ -112,3 +112,21 @@ fn the_centre_on_the_first_axis_is_a_family_in_t1() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The RX-90 with its elbow straight or folded (t3 = ±π/2: the wrist centre at the largest or
+/// smallest reach, where the two elbow solutions merge): `ragn` gives what the closed form
+/// gives, each merged solution once.
+#[test]
+fn a_merged_elbow_is_one_solution() {
+    let mut rng = Rng(33);
+    let mut failures = Vec::new();
+    let c = case(&robot("std/robots/rx90.symo"), &mut rng);
+    for t3 in [PI / 2.0, -PI / 2.0] {
+        for _ in 0..2 {
+            let mut q = random_q(&mut rng);
+            q[2] = t3;
+            c.compare(&c.pose(&q), &format!("t3 = {t3} at {q:?}"), &mut failures);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
