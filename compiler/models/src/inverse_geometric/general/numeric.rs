@@ -10,7 +10,9 @@
 //! 6×3 matrix left when x2 is known; Y by least squares from B Y = A X1, so θ5 = atan2(S5, C5)
 //! and θ6 = atan2(S6, C6); θ4 from (A1-1). Each candidate is polished by Gauss–Newton steps on
 //! the 12 equations of the pose and kept only if [`Problem::u0_at`] reproduces the pose to
-//! 1e-9.
+//! 1e-9. At a singular pose the solutions kept are members of one-parameter families, or a
+//! double root split by rounding: [`family::classify`] reports each family once with its free
+//! joint, and a double root once.
 //!
 //! When Σ is not a regular pencil (A has dependent columns, (A1-17), or B has dependent
 //! columns) the roots of det Σ ≡ 0 are not defined: Σ is then projected on random bases of
