@@ -12,7 +12,7 @@ use common::{Rng, elementary, plain_0tj, robot, robots_of_text, symbol_values};
 use nalgebra::{Matrix4, SMatrix, SVector};
 use robotc_ir::{Robot, Sigma};
 use robotc_models::inverse_geometric::solve::wrap;
-use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, pieper::pieper, problem};
+use robotc_models::inverse_geometric::{ClosedForm, Problem, Request, Solutions, StepSolve, pieper::pieper, problem};
 
 const INPUTS: [[&str; 4]; 3] = [["SX", "NX", "AX", "PX"], ["SY", "NY", "AY", "PY"], ["SZ", "NZ", "AZ", "PZ"]];
 
@@ -280,12 +280,12 @@ fn general_arms_with_a_spherical_joint_anywhere_match_the_numeric_search() {
 }
 
 /// Arms of random α, d, r whose first three joints are `kinds` (R or P), with a spherical
-/// wrist: the prismatic joint in the middle (RPR, RPP: a cylindrical arm) or first (PRR, solved
-/// by the reversed chain).
+/// wrist: the prismatic joint in the middle (RPR, RPP: a cylindrical arm), first (PRR, solved
+/// by the reversed chain), or first and third (PRP: the quartic in r3, type 5 of table 2.2).
 #[test]
 fn arms_with_prismatic_joints_and_a_spherical_wrist_match_the_numeric_search() {
     let mut rng = Rng(20);
-    for kinds in ["RPR", "RPP", "PRR", "RRP"] {
+    for kinds in ["RPR", "RPP", "PRR", "RRP", "PRP"] {
         let mut text = format!("robot Arm{kinds} {{\n");
         for j in 1..=6 {
             let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };
@@ -390,4 +390,161 @@ fn the_centre_on_the_first_axis_is_a_family_in_t1() {
             assert!(err < 1e-9, "{err:e}");
         }
     }
+}
+
+/// An arm whose first two axes meet at a random angle α2 (d2 = 0, not 90°), a random third
+/// joint and a spherical wrist of orthogonal axes (every orientation reachable, so the first
+/// joint is free when the centre is on its axis): with the wrist centre on the first axis (q2, q3 found by Newton
+/// on the centre's x, y in frame 0) the solutions are families in t1 that reproduce the pose
+/// to 1e-9, the original q2, q3 among them.
+#[test]
+fn the_shoulder_singularity_of_oblique_first_axes_is_a_family() {
+    let mut rng = Rng(22);
+    let mut arms = 0;
+    for arm in 0..6 {
+        let mut text = format!("robot Oblique{arm} {{\n");
+        for j in 1..=6 {
+            let on = if j == 1 { "base".to_string() } else { format!("j{}", j - 1) };
+            let alpha = match j {
+                1 => 0.0,
+                5 | 6 => std::f64::consts::FRAC_PI_2,
+                _ => rng.range(0.3, 2.8),
+            };
+            let d = if j <= 2 || j >= 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            let r = if j == 5 { 0.0 } else { rng.range(-0.8, 0.8) };
+            text.push_str(&format!("    joint j{j} revolute on {on} {{ alpha = {alpha}, d = {d}, r = {r} }}\n"));
+        }
+        text.push('}');
+        let c = case(robots_of_text("oblique.symo", text).remove(0), &mut rng);
+        let mut checked = 0;
+        for _ in 0..20 {
+            let mut q = c.random_q(&mut rng);
+            if !centre_on_the_first_axis(&c, &mut q) {
+                continue;
+            }
+            let pose = c.pose(&q);
+            let out = c.solve(&pose);
+            assert!(!out.solutions.is_empty(), "arm {arm}: {:?}", out.reason());
+            for s in &out.solutions {
+                assert_eq!(s.free.first(), Some(&0), "arm {arm}: {:?}", out.solutions);
+                let err = (c.pose(&s.values) - pose).abs().max();
+                assert!(err < 1e-9, "arm {arm}: {:?} misses the pose by {err:e}", s.values);
+            }
+            assert!(
+                out.solutions.iter().any(|s| c.same(&s.values[1..3], &q[1..3], 1e-7)),
+                "arm {arm}: {q:?} not among {:?}",
+                out.solutions
+            );
+            checked += 1;
+        }
+        // some arms cannot bring the centre onto the first axis (an offset too long)
+        arms += usize::from(checked >= 3);
+    }
+    assert!(arms >= 3, "only {arms} arms reach the shoulder singularity");
+}
+
+/// Moves q2, q3 so that the wrist centre (the origin of frame 4) is on the first axis; false
+/// when Newton does not get there.
+fn centre_on_the_first_axis(c: &Case, q: &mut [f64]) -> bool {
+    let xy = |q: &[f64]| {
+        let t = plain_0tj(&c.robot, 4, &c.values(q));
+        [t[(0, 3)], t[(1, 3)]]
+    };
+    for _ in 0..60 {
+        let f = xy(q);
+        if f[0].hypot(f[1]) < 1e-14 {
+            return true;
+        }
+        let mut j = [[0.0; 2]; 2];
+        for k in 0..2 {
+            let mut qp = q.to_vec();
+            qp[k + 1] += 1e-7;
+            let fp = xy(&qp);
+            j[0][k] = (fp[0] - f[0]) / 1e-7;
+            j[1][k] = (fp[1] - f[1]) / 1e-7;
+        }
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        if det.abs() < 1e-12 {
+            return false;
+        }
+        q[1] -= ((j[1][1] * f[0] - j[0][1] * f[1]) / det).clamp(-0.3, 0.3);
+        q[2] -= ((j[0][0] * f[1] - j[1][0] * f[0]) / det).clamp(-0.3, 0.3);
+    }
+    xy(q)[0].hypot(xy(q)[1]) < 1e-14
+}
+
+/// A general arm with a spherical wrist (the quartic of table 2.2, type 6) at a pose where two
+/// position solutions merge (q3 moved by Newton until the Jacobian of the wrist centre in
+/// q1, q2, q3 is singular): the quartic has a double root there, which is one solution, not two
+/// a few 1e-9 apart; every solution reproduces the pose.
+#[test]
+fn a_double_root_of_the_quartic_is_one_solution() {
+    let mut rng = Rng(23);
+    let mut checked = 0;
+    for _ in 0..4 {
+        let c = case(spherical_arm(&mut rng, 4), &mut rng);
+        assert!(c.model.steps.iter().any(|s| matches!(s.solve, StepSolve::Roots(_))), "{}", c.robot.name);
+        for _ in 0..5 {
+            let mut q = c.random_q(&mut rng);
+            if !singular_position(&c, &mut q) {
+                continue;
+            }
+            let pose = c.pose(&q);
+            let out = c.solve(&pose);
+            for s in &out.solutions {
+                let err = (c.pose(&s.values) - pose).abs().max();
+                assert!(err < 1e-9, "{:?} misses the pose by {err:e}", s.values);
+            }
+            let near = out.solutions.iter().filter(|s| c.same(&s.values, &q, 1e-6)).count();
+            assert_eq!(near, 1, "q = {q:?}: {:?}", out.solutions);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "only {checked} singular poses");
+}
+
+/// The wrist centre (the origin of frame 4) in frame 0.
+fn centre(c: &Case, q: &[f64]) -> [f64; 3] {
+    let t = plain_0tj(&c.robot, 4, &c.values(q));
+    [t[(0, 3)], t[(1, 3)], t[(2, 3)]]
+}
+
+/// det ∂centre/∂(q1, q2, q3): the columns zk × (centre − ok), zk and ok the axis and origin
+/// of frame k.
+fn position_jacobian_det(c: &Case, q: &[f64]) -> f64 {
+    let p = nalgebra::Vector3::from(centre(c, q));
+    let columns: Vec<nalgebra::Vector3<f64>> = (1..=3)
+        .map(|k| {
+            let t = plain_0tj(&c.robot, k, &c.values(q));
+            let z = nalgebra::Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
+            let o = nalgebra::Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)]);
+            z.cross(&(p - o))
+        })
+        .collect();
+    nalgebra::Matrix3::from_columns(&columns).determinant()
+}
+
+/// Moves q3 (secant steps) until the position Jacobian is singular; false when it does not
+/// converge.
+fn singular_position(c: &Case, q: &mut [f64]) -> bool {
+    let (mut a, mut b) = (q[2], q[2] + 0.1);
+    let f = |x: f64| {
+        let mut p = q.to_vec();
+        p[2] = x;
+        position_jacobian_det(c, &p)
+    };
+    let (mut fa, mut fb) = (f(a), f(b));
+    for _ in 0..60 {
+        if fb.abs() < 1e-15 {
+            q[2] = b;
+            return true;
+        }
+        if fb == fa {
+            return false;
+        }
+        let next = b - fb * (b - a) / (fb - fa);
+        (a, fa, b) = (b, fb, next.clamp(b - 0.5, b + 0.5));
+        fb = f(b);
+    }
+    false
 }

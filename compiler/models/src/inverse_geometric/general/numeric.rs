@@ -10,7 +10,9 @@
 //! 6×3 matrix left when x2 is known; Y by least squares from B Y = A X1, so θ5 = atan2(S5, C5)
 //! and θ6 = atan2(S6, C6); θ4 from (A1-1). Each candidate is polished by Gauss–Newton steps on
 //! the 12 equations of the pose and kept only if [`Problem::u0_at`] reproduces the pose to
-//! 1e-9.
+//! 1e-9. At a singular pose the solutions kept are members of one-parameter families, or a
+//! double root split by rounding: [`family::classify`] reports each family once with its free
+//! joint, and a double root once.
 //!
 //! When Σ is not a regular pencil (A has dependent columns, (A1-17), or B has dependent
 //! columns) the roots of det Σ ≡ 0 are not defined: Σ is then projected on random bases of
@@ -21,9 +23,10 @@
 use nalgebra::{DMatrix, DVector, Matrix4};
 
 use super::super::solve::wrap;
-use super::super::{Problem, Refusal, SAME, Solution, Solutions};
+use super::super::{Problem, Refusal, SAME, Solutions};
 use super::chain::{Chain, joint, pose_matrix, rigid_inverse};
 use super::equations::{Loop, System, X1, basis, monomials, system};
+use super::family;
 use super::pep::{Root, real_eigenvalues};
 
 /// The most poses one call takes (5.5.4: at most 10 points).
@@ -90,10 +93,11 @@ fn solve_pose(
             found.push(q);
         }
     }
-    found.sort_by(|a, b| {
-        a.iter().zip(b).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+    out.solutions = family::classify(chain, &target, found);
+    out.solutions.sort_by(|a, b| {
+        let values = a.values.iter().zip(&b.values).map(|(x, y)| x.total_cmp(y)).find(|o| o.is_ne());
+        values.unwrap_or(std::cmp::Ordering::Equal)
     });
-    out.solutions = found.into_iter().map(|values| Solution { values, free: Vec::new() }).collect();
     if out.solutions.is_empty() {
         out.failed
             .push("det Σ(x1) = 0 (A1-15) has no real root that reproduces the pose: it is out of reach".to_string());
