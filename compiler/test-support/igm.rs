@@ -3,7 +3,7 @@
 //! `robotc_models` closed form into the emitters' [`robotc_codegen::igm::Program`] field by field
 //! (the CLI has its own), the reference answers of `ClosedForm::solve`, and the drivers that
 //! compile and run the generated C, Rust and Python at input points and print, per point, the
-//! count, then per solution its free mask and unknowns.
+//! count and the mask of failed conditions, then per solution its free mask and unknowns.
 
 #![allow(dead_code)]
 
@@ -73,8 +73,15 @@ pub struct Case {
     pub points: Vec<Vec<f64>>,
 }
 
-/// What `ClosedForm::solve` gives at `pt`: per point `count`, then per solution `mask` and
-/// the unknowns.
+/// The mask of the conditions `failed` of `p` (bit k: entry k of `Program::reason_table`).
+pub fn failed_mask(p: &Program<'_>, failed: &[String]) -> u64 {
+    let table = p.conditions();
+    let bit = |t: &String| table.iter().position(|c| c == t).expect("a condition of the program").min(63);
+    failed.iter().fold(0, |m, t| m | 1u64 << bit(t))
+}
+
+/// What `ClosedForm::solve` gives at `pt`: per point `count` and the mask of failed
+/// conditions, then per solution `mask` and the unknowns.
 pub fn expected(case: &Case) -> Vec<Vec<f64>> {
     let p = program(&case.model);
     let inputs = p.inputs();
@@ -83,7 +90,7 @@ pub fn expected(case: &Case) -> Vec<Vec<f64>> {
         .map(|pt| {
             let value = |s: SymbolId| inputs.iter().position(|i| i.symbol == s).map(|k| pt[k]);
             let sols = case.model.solve(&value).expect("the model evaluates");
-            let mut v = vec![sols.solutions.len() as f64];
+            let mut v = vec![sols.solutions.len() as f64, failed_mask(&p, &sols.failed) as f64];
             for s in &sols.solutions {
                 v.push(s.free.iter().map(|&k| (1u32 << k) as f64).sum());
                 v.extend(&s.values);
@@ -98,8 +105,8 @@ fn wrap(x: f64) -> f64 {
     if y <= -std::f64::consts::PI { y + 2.0 * std::f64::consts::PI } else { y }
 }
 
-/// Compares a driver's numbers (per point: count, then per solution mask and unknowns) with the
-/// reference to 1e-9 (revolute unknowns modulo 2π).
+/// Compares a driver's numbers (per point: count and failed conditions, then per solution mask
+/// and unknowns) with the reference to 1e-9 (revolute unknowns modulo 2π).
 pub fn check(lang: &str, text: &str, cases: &[Case]) {
     let got: Vec<f64> = text
         .split_whitespace()
@@ -117,9 +124,10 @@ pub fn check(lang: &str, text: &str, cases: &[Case]) {
                 "{lang}: {} point {k}: {count} solutions, expected {}: {exp:?}",
                 case.model.robot, exp[0]
             );
-            for j in 1..exp.len() {
+            assert_eq!(at(i + 1), exp[1], "{lang}: {} point {k}: the mask of failed conditions", case.model.robot);
+            for j in 2..exp.len() {
                 let (g, e) = (at(i + j), exp[j]);
-                let slot = (j - 1) % (n + 1);
+                let slot = (j - 2) % (n + 1);
                 let d = if slot > 0 && revolute[slot - 1] { wrap(g - e) } else { g - e };
                 assert!(
                     d.abs() <= 1e-9 * e.abs().max(1.0),
@@ -174,7 +182,7 @@ pub fn run_c(cases: &[Case]) -> String {
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             body.push_str(&format!(
-                "    {{\n        const double in[] = {{{}}};\n        double q[{max}][{n}];\n        unsigned m[{max}];\n        int k, j, c = {f}(in, q, m);\n        printf(\"%d\\n\", c);\n        for (k = 0; k < c; k++) {{\n            printf(\"%u\", m[k]);\n            for (j = 0; j < {n}; j++) printf(\" %.17g\", q[k][j]);\n            printf(\"\\n\");\n        }}\n    }}\n",
+                "    {{\n        const double in[] = {{{}}};\n        double q[{max}][{n}];\n        unsigned m[{max}];\n        unsigned long long failed;\n        int k, j, c = {f}(in, q, m, &failed);\n        printf(\"%d %llu\\n\", c, failed);\n        for (k = 0; k < c; k++) {{\n            printf(\"%u\", m[k]);\n            for (j = 0; j < {n}; j++) printf(\" %.17g\", q[k][j]);\n            printf(\"\\n\");\n        }}\n    }}\n",
                 vals.join(", ")
             ));
         }
@@ -220,7 +228,7 @@ pub fn run_rust(cases: &[Case]) -> String {
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             body.push_str(&format!(
-                "    let s = m{i}::{}(&[{}]);\n    println!(\"{{}}\", s.count);\n    for k in 0..s.count {{\n        print!(\"{{}}\", s.free[k]);\n        for v in s.q[k] {{\n            print!(\" {{v:e}}\");\n        }}\n        println!();\n    }}\n",
+                "    let s = m{i}::{}(&[{}]);\n    println!(\"{{}} {{}}\", s.count, s.failed);\n    for k in 0..s.count {{\n        print!(\"{{}}\", s.free[k]);\n        for v in s.q[k] {{\n            print!(\" {{v:e}}\");\n        }}\n        println!();\n    }}\n",
                 src.function,
                 vals.join(", ")
             ));
@@ -245,7 +253,7 @@ pub fn run_python(cases: &[Case]) -> String {
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             drv.push_str(&format!(
-                "s = m{i}.{}({})\nprint(len(s))\nfor q, f in s:\n    print(f, *[repr(v) for v in q])\n",
+                "s = m{i}.{}({})\nprint(len(s), s.failed)\nfor q, f in s:\n    print(f, *[repr(v) for v in q])\n",
                 src.function,
                 vals.join(", ")
             ));

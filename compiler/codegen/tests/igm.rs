@@ -381,7 +381,9 @@ fn cases() -> Vec<Case> {
             })
             .collect();
         v.push(point(&p, &mut rng, &[("PX", 2.0), ("PY", 0.1), ("L1", 0.9), ("L2", 0.4)]));
-        v.push(point(&p, &mut rng, &[("PX", 0.4), ("PY", 0.1), ("L1", 0.0), ("L2", 0.4)]));
+        // L1 = 0 where W1 is 0/0 (NaN in every language: Python has no IEEE ±∞ for x/0, module docs of
+        // `igm::python`): the guard holds, the nonzero check fails
+        v.push(point(&p, &mut rng, &[("PX", 0.4), ("PY", 0.0), ("L1", 0.0), ("L2", 0.4)]));
         v
     };
     out.push(Case { model: m, points: pts });
@@ -510,7 +512,7 @@ fn rust_no_std_compiles_and_matches_the_model() {
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             body.push_str(&format!(
-                "    let s = robotc_igm_no_std::m{i}::{}(&[{}]);\n    println!(\"{{}}\", s.count);\n    for k in 0..s.count {{\n        print!(\"{{}}\", s.free[k]);\n        for v in s.q[k] {{\n            print!(\" {{v:e}}\");\n        }}\n        println!();\n    }}\n",
+                "    let s = robotc_igm_no_std::m{i}::{}(&[{}]);\n    println!(\"{{}} {{}}\", s.count, s.failed);\n    for k in 0..s.count {{\n        print!(\"{{}}\", s.free[k]);\n        for v in s.q[k] {{\n            print!(\" {{v:e}}\");\n        }}\n        println!();\n    }}\n",
                 src.function,
                 vals.join(", ")
             ));
@@ -545,7 +547,7 @@ fn octave_runs_and_matches_the_model() {
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             drv.push_str(&format!(
-                "[q, c, f] = {}({});\nprintf(\"%d\\n\", c);\nfor k = 1:c\n  printf(\"%d\", f(k));\n  printf(\" %.17g\", q(k, :));\n  printf(\"\\n\");\nend\n",
+                "[q, c, f, failed] = {}({});\nprintf(\"%d %d\\n\", c, failed);\nfor k = 1:c\n  printf(\"%d\", f(k));\n  printf(\" %.17g\", q(k, :));\n  printf(\"\\n\");\nend\n",
                 src.function,
                 vals.join(", ")
             ));
@@ -573,7 +575,7 @@ fn fortran_compiles_and_matches_the_model() {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v).replace('e', "d")).collect();
             let vals = if vals.is_empty() { "0.0d0".to_string() } else { vals.join(", &\n      ") };
             body.push_str(&format!(
-                "  block\n    real(8) :: q({max}, {n})\n    integer :: f({max})\n    call {}([ &\n      {vals}], q, c, f)\n    write(*, '(i0)') c\n    do k = 1, c\n      write(*, '(i0, *(1x, es25.17))') f(k), q(k, :)\n    end do\n  end block\n",
+                "  block\n    real(8) :: q({max}, {n})\n    integer :: f({max})\n    integer(8) :: failed\n    call {}([ &\n      {vals}], q, c, f, failed)\n    write(*, '(i0, 1x, i0)') c, failed\n    do k = 1, c\n      write(*, '(i0, *(1x, es25.17))') f(k), q(k, :)\n    end do\n  end block\n",
                 src.function
             ));
         }
@@ -602,7 +604,7 @@ fn julia_runs_and_matches_the_model() {
         for pt in &case.points {
             let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
             drv.push_str(&format!(
-                "r = {}({})\nprintln(r.count)\nfor k in 1:r.count\n    println(join([string(Int(r.free[k])); [repr(v) for v in r.q[k, :]]], \" \"))\nend\n",
+                "r = {}({})\nprintln(r.count, \" \", Int(r.failed))\nfor k in 1:r.count\n    println(join([string(Int(r.free[k])); [repr(v) for v in r.q[k, :]]], \" \"))\nend\n",
                 src.function,
                 vals.join(", ")
             ));
@@ -618,37 +620,42 @@ fn julia_runs_and_matches_the_model() {
 #[test]
 fn the_listing_states_every_step_branch_condition_and_the_operation_count() {
     for case in cases() {
-        let p = program(&case.model);
-        let text = igm::listing::emit(&p);
-        for (k, st) in p.steps.iter().enumerate() {
-            let head = format!("(* Step {}: ", k + 1);
-            let line = text.lines().find(|l| l.starts_with(&head)).unwrap_or_else(|| panic!("no {head}\n{text}"));
-            assert!(line.contains(&st.equation.name()), "{line}");
-            assert!(text.contains(&format!("(* from {} *)", st.source)), "{text}");
-            for g in &st.guards {
-                assert!(text.contains(&g.text), "{text}");
-            }
-            if let Some(f) = &st.free {
-                assert!(text.contains(&f.text), "{text}");
-            }
-            match &st.solve {
-                igm::Solve::Branches(bs) => {
-                    for b in bs {
-                        assert!(text.contains(&format!("(* branch {}", b.label)), "{text}");
-                        for (&u, &v) in st.solves.iter().zip(&b.values) {
-                            assert!(text.contains(&format!("{}={}", p.unknowns[u].name, p.graph.display(v))), "{text}");
-                        }
+        let text = igm::listing::emit(&program(&case.model));
+        program(&case.model).with_shared(|p| listing_states(p, &text));
+    }
+}
+
+/// The listing `text` of the shared program `p` states its steps, conditions, branches and
+/// operation count.
+fn listing_states(p: &Program<'_>, text: &str) {
+    for (k, st) in p.steps.iter().enumerate() {
+        let head = format!("(* Step {}: ", k + 1);
+        let line = text.lines().find(|l| l.starts_with(&head)).unwrap_or_else(|| panic!("no {head}\n{text}"));
+        assert!(line.contains(&st.equation.name()), "{line}");
+        assert!(text.contains(&format!("(* from {} *)", st.source)), "{text}");
+        for g in &st.guards {
+            assert!(text.contains(&g.text), "{text}");
+        }
+        if let Some(f) = &st.free {
+            assert!(text.contains(&f.text), "{text}");
+        }
+        match &st.solve {
+            igm::Solve::Branches(bs) => {
+                for b in bs {
+                    assert!(text.contains(&format!("(* branch {}", b.label)), "{text}");
+                    for (&u, &v) in st.solves.iter().zip(&b.values) {
+                        assert!(text.contains(&format!("{}={}", p.unknowns[u].name, p.graph.display(v))), "{text}");
                     }
                 }
-                igm::Solve::Roots(r) => {
-                    assert!(text.contains(&format!("{} = each real root of", p.graph.symbol_info(r.root).name)))
-                }
+            }
+            igm::Solve::Roots(r) => {
+                assert!(text.contains(&format!("{} = each real root of", p.graph.symbol_info(r.root).name)))
             }
         }
-        let count = robotc_symbolic::count_ops_tree(p.graph, &p.expressions());
-        assert!(text.contains(&count.to_string()), "{text}");
-        assert!(text.contains("Number of operations : "), "{text}");
     }
+    let count = robotc_symbolic::count_ops_tree(p.graph, &p.expressions());
+    assert!(text.contains(&count.to_string()), "{text}");
+    assert!(text.contains("Number of operations : "), "{text}");
 }
 
 #[test]
@@ -673,4 +680,184 @@ fn json_holds_the_structure() {
             }
         }
     }
+}
+
+// ---- the reasons of empty answers ------------------------------------------------------------
+
+/// Per point of every case, the reason `ClosedForm::solve` gives (`-` when there are solutions),
+/// after checking that the programs' table of conditions is the models' and that the text rule
+/// of the emitters gives the same words from the mask.
+fn reasons(cases: &[Case]) -> String {
+    let mut out = String::new();
+    for case in cases {
+        let p = program(&case.model);
+        assert_eq!(p.conditions(), case.model.conditions(), "{}: the table of conditions", case.model.robot);
+        let inputs = p.inputs();
+        for pt in &case.points {
+            let value = |s: robotc_symbolic::SymbolId| inputs.iter().position(|i| i.symbol == s).map(|k| pt[k]);
+            let sols = case.model.solve(&value).expect("the model evaluates");
+            let mask = support::failed_mask(&p, &sols.failed);
+            let text = igm::reasons::reason_text(&p.reason_table(), sols.solutions.len(), mask);
+            assert_eq!(text, sols.reason(), "{}: the reason from the mask", case.model.robot);
+            out.push_str(text.as_deref().unwrap_or("-"));
+            out.push('\n');
+        }
+    }
+    assert!(out.lines().any(|l| l.starts_with("no solution: ")), "some point fails a condition:\n{out}");
+    out
+}
+
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn python_reasons_are_the_models() {
+    let cases = cases();
+    let dir = temp_dir("python_reasons");
+    let mut drv = String::from("import sys\nsys.path.insert(0, '.')\n");
+    for (i, case) in cases.iter().enumerate() {
+        let src = igm::python::emit(&program(&case.model));
+        std::fs::write(dir.join(format!("m{i}.py")), &src.text).unwrap();
+        drv.push_str(&format!("import m{i}\n"));
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            drv.push_str(&format!("print(m{i}.{}({}).reason() or '-')\n", src.function, vals.join(", ")));
+        }
+    }
+    std::fs::write(dir.join("driver.py"), drv).unwrap();
+    assert_eq!(run(&dir, "python3", &["driver.py"]), reasons(&cases));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_gcc), ignore = "gcc is not on PATH")]
+fn c_reasons_are_the_models() {
+    let cases = cases();
+    let dir = temp_dir("c_reasons");
+    let (mut drv, mut body, mut files) = (String::from("#include <stdio.h>\n"), String::new(), Vec::new());
+    for case in &cases {
+        let p = program(&case.model);
+        let code = igm::c::emit(&p);
+        std::fs::write(dir.join(&code.header_name), &code.header).unwrap();
+        std::fs::write(dir.join(&code.source_name), &code.source).unwrap();
+        files.push(code.source_name.clone());
+        drv.push_str(&format!("#include \"{}\"\n", code.header_name));
+        let (f, n, max) = (&code.function, p.unknowns.len(), p.max_solutions());
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            body.push_str(&format!(
+                "    {{\n        const double in[] = {{{}}};\n        double q[{max}][{n}];\n        unsigned m[{max}];\n        unsigned long long failed;\n        char text[400], small[8];\n        int c = {f}(in, q, m, &failed);\n        int len = {f}_reason(c, failed, text, sizeof text);\n        if ({f}_reason(c, failed, small, sizeof small) != len || (len > 0 && small[7] != '\\0')) return 1;\n        puts(c > 0 ? \"-\" : text);\n    }}\n",
+                vals.join(", ")
+            ));
+        }
+    }
+    drv.push_str(&format!("\nint main(void)\n{{\n{body}    return 0;\n}}\n"));
+    std::fs::write(dir.join("driver.c"), drv).unwrap();
+    let mut args = vec!["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o", "driver", "driver.c"];
+    args.extend(files.iter().map(String::as_str));
+    args.push("-lm");
+    run(&dir, "gcc", &args);
+    assert_eq!(run(&dir, "./driver", &[]), reasons(&cases));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_rustc), ignore = "rustc is not on PATH")]
+fn rust_reasons_are_the_models() {
+    let cases = cases();
+    let dir = temp_dir("rust_reasons");
+    let (mut main, mut body) = (String::new(), String::new());
+    for (i, case) in cases.iter().enumerate() {
+        let src = igm::rust::emit(&program(&case.model), robotc_codegen::rust::RustMath::Std);
+        std::fs::write(dir.join(format!("m{i}.rs")), &src.text).unwrap();
+        main.push_str(&format!("#[path = \"m{i}.rs\"]\nmod m{i};\n"));
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            body.push_str(&format!(
+                "    println!(\"{{}}\", m{i}::{}(&[{}]).reason().unwrap_or_else(|| \"-\".to_string()));\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    main.push_str(&format!("\nfn main() {{\n{body}}}\n"));
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    run(&dir, "rustc", &["--edition", "2021", "-D", "warnings", "-o", "main", "main.rs"]);
+    assert_eq!(run(&dir, "./main", &[]), reasons(&cases));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+#[cfg_attr(not(have_octave), ignore = "octave is not on PATH (CI installs it)")]
+fn octave_reasons_are_the_models() {
+    let cases = cases();
+    let dir = temp_dir("octave_reasons");
+    let mut drv = String::new();
+    for case in &cases {
+        let src = igm::matlab::emit(&program(&case.model));
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        for pt in &case.points {
+            let vals: Vec<String> = pt.iter().map(|v| lit(*v)).collect();
+            drv.push_str(&format!(
+                "[q, c, f, failed, reason] = {}({});\nif c > 0\n  reason = '-';\nend\nprintf(\"%s\\n\", reason);\n",
+                src.function,
+                vals.join(", ")
+            ));
+        }
+    }
+    std::fs::write(dir.join("driver.m"), drv).unwrap();
+    let out = run(&dir, "octave", &["--no-gui", "--quiet", "--no-init-file", "driver.m"]);
+    assert_eq!(out, reasons(&cases));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+// ---- numpy and the Julia syntax ----------------------------------------------------------------
+
+#[test]
+#[cfg_attr(not(have_numpy), ignore = "python3 cannot import numpy (CI installs it from PyPI)")]
+fn numpy_over_arrays_of_poses_matches_the_model() {
+    let cases = cases();
+    let dir = temp_dir("igm_numpy");
+    let mut drv = String::from("import sys\nsys.path.insert(0, '.')\nimport numpy as np\n");
+    for (i, case) in cases.iter().enumerate() {
+        let p = program(&case.model);
+        let src = igm::python::emit_numpy(&p);
+        std::fs::write(dir.join(format!("m{i}.py")), &src.text).unwrap();
+        drv.push_str(&format!("import m{i}\n"));
+        // every input an array over the points, shaped (2, m/2) when m is even: the broadcast keeps S
+        let columns: Vec<String> = (0..p.inputs().len())
+            .map(|k| {
+                let v: Vec<String> = case.points.iter().map(|pt| lit(pt[k])).collect();
+                format!("np.array([{}])", v.join(", "))
+            })
+            .collect();
+        let shape = if case.points.len() % 2 == 0 { format!("(2, {})", case.points.len() / 2) } else { "(-1,)".into() };
+        drv.push_str(&format!(
+            "args = [a.reshape({shape}) for a in ({},)]\nq, count, free, failed = m{i}.{}(*args)\nassert count.shape == args[0].shape and q.shape == args[0].shape + (m{i}.MAX_SOLUTIONS, len(m{i}.UNKNOWNS))\nq, count, free, failed = q.reshape((-1,) + q.shape[-2:]), count.ravel(), free.reshape(-1, free.shape[-1]), failed.ravel()\nfor i in range(count.size):\n    print(count[i], failed[i])\n    for k in range(count[i]):\n        print(free[i, k], *[repr(float(v)) for v in q[i, k]])\n    assert not np.any(q[i, count[i]:]) and not np.any(free[i, count[i]:])\n",
+            columns.join(", "),
+            src.function
+        ));
+    }
+    std::fs::write(dir.join("driver.py"), drv).unwrap();
+    check("numpy", &run(&dir, "python3", &["driver.py"]), &cases);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Where no Julia compiler exists (Debian ships none), the emitted Julia is parsed by
+/// tree-sitter's Julia grammar (PyPI `tree-sitter-julia`), as `emit.rs` does for the other
+/// models: no ERROR or MISSING node anywhere, and the parser rejects a broken file.
+#[test]
+#[cfg_attr(not(have_tree_sitter_julia), ignore = "python3 cannot import tree_sitter_julia (CI installs it from PyPI)")]
+fn julia_parses_with_tree_sitter_if_installed() {
+    let dir = temp_dir("igm_julia_ts");
+    let mut files = Vec::new();
+    for case in cases() {
+        let src = igm::julia::emit(&program(&case.model));
+        std::fs::write(dir.join(&src.file_name), &src.text).unwrap();
+        files.push(src.file_name);
+    }
+    std::fs::write(dir.join("broken.jl"), "function f(x)\n    y = (x +\nend\n").unwrap();
+    std::fs::write(dir.join("check.py"), include_str!("support/julia_parse.py")).unwrap();
+    let mut args = vec!["check.py"];
+    args.extend(files.iter().map(String::as_str));
+    run(&dir, "python3", &args);
+    let _ = std::fs::remove_dir_all(&dir);
 }

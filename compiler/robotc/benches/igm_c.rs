@@ -68,7 +68,7 @@ int main(void) {
         @IGM@_defaults(iin[i]);
         @FILL_IGM@
         {
-            const int c = @IGM@(iin[i], q, mask);
+            const int c = @IGM@(iin[i], q, mask, NULL);
             double best = 1e300;
             for (k = 0; k < c; k++) {
                 double e = 0.0;
@@ -88,7 +88,7 @@ int main(void) {
     for (k = 0; k < REPEATS; k++) {
         double t0 = now();
         for (i = 0; i < BATCH; i++) {
-            sink += @IGM@(iin[i % K], q, mask);
+            sink += @IGM@(iin[i % K], q, mask, NULL);
             sink += q[0][0];
         }
         double t1 = now();

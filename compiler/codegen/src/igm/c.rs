@@ -4,17 +4,23 @@
 //! #define RX90_pau_MAX 8      /* the bound on the solutions */
 //! #define RX90_pau_N 6        /* the unknowns */
 //! #define RX90_pau_INPUTS 14  /* SX … PZ, then the known joints and parameters */
-//! int RX90_pau(const double in[14], double q[8][6], unsigned free_mask[8]);
+//! #define RX90_pau_CONDITIONS 9 /* the conditions that can fail */
+//! extern const char *const RX90_pau_conditions[RX90_pau_CONDITIONS + 1];
+//! int RX90_pau(const double in[14], double q[8][6], unsigned free_mask[8], unsigned long long *failed);
+//! int RX90_pau_reason(int count, unsigned long long failed, char *text, size_t size);
 //! void RX90_pau_defaults(double in[14]);
 //! ```
 //!
 //! The function returns the number of solutions, stored in `q[0..count)`, with the mask of
-//! their free joints (module docs of [`super`]). No globals, no allocation, `<math.h>` only;
+//! their free joints, and sets `*failed` (unless `failed` is NULL) to the mask of the
+//! conditions that failed on some path; `_reason` writes the reason of an empty answer
+//! (module docs of [`super::reasons`]) as `snprintf` would. No globals, no allocation, `<math.h>` only;
 //! the real roots, the wrapping to (−π, π] and the tests are `static` routines of the source.
 //! Compiles with `-std=c99 -Wall -Wextra -Werror -pedantic`; the header has `extern "C"` for
 //! C++.
 
 use super::plan::{Cond, Lit, Plan, Stmt, plan};
+use super::reasons::quoted;
 use super::{Program, SAME, TOLERANCE};
 use crate::c::{CPP_CLOSE, CPP_OPEN};
 use crate::expr::{Lang, Printer};
@@ -135,6 +141,19 @@ static double robotc_wrap(double x)
 
 ";
 
+/// Appending to the reason's text.
+const REASON: &str = "/* Appends s to text (size bytes, kept terminated); *n counts the bytes the whole text needs. */
+static void robotc_put(char *text, size_t size, size_t *n, const char *s)
+{
+    for (; *s != '\\0'; s++) {
+        if (*n + 1 < size) text[*n] = *s;
+        (*n)++;
+    }
+    if (size > 0) text[*n < size ? *n : size - 1] = '\\0';
+}
+
+";
+
 /// A generated header and source.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CCode {
@@ -213,6 +232,7 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, cx: &Ctx<'_>) {
                 s.push_str(&format!("{ind}}}\n"));
             }
             Stmt::Continue => s.push_str(&format!("{ind}continue;\n")),
+            Stmt::Fail(bit) => s.push_str(&format!("{ind}robotc_failed |= {bit}ULL;\n")),
             Stmt::Leaf(masks) => leaf(s, masks, &ind, cx),
         }
     }
@@ -247,6 +267,20 @@ fn leaf(s: &mut String, masks: &[String], ind: &str, cx: &Ctx<'_>) {
     s.push_str(&format!("{ind}        robotc_count++;\n{ind}    }}\n{ind}}}\n"));
 }
 
+/// The table of conditions and the `_reason` function ([`super::reasons`]).
+fn reason_function(function: &str, table: &[String]) -> String {
+    let mut s = format!("const char *const {function}_conditions[{function}_CONDITIONS + 1] = {{\n");
+    for t in table {
+        s.push_str(&format!("    {},\n", quoted(t, false)));
+    }
+    s.push_str("    NULL\n};\n\n");
+    s.push_str(REASON);
+    s.push_str(&format!(
+        "int {function}_reason(int count, unsigned long long failed, char *text, size_t size)\n{{\n    size_t n = 0;\n    int k, first = 1;\n    if (size > 0) text[0] = '\\0';\n    if (count > 0) return 0;\n    for (k = 0; k < {function}_CONDITIONS; k++) {{\n        if (!((failed >> k) & 1ULL)) continue;\n        robotc_put(text, size, &n, first ? \"no solution: \" : \"; \");\n        robotc_put(text, size, &n, {function}_conditions[k]);\n        first = 0;\n    }}\n    robotc_put(text, size, &n, first ? \"no branch gives a solution\" : \" fails\");\n    return (int)n;\n}}\n\n"
+    ));
+    s
+}
+
 /// The C header and source of `p`.
 pub fn emit(p: &Program<'_>) -> CCode {
     let function = p.base_name();
@@ -266,6 +300,8 @@ pub fn emit(p: &Program<'_>) -> CCode {
         "pow",
         "robotc_c",
         "robotc_bracket",
+        "robotc_put",
+        "failed",
     ]);
     let mut namer = Namer::new(&reserved, false);
     let plan = plan(p, &mut namer);
@@ -281,10 +317,18 @@ pub fn emit(p: &Program<'_>) -> CCode {
     }
     h.push_str(" */\n");
     let guard = format!("ROBOTC_{upper}_H");
-    h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n{CPP_OPEN}"));
+    h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n#include <stddef.h>\n\n{CPP_OPEN}"));
     h.push_str(&format!("/* The bound on the solutions, the unknowns, the inputs. */\n#define {function}_MAX {max}\n#define {function}_N {n}\n#define {function}_INPUTS {nin}\n\n"));
+    let table = p.reason_table();
     h.push_str(&format!(
-        "/* Every solution at the inputs `in` (the list above): the unknowns of solution k in q[k], the\n   mask of its free joints in free_mask[k]; returns the number of solutions (0: out of reach). */\nint {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}]);\n\n"
+        "/* The conditions that can fail (bit k of the mask `failed`: entry k); NULL-terminated. */\n#define {function}_CONDITIONS {}\nextern const char *const {function}_conditions[{function}_CONDITIONS + 1];\n\n",
+        table.len()
+    ));
+    h.push_str(&format!(
+        "/* Every solution at the inputs `in` (the list above): the unknowns of solution k in q[k], the\n   mask of its free joints in free_mask[k]; *failed (unless NULL) the mask of the conditions that\n   failed on some path; returns the number of solutions (0: out of reach). */\nint {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}], unsigned long long *failed);\n\n"
+    ));
+    h.push_str(&format!(
+        "/* The reason of an answer of `count` solutions and mask `failed`, as `robotc eval` words it\n   (empty when count > 0), into text (size bytes, always terminated); returns its length. */\nint {function}_reason(int count, unsigned long long failed, char *text, size_t size);\n\n"
     ));
     let given = crate::defaults::with_values(&inputs);
     h.push_str(&format!(
@@ -313,10 +357,11 @@ pub fn emit(p: &Program<'_>) -> CCode {
         s.push_str(&format!("    in[{k}] = {}; /* {} */\n", crate::defaults::literal(x), inputs[k].name));
     }
     s.push_str("}\n\n");
+    s.push_str(&reason_function(&function, &table));
     s.push_str(&format!(
-        "int {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}])\n{{\n"
+        "int {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}], unsigned long long *failed)\n{{\n"
     ));
-    s.push_str("    int robotc_count = 0;\n");
+    s.push_str("    int robotc_count = 0;\n    unsigned long long robotc_failed = 0;\n");
     for x in &plan.reals {
         s.push_str(&format!("    double {x} = 0.0;\n"));
     }
@@ -336,6 +381,6 @@ pub fn emit(p: &Program<'_>) -> CCode {
     for x in &plan.unread {
         s.push_str(&format!("    (void){x};\n"));
     }
-    s.push_str("    return robotc_count;\n}\n");
+    s.push_str("    if (failed) *failed = robotc_failed;\n    return robotc_count;\n}\n");
     CCode { header_name, header: h, source_name: format!("{function}.c"), source: s, function }
 }

@@ -1,7 +1,10 @@
 //! Fortran 90: a module `{robot}_{model}_mod` with one public subroutine
-//! `{robot}_{model}(inp, q, nsol, free)`: `real(8), intent(in) :: inp(NIN)` (the inputs in the
-//! order of the comment block), `real(8), intent(out) :: q(MAX, N)`, `integer, intent(out) ::
-//! nsol, free(MAX)` (the masks of the free joints; module docs of [`super`]). The wrapping and
+//! `{robot}_{model}(inp, q, nsol, free, failed)`: `real(8), intent(in) :: inp(NIN)` (the inputs
+//! in the order of the comment block), `real(8), intent(out) :: q(MAX, N)`, `integer,
+//! intent(out) :: nsol, free(MAX)` (the masks of the free joints; module docs of [`super`]),
+//! `integer(8), intent(out) :: failed`, the mask of the conditions that failed on some path
+//! (bit k: entry k + 1 of the public parameter `{robot}_{model}_conditions`, the texts padded
+//! with blanks; [`super::reasons`]). The wrapping and
 //! the real roots are module procedures.
 
 use super::plan::{Cond, Lit, Plan, Stmt, plan};
@@ -238,6 +241,7 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, cx: &Ctx<'_>) {
                 s.push_str(&format!("{ind}end do\n"));
             }
             Stmt::Continue => s.push_str(&format!("{ind}cycle\n")),
+            Stmt::Fail(bit) => s.push_str(&format!("{ind}failed = ibset(failed, {})\n", bit.trailing_zeros())),
             Stmt::Leaf(masks) => leaf(s, masks, &ind, cx),
         }
     }
@@ -271,6 +275,28 @@ fn leaf(s: &mut String, masks: &[String], ind: &str, cx: &Ctx<'_>) {
     s.push_str(&format!("{ind}    free(nsol) = {mask}\n{ind}  end if\n{ind}end if\n"));
 }
 
+/// The parameter `name`: the table of conditions, each text padded to the longest (in bytes),
+/// a long one split into concatenated pieces.
+fn conditions(name: &str, table: &[String]) -> String {
+    let len = table.iter().map(String::len).max().unwrap_or(0).max(1);
+    let piece = |t: &str| {
+        let mut parts: Vec<String> = Vec::new();
+        let mut cur = String::new();
+        for c in t.chars() {
+            if cur.len() + c.len_utf8() > 80 {
+                parts.push(std::mem::take(&mut cur));
+            }
+            cur.push(c);
+        }
+        parts.push(cur);
+        let parts: Vec<String> = parts.iter().map(|p| format!("\"{}\"", p.replace('"', "\"\""))).collect();
+        parts.join(" // &\n      ")
+    };
+    let items: Vec<String> = table.iter().map(|t| format!("    {}", piece(t))).collect();
+    let body = if items.is_empty() { String::new() } else { format!(" &\n{} &\n   ", items.join(", &\n")) };
+    format!("  character(len={len}), parameter :: {name}({}) = [character(len={len}) ::{body}]\n", table.len())
+}
+
 /// The module (`{robot}_{model}.f90`); `function` is the subroutine.
 pub fn emit(prog: &Program<'_>) -> Source {
     let function = prog.base_name();
@@ -284,6 +310,8 @@ pub fn emit(prog: &Program<'_>) -> Source {
         "q",
         "nsol",
         "free",
+        "failed",
+        "ibset",
         "robotc_horner",
         "robotc_bracket",
     ]);
@@ -317,12 +345,13 @@ pub fn emit(prog: &Program<'_>) -> Source {
     s.push_str(&format!("module {module}\n"));
     s.push_str("  use, intrinsic :: ieee_arithmetic, only: ieee_is_finite, ieee_value, ieee_positive_inf\n");
     s.push_str("  implicit none\n  private\n");
-    s.push_str(&format!("  public :: {function}\n"));
+    s.push_str(&format!("  public :: {function}, {function}_conditions\n"));
+    s.push_str(&conditions(&format!("{function}_conditions"), &prog.reason_table()));
     s.push_str("  real(8), parameter :: robotc_pi = 3.141592653589793d0\n");
     s.push_str(&format!("  real(8), parameter :: TOLERANCE = {}, SAME = {}\ncontains\n\n", cx.tol, cx.same));
-    s.push_str(&format!("  subroutine {function}(inp, q, nsol, free)\n"));
+    s.push_str(&format!("  subroutine {function}(inp, q, nsol, free, failed)\n"));
     s.push_str(&format!("    real(8), intent(in) :: inp({nin})\n    real(8), intent(out) :: q({max}, {n})\n"));
-    s.push_str(&format!("    integer, intent(out) :: nsol, free({max})\n"));
+    s.push_str(&format!("    integer, intent(out) :: nsol, free({max})\n    integer(8), intent(out) :: failed\n"));
     for x in &plan.reals {
         s.push_str(&format!("    real(8) :: {x}\n"));
     }
@@ -333,7 +362,7 @@ pub fn emit(prog: &Program<'_>) -> Source {
         s.push_str(&format!("    integer :: {x}\n"));
     }
     s.push_str("    integer :: robotc_j\n    logical :: robotc_new\n");
-    s.push_str("    q = 0.0d0\n    free = 0\n    nsol = 0\n");
+    s.push_str("    q = 0.0d0\n    free = 0\n    nsol = 0\n    failed = 0_8\n");
     for x in &plan.reals {
         s.push_str(&format!("    {x} = 0.0d0\n"));
     }

@@ -13,13 +13,17 @@
 //!              "free": {"zero": [tree], "unknown": "t4", "text": "..."} | null,
 //!              "branches": [{"label": "+", "nonzero": [{"expr": tree, "text": "..."}], "values": [tree]}]
 //!              | "roots": {"coefficients": [tree], "root": "x1", "half_angle": true, "nonzero": [...], "values": [tree]}}],
-//!   "notes": ["..."], "ops": {"add": …, "mul": …, …} }
+//!   "conditions": ["..."], "notes": ["..."], "ops": {"add": …, "mul": …, …} }
 //! ```
+//!
+//! `conditions` is the table of the mask of failed conditions (bit k: entry k,
+//! [`super::reasons`]); `ops` counts the operations of the generated code (the program with its
+//! work shared, [`Program::operation_count`]).
 //!
 //! Trees are those of [`crate::json`]; a symbol's `"ref"` is `"input"`, `"computed"` (the
 //! preamble, an intermediate, a root) or `"unknown"`.
 
-use robotc_symbolic::{ExprId, SymbolId, count_ops_tree};
+use robotc_symbolic::{ExprId, SymbolId};
 use serde_json::{Value, json};
 
 use super::{Equation, Program, Solve};
@@ -106,8 +110,9 @@ pub fn to_value(p: &Program<'_>) -> Value {
         "unknowns": p.unknowns.iter().map(|u| json!({"name": u.name, "prismatic": u.prismatic})).collect::<Vec<_>>(),
         "preamble": p.preamble.iter().map(named).collect::<Vec<_>>(),
         "steps": steps,
+        "conditions": p.reason_table(),
         "notes": p.notes,
-        "ops": ops(&count_ops_tree(g, &p.expressions())),
+        "ops": ops(&p.operation_count()),
     })
 }
 

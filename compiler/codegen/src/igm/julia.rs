@@ -1,10 +1,14 @@
 //! Julia: a function taking the inputs as positional arguments (the trailing ones with a
 //! default are optional) and returning the `NamedTuple` `(q = Matrix MAX×N, count = Int, free =
-//! Vector{UInt32})`: the solutions in `q[1:count, :]`, the masks of their free joints in
-//! `free[1:count]` (module docs of [`super`]). The wrapping and the real roots are functions of
+//! Vector{UInt32}, failed = UInt64, reason)`: the solutions in `q[1:count, :]`, the masks of
+//! their free joints in `free[1:count]` (module docs of [`super`]), the mask of the conditions
+//! that failed on some path (bit k: entry k + 1 of `{robot}_{model}_robotc_conditions`) and the
+//! reason of an empty answer as `robotc eval` words it (`nothing` when count > 0;
+//! [`super::reasons`]). The wrapping and the real roots are functions of
 //! the file, named after the model so that several files can be included together.
 
 use super::plan::{Cond, Lit, Plan, Stmt, plan};
+use super::reasons::quoted;
 use super::{Program, SAME, TOLERANCE};
 use crate::Source;
 use crate::expr::{Lang, Printer};
@@ -20,6 +24,14 @@ function PREFIX_wrap(x)
     end
     y -= pi
     return y <= -pi ? y + 2.0 * pi : y
+end
+";
+
+const REASON: &str = "
+\"The reason of an empty answer whose mask of failed conditions is `failed`, as `robotc eval` words it.\"
+function PREFIX_reason(failed)
+    texts = [t for (k, t) in enumerate(PREFIX_conditions) if (failed >> (k - 1)) & 1 == 1]
+    return isempty(texts) ? \"no branch gives a solution\" : \"no solution: \" * join(texts, \"; \") * \" fails\"
 end
 ";
 
@@ -196,6 +208,7 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &P
                 s.push_str(&format!("{ind}end\n"));
             }
             Stmt::Continue => s.push_str(&format!("{ind}continue\n")),
+            Stmt::Fail(bit) => s.push_str(&format!("{ind}failed |= UInt64({bit})\n")),
             Stmt::Leaf(masks) => {
                 let u = &plan.unknowns;
                 let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
@@ -242,6 +255,10 @@ pub fn emit(prog: &Program<'_>) -> Source {
         "zeros",
         "UInt32",
         "Float64",
+        "UInt64",
+        "failed",
+        "reason",
+        "nothing",
     ]);
     let mut namer = Namer::new(&reserved, false);
     let plan = plan(prog, &mut namer);
@@ -256,7 +273,9 @@ pub fn emit(prog: &Program<'_>) -> Source {
     s.push_str("\"\"\"\n");
     let params = crate::defaults::arguments(&inputs, &plan.inputs);
     s.push_str(&format!("function {function}({})\n", params.join(", ")));
-    s.push_str(&format!("    q = zeros({max}, {n})\n    free = zeros(UInt32, {max})\n    count = 0\n"));
+    s.push_str(&format!(
+        "    q = zeros({max}, {n})\n    free = zeros(UInt32, {max})\n    count = 0\n    failed = UInt64(0)\n"
+    ));
     for x in &plan.reals {
         s.push_str(&format!("    {x} = 0.0\n"));
     }
@@ -267,7 +286,12 @@ pub fn emit(prog: &Program<'_>) -> Source {
         s.push_str(&format!("    {x} = Float64[]\n"));
     }
     block(&mut s, &plan.body, 1, &p, &plan, &prefix);
-    s.push_str("    return (q = q, count = count, free = free)\nend\n");
+    s.push_str(&format!(
+        "    reason = count > 0 ? nothing : {prefix}_reason(failed)\n    return (q = q, count = count, free = free, failed = failed, reason = reason)\nend\n"
+    ));
+    let table: Vec<String> = prog.reason_table().iter().map(|t| quoted(t, true)).collect();
+    s.push_str(&format!("\n\"The conditions that can fail: bit k of `failed` is entry k + 1.\"\nconst {prefix}_conditions = String[{}]\n", table.join(", ")));
+    s.push_str(&REASON.replace("PREFIX", &prefix));
     s.push_str(&WRAP.replace("PREFIX", &prefix));
     if plan.has_roots {
         s.push_str(

@@ -21,8 +21,12 @@ use robotc_symbolic::count_ops_tree;
 
 use super::{Program, Solve};
 
-/// The listing text.
+/// The listing text, of the program with its work shared ([`super::share`]).
 pub fn emit(p: &Program<'_>) -> String {
+    p.with_shared(text)
+}
+
+fn text(p: &Program<'_>) -> String {
     let g = p.graph;
     let mut s = String::new();
     let inputs = p.inputs();

@@ -1,6 +1,9 @@
 //! MATLAB / Octave: a function file `{robot}_{model}.m`,
-//! `function [q, count, free] = RX90_pau(SX, SY, …, D3)`: `q` is MAX×N (the rows after `count`
-//! zero), `free` MAX×1, the masks of the free joints (module docs of [`super`]). The wrapping
+//! `function [q, count, free, failed, reason] = RX90_pau(SX, SY, …, D3)`: `q` is MAX×N (the
+//! rows after `count` zero), `free` MAX×1, the masks of the free joints (module docs of
+//! [`super`]); `failed` (`uint64`) the mask of the conditions that failed on some path, and
+//! `reason` the reason of an empty answer as `robotc eval` words it (`''` when count > 0;
+//! [`super::reasons`]). The wrapping
 //! and the real roots are subfunctions of the file. Scalar inputs.
 
 use super::plan::{Cond, Lit, Plan, Stmt, plan};
@@ -161,6 +164,23 @@ function [roots, infinity] = robotc_real_roots(c)
 end
 ";
 
+/// The reason of an empty answer from `failed` and the table `robotc_conditions`.
+const REASON: &str = "  reason = '';
+  if count == 0
+    robotc_texts = {};
+    for robotc_k = 1:numel(robotc_conditions)
+      if bitand(failed, bitshift(uint64(1), robotc_k - 1)) ~= 0
+        robotc_texts{end + 1} = robotc_conditions{robotc_k};
+      end
+    end
+    if isempty(robotc_texts)
+      reason = 'no branch gives a solution';
+    else
+      reason = ['no solution: ', strjoin(robotc_texts, '; '), ' fails'];
+    end
+  end
+";
+
 fn cond(c: &Cond) -> String {
     match c {
         Cond::GuardHolds(x) => format!("~({x} < -TOLERANCE)"),
@@ -214,6 +234,7 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &P
                 s.push_str(&format!("{ind}end\n"));
             }
             Stmt::Continue => s.push_str(&format!("{ind}continue;\n")),
+            Stmt::Fail(bit) => s.push_str(&format!("{ind}failed = bitor(failed, uint64({bit}));\n")),
             Stmt::Leaf(masks) => {
                 let u = &plan.unknowns;
                 let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
@@ -261,6 +282,15 @@ pub fn emit(prog: &Program<'_>) -> Source {
         "numel",
         "bitor",
         "zeros",
+        "failed",
+        "reason",
+        "robotc_conditions",
+        "robotc_texts",
+        "bitand",
+        "bitshift",
+        "uint64",
+        "strjoin",
+        "isempty",
     ]);
     let mut namer = Namer::new(&reserved, false);
     let plan = plan(prog, &mut namer);
@@ -268,17 +298,20 @@ pub fn emit(prog: &Program<'_>) -> Source {
     let names = plan.names(&inputs, &|_, id| id.to_string());
     let p = Printer { lang: Lang::Matlab, graph: &plan.graph, names: &names };
     let (n, max) = (prog.unknowns.len(), plan.max);
-    let mut s = format!("function [q, count, free] = {function}({})\n", plan.inputs.join(", "));
+    let mut s = format!("function [q, count, free, failed, reason] = {function}({})\n", plan.inputs.join(", "));
     s.push_str(&format!("%{}  Model {} of robot {}.\n", function.to_ascii_uppercase(), prog.model, prog.robot));
     for line in prog.describe(&|i| plan.inputs[i].clone()) {
         s.push_str(&format!("%   {line}\n"));
     }
     s.push_str(&format!("  TOLERANCE = {TOLERANCE:e};\n  SAME = {SAME:e};\n"));
-    s.push_str(&format!("  q = zeros({max}, {n});\n  free = zeros({max}, 1);\n  count = 0;\n"));
+    s.push_str(&format!("  q = zeros({max}, {n});\n  free = zeros({max}, 1);\n  count = 0;\n  failed = uint64(0);\n"));
     for x in &plan.reals {
         s.push_str(&format!("  {x} = 0;\n"));
     }
     block(&mut s, &plan.body, 1, &p, &plan);
+    let table: Vec<String> = prog.reason_table().iter().map(|t| format!("'{}'", t.replace('\'', "''"))).collect();
+    s.push_str(&format!("  robotc_conditions = {{{}}};\n", table.join(", ")));
+    s.push_str(REASON);
     s.push_str("end\n");
     s.push_str(HELPERS);
     if plan.has_roots {

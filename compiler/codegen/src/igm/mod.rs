@@ -62,7 +62,9 @@ pub mod listing;
 pub mod matlab;
 mod plan;
 pub mod python;
+pub mod reasons;
 pub mod rust;
+mod share;
 
 use robotc_symbolic::{ExprId, Graph, Node, SymbolId};
 
@@ -371,6 +373,12 @@ impl Program<'_> {
             "Solutions: at most {} (in general position), each the unknowns in this order; their count; per solution a mask of the free joints (bit k: unknown k is free, reported at 0).",
             self.max_solutions()
         ));
+        let table = self.reason_table();
+        v.push(format!(
+            "Failed conditions ({}): a mask, bit k set when condition [k] failed on some path; when there is no solution the reason is \"no solution: <the failed conditions, joined by '; '> fails\", or \"no branch gives a solution\" when none failed:",
+            table.len()
+        ));
+        v.extend(table.iter().enumerate().map(|(k, t)| format!("  [{k}] {t}")));
         v.push(format!(
             "Guards >= -{TOLERANCE:e} then clamped to >= 0; denominators and degenerate cases within {TOLERANCE:e}; revolute values in (-pi, pi]; solutions equal within {SAME:e} reported once; never NaN."
         ));
@@ -413,6 +421,8 @@ pub enum Format {
     RustNoStd,
     /// Python on `math` ([`python`]).
     Python,
+    /// Python with the function over arrays of poses on numpy ([`python::emit_numpy`]).
+    Numpy,
     /// A MATLAB/Octave function file ([`matlab`]).
     Matlab,
     /// A Fortran 90 module ([`fortran`]).
@@ -438,6 +448,7 @@ pub fn files(p: &Program<'_>, format: Format) -> Vec<(String, String)> {
         Format::Rust => one(rust::emit(p, crate::rust::RustMath::Std)),
         Format::RustNoStd => one(rust::emit(p, crate::rust::RustMath::Libm)),
         Format::Python => one(python::emit(p)),
+        Format::Numpy => one(python::emit_numpy(p)),
         Format::Matlab => one(matlab::emit(p)),
         Format::Fortran => one(fortran::emit(p)),
         Format::Julia => one(julia::emit(p)),

@@ -10,7 +10,7 @@
 
 use std::collections::HashMap;
 
-use robotc_symbolic::{ExprId, Graph, Node, SymbolId, SymbolKind};
+use robotc_symbolic::{ExprId, Graph, SymbolId};
 
 use super::{Program, Solve, Step};
 use crate::names::Namer;
@@ -75,6 +75,8 @@ pub(crate) enum Stmt {
     For(String, String, Vec<Stmt>),
     /// To the next iteration of the innermost loop.
     Continue,
+    /// The condition of this bit failed: `failed |= bit` ([`super::reasons`]).
+    Fail(u64),
     /// The unknowns are a solution unless one is not finite or an earlier solution equals
     /// them; its free mask is the OR of the integer variables.
     Leaf(Vec<String>),
@@ -104,8 +106,7 @@ pub(crate) struct Plan {
     pub max: usize,
     /// Whether some step has a polynomial (the language then emits its real-root routine).
     pub has_roots: bool,
-    /// The graph the statements' expressions live in: the program's, with the sines and cosines
-    /// of the solved unknowns read through locals ([`hoist`]).
+    /// The graph the statements' expressions live in: the shared program's ([`super::share`]).
     pub graph: Graph,
     /// The computed values no statement reads (an intermediate kept for the listing): C
     /// voids them.
@@ -130,6 +131,8 @@ pub(crate) const HELPERS: &[&str] = &[
     "robotc_safe",
     "robotc_pi",
     "robotc_horner",
+    "robotc_failed",
+    "CONDITIONS",
     "Solutions",
     "DEFAULTS",
     "INPUT_NAMES",
@@ -141,7 +144,6 @@ pub(crate) const HELPERS: &[&str] = &[
 
 struct Builder<'a, 'g> {
     p: &'a Program<'g>,
-    trig: Vec<(usize, ExprId, String)>,
     plan: Plan,
     values: Vec<String>,
     check: String,
@@ -151,8 +153,11 @@ struct Builder<'a, 'g> {
 /// The plan of `p` with identifiers from `namer` (which has the language's reserved words).
 pub(crate) fn plan(original: &Program<'_>, namer: &mut Namer) -> Plan {
     let inputs: Vec<String> = original.inputs().iter().map(|i| namer.fresh(&i.name)).collect();
-    let (graph, steps, trig) = hoist(original);
-    let p = &Program { graph: &graph, steps, ..original.clone() };
+    original.with_shared(|p| build(p, inputs, namer))
+}
+
+/// The plan of the shared program `p`.
+fn build(p: &Program<'_>, inputs: Vec<String>, namer: &mut Namer) -> Plan {
     let mut symbols = HashMap::new();
     let mut reals = Vec::new();
     let mut fresh = |name: &str, symbol: SymbolId, reals: &mut Vec<String>| {
@@ -162,19 +167,6 @@ pub(crate) fn plan(original: &Program<'_>, namer: &mut Namer) -> Plan {
         id
     };
     let unknowns: Vec<String> = p.unknowns.iter().map(|u| fresh(&u.name, u.symbol, &mut reals)).collect();
-    // the hoisted sines and cosines: (unknown, node, its local)
-    let trig: Vec<(usize, ExprId, String)> = trig
-        .into_iter()
-        .map(|(u, node, symbol, prefix)| {
-            let suffix = p.unknowns[u].name.trim_start_matches(['t', 'q', 'T', 'Q']);
-            let raw = if !suffix.is_empty() && suffix.chars().all(|c| c.is_ascii_digit()) {
-                format!("{prefix}{suffix}")
-            } else {
-                format!("{prefix}{}", p.unknowns[u].name)
-            };
-            (u, node, fresh(&raw, symbol, &mut reals))
-        })
-        .collect();
     for n in &p.preamble {
         fresh(&n.name, n.symbol, &mut reals);
     }
@@ -215,7 +207,7 @@ pub(crate) fn plan(original: &Program<'_>, namer: &mut Namer) -> Plan {
         unread: Vec::new(),
         graph: Graph::new(),
     };
-    let mut b = Builder { p, plan, values, check, masks: Vec::new(), trig };
+    let mut b = Builder { p, plan, values, check, masks: Vec::new() };
     // the step-local names, in step order
     let mut locals = Vec::new();
     for (k, s) in p.steps.iter().enumerate() {
@@ -259,7 +251,7 @@ pub(crate) fn plan(original: &Program<'_>, namer: &mut Namer) -> Plan {
     }
     body.extend(b.step(0, &locals));
     b.plan.body = body;
-    let read = super::symbols_read(original.graph, &original.expressions());
+    let read = super::symbols_read(p.graph, &p.expressions());
     let guards: Vec<SymbolId> = p.steps.iter().flat_map(|s| s.guards.iter().map(|g| g.symbol)).collect();
     let named = p.preamble.iter().chain(p.steps.iter().flat_map(|s| s.intermediates.iter()));
     b.plan.unread = named
@@ -267,91 +259,8 @@ pub(crate) fn plan(original: &Program<'_>, namer: &mut Namer) -> Plan {
         .map(|n| b.plan.symbols[&n.symbol].clone())
         .collect();
     let mut plan = b.plan;
-    plan.graph = graph;
+    plan.graph = p.graph.clone();
     plan
-}
-
-/// The program's steps with `sin(u)` and `cos(u)` of each unknown u read, after the step that
-/// solves u, through a new symbol (the generated code computes them once, after u, as SYMORO+
-/// writes `S1=sin(t1)`): the graph, the steps, and per hoisted function (unknown, the node
-/// `sin(u)` or `cos(u)`, its symbol, `S` or `C`).
-#[allow(clippy::type_complexity)]
-fn hoist(p: &Program<'_>) -> (Graph, Vec<Step>, Vec<(usize, ExprId, SymbolId, &'static str)>) {
-    let mut g = p.graph.clone();
-    let reached: std::collections::HashSet<ExprId> = {
-        let mut seen = std::collections::HashSet::new();
-        let mut stack = p.expressions();
-        while let Some(e) = stack.pop() {
-            if seen.insert(e) {
-                stack.extend(g.children(e));
-            }
-        }
-        seen
-    };
-    let mut trig = Vec::new();
-    let mut replace: HashMap<ExprId, (usize, ExprId)> = HashMap::new();
-    for (u, unknown) in p.unknowns.iter().enumerate() {
-        let Some(x) = g.lookup(&Node::Sym(unknown.symbol)) else { continue };
-        for (node, prefix) in [(Node::Sin(x), "S"), (Node::Cos(x), "C")] {
-            let Some(e) = g.lookup(&node).filter(|e| reached.contains(e)) else { continue };
-            let mut name = format!("robotc_{prefix}_{}", unknown.name);
-            while g.symbol_by_name(&name).is_some() {
-                name.push('_');
-            }
-            let symbol = g.symbol(&name, SymbolKind::INTERMEDIATE);
-            let local = g.sym(symbol);
-            replace.insert(e, (u, local));
-            trig.push((u, e, symbol, prefix));
-        }
-    }
-    let mut solved: Vec<usize> = Vec::new();
-    let mut steps = Vec::new();
-    for s in &p.steps {
-        let map: HashMap<ExprId, ExprId> =
-            replace.iter().filter(|(_, (u, _))| solved.contains(u)).map(|(&e, &(_, l))| (e, l)).collect();
-        let mut memo = HashMap::new();
-        let mut rw = |e: ExprId| rewrite(&mut g, e, &map, &mut memo);
-        let mut t = s.clone();
-        for n in &mut t.intermediates {
-            n.expr = rw(n.expr);
-        }
-        if let Some(f) = &mut t.free {
-            f.zero = f.zero.iter().map(|&z| rw(z)).collect();
-        }
-        match &mut t.solve {
-            Solve::Branches(bs) => {
-                for b in bs {
-                    b.nonzero = b.nonzero.iter().map(|(e, x)| (rw(*e), x.clone())).collect();
-                    b.values = b.values.iter().map(|&e| rw(e)).collect();
-                }
-            }
-            Solve::Roots(r) => {
-                r.coefficients = r.coefficients.iter().map(|&e| rw(e)).collect();
-                r.nonzero = r.nonzero.iter().map(|(e, x)| (rw(*e), x.clone())).collect();
-                r.values = r.values.iter().map(|&e| rw(e)).collect();
-            }
-        }
-        solved.extend(&s.solves);
-        steps.push(t);
-    }
-    (g, steps, trig)
-}
-
-/// `e` with the nodes of `map` replaced (`memo`: what is done).
-fn rewrite(g: &mut Graph, e: ExprId, map: &HashMap<ExprId, ExprId>, memo: &mut HashMap<ExprId, ExprId>) -> ExprId {
-    if let Some(&r) = map.get(&e).or_else(|| memo.get(&e)) {
-        return r;
-    }
-    let kids = g.children(e);
-    let mapped: Vec<ExprId> = kids.iter().map(|&c| rewrite(g, c, map, memo)).collect();
-    let r = if mapped == kids {
-        e
-    } else {
-        let m: HashMap<ExprId, ExprId> = kids.into_iter().zip(mapped).collect();
-        g.rebuild_with(e, |c| m[&c])
-    };
-    memo.insert(e, r);
-    r
 }
 
 /// The names of one step's locals.
@@ -369,12 +278,14 @@ impl Builder<'_, '_> {
         self.plan.symbols[&s].clone()
     }
 
-    /// The checks of nonzero denominators: the path's branch ends when one vanishes.
+    /// The checks of nonzero denominators: the path's branch ends when one vanishes, its
+    /// condition failed.
     fn nonzero(&self, checks: &[(ExprId, String)], out: &mut Vec<Stmt>) {
         for (e, text) in checks {
             out.push(Stmt::Comment(format!("nonzero: {text}")));
             out.push(Stmt::Let(self.check.clone(), *e));
-            out.push(Stmt::If(Cond::Small(self.check.clone()), vec![Stmt::Continue], vec![]));
+            let fail = vec![Stmt::Fail(self.p.reason_bit(text)), Stmt::Continue];
+            out.push(Stmt::If(Cond::Small(self.check.clone()), fail, vec![]));
         }
     }
 
@@ -399,7 +310,8 @@ impl Builder<'_, '_> {
             let mut inner =
                 vec![Stmt::If(Cond::NotPositive(id.clone()), vec![Stmt::Real(id.clone(), Lit::Zero)], vec![])];
             inner.extend(body);
-            body = vec![Stmt::Comment(format!("guard: {}", g.text)), Stmt::If(Cond::GuardHolds(id), inner, vec![])];
+            let fail = vec![Stmt::Fail(self.p.reason_bit(&g.text))];
+            body = vec![Stmt::Comment(format!("guard: {}", g.text)), Stmt::If(Cond::GuardHolds(id), inner, fail)];
         }
         out.extend(body);
         out
@@ -485,11 +397,6 @@ impl Builder<'_, '_> {
             let id = self.plan.unknowns[u].clone();
             let v = self.values[i].clone();
             body.push(if self.plan.prismatic[u] { Stmt::Copy(id, v) } else { Stmt::Wrap(id, v) });
-        }
-        for (u, node, id) in &self.trig {
-            if s.solves.contains(u) {
-                body.push(Stmt::Let(id.clone(), *node));
-            }
         }
         body.extend(self.step(k + 1, locals));
         out.push(Stmt::For(l.var.clone(), l.count.clone(), body));

@@ -1,11 +1,20 @@
-//! Python on `math`: a module with `INPUTS`, `UNKNOWNS`, `MAX_SOLUTIONS`, `DEFAULTS` and one
-//! function taking the inputs as arguments (the trailing ones with a default are default
-//! arguments) and returning the list of solutions, each `(q, free)`: the tuple of the unknowns
-//! and the mask of the free joints (module docs of [`super`]).
+//! Python on `math`: a module with `INPUTS`, `UNKNOWNS`, `MAX_SOLUTIONS`, `DEFAULTS`,
+//! `CONDITIONS` and one function taking the inputs as arguments (the trailing ones with a
+//! default are default arguments) and returning the list of solutions, each `(q, free)`: the
+//! tuple of the unknowns and the mask of the free joints (module docs of [`super`]). The list
+//! is a `Solutions` (a `list`) with `failed`, the mask of the conditions that failed on some
+//! path (bit k: `CONDITIONS[k]`), and `reason()`, the reason of an empty answer as `robotc
+//! eval` words it ([`super::reasons`]).
+//!
+//! [`emit_numpy`] adds the function over arrays of poses (`--format numpy`).
 //!
 //! An expression that could raise (a power that overflows, the square root of a negative
 //! number, the sine of an infinite root) is evaluated by `robotc_safe`, which gives NaN
-//! instead: the function never raises, and a NaN is never a solution.
+//! instead: the function never raises, and a NaN is never a solution. Python has no IEEE
+//! division: x/0 is NaN here where the other languages (and `ClosedForm::solve`) have ±∞, so
+//! at inputs where an intermediate divides a nonzero number by 0, the count and the solutions
+//! are the same but the failed condition reported may be a later check (a NaN passes a guard
+//! that −∞ fails).
 
 use robotc_symbolic::{ExprId, Graph, Node};
 
@@ -138,6 +147,33 @@ def robotc_real_roots(c):
     return roots, infinity
 ";
 
+/// The list of solutions with the mask of failed conditions and the reason.
+const SOLUTIONS: &str = "
+
+class Solutions(list):
+    \"\"\"The solutions, each (q, free), and `failed`: the mask of the conditions that failed on
+    some path (bit k: CONDITIONS[k]).\"\"\"
+
+    def __init__(self, solutions=(), failed=0):
+        super().__init__(solutions)
+        self.failed = failed
+
+    def reason(self):
+        \"\"\"Why there is no solution, as `robotc eval` words it; None when there are some.\"\"\"
+        if self:
+            return None
+        texts = [t for k, t in enumerate(CONDITIONS) if self.failed >> k & 1]
+        return \"no solution: \" + \"; \".join(texts) + \" fails\" if texts else \"no branch gives a solution\"
+";
+
+/// The items of a Python tuple display (a trailing comma for one).
+fn tuple(mut items: Vec<String>) -> String {
+    if items.len() == 1 {
+        items.push(String::new());
+    }
+    items.join(", ")
+}
+
 /// Whether evaluating `e` with `math` could raise: it has a power, a square root, a sine or a
 /// cosine.
 fn may_raise(g: &Graph, e: ExprId) -> bool {
@@ -205,6 +241,7 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &P
                 block(s, body, depth + 1, p, plan);
             }
             Stmt::Continue => s.push_str(&format!("{ind}continue\n")),
+            Stmt::Fail(bit) => s.push_str(&format!("{ind}robotc_failed |= {bit}\n")),
             Stmt::Leaf(masks) => {
                 let u = &plan.unknowns;
                 let finite: Vec<String> = u.iter().map(|x| format!("math.isfinite({x})")).collect();
@@ -248,13 +285,7 @@ pub fn emit(prog: &Program<'_>) -> Source {
         s.push_str(&format!("{}\n", line.replace('\\', "/").replace("\"\"\"", "'''")));
     }
     s.push_str("\"\"\"\n\nimport math\n\n");
-    let quoted = |v: Vec<&str>| {
-        let mut q: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
-        if q.len() == 1 {
-            q.push(String::new());
-        }
-        q.join(", ")
-    };
+    let quoted = |v: Vec<&str>| tuple(v.iter().map(|x| format!("{x:?}")).collect());
     s.push_str(&format!("INPUTS = ({})\n", quoted(inputs.iter().map(|i| i.name.as_str()).collect())));
     s.push_str(&format!("UNKNOWNS = ({})\n", quoted(prog.unknowns.iter().map(|u| u.name.as_str()).collect())));
     s.push_str(&format!("MAX_SOLUTIONS = {}\n", plan.max));
@@ -263,8 +294,11 @@ pub fn emit(prog: &Program<'_>) -> Source {
         .map(|&(k, x)| format!("{:?}: {}", inputs[k].name, crate::defaults::literal(x)))
         .collect();
     s.push_str(&format!("DEFAULTS = {{{}}}\n", given.join(", ")));
+    let table: Vec<String> = prog.reason_table().iter().map(|t| super::reasons::quoted(t, false)).collect();
+    s.push_str(&format!("CONDITIONS = ({})\n", tuple(table)));
     s.push_str(&format!("TOLERANCE = {TOLERANCE:e}\nSAME = {SAME:e}\n"));
     s.push_str(HELPERS);
+    s.push_str(SOLUTIONS);
     if plan.has_roots {
         s.push_str(ROOTS);
     }
@@ -274,11 +308,50 @@ pub fn emit(prog: &Program<'_>) -> Source {
         "    \"\"\"Model {} of robot {}: the list of solutions, each (q in UNKNOWNS order, mask of the free joints).\"\"\"\n",
         prog.model, prog.robot
     ));
-    s.push_str("    robotc_q = []\n");
+    s.push_str("    robotc_q = []\n    robotc_failed = 0\n");
     for x in &plan.reals {
         s.push_str(&format!("    {x} = 0.0\n"));
     }
     block(&mut s, &plan.body, 1, &p, &plan);
-    s.push_str("    return robotc_q\n");
+    s.push_str("    return Solutions(robotc_q, robotc_failed)\n");
     Source { file_name: format!("{}.py", prog.base_name()), function, text: s }
+}
+
+/// The module with, besides the function of [`emit`], `{function}_numpy` over arrays of poses
+/// (`{robot}_{model}_np.py`): the inputs are broadcast together (scalars and arrays of one
+/// shape S), the function of [`emit`] runs at each pose — an inverse geometric model branches
+/// per pose, so the loop is Python's — and the answers are arrays: `q` of shape S + (MAX, N),
+/// `count` S, `free` S + (MAX,), `failed` S (the slots after `count` are 0, never NaN).
+pub fn emit_numpy(prog: &Program<'_>) -> Source {
+    let scalar = emit(prog);
+    let function = &scalar.function;
+    let numpy = format!("{function}_numpy");
+    let own = [function.as_str(), numpy.as_str(), "np", "math", "q", "count", "free", "failed", "UNKNOWNS"];
+    let own = [own.as_slice(), &["len", "range", "enumerate", "float", "Solutions", "CONDITIONS"]].concat();
+    let mut namer = Namer::new(&[PYTHON_RESERVED, super::plan::HELPERS, &own].concat(), false);
+    let names: Vec<String> = prog.inputs().iter().map(|i| namer.fresh(&i.name)).collect();
+    let params = crate::defaults::arguments(&prog.inputs(), &names);
+    let mut s = scalar.text.replacen("\nimport math\n", "\nimport math\n\nimport numpy as np\n", 1);
+    s.push_str(&format!("\n\ndef {numpy}({}):\n", params.join(", ")));
+    s.push_str(&format!(
+        "    \"\"\"{function} at every pose of the inputs broadcast together (shape S): q (S + (MAX_SOLUTIONS,\n    len(UNKNOWNS))), count (S), free (S + (MAX_SOLUTIONS,)), failed (S); the slots after count are 0.\"\"\"\n"
+    ));
+    s.push_str(&format!(
+        "    robotc_in = np.broadcast_arrays(*[np.asarray(robotc_a, dtype=float) for robotc_a in ({},)])\n",
+        names.join(", ")
+    ));
+    s.push_str("    robotc_shape = robotc_in[0].shape\n");
+    s.push_str("    robotc_flat = [robotc_a.ravel() for robotc_a in robotc_in]\n");
+    s.push_str("    robotc_m = robotc_flat[0].size if robotc_flat else 1\n");
+    s.push_str("    q = np.zeros((robotc_m, MAX_SOLUTIONS, len(UNKNOWNS)))\n");
+    s.push_str("    count = np.zeros(robotc_m, dtype=np.int64)\n");
+    s.push_str("    free = np.zeros((robotc_m, MAX_SOLUTIONS), dtype=np.uint32)\n");
+    s.push_str("    failed = np.zeros(robotc_m, dtype=np.uint64)\n");
+    s.push_str("    for robotc_i in range(robotc_m):\n");
+    s.push_str(&format!("        robotc_s = {function}(*[float(robotc_a[robotc_i]) for robotc_a in robotc_flat])\n"));
+    s.push_str("        count[robotc_i] = len(robotc_s)\n        failed[robotc_i] = robotc_s.failed\n");
+    s.push_str("        for robotc_k, (robotc_q, robotc_f) in enumerate(robotc_s):\n");
+    s.push_str("            q[robotc_i, robotc_k] = robotc_q\n            free[robotc_i, robotc_k] = robotc_f\n");
+    s.push_str("    return (\n        q.reshape(robotc_shape + q.shape[1:]),\n        count.reshape(robotc_shape),\n        free.reshape(robotc_shape + free.shape[1:]),\n        failed.reshape(robotc_shape),\n    )\n");
+    Source { file_name: format!("{}_np.py", prog.base_name()), function: numpy, text: s }
 }

@@ -1,12 +1,14 @@
 //! Rust: a module with `INPUT_NAMES`, `UNKNOWN_NAMES`, `MAX_SOLUTIONS`, `DEFAULTS` and
 //!
 //! ```rust,ignore
-//! pub struct Solutions { pub q: [[f64; N]; MAX], pub free: [u32; MAX], pub count: usize }
+//! pub struct Solutions { pub q: [[f64; N]; MAX], pub free: [u32; MAX], pub count: usize, pub failed: u64 }
 //! pub fn pau(inp: &[f64; NIN]) -> Solutions
 //! ```
 //!
-//! `q[..count]` are the solutions, `free[k]` the mask of solution k's free joints (module docs
-//! of [`super`]). No allocation, no `unsafe`; with [`RustMath::Libm`] every function is a
+//! `q[..count]` are the solutions, `free[k]` the mask of solution k's free joints, `failed` the
+//! mask of the conditions that failed on some path (bit k: `CONDITIONS[k]`; module docs of
+//! [`super`] and [`super::reasons`]); `Solutions::failed_conditions` lists their texts and, on
+//! `std`, `Solutions::reason` gives the reason of an empty answer as `robotc eval` words it. No allocation, no `unsafe`; with [`RustMath::Libm`] every function is a
 //! `libm::` call, so the module compiles in a `#![no_std]` crate that depends on `libm`.
 
 use super::plan::{Cond, Lit, Plan, Stmt, plan};
@@ -212,6 +214,7 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &P
                 s.push_str(&format!("{ind}}}\n"));
             }
             Stmt::Continue => s.push_str(&format!("{ind}continue;\n")),
+            Stmt::Fail(bit) => s.push_str(&format!("{ind}robotc_out.failed |= {bit};\n")),
             Stmt::Leaf(masks) => {
                 let u = &plan.unknowns;
                 let finite: Vec<String> = u.iter().map(|x| format!("{x}.is_finite()")).collect();
@@ -283,9 +286,21 @@ pub fn emit(prog: &Program<'_>, math: RustMath) -> Source {
         given.len(),
         pairs.join(", ")
     ));
+    let table = prog.reason_table();
+    let texts: Vec<String> = table.iter().map(|t| format!("{t:?}")).collect();
     s.push_str(&format!(
-        "/// The solutions: `q[..count]`, and `free[k]`, the mask of the free joints of solution k (bit j:\n/// unknown j is free, reported at 0).\n#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Solutions {{\n    pub q: [[f64; {n}]; {max}],\n    pub free: [u32; {max}],\n    pub count: usize,\n}}\n\n"
+        "/// The conditions that can fail: bit k of `Solutions::failed` is entry k.\npub const CONDITIONS: [&str; {}] = [{}];\n\n",
+        table.len(),
+        texts.join(", ")
     ));
+    s.push_str(&format!(
+        "/// The solutions: `q[..count]`, and `free[k]`, the mask of the free joints of solution k (bit j:\n/// unknown j is free, reported at 0); `failed`, the mask of the conditions that failed on some\n/// path (bit k: `CONDITIONS[k]`).\n#[derive(Clone, Copy, Debug, PartialEq)]\npub struct Solutions {{\n    pub q: [[f64; {n}]; {max}],\n    pub free: [u32; {max}],\n    pub count: usize,\n    pub failed: u64,\n}}\n\n"
+    ));
+    s.push_str("impl Solutions {\n    /// The texts of the conditions that failed, in `CONDITIONS` order.\n    pub fn failed_conditions(&self) -> impl Iterator<Item = &'static str> + '_ {\n        CONDITIONS.iter().enumerate().filter(move |(k, _)| self.failed >> k & 1 == 1).map(|(_, t)| *t)\n    }\n");
+    if math == RustMath::Std {
+        s.push_str("\n    /// Why there is no solution, as `robotc eval` words it; `None` when there are some.\n    pub fn reason(&self) -> Option<String> {\n        if self.count > 0 {\n            return None;\n        }\n        let texts: Vec<&str> = self.failed_conditions().collect();\n        Some(if texts.is_empty() {\n            \"no branch gives a solution\".to_string()\n        } else {\n            format!(\"no solution: {} fails\", texts.join(\"; \"))\n        })\n    }\n");
+    }
+    s.push_str("}\n\n");
     s.push_str(&format!(
         "const PI: f64 = 3.141592653589793;\nconst TOLERANCE: f64 = {TOLERANCE:e};\nconst SAME: f64 = {SAME:e};\n\n"
     ));
@@ -299,7 +314,7 @@ pub fn emit(prog: &Program<'_>, math: RustMath) -> Source {
     }
     s.push_str(&format!("/// Every solution at the inputs (`INPUT_NAMES` order).\npub fn {function}(inp: &[f64; {nin}]) -> Solutions {{\n"));
     s.push_str(&format!(
-        "    let mut robotc_out = Solutions {{ q: [[0.0; {n}]; {max}], free: [0; {max}], count: 0 }};\n"
+        "    let mut robotc_out = Solutions {{ q: [[0.0; {n}]; {max}], free: [0; {max}], count: 0, failed: 0 }};\n"
     ));
     for x in &plan.reals {
         s.push_str(&format!("    let mut {x}: f64 = 0.0;\n"));

@@ -25,7 +25,7 @@ pub struct Solutions {
     /// The distinct solutions, in branch order.
     pub solutions: Vec<Solution>,
     /// The conditions that failed on some path (guards, nonzero denominators), each once, in
-    /// the order met: the reason when `solutions` is empty.
+    /// the order of [`ClosedForm::conditions`]: the reason when `solutions` is empty.
     pub failed: Vec<String>,
 }
 
@@ -58,7 +58,29 @@ impl ClosedForm {
             run.assign(n)?;
         }
         run.step(0)?;
+        let order = self.conditions();
+        run.out.failed.sort_by_key(|t| order.iter().position(|c| c == t));
         Ok(run.out)
+    }
+
+    /// The conditions a path can fail on, each once, in the order of the model: per step its
+    /// guards, then the nonzero denominators of its branches or roots. [`Solutions::failed`]
+    /// lists the failed ones in this order; the generated code numbers them so (bit k of its
+    /// mask of failed conditions: the k-th).
+    pub fn conditions(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for s in &self.steps {
+            let nonzero: Vec<&(ExprId, String)> = match &s.solve {
+                StepSolve::Branches(bs) => bs.iter().flat_map(|b| &b.nonzero).collect(),
+                StepSolve::Roots(r) => r.nonzero.iter().collect(),
+            };
+            for t in s.guards.iter().map(|g| &g.text).chain(nonzero.into_iter().map(|(_, t)| t)) {
+                if !out.contains(t) {
+                    out.push(t.clone());
+                }
+            }
+        }
+        out
     }
 }
 
