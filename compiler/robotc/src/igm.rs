@@ -446,11 +446,7 @@ fn code_format(format: Emit) -> Result<igm_code::Format, String> {
         Emit::Fortran => F::Fortran,
         Emit::Julia => F::Julia,
         Emit::Json => F::Json,
-        Emit::Numpy => {
-            return Err("--format numpy evaluates arrays of inputs; an inverse geometric model branches per \
-                        pose: use --format python"
-                .to_string());
-        }
+        Emit::Numpy => F::Numpy,
         Emit::RustController | Emit::RustControllerNoStd | Emit::CController | Emit::PythonController => {
             return Err("the controller formats are for the control laws".to_string());
         }

@@ -2,7 +2,11 @@
 //! automatic choice: Pieper's method), compiled and run in C, Rust and Python: at poses made by
 //! U0 = F1 … F6 at seeded random q (8 solutions each), at a singular wrist (t5 = 0: a family,
 //! its free joint flagged) and out of reach (P moved 1000 m away: none), every language gives
-//! the solutions, count and free masks of `ClosedForm::solve` to 1e-9.
+//! the solutions, count, free masks and failed conditions of `ClosedForm::solve` to 1e-9; the
+//! reason of an empty answer is the same in `robotc eval` and the generated Python; the numpy
+//! format runs over arrays of poses.
+
+use std::process::Command;
 
 use robotc_models::inverse_geometric::{Choice, ClosedForm, Problem, Request, automatic, problem};
 
@@ -95,4 +99,113 @@ fn rust_gives_the_solutions_of_the_model() {
 fn python_gives_the_solutions_of_the_model() {
     let cases = [case()];
     check("Python", &run_python(&cases), &cases);
+}
+
+/// `robotc model … --model igm --format FORMAT -o dir`: the files written, `(name, text)`.
+fn generated(format: &str, dir: &std::path::Path) -> Vec<(String, String)> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../std/robots/rx90.symo");
+    let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+        .args(["model", path.to_str().unwrap(), "--model", "igm", "--format", format, "-o", dir.to_str().unwrap()])
+        .output()
+        .expect("robotc runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let mut files: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "py"))
+        .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&p).unwrap()))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The pose inputs of point `pt` as `robotc eval --values` reads them.
+fn pose_values(p: &robotc_codegen::igm::Program<'_>, pt: &[f64]) -> serde_json::Value {
+    let map: serde_json::Map<String, serde_json::Value> =
+        p.inputs().iter().zip(pt).take(12).map(|(i, v)| (i.name.clone(), serde_json::json!(v))).collect();
+    serde_json::Value::Object(map)
+}
+
+/// For every point (reachable, singular, out of reach), `robotc eval --model igm` and the
+/// Python that `robotc model --model igm --format python` writes give the same reason (none
+/// where there are solutions), and the mask the module returns is that of the model's failed
+/// conditions.
+#[test]
+#[cfg_attr(not(have_python3), ignore = "python3 is not on PATH")]
+fn robotc_eval_and_the_generated_python_give_the_same_reason() {
+    let c = case();
+    let p = program(&c.model);
+    let dir = std::env::temp_dir().join(format!("robotc_igm_reason_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let files = generated("python", &dir);
+    assert_eq!(files.len(), 1, "one module: {:?}", files.iter().map(|f| &f.0).collect::<Vec<_>>());
+    let (module, text) = &files[0];
+    let function = text
+        .lines()
+        .find_map(|l| l.strip_prefix("def ").filter(|l| !l.starts_with("robotc_")))
+        .and_then(|l| l.split('(').next())
+        .expect("the function");
+    let mut driver = format!("import sys\nsys.path.insert(0, '.')\nimport {module} as m\nf = m.{function}\n");
+    let mut evals = Vec::new();
+    for (k, pt) in c.points.iter().enumerate() {
+        let values = dir.join(format!("pose{k}.json"));
+        std::fs::write(&values, pose_values(&p, pt).to_string()).unwrap();
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../std/robots/rx90.symo");
+        let out = Command::new(env!("CARGO_BIN_EXE_robotc"))
+            .args(["eval", path.to_str().unwrap(), "--model", "igm", "--values", values.to_str().unwrap()])
+            .output()
+            .expect("robotc runs");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let answer: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        evals.push(answer["reason"].as_str().unwrap_or("-").to_string());
+        let args: Vec<String> = pt.iter().map(|v| format!("{v:e}")).collect();
+        driver.push_str(&format!("s = f({})\nprint(s.failed)\nprint(s.reason() or '-')\n", args.join(", ")));
+    }
+    std::fs::write(dir.join("driver.py"), driver).unwrap();
+    let out = Command::new("python3").arg("driver.py").current_dir(&dir).output().expect("python3 runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let inputs = p.inputs();
+    for (k, pt) in c.points.iter().enumerate() {
+        let value = |s: robotc_symbolic::SymbolId| inputs.iter().position(|i| i.symbol == s).map(|j| pt[j]);
+        let sols = c.model.solve(&value).unwrap();
+        assert_eq!(lines[2 * k], support::failed_mask(&p, &sols.failed).to_string(), "point {k}: the mask");
+        assert_eq!(lines[2 * k + 1], evals[k], "point {k}: the reason of robotc eval and of the generated Python");
+    }
+    assert!(evals[9].starts_with("no solution: "), "the pose out of reach says why: {}", evals[9]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--format numpy` writes the module with the function over arrays of poses; at the points
+/// stacked as arrays it gives the solutions, counts, masks and failed conditions of the model.
+#[test]
+#[cfg_attr(not(have_numpy), ignore = "python3 cannot import numpy (CI installs it from PyPI)")]
+fn the_numpy_format_runs_over_arrays_of_poses() {
+    let c = case();
+    let p = program(&c.model);
+    let dir = std::env::temp_dir().join(format!("robotc_igm_numpy_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let files = generated("numpy", &dir);
+    assert_eq!(files.len(), 1);
+    let (module, text) = &files[0];
+    let function = text
+        .lines()
+        .find_map(|l| l.strip_prefix("def ").filter(|l| l.contains("_numpy(")))
+        .and_then(|l| l.split('(').next())
+        .expect("the numpy function");
+    let columns: Vec<String> = (0..p.inputs().len())
+        .map(|k| format!("np.array([{}])", c.points.iter().map(|pt| format!("{:e}", pt[k])).collect::<Vec<_>>().join(", ")))
+        .collect();
+    let driver = format!(
+        "import sys\nsys.path.insert(0, '.')\nimport numpy as np\nimport {module} as m\nq, count, free, failed = m.{function}({})\nfor i in range(count.size):\n    print(count[i], failed[i])\n    for k in range(count[i]):\n        print(free[i, k], *[repr(float(v)) for v in q[i, k]])\n",
+        columns.join(", ")
+    );
+    std::fs::write(dir.join("driver.py"), driver).unwrap();
+    let out = Command::new("python3").arg("driver.py").current_dir(&dir).output().expect("python3 runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    check("numpy", &String::from_utf8(out.stdout).unwrap(), std::slice::from_ref(&c));
+    let _ = std::fs::remove_dir_all(&dir);
 }
