@@ -943,24 +943,7 @@ fn julia_parses_with_tree_sitter_if_installed() {
         files.push(src.file_name);
     }
     std::fs::write(dir.join("broken.jl"), "function f(x)\n    y = (x +\nend\n").unwrap();
-    let script = r#"
-import sys, tree_sitter as ts, tree_sitter_julia as tj
-parser = ts.Parser(ts.Language(tj.language()))
-def errors(path):
-    tree = parser.parse(open(path, "rb").read())
-    out, stack = [], [tree.root_node]
-    while stack:
-        n = stack.pop()
-        if n.is_error or n.is_missing:
-            out.append(f"{path}:{n.start_point[0] + 1}:{n.start_point[1] + 1}: {n.type}")
-        stack.extend(n.children)
-    return out
-assert errors("broken.jl"), "the parser accepted a broken file"
-bad = [e for p in sys.argv[1:] for e in errors(p)]
-print("\n".join(bad))
-sys.exit(1 if bad else 0)
-"#;
-    std::fs::write(dir.join("check.py"), script).unwrap();
+    std::fs::write(dir.join("check.py"), include_str!("support/julia_parse.py")).unwrap();
     let mut args = vec!["check.py"];
     args.extend(files.iter().map(String::as_str));
     run(&dir, "python3", &args);

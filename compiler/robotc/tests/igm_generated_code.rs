@@ -197,7 +197,9 @@ fn the_numpy_format_runs_over_arrays_of_poses() {
         .and_then(|l| l.split('(').next())
         .expect("the numpy function");
     let columns: Vec<String> = (0..p.inputs().len())
-        .map(|k| format!("np.array([{}])", c.points.iter().map(|pt| format!("{:e}", pt[k])).collect::<Vec<_>>().join(", ")))
+        .map(|k| {
+            format!("np.array([{}])", c.points.iter().map(|pt| format!("{:e}", pt[k])).collect::<Vec<_>>().join(", "))
+        })
         .collect();
     let driver = format!(
         "import sys\nsys.path.insert(0, '.')\nimport numpy as np\nimport {module} as m\nq, count, free, failed = m.{function}({})\nfor i in range(count.size):\n    print(count[i], failed[i])\n    for k in range(count[i]):\n        print(free[i, k], *[repr(float(v)) for v in q[i, k]])\n",

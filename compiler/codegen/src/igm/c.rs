@@ -19,7 +19,8 @@
 //! Compiles with `-std=c99 -Wall -Wextra -Werror -pedantic`; the header has `extern "C"` for
 //! C++.
 
-use super::plan::{Cond, Lit, Plan, Stmt, plan};
+use super::braces::{Braces, block};
+use super::plan::{Cond, Lit, Plan, plan};
 use super::reasons::quoted;
 use super::{Program, SAME, TOLERANCE};
 use crate::c::{CPP_CLOSE, CPP_OPEN};
@@ -154,117 +155,88 @@ static void robotc_put(char *text, size_t size, size_t *n, const char *s)
 
 ";
 
-/// A generated header and source.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct CCode {
-    /// The header's file name (`RX90_pau.h`).
-    pub header_name: String,
-    /// The header.
-    pub header: String,
-    /// The source's file name (`RX90_pau.c`).
-    pub source_name: String,
-    /// The source.
-    pub source: String,
-    /// The function (`RX90_pau`); `{function}_defaults` sets the defaults.
-    pub function: String,
-}
+/// The header and source (`RX90_pau.h`, `RX90_pau.c`; `{function}_defaults` sets the defaults).
+pub use crate::c::CCode;
 
-struct Ctx<'a> {
+/// C's spelling of the statements.
+struct C<'a> {
     p: Printer<'a>,
-    plan: &'a Plan,
 }
 
-fn cond(c: &Cond) -> String {
-    let tol = format!("{TOLERANCE:e}");
-    match c {
-        Cond::GuardHolds(x) => format!("!({x} < -{tol})"),
-        Cond::NotPositive(x) => format!("!({x} > 0.0)"),
-        Cond::Small(x) => format!("fabs({x}) <= {tol}"),
-        Cond::NotSmall(x) => format!("!(fabs({x}) <= {tol})"),
-        Cond::Flag(x) => format!("{x} != 0"),
-        Cond::Iteration(v, k) => format!("{v} == {k}"),
-        Cond::IterationBelow(v, n) => format!("{v} < {n}"),
+impl Braces for C<'_> {
+    fn printer(&self) -> &Printer<'_> {
+        &self.p
     }
-}
 
-fn block(s: &mut String, stmts: &[Stmt], depth: usize, cx: &Ctx<'_>) {
-    let ind = "    ".repeat(depth);
-    for st in stmts {
-        match st {
-            Stmt::Comment(t) => s.push_str(&format!("{ind}/* {} */\n", t.replace("*/", "* /"))),
-            Stmt::Let(x, e) => s.push_str(&format!("{ind}{x} = {};\n", cx.p.print(*e))),
-            Stmt::Real(x, l) => {
-                let v = match l {
-                    Lit::Zero => "0.0",
-                    Lit::Pi => "PI",
-                    Lit::Infinity => "INFINITY",
-                };
-                s.push_str(&format!("{ind}{x} = {v};\n"));
-            }
-            Stmt::Int(x, k) => s.push_str(&format!("{ind}{x} = {k};\n")),
-            Stmt::IntCopy(x, y) | Stmt::Copy(x, y) => s.push_str(&format!("{ind}{x} = {y};\n")),
-            Stmt::IntInc(x) => s.push_str(&format!("{ind}{x} += 1;\n")),
-            Stmt::Wrap(x, y) => s.push_str(&format!("{ind}{x} = robotc_wrap({y});\n")),
-            Stmt::RootAt(x, arr, v) => s.push_str(&format!("{ind}{x} = {arr}[{v}];\n")),
-            Stmt::RealRoots { coefficients, roots, count, infinity } => {
-                s.push_str(&format!(
-                    "{ind}{{\n{ind}    const double robotc_c[{}] = {{{}}};\n",
-                    coefficients.len(),
-                    coefficients.join(", ")
-                ));
-                s.push_str(&format!(
-                    "{ind}    {count} = robotc_real_roots({}, robotc_c, {roots}, &{infinity});\n{ind}}}\n",
-                    coefficients.len()
-                ));
-            }
-            Stmt::If(c, a, b) => {
-                s.push_str(&format!("{ind}if ({}) {{\n", cond(c)));
-                block(s, a, depth + 1, cx);
-                if !b.is_empty() {
-                    s.push_str(&format!("{ind}}} else {{\n"));
-                    block(s, b, depth + 1, cx);
-                }
-                s.push_str(&format!("{ind}}}\n"));
-            }
-            Stmt::For(v, n, body) => {
-                s.push_str(&format!("{ind}for ({v} = 0; {v} < {n}; {v}++) {{\n"));
-                block(s, body, depth + 1, cx);
-                s.push_str(&format!("{ind}}}\n"));
-            }
-            Stmt::Continue => s.push_str(&format!("{ind}continue;\n")),
-            Stmt::Fail(bit) => s.push_str(&format!("{ind}robotc_failed |= {bit}ULL;\n")),
-            Stmt::Leaf(masks) => leaf(s, masks, &ind, cx),
+    fn comment(&self, text: &str) -> String {
+        format!("/* {} */", text.replace("*/", "* /"))
+    }
+
+    fn literal(&self, l: Lit) -> &'static str {
+        match l {
+            Lit::Zero => "0.0",
+            Lit::Pi => "PI",
+            Lit::Infinity => "INFINITY",
         }
     }
-}
 
-fn leaf(s: &mut String, masks: &[String], ind: &str, cx: &Ctx<'_>) {
-    let u = &cx.plan.unknowns;
-    let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
-    let finite = if finite.is_empty() { "1".to_string() } else { finite.join(" && ") };
-    s.push_str(&format!("{ind}if ({finite}) {{\n"));
-    s.push_str(&format!("{ind}    int robotc_j, robotc_new = 1;\n"));
-    s.push_str(&format!("{ind}    for (robotc_j = 0; robotc_j < robotc_count; robotc_j++) {{\n"));
-    let same: Vec<String> = u
-        .iter()
-        .enumerate()
-        .map(|(k, x)| {
-            if cx.plan.prismatic[k] {
-                format!("fabs(q[robotc_j][{k}] - {x}) <= SAME")
-            } else {
-                format!("fabs(robotc_wrap(q[robotc_j][{k}] - {x})) <= SAME")
-            }
-        })
-        .collect();
-    s.push_str(&format!("{ind}        if ({}) {{\n", same.join(" && ")));
-    s.push_str(&format!("{ind}            robotc_new = 0;\n{ind}            break;\n{ind}        }}\n{ind}    }}\n"));
-    s.push_str(&format!("{ind}    if (robotc_new && robotc_count < {}) {{\n", cx.plan.max));
-    for (k, x) in u.iter().enumerate() {
-        s.push_str(&format!("{ind}        q[robotc_count][{k}] = {x};\n"));
+    fn condition(&self, c: &Cond) -> String {
+        let tol = format!("{TOLERANCE:e}");
+        let c = match c {
+            Cond::GuardHolds(x) => format!("!({x} < -{tol})"),
+            Cond::NotPositive(x) => format!("!({x} > 0.0)"),
+            Cond::Small(x) => format!("fabs({x}) <= {tol}"),
+            Cond::NotSmall(x) => format!("!(fabs({x}) <= {tol})"),
+            Cond::Flag(x) => format!("{x} != 0"),
+            Cond::Iteration(v, k) => format!("{v} == {k}"),
+            Cond::IterationBelow(v, n) => format!("{v} < {n}"),
+        };
+        format!("({c})")
     }
-    let mask = if masks.is_empty() { "0".to_string() } else { masks.join(" | ") };
-    s.push_str(&format!("{ind}        free_mask[robotc_count] = (unsigned)({mask});\n"));
-    s.push_str(&format!("{ind}        robotc_count++;\n{ind}    }}\n{ind}}}\n"));
+
+    fn for_head(&self, v: &str, n: &str) -> String {
+        format!("for ({v} = 0; {v} < {n}; {v}++)")
+    }
+
+    fn real_roots(&self, ind: &str, coefficients: &[String], roots: &str, count: &str, infinity: &str) -> String {
+        let m = coefficients.len();
+        format!(
+            "{ind}{{\n{ind}    const double robotc_c[{m}] = {{{}}};\n{ind}    {count} = robotc_real_roots({m}, robotc_c, {roots}, &{infinity});\n{ind}}}\n",
+            coefficients.join(", ")
+        )
+    }
+
+    fn fail(&self, bit: u64) -> String {
+        format!("robotc_failed |= {bit}ULL;")
+    }
+
+    fn leaf(&self, ind: &str, masks: &[String], plan: &Plan) -> String {
+        let u = &plan.unknowns;
+        let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
+        let finite = if finite.is_empty() { "1".to_string() } else { finite.join(" && ") };
+        let mut s = format!("{ind}if ({finite}) {{\n");
+        s.push_str(&format!("{ind}    int robotc_j, robotc_new = 1;\n"));
+        s.push_str(&format!("{ind}    for (robotc_j = 0; robotc_j < robotc_count; robotc_j++) {{\n"));
+        let same = plan.same(&|k, x, wrapped| {
+            if wrapped {
+                format!("fabs(robotc_wrap(q[robotc_j][{k}] - {x})) <= SAME")
+            } else {
+                format!("fabs(q[robotc_j][{k}] - {x}) <= SAME")
+            }
+        });
+        s.push_str(&format!("{ind}        if ({}) {{\n", same.join(" && ")));
+        s.push_str(&format!(
+            "{ind}            robotc_new = 0;\n{ind}            break;\n{ind}        }}\n{ind}    }}\n"
+        ));
+        s.push_str(&format!("{ind}    if (robotc_new && robotc_count < {}) {{\n", plan.max));
+        for (k, x) in u.iter().enumerate() {
+            s.push_str(&format!("{ind}        q[robotc_count][{k}] = {x};\n"));
+        }
+        let mask = if masks.is_empty() { "0".to_string() } else { masks.join(" | ") };
+        s.push_str(&format!("{ind}        free_mask[robotc_count] = (unsigned)({mask});\n"));
+        s.push_str(&format!("{ind}        robotc_count++;\n{ind}    }}\n{ind}}}\n"));
+        s
+    }
 }
 
 /// The table of conditions and the `_reason` function ([`super::reasons`]).
@@ -307,7 +279,7 @@ pub fn emit(p: &Program<'_>) -> CCode {
     let plan = plan(p, &mut namer);
     let inputs = p.inputs();
     let names = plan.names(&inputs, &|k, _| format!("in[{k}]"));
-    let cx = Ctx { p: Printer { lang: Lang::C, graph: &plan.graph, names: &names }, plan: &plan };
+    let lang = C { p: Printer { lang: Lang::C, graph: &plan.graph, names: &names } };
     let (nin, n, max) = (inputs.len().max(1), p.unknowns.len().max(1), plan.max);
     let upper = function.to_ascii_uppercase();
 
@@ -377,7 +349,7 @@ pub fn emit(p: &Program<'_>) -> CCode {
     if inputs.is_empty() {
         s.push_str("    (void)in;\n");
     }
-    block(&mut s, &plan.body, 1, &cx);
+    block(&mut s, &plan.body, 1, &lang, &plan);
     for x in &plan.unread {
         s.push_str(&format!("    (void){x};\n"));
     }

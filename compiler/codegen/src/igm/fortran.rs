@@ -253,17 +253,13 @@ fn leaf(s: &mut String, masks: &[String], ind: &str, cx: &Ctx<'_>) {
     let finite = if finite.is_empty() { ".true.".to_string() } else { finite.join(" .and. ") };
     s.push_str(&continued(ind, &format!("if ({finite}) then")));
     s.push_str(&format!("{ind}  robotc_new = .true.\n{ind}  do robotc_j = 1, nsol\n"));
-    let same: Vec<String> = u
-        .iter()
-        .enumerate()
-        .map(|(k, x)| {
-            if cx.plan.prismatic[k] {
-                format!("abs(q(robotc_j, {}) - {x}) <= {}", k + 1, cx.same)
-            } else {
-                format!("abs(robotc_wrap(q(robotc_j, {}) - {x})) <= {}", k + 1, cx.same)
-            }
-        })
-        .collect();
+    let same = cx.plan.same(&|k, x, wrapped| {
+        if wrapped {
+            format!("abs(robotc_wrap(q(robotc_j, {}) - {x})) <= {}", k + 1, cx.same)
+        } else {
+            format!("abs(q(robotc_j, {}) - {x}) <= {}", k + 1, cx.same)
+        }
+    });
     let same = if same.is_empty() { ".true.".to_string() } else { same.join(" .and. ") };
     s.push_str(&continued(&format!("{ind}    "), &format!("if ({same}) then")));
     s.push_str(&format!("{ind}      robotc_new = .false.\n{ind}      exit\n{ind}    end if\n{ind}  end do\n"));

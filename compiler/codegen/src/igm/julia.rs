@@ -213,17 +213,13 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &P
                 let u = &plan.unknowns;
                 let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
                 let finite = if finite.is_empty() { "true".to_string() } else { finite.join(" && ") };
-                let same: Vec<String> = u
-                    .iter()
-                    .enumerate()
-                    .map(|(k, x)| {
-                        if plan.prismatic[k] {
-                            format!("abs(q[robotc_j, {}] - {x}) <= {SAME:e}", k + 1)
-                        } else {
-                            format!("abs({prefix}_wrap(q[robotc_j, {}] - {x})) <= {SAME:e}", k + 1)
-                        }
-                    })
-                    .collect();
+                let same = plan.same(&|k, x, wrapped| {
+                    if wrapped {
+                        format!("abs({prefix}_wrap(q[robotc_j, {}] - {x})) <= {SAME:e}", k + 1)
+                    } else {
+                        format!("abs(q[robotc_j, {}] - {x}) <= {SAME:e}", k + 1)
+                    }
+                });
                 let same = if same.is_empty() { "true".to_string() } else { same.join(" && ") };
                 s.push_str(&format!("{ind}if {finite} && count < {}\n", plan.max));
                 s.push_str(&format!("{ind}    if !any(robotc_j -> {same}, 1:count)\n"));

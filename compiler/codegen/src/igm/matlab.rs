@@ -240,17 +240,13 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &P
                 let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
                 let finite = if finite.is_empty() { "true".to_string() } else { finite.join(" && ") };
                 s.push_str(&format!("{ind}if {finite}\n{ind}  robotc_new = true;\n{ind}  for robotc_j = 1:count\n"));
-                let same: Vec<String> = u
-                    .iter()
-                    .enumerate()
-                    .map(|(k, x)| {
-                        if plan.prismatic[k] {
-                            format!("abs(q(robotc_j, {}) - {x}) <= SAME", k + 1)
-                        } else {
-                            format!("abs(robotc_wrap(q(robotc_j, {}) - {x})) <= SAME", k + 1)
-                        }
-                    })
-                    .collect();
+                let same = plan.same(&|k, x, wrapped| {
+                    if wrapped {
+                        format!("abs(robotc_wrap(q(robotc_j, {}) - {x})) <= SAME", k + 1)
+                    } else {
+                        format!("abs(q(robotc_j, {}) - {x}) <= SAME", k + 1)
+                    }
+                });
                 let same = if same.is_empty() { "true".to_string() } else { same.join(" && ") };
                 s.push_str(&format!(
                     "{ind}    if {same}\n{ind}      robotc_new = false;\n{ind}      break;\n{ind}    end\n{ind}  end\n"

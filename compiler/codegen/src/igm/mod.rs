@@ -54,6 +54,7 @@
 //!   the reach of a complex pair of imaginary part ≤ 1e-7·(1 + |x|) (the eigenvalue test of
 //!   the models) is a double root. Roots within [`SAME`]·(1 + |x|) are one.
 
+mod braces;
 pub mod c;
 pub mod fortran;
 pub mod json;

@@ -420,6 +420,12 @@ impl Builder<'_, '_> {
 }
 
 impl Plan {
+    /// The tests that a stored solution equals the new one, per unknown k with its identifier:
+    /// `term(k, id, wrapped)`, `wrapped` for a revolute one (compared modulo 2π).
+    pub(crate) fn same(&self, term: &dyn Fn(usize, &str, bool) -> String) -> Vec<String> {
+        self.unknowns.iter().enumerate().map(|(k, x)| term(k, x, !self.prismatic[k])).collect()
+    }
+
     /// The printer's names: the computed symbols, and each input as `input(position, id)`.
     pub(crate) fn names(
         &self,

@@ -246,17 +246,13 @@ fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &P
                 let u = &plan.unknowns;
                 let finite: Vec<String> = u.iter().map(|x| format!("math.isfinite({x})")).collect();
                 let finite = if finite.is_empty() { "True".to_string() } else { finite.join(" and ") };
-                let same: Vec<String> = u
-                    .iter()
-                    .enumerate()
-                    .map(|(k, x)| {
-                        if plan.prismatic[k] {
-                            format!("abs(robotc_s[{k}] - {x}) <= SAME")
-                        } else {
-                            format!("abs(robotc_wrap(robotc_s[{k}] - {x})) <= SAME")
-                        }
-                    })
-                    .collect();
+                let same = plan.same(&|k, x, wrapped| {
+                    if wrapped {
+                        format!("abs(robotc_wrap(robotc_s[{k}] - {x})) <= SAME")
+                    } else {
+                        format!("abs(robotc_s[{k}] - {x}) <= SAME")
+                    }
+                });
                 let same = if same.is_empty() { "True".to_string() } else { same.join(" and ") };
                 s.push_str(&format!("{ind}if {finite} and len(robotc_q) < MAX_SOLUTIONS:\n"));
                 s.push_str(&format!("{ind}    if not any({same} for robotc_s, _ in robotc_q):\n"));

@@ -11,7 +11,8 @@
 //! `std`, `Solutions::reason` gives the reason of an empty answer as `robotc eval` words it. No allocation, no `unsafe`; with [`RustMath::Libm`] every function is a
 //! `libm::` call, so the module compiles in a `#![no_std]` crate that depends on `libm`.
 
-use super::plan::{Cond, Lit, Plan, Stmt, plan};
+use super::braces::{Braces, block};
+use super::plan::{Cond, Lit, Plan, plan};
 use super::{Program, SAME, TOLERANCE};
 use crate::Source;
 use crate::expr::{Lang, Printer};
@@ -164,84 +165,72 @@ fn robotc_real_roots(c: &[f64], roots: &mut [f64], infinity: &mut usize) -> usiz
 
 ";
 
-fn cond(c: &Cond) -> String {
-    match c {
-        Cond::GuardHolds(x) => format!("!({x} < -TOLERANCE)"),
-        Cond::NotPositive(x) => format!("!({x} > 0.0)"),
-        Cond::Small(x) => format!("robotc_abs({x}) <= TOLERANCE"),
-        Cond::NotSmall(x) => format!("!(robotc_abs({x}) <= TOLERANCE)"),
-        Cond::Flag(x) => format!("{x} != 0"),
-        Cond::Iteration(v, k) => format!("{v} == {k}"),
-        Cond::IterationBelow(v, n) => format!("{v} < {n}"),
-    }
+/// Rust's spelling of the statements.
+struct R<'a> {
+    p: Printer<'a>,
 }
 
-fn block(s: &mut String, stmts: &[Stmt], depth: usize, p: &Printer<'_>, plan: &Plan) {
-    let ind = "    ".repeat(depth);
-    for st in stmts {
-        match st {
-            Stmt::Comment(t) => s.push_str(&format!("{ind}// {t}\n")),
-            Stmt::Let(x, e) => s.push_str(&format!("{ind}{x} = {};\n", p.print(*e))),
-            Stmt::Real(x, l) => {
-                let v = match l {
-                    Lit::Zero => "0.0",
-                    Lit::Pi => "PI",
-                    Lit::Infinity => "f64::INFINITY",
-                };
-                s.push_str(&format!("{ind}{x} = {v};\n"));
-            }
-            Stmt::Int(x, k) => s.push_str(&format!("{ind}{x} = {k};\n")),
-            Stmt::IntCopy(x, y) | Stmt::Copy(x, y) => s.push_str(&format!("{ind}{x} = {y};\n")),
-            Stmt::IntInc(x) => s.push_str(&format!("{ind}{x} += 1;\n")),
-            Stmt::Wrap(x, y) => s.push_str(&format!("{ind}{x} = robotc_wrap({y});\n")),
-            Stmt::RootAt(x, arr, v) => s.push_str(&format!("{ind}{x} = {arr}[{v}];\n")),
-            Stmt::RealRoots { coefficients, roots, count, infinity } => s.push_str(&format!(
-                "{ind}{count} = robotc_real_roots(&[{}], &mut {roots}, &mut {infinity});\n",
-                coefficients.join(", ")
-            )),
-            Stmt::If(c, a, b) => {
-                s.push_str(&format!("{ind}if {} {{\n", cond(c)));
-                block(s, a, depth + 1, p, plan);
-                if !b.is_empty() {
-                    s.push_str(&format!("{ind}}} else {{\n"));
-                    block(s, b, depth + 1, p, plan);
-                }
-                s.push_str(&format!("{ind}}}\n"));
-            }
-            Stmt::For(v, n, body) => {
-                s.push_str(&format!("{ind}for {v} in 0..{n} {{\n"));
-                block(s, body, depth + 1, p, plan);
-                s.push_str(&format!("{ind}}}\n"));
-            }
-            Stmt::Continue => s.push_str(&format!("{ind}continue;\n")),
-            Stmt::Fail(bit) => s.push_str(&format!("{ind}robotc_out.failed |= {bit};\n")),
-            Stmt::Leaf(masks) => {
-                let u = &plan.unknowns;
-                let finite: Vec<String> = u.iter().map(|x| format!("{x}.is_finite()")).collect();
-                let finite = if finite.is_empty() { "true".to_string() } else { finite.join(" && ") };
-                s.push_str(&format!("{ind}if {finite} {{\n"));
-                let same: Vec<String> = u
-                    .iter()
-                    .enumerate()
-                    .map(|(k, x)| {
-                        if plan.prismatic[k] {
-                            format!("robotc_abs(s[{k}] - {x}) <= SAME")
-                        } else {
-                            format!("robotc_abs(robotc_wrap(s[{k}] - {x})) <= SAME")
-                        }
-                    })
-                    .collect();
-                let same = if same.is_empty() { "true".to_string() } else { same.join(" && ") };
-                s.push_str(&format!(
-                    "{ind}    let robotc_new = !robotc_out.q[..robotc_out.count].iter().any(|s| {same});\n"
-                ));
-                s.push_str(&format!("{ind}    if robotc_new && robotc_out.count < MAX_SOLUTIONS {{\n"));
-                s.push_str(&format!("{ind}        robotc_out.q[robotc_out.count] = [{}];\n", u.join(", ")));
-                let mask = if masks.is_empty() { "0".to_string() } else { masks.join(" | ") };
-                s.push_str(&format!("{ind}        robotc_out.free[robotc_out.count] = ({mask}) as u32;\n"));
-                s.push_str(&format!("{ind}        robotc_out.count += 1;\n{ind}    }}\n{ind}}}\n"));
-            }
+impl Braces for R<'_> {
+    fn printer(&self) -> &Printer<'_> {
+        &self.p
+    }
+
+    fn comment(&self, text: &str) -> String {
+        format!("// {text}")
+    }
+
+    fn literal(&self, l: Lit) -> &'static str {
+        match l {
+            Lit::Zero => "0.0",
+            Lit::Pi => "PI",
+            Lit::Infinity => "f64::INFINITY",
         }
+    }
+
+    fn condition(&self, c: &Cond) -> String {
+        match c {
+            Cond::GuardHolds(x) => format!("!({x} < -TOLERANCE)"),
+            Cond::NotPositive(x) => format!("!({x} > 0.0)"),
+            Cond::Small(x) => format!("robotc_abs({x}) <= TOLERANCE"),
+            Cond::NotSmall(x) => format!("!(robotc_abs({x}) <= TOLERANCE)"),
+            Cond::Flag(x) => format!("{x} != 0"),
+            Cond::Iteration(v, k) => format!("{v} == {k}"),
+            Cond::IterationBelow(v, n) => format!("{v} < {n}"),
+        }
+    }
+
+    fn for_head(&self, v: &str, n: &str) -> String {
+        format!("for {v} in 0..{n}")
+    }
+
+    fn real_roots(&self, ind: &str, coefficients: &[String], roots: &str, count: &str, infinity: &str) -> String {
+        format!("{ind}{count} = robotc_real_roots(&[{}], &mut {roots}, &mut {infinity});\n", coefficients.join(", "))
+    }
+
+    fn fail(&self, bit: u64) -> String {
+        format!("robotc_out.failed |= {bit};")
+    }
+
+    fn leaf(&self, ind: &str, masks: &[String], plan: &Plan) -> String {
+        let u = &plan.unknowns;
+        let finite: Vec<String> = u.iter().map(|x| format!("{x}.is_finite()")).collect();
+        let finite = if finite.is_empty() { "true".to_string() } else { finite.join(" && ") };
+        let mut s = format!("{ind}if {finite} {{\n");
+        let same = plan.same(&|k, x, wrapped| {
+            if wrapped {
+                format!("robotc_abs(robotc_wrap(s[{k}] - {x})) <= SAME")
+            } else {
+                format!("robotc_abs(s[{k}] - {x}) <= SAME")
+            }
+        });
+        let same = if same.is_empty() { "true".to_string() } else { same.join(" && ") };
+        s.push_str(&format!("{ind}    let robotc_new = !robotc_out.q[..robotc_out.count].iter().any(|s| {same});\n"));
+        s.push_str(&format!("{ind}    if robotc_new && robotc_out.count < MAX_SOLUTIONS {{\n"));
+        s.push_str(&format!("{ind}        robotc_out.q[robotc_out.count] = [{}];\n", u.join(", ")));
+        let mask = if masks.is_empty() { "0".to_string() } else { masks.join(" | ") };
+        s.push_str(&format!("{ind}        robotc_out.free[robotc_out.count] = ({mask}) as u32;\n"));
+        s.push_str(&format!("{ind}        robotc_out.count += 1;\n{ind}    }}\n{ind}}}\n"));
+        s
     }
 }
 
@@ -257,7 +246,7 @@ pub fn emit(prog: &Program<'_>, math: RustMath) -> Source {
     let inputs = prog.inputs();
     let names = plan.names(&inputs, &|k, _| format!("inp[{k}]"));
     let lang = if math == RustMath::Libm { Lang::RustLibm } else { Lang::Rust };
-    let p = Printer { lang, graph: &plan.graph, names: &names };
+    let r = R { p: Printer { lang, graph: &plan.graph, names: &names } };
     let (nin, n, max) = (inputs.len(), prog.unknowns.len(), plan.max);
 
     let mut s = String::new();
@@ -325,7 +314,7 @@ pub fn emit(prog: &Program<'_>, math: RustMath) -> Source {
     for x in &plan.ints {
         s.push_str(&format!("    let mut {x}: usize = 0;\n"));
     }
-    block(&mut s, &plan.body, 1, &p, &plan);
+    block(&mut s, &plan.body, 1, &r, &plan);
     s.push_str("    robotc_out\n}\n");
     Source { file_name: format!("{}.rs", prog.base_name()), function, text: s }
 }
