@@ -11,11 +11,16 @@
 //! | [`listing`] | the `.pau` / `.pie` text: per step its equation type, source, conditions, branches; the operation count |
 //! | [`c`]       | a C99 header and source                                                   |
 //! | [`rust`]    | a Rust module (`std`, or `no_std` with `libm`)                             |
-//! | [`python`]  | a Python module on `math`                                                 |
+//! | [`python`]  | a Python module on `math`; with numpy, the function over arrays of poses  |
 //! | [`matlab`]  | an Octave-compatible function file                                         |
 //! | [`fortran`] | a Fortran 90 module with one subroutine                                    |
 //! | [`julia`]   | a Julia function                                                          |
 //! | [`json`]    | the structure as data, expressions as trees                               |
+//!
+//! Behind them: `plan` (the function as a statement tree every language prints; `braces` prints
+//! it for C and Rust), `share` (what is computed once: sines and cosines of the solved joints,
+//! hoisted and common intermediates; the listing and the code both use it) and [`reasons`]
+//! (the table of conditions and the text of an empty answer).
 //!
 //! # The contract of the generated function
 //!
@@ -32,7 +37,9 @@
 //!   `double q[MAX][N]` and `unsigned free[MAX]` and returns the count; Rust returns a
 //!   `Solutions { q, free, count }` of fixed-size arrays; Python a list of `(q, free)`; MATLAB
 //!   `[q, count, free]` (MAX×N, the rows after `count` zero); Fortran `q(MAX, N)`, `count`,
-//!   `free(MAX)`; Julia a `NamedTuple` `(q, count, free)`.
+//!   `free(MAX)`; Julia a `NamedTuple` `(q, count, free)`. With them, the mask of the
+//!   conditions that failed on some path and its table ([`reasons`]): C `*failed`, Rust
+//!   `failed`, Python `.failed`, MATLAB and Fortran `failed`, Julia `failed`.
 //! - **Semantics**, exactly those of `ClosedForm::solve`: the preamble; then per step, on every
 //!   path through the branches of the steps before it, its intermediates; each guard checked
 //!   ≥ −[`TOLERANCE`] (else the path ends) then clamped to ≥ 0; the degenerate case (every
