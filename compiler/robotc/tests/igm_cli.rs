@@ -382,7 +382,7 @@ fn emitted_c_and_python_agree_with_eval() {
     let driver = format!(
         "#include <stdio.h>\n#include \"RX90_pau.h\"\nint main(void) {{\n    double in[RX90_pau_INPUTS];\n    \
          RX90_pau_defaults(in);\n    const double pose[12] = {{{}}};\n    for (int i = 0; i < 12; i++) in[i] = pose[i];\n    \
-         double q[RX90_pau_MAX][RX90_pau_N];\n    unsigned free_mask[RX90_pau_MAX];\n    int n = RX90_pau(in, q, free_mask);\n    \
+         double q[RX90_pau_MAX][RX90_pau_N];\n    unsigned free_mask[RX90_pau_MAX];\n    int n = RX90_pau(in, q, free_mask, NULL);\n    \
          for (int k = 0; k < n; k++) {{\n        for (int j = 0; j < RX90_pau_N; j++) printf(\"%.17g \", q[k][j]);\n        \
          printf(\"\\n\");\n    }}\n    return 0;\n}}\n",
         args.join(", ")

@@ -43,7 +43,7 @@ impl Program<'_> {
 fn share(p: &Program<'_>) -> (Graph, Vec<Named>, Vec<Step>) {
     let mut g = p.graph.clone();
     let mut steps = trig(&mut g, p);
-    hoist(&mut g, p, &mut steps);
+    hoist(&g, p, &mut steps);
     let mut preamble = p.preamble.clone();
     common(&mut g, &mut preamble, 0);
     for (k, s) in steps.iter_mut().enumerate() {
