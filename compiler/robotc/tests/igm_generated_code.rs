@@ -211,3 +211,23 @@ fn the_numpy_format_runs_over_arrays_of_poses() {
     check("numpy", &String::from_utf8(out.stdout).unwrap(), std::slice::from_ref(&c));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The work is shared (`robotc_codegen::igm`'s `share`): the sine and cosine of each solved
+/// joint are computed once (at most one of each per unknown, where the model as given has them
+/// in every expression), and the shared program, which the listing prints and counts, needs
+/// fewer operations than the model as given; the code computing it gives the model's solutions
+/// (the tests above).
+#[test]
+fn the_listing_and_the_code_share_sines_cosines_and_intermediates() {
+    let c = case();
+    let p = program(&c.model);
+    let given = robotc_symbolic::count_ops_tree(p.graph, &p.expressions());
+    let shared = p.operation_count();
+    let n = p.unknowns.len() as u64;
+    assert!(given.sin > n && given.cos > n, "the RX-90's model as given repeats them: {given}");
+    assert!(shared.sin <= n && shared.cos <= n, "{shared}");
+    assert!(shared.add < given.add && shared.mul < given.mul, "{shared} vs {given}");
+    let listing = robotc_codegen::igm::listing::emit(&p);
+    assert!(listing.contains(&shared.to_string()), "the listing counts the shared program:\n{listing}");
+    assert!(listing.contains("S1=sin(t1)") && listing.contains("C1=cos(t1)"), "{listing}");
+}
