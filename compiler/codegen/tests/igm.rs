@@ -622,6 +622,8 @@ fn the_listing_states_every_step_branch_condition_and_the_operation_count() {
     for case in cases() {
         let text = igm::listing::emit(&program(&case.model));
         program(&case.model).with_shared(|p| listing_states(p, &text));
+        let count = program(&case.model).operation_count();
+        assert!(text.contains(&count.to_string()), "{text}");
     }
 }
 
@@ -653,8 +655,6 @@ fn listing_states(p: &Program<'_>, text: &str) {
             }
         }
     }
-    let count = robotc_symbolic::count_ops_tree(p.graph, &p.expressions());
-    assert!(text.contains(&count.to_string()), "{text}");
     assert!(text.contains("Number of operations : "), "{text}");
 }
 

@@ -19,18 +19,20 @@
 
 use robotc_symbolic::count_ops_tree;
 
+use super::share::Before;
 use super::{Program, Solve};
 
 /// The listing text, of the program with its work shared ([`super::share`]).
 pub fn emit(p: &Program<'_>) -> String {
-    p.with_shared(text)
+    let inputs = p.inputs();
+    let head = p.describe(&|i| inputs[i].name.clone());
+    p.shared(|p, before| text(p, before, &head))
 }
 
-fn text(p: &Program<'_>) -> String {
+fn text(p: &Program<'_>, before: &Before, head: &[String]) -> String {
     let g = p.graph;
     let mut s = String::new();
-    let inputs = p.inputs();
-    for line in p.describe(&|i| inputs[i].name.clone()) {
+    for line in head {
         s.push_str(&format!("(* {line} *)\n"));
     }
     if !p.preamble.is_empty() {
@@ -39,7 +41,7 @@ fn text(p: &Program<'_>) -> String {
             s.push_str(&format!("{}={}\n", n.name, g.display(n.expr)));
         }
     }
-    for (k, st) in p.steps.iter().enumerate() {
+    for (k, (st, shared)) in p.steps.iter().zip(before).enumerate() {
         let solves: Vec<&str> = st.solves.iter().map(|&u| p.unknowns[u].name.as_str()).collect();
         let form = st.equation.form().map(|f| format!(": {f}")).unwrap_or_default();
         s.push_str(&format!("\n(* Step {}: {}, {}{form} *)\n", k + 1, solves.join(", "), st.equation.name()));
@@ -70,6 +72,12 @@ fn text(p: &Program<'_>) -> String {
                 format!(" (if {})", t.join(", "))
             }
         };
+        if !shared.is_empty() {
+            s.push_str("(* shared by the branches: *)\n");
+            for n in shared {
+                s.push_str(&format!("{}={}\n", n.name, g.display(n.expr)));
+            }
+        }
         match &st.solve {
             Solve::Branches(bs) => {
                 for b in bs {
@@ -107,7 +115,9 @@ fn text(p: &Program<'_>) -> String {
         }
     }
     s.push('\n');
-    s.push_str(&count_ops_tree(g, &p.expressions()).to_string());
+    let mut all = p.expressions();
+    all.extend(before.iter().flatten().map(|n| n.expr));
+    s.push_str(&count_ops_tree(g, &all).to_string());
     s.push('\n');
     let polynomials = p.steps.iter().filter(|st| matches!(st.solve, Solve::Roots(_))).count();
     if polynomials > 0 {

@@ -12,6 +12,7 @@ use std::collections::HashMap;
 
 use robotc_symbolic::{ExprId, Graph, SymbolId};
 
+use super::share::Before;
 use super::{Program, Solve, Step};
 use crate::names::Namer;
 
@@ -144,6 +145,7 @@ pub(crate) const HELPERS: &[&str] = &[
 
 struct Builder<'a, 'g> {
     p: &'a Program<'g>,
+    before: &'a Before,
     plan: Plan,
     values: Vec<String>,
     check: String,
@@ -153,11 +155,11 @@ struct Builder<'a, 'g> {
 /// The plan of `p` with identifiers from `namer` (which has the language's reserved words).
 pub(crate) fn plan(original: &Program<'_>, namer: &mut Namer) -> Plan {
     let inputs: Vec<String> = original.inputs().iter().map(|i| namer.fresh(&i.name)).collect();
-    original.with_shared(|p| build(p, inputs, namer))
+    original.shared(|p, before| build(p, before, inputs, namer))
 }
 
 /// The plan of the shared program `p`.
-fn build(p: &Program<'_>, inputs: Vec<String>, namer: &mut Namer) -> Plan {
+fn build(p: &Program<'_>, before: &Before, inputs: Vec<String>, namer: &mut Namer) -> Plan {
     let mut symbols = HashMap::new();
     let mut reals = Vec::new();
     let mut fresh = |name: &str, symbol: SymbolId, reals: &mut Vec<String>| {
@@ -170,8 +172,8 @@ fn build(p: &Program<'_>, inputs: Vec<String>, namer: &mut Namer) -> Plan {
     for n in &p.preamble {
         fresh(&n.name, n.symbol, &mut reals);
     }
-    for s in &p.steps {
-        for n in &s.intermediates {
+    for (s, shared) in p.steps.iter().zip(before) {
+        for n in s.intermediates.iter().chain(shared) {
             fresh(&n.name, n.symbol, &mut reals);
         }
         if let Solve::Roots(r) = &s.solve {
@@ -207,7 +209,7 @@ fn build(p: &Program<'_>, inputs: Vec<String>, namer: &mut Namer) -> Plan {
         unread: Vec::new(),
         graph: Graph::new(),
     };
-    let mut b = Builder { p, plan, values, check, masks: Vec::new() };
+    let mut b = Builder { p, before, plan, values, check, masks: Vec::new() };
     // the step-local names, in step order
     let mut locals = Vec::new();
     for (k, s) in p.steps.iter().enumerate() {
@@ -318,7 +320,7 @@ impl Builder<'_, '_> {
     }
 
     fn after_guards(&self, k: usize, s: &Step, l: &Locals, locals: &[Locals]) -> Vec<Stmt> {
-        let mut out = Vec::new();
+        let mut out: Vec<Stmt> = self.before[k].iter().map(|n| Stmt::Let(self.id(n.symbol), n.expr)).collect();
         if let (Some(f), Some((flag, _))) = (&s.free, &l.free) {
             out.push(Stmt::Comment(format!("degenerate case: {}", f.text)));
             out.push(Stmt::Int(flag.clone(), 1));

@@ -14,9 +14,15 @@
 //! 3. **Common subexpressions** of the intermediates of one step (and of the preamble): a
 //!    subexpression that two of them read (the graph is hash-consed: a node with two users) is
 //!    computed once, as a new intermediate `K{step}_{i}` before its first user.
+//! 4. **What the branches share**: a subexpression that two branch values of one step read
+//!    (`sqrt(D1)` and `atan2(Y1, 0)` of `atan2(Y1, 0) + atan2(±sqrt(D1), -Z1)`) is computed
+//!    once per visit of the step, after its guards (`B{step}_{i}`), instead of in each branch.
+//!    Only what cannot raise or divide is moved there (sums, products, positive powers,
+//!    atan2, and square roots of a guard's clamped symbol): the branches' nonzero checks guard
+//!    the rest.
 //!
-//! Branch values, degenerate cases and polynomial coefficients are not moved: they stay under
-//! their guards and nonzero checks. Every value is the same expression evaluated in the same
+//! Degenerate cases, polynomial coefficients and values over a root are not moved: they stay
+//! under their guards and nonzero checks. Every value is the same expression evaluated in the same
 //! order, so the results are those of the program as given.
 
 use std::collections::{HashMap, HashSet};
@@ -25,21 +31,101 @@ use robotc_symbolic::{ExprId, Graph, Node, OpCount, SymbolId, SymbolKind, count_
 
 use super::{Named, Program, Solve, Step};
 
+/// Per step, what its branches share (pass 4), computed after its guards.
+pub(crate) type Before = Vec<Vec<Named>>;
+
 impl Program<'_> {
-    /// `f` of this program with its work shared (module docs of [`self`](super::share)).
+    /// `f` of this program with its work shared (module docs of [`self`](super::share)), and
+    /// per step what its branches share.
+    pub(crate) fn shared<R>(&self, f: impl FnOnce(&Program<'_>, &Before) -> R) -> R {
+        let (graph, preamble, mut steps) = share(self);
+        let mut g = graph;
+        let before: Before = steps.iter_mut().enumerate().map(|(k, s)| branches(&mut g, s, k + 1)).collect();
+        f(&Program { graph: &g, preamble, steps, ..self.clone() }, &before)
+    }
+
+    /// `f` of this program with its work shared, the values the branches share read through
+    /// the symbols that [`Program::operation_count`] counts (module docs of
+    /// [`self`](super::share)).
     pub fn with_shared<R>(&self, f: impl FnOnce(&Program<'_>) -> R) -> R {
-        let (graph, preamble, steps) = share(self);
-        f(&Program { graph: &graph, preamble, steps, ..self.clone() })
+        self.shared(|p, _| f(p))
     }
 
     /// The operations of the shared program, each statement counted once as printed (the
     /// listing's `Number of operations`).
     pub fn operation_count(&self) -> OpCount {
-        self.with_shared(|p| count_ops_tree(p.graph, &p.expressions()))
+        self.shared(|p, before| {
+            let mut all = p.expressions();
+            all.extend(before.iter().flatten().map(|n| n.expr));
+            count_ops_tree(p.graph, &all)
+        })
     }
 }
 
-/// The graph, preamble and steps of `p` with its work shared.
+/// Pass 4: the values the branches of `s` share, as named values; the branches read them.
+fn branches(g: &mut Graph, s: &mut Step, step: usize) -> Vec<Named> {
+    let Solve::Branches(bs) = &mut s.solve else { return Vec::new() };
+    if bs.len() < 2 {
+        return Vec::new();
+    }
+    let clamped: HashSet<SymbolId> = s.guards.iter().map(|gd| gd.symbol).collect();
+    let roots: Vec<ExprId> = bs.iter().flat_map(|b| b.values.iter().copied()).collect();
+    let uses = uses(g, &roots);
+    let mut map: HashMap<ExprId, ExprId> = HashMap::new();
+    let mut out = Vec::new();
+    for &r in &roots {
+        let mut order = Vec::new();
+        post_order(g, r, &mut HashSet::new(), &mut order);
+        for e in order {
+            if map.contains_key(&e) || uses.get(&e).copied().unwrap_or(0) < 2 || trivial(g, e) || !safe(g, e, &clamped)
+            {
+                continue;
+            }
+            let symbol = new_symbol(g, &format!("B{step}_{}", out.len() + 1));
+            let expr = rewrite_children(g, e, &map);
+            let local = g.sym(symbol);
+            map.insert(e, local);
+            out.push(Named { name: g.symbol_info(symbol).name.clone(), symbol, expr });
+        }
+    }
+    if !out.is_empty() {
+        let mut memo = HashMap::new();
+        for b in bs.iter_mut() {
+            b.values = b.values.iter().map(|&v| rewrite(g, v, &map, &mut memo)).collect();
+        }
+    }
+    out
+}
+
+/// Whether `e` is evaluated without raising or dividing in every language: sums, products,
+/// positive powers, atan2, and square roots of a symbol in `clamped`.
+fn safe(g: &Graph, e: ExprId, clamped: &HashSet<SymbolId>) -> bool {
+    match g.node(e) {
+        Node::Num(_) | Node::Pi | Node::Sym(_) => true,
+        Node::Sqrt(x) => matches!(g.node(*x), Node::Sym(s) if clamped.contains(s)),
+        Node::Pow(_, k) if *k < 0 => false,
+        Node::Add(_) | Node::Mul(_) | Node::Pow(..) | Node::Atan2(..) | Node::Sign(_) => {
+            g.children(e).into_iter().all(|c| safe(g, c, clamped))
+        }
+        Node::Sin(_) | Node::Cos(_) => false,
+    }
+}
+
+/// The number of users of each node under `roots` (a root counts as one).
+fn uses(g: &Graph, roots: &[ExprId]) -> HashMap<ExprId, usize> {
+    let mut uses: HashMap<ExprId, usize> = HashMap::new();
+    let mut seen: HashSet<ExprId> = HashSet::new();
+    let mut stack = roots.to_vec();
+    while let Some(e) = stack.pop() {
+        *uses.entry(e).or_default() += 1;
+        if seen.insert(e) {
+            stack.extend(g.children(e));
+        }
+    }
+    uses
+}
+
+/// The graph, preamble and steps of `p` with its work shared (passes 1–3).
 fn share(p: &Program<'_>) -> (Graph, Vec<Named>, Vec<Step>) {
     let mut g = p.graph.clone();
     let mut steps = trig(&mut g, p);
@@ -148,15 +234,7 @@ fn hoist(g: &Graph, p: &Program<'_>, steps: &mut [Step]) {
 /// Pass 3: the subexpressions two of `named` read, as intermediates before their first user.
 fn common(g: &mut Graph, named: &mut Vec<Named>, step: usize) {
     let roots: Vec<ExprId> = named.iter().map(|n| n.expr).collect();
-    let mut uses: HashMap<ExprId, usize> = HashMap::new();
-    let mut seen: HashSet<ExprId> = HashSet::new();
-    let mut stack = roots.clone();
-    while let Some(e) = stack.pop() {
-        *uses.entry(e).or_default() += 1;
-        if seen.insert(e) {
-            stack.extend(g.children(e));
-        }
-    }
+    let uses = uses(g, &roots);
     let shared = |g: &Graph, e: ExprId| uses.get(&e).copied().unwrap_or(0) >= 2 && !trivial(g, e);
     let mut map: HashMap<ExprId, ExprId> = HashMap::new();
     let mut out: Vec<Named> = Vec::new();
