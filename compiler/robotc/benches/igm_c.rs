@@ -83,22 +83,24 @@ int main(void) {
         }
     }
     printf("%d poses: q among the solutions of each, %d solutions in all (%.2f per pose)\n", K, total, (double)total / K);
-    enum { BATCH = 2048, REPEATS = 41 };
+    /* batches of about the same duration (the IGM costs some 20 fgm calls), short enough that a
+       preemption on a loaded machine spoils few of them */
+    enum { BATCH_IGM = 128, BATCH_FGM = 2048, REPEATS = 201 };
     double t_igm[REPEATS], t_fgm[REPEATS], sink = 0;
     for (k = 0; k < REPEATS; k++) {
         double t0 = now();
-        for (i = 0; i < BATCH; i++) {
+        for (i = 0; i < BATCH_IGM; i++) {
             sink += @IGM@(iin[i % K], q, mask, NULL);
             sink += q[0][0];
         }
         double t1 = now();
-        for (i = 0; i < BATCH; i++) {
+        for (i = 0; i < BATCH_FGM; i++) {
             @FGM@(fin[i % K], out);
             sink += out[0];
         }
         double t2 = now();
-        t_igm[k] = (t1 - t0) / BATCH * 1e9;
-        t_fgm[k] = (t2 - t1) / BATCH * 1e9;
+        t_igm[k] = (t1 - t0) / BATCH_IGM * 1e9;
+        t_fgm[k] = (t2 - t1) / BATCH_FGM * 1e9;
     }
     qsort(t_igm, REPEATS, sizeof(double), cmp);
     qsort(t_fgm, REPEATS, sizeof(double), cmp);
