@@ -4,17 +4,24 @@
 //! #define RX90_pau_MAX 8      /* the bound on the solutions */
 //! #define RX90_pau_N 6        /* the unknowns */
 //! #define RX90_pau_INPUTS 14  /* SX … PZ, then the known joints and parameters */
-//! int RX90_pau(const double in[14], double q[8][6], unsigned free_mask[8]);
+//! #define RX90_pau_CONDITIONS 9 /* the conditions that can fail */
+//! extern const char *const RX90_pau_conditions[RX90_pau_CONDITIONS + 1];
+//! int RX90_pau(const double in[14], double q[8][6], unsigned free_mask[8], unsigned long long *failed);
+//! int RX90_pau_reason(int count, unsigned long long failed, char *text, size_t size);
 //! void RX90_pau_defaults(double in[14]);
 //! ```
 //!
 //! The function returns the number of solutions, stored in `q[0..count)`, with the mask of
-//! their free joints (module docs of [`super`]). No globals, no allocation, `<math.h>` only;
+//! their free joints, and sets `*failed` (unless `failed` is NULL) to the mask of the
+//! conditions that failed on some path; `_reason` writes the reason of an empty answer
+//! (module docs of [`super::reasons`]) as `snprintf` would. No globals, no allocation, `<math.h>` only;
 //! the real roots, the wrapping to (−π, π] and the tests are `static` routines of the source.
 //! Compiles with `-std=c99 -Wall -Wextra -Werror -pedantic`; the header has `extern "C"` for
 //! C++.
 
-use super::plan::{Cond, Lit, Plan, Stmt, plan};
+use super::braces::{Braces, block};
+use super::plan::{Cond, Lit, Plan, plan};
+use super::reasons::quoted;
 use super::{Program, SAME, TOLERANCE};
 use crate::c::{CPP_CLOSE, CPP_OPEN};
 use crate::expr::{Lang, Printer};
@@ -135,116 +142,115 @@ static double robotc_wrap(double x)
 
 ";
 
-/// A generated header and source.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct CCode {
-    /// The header's file name (`RX90_pau.h`).
-    pub header_name: String,
-    /// The header.
-    pub header: String,
-    /// The source's file name (`RX90_pau.c`).
-    pub source_name: String,
-    /// The source.
-    pub source: String,
-    /// The function (`RX90_pau`); `{function}_defaults` sets the defaults.
-    pub function: String,
-}
-
-struct Ctx<'a> {
-    p: Printer<'a>,
-    plan: &'a Plan,
-}
-
-fn cond(c: &Cond) -> String {
-    let tol = format!("{TOLERANCE:e}");
-    match c {
-        Cond::GuardHolds(x) => format!("!({x} < -{tol})"),
-        Cond::NotPositive(x) => format!("!({x} > 0.0)"),
-        Cond::Small(x) => format!("fabs({x}) <= {tol}"),
-        Cond::NotSmall(x) => format!("!(fabs({x}) <= {tol})"),
-        Cond::Flag(x) => format!("{x} != 0"),
-        Cond::Iteration(v, k) => format!("{v} == {k}"),
-        Cond::IterationBelow(v, n) => format!("{v} < {n}"),
+/// Appending to the reason's text.
+const REASON: &str = "/* Appends s to text (size bytes, kept terminated); *n counts the bytes the whole text needs. */
+static void robotc_put(char *text, size_t size, size_t *n, const char *s)
+{
+    for (; *s != '\\0'; s++) {
+        if (*n + 1 < size) text[*n] = *s;
+        (*n)++;
     }
+    if (size > 0) text[*n < size ? *n : size - 1] = '\\0';
 }
 
-fn block(s: &mut String, stmts: &[Stmt], depth: usize, cx: &Ctx<'_>) {
-    let ind = "    ".repeat(depth);
-    for st in stmts {
-        match st {
-            Stmt::Comment(t) => s.push_str(&format!("{ind}/* {} */\n", t.replace("*/", "* /"))),
-            Stmt::Let(x, e) => s.push_str(&format!("{ind}{x} = {};\n", cx.p.print(*e))),
-            Stmt::Real(x, l) => {
-                let v = match l {
-                    Lit::Zero => "0.0",
-                    Lit::Pi => "PI",
-                    Lit::Infinity => "INFINITY",
-                };
-                s.push_str(&format!("{ind}{x} = {v};\n"));
-            }
-            Stmt::Int(x, k) => s.push_str(&format!("{ind}{x} = {k};\n")),
-            Stmt::IntCopy(x, y) | Stmt::Copy(x, y) => s.push_str(&format!("{ind}{x} = {y};\n")),
-            Stmt::IntInc(x) => s.push_str(&format!("{ind}{x} += 1;\n")),
-            Stmt::Wrap(x, y) => s.push_str(&format!("{ind}{x} = robotc_wrap({y});\n")),
-            Stmt::RootAt(x, arr, v) => s.push_str(&format!("{ind}{x} = {arr}[{v}];\n")),
-            Stmt::RealRoots { coefficients, roots, count, infinity } => {
-                s.push_str(&format!(
-                    "{ind}{{\n{ind}    const double robotc_c[{}] = {{{}}};\n",
-                    coefficients.len(),
-                    coefficients.join(", ")
-                ));
-                s.push_str(&format!(
-                    "{ind}    {count} = robotc_real_roots({}, robotc_c, {roots}, &{infinity});\n{ind}}}\n",
-                    coefficients.len()
-                ));
-            }
-            Stmt::If(c, a, b) => {
-                s.push_str(&format!("{ind}if ({}) {{\n", cond(c)));
-                block(s, a, depth + 1, cx);
-                if !b.is_empty() {
-                    s.push_str(&format!("{ind}}} else {{\n"));
-                    block(s, b, depth + 1, cx);
-                }
-                s.push_str(&format!("{ind}}}\n"));
-            }
-            Stmt::For(v, n, body) => {
-                s.push_str(&format!("{ind}for ({v} = 0; {v} < {n}; {v}++) {{\n"));
-                block(s, body, depth + 1, cx);
-                s.push_str(&format!("{ind}}}\n"));
-            }
-            Stmt::Continue => s.push_str(&format!("{ind}continue;\n")),
-            Stmt::Leaf(masks) => leaf(s, masks, &ind, cx),
+";
+
+/// The header and source (`RX90_pau.h`, `RX90_pau.c`; `{function}_defaults` sets the defaults).
+pub use crate::c::CCode;
+
+/// C's spelling of the statements.
+struct C<'a> {
+    p: Printer<'a>,
+}
+
+impl Braces for C<'_> {
+    fn printer(&self) -> &Printer<'_> {
+        &self.p
+    }
+
+    fn comment(&self, text: &str) -> String {
+        format!("/* {} */", text.replace("*/", "* /"))
+    }
+
+    fn literal(&self, l: Lit) -> &'static str {
+        match l {
+            Lit::Zero => "0.0",
+            Lit::Pi => "PI",
+            Lit::Infinity => "INFINITY",
         }
     }
+
+    fn condition(&self, c: &Cond) -> String {
+        let tol = format!("{TOLERANCE:e}");
+        let c = match c {
+            Cond::GuardHolds(x) => format!("!({x} < -{tol})"),
+            Cond::NotPositive(x) => format!("!({x} > 0.0)"),
+            Cond::Small(x) => format!("fabs({x}) <= {tol}"),
+            Cond::NotSmall(x) => format!("!(fabs({x}) <= {tol})"),
+            Cond::Flag(x) => format!("{x} != 0"),
+            Cond::Iteration(v, k) => format!("{v} == {k}"),
+            Cond::IterationBelow(v, n) => format!("{v} < {n}"),
+        };
+        format!("({c})")
+    }
+
+    fn for_head(&self, v: &str, n: &str) -> String {
+        format!("for ({v} = 0; {v} < {n}; {v}++)")
+    }
+
+    fn real_roots(&self, ind: &str, coefficients: &[String], roots: &str, count: &str, infinity: &str) -> String {
+        let m = coefficients.len();
+        format!(
+            "{ind}{{\n{ind}    const double robotc_c[{m}] = {{{}}};\n{ind}    {count} = robotc_real_roots({m}, robotc_c, {roots}, &{infinity});\n{ind}}}\n",
+            coefficients.join(", ")
+        )
+    }
+
+    fn fail(&self, bit: u64) -> String {
+        format!("robotc_failed |= {bit}ULL;")
+    }
+
+    fn leaf(&self, ind: &str, masks: &[String], plan: &Plan) -> String {
+        let u = &plan.unknowns;
+        let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
+        let finite = if finite.is_empty() { "1".to_string() } else { finite.join(" && ") };
+        let mut s = format!("{ind}if ({finite}) {{\n");
+        s.push_str(&format!("{ind}    int robotc_j, robotc_new = 1;\n"));
+        s.push_str(&format!("{ind}    for (robotc_j = 0; robotc_j < robotc_count; robotc_j++) {{\n"));
+        let same = plan.same(&|k, x, wrapped| {
+            if wrapped {
+                format!("fabs(robotc_wrap(q[robotc_j][{k}] - {x})) <= SAME")
+            } else {
+                format!("fabs(q[robotc_j][{k}] - {x}) <= SAME")
+            }
+        });
+        s.push_str(&format!("{ind}        if ({}) {{\n", same.join(" && ")));
+        s.push_str(&format!(
+            "{ind}            robotc_new = 0;\n{ind}            break;\n{ind}        }}\n{ind}    }}\n"
+        ));
+        s.push_str(&format!("{ind}    if (robotc_new && robotc_count < {}) {{\n", plan.max));
+        for (k, x) in u.iter().enumerate() {
+            s.push_str(&format!("{ind}        q[robotc_count][{k}] = {x};\n"));
+        }
+        let mask = if masks.is_empty() { "0".to_string() } else { masks.join(" | ") };
+        s.push_str(&format!("{ind}        free_mask[robotc_count] = (unsigned)({mask});\n"));
+        s.push_str(&format!("{ind}        robotc_count++;\n{ind}    }}\n{ind}}}\n"));
+        s
+    }
 }
 
-fn leaf(s: &mut String, masks: &[String], ind: &str, cx: &Ctx<'_>) {
-    let u = &cx.plan.unknowns;
-    let finite: Vec<String> = u.iter().map(|x| format!("isfinite({x})")).collect();
-    let finite = if finite.is_empty() { "1".to_string() } else { finite.join(" && ") };
-    s.push_str(&format!("{ind}if ({finite}) {{\n"));
-    s.push_str(&format!("{ind}    int robotc_j, robotc_new = 1;\n"));
-    s.push_str(&format!("{ind}    for (robotc_j = 0; robotc_j < robotc_count; robotc_j++) {{\n"));
-    let same: Vec<String> = u
-        .iter()
-        .enumerate()
-        .map(|(k, x)| {
-            if cx.plan.prismatic[k] {
-                format!("fabs(q[robotc_j][{k}] - {x}) <= SAME")
-            } else {
-                format!("fabs(robotc_wrap(q[robotc_j][{k}] - {x})) <= SAME")
-            }
-        })
-        .collect();
-    s.push_str(&format!("{ind}        if ({}) {{\n", same.join(" && ")));
-    s.push_str(&format!("{ind}            robotc_new = 0;\n{ind}            break;\n{ind}        }}\n{ind}    }}\n"));
-    s.push_str(&format!("{ind}    if (robotc_new && robotc_count < {}) {{\n", cx.plan.max));
-    for (k, x) in u.iter().enumerate() {
-        s.push_str(&format!("{ind}        q[robotc_count][{k}] = {x};\n"));
+/// The table of conditions and the `_reason` function ([`super::reasons`]).
+fn reason_function(function: &str, table: &[String]) -> String {
+    let mut s = format!("const char *const {function}_conditions[{function}_CONDITIONS + 1] = {{\n");
+    for t in table {
+        s.push_str(&format!("    {},\n", quoted(t, false)));
     }
-    let mask = if masks.is_empty() { "0".to_string() } else { masks.join(" | ") };
-    s.push_str(&format!("{ind}        free_mask[robotc_count] = (unsigned)({mask});\n"));
-    s.push_str(&format!("{ind}        robotc_count++;\n{ind}    }}\n{ind}}}\n"));
+    s.push_str("    NULL\n};\n\n");
+    s.push_str(REASON);
+    s.push_str(&format!(
+        "int {function}_reason(int count, unsigned long long failed, char *text, size_t size)\n{{\n    size_t n = 0;\n    int k, first = 1;\n    if (size > 0) text[0] = '\\0';\n    if (count > 0) return 0;\n    for (k = 0; k < {function}_CONDITIONS; k++) {{\n        if (!((failed >> k) & 1ULL)) continue;\n        robotc_put(text, size, &n, first ? \"no solution: \" : \"; \");\n        robotc_put(text, size, &n, {function}_conditions[k]);\n        first = 0;\n    }}\n    robotc_put(text, size, &n, first ? \"no branch gives a solution\" : \" fails\");\n    return (int)n;\n}}\n\n"
+    ));
+    s
 }
 
 /// The C header and source of `p`.
@@ -266,12 +272,14 @@ pub fn emit(p: &Program<'_>) -> CCode {
         "pow",
         "robotc_c",
         "robotc_bracket",
+        "robotc_put",
+        "failed",
     ]);
     let mut namer = Namer::new(&reserved, false);
     let plan = plan(p, &mut namer);
     let inputs = p.inputs();
     let names = plan.names(&inputs, &|k, _| format!("in[{k}]"));
-    let cx = Ctx { p: Printer { lang: Lang::C, graph: &plan.graph, names: &names }, plan: &plan };
+    let lang = C { p: Printer { lang: Lang::C, graph: &plan.graph, names: &names } };
     let (nin, n, max) = (inputs.len().max(1), p.unknowns.len().max(1), plan.max);
     let upper = function.to_ascii_uppercase();
 
@@ -281,10 +289,18 @@ pub fn emit(p: &Program<'_>) -> CCode {
     }
     h.push_str(" */\n");
     let guard = format!("ROBOTC_{upper}_H");
-    h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n{CPP_OPEN}"));
+    h.push_str(&format!("#ifndef {guard}\n#define {guard}\n\n#include <stddef.h>\n\n{CPP_OPEN}"));
     h.push_str(&format!("/* The bound on the solutions, the unknowns, the inputs. */\n#define {function}_MAX {max}\n#define {function}_N {n}\n#define {function}_INPUTS {nin}\n\n"));
+    let table = p.reason_table();
     h.push_str(&format!(
-        "/* Every solution at the inputs `in` (the list above): the unknowns of solution k in q[k], the\n   mask of its free joints in free_mask[k]; returns the number of solutions (0: out of reach). */\nint {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}]);\n\n"
+        "/* The conditions that can fail (bit k of the mask `failed`: entry k); NULL-terminated. */\n#define {function}_CONDITIONS {}\nextern const char *const {function}_conditions[{function}_CONDITIONS + 1];\n\n",
+        table.len()
+    ));
+    h.push_str(&format!(
+        "/* Every solution at the inputs `in` (the list above): the unknowns of solution k in q[k], the\n   mask of its free joints in free_mask[k]; *failed (unless NULL) the mask of the conditions that\n   failed on some path; returns the number of solutions (0: out of reach). */\nint {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}], unsigned long long *failed);\n\n"
+    ));
+    h.push_str(&format!(
+        "/* The reason of an answer of `count` solutions and mask `failed`, as `robotc eval` words it\n   (empty when count > 0), into text (size bytes, always terminated); returns its length. */\nint {function}_reason(int count, unsigned long long failed, char *text, size_t size);\n\n"
     ));
     let given = crate::defaults::with_values(&inputs);
     h.push_str(&format!(
@@ -313,10 +329,11 @@ pub fn emit(p: &Program<'_>) -> CCode {
         s.push_str(&format!("    in[{k}] = {}; /* {} */\n", crate::defaults::literal(x), inputs[k].name));
     }
     s.push_str("}\n\n");
+    s.push_str(&reason_function(&function, &table));
     s.push_str(&format!(
-        "int {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}])\n{{\n"
+        "int {function}(const double in[{nin}], double q[{max}][{n}], unsigned free_mask[{max}], unsigned long long *failed)\n{{\n"
     ));
-    s.push_str("    int robotc_count = 0;\n");
+    s.push_str("    int robotc_count = 0;\n    unsigned long long robotc_failed = 0;\n");
     for x in &plan.reals {
         s.push_str(&format!("    double {x} = 0.0;\n"));
     }
@@ -332,10 +349,10 @@ pub fn emit(p: &Program<'_>) -> CCode {
     if inputs.is_empty() {
         s.push_str("    (void)in;\n");
     }
-    block(&mut s, &plan.body, 1, &cx);
+    block(&mut s, &plan.body, 1, &lang, &plan);
     for x in &plan.unread {
         s.push_str(&format!("    (void){x};\n"));
     }
-    s.push_str("    return robotc_count;\n}\n");
+    s.push_str("    if (failed) *failed = robotc_failed;\n    return robotc_count;\n}\n");
     CCode { header_name, header: h, source_name: format!("{function}.c"), source: s, function }
 }

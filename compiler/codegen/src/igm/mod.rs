@@ -11,11 +11,16 @@
 //! | [`listing`] | the `.pau` / `.pie` text: per step its equation type, source, conditions, branches; the operation count |
 //! | [`c`]       | a C99 header and source                                                   |
 //! | [`rust`]    | a Rust module (`std`, or `no_std` with `libm`)                             |
-//! | [`python`]  | a Python module on `math`                                                 |
+//! | [`python`]  | a Python module on `math`; with numpy, the function over arrays of poses  |
 //! | [`matlab`]  | an Octave-compatible function file                                         |
 //! | [`fortran`] | a Fortran 90 module with one subroutine                                    |
 //! | [`julia`]   | a Julia function                                                          |
 //! | [`json`]    | the structure as data, expressions as trees                               |
+//!
+//! Behind them: `plan` (the function as a statement tree every language prints; `braces` prints
+//! it for C and Rust), `share` (what is computed once: sines and cosines of the solved joints,
+//! hoisted and common intermediates; the listing and the code both use it) and [`reasons`]
+//! (the table of conditions and the text of an empty answer).
 //!
 //! # The contract of the generated function
 //!
@@ -32,7 +37,9 @@
 //!   `double q[MAX][N]` and `unsigned free[MAX]` and returns the count; Rust returns a
 //!   `Solutions { q, free, count }` of fixed-size arrays; Python a list of `(q, free)`; MATLAB
 //!   `[q, count, free]` (MAX×N, the rows after `count` zero); Fortran `q(MAX, N)`, `count`,
-//!   `free(MAX)`; Julia a `NamedTuple` `(q, count, free)`.
+//!   `free(MAX)`; Julia a `NamedTuple` `(q, count, free)`. With them, the mask of the
+//!   conditions that failed on some path and its table ([`reasons`]): C `*failed`, Rust
+//!   `failed`, Python `.failed`, MATLAB and Fortran `failed`, Julia `failed`.
 //! - **Semantics**, exactly those of `ClosedForm::solve`: the preamble; then per step, on every
 //!   path through the branches of the steps before it, its intermediates; each guard checked
 //!   ≥ −[`TOLERANCE`] (else the path ends) then clamped to ≥ 0; the degenerate case (every
@@ -54,6 +61,7 @@
 //!   the reach of a complex pair of imaginary part ≤ 1e-7·(1 + |x|) (the eigenvalue test of
 //!   the models) is a double root. Roots within [`SAME`]·(1 + |x|) are one.
 
+mod braces;
 pub mod c;
 pub mod fortran;
 pub mod json;
@@ -62,7 +70,9 @@ pub mod listing;
 pub mod matlab;
 mod plan;
 pub mod python;
+pub mod reasons;
 pub mod rust;
+mod share;
 
 use robotc_symbolic::{ExprId, Graph, Node, SymbolId};
 
@@ -374,6 +384,12 @@ impl Program<'_> {
             "Solutions: at most {} (in general position), each the unknowns in this order; their count; per solution a mask of the free joints (bit k: unknown k is free, reported at 0).",
             self.max_solutions()
         ));
+        let table = self.reason_table();
+        v.push(format!(
+            "Failed conditions ({}): a mask, bit k set when condition [k] failed on some path; when there is no solution the reason is \"no solution: <the failed conditions, joined by '; '> fails\", or \"no branch gives a solution\" when none failed:",
+            table.len()
+        ));
+        v.extend(table.iter().enumerate().map(|(k, t)| format!("  [{k}] {t}")));
         v.push(format!(
             "Guards >= -{TOLERANCE:e} then clamped to >= 0; denominators and degenerate cases within {TOLERANCE:e}; revolute values in (-pi, pi]; solutions equal within {SAME:e} reported once; never NaN."
         ));
@@ -416,6 +432,8 @@ pub enum Format {
     RustNoStd,
     /// Python on `math` ([`python`]).
     Python,
+    /// Python with the function over arrays of poses on numpy ([`python::emit_numpy`]).
+    Numpy,
     /// A MATLAB/Octave function file ([`matlab`]).
     Matlab,
     /// A Fortran 90 module ([`fortran`]).
@@ -441,6 +459,7 @@ pub fn files(p: &Program<'_>, format: Format) -> Vec<(String, String)> {
         Format::Rust => one(rust::emit(p, crate::rust::RustMath::Std)),
         Format::RustNoStd => one(rust::emit(p, crate::rust::RustMath::Libm)),
         Format::Python => one(python::emit(p)),
+        Format::Numpy => one(python::emit_numpy(p)),
         Format::Matlab => one(matlab::emit(p)),
         Format::Fortran => one(fortran::emit(p)),
         Format::Julia => one(julia::emit(p)),
