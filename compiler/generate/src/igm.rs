@@ -88,7 +88,7 @@ pub struct Emitted {
 /// each of `formats`.
 pub fn emit(cf: &ClosedForm, model: &str, formats: &[Format]) -> Emitted {
     let p = program(cf, model);
-    let ops = robotc_symbolic::count_ops_tree(&cf.graph, &p.expressions());
+    let ops = p.operation_count();
     Emitted { files: formats.iter().flat_map(|&f| code::files(&p, f)).collect(), ops }
 }
 
@@ -123,7 +123,6 @@ fn step(s: &igm::Step) -> code::Step {
         equation: match s.equation {
             EquationType::Paul(k) => code::Equation::Paul(k),
             EquationType::Pieper(k) => code::Equation::Pieper(k),
-            EquationType::Loop => code::Equation::Loop,
         },
         source: s.source.clone(),
         equations: s.equations.clone(),

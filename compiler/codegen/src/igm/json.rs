@@ -54,9 +54,8 @@ pub fn to_value(p: &Program<'_>) -> Value {
         .iter()
         .map(|s| {
             let (table, k) = match s.equation {
-                Equation::Paul(k) => (Some("2.1"), Some(k)),
-                Equation::Pieper(k) => (Some("2.2"), Some(k)),
-                Equation::Loop => (None, None),
+                Equation::Paul(k) => ("2.1", k),
+                Equation::Pieper(k) => ("2.2", k),
             };
             let mut v = json!({
                 "solves": s.solves.iter().map(|&u| name_of(u)).collect::<Vec<_>>(),

@@ -118,17 +118,14 @@ pub enum Equation {
     Paul(u8),
     /// Type k (1–6) of table 2.2 (Pieper's method).
     Pieper(u8),
-    /// A joint off the direct path of a closed loop (2.3.8).
-    Loop,
 }
 
 impl Equation {
-    /// `type 2 of table 2.1`, `loop constraint (2.3.8)`.
+    /// `type 2 of table 2.1`, `type 5 of table 2.2`.
     pub fn name(self) -> String {
         match self {
             Equation::Paul(k) => format!("type {k} of table 2.1"),
             Equation::Pieper(k) => format!("type {k} of table 2.2"),
-            Equation::Loop => "loop constraint equations (2.3.8)".to_string(),
         }
     }
 

@@ -120,9 +120,6 @@ pub enum EquationType {
     Paul(u8),
     /// Type k (1–6) of table 2.2 (Pieper's method).
     Pieper(u8),
-    /// A joint outside the direct path of a closed-loop robot, from the loop's geometric
-    /// constraint equations (2.3.8, 5.5.7).
-    Loop,
 }
 
 /// A discriminant that must be ≥ 0 for the step to have a real solution: the intermediate
