@@ -282,3 +282,38 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
     }
     assert_eq!(reductions, 1, "the UR5's A has dependent columns (A1-17)");
 }
+
+#[test]
+fn explore_b() {
+    let mut rng = Rng(0x1234_5678_9ABC_DEF1);
+    let mut robots = vec![
+        robot("std/robots/rx90.symo"),
+        robot("std/robots/puma560.symo"),
+        robot("std/robots/stanford.symo"),
+        robot("std/robots/ur5.symo"),
+        robot("std/robots/fanuc_am100ib.symo"),
+    ];
+    robots.extend(robots_of(&workspace().join("tests/fixtures/igm/robots.symo")).into_iter().filter(|r| r.name == "General6R" || r.name == "Gantry"));
+    robots.push(general_6r(&mut Rng(1 * 0x9E37_79B9 + 7), "R1"));
+    for r in robots {
+        let Ok(c) = case(r, &mut rng) else { continue };
+        let values = |s: &str| c.values.get(s).copied();
+        let q: Vec<f64> = c.problem.unknowns.iter().map(|u| if u.prismatic { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect();
+        let u0 = c.problem.u0_at(&q, &values).unwrap();
+        let e = general::Eighteen::of(&c.problem, &u0, &values).unwrap();
+        let ragn = general::solve_numeric(&c.problem, &[u0], &values).unwrap().remove(0);
+        match &e {
+            Some(e) => eprintln!("{}: A1-18 a={} first={} basis={:?} residual={:e} cands={} sols={} ragn={}", c.robot.name, e.a(), e.first(), e.basis(), e.residual(&q), e.candidates().len(), e.solutions().len(), ragn.solutions.len()),
+            None => eprintln!("{}: no A1-18; ragn={}", c.robot.name, ragn.solutions.len()),
+        }
+        match general::characteristic(&c.problem, &u0, &values) {
+            Ok(ch) => {
+                let first = c.problem.unknowns.iter().position(|u| u.name == ch.variable).unwrap();
+                let mut t1: Vec<f64> = ragn.solutions.iter().map(|s| s.values[first]).collect();
+                t1.sort_by(f64::total_cmp);
+                eprintln!("   {} {} n={} inf={} k={} elim={} deg={} roots={:?} values={:?}\n   ragn {:?}", ch.system, ch.starting, ch.order, ch.at_infinity, ch.spurious, ch.eliminated, ch.degree(), ch.roots, ch.values, t1)
+            }
+            Err(r) => eprintln!("   refused {r}"),
+        }
+    }
+}

@@ -420,15 +420,42 @@ fn general_listing(robot: &Robot, problem: &Problem, options: &Options) -> Resul
 }
 
 /// `robotc eval --model rag`: the outputs of the symbolic general method at `--values` (the
-/// pose given as for the other models, [`pose`]), as `robotc eval` prints any listing.
+/// pose given as for the other models, [`pose`]), as `robotc eval` prints any listing; with
+/// `--stop 15`, the characteristic polynomial of (A1-15) or (A1-18) at that pose
+/// ([`inverse_geometric::general::characteristic`]: its coefficients in x1, the spurious
+/// factors split off, the values of the first variable).
 pub fn eval_listing(robot: &Robot, options: &Options, path: &Path, out: &Reporter) -> Result<String, String> {
+    use inverse_geometric::general::Stop;
     let inputs = read_inputs(path)?;
     if inputs.listed {
         return Err(format!("{}: `rag` is evaluated at one pose (`poses` is for `ragn`)", path.display()));
     }
     let values = with_pose(&inputs.poses[0], &path.display().to_string())?;
-    let listing = general_listing(robot, &problem(robot, options)?, options)?;
+    let problem = problem(robot, options)?;
     crate::values::warn_unknown(out, path, &inputs.poses[0], &robot.name, &input_symbols(robot));
+    if options.stop.as_deref().map(Stop::parse).transpose()? == Some(Stop::A15) {
+        let u0 = desired(&problem, &values).map_err(|e| format!("{}: {e}", path.display()))?;
+        let lookup = |name: &str| values.get(name).copied();
+        let c = inverse_geometric::general::characteristic(&problem, &u0, &lookup)
+            .map_err(|r| refused(robot, Some(Method::General), problem.terminal, &r))?;
+        let x = if c.prismatic { c.variable.clone() } else { format!("tan({}/2)", c.variable) };
+        let json = serde_json::json!({
+            "method": Method::General.name(),
+            "system": c.system,
+            "starting": c.starting,
+            "x": x,
+            "determinant": c.determinant,
+            "at_infinity": c.at_infinity,
+            "spurious": format!("(1 + x^2)^{}", c.spurious),
+            "eliminated": c.eliminated,
+            "factor": c.factor,
+            "degree": c.degree(),
+            "roots": c.roots,
+            "values": { c.variable.as_str(): c.values },
+        });
+        return Ok(serde_json::to_string_pretty(&json).expect("serializable"));
+    }
+    let listing = general_listing(robot, &problem, options)?;
     let (outputs, _) = crate::model::evaluate(&listing, &values, path)?;
     Ok(serde_json::to_string_pretty(&outputs).expect("serializable"))
 }

@@ -80,9 +80,13 @@ pub mod chain;
 pub mod equations;
 pub mod numeric;
 pub mod pep;
+pub mod polynomial;
+pub mod reduced;
 pub mod symbolic;
 
 pub use numeric::{MAX_POSES, Matrices, REPRODUCED, matrices, solve_numeric};
+pub use polynomial::{Characteristic, characteristic};
+pub use reduced::Eighteen;
 pub use symbolic::{Stop, general_listing};
 
 use super::{Problem, Refusal};

@@ -13,9 +13,11 @@
 //!   by the half-angle substitution of x1, x2, x3 (C → r, S → r² for a prismatic joint):
 //!   `E0_i_j`, `E1_i_j`, `E2_i_j` (j over X2 of (A1-9)).
 //! - (A1-13) [`Stop::A13`]: Σ = [E 0; 0 E] too, `SIGk_r_c` for its entries that are not zero.
-//! - (A1-15) [`Stop::A15`]: refused: det Σ is the determinant of a 12×12 matrix of quadratics in
-//!   x1, far too large to expand symbolically; `ragn` computes its real roots as the
-//!   eigenvalues of Σ(x1) instead.
+//! - (A1-15) [`Stop::A15`]: refused as a listing: det Σ is the determinant of a 12×12 matrix of
+//!   quadratics in x1, far too large to expand symbolically, and a listing has no numeric
+//!   determinant (its one numeric step is a linear solve). At a pose with numeric parameters,
+//!   [`characteristic`](super::characteristic) computes the polynomial (`robotc eval --model rag
+//!   --stop 15`).
 //!
 //! The starting equation is (A1-16d), or when the fourth joint is prismatic the first of
 //! (A1-16e, f, a, b, c) whose fourth joint is revolute. The coefficients of A and B are found by
@@ -70,10 +72,12 @@ pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -
     if stop == Stop::A15 {
         return Err(Refusal {
             obstacle: "det Σ (A1-15) is the determinant of a 12×12 matrix whose entries are quadratic in x1: \
-                       too large to expand symbolically"
+                       too large to expand symbolically, and a listing has no numeric determinant to compute \
+                       it at interpolation points (its only numeric step is a linear solve)"
                 .to_string(),
             hint: Some(
-                "stop at (A1-13) for Σ, and let the numeric method (`--model ragn`) find the roots of det Σ = 0"
+                "the polynomial at a pose, for numeric geometric parameters (give the symbolic ones in the \
+                 values): `robotc eval --model rag --stop 15 --values POSE.json`; Σ itself: `--stop 13`"
                     .to_string(),
             ),
         });
