@@ -8,6 +8,13 @@
 //!   them, the count is the robot's; a pose out of reach has none and a reason; the refusals.
 //! - `the_symbolic_listing_agrees_with_the_numeric_method`: the symbolic listing (`rag`)
 //!   evaluated against the numeric method's matrices.
+//! - `the_characteristic_polynomial_gives_the_first_joint`: `rag --stop 15` in numbers: the
+//!   values of the first variable from det Σ (A1-15) or det C (A1-18) are those of the
+//!   solutions of `ragn` and of the dense search; the remaining factor vanishes there; its
+//!   degree is 16 for a general 6R (det Σ of degree 24, (1 + x1²)⁴ split off), ≤ 16 otherwise.
+//! - `the_reduced_system_of_a1_18`: the robots whose D(θ1) has at most six independent columns:
+//!   C(x1) X1R vanishes at every solution and not elsewhere; every solution of the route's
+//!   back-substitution reproduces the pose and is one of `ragn`'s.
 
 mod common;
 
@@ -283,37 +290,154 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
     assert_eq!(reductions, 1, "the UR5's A has dependent columns (A1-17)");
 }
 
-#[test]
-fn explore_b() {
-    let mut rng = Rng(0x1234_5678_9ABC_DEF1);
-    let mut robots = vec![
-        robot("std/robots/rx90.symo"),
-        robot("std/robots/puma560.symo"),
-        robot("std/robots/stanford.symo"),
-        robot("std/robots/ur5.symo"),
-        robot("std/robots/fanuc_am100ib.symo"),
-    ];
-    robots.extend(robots_of(&workspace().join("tests/fixtures/igm/robots.symo")).into_iter().filter(|r| r.name == "General6R" || r.name == "Gantry"));
-    robots.push(general_6r(&mut Rng(1 * 0x9E37_79B9 + 7), "R1"));
-    for r in robots {
-        let Ok(c) = case(r, &mut rng) else { continue };
-        let values = |s: &str| c.values.get(s).copied();
-        let q: Vec<f64> = c.problem.unknowns.iter().map(|u| if u.prismatic { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect();
-        let u0 = c.problem.u0_at(&q, &values).unwrap();
-        let e = general::Eighteen::of(&c.problem, &u0, &values).unwrap();
-        let ragn = general::solve_numeric(&c.problem, &[u0], &values).unwrap().remove(0);
-        match &e {
-            Some(e) => eprintln!("{}: A1-18 a={} first={} basis={:?} residual={:e} cands={} sols={} ragn={}", c.robot.name, e.a(), e.first(), e.basis(), e.residual(&q), e.candidates().len(), e.solutions().len(), ragn.solutions.len()),
-            None => eprintln!("{}: no A1-18; ragn={}", c.robot.name, ragn.solutions.len()),
-        }
-        match general::characteristic(&c.problem, &u0, &values) {
-            Ok(ch) => {
-                let first = c.problem.unknowns.iter().position(|u| u.name == ch.variable).unwrap();
-                let mut t1: Vec<f64> = ragn.solutions.iter().map(|s| s.values[first]).collect();
-                t1.sort_by(f64::total_cmp);
-                eprintln!("   {} {} n={} inf={} k={} elim={} deg={} roots={:?} values={:?}\n   ragn {:?}", ch.system, ch.starting, ch.order, ch.at_infinity, ch.spurious, ch.eliminated, ch.degree(), ch.roots, ch.values, t1)
-            }
-            Err(r) => eprintln!("   refused {r}"),
+/// The robots of the characteristic polynomial's check: (file, robot, the system it reaches,
+/// the degree of the remaining factor: `Some(d)` exactly, `None` at most 16).
+const CHARACTERISTIC: [(&str, &str, &str, Option<usize>); 7] = [
+    ("tests/fixtures/igm/robots.symo", "General6R", "(A1-15)", Some(16)),
+    ("random6r", "1", "(A1-15)", Some(16)),
+    ("random6r", "2", "(A1-15)", Some(16)),
+    ("std/robots/ur5.symo", "UR5", "(A1-18)", None),
+    ("std/robots/rx90.symo", "RX90", "(A1-1", None),
+    ("std/robots/puma560.symo", "PUMA560", "(A1-15)", None),
+    ("std/robots/fanuc_am100ib.symo", "FanucAM100iB", "(A1-15)", None),
+];
+
+fn named_robot(file: &str, name: &str) -> Robot {
+    if file == "random6r" {
+        return general_6r(&mut Rng(name.parse::<u64>().unwrap() * 0x9E37_79B9 + 7), &format!("Random6R{name}"));
+    }
+    robots_of(&workspace().join(file)).into_iter().find(|r| r.name == name).unwrap()
+}
+
+/// The distinct values of one joint among `solutions`, modulo 2π.
+fn distinct(solutions: &[Vec<f64>], k: usize, tolerance: f64) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::new();
+    for s in solutions {
+        if !out.iter().any(|v| wrap(v - s[k]).abs() <= tolerance) {
+            out.push(wrap(s[k]));
         }
     }
+    out
+}
+
+#[test]
+fn the_characteristic_polynomial_gives_the_first_joint() {
+    let mut rng = Rng(0x510E_527F_ADE6_82D1);
+    let mut failures = Vec::new();
+    for (file, name, system, degree) in CHARACTERISTIC {
+        let c = case(named_robot(file, name), &mut rng).unwrap();
+        let values = |s: &str| c.values.get(s).copied();
+        let model = Model::from_robot(&c.robot, &|s| values(s).or(Some(1.0))).unwrap();
+        for pose in 0..2 {
+            let q: Vec<f64> = c.problem.unknowns.iter().map(|_| rng.range(-3.0, 3.0)).collect();
+            let u0 = c.problem.u0_at(&q, &values).unwrap();
+            let ch = general::characteristic(&c.problem, &u0, &values).unwrap();
+            let at = format!("{name} pose {pose}");
+            if !ch.system.contains(system) {
+                failures.push(format!("{at}: {} is not {system}", ch.system));
+            }
+            let ok = match degree {
+                Some(d) => ch.degree() == d && ch.spurious == 4 && ch.order == 12,
+                None => ch.degree() <= 16,
+            };
+            if !ok {
+                failures.push(format!(
+                    "{at}: degree {} ((1 + x1²)^{}, {}×{})",
+                    ch.degree(),
+                    ch.spurious,
+                    ch.order,
+                    ch.order
+                ));
+            }
+            let k = c.problem.unknowns.iter().position(|u| u.name == ch.variable).unwrap();
+            let ragn = general::solve_numeric(&c.problem, &[u0], &values).unwrap().remove(0);
+            let ours: Vec<Vec<f64>> = ragn.solutions.iter().map(|s| s.values.clone()).collect();
+            let want = distinct(&ours, k, 1e-7);
+            let near = |v: f64| ch.values.iter().any(|w| wrap(w - v).abs() <= 1e-6);
+            if want.len() != ch.values.len() || !want.iter().all(|&v| near(v)) {
+                failures.push(format!("{at}: {} = {:?}, ragn has {want:?}", ch.variable, ch.values));
+            }
+            let t = model.transform(&q, c.problem.terminal as usize);
+            let dense =
+                model.igm_search(c.problem.terminal as usize, &t, &Search { starts: 100, seed: 0xD15C, reach: 2.0 });
+            for d in &dense {
+                if !near(d[k]) {
+                    failures.push(format!(
+                        "{at}: the dense search's {} = {} is not a value {:?}",
+                        ch.variable, d[k], ch.values
+                    ));
+                }
+            }
+            // the remaining factor vanishes at x1 = tan(θ1/2) of each value, to the rounding of
+            // its coefficients (a multiple root, several solutions sharing θ1, has no useful slope)
+            let largest = ch.factor.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+            for &v in &ch.values {
+                let x = (v / 2.0).tan();
+                if x.abs() > 1e6 {
+                    continue;
+                }
+                let p = ch.factor.iter().fold(0.0, |p, &a| p * x + a);
+                if p.abs() > 1e-9 * largest * x.abs().max(1.0).powi(ch.degree() as i32) {
+                    failures.push(format!("{at}: the factor is {p:e} at x1 = {x}"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn the_reduced_system_of_a1_18() {
+    let mut rng = Rng(0x1F83_D9AB_FB41_BD6B);
+    let cases = [
+        ("std/robots/ur5.symo", "UR5"),
+        ("std/robots/rx90.symo", "RX90"),
+        ("std/robots/puma560.symo", "PUMA560"),
+        ("tests/fixtures/igm/robots.symo", "Gantry"),
+    ];
+    let mut failures = Vec::new();
+    let mut found = [0; 4];
+    for (robot, (file, name)) in cases.into_iter().enumerate() {
+        let c = case(named_robot(file, name), &mut rng).unwrap();
+        let values = |s: &str| c.values.get(s).copied();
+        let prismatic: Vec<bool> = c.problem.unknowns.iter().map(|u| u.prismatic).collect();
+        for pose in 0..2 {
+            let random = |rng: &mut Rng| -> Vec<f64> {
+                prismatic.iter().map(|&p| if p { rng.range(-1.0, 1.0) } else { rng.range(-3.0, 3.0) }).collect()
+            };
+            let q = random(&mut rng);
+            let u0 = c.problem.u0_at(&q, &values).unwrap();
+            let at = format!("{name} pose {pose}");
+            let Some(e) = general::Eighteen::of(&c.problem, &u0, &values).unwrap() else {
+                failures.push(format!("{at}: (A1-18) is not reached"));
+                continue;
+            };
+            if e.a() > 6 || e.basis()[0] != 9 {
+                failures.push(format!("{at}: a = {}, X1R of {:?}", e.a(), e.basis()));
+            }
+            let ragn = general::solve_numeric(&c.problem, &[u0], &values).unwrap().remove(0);
+            for s in ragn.solutions.iter().map(|s| &s.values).chain([&q]) {
+                if e.residual(s) > 1e-9 {
+                    failures.push(format!("{at}: C X1R = {:e} at the solution {s:?}", e.residual(s)));
+                }
+            }
+            let elsewhere = random(&mut rng);
+            if e.residual(&elsewhere) < 1e-6 {
+                failures.push(format!("{at}: C X1R = {:e} away from the solutions", e.residual(&elsewhere)));
+            }
+            let ours = e.solutions();
+            for s in &ours {
+                let back = c.problem.u0_at(s, &values).unwrap();
+                let err = (0..12).map(|i| (back[i / 4][i % 4] - u0[i / 4][i % 4]).abs()).fold(0.0, f64::max);
+                if err > REPRODUCED || !ragn.solutions.iter().any(|r| distance(&r.values, s, &prismatic) <= 1e-7) {
+                    failures.push(format!("{at}: the (A1-18) solution {s:?} misses the pose by {err:e}"));
+                }
+            }
+            eprintln!("{at}: (A1-18) {} of {} solutions", ours.len(), ragn.solutions.len());
+            found[robot] += ours.len();
+        }
+    }
+    // the back-substitution finds some of the solutions (all where D(θ1) X1 = 0 fixes θ2, θ3)
+    assert!(found.iter().all(|&n| n > 0), "solutions of the (A1-18) route by robot: {found:?}");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -18,7 +18,7 @@
 //! - Its real roots ([`solve::real_roots`](super::super::solve::real_roots): the eigenvalues of
 //!   the companion matrix) and the joint values θ1 = 2 atan x1, θ1 = π for a root at ∞.
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, Schur};
 
 use super::super::solve::{real_roots, wrap};
 use super::super::{Problem, Refusal};
@@ -232,7 +232,11 @@ fn without_rejected(poly: &[f64], genuine: &Genuine) -> (Vec<f64>, usize) {
             companion[(k + 1, k)] = 1.0;
         }
     }
-    let roots = companion.complex_eigenvalues();
+    // nalgebra's `complex_eigenvalues` iterates until convergence: cap the iterations
+    let Some(schur) = Schur::try_new(companion, f64::EPSILON, 10_000) else {
+        return (poly.to_vec(), 0);
+    };
+    let roots = schur.complex_eigenvalues();
     let kept: Vec<Complex<f64>> = roots.iter().copied().filter(|&z| genuine(z) <= LOOSE).collect();
     if kept.len() == d {
         return (poly.to_vec(), 0);

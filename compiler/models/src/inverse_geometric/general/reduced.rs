@@ -25,12 +25,12 @@
 
 use nalgebra::{DMatrix, DVector, Matrix4};
 
-use super::chain::{joint, rigid_inverse};
-use super::equations::{Loop, System, X1, basis, monomials};
 use super::super::solve::wrap;
 use super::super::{Problem, Refusal, SAME};
 use super::chain::{Chain, pose_matrix};
+use super::chain::{joint, rigid_inverse};
 use super::equations::system;
+use super::equations::{Loop, System, X1, basis, monomials};
 use super::numeric::{REPRODUCED, e_of_d, left_null_space, rank, x1_of_x2};
 use super::pep::{Root, real_eigenvalues};
 
