@@ -191,7 +191,9 @@ fn the_general_method_cases() {
 
 /// The symbolic listing (`rag`, stop (A1-13)) evaluated at a random configuration against the
 /// numeric method's matrices at the same pose: A and B of (A1-4) agree entry by entry; E(x1) of
-/// (A1-8) annihilates X2 of the configuration and spans the same rows as the numeric D(q1)·T.
+/// (A1-8) annihilates X2 of the configuration and spans the same rows as the numeric D(q1)·T;
+/// where D has at most six independent columns (the UR5), C(x1) of (A1-18) annihilates the
+/// grouped XR of the configuration and is regular away from it, and Σ is not given.
 #[test]
 fn the_symbolic_listing_agrees_with_the_numeric_method() {
     use robotc_models::inverse_geometric::general::{Stop, general_listing, matrices};
@@ -203,6 +205,7 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         general_6r(&mut rng, "G6RS"),
     ];
     let mut reductions = 0;
+    let mut eighteen = 0;
     for r in robots {
         let c = case(r, &mut rng).unwrap();
         let values = |s: &str| c.values.get(s).copied();
@@ -283,11 +286,30 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
         };
         let stacked = nalgebra::DMatrix::from_fn(2 * m, 9, |i, j| if i < m { e[(i, j)] } else { dt[(i - m, j)] });
         assert_eq!(rank(&stacked), rank(&dt), "{name}: E and D·T span different rows");
-        for k in 0..3 {
-            assert!(out.keys().any(|n| n.starts_with(&format!("SIG{k}_"))), "{name}: Σ{k} is missing");
+        // (A1-18): C(x1) XR = 0 at the configuration, C regular elsewhere; then Σ is not given
+        let a = (1..=9).take_while(|b| out.contains_key(&format!("XR{b}"))).count();
+        if a > 0 {
+            let xr = nalgebra::DVector::from_fn(a, |b, _| out[&format!("XR{}", b + 1)]);
+            let c_at = |x: f64| {
+                nalgebra::DMatrix::from_fn(a, a, |i, j| {
+                    (0..3).map(|k| out[&format!("C{k}_{}_{}", i + 1, j + 1)] * x.powi(k)).sum::<f64>()
+                })
+            };
+            let c = c_at(x1);
+            let residual = (&c * &xr).amax();
+            assert!(residual <= 1e-8 * (1.0 + c.amax()) * (1.0 + xr.amax()), "{name}: C XR = {residual:e}");
+            let away = c_at(x1 + 0.5).singular_values();
+            assert!(away.min() > 1e-8 * away.max(), "{name}: C(x1) is singular away from the root");
+            assert!(!out.keys().any(|n| n.starts_with("SIG")), "{name}: Σ is given with (A1-18)");
+            eighteen += 1;
+        } else {
+            for k in 0..3 {
+                assert!(out.keys().any(|n| n.starts_with(&format!("SIG{k}_"))), "{name}: Σ{k} is missing");
+            }
         }
     }
     assert_eq!(reductions, 1, "the UR5's A has dependent columns (A1-17)");
+    assert_eq!(eighteen, 1, "the UR5's D has four independent columns (A1-18)");
 }
 
 /// The robots of the characteristic polynomial's check: (file, robot, the system it reaches,

@@ -79,7 +79,8 @@ fn the_polynomial_gives_the_first_joint_of_every_solution() {
 
 #[test]
 fn the_listing_of_the_determinant_is_refused_with_the_route() {
-    let out = robotc(&["model", "tests/fixtures/igm/robots.symo", "--robot", "General6R", "--model", "rag", "--stop", "15"]);
+    let out =
+        robotc(&["model", "tests/fixtures/igm/robots.symo", "--robot", "General6R", "--model", "rag", "--stop", "15"]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("(A1-15)") && err.contains("robotc eval --model rag --stop 15"), "{err}");

@@ -84,18 +84,18 @@ pub fn characteristic(
     let chain = Chain::of(problem, values)?;
     let target = pose_matrix(pose);
     let mut tried = Vec::new();
-    for first in 0..chain.g.len() {
+    for (first, &starting) in STARTING.iter().enumerate().take(chain.g.len()) {
         let l = Loop::start(&chain, &target, first);
         let s = match system(&l) {
             Ok(s) => s,
             Err(why) => {
-                tried.push(format!("{}: {why}", STARTING[first]));
+                tried.push(format!("{starting}: {why}"));
                 continue;
             }
         };
         let p0 = l.prismatic[0];
         let unknown = &problem.unknowns[l.order[0]];
-        let labels = |system: String| (system, STARTING[first], unknown.name.as_str());
+        let labels = |system: String| (system, starting, unknown.name.as_str());
         if let Some((_, _, r)) = reduced_of(&s)
             && let Some(square) = r.square(p0)
         {
@@ -120,7 +120,7 @@ pub fn characteristic(
         if sigma[0].nrows() != 12 || rank(&at(0.6180)).max(rank(&at(-1.3097))) < 12 {
             tried.push(format!(
                 "{}: Σ ({}×12) is singular for every x1 (dependent columns, more than 6 independent ones)",
-                STARTING[first],
+                starting,
                 sigma[0].nrows()
             ));
             continue;

@@ -54,6 +54,8 @@ pub(crate) struct Reduced {
 /// The (A1-18) system: C(x1) = C0 + C1 x1 + C2 x1² (a×a), of a rows of DR.
 #[derive(Clone, Debug)]
 pub(crate) struct SquareSystem {
+    /// The a rows of D kept.
+    pub rows: Vec<usize>,
     /// C0, C1, C2.
     pub c: [DMatrix<f64>; 3],
 }
@@ -118,7 +120,7 @@ impl Reduced {
         let pick = |m: &DMatrix<f64>| DMatrix::from_fn(a, a, |r, c| m[(rows[r], c)]);
         let identity = DMatrix::identity(a, a);
         let c = e_of_d(&[pick(&self.dr[0]), pick(&self.dr[1]), pick(&self.dr[2])], &identity, prismatic);
-        Some(SquareSystem { c })
+        Some(SquareSystem { rows, c })
     }
 }
 

@@ -12,7 +12,13 @@
 //!   matrices of A), then D = A(rest) − B(rest, C) Z, and E(x1) = E0 + E1 x1 + E2 x1² of (A1-8)
 //!   by the half-angle substitution of x1, x2, x3 (C → r, S → r² for a prismatic joint):
 //!   `E0_i_j`, `E1_i_j`, `E2_i_j` (j over X2 of (A1-9)).
-//! - (A1-13) [`Stop::A13`]: Σ = [E 0; 0 E] too, `SIGk_r_c` for its entries that are not zero.
+//!   When D has at most six independent columns (A1-18) (the dependencies found in numbers at
+//!   the sample points, D computed there from A and B, and kept when the basis and the multiples
+//!   are the same at every point: module [`reduced`](super::reduced)), also the grouped vector
+//!   `XRb` (over X1, its first element 1) and C(x1) = C0 + C1 x1 + C2 x1², `Ck_i_j`: a rows of D,
+//!   its basis columns, the half-angle form of x1; C(x1) XR = 0 and det C = 0 gives x1.
+//! - (A1-13) [`Stop::A13`]: Σ = [E 0; 0 E] too, `SIGk_r_c` for its entries that are not zero;
+//!   not in the (A1-18) case, where Σ is not needed (and det Σ ≡ 0).
 //! - (A1-15) [`Stop::A15`]: refused as a listing: det Σ is the determinant of a 12×12 matrix of
 //!   quadratics in x1, far too large to expand symbolically, and a listing has no numeric
 //!   determinant (its one numeric step is a linear solve). At a pose with numeric parameters,
@@ -34,6 +40,7 @@ use robotc_symbolic::{ExprId, Graph, LinearSolve, Node, Rhs, SolveMethod, Symbol
 use super::super::{Problem, Refusal};
 use super::equations::{X1, Y};
 use super::numeric::{half_angle, rank};
+use super::reduced::Reduced;
 use crate::geometric::{Mat4, sin_cos_name};
 use crate::listing::{ModelListing, expand, optimized_listing, substitute};
 use crate::options::ModelOptions;
@@ -257,6 +264,42 @@ pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -
         }
     }
     let mut after: Vec<(String, ExprId)> = Vec::new();
+    // (A1-18): D with at most six independent columns, C(x1) XR = 0 instead of Σ
+    let eighteen = numeric.reduced(&g, &a_parts, &b, (&rows, &cols, &rest)).and_then(|r| {
+        let square = r.square(prismatic[0])?;
+        Some((r, square))
+    });
+    if let Some((r, square)) = &eighteen {
+        for (bi, row) in r.grouping.row_iter().enumerate() {
+            let terms: Vec<ExprId> = row
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.abs() > 1e-12)
+                .map(|(j, &p)| {
+                    let c = g.float(p);
+                    g.mul2(c, x1[j])
+                })
+                .collect();
+            let e = g.add(&terms);
+            after.push((format!("XR{}", bi + 1), e));
+        }
+        for k in 0..3 {
+            for (ri, &row) in square.rows.iter().enumerate() {
+                for (bi, &col) in r.basis.iter().enumerate() {
+                    // C_k = Σ_i h_i[2 − k] D_i (the half-angle form of x1, (A1-8))
+                    let terms: Vec<ExprId> = (0..3)
+                        .filter(|&i| h[i][2 - k] != 0.0)
+                        .map(|i| {
+                            let c = g.float(h[i][2 - k]);
+                            g.mul2(c, d[i][row][col])
+                        })
+                        .collect();
+                    let e = g.add(&terms);
+                    after.push((format!("C{k}_{}_{}", ri + 1, bi + 1), e));
+                }
+            }
+        }
+    }
     for (k, ek) in e_mats.iter().enumerate() {
         for (row, erow) in ek.iter().enumerate() {
             for (col, &v) in erow.iter().enumerate() {
@@ -264,7 +307,7 @@ pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -
             }
         }
     }
-    if stop == Stop::A13 {
+    if stop == Stop::A13 && eighteen.is_none() {
         for (k, ek) in e_mats.iter().enumerate() {
             for (row, erow) in ek.iter().enumerate() {
                 for (col, &v) in erow.iter().enumerate() {
@@ -445,6 +488,38 @@ impl Sampler {
             })
             .collect();
         Sampler { points }
+    }
+
+    /// The grouping of the columns of D = A(rest) − B(rest, C) B(R, C)⁻¹ A(R) (A1-7), (A1-17)
+    /// at the sample points (`None` when its columns are independent, or when the basis or the
+    /// multiples are not the same at every point: they are then not constants). D is computed in numbers from A and B at each point: its
+    /// symbolic entries read the solve's Z.
+    fn reduced(
+        &self,
+        g: &Graph,
+        a: &[Vec<Vec<ExprId>>; 3],
+        b: &[Vec<ExprId>],
+        (rows, cols, rest): (&[usize], &[usize], &[usize]),
+    ) -> Option<Reduced> {
+        let at = |k: usize| -> Option<Reduced> {
+            let bm = self.matrix(g, b, k);
+            let pivot = DMatrix::from_fn(rows.len(), cols.len(), |r, c| bm[(rows[r], cols[c])]);
+            let lu = pivot.lu();
+            let d: [DMatrix<f64>; 3] = std::array::from_fn(|i| {
+                let am = self.matrix(g, &a[i], k);
+                let ar = DMatrix::from_fn(rows.len(), 9, |r, c| am[(rows[r], c)]);
+                let z = lu.solve(&ar).unwrap_or_else(|| DMatrix::from_element(rows.len(), 9, f64::NAN));
+                let brest = DMatrix::from_fn(rest.len(), cols.len(), |r, c| bm[(rest[r], cols[c])]);
+                DMatrix::from_fn(rest.len(), 9, |r, c| am[(rest[r], c)]) - brest * z
+            });
+            if d.iter().any(|m| m.iter().any(|v| !v.is_finite())) {
+                return None;
+            }
+            Reduced::of(&d)
+        };
+        let first = at(0)?;
+        let same = |r: Reduced| r.basis == first.basis && (&r.grouping - &first.grouping).amax() <= 1e-9;
+        (1..self.points.len()).all(|k| at(k).is_some_and(same)).then_some(first)
     }
 
     /// `m` (rows of expressions) at sample point `k`.
