@@ -14,7 +14,8 @@
 //!   degree is 16 for a general 6R (det Σ of degree 24, (1 + x1²)⁴ split off), ≤ 16 otherwise.
 //! - `the_reduced_system_of_a1_18`: the robots whose D(θ1) has at most six independent columns:
 //!   C(x1) X1R vanishes at every solution and not elsewhere; every solution of the route's
-//!   back-substitution reproduces the pose and is one of `ragn`'s.
+//!   back-substitution reproduces the pose and is one of `ragn`'s, and it finds them all (the
+//!   UR5, RX-90, PUMA 560; some of the Gantry's, whose wrist ends the chain).
 
 mod common;
 
@@ -456,10 +457,14 @@ fn the_reduced_system_of_a1_18() {
                 }
             }
             eprintln!("{at}: (A1-18) {} of {} solutions", ours.len(), ragn.solutions.len());
+            // every solution, but where the wrist ends the chain (the Gantry): B then has
+            // dependent columns and θ4–θ6 from the least-squares Y miss some
+            if name != "Gantry" && ours.len() != ragn.solutions.len() {
+                failures.push(format!("{at}: (A1-18) gives {} of the {} solutions", ours.len(), ragn.solutions.len()));
+            }
             found[robot] += ours.len();
         }
     }
-    // the back-substitution finds some of the solutions (all where D(θ1) X1 = 0 fixes θ2, θ3)
     assert!(found.iter().all(|&n| n > 0), "solutions of the (A1-18) route by robot: {found:?}");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

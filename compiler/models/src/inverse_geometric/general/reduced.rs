@@ -14,9 +14,12 @@
 //! When a ≤ 6 (and D has at least a rows), E and Σ are not needed (A1-18): C(x1) X1R = 0 with
 //! C the a×a matrix of a rows of DR (the others eliminated), C1, S1 replaced by their half-angle
 //! forms and the whole multiplied by (1 + x1²): C(x1) = C0 + C1 x1 + C2 x1². det C(x1) = 0 gives
-//! x1; then X1R spans the null space of DR(θ1) (every row, not only the a kept ones), θ2 and θ3
-//! follow from D(θ1) X1(θ2, θ3) = 0 (every pair: "multiple solutions may be obtained in this
-//! step"), Y from B Y = A X1 (least squares), θ5, θ6 from Y and θ4 from (A1-1).
+//! x1; then θ2 and θ3 follow from D(θ1) X1(θ2, θ3) = 0 (every pair: "multiple solutions may
+//! be obtained in this step"; where several solutions share θ1, D(θ1) has rank 2 and the pairs
+//! are the common roots of two equations, by their resultant), Y from B Y = A X1 (least
+//! squares), θ5, θ6 from Y and θ4 from (A1-1). When B has dependent columns (a wrist at the end
+//! of the starting equation), Y is not unique and this misses solutions; `ragn` (module
+//! [`numeric`](super::numeric)) does not use this route.
 //!
 //! The rows kept are the first a that are independent at two values of θ1 (by elimination with
 //! pivoting on the rows): "arbitrarily", as the guide says, but so that det C is not ≡ 0. The
@@ -193,19 +196,12 @@ fn candidates(l: &Loop, s: &System) -> Option<Vec<Vec<f64>>> {
 }
 
 /// Every (q2, q3) with D X1(q2, q3) = 0 for D (m×9) at a known θ1: the half-angle form in x2
-/// and x3, M(x2) (x3², x3, 1) = 0 with M quadratic in x2 (m×3), a polynomial eigenproblem on
-/// three random combinations of the rows; then q3 from the null vector of D X1(q2, ·) =
-/// K (1, C3, S3) (or (1, r3, r3²)).
+/// and x3, M(x2) (x3², x3, 1) = 0 with M quadratic in x2 (m×3) ([`second_roots`]); then q3
+/// from the null vector of D X1(q2, ·) = K (1, C3, S3) (or (1, r3, r3²)).
 fn second_and_third(d: &DMatrix<f64>, prismatic: (bool, bool)) -> Vec<(f64, f64)> {
     let m = d.nrows();
-    if m < 3 {
-        return Vec::new();
-    }
-    let dt = d * x1_of_x2(prismatic);
-    let w = DMatrix::from_fn(3, m, |r, c| (((r * 31 + c * 17 + 5) % 23) as f64 / 11.0 - 1.0).sin());
-    let blocks: Vec<DMatrix<f64>> = (0..3).rev().map(|k| &w * dt.columns(3 * k, 3)).collect();
     let mut out = Vec::new();
-    for root in real_eigenvalues(&blocks) {
+    for root in second_roots(d, prismatic) {
         let Some(q2) = value_of_root(prismatic.0, root) else { continue };
         let b2 = basis(prismatic.0, q2);
         let mut k = DMatrix::zeros(m, 3);
@@ -224,6 +220,44 @@ fn second_and_third(d: &DMatrix<f64>, prismatic: (bool, bool)) -> Vec<(f64, f64)
         out.push((q2, q3));
     }
     out
+}
+
+/// The x2 of D X1(x2, x3) = 0 (x2 = tan(θ2/2) or r2), by the rank r of D: r ≥ 3, the quadratic
+/// eigenproblem of three combinations of the rows, det (W M(x2)) = 0; r = 2 (several solutions
+/// share θ1, the null space of D(θ1) has grown), two equations quadratic in x3: their
+/// resultant, the determinant of the 4×4 Sylvester matrix, quadratic in x2; r ≤ 1: none (a
+/// family, not isolated solutions).
+fn second_roots(d: &DMatrix<f64>, prismatic: (bool, bool)) -> Vec<Root> {
+    let m = d.nrows();
+    let r = rank(d);
+    if r < 2 {
+        return Vec::new();
+    }
+    let combinations = r.min(3);
+    let w = DMatrix::from_fn(combinations, m, |r, c| (((r * 31 + c * 17 + 5) % 23) as f64 / 11.0 - 1.0).sin());
+    // row e of W D T: the coefficient of x2^(2−i) x3^(2−j) at column 3i + j
+    let rows = &w * d * x1_of_x2(prismatic);
+    if combinations == 3 {
+        let blocks: Vec<DMatrix<f64>> = (0..3).rev().map(|k| rows.columns(3 * k, 3).into_owned()).collect();
+        return real_eigenvalues(&blocks);
+    }
+    // Sylvester: [P0 P1 P2 0; 0 P0 P1 P2; Q0 Q1 Q2 0; 0 Q0 Q1 Q2] (t³, t², t, 1) with
+    // P_j = Σ_i row(3i + j) x2^(2−i): the coefficient matrix of x2^k reads i = 2 − k
+    let sylvester: Vec<DMatrix<f64>> = (0..3)
+        .map(|k| {
+            let i = 2 - k;
+            let mut s = DMatrix::zeros(4, 4);
+            for e in 0..2 {
+                for shift in 0..2 {
+                    for j in 0..3 {
+                        s[(2 * e + shift, j + shift)] = rows[(e, 3 * i + j)];
+                    }
+                }
+            }
+            s
+        })
+        .collect();
+    real_eigenvalues(&sylvester)
 }
 
 /// q4 from (A1-1): h4 J4 = (h1 J1 h2 J2 h3 J3)⁻¹ t (h5 J5 h6 J6)⁻¹.
