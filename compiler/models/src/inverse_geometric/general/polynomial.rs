@@ -96,7 +96,7 @@ pub fn characteristic(
         let p0 = l.prismatic[0];
         let unknown = &problem.unknowns[l.order[0]];
         let labels = |system: String| (system, starting, unknown.name.as_str());
-        if let Some((_, _, r)) = reduced_of(&s)
+        if let Some((_, r)) = reduced_of(&s)
             && let Some(square) = r.square(p0)
         {
             let a = r.a();

@@ -160,14 +160,14 @@ fn value_of_root(prismatic: bool, root: Root) -> Option<f64> {
 
 /// The reduced system of a loop's (A1-4): D = N A, grouped; `None` when D has independent
 /// columns or fewer than three rows.
-pub(crate) fn reduced_of(s: &System) -> Option<(DMatrix<f64>, [DMatrix<f64>; 3], Reduced)> {
+pub(crate) fn reduced_of(s: &System) -> Option<([DMatrix<f64>; 3], Reduced)> {
     let n = left_null_space(&s.b);
     if n.nrows() < 3 {
         return None;
     }
     let d: [DMatrix<f64>; 3] = std::array::from_fn(|i| &n * &s.a[i]);
     let r = Reduced::of(&d)?;
-    Some((n, d, r))
+    Some((d, r))
 }
 
 /// The candidates (in the loop's order) of the (A1-18) route: the real roots of det C(x1), then
@@ -175,7 +175,7 @@ pub(crate) fn reduced_of(s: &System) -> Option<(DMatrix<f64>, [DMatrix<f64>; 3],
 /// when the route does not apply (no reduction, a > 6, or a prismatic fourth joint or later).
 fn candidates(l: &Loop, s: &System) -> Option<Vec<Vec<f64>>> {
     let p = &l.prismatic;
-    let (_, d, reduced) = reduced_of(s)?;
+    let (d, reduced) = reduced_of(s)?;
     let square = reduced.square(p[0])?;
     let b_svd = s.b.clone().svd(true, true);
     let mut out = Vec::new();
@@ -296,7 +296,7 @@ impl Eighteen {
         for first in 0..chain.g.len() {
             let l = Loop::start(&chain, &target, first);
             let Ok(s) = system(&l) else { continue };
-            let Some((_, _, reduced)) = reduced_of(&s) else { continue };
+            let Some((_, reduced)) = reduced_of(&s) else { continue };
             let Some(square) = reduced.square(l.prismatic[0]) else { continue };
             return Ok(Some(Eighteen { chain, target, l, s, reduced, square }));
         }
