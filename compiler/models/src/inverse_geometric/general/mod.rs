@@ -82,9 +82,13 @@ pub mod equations;
 pub mod family;
 pub mod numeric;
 pub mod pep;
+pub mod polynomial;
+pub mod reduced;
 pub mod symbolic;
 
 pub use numeric::{MAX_POSES, Matrices, REPRODUCED, matrices, solve_numeric};
+pub use polynomial::{Characteristic, characteristic};
+pub use reduced::Eighteen;
 pub use symbolic::{Stop, general_listing};
 
 use super::{Problem, Refusal};
