@@ -316,7 +316,7 @@ fn loop_candidates(l: &Loop, s: &System) -> (Vec<Vec<f64>>, bool) {
 }
 
 /// q4 from (A1-1): h4 J4 = (h1 J1 h2 J2 h3 J3)⁻¹ t (h5 J5 h6 J6)⁻¹.
-fn fourth(l: &Loop, q: [f64; 3], q5: f64, q6: f64) -> f64 {
+pub(super) fn fourth(l: &Loop, q: [f64; 3], q5: f64, q6: f64) -> f64 {
     let mut front = Matrix4::<f64>::identity();
     for (k, &qk) in q.iter().enumerate() {
         front = front * l.h[k] * joint(l.prismatic[k], qk);

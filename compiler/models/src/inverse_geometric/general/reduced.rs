@@ -31,10 +31,9 @@ use nalgebra::{DMatrix, DVector, Matrix4};
 use super::super::solve::wrap;
 use super::super::{Problem, Refusal, SAME};
 use super::chain::{Chain, pose_matrix};
-use super::chain::{joint, rigid_inverse};
 use super::equations::system;
 use super::equations::{Loop, System, X1, basis, monomials};
-use super::numeric::{REPRODUCED, e_of_d, left_null_space, rank, x1_of_x2};
+use super::numeric::{REPRODUCED, e_of_d, fourth, left_null_space, rank, x1_of_x2};
 use super::pep::{Root, real_eigenvalues};
 
 /// The index in X1 (A1-5) of its constant element 1.
@@ -258,17 +257,6 @@ fn second_roots(d: &DMatrix<f64>, prismatic: (bool, bool)) -> Vec<Root> {
         })
         .collect();
     real_eigenvalues(&sylvester)
-}
-
-/// q4 from (A1-1): h4 J4 = (h1 J1 h2 J2 h3 J3)⁻¹ t (h5 J5 h6 J6)⁻¹.
-fn fourth(l: &Loop, q: [f64; 3], q5: f64, q6: f64) -> f64 {
-    let mut front = Matrix4::<f64>::identity();
-    for (k, &qk) in q.iter().enumerate() {
-        front = front * l.h[k] * joint(l.prismatic[k], qk);
-    }
-    let back = l.h[4] * joint(l.prismatic[4], q5) * l.h[5] * joint(l.prismatic[5], q6);
-    let j4 = rigid_inverse(&l.h[3]) * rigid_inverse(&front) * l.t * rigid_inverse(&back);
-    if l.prismatic[3] { j4[(2, 3)] } else { j4[(1, 0)].atan2(j4[(0, 0)]) }
 }
 
 /// The system of (A1-18) of a problem at one pose: the first starting equation (A1-16d, e, f,
