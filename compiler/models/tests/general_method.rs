@@ -194,7 +194,9 @@ fn the_general_method_cases() {
 /// numeric method's matrices at the same pose: A and B of (A1-4) agree entry by entry; E(x1) of
 /// (A1-8) annihilates X2 of the configuration and spans the same rows as the numeric D(q1)·T;
 /// where D has at most six independent columns (the UR5), C(x1) of (A1-18) annihilates the
-/// grouped XR of the configuration and is regular away from it, and Σ is not given.
+/// grouped XR of the configuration and is regular away from it, Σ is not given, and det C of
+/// (A1-15) is nalgebra's determinant of C and vanishes at the configuration; elsewhere (A1-15)
+/// is refused as a listing.
 #[test]
 fn the_symbolic_listing_agrees_with_the_numeric_method() {
     use robotc_models::inverse_geometric::general::{Stop, general_listing, matrices};
@@ -302,8 +304,26 @@ fn the_symbolic_listing_agrees_with_the_numeric_method() {
             let away = c_at(x1 + 0.5).singular_values();
             assert!(away.min() > 1e-8 * away.max(), "{name}: C(x1) is singular away from the root");
             assert!(!out.keys().any(|n| n.starts_with("SIG")), "{name}: Σ is given with (A1-18)");
+            // (A1-15) on request: det C(x1) = Σ DETk x1^k, against nalgebra's determinant of C
+            // at other points, and zero at the configuration's x1
+            let det = run(Stop::A15);
+            let degree = (0..).take_while(|k| det.contains_key(&format!("DET{k}"))).count() - 1;
+            assert_eq!(degree, 2 * a, "{name}: det C has degree 2a");
+            let p = |x: f64| (0..=degree).map(|k| det[&format!("DET{k}")] * x.powi(k as i32)).sum::<f64>();
+            for x in [x1 + 0.5, x1 - 0.3, 2.0] {
+                let expected = c_at(x).determinant();
+                assert!(
+                    (p(x) - expected).abs() <= 1e-9 * (1.0 + expected.abs()),
+                    "{name}: det C({x}) = {} vs {expected}",
+                    p(x)
+                );
+            }
+            let size = (0..=degree).map(|k| det[&format!("DET{k}")].abs() * x1.abs().powi(k as i32)).sum::<f64>();
+            assert!(p(x1).abs() <= 1e-9 * size, "{name}: det C(x1) = {:e} at the configuration", p(x1));
             eighteen += 1;
         } else {
+            let refused = general_listing(&c.problem, Stop::A15, &Default::default()).unwrap_err();
+            assert!(refused.obstacle.contains("12×12"), "{name}: {}", refused.obstacle);
             for k in 0..3 {
                 assert!(out.keys().any(|n| n.starts_with(&format!("SIG{k}_"))), "{name}: Σ{k} is missing");
             }

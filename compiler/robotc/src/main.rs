@@ -278,8 +278,9 @@ struct ModelArgs {
     #[arg(long)]
     satisfy: Option<String>,
     /// `rag` (and `igm` when it chooses the general method): where the symbolic general method
-    /// stops, an equation of Appendix 1: 4 (X, Y, A, B), 8 (E), 13 (Σ, the default); 15 with
-    /// `robotc eval`: the characteristic polynomial in x1 at the pose of `--values`.
+    /// stops, an equation of Appendix 1: 4 (X, Y, A, B), 8 (E), 13 (Σ, the default); 15: det C(x1)
+    /// of the (A1-18) case as a listing, and with `robotc eval` the characteristic polynomial in
+    /// x1 at the pose of `--values`.
     #[arg(long)]
     stop: Option<String>,
     /// Jacobian models: the frame i the Jacobian is projected in, a number or a name (default 0).

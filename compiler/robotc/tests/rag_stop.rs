@@ -1,8 +1,8 @@
 //! `robotc eval --model rag --stop 15`: the characteristic polynomial of the general method at a
 //! pose, end to end. Its values of the first joint are those of the solutions of `robotc eval
 //! --model ragn` at the same pose; its factor has degree 16 for the general 6R (det Σ of degree
-//! 24, (1 + x1²)⁴ split off) and vanishes at each value; `robotc model --stop 15` is refused
-//! with the route to the polynomial.
+//! 24, (1 + x1²)⁴ split off) and vanishes at each value; `robotc model --stop 15` of the general
+//! 6R (a 12×12 Σ) is refused with the route to the polynomial.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -78,6 +78,7 @@
 //! - [`symbolic`], `rag`.
 
 pub mod chain;
+mod determinant;
 pub mod equations;
 pub mod family;
 pub mod numeric;

@@ -19,11 +19,13 @@
 //!   its basis columns, the half-angle form of x1; C(x1) XR = 0 and det C = 0 gives x1.
 //! - (A1-13) [`Stop::A13`]: Σ = [E 0; 0 E] too, `SIGk_r_c` for its entries that are not zero;
 //!   not in the (A1-18) case, where Σ is not needed (and det Σ ≡ 0).
-//! - (A1-15) [`Stop::A15`]: refused as a listing: det Σ is the determinant of a 12×12 matrix of
-//!   quadratics in x1, far too large to expand symbolically, and a listing has no numeric
-//!   determinant (its one numeric step is a linear solve). At a pose with numeric parameters,
-//!   [`characteristic`](super::characteristic) computes the polynomial (`robotc eval --model rag
-//!   --stop 15`).
+//! - (A1-15) [`Stop::A15`]: in the (A1-18) case, the outputs of (A1-8) and the coefficients
+//!   `DETk` of det C(x1) = Σ DETk x1^k, expanded by minors (module
+//!   [`determinant`](super::determinant)). Otherwise refused as a listing: det Σ is the
+//!   determinant of a 12×12 matrix of quadratics in x1, far too large to expand symbolically,
+//!   and a listing has no numeric determinant (its one numeric step is a linear solve). At a
+//!   pose with numeric parameters, [`characteristic`](super::characteristic) computes the
+//!   polynomial, factorised (`robotc eval --model rag --stop 15`).
 //!
 //! The starting equation is (A1-16d), or when the fourth joint is prismatic the first of
 //! (A1-16e, f, a, b, c) whose fourth joint is revolute. The coefficients of A and B are found by
@@ -76,19 +78,6 @@ impl Stop {
 #[allow(clippy::needless_range_loop)] // the matrices of (A1-4)–(A1-13) by their indices
 pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -> Result<ModelListing, Refusal> {
     super::applies(problem)?;
-    if stop == Stop::A15 {
-        return Err(Refusal {
-            obstacle: "det Σ (A1-15) is the determinant of a 12×12 matrix whose entries are quadratic in x1: \
-                       too large to expand symbolically, and a listing has no numeric determinant to compute \
-                       it at interpolation points (its only numeric step is a linear solve)"
-                .to_string(),
-            hint: Some(
-                "the polynomial at a pose, for numeric geometric parameters (give the symbolic ones in the \
-                 values): `robotc eval --model rag --stop 15 --values POSE.json`; Σ itself: `--stop 13`"
-                    .to_string(),
-            ),
-        });
-    }
     let n = problem.unknowns.len();
     let first = super::starting_equation(problem).ok_or_else(|| Refusal {
         obstacle: "every joint is prismatic: no starting equation (A1-16) has a revolute fourth joint".to_string(),
@@ -269,7 +258,22 @@ pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -
         let square = r.square(prismatic[0])?;
         Some((r, square))
     });
+    if stop == Stop::A15 && eighteen.is_none() {
+        return Err(Refusal {
+            obstacle: "det Σ (A1-15) is the determinant of a 12×12 matrix whose entries are quadratic in x1: \
+                       too large to expand symbolically (D has more than six independent columns, so the \
+                       square system of (A1-18) does not apply), and a listing has no numeric determinant"
+                .to_string(),
+            hint: Some(
+                "the polynomial at a pose, for numeric geometric parameters (give the symbolic ones in the \
+                 values): `robotc eval --model rag --stop 15 --values POSE.json`; Σ itself: `--stop 13`"
+                    .to_string(),
+            ),
+        });
+    }
+    let mut c_entries: Vec<Vec<[ExprId; 3]>> = Vec::new();
     if let Some((r, square)) = &eighteen {
+        c_entries = vec![vec![[zero; 3]; r.basis.len()]; square.rows.len()];
         for (bi, row) in r.grouping.row_iter().enumerate() {
             let terms: Vec<ExprId> = row
                 .iter()
@@ -295,6 +299,7 @@ pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -
                         })
                         .collect();
                     let e = g.add(&terms);
+                    c_entries[ri][bi][k] = e;
                     after.push((format!("C{k}_{}_{}", ri + 1, bi + 1), e));
                 }
             }
@@ -319,6 +324,12 @@ pub fn general_listing(problem: &Problem, stop: Stop, _options: &ModelOptions) -
                     after.push((format!("SIG{k}_{}_{}", row + m + 1, col + 4), v));
                 }
             }
+        }
+    }
+    if stop == Stop::A15 {
+        // det C(x1) = Σ DETk x1^k, the polynomial equation of the first joint (A1-18)
+        for (k, e) in super::determinant::determinant(&mut g, &c_entries).into_iter().enumerate() {
+            after.push((format!("DET{k}"), e));
         }
     }
     outputs.extend(after);
