@@ -124,6 +124,13 @@ mod tests {
         pairs.iter().map(|(k, v)| (k.to_string(), *v)).collect()
     }
 
+    /// The pose given by n, a and P = (1, 2, 3).
+    fn n_a(n: [f64; 3], a: [f64; 3]) -> BTreeMap<String, f64> {
+        let names = ["NX", "NY", "NZ", "AX", "AY", "AZ", "PX", "PY", "PZ"];
+        let values = n.iter().chain(&a).chain(&[1.0, 2.0, 3.0]);
+        names.iter().zip(values).map(|(k, &v)| (k.to_string(), v)).collect()
+    }
+
     /// The matrix printed in 5.5.4, element by element.
     #[test]
     fn euler_angles_give_the_guide_matrix() {
@@ -144,70 +151,18 @@ mod tests {
 
     #[test]
     fn s_is_n_cross_a_and_bad_vectors_are_named() {
-        let pose = read(
-            &map(&[
-                ("NX", 0.0),
-                ("NY", 1.0),
-                ("NZ", 0.0),
-                ("AX", 0.0),
-                ("AY", 0.0),
-                ("AZ", 1.0),
-                ("PX", 1.0),
-                ("PY", 2.0),
-                ("PZ", 3.0),
-            ]),
-            "v",
-        )
-        .unwrap();
+        let pose = read(&n_a([0.0, 1.0, 0.0], [0.0, 0.0, 1.0]), "v").unwrap();
         assert_eq!(pose[0], [1.0, 0.0, 0.0]);
-        let e = read(
-            &map(&[
-                ("NX", 0.0),
-                ("NY", 1.1),
-                ("NZ", 0.0),
-                ("AX", 0.0),
-                ("AY", 0.0),
-                ("AZ", 1.0),
-                ("PX", 1.0),
-                ("PY", 2.0),
-                ("PZ", 3.0),
-            ]),
-            "v",
-        )
-        .unwrap_err();
+        let e = read(&n_a([0.0, 1.1, 0.0], [0.0, 0.0, 1.0]), "v").unwrap_err();
         assert!(e.contains("n is not a unit vector"), "{e}");
-        let e = read(
-            &map(&[
-                ("NX", 0.0),
-                ("NY", 1.0),
-                ("NZ", 0.0),
-                ("AX", 0.0),
-                ("AY", 0.6),
-                ("AZ", 0.8),
-                ("PX", 1.0),
-                ("PY", 2.0),
-                ("PZ", 3.0),
-            ]),
-            "v",
-        )
-        .unwrap_err();
+        let e = read(&n_a([0.0, 1.0, 0.0], [0.0, 0.6, 0.8]), "v").unwrap_err();
         assert!(e.contains("not orthogonal"), "{e}");
         let e = read(&map(&[("PHI", 0.1), ("NX", 1.0), ("PX", 1.0), ("PY", 2.0), ("PZ", 3.0)]), "v").unwrap_err();
         assert!(e.contains("given twice"), "{e}");
         let e = read(&map(&[("PHI", 0.1), ("PX", 1.0), ("PY", 2.0), ("PZ", 3.0)]), "v").unwrap_err();
         assert!(e.contains("THETA, PSI"), "{e}");
         // a left-handed frame: s = −(n × a)
-        let mut flipped = map(&[
-            ("NX", 0.0),
-            ("NY", 1.0),
-            ("NZ", 0.0),
-            ("AX", 0.0),
-            ("AY", 0.0),
-            ("AZ", 1.0),
-            ("PX", 1.0),
-            ("PY", 2.0),
-            ("PZ", 3.0),
-        ]);
+        let mut flipped = n_a([0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
         flipped.extend(map(&[("SX", -1.0), ("SY", 0.0), ("SZ", 0.0)]));
         assert!(read(&flipped, "v").unwrap_err().contains("s is not n x a"));
     }
